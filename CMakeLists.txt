@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(abs_bcu VERSION 0.1.0 LANGUAGES C CXX)
+
+# Anti-skid brake control unit: firmware (C99), HAL, host plant (C++17) and HIL harness.
+# Presets in CMakePresets.json: host (Debug + tests), asan (ASan + UBSan), release (benchmarks).
+
+option(ABS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ABS_BUILD_HOST  "Build the host-side plant, simulator and harness (C++17, Eigen)" ON)
+option(ABS_SANITIZE    "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(ABS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Flags every firmware translation unit is held to (issue 2, DEVELOPERS.md).
+set(ABS_FIRMWARE_C_FLAGS
+    -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow
+    -Wstrict-prototypes -Wmissing-prototypes -Werror)
+
+# The project's one Python home (cmake/install-deps.sh makes it).
+set(ABS_PYTHON "${CMAKE_SOURCE_DIR}/build/pyvenv/bin/python" CACHE FILEPATH "Python with cantools, matplotlib, numpy")
+
+add_subdirectory(firmware)
+
+if(ABS_BUILD_HOST)
+  add_subdirectory(plant_host)
+  add_subdirectory(hil)
+endif()
+
+if(ABS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

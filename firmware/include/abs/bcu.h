@@ -1,0 +1,234 @@
+/*
+ * The BCU task: what runs every BCU period on the DSP, in the Linux BCU process
+ * and inside abs-sim. It owns up to four wheel channels (one EMAC each), receives
+ * bus frames, runs the selected control law, decides per channel with the ETM
+ * whether the command goes out, and produces the frames to transmit.
+ *
+ * Per channel, every period:
+ *   mode    OFF (no demand) | ANTISKID | LOWSPEED (hand-over) | DEGRADED
+ *   slip    lambda = (V - R_g w) / max(V, v_min)                    eq. (5)
+ *   model   f_1, g_1, g_2 from the nominal model (SPEC section 3)
+ *   slip law      -> x_2d, clamped to [0, min(P_max, demand)]     (demand = upper bound)
+ *   pressure law  -> u = w_m, clamped to +-u_max
+ *   ETM           -> transmit or hold
+ *
+ * The task holds no globals and no function-static state: everything lives in
+ * abs_bcu_t, which the caller allocates (statically on the DSP).
+ */
+#ifndef ABS_BCU_H
+#define ABS_BCU_H
+
+#include <stdint.h>
+#include <stdbool.h>
+#include "abs/messages.h"
+#include "abs/tyre_nominal.h"
+#include "abs/slip_blf.h"
+#include "abs/pressure_csmc.h"
+#include "abs/comparison_laws.h"
+#include "abs/etm.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The seven compositions of the paper's Section 4. */
+typedef enum {
+    ABS_ALG_PID = 0,   /* PID slip -> pressure, P pressure servo */
+    ABS_ALG_QLF,       /* QLF backstepping, both loops */
+    ABS_ALG_BLF,       /* BLF slip loop + PI pressure loop */
+    ABS_ALG_BSMC,      /* BLF + conventional SMC (sign switching) */
+    ABS_ALG_NSMC,      /* BLF + CSMC, time-triggered */
+    ABS_ALG_NSMCF,     /* NSMC + fixed-threshold ETM */
+    ABS_ALG_NSMCR,     /* NSMC + relative-threshold ETM */
+    ABS_ALG_COUNT
+} abs_algorithm_t;
+
+/* Status word bits (BCU_STATUS.status_word). */
+#define ABS_STATUS_CONFIG_OK   0x0001u /* parameters accepted by abs_bcu_init */
+#define ABS_STATUS_BRAKING     0x0002u /* brake demand present */
+#define ABS_STATUS_ANTISKID    0x0004u /* at least one channel in slip control */
+#define ABS_STATUS_LOWSPEED    0x0008u /* at least one channel handed over to pressure control */
+#define ABS_STATUS_DEGRADED    0x0010u /* at least one channel in a degraded mode */
+
+/* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
+ * the next status frame has reported them. */
+#define ABS_FAULT_RDU_TIMEOUT    0x0001u /* no valid wheel/ground speed frame for sensor_timeout periods */
+#define ABS_FAULT_FB_TIMEOUT     0x0002u /* no valid pressure feedback for fb_timeout periods (any EMAC) */
+#define ABS_FAULT_DEMAND_TIMEOUT 0x0004u /* no valid pilot demand frame: last demand held */
+#define ABS_FAULT_BAD_FRAME      0x0008u /* latched: a frame failed ID/DLC/CRC/range checks */
+#define ABS_FAULT_COUNTER        0x0010u /* latched: an alive counter repeated or jumped */
+#define ABS_FAULT_NONFINITE      0x0020u /* latched: a law produced NaN/Inf; channel reset, command held */
+#define ABS_FAULT_CONFIG         0x0040u /* parameters refused: the BCU commands release only */
+#define ABS_FAULT_EMAC           0x0080u /* an EMAC reports a fault */
+
+typedef enum {
+    ABS_WHEEL_OFF = 0,
+    ABS_WHEEL_ANTISKID = 1,
+    ABS_WHEEL_LOWSPEED = 2,
+    ABS_WHEEL_DEGRADED = 3
+} abs_wheel_mode_t;
+
+/* The BCU's own nominal model of the aircraft (it never sees the plant's). */
+typedef struct {
+    float mass_kg;
+    float g_mps2;
+    float rho;              /* air density (kg/m^3) */
+    float cy, sy_m2;        /* lift coefficient and area */
+    float a_m, b_m;         /* main / nose gear to CG */
+    float hc_m;             /* CG height */
+    float wheel_radius_m;
+    float wheel_inertia;    /* kg m^2 */
+    float wheel_damping;    /* N m s */
+    float kb;               /* brake torque per pressure (N m / Pa) */
+    float cb;               /* pressure per screw travel (Pa / m) */
+    float l0;               /* screw lead (m / rev) */
+    abs_tyre_params_t tyre; /* nominal runway */
+} abs_bcu_model_t;
+
+typedef struct {
+    abs_algorithm_t algorithm;
+    uint16_t n_wheels;          /* 1..4 */
+    abs_bcu_model_t model;
+    float lambda_d;             /* desired slip */
+    float lambda_p;             /* slip constraint; k_b = lambda_p - lambda_d */
+    float onset_time_s;         /* reference ramp from measured slip to lambda_d */
+    float v_min_mps;            /* floor of V in slip and model (division guard) */
+    float handover_speed_mps;   /* below: LOWSPEED, pressure control toward demand */
+    float handover_hyst_mps;    /* back to ANTISKID above handover + hyst */
+    float handover_rate_pa_s;   /* ramp rate of x_2d toward demand in LOWSPEED */
+    float min_demand_pa;        /* below: OFF */
+    float p_max_pa;             /* pressure limit */
+    float u_max_radps;          /* motor-speed command limit */
+    float degraded_pressure_pa; /* pressure limit without wheel-speed data */
+    float ax_tau_s;             /* filter of the measured deceleration */
+    abs_slip_blf_params_t blf;
+    abs_slip_qlf_params_t qlf;
+    abs_csmc_params_t csmc;     /* g2 and u_max are derived by init */
+    abs_pressure_bs_params_t bs;
+    abs_pressure_pi_params_t pi;
+    abs_pressure_pi_params_t pid_servo;
+    abs_pressure_smc_params_t smc;
+    abs_pid_params_t pid;
+    abs_etm_params_t etm;       /* mode is set from the algorithm by init */
+    uint16_t sensor_timeout_periods;
+    uint16_t fb_timeout_periods;
+    uint16_t demand_timeout_periods;
+    uint16_t status_every_periods;
+    uint16_t counter_max_delta; /* alive-counter advance accepted without error */
+} abs_bcu_params_t;
+
+/* Per-channel signals for logging (e_1, e_2, x_2d, d1_hat, d2_hat, ...). */
+typedef struct {
+    abs_wheel_mode_t mode;
+    float lambda;
+    float lambda_ref;
+    float e1;
+    float z;
+    float x2d_pa;
+    float e2_pa;
+    float f1;
+    float g1;
+    float u_radps;          /* computed command u(t) */
+    float u_sent_radps;     /* held command u(t_j), what the EMAC has */
+    float d1_hat;
+    float d2_hat;
+    bool  triggered;        /* this period's value was transmitted */
+} abs_bcu_channel_signals_t;
+
+typedef struct {
+    abs_slip_blf_t blf;
+    abs_slip_qlf_t qlf;
+    abs_csmc_t csmc;
+    abs_pressure_bs_t bs;
+    abs_pressure_pi_t pi;
+    abs_pressure_pi_t servo;   /* P servo of the PID composition */
+    abs_pressure_smc_t smc;
+    abs_pid_t pid;
+    abs_etm_t etm;
+    float lambda_start;
+    float onset_elapsed_s;
+    float x2d_prev_pa;
+    abs_bcu_channel_signals_t sig;
+} abs_bcu_channel_t;
+
+/* Latest accepted inputs and their supervision. */
+typedef struct {
+    float wheel_speed_radps[ABS_MAX_WHEELS];
+    float ground_speed_mps;
+    bool  weight_on_wheels;
+    float pressure_pa[ABS_MAX_WHEELS];
+    bool  emac_fault[ABS_MAX_WHEELS];
+    float demand_pa;
+    uint16_t age_rdu[2];             /* periods since last valid frame, per bank */
+    uint16_t age_fb[ABS_MAX_WHEELS];
+    uint16_t age_demand;
+    bool  seen_rdu[2];
+    bool  seen_fb[ABS_MAX_WHEELS];
+    bool  seen_demand;
+    uint16_t rdu_counter_a;          /* echoed in BCU_CMD */
+    abs_e2e_rx_t e2e_rdu[2];
+    abs_e2e_rx_t e2e_fb[ABS_MAX_WHEELS];
+    abs_e2e_rx_t e2e_demand;
+} abs_bcu_inputs_t;
+
+typedef struct {
+    uint32_t frames_ok;
+    uint32_t rejected_id;      /* frames with an ID the BCU does not receive */
+    uint32_t rejected_dlc;
+    uint32_t rejected_crc;
+    uint32_t rejected_range;
+    uint32_t counter_repeat;   /* stale frames (rejected) */
+    uint32_t counter_jump;     /* lost frames (data accepted, fault latched) */
+    uint32_t cmd_frames_sent;  /* BCU_CMD frames, both banks */
+    uint32_t periods;
+} abs_bcu_counters_t;
+
+typedef struct {
+    abs_bcu_params_t p;
+    bool config_ok;
+    float g2;                  /* c_b L_0 / (2 pi) */
+    abs_tyre_t tyre;           /* nominal runway with its peak, derived once */
+    abs_bcu_channel_t ch[ABS_MAX_WHEELS];
+    abs_bcu_inputs_t in;
+    abs_bcu_counters_t cnt;
+    float v_prev_mps;
+    float ax_mps2;             /* filtered dV/dt */
+    bool  ax_primed;
+    uint16_t status_word;
+    uint16_t fault_word;
+    uint16_t fault_latched;
+    uint16_t status_countdown;
+    uint16_t cmd_counter[2];
+    uint16_t status_counter;
+    uint16_t bus_errors_external; /* from the CAN driver (bus-off etc.), added to the status frame */
+} abs_bcu_t;
+
+/* Reference-aircraft model and the tuned gains of docs/control-law.md. */
+void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg);
+
+/* Validates and derives; returns false if refused (the BCU then commands
+ * release on every step and reports ABS_FAULT_CONFIG). */
+bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p);
+void abs_bcu_reset(abs_bcu_t *b);
+
+/* Hand one received frame to the BCU. Frames the BCU does not consume return
+ * ABS_MSG_ERR_ID and are counted but otherwise ignored. */
+abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f);
+
+/* Bus-level error events counted by the CAN driver (bus-off, error passive). */
+void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count);
+
+/* One BCU period of dt_s seconds. Writes the frames to transmit this period
+ * (command frames when an ETM fires, the status frame every
+ * status_every_periods) into out[0..cap-1] and returns their number. */
+uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t cap);
+
+/* Algorithm names as used in scenario files ("nsmcr"); NULL-safe lookup. */
+const char *abs_algorithm_name(abs_algorithm_t a);
+bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ABS_BCU_H */

@@ -1,0 +1,66 @@
+/*
+ * Slip loop: barrier-Lyapunov (BLF) backstepping, eq. (13)-(16), with the
+ * corrections of SPEC section 3:
+ *   k_b = lambda_p - lambda_d is a constant (the printed k_b = x_1p - x_1 is a typo);
+ *   e_1 = lambda_ref - lambda, where lambda_ref starts at the measured slip and
+ *   is brought to lambda_d smoothly by the BCU task (brake onset), so that
+ *   |e_1(0)| < k_b holds at brake application.
+ *
+ *   z    = e_1 / (k_b^2 - e_1^2)                                    (barrier gradient)
+ *   x_2d = ( -f_1 + dlambda_ref/dt - d1_hat + c_1 z ) / g_1         eq. (14)
+ *   d(d1_hat)/dt = Proj( -r_1 z ) on [d1_min, d1_max]               eq. (15)-(16)
+ *
+ * Guard: z is evaluated with e_1 clipped to +-(1 - barrier_guard) k_b, so that a
+ * slip outside the barrier (possible with real disturbances) keeps the correct
+ * sign and a finite, very large release demand instead of a sign flip or Inf.
+ */
+#ifndef ABS_SLIP_BLF_H
+#define ABS_SLIP_BLF_H
+
+#include <stdbool.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    float c1;            /* barrier gain (1/s, in units of z) */
+    float r1;            /* adaptation gain of d1_hat */
+    float d1_min, d1_max;/* projection bounds of d1_hat (1/s) */
+    float barrier_guard; /* fraction of k_b kept as margin in z, e.g. 0.02 */
+} abs_slip_blf_params_t;
+
+typedef struct {
+    abs_slip_blf_params_t p;
+    float d1_hat;
+} abs_slip_blf_t;
+
+/* Inputs common to the slip-loop laws (BLF and QLF). */
+typedef struct {
+    float lambda;        /* measured slip */
+    float lambda_ref;    /* reference (ramped to lambda_d at onset) */
+    float dlambda_ref;   /* its time derivative, fed forward (1/s) */
+    float k_b;           /* constant barrier lambda_p - lambda_d (> 0) */
+    float f1;            /* nominal drift of eq. (12) (1/s) */
+    float g1;            /* nominal input gain of eq. (12) (1/(Pa s), > 0) */
+} abs_slip_input_t;
+
+typedef struct {
+    float x2d;           /* desired pressure before clamping (Pa) */
+    float e1;            /* slip error lambda_ref - lambda */
+    float z;             /* barrier gradient (BLF) or e_1 (QLF): the coupling term for the pressure loop */
+} abs_slip_output_t;
+
+bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p);
+void abs_slip_blf_reset(abs_slip_blf_t *s);
+/* z of the BLF for error e1 and barrier kb, guarded (see above). */
+float abs_blf_gradient(float e1, float kb, float guard);
+/* The Lyapunov function V_BLF of eq. (13) (guarded likewise). */
+float abs_blf_value(float e1, float kb, float guard);
+abs_slip_output_t abs_slip_blf_step(abs_slip_blf_t *s, const abs_slip_input_t *in, float dt_s);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ABS_SLIP_BLF_H */

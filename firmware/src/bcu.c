@@ -1,0 +1,726 @@
+#include "abs/bcu.h"
+#include "abs/abs_math.h"
+
+#define BANK_OF(w) ((uint16_t)((w) / 2u))
+
+/* ------------------------------------------------------------------------- */
+/* Defaults: reference aircraft of SPEC section 2, gains of docs/control-law.md */
+
+void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
+{
+    p->algorithm = alg;
+    p->n_wheels = 2u;
+
+    p->model.mass_kg = 12000.0f;
+    p->model.g_mps2 = 9.81f;
+    p->model.rho = 1.225f;
+    p->model.cy = 0.25f;
+    p->model.sy_m2 = 50.0f;
+    p->model.a_m = 0.6f;
+    p->model.b_m = 5.4f;
+    p->model.hc_m = 1.4f;
+    p->model.wheel_radius_m = 0.35f;
+    p->model.wheel_inertia = 3.0f;
+    p->model.wheel_damping = 0.5f;
+    p->model.kb = 2.5e-3f;
+    p->model.cb = 5.0e9f;
+    p->model.l0 = 2.0e-4f;
+    p->model.tyre = abs_tyre_dry_asphalt();
+
+    p->lambda_d = 0.12f;
+    p->lambda_p = 0.17f;
+    p->onset_time_s = 0.25f;
+    p->v_min_mps = 1.0f;
+    p->handover_speed_mps = 6.0f;
+    p->handover_hyst_mps = 1.0f;
+    p->handover_rate_pa_s = 2.0e7f;
+    p->min_demand_pa = 1.0e5f;
+    p->p_max_pa = 10.0e6f;
+    p->u_max_radps = 1000.0f;
+    p->degraded_pressure_pa = 3.0e6f;
+    p->ax_tau_s = 0.05f;
+
+    p->blf.c1 = 0.2f;
+    p->blf.r1 = 20.0f;
+    p->blf.d1_min = -60.0f;
+    p->blf.d1_max = 60.0f;
+    p->blf.barrier_guard = 0.02f;
+
+    p->qlf.c1 = 20.0f;
+    p->qlf.r1 = 2000.0f;
+    p->qlf.d1_min = -60.0f;
+    p->qlf.d1_max = 60.0f;
+
+    p->csmc.c = 3.0f;
+    p->csmc.eps1 = 80.0f;
+    p->csmc.eps2 = 2.0e6f;
+    p->csmc.phi = 2.0e5f;
+    p->csmc.r2 = 100.0f;
+    p->csmc.d2_min = -5.0e7f;
+    p->csmc.d2_max = 5.0e7f;
+    p->csmc.g2 = 0.0f;      /* derived */
+    p->csmc.u_max = 0.0f;   /* derived */
+    p->csmc.dx2d_tau = 0.002f;
+
+    p->bs.c2 = 80.0f;
+    p->bs.r2 = 20.0f;
+    p->bs.d2_min = -5.0e7f;
+    p->bs.d2_max = 5.0e7f;
+    p->bs.g2 = 0.0f;
+    p->bs.u_max = 0.0f;
+    p->bs.dx2d_tau = 0.005f;
+
+    p->pi.kp = 80.0f;
+    p->pi.ki = 400.0f;
+    p->pi.g2 = 0.0f;
+    p->pi.u_max = 0.0f;
+
+    p->pid_servo.kp = 80.0f;
+    p->pid_servo.ki = 0.0f;
+    p->pid_servo.g2 = 0.0f;
+    p->pid_servo.u_max = 0.0f;
+
+    p->smc.c = 80.0f;
+    p->smc.k = 5.0e6f;
+    p->smc.g2 = 0.0f;
+    p->smc.u_max = 0.0f;
+    p->smc.dx2d_tau = 0.005f;
+
+    p->pid.kp = 3.0e7f;
+    p->pid.ki = 3.0e8f;
+    p->pid.kd = 0.0f;
+    p->pid.d_tau = 0.005f;
+    p->pid.out_min = 0.0f;
+    p->pid.out_max = 10.0e6f;
+
+    p->etm.mode = ABS_ETM_NONE;
+    p->etm.zeta = 20.0f;
+    p->etm.theta = 0.1f;
+    p->etm.gamma = 10.0f;
+    p->etm.heartbeat_periods = 20u;
+    p->etm.min_interval_periods = 1u;
+
+    p->sensor_timeout_periods = 5u;
+    p->fb_timeout_periods = 5u;
+    p->demand_timeout_periods = 50u;
+    p->status_every_periods = 10u;
+    p->counter_max_delta = 1u;
+}
+
+const char *abs_algorithm_name(abs_algorithm_t a)
+{
+    switch (a) {
+    case ABS_ALG_PID:   return "pid";
+    case ABS_ALG_QLF:   return "qlf";
+    case ABS_ALG_BLF:   return "blf";
+    case ABS_ALG_BSMC:  return "bsmc";
+    case ABS_ALG_NSMC:  return "nsmc";
+    case ABS_ALG_NSMCF: return "nsmcf";
+    case ABS_ALG_NSMCR: return "nsmcr";
+    default:            return "unknown";
+    }
+}
+
+static bool same_name(const char *a, const char *b)
+{
+    uint16_t k = 0u;
+    while ((a[k] != '\0') && (b[k] != '\0')) {
+        if (a[k] != b[k]) {
+            return false;
+        }
+        k++;
+        if (k > 16u) {
+            return false;
+        }
+    }
+    return a[k] == b[k];
+}
+
+bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out)
+{
+    uint16_t k;
+    if (name == 0) {
+        return false;
+    }
+    for (k = 0u; k < (uint16_t)ABS_ALG_COUNT; ++k) {
+        if (same_name(name, abs_algorithm_name((abs_algorithm_t)k))) {
+            *out = (abs_algorithm_t)k;
+            return true;
+        }
+    }
+    return false;
+}
+
+/* ------------------------------------------------------------------------- */
+
+static bool params_sane(const abs_bcu_params_t *p)
+{
+    const abs_bcu_model_t *m = &p->model;
+    return ((uint16_t)p->algorithm < (uint16_t)ABS_ALG_COUNT) &&
+           (p->n_wheels >= 1u) && (p->n_wheels <= ABS_MAX_WHEELS) &&
+           (m->mass_kg > 0.0f) && (m->g_mps2 > 0.0f) && (m->rho >= 0.0f) &&
+           (m->a_m > 0.0f) && (m->b_m > 0.0f) && (m->hc_m >= 0.0f) &&
+           (m->wheel_radius_m > 0.0f) && (m->wheel_inertia > 0.0f) && (m->wheel_damping >= 0.0f) &&
+           (m->kb > 0.0f) && (m->cb > 0.0f) && (m->l0 > 0.0f) &&
+           (p->lambda_d > 0.0f) && (p->lambda_p > p->lambda_d) && (p->lambda_p < 1.0f) &&
+           (p->onset_time_s >= 0.0f) && (p->v_min_mps > 0.0f) &&
+           (p->handover_speed_mps >= p->v_min_mps) && (p->handover_hyst_mps >= 0.0f) &&
+           (p->handover_rate_pa_s > 0.0f) && (p->min_demand_pa >= 0.0f) &&
+           (p->p_max_pa > 0.0f) && (p->u_max_radps > 0.0f) &&
+           (p->degraded_pressure_pa >= 0.0f) && (p->ax_tau_s >= 0.0f) &&
+           (p->sensor_timeout_periods >= 1u) && (p->fb_timeout_periods >= 1u) &&
+           (p->demand_timeout_periods >= 1u) && (p->status_every_periods >= 1u) &&
+           (p->counter_max_delta >= 1u) && (p->counter_max_delta <= 14u);
+}
+
+static void channel_reset_laws(abs_bcu_channel_t *c)
+{
+    abs_slip_blf_reset(&c->blf);
+    abs_slip_qlf_reset(&c->qlf);
+    abs_csmc_reset(&c->csmc);
+    abs_pressure_bs_reset(&c->bs);
+    abs_pressure_pi_reset(&c->pi);
+    abs_pressure_pi_reset(&c->servo);
+    abs_pressure_smc_reset(&c->smc);
+    abs_pid_reset(&c->pid);
+}
+
+static void signals_clear(abs_bcu_channel_signals_t *s)
+{
+    s->mode = ABS_WHEEL_OFF;
+    s->lambda = 0.0f;
+    s->lambda_ref = 0.0f;
+    s->e1 = 0.0f;
+    s->z = 0.0f;
+    s->x2d_pa = 0.0f;
+    s->e2_pa = 0.0f;
+    s->f1 = 0.0f;
+    s->g1 = 0.0f;
+    s->u_radps = 0.0f;
+    s->u_sent_radps = 0.0f;
+    s->d1_hat = 0.0f;
+    s->d2_hat = 0.0f;
+    s->triggered = false;
+}
+
+bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
+{
+    uint16_t k;
+    bool ok;
+    abs_bcu_params_t *q;
+
+    b->p = *p;
+    q = &b->p;
+    ok = params_sane(p);
+    b->g2 = q->model.cb * q->model.l0 / (2.0f * ABS_PI_F);
+
+    q->csmc.g2 = b->g2;      q->csmc.u_max = q->u_max_radps;
+    q->bs.g2 = b->g2;        q->bs.u_max = q->u_max_radps;
+    q->pi.g2 = b->g2;        q->pi.u_max = q->u_max_radps;
+    q->pid_servo.g2 = b->g2; q->pid_servo.u_max = q->u_max_radps;
+    q->smc.g2 = b->g2;       q->smc.u_max = q->u_max_radps;
+    q->pid.out_max = abs_minf(q->pid.out_max, q->p_max_pa);
+    switch (q->algorithm) {
+    case ABS_ALG_NSMCF: q->etm.mode = ABS_ETM_FIXED; break;
+    case ABS_ALG_NSMCR: q->etm.mode = ABS_ETM_RELATIVE; break;
+    default:            q->etm.mode = ABS_ETM_NONE; break;
+    }
+
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        abs_bcu_channel_t *c = &b->ch[k];
+        ok = abs_slip_blf_init(&c->blf, &q->blf) && ok;
+        ok = abs_slip_qlf_init(&c->qlf, &q->qlf) && ok;
+        ok = abs_csmc_init(&c->csmc, &q->csmc) && ok;
+        ok = abs_pressure_bs_init(&c->bs, &q->bs) && ok;
+        ok = abs_pressure_pi_init(&c->pi, &q->pi) && ok;
+        ok = abs_pressure_pi_init(&c->servo, &q->pid_servo) && ok;
+        ok = abs_pressure_smc_init(&c->smc, &q->smc) && ok;
+        ok = abs_pid_init(&c->pid, &q->pid) && ok;
+        ok = abs_etm_init(&c->etm, &q->etm) && ok;
+    }
+    ok = abs_tyre_init(&b->tyre, &q->model.tyre) && ok;
+    if (!abs_is_finite(b->g2) || !(b->g2 > 0.0f)) {
+        ok = false;
+    }
+    b->config_ok = ok;
+    abs_bcu_reset(b);
+    return ok;
+}
+
+void abs_bcu_reset(abs_bcu_t *b)
+{
+    uint16_t k;
+    abs_bcu_inputs_t *in = &b->in;
+
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        abs_bcu_channel_t *c = &b->ch[k];
+        channel_reset_laws(c);
+        abs_etm_reset(&c->etm);
+        c->lambda_start = 0.0f;
+        c->onset_elapsed_s = 0.0f;
+        c->x2d_prev_pa = 0.0f;
+        signals_clear(&c->sig);
+        in->wheel_speed_radps[k] = 0.0f;
+        in->pressure_pa[k] = 0.0f;
+        in->emac_fault[k] = false;
+        in->age_fb[k] = 0xFFFFu;
+        in->seen_fb[k] = false;
+        abs_e2e_rx_init(&in->e2e_fb[k], b->p.counter_max_delta);
+    }
+    for (k = 0u; k < 2u; ++k) {
+        in->age_rdu[k] = 0xFFFFu;
+        in->seen_rdu[k] = false;
+        abs_e2e_rx_init(&in->e2e_rdu[k], b->p.counter_max_delta);
+    }
+    in->ground_speed_mps = 0.0f;
+    in->weight_on_wheels = false;
+    in->demand_pa = 0.0f;
+    in->age_demand = 0xFFFFu;
+    in->seen_demand = false;
+    in->rdu_counter_a = 0u;
+    abs_e2e_rx_init(&in->e2e_demand, b->p.counter_max_delta);
+
+    b->cnt.frames_ok = 0u;
+    b->cnt.rejected_id = 0u;
+    b->cnt.rejected_dlc = 0u;
+    b->cnt.rejected_crc = 0u;
+    b->cnt.rejected_range = 0u;
+    b->cnt.counter_repeat = 0u;
+    b->cnt.counter_jump = 0u;
+    b->cnt.cmd_frames_sent = 0u;
+    b->cnt.periods = 0u;
+    b->v_prev_mps = 0.0f;
+    b->ax_mps2 = 0.0f;
+    b->ax_primed = false;
+    b->status_word = 0u;
+    b->fault_word = 0u;
+    b->fault_latched = 0u;
+    b->status_countdown = 1u; /* first status frame in the first period */
+    b->cmd_counter[0] = 0u;
+    b->cmd_counter[1] = 0u;
+    b->status_counter = 0u;
+    b->bus_errors_external = 0u;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Receive                                                                    */
+
+static abs_msg_status_t account(abs_bcu_t *b, abs_msg_status_t st)
+{
+    switch (st) {
+    case ABS_MSG_OK:          b->cnt.frames_ok++; break;
+    case ABS_MSG_ERR_ID:      b->cnt.rejected_id++; break;
+    case ABS_MSG_ERR_DLC:     b->cnt.rejected_dlc++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_CRC:     b->cnt.rejected_crc++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_RANGE:   b->cnt.rejected_range++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_REPEAT:  b->cnt.counter_repeat++; b->fault_latched |= ABS_FAULT_COUNTER; break;
+    case ABS_MSG_ERR_COUNTER: b->cnt.counter_jump++; b->fault_latched |= ABS_FAULT_COUNTER; break;
+    default:                  break;
+    }
+    return st;
+}
+
+/* Counter supervision: a repeat is stale and rejected; a jump means frames were
+ * lost, the data itself is fresh and is used (the fault is latched). */
+static bool counter_accepts(abs_bcu_t *b, abs_e2e_rx_t *rx, uint16_t counter, abs_msg_status_t *st)
+{
+    *st = abs_e2e_rx_check(rx, counter);
+    if (*st == ABS_MSG_ERR_REPEAT) {
+        return false;
+    }
+    if (*st == ABS_MSG_ERR_COUNTER) {
+        (void)account(b, *st);
+        *st = ABS_MSG_OK;
+    }
+    return true;
+}
+
+abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
+{
+    abs_msg_status_t st = ABS_MSG_ERR_ID;
+    uint16_t counter = 0u;
+    abs_bcu_inputs_t *in = &b->in;
+    uint32_t id = f->id;
+
+    if ((id == ABS_ID_RDU_SENSOR_A) || (id == ABS_ID_RDU_SENSOR_B)) {
+        abs_rdu_sensor_t m;
+        uint16_t bank = (uint16_t)((id == ABS_ID_RDU_SENSOR_A) ? 0u : 1u);
+        st = abs_decode_rdu_sensor(f, bank, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
+            in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
+            in->wheel_speed_radps[2u * bank + 1u] = m.wheel_speed_radps[1];
+            in->ground_speed_mps = m.ground_speed_mps;
+            in->weight_on_wheels = m.weight_on_wheels;
+            in->age_rdu[bank] = 0u;
+            in->seen_rdu[bank] = true;
+            if (bank == 0u) {
+                in->rdu_counter_a = counter;
+            }
+        }
+    } else if ((id >= ABS_ID_EMAC_FB_BASE) && (id < ABS_ID_EMAC_FB_BASE + ABS_MAX_WHEELS)) {
+        abs_emac_fb_t m;
+        uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
+        st = abs_decode_emac_fb(f, i, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_fb[i], counter, &st)) {
+            in->pressure_pa[i] = m.pressure_pa;
+            in->emac_fault[i] = m.emac_fault;
+            in->age_fb[i] = 0u;
+            in->seen_fb[i] = true;
+        }
+    } else if (id == ABS_ID_PILOT_DEMAND) {
+        abs_pilot_demand_t m;
+        st = abs_decode_pilot_demand(f, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_demand, counter, &st)) {
+            in->demand_pa = m.parking ? 0.0f : m.demand_pa;
+            in->age_demand = 0u;
+            in->seen_demand = true;
+        }
+    } else {
+        st = ABS_MSG_ERR_ID;
+    }
+    return account(b, st);
+}
+
+void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
+{
+    uint32_t sum = (uint32_t)b->bus_errors_external + (uint32_t)count;
+    b->bus_errors_external = (uint16_t)((sum > 0xFFFFu) ? 0xFFFFu : sum);
+}
+
+/* ------------------------------------------------------------------------- */
+/* Step                                                                       */
+
+static uint16_t age_inc(uint16_t a)
+{
+    return (a < 0xFFFFu) ? (uint16_t)(a + 1u) : a;
+}
+
+/* Nominal main-wheel load from the vertical and pitch balance of eq. (1) with the
+ * measured deceleration (load transfer to the nose under braking), per wheel. */
+static float nominal_wheel_load(const abs_bcu_t *b, float v, float ax)
+{
+    const abs_bcu_model_t *m = &b->p.model;
+    float lift = 0.5f * m->cy * m->rho * m->sy_m2 * v * v;
+    float total = ((m->mass_kg * m->g_mps2 - lift) * m->b_m + m->mass_kg * ax * m->hc_m) / (m->a_m + m->b_m);
+    return abs_maxf(total, 0.0f) / (float)b->p.n_wheels;
+}
+
+typedef struct {
+    float v;          /* ground speed (m/s) */
+    float v_eff;      /* max(V, v_min) */
+    float ax;         /* filtered dV/dt */
+    float n_m;        /* nominal load per main wheel (N) */
+    float demand;     /* pressure upper bound (Pa) */
+    bool  rdu_ok[2];
+    bool  demand_stale;
+} step_ctx_t;
+
+static abs_pressure_output_t run_pressure_law(abs_bcu_t *b, abs_bcu_channel_t *c,
+                                              const abs_pressure_input_t *pin, float dt_s)
+{
+    switch (b->p.algorithm) {
+    case ABS_ALG_PID:  return abs_pressure_pi_step(&c->servo, pin, dt_s);
+    case ABS_ALG_QLF:  return abs_pressure_bs_step(&c->bs, pin, dt_s);
+    case ABS_ALG_BLF:  return abs_pressure_pi_step(&c->pi, pin, dt_s);
+    case ABS_ALG_BSMC: return abs_pressure_smc_step(&c->smc, pin, dt_s);
+    default:           return abs_csmc_step(&c->csmc, pin, dt_s);
+    }
+}
+
+static float current_d2_hat(const abs_bcu_t *b, const abs_bcu_channel_t *c)
+{
+    if (b->p.algorithm == ABS_ALG_QLF) {
+        return c->bs.d2_hat;
+    }
+    if (b->p.algorithm >= ABS_ALG_NSMC) {
+        return c->csmc.d2_hat;
+    }
+    return 0.0f;
+}
+
+static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c,
+                                  const step_ctx_t *x, uint16_t w)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_wheel_mode_t prev = c->sig.mode;
+    if (x->demand < p->min_demand_pa) {
+        return ABS_WHEEL_OFF;
+    }
+    if (!x->rdu_ok[BANK_OF(w)]) {
+        return ABS_WHEEL_DEGRADED;
+    }
+    if (prev == ABS_WHEEL_LOWSPEED) {
+        return (x->v > p->handover_speed_mps + p->handover_hyst_mps) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
+    }
+    return (x->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
+}
+
+/* Runs one channel; returns the computed command u(t) (finite). */
+static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    const abs_bcu_model_t *m = &p->model;
+    abs_bcu_channel_t *c = &b->ch[w];
+    abs_bcu_channel_signals_t *s = &c->sig;
+    abs_wheel_mode_t mode = next_mode(b, c, x, w);
+    abs_pressure_input_t pin;
+    abs_pressure_output_t pout;
+    float wheel = b->in.wheel_speed_radps[w];
+    float lambda = abs_clampf((x->v - m->wheel_radius_m * wheel) / x->v_eff, -1.0f, 1.0f);
+    float upper = abs_minf(p->p_max_pa, x->demand);
+    float kb = p->lambda_p - p->lambda_d;
+    float x2d;
+
+    if ((mode == ABS_WHEEL_ANTISKID) && (s->mode != ABS_WHEEL_ANTISKID)) {
+        /* brake onset (or return from hand-over): start the reference at the
+         * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
+        c->lambda_start = abs_clampf(lambda, 0.0f, p->lambda_d);
+        c->onset_elapsed_s = 0.0f;
+        if (s->mode == ABS_WHEEL_OFF) {
+            channel_reset_laws(c);
+        }
+    }
+    if (mode == ABS_WHEEL_OFF && s->mode != ABS_WHEEL_OFF) {
+        channel_reset_laws(c);
+    }
+
+    s->lambda = lambda;
+    s->f1 = 0.0f;
+    s->g1 = 0.0f;
+    s->e1 = 0.0f;
+    s->z = 0.0f;
+    pin.g1 = 0.0f;
+    pin.z = 0.0f;
+
+    if (mode == ABS_WHEEL_ANTISKID) {
+        abs_slip_input_t sin;
+        abs_slip_output_t sout;
+        float r = m->wheel_radius_m;
+        float sph;
+        float mu_nom;
+
+        /* onset ramp (smoothstep) and its derivative, fed forward */
+        if (p->onset_time_s > 0.0f) {
+            sph = c->onset_elapsed_s / p->onset_time_s;
+            sin.lambda_ref = c->lambda_start + (p->lambda_d - c->lambda_start) * abs_smoothstep(sph);
+            sin.dlambda_ref = (p->lambda_d - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s;
+        } else {
+            sin.lambda_ref = p->lambda_d;
+            sin.dlambda_ref = 0.0f;
+        }
+        c->onset_elapsed_s = abs_minf(c->onset_elapsed_s + dt_s, p->onset_time_s + 1.0f);
+
+        /* nominal model, SPEC section 3 */
+        mu_nom = abs_tyre_mu(&b->tyre, lambda);
+        sin.lambda = lambda;
+        sin.k_b = kb;
+        sin.g1 = m->kb * r / (m->wheel_inertia * x->v_eff);
+        sin.f1 = ((1.0f - lambda) * x->ax -
+                  (r / m->wheel_inertia) * (r * mu_nom * x->n_m - m->wheel_damping * wheel)) / x->v_eff;
+        if (p->algorithm == ABS_ALG_PID) {
+            float e1 = sin.lambda_ref - lambda;
+            x2d = abs_pid_step(&c->pid, e1, upper, dt_s);
+            sout.e1 = e1;
+            sout.z = 0.0f;
+            sout.x2d = x2d;
+        } else if (p->algorithm == ABS_ALG_QLF) {
+            sout = abs_slip_qlf_step(&c->qlf, &sin, dt_s);
+        } else {
+            sout = abs_slip_blf_step(&c->blf, &sin, dt_s);
+        }
+        x2d = sout.x2d;
+        s->lambda_ref = sin.lambda_ref;
+        s->e1 = sout.e1;
+        s->z = sout.z;
+        s->f1 = sin.f1;
+        s->g1 = sin.g1;
+        pin.g1 = sin.g1;
+        pin.z = sout.z;
+    } else if (mode == ABS_WHEEL_LOWSPEED) {
+        /* hand-over: pressure control toward the demand, rate limited */
+        float step = p->handover_rate_pa_s * dt_s;
+        x2d = abs_clampf(upper, c->x2d_prev_pa - step, c->x2d_prev_pa + step);
+        s->lambda_ref = 0.0f;
+    } else if (mode == ABS_WHEEL_DEGRADED) {
+        /* no wheel-speed data: anti-skid off, pressure limited */
+        float lim = abs_minf(upper, p->degraded_pressure_pa);
+        float step = p->handover_rate_pa_s * dt_s;
+        x2d = abs_clampf(lim, c->x2d_prev_pa - step, c->x2d_prev_pa + step);
+        s->lambda_ref = 0.0f;
+    } else {
+        x2d = 0.0f;
+        s->lambda_ref = 0.0f;
+    }
+
+    if (!abs_is_finite(x2d)) {
+        x2d = 0.0f;
+        b->fault_latched |= ABS_FAULT_NONFINITE;
+    }
+    x2d = abs_clampf(x2d, 0.0f, upper);
+    c->x2d_prev_pa = x2d;
+    s->x2d_pa = x2d;
+
+    pin.x2d = x2d;
+    pin.pressure = b->in.pressure_pa[w];
+    if (b->in.age_fb[w] >= p->fb_timeout_periods) {
+        /* pressure unknown: no closed pressure loop; hold the screw where it is */
+        pout.u = 0.0f;
+        pout.e2 = 0.0f;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if (mode == ABS_WHEEL_OFF) {
+        /* release: drive the screw back at a tenth of full speed until P ~ 0 */
+        pout.e2 = -pin.pressure;
+        pout.u = (pin.pressure > p->min_demand_pa) ? -0.1f * p->u_max_radps : 0.0f;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else {
+        pout = run_pressure_law(b, c, &pin, dt_s);
+    }
+    if (!abs_is_finite(pout.u)) {
+        channel_reset_laws(c);
+        pout.u = 0.0f;
+        b->fault_latched |= ABS_FAULT_NONFINITE;
+    }
+    s->e2_pa = pout.e2;
+    s->u_radps = abs_clampf(pout.u, -p->u_max_radps, p->u_max_radps);
+    s->d1_hat = (p->algorithm == ABS_ALG_QLF) ? c->qlf.d1_hat : c->blf.d1_hat;
+    s->d2_hat = current_d2_hat(b, c);
+    s->mode = mode;
+    return s->u_radps;
+}
+
+static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint16_t cap)
+{
+    abs_bcu_status_t st;
+    uint16_t k;
+    uint32_t errs;
+
+    if (n >= cap) {
+        return n;
+    }
+    st.status_word = b->status_word;
+    st.fault_word = (uint16_t)(b->fault_word | b->fault_latched);
+    st.wheel_modes = 0u;
+    for (k = 0u; k < b->p.n_wheels; ++k) {
+        st.wheel_modes = (uint16_t)(st.wheel_modes | (((uint16_t)b->ch[k].sig.mode & 3u) << (2u * k)));
+    }
+    errs = b->cnt.rejected_dlc + b->cnt.rejected_crc + b->cnt.rejected_range +
+           b->cnt.counter_repeat + b->cnt.counter_jump + (uint32_t)b->bus_errors_external;
+    st.bus_errors = (uint16_t)((errs > 255u) ? 255u : errs);
+    if (abs_encode_bcu_status(&st, b->status_counter, &out[n]) == ABS_MSG_OK) {
+        b->status_counter = (uint16_t)((b->status_counter + 1u) & 0xFu);
+        b->fault_latched = 0u;
+        return (uint16_t)(n + 1u);
+    }
+    return n;
+}
+
+uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t cap)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_bcu_inputs_t *in = &b->in;
+    step_ctx_t x;
+    uint16_t n = 0u;
+    uint16_t k;
+    uint16_t banks = (uint16_t)((p->n_wheels + 1u) / 2u);
+    bool send_bank[2] = {false, false};
+    uint16_t fault = 0u;
+    uint16_t status = 0u;
+
+    b->cnt.periods++;
+    if (!(dt_s > 0.0f) || !abs_is_finite(dt_s)) {
+        dt_s = 1.0e-3f;
+    }
+
+    /* input supervision */
+    for (k = 0u; k < 2u; ++k) {
+        in->age_rdu[k] = age_inc(in->age_rdu[k]);
+        x.rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
+        if ((k < banks) && !x.rdu_ok[k]) {
+            fault |= ABS_FAULT_RDU_TIMEOUT;
+        }
+    }
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        in->age_fb[k] = age_inc(in->age_fb[k]);
+        if ((k < p->n_wheels) && (in->age_fb[k] > p->fb_timeout_periods)) {
+            fault |= ABS_FAULT_FB_TIMEOUT;
+        }
+        if ((k < p->n_wheels) && in->emac_fault[k]) {
+            fault |= ABS_FAULT_EMAC;
+        }
+    }
+    in->age_demand = age_inc(in->age_demand);
+    x.demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
+    if (x.demand_stale) {
+        fault |= ABS_FAULT_DEMAND_TIMEOUT; /* last valid demand is held (0 if none yet) */
+    }
+
+    /* aircraft state */
+    x.v = in->ground_speed_mps;
+    if (b->ax_primed) {
+        b->ax_mps2 = abs_lowpass(b->ax_mps2, (x.v - b->v_prev_mps) / dt_s, p->ax_tau_s, dt_s);
+    } else {
+        b->ax_mps2 = 0.0f;
+        b->ax_primed = x.rdu_ok[0];
+    }
+    b->v_prev_mps = x.v;
+    x.ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
+    x.v_eff = abs_maxf(x.v, p->v_min_mps);
+    x.n_m = nominal_wheel_load(b, x.v, x.ax);
+    x.demand = b->config_ok ? abs_clampf(in->demand_pa, 0.0f, p->p_max_pa) : 0.0f;
+
+    if (!b->config_ok) {
+        fault |= ABS_FAULT_CONFIG;
+    }
+    status = b->config_ok ? ABS_STATUS_CONFIG_OK : 0u;
+    if (x.demand >= p->min_demand_pa) {
+        status |= ABS_STATUS_BRAKING;
+    }
+
+    for (k = 0u; k < p->n_wheels; ++k) {
+        abs_bcu_channel_t *c = &b->ch[k];
+        float u = channel_step(b, k, &x, dt_s);
+        abs_etm_decision_t d = abs_etm_step(&c->etm, u);
+        c->sig.triggered = (d != ABS_ETM_HOLD);
+        c->sig.u_sent_radps = c->etm.held;
+        if (c->sig.triggered) {
+            send_bank[BANK_OF(k)] = true;
+        }
+        switch (c->sig.mode) {
+        case ABS_WHEEL_ANTISKID: status |= ABS_STATUS_ANTISKID; break;
+        case ABS_WHEEL_LOWSPEED: status |= ABS_STATUS_LOWSPEED; break;
+        case ABS_WHEEL_DEGRADED: status |= ABS_STATUS_DEGRADED; break;
+        default: break;
+        }
+    }
+    b->fault_word = fault;
+    b->status_word = status;
+
+    /* command frames: a bank goes out when any of its channels fires; the other
+     * channel repeats the value its EMAC already holds */
+    for (k = 0u; k < banks; ++k) {
+        abs_bcu_cmd_t cmd;
+        uint16_t w0 = (uint16_t)(2u * k);
+        if (!send_bank[k] || (n >= cap)) {
+            continue;
+        }
+        cmd.motor_speed_radps[0] = b->ch[w0].etm.held;
+        cmd.motor_speed_radps[1] = (w0 + 1u < p->n_wheels) ? b->ch[w0 + 1u].etm.held : 0.0f;
+        cmd.echo = in->rdu_counter_a;
+        if (abs_encode_bcu_cmd(&cmd, k, b->cmd_counter[k], &out[n]) == ABS_MSG_OK) {
+            b->cmd_counter[k] = (uint16_t)((b->cmd_counter[k] + 1u) & 0xFu);
+            b->cnt.cmd_frames_sent++;
+            n++;
+        } else {
+            b->fault_latched |= ABS_FAULT_NONFINITE;
+        }
+    }
+
+    b->status_countdown = (uint16_t)(b->status_countdown - 1u);
+    if (b->status_countdown == 0u) {
+        b->status_countdown = p->status_every_periods;
+        n = emit_status(b, out, n, cap);
+    }
+    return n;
+}

@@ -1,0 +1,58 @@
+#include "abs/slip_blf.h"
+#include "abs/abs_math.h"
+#include <math.h>
+
+bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p)
+{
+    s->p = *p;
+    abs_slip_blf_reset(s);
+    return (p->c1 > 0.0f) && (p->r1 >= 0.0f) && (p->d1_min <= 0.0f) && (p->d1_max >= 0.0f) &&
+           (p->barrier_guard > 0.0f) && (p->barrier_guard < 1.0f);
+}
+
+void abs_slip_blf_reset(abs_slip_blf_t *s)
+{
+    s->d1_hat = 0.0f;
+}
+
+static float guarded_error(float e1, float kb, float guard)
+{
+    float lim = (1.0f - guard) * kb;
+    return abs_clampf(e1, -lim, lim);
+}
+
+float abs_blf_gradient(float e1, float kb, float guard)
+{
+    float e;
+    if (!(kb > 0.0f)) {
+        return 0.0f;
+    }
+    e = guarded_error(e1, kb, guard);
+    return e / (kb * kb - e * e);
+}
+
+float abs_blf_value(float e1, float kb, float guard)
+{
+    float e;
+    if (!(kb > 0.0f)) {
+        return 0.0f;
+    }
+    e = guarded_error(e1, kb, guard);
+    return 0.5f * logf((kb * kb) / (kb * kb - e * e));
+}
+
+abs_slip_output_t abs_slip_blf_step(abs_slip_blf_t *s, const abs_slip_input_t *in, float dt_s)
+{
+    abs_slip_output_t out;
+    out.e1 = in->lambda_ref - in->lambda;
+    out.z = abs_blf_gradient(out.e1, in->k_b, s->p.barrier_guard);
+    /* eq. (14) */
+    if (in->g1 > 0.0f) {
+        out.x2d = (-in->f1 + in->dlambda_ref - s->d1_hat + s->p.c1 * out.z) / in->g1;
+    } else {
+        out.x2d = 0.0f; /* no authority: ask for no pressure */
+    }
+    /* eq. (15)-(16), integrated after use so that x2d depends on the past only */
+    s->d1_hat = abs_proj_step(s->d1_hat, -s->p.r1 * out.z, s->p.d1_min, s->p.d1_max, dt_s);
+    return out;
+}

@@ -1,0 +1,1 @@
+# Host tools: abs-sim (in-process closed loop), comparison, HIL harness.

@@ -1,0 +1,20 @@
+# GoogleTest (Debian's libgtest-dev) driven by ctest. Labels:
+#   unit         one suite per firmware / plant module
+#   closed_loop  plant + firmware in one process, physics asserted
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# abs_add_gtest(<name> LABEL <label> SOURCES <files...> LIBS <targets...>)
+# Tests link only what they test (ARCHITECTURE.md lesson 6).
+function(abs_add_gtest name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+if(ABS_BUILD_HOST)
+  add_subdirectory(plant)
+  add_subdirectory(closed_loop)
+endif()

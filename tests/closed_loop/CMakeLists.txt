@@ -1,0 +1,1 @@
+# Closed-loop tests (label closed_loop).

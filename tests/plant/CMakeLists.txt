@@ -1,0 +1,1 @@
+# Plant unit tests (label unit).

@@ -1,0 +1,11 @@
+# Firmware unit tests (label unit), one suite per module.
+abs_add_gtest(test_abs_math LABEL unit SOURCES test_abs_math.cpp LIBS abs_firmware)
+abs_add_gtest(test_messages LABEL unit SOURCES test_messages.cpp LIBS abs_firmware)
+abs_add_gtest(test_control_laws LABEL unit SOURCES test_control_laws.cpp LIBS abs_firmware)
+abs_add_gtest(test_etm LABEL unit SOURCES test_etm.cpp LIBS abs_firmware)
+# The DBC file and messages.h describe the same message set (cantools).
+add_test(NAME dbc_matches_messages_h
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc.py
+                 --dbc ${CMAKE_SOURCE_DIR}/docs/abs.dbc
+                 --header ${CMAKE_SOURCE_DIR}/firmware/include/abs/messages.h)
+set_tests_properties(dbc_matches_messages_h PROPERTIES LABELS unit)

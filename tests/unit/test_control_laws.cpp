@@ -1,0 +1,233 @@
+// BLF slip loop + CSMC pressure loop against a small nominal single-wheel model
+// written here (system (12) with f_1 from the nominal physics at a frozen speed).
+#include <gtest/gtest.h>
+#include <cmath>
+#include <limits>
+extern "C" {
+#include "abs/bcu.h"
+#include "abs/abs_math.h"
+#include "abs/slip_blf.h"
+#include "abs/pressure_csmc.h"
+#include "abs/tyre_nominal.h"
+}
+
+namespace {
+
+// Nominal single-wheel model in the coordinates of eq. (12).
+struct NominalWheel {
+    float v = 60.0f;          // m/s, frozen
+    float ax = -7.0f;         // m/s^2
+    float r = 0.35f, j = 3.0f, bw = 0.5f, kb = 2.5e-3f, n = 45000.0f;
+    abs_tyre_t tyre{};
+    NominalWheel() { abs_tyre_params_t p = abs_tyre_dry_asphalt(); abs_tyre_init(&tyre, &p); }
+    float g1() const { return kb * r / (j * v); }
+    float f1(float lambda) const {
+        float w = v * (1.0f - lambda) / r;
+        return ((1.0f - lambda) * ax - (r / j) * (r * abs_tyre_mu(&tyre, lambda) * n - bw * w)) / v;
+    }
+};
+
+struct Loop {
+    NominalWheel m;
+    abs_bcu_params_t bp{};
+    abs_slip_blf_t blf{};
+    abs_csmc_t csmc{};
+    float g2 = 0.0f;
+    float lambda = 0.0f, p = 0.0f;
+    float d1 = 0.0f, d2 = 0.0f;  // injected lumped disturbances
+    float lambda_d = 0.12f, kb = 0.05f;
+    // last step's signals
+    abs_slip_output_t so{};
+    abs_pressure_output_t po{};
+
+    // exact_derivative: dx_2d/dt by a plain difference, as the proof of eq. (34)
+    // assumes; the firmware default filters it (docs/control-law.md).
+    explicit Loop(bool exact_derivative = false) {
+        abs_bcu_default_params(&bp, ABS_ALG_NSMC);
+        if (exact_derivative) bp.csmc.dx2d_tau = 0.0f;
+        g2 = bp.model.cb * bp.model.l0 / (2.0f * ABS_PI_F);
+        bp.csmc.g2 = g2;
+        bp.csmc.u_max = 1.0e9f;  // the nominal system has no actuator limit
+        EXPECT_TRUE(abs_slip_blf_init(&blf, &bp.blf));
+        EXPECT_TRUE(abs_csmc_init(&csmc, &bp.csmc));
+    }
+    // One step of dt: controller then exact-model Euler integration.
+    void step(float dt) {
+        abs_slip_input_t si{};
+        si.lambda = lambda;
+        si.lambda_ref = lambda_d;
+        si.dlambda_ref = 0.0f;
+        si.k_b = kb;
+        si.f1 = m.f1(lambda);
+        si.g1 = m.g1();
+        so = abs_slip_blf_step(&blf, &si, dt);
+        abs_pressure_input_t pi{};
+        pi.x2d = so.x2d;  // unclamped: the nominal system has no pressure limit
+        pi.pressure = p;
+        pi.g1 = si.g1;
+        pi.z = so.z;
+        po = abs_csmc_step(&csmc, &pi, dt);
+        float dl = m.f1(lambda) + m.g1() * p + d1;
+        float dp = g2 * po.u + d2;
+        lambda += dl * dt;
+        p += dp * dt;
+    }
+    // V_2 of eq. (33) with the true (constant) disturbances.
+    float lyapunov_v2() const {
+        float e1 = lambda_d - lambda;
+        float e2 = so.x2d - p;
+        float sg = e2 + bp.csmc.c * csmc.integral;
+        float sc = e2 - bp.csmc.c * csmc.integral;
+        float d1t = d1 - blf.d1_hat, d2t = d2 - csmc.d2_hat;
+        return 0.5f * (sg * sg + sc * sc) / (1e6f * 1e6f)  // scaled: Pa^2 -> MPa^2
+               + abs_blf_value(e1, kb, bp.blf.barrier_guard) +
+               0.5f * d1t * d1t / bp.blf.r1;
+    }
+};
+
+}  // namespace
+
+TEST(BlfSlipLoop, KeepsErrorInsideBarrierFromAdmissibleStarts) {
+    for (float e0 : {-0.045f, -0.02f, 0.0f, 0.02f, 0.045f}) {
+        Loop L;
+        L.lambda = L.lambda_d - e0;
+        // start the pressure at the value that balances the nominal slip dynamics
+        L.p = -L.m.f1(L.lambda) / L.m.g1();
+        float worst = 0.0f;
+        for (int k = 0; k < 20000; ++k) {  // 2 s at 0.1 ms
+            L.step(1e-4f);
+            worst = std::max(worst, std::fabs(L.lambda_d - L.lambda));
+            ASSERT_TRUE(std::isfinite(L.lambda) && std::isfinite(L.p));
+        }
+        EXPECT_LT(worst, L.kb) << "e0=" << e0;
+        EXPECT_LT(std::fabs(L.lambda_d - L.lambda), 1e-3f) << "e0=" << e0;
+    }
+}
+
+TEST(BlfSlipLoop, LyapunovV2DoesNotIncreaseWithoutDisturbance) {
+    Loop L(true);
+    L.lambda = 0.10f;
+    L.p = -L.m.f1(L.lambda) / L.m.g1();
+    L.step(1e-5f);  // prime the dx2d difference
+    L.step(1e-5f);
+    float v_prev = L.lyapunov_v2();
+    float v_start = v_prev;
+    int increases = 0;
+    for (int k = 0; k < 100000; ++k) {  // 1 s at 10 us
+        L.step(1e-5f);
+        float v = L.lyapunov_v2();
+        if (v > v_prev + 1e-6f * (1.0f + v_prev)) ++increases;
+        v_prev = v;
+    }
+    EXPECT_EQ(increases, 0);
+    EXPECT_LT(v_prev, 0.01f * v_start);
+}
+
+TEST(Adaptation, EstimatesConvergeToConstantDisturbances) {
+    Loop L;
+    L.d1 = 3.0f;       // 1/s on the slip rate
+    L.d2 = -4.0e6f;    // Pa/s on the pressure rate (e.g. a leak / motor-speed offset)
+    L.lambda = 0.11f;
+    L.p = -L.m.f1(L.lambda) / L.m.g1();
+    for (int k = 0; k < 200000; ++k) L.step(1e-4f);  // 20 s
+    EXPECT_NEAR(L.blf.d1_hat, L.d1, 0.05f * std::fabs(L.d1));
+    // CSMC's c^2 I and d2_hat both integrate e_2; the split at rest is
+    // 2 r2 / (2 r2 + c^2) (docs/control-law.md), 96 % with the default gains.
+    float share = 2.0f * L.bp.csmc.r2 / (2.0f * L.bp.csmc.r2 + L.bp.csmc.c * L.bp.csmc.c);
+    EXPECT_GT(share, 0.9f);
+    EXPECT_NEAR(L.csmc.d2_hat, share * L.d2, 0.02f * std::fabs(L.d2));
+    EXPECT_NEAR(L.lambda, L.lambda_d, 1e-3f);
+}
+
+TEST(Adaptation, ProjectionHoldsEstimatesInsideBounds) {
+    Loop L;
+    L.d1 = 500.0f;      // far beyond d1_max
+    L.d2 = 5.0e8f;      // far beyond d2_max
+    L.lambda = 0.11f;
+    for (int k = 0; k < 20000; ++k) L.step(1e-4f);
+    EXPECT_LE(L.blf.d1_hat, L.bp.blf.d1_max);
+    EXPECT_GE(L.blf.d1_hat, L.bp.blf.d1_min);
+    EXPECT_LE(L.csmc.d2_hat, L.bp.csmc.d2_max);
+    EXPECT_GE(L.csmc.d2_hat, L.bp.csmc.d2_min);
+}
+
+TEST(Guards, BarrierGradientFiniteAtAndBeyondTheBarrier) {
+    const float kb = 0.05f, guard = 0.02f;
+    for (float e : {0.05f, -0.05f, 0.0499999f, 0.2f, -0.9f, 1e30f, -1e30f}) {
+        float z = abs_blf_gradient(e, kb, guard);
+        EXPECT_TRUE(std::isfinite(z)) << e;
+        EXPECT_EQ(std::signbit(z), std::signbit(e)) << "sign must not flip outside the barrier, e=" << e;
+        EXPECT_TRUE(std::isfinite(abs_blf_value(e, kb, guard)));
+    }
+    EXPECT_FLOAT_EQ(abs_blf_gradient(0.01f, 0.0f, guard), 0.0f);  // degenerate barrier
+}
+
+TEST(Guards, SlipLawFiniteWithZeroInputGain) {
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_NSMCR);
+    abs_slip_blf_t blf;
+    ASSERT_TRUE(abs_slip_blf_init(&blf, &bp.blf));
+    abs_slip_input_t si{0.2f, 0.12f, 0.0f, 0.05f, -30.0f, 0.0f};
+    abs_slip_output_t so = abs_slip_blf_step(&blf, &si, 1e-3f);
+    EXPECT_TRUE(std::isfinite(so.x2d));
+    EXPECT_TRUE(std::isfinite(blf.d1_hat));
+}
+
+TEST(Guards, CsmcOutputClampedAndFiniteForHugeErrors) {
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_NSMCR);
+    bp.csmc.g2 = 159154.9f;
+    bp.csmc.u_max = 1000.0f;
+    abs_csmc_t c;
+    ASSERT_TRUE(abs_csmc_init(&c, &bp.csmc));
+    for (float x2d : {1e12f, -1e12f, 0.0f, 3.0e38f}) {
+        abs_pressure_input_t pi{x2d, 5e6f, 1e-6f, 1e4f};
+        abs_pressure_output_t po = abs_csmc_step(&c, &pi, 1e-3f);
+        EXPECT_TRUE(std::isfinite(po.u));
+        EXPECT_LE(std::fabs(po.u), 1000.0f);
+    }
+}
+
+TEST(Csmc, AntiWindupFreezesIntegralWhileSaturated) {
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_NSMC);
+    bp.csmc.g2 = 159154.9f;
+    bp.csmc.u_max = 1000.0f;
+    abs_csmc_t c;
+    ASSERT_TRUE(abs_csmc_init(&c, &bp.csmc));
+    abs_pressure_input_t pi{9e6f, 0.0f, 0.0f, 0.0f};  // large positive error: u saturates high
+    for (int k = 0; k < 1000; ++k) {
+        abs_pressure_output_t po = abs_csmc_step(&c, &pi, 1e-3f);
+        EXPECT_TRUE(po.saturated);
+    }
+    EXPECT_FLOAT_EQ(c.integral, 0.0f);
+    EXPECT_FLOAT_EQ(c.d2_hat, 0.0f);
+}
+
+TEST(TyreNominal, BurckhardtPeaksMatchSpec) {
+    abs_tyre_t t;
+    abs_tyre_params_t dry = abs_tyre_dry_asphalt(), wet = abs_tyre_wet_asphalt(), ice = abs_tyre_ice();
+    ASSERT_TRUE(abs_tyre_init(&t, &dry));
+    EXPECT_NEAR(t.mu_peak, 1.170f, 0.002f);
+    EXPECT_NEAR(t.lambda_peak, 0.170f, 0.002f);
+    ASSERT_TRUE(abs_tyre_init(&t, &wet));
+    EXPECT_NEAR(t.mu_peak, 0.801f, 0.002f);
+    EXPECT_NEAR(t.lambda_peak, 0.131f, 0.002f);
+    ASSERT_TRUE(abs_tyre_init(&t, &ice));
+    EXPECT_NEAR(t.mu_peak, 0.05f, 1e-4f);
+    EXPECT_NEAR(abs_tyre_mu(&t, -0.1f), -abs_tyre_mu(&t, 0.1f), 1e-7f);  // odd extension
+}
+
+TEST(TyreNominal, PacejkaAndNonFiniteCoefficients) {
+    abs_tyre_params_t p{};
+    p.kind = ABS_TYRE_PACEJKA;
+    p.B = 10.0f; p.C = 1.9f; p.D = 1.0f; p.E = 0.97f;
+    abs_tyre_t t;
+    ASSERT_TRUE(abs_tyre_init(&t, &p));
+    EXPECT_NEAR(t.mu_peak, 1.0f, 0.01f);
+    EXPECT_GT(t.lambda_peak, 0.05f);
+    EXPECT_LT(t.lambda_peak, 0.5f);
+    p.D = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(abs_tyre_init(&t, &p));
+    EXPECT_FLOAT_EQ(abs_tyre_mu(&t, 0.1f), 0.0f);
+}
