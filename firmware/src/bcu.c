@@ -538,14 +538,13 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         pin.z = sout.z;
     } else if (mode == ABS_WHEEL_LOWSPEED) {
         /* hand-over: pressure control toward the demand, rate limited */
-        float step = p->handover_rate_pa_s * dt_s;
-        x2d = abs_clampf(upper, c->x2d_prev_pa - step, c->x2d_prev_pa + step);
+        /* rate limited on the way up only: a lower demand is followed at once */
+        x2d = abs_minf(upper, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
         s->lambda_ref = 0.0f;
     } else if (mode == ABS_WHEEL_DEGRADED) {
         /* no wheel-speed data: anti-skid off, pressure limited */
         float lim = abs_minf(upper, p->degraded_pressure_pa);
-        float step = p->handover_rate_pa_s * dt_s;
-        x2d = abs_clampf(lim, c->x2d_prev_pa - step, c->x2d_prev_pa + step);
+        x2d = abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
         s->lambda_ref = 0.0f;
     } else {
         x2d = 0.0f;

@@ -9,3 +9,4 @@ add_test(NAME dbc_matches_messages_h
                  --dbc ${CMAKE_SOURCE_DIR}/docs/abs.dbc
                  --header ${CMAKE_SOURCE_DIR}/firmware/include/abs/messages.h)
 set_tests_properties(dbc_matches_messages_h PROPERTIES LABELS unit)
+abs_add_gtest(test_bcu LABEL unit SOURCES test_bcu.cpp LIBS abs_firmware)

@@ -1,0 +1,278 @@
+// The BCU task: frames in, frames out, modes, supervision and guards.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <vector>
+extern "C" {
+#include "abs/bcu.h"
+#include "abs/messages.h"
+}
+
+namespace {
+
+struct Bench {
+    abs_bcu_t bcu{};
+    uint16_t ctr_rdu = 0, ctr_fb[4] = {0, 0, 0, 0}, ctr_dem = 0;
+    std::vector<abs_can_frame_t> out;
+
+    explicit Bench(abs_algorithm_t alg = ABS_ALG_NSMCR) {
+        abs_bcu_params_t p;
+        abs_bcu_default_params(&p, alg);
+        EXPECT_TRUE(abs_bcu_init(&bcu, &p));
+    }
+    void feed_rdu(float v, float w0, float w1) {
+        abs_rdu_sensor_t m{{w0, w1}, v, true};
+        abs_can_frame_t f;
+        ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, ctr_rdu++, &f), ABS_MSG_OK);
+        EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+    }
+    void feed_fb(uint16_t i, float p) {
+        abs_emac_fb_t m{p, false, false};
+        abs_can_frame_t f;
+        ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
+        EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+    }
+    void feed_demand(float d) {
+        abs_pilot_demand_t m{d, false};
+        abs_can_frame_t f;
+        ASSERT_EQ(abs_encode_pilot_demand(&m, ctr_dem++, &f), ABS_MSG_OK);
+        EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+    }
+    // Slip -> wheel speed at ground speed v.
+    static float wheel(float v, float slip) { return v * (1.0f - slip) / 0.35f; }
+    void period(float v, float slip0, float slip1, float p0, float p1, float demand = 10e6f) {
+        feed_rdu(v, wheel(v, slip0), wheel(v, slip1));
+        feed_fb(0, p0);
+        feed_fb(1, p1);
+        feed_demand(demand);
+        step();
+    }
+    void step() {
+        abs_can_frame_t buf[4];
+        uint16_t n = abs_bcu_step(&bcu, 1e-3f, buf, 4);
+        out.assign(buf, buf + n);
+    }
+    const abs_can_frame_t *find(uint32_t id) const {
+        for (auto &f : out) if (f.id == id) return &f;
+        return nullptr;
+    }
+};
+
+}  // namespace
+
+TEST(BcuTask, EveryAlgorithmInitialisesWithDefaults) {
+    for (int a = 0; a < ABS_ALG_COUNT; ++a) {
+        abs_bcu_params_t p;
+        abs_bcu_default_params(&p, (abs_algorithm_t)a);
+        abs_bcu_t b;
+        EXPECT_TRUE(abs_bcu_init(&b, &p)) << abs_algorithm_name((abs_algorithm_t)a);
+        abs_algorithm_t back;
+        ASSERT_TRUE(abs_algorithm_from_name(abs_algorithm_name((abs_algorithm_t)a), &back));
+        EXPECT_EQ(back, a);
+    }
+    abs_algorithm_t x;
+    EXPECT_FALSE(abs_algorithm_from_name("nsmcx", &x));
+    EXPECT_FALSE(abs_algorithm_from_name(nullptr, &x));
+}
+
+TEST(BcuTask, FirstPeriodSendsCommandAndStatusWithEcho) {
+    Bench b;
+    b.period(60.0f, 0.02f, 0.02f, 0.0f, 0.0f);
+    const abs_can_frame_t *cmd = b.find(ABS_ID_BCU_CMD_A);
+    ASSERT_NE(cmd, nullptr);
+    abs_bcu_cmd_t c;
+    uint16_t ctr;
+    ASSERT_EQ(abs_decode_bcu_cmd(cmd, 0, &c, &ctr), ABS_MSG_OK);
+    EXPECT_EQ(c.echo, 0u);  // answers the RDU frame with counter 0
+    EXPECT_GT(c.motor_speed_radps[0], 0.0f);  // brakes being applied
+    const abs_can_frame_t *st = b.find(ABS_ID_BCU_STATUS);
+    ASSERT_NE(st, nullptr);
+    abs_bcu_status_t s;
+    ASSERT_EQ(abs_decode_bcu_status(st, &s, &ctr), ABS_MSG_OK);
+    EXPECT_TRUE(s.status_word & ABS_STATUS_CONFIG_OK);
+    EXPECT_TRUE(s.status_word & ABS_STATUS_ANTISKID);
+    EXPECT_EQ(s.wheel_modes & 3u, (uint16_t)ABS_WHEEL_ANTISKID);
+}
+
+TEST(BcuTask, RefusedConfigurationOnlyReleases) {
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_p = p.lambda_d;  // no barrier
+    Bench b;
+    EXPECT_FALSE(abs_bcu_init(&b.bcu, &p));
+    for (int k = 0; k < 20; ++k) b.period(60.0f, 0.02f, 0.02f, 2e6f, 2e6f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_OFF);
+    EXPECT_LE(b.bcu.ch[0].sig.u_radps, 0.0f);
+    EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_CONFIG);
+}
+
+TEST(BcuTask, NoDemandMeansOffAndRelease) {
+    Bench b;
+    for (int k = 0; k < 5; ++k) b.period(60.0f, 0.0f, 0.0f, 3e6f, 3e6f, 0.0f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_OFF);
+    EXPECT_LT(b.bcu.ch[0].sig.u_radps, 0.0f);  // screw driven back
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, 0.0f);
+}
+
+TEST(BcuTask, DesiredPressureNeverExceedsDemand) {
+    Bench b;
+    for (int k = 0; k < 400; ++k) {
+        b.period(60.0f, 0.0f, 0.0f, 1e6f, 1e6f, 2.0e6f);  // wheel free rolling: the law asks for more
+        EXPECT_LE(b.bcu.ch[0].sig.x2d_pa, 2.0e6f);
+    }
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, 2.0e6f);
+}
+
+TEST(BcuTask, LowSpeedHandsOverToPressureControl) {
+    Bench b;
+    b.period(40.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    float x2d = b.bcu.ch[0].sig.x2d_pa;
+    b.period(4.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_LOWSPEED);
+    // moves toward the demand at the hand-over rate, not in one jump
+    EXPECT_LE(std::fabs(b.bcu.ch[0].sig.x2d_pa - x2d), 2.0e7f * 1e-3f + 1.0f);
+    for (int k = 0; k < 1000; ++k) b.period(4.0f, 0.1f, 0.1f, 9e6f, 9e6f);
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, 10e6f);
+    // hysteresis: back to anti-skid only above handover + hysteresis
+    b.period(6.5f, 0.1f, 0.1f, 9e6f, 9e6f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_LOWSPEED);
+    b.period(7.5f, 0.1f, 0.1f, 9e6f, 9e6f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+}
+
+TEST(BcuTask, StaleWheelSpeedsDegradeAndFlag) {
+    Bench b;
+    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_FALSE(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT);
+    int flagged_at = -1;
+    for (int k = 0; k < 20; ++k) {
+        b.feed_fb(0, 5e6f);
+        b.feed_fb(1, 5e6f);
+        b.feed_demand(10e6f);
+        b.step();
+        if (flagged_at < 0 && (b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT)) flagged_at = k;
+    }
+    ASSERT_GE(flagged_at, 0);
+    EXPECT_LE(flagged_at, (int)b.bcu.p.sensor_timeout_periods);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_LE(b.bcu.ch[0].sig.x2d_pa, b.bcu.p.degraded_pressure_pa);
+}
+
+TEST(BcuTask, StalePressureHoldsTheScrew) {
+    Bench b;
+    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    for (int k = 0; k < 10; ++k) {
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f));
+        b.feed_demand(10e6f);
+        b.step();
+    }
+    EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_FB_TIMEOUT);
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.u_radps, 0.0f);
+}
+
+TEST(BcuTask, CorruptAndStaleFramesAreRejectedAndCounted) {
+    Bench b;
+    b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    abs_rdu_sensor_t m{{100.0f, 100.0f}, 60.0f, true};
+    abs_can_frame_t f;
+    ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, b.ctr_rdu++, &f), ABS_MSG_OK);
+    abs_can_frame_t bad = f;
+    bad.data[3] ^= 0x10u;
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &bad), ABS_MSG_ERR_CRC);
+    bad = f;
+    bad.dlc = 7;
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &bad), ABS_MSG_ERR_DLC);
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &f), ABS_MSG_OK);
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &f), ABS_MSG_ERR_REPEAT);  // same counter again: stale
+    EXPECT_EQ(b.bcu.cnt.rejected_crc, 1u);
+    EXPECT_EQ(b.bcu.cnt.rejected_dlc, 1u);
+    EXPECT_EQ(b.bcu.cnt.counter_repeat, 1u);
+    abs_can_frame_t other{0x7FF, 8, {0}};
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &other), ABS_MSG_ERR_ID);
+    // the next status frame reports the latched faults and the error count
+    abs_bcu_status_t s{};
+    for (int k = 0; k < 10; ++k) {
+        b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+        if (const abs_can_frame_t *st = b.find(ABS_ID_BCU_STATUS)) {
+            uint16_t c;
+            ASSERT_EQ(abs_decode_bcu_status(st, &s, &c), ABS_MSG_OK);
+            break;
+        }
+    }
+    EXPECT_TRUE(s.fault_word & ABS_FAULT_BAD_FRAME);
+    EXPECT_TRUE(s.fault_word & ABS_FAULT_COUNTER);
+    EXPECT_GE(s.bus_errors, 3u);
+}
+
+TEST(BcuTask, CounterJumpKeepsFreshDataButLatchesFault) {
+    Bench b;
+    b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    b.ctr_rdu += 3;  // three frames lost
+    b.period(50.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_FLOAT_EQ(b.bcu.in.ground_speed_mps, 50.0f);
+    EXPECT_EQ(b.bcu.cnt.counter_jump, 1u);
+}
+
+TEST(BcuTask, NoNanOrInfAtTheGuards) {
+    // standstill, near-zero speed, reversed wheels, slip far beyond the barrier
+    for (int a = 0; a < ABS_ALG_COUNT; ++a) {
+        Bench b((abs_algorithm_t)a);
+        const float speeds[] = {0.0f, 0.01f, 0.5f, 1.0f, 5.9f, 30.0f, 80.0f};
+        const float slips[] = {-1.0f, 0.0f, 0.069f, 0.07f, 0.17f, 0.5f, 1.0f};
+        for (float v : speeds)
+            for (float s : slips) {
+                b.feed_rdu(v, std::fmax(0.0f, Bench::wheel(v, s)), 0.0f);
+                b.feed_fb(0, 12.0e6f);
+                b.feed_fb(1, 0.0f);
+                b.feed_demand(10e6f);
+                b.step();
+                for (int w = 0; w < 2; ++w) {
+                    const abs_bcu_channel_signals_t &g = b.bcu.ch[w].sig;
+                    ASSERT_TRUE(std::isfinite(g.u_radps) && std::isfinite(g.x2d_pa) &&
+                                std::isfinite(g.d1_hat) && std::isfinite(g.d2_hat) && std::isfinite(g.z))
+                        << abs_algorithm_name((abs_algorithm_t)a) << " v=" << v << " slip=" << s;
+                    ASSERT_LE(std::fabs(g.u_radps), 1000.0f);
+                }
+                EXPECT_FALSE(b.bcu.fault_latched & ABS_FAULT_NONFINITE);
+                for (auto &f : b.out) {
+                    if (f.id != ABS_ID_BCU_CMD_A) continue;
+                    abs_bcu_cmd_t c;
+                    uint16_t ctr;
+                    ASSERT_EQ(abs_decode_bcu_cmd(&f, 0, &c, &ctr), ABS_MSG_OK);
+                }
+            }
+    }
+}
+
+TEST(BcuTask, RelativeEtmSendsLessThanEveryPeriodAndHonoursHeartbeat) {
+    Bench r(ABS_ALG_NSMCR), t(ABS_ALG_NSMC);
+    int sent_r = 0, sent_t = 0, gap = 0, worst_gap = 0;
+    for (int k = 0; k < 2000; ++k) {
+        r.period(60.0f, 0.12f, 0.12f, 6e6f, 6e6f);
+        t.period(60.0f, 0.12f, 0.12f, 6e6f, 6e6f);
+        bool sr = r.find(ABS_ID_BCU_CMD_A) != nullptr;
+        sent_r += sr;
+        sent_t += t.find(ABS_ID_BCU_CMD_A) != nullptr;
+        gap = sr ? 0 : gap + 1;
+        worst_gap = std::max(worst_gap, gap);
+    }
+    EXPECT_EQ(sent_t, 2000);
+    EXPECT_LT(sent_r, 2000);
+    EXPECT_LT(worst_gap, (int)r.bcu.p.etm.heartbeat_periods);
+    EXPECT_EQ(r.bcu.cnt.cmd_frames_sent, (uint32_t)sent_r);
+}
+
+TEST(BcuTask, FourWheelsUseBothCommandBanks) {
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMC);
+    p.n_wheels = 4;
+    abs_bcu_t b;
+    ASSERT_TRUE(abs_bcu_init(&b, &p));
+    abs_can_frame_t buf[4];
+    uint16_t n = abs_bcu_step(&b, 1e-3f, buf, 4);
+    bool a = false, bb = false;
+    for (uint16_t k = 0; k < n; ++k) { a |= buf[k].id == ABS_ID_BCU_CMD_A; bb |= buf[k].id == ABS_ID_BCU_CMD_B; }
+    EXPECT_TRUE(a && bb);
+    // a too-small output buffer never overflows
+    EXPECT_LE(abs_bcu_step(&b, 1e-3f, buf, 1), 1u);
+}
