@@ -31,17 +31,18 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->lambda_p = 0.17f;
     p->onset_time_s = 0.25f;
     p->v_min_mps = 1.0f;
-    p->handover_speed_mps = 6.0f;
+    p->handover_speed_mps = 4.0f;
     p->handover_hyst_mps = 1.0f;
     p->handover_rate_pa_s = 2.0e7f;
     p->min_demand_pa = 1.0e5f;
     p->p_max_pa = 10.0e6f;
     p->u_max_radps = 1000.0f;
     p->degraded_pressure_pa = 3.0e6f;
-    p->ax_tau_s = 0.05f;
+    p->ax_tau_s = 0.2f;
+    p->f1_at_reference = true;
 
-    p->blf.c1 = 0.2f;
-    p->blf.r1 = 20.0f;
+    p->blf.c1 = 0.05f;
+    p->blf.r1 = 0.5f;
     p->blf.d1_min = -60.0f;
     p->blf.d1_max = 60.0f;
     p->blf.barrier_guard = 0.02f;
@@ -96,7 +97,7 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->etm.mode = ABS_ETM_NONE;
     p->etm.zeta = 20.0f;
     p->etm.theta = 0.1f;
-    p->etm.gamma = 10.0f;
+    p->etm.gamma = 30.0f;
     p->etm.heartbeat_periods = 20u;
     p->etm.min_interval_periods = 1u;
 
@@ -511,7 +512,10 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         c->onset_elapsed_s = abs_minf(c->onset_elapsed_s + dt_s, p->onset_time_s + 1.0f);
 
         /* nominal model, SPEC section 3 */
-        mu_nom = abs_tyre_mu(&b->tyre, lambda);
+        /* With the friction term at the reference, the plant's own friction slope
+         * f_1(lambda) - f_1(lambda_ref) stays in the loop as damping instead of being
+         * cancelled through the lagging actuator (docs/control-law.md). */
+        mu_nom = abs_tyre_mu(&b->tyre, p->f1_at_reference ? sin.lambda_ref : lambda);
         sin.lambda = lambda;
         sin.k_b = kb;
         sin.g1 = m->kb * r / (m->wheel_inertia * x->v_eff);

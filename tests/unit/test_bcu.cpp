@@ -127,16 +127,16 @@ TEST(BcuTask, LowSpeedHandsOverToPressureControl) {
     b.period(40.0f, 0.1f, 0.1f, 5e6f, 5e6f);
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
     float x2d = b.bcu.ch[0].sig.x2d_pa;
-    b.period(4.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    b.period(3.0f, 0.1f, 0.1f, 5e6f, 5e6f);
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_LOWSPEED);
     // moves toward the demand at the hand-over rate, not in one jump
     EXPECT_LE(std::fabs(b.bcu.ch[0].sig.x2d_pa - x2d), 2.0e7f * 1e-3f + 1.0f);
-    for (int k = 0; k < 1000; ++k) b.period(4.0f, 0.1f, 0.1f, 9e6f, 9e6f);
+    for (int k = 0; k < 1000; ++k) b.period(3.0f, 0.1f, 0.1f, 9e6f, 9e6f);
     EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, 10e6f);
     // hysteresis: back to anti-skid only above handover + hysteresis
-    b.period(6.5f, 0.1f, 0.1f, 9e6f, 9e6f);
+    b.period(4.5f, 0.1f, 0.1f, 9e6f, 9e6f);
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_LOWSPEED);
-    b.period(7.5f, 0.1f, 0.1f, 9e6f, 9e6f);
+    b.period(5.5f, 0.1f, 0.1f, 9e6f, 9e6f);
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
 }
 

@@ -101,6 +101,8 @@ typedef struct {
     float u_max_radps;          /* motor-speed command limit */
     float degraded_pressure_pa; /* pressure limit without wheel-speed data */
     float ax_tau_s;             /* filter of the measured deceleration */
+    bool  f1_at_reference;      /* evaluate the nominal friction term of f_1 at lambda_ref
+                                   instead of the measured lambda (docs/control-law.md, section 4) */
     abs_slip_blf_params_t blf;
     abs_slip_qlf_params_t qlf;
     abs_csmc_params_t csmc;     /* g2 and u_max are derived by init */
