@@ -1,1 +1,12 @@
-# Host tools: abs-sim (in-process closed loop), comparison, HIL harness.
+# Host tools: abs-sim (in-process closed loop), scoring, the comparison, HIL harness.
+add_library(abs_hil STATIC
+  src/bus_nodes.cpp
+  src/scoring.cpp
+  src/closed_loop.cpp
+)
+target_include_directories(abs_hil PUBLIC include)
+target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_hil PUBLIC abs_plant abs_firmware)
+
+add_executable(abs-sim src/abs_sim_main.cpp)
+target_link_libraries(abs-sim PRIVATE abs_hil)

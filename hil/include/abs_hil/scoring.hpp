@@ -1,0 +1,74 @@
+// The scores of SPEC section 6 and the JSON result record of section 8.
+// Computed from what crosses the bus and the plant's true state only, so the
+// in-process run, lockstep and real time over any transport score alike.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "abs_plant/plant.hpp"
+
+namespace abs_hil {
+
+struct RunRecord {
+  std::string scenario;
+  std::string algorithm;
+  bool stopped = false;
+  double distance_m = 0.0;
+  double stop_time_s = 0.0;
+  double oracle_distance_m = 0.0;
+  double oracle_ratio = 0.0;
+  double lambda_d = 0.0;
+  double lambda_p = 0.0;
+  double max_slip = 0.0;              // any wheel, while anti-skid active
+  double max_slip_after_onset = 0.0;  // same, after the first 0.3 s of braking
+  double max_overshoot = 0.0;         // max(lambda - lambda_d) while active
+  double slip_rms_error = 0.0;        // RMS(lambda - lambda_d) while active, after 0.3 s
+  double slip_efficiency = 0.0;       // int mu(lambda) / int mu_peak while active
+  double trigger_ratio = 0.0;         // command frames / periods
+  double chattering = 0.0;            // total variation of held w_m per second, mean over wheels (rad/s^2)
+  double bus_load = 0.0;              // fraction of 1 Mbit/s, worst-case stuffing
+  double locked_wheel_s = 0.0;        // time with any slip > 0.9 while V > 5 m/s
+  double antiskid_time_s = 0.0;
+  uint64_t periods = 0;
+  uint64_t command_frames = 0;
+  std::string transport = "inprocess";
+  std::string mode = "inprocess";
+  // real-time runs only (negative: not measured)
+  int64_t deadline_misses = -1;
+  double latency_p50_us = -1.0, latency_p99_us = -1.0, latency_max_us = -1.0;
+};
+
+class Scorer {
+ public:
+  Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p);
+
+  // One BCU period: plant state at its start, the EMAC-held commands after the
+  // period's frames, the wheel modes last reported by BCU_STATUS (2 bits per
+  // wheel), the worst-case bits of every frame of the period, and how many
+  // of them were command frames.
+  void sample(const abs_plant::PlantState& st, const double* held_cmd, uint16_t wheel_modes,
+              unsigned bus_bits, unsigned cmd_frames);
+  // The run ended at plant state st.
+  RunRecord finish(const abs_plant::PlantState& st, bool stopped);
+
+ private:
+  const abs_plant::Scenario& sc_;
+  std::vector<double> mu_peak_;  // per runway segment, derived once
+  RunRecord r_;
+  double dt_;
+  int n_;
+  double prev_cmd_[4] = {0, 0, 0, 0};
+  bool have_prev_ = false;
+  double tv_ = 0.0;
+  double sq_ = 0.0, sq_time_ = 0.0;
+  double mu_int_ = 0.0, mu_peak_int_ = 0.0;
+  double bits_ = 0.0;
+};
+
+std::string to_json(const RunRecord& r);
+// The human-readable summary abs-sim and abs-hil print.
+std::string summary(const RunRecord& r);
+
+}  // namespace abs_hil

@@ -1,0 +1,7 @@
+// Umbrella header of the host plant library.
+#pragma once
+
+#include "abs_plant/oracle.hpp"
+#include "abs_plant/plant.hpp"
+#include "abs_plant/scenario.hpp"
+#include "abs_plant/tyre.hpp"

@@ -1,0 +1,426 @@
+// Scenario loader (SPEC section 8). Every refusal is one line naming the file,
+// the dotted key and what is allowed.
+#include "abs_plant/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#ifndef ABS_PLANT_REFERENCE_AIRCRAFT
+#define ABS_PLANT_REFERENCE_AIRCRAFT "plant_host/params/reference_aircraft.toml"
+#endif
+
+namespace abs_plant {
+
+namespace {
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  return s;
+}
+
+std::string compose(const std::string& file, const std::string& key, const std::string& message) {
+  std::string out = file + ": ";
+  if (!key.empty()) out += key + ": ";
+  return one_line(out + message);
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// An interval with open or closed ends.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open;
+  bool hi_open;
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string str() const {
+    return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  }
+};
+
+constexpr Range open_closed(double lo, double hi) { return Range{lo, hi, true, false}; }
+constexpr Range closed(double lo, double hi) { return Range{lo, hi, false, false}; }
+
+// ---- the key tables (extend here) -------------------------------------------
+
+struct AircraftKey {
+  const char* key;
+  double AircraftParams::*field;
+  Range range;
+  const char* unit;
+};
+
+// Every reference-aircraft symbol of SPEC section 2 (n_wheels is an integer and
+// handled separately; x_max is derived from p_max / cb and cannot be set).
+const AircraftKey kAircraftKeys[] = {
+    {"mass", &AircraftParams::mass, open_closed(100.0, 1.0e6), "kg"},
+    {"g", &AircraftParams::g, open_closed(0.0, 30.0), "m/s^2"},
+    {"rho", &AircraftParams::rho, closed(0.0, 2.0), "kg/m^3"},
+    {"cy", &AircraftParams::cy, closed(0.0, 5.0), "-"},
+    {"sy", &AircraftParams::sy, closed(0.0, 2000.0), "m^2"},
+    {"cx", &AircraftParams::cx, closed(0.0, 5.0), "-"},
+    {"sx", &AircraftParams::sx, closed(0.0, 2000.0), "m^2"},
+    {"ti", &AircraftParams::ti, closed(-1.0e6, 1.0e6), "N"},
+    {"kt", &AircraftParams::kt, closed(-1.0e5, 1.0e5), "N s/m"},
+    {"mu_r", &AircraftParams::mu_r, closed(0.0, 0.5), "-"},
+    {"a", &AircraftParams::a, open_closed(0.0, 100.0), "m"},
+    {"b", &AircraftParams::b, open_closed(0.0, 100.0), "m"},
+    {"hc", &AircraftParams::hc, closed(0.0, 20.0), "m"},
+    {"ht", &AircraftParams::ht, closed(-20.0, 20.0), "m"},
+    {"wheel_radius", &AircraftParams::wheel_radius, open_closed(0.05, 3.0), "m"},
+    {"wheel_inertia", &AircraftParams::wheel_inertia, open_closed(0.01, 1000.0), "kg m^2"},
+    {"wheel_damping", &AircraftParams::wheel_damping, closed(0.0, 1000.0), "N m s"},
+    {"kb", &AircraftParams::kb, open_closed(0.0, 1.0), "N m/Pa"},
+    {"cb", &AircraftParams::cb, open_closed(0.0, 1.0e13), "Pa/m"},
+    {"l0", &AircraftParams::l0, open_closed(0.0, 0.1), "m/rev"},
+    {"w_max", &AircraftParams::w_max, open_closed(0.0, 1.0e5), "rad/s"},
+    {"p_max", &AircraftParams::p_max, open_closed(0.0, 1.0e9), "Pa"},
+    {"tau_m", &AircraftParams::tau_m, open_closed(0.0, 1.0), "s"},
+    {"stop_speed", &AircraftParams::stop_speed, open_closed(0.0, 10.0), "m/s"},
+};
+
+// Optional numeric controller keys, stored in ControllerConfig::numbers.
+// Any finite value is accepted here; the firmware validates them.
+const std::vector<std::string> kControllerNumberKeys = {
+    "c1",        "r1",     "d1_min",       "d1_max",           // slip loop, BLF (13)-(16)
+    "csmc_c",    "eps1",   "eps2",         "phi",              // pressure loop, CSMC (17)-(23)
+    "r2",        "d2_min", "d2_max",                           // pressure loop adaptation
+    "kp",        "ki",     "kd",                               // PID comparison law
+    "pi_kp",     "pi_ki",  "smc_k",                            // BLF+PI, BSMC comparison laws
+    "etm_zeta",  "etm_theta", "etm_gamma",                     // event trigger (24)-(28)
+    "heartbeat_s", "min_interval_s",                           // bus protection
+    "onset_time_s", "handover_speed_mps",                      // brake onset, low-speed hand-over
+};
+
+const std::vector<std::string> kAlgorithms = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};
+
+const std::vector<std::string> kTopLevel = {"scenario", "aircraft", "runway", "controller",
+                                            "sensors",  "simulation", "pilot"};
+
+// ---- reading helpers ----------------------------------------------------------
+
+const char* type_name(toml::node_type t) {
+  switch (t) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : " ") + s;
+  return out;
+}
+
+std::string dotted(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw ScenarioError(file, key, message);
+  }
+
+  void check_keys(const toml::table& t, const std::string& prefix, const std::vector<std::string>& allowed,
+                  const char* what) const {
+    for (const auto& [k, node] : t) {
+      const std::string key(k.str());
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(dotted(prefix, key), std::string("unknown ") + what + " (allowed: " + join(allowed) + ")");
+      (void)node;
+    }
+  }
+
+  // Optional sub-table; wrong type refused.
+  const toml::table* table(const toml::table& t, const std::string& key, const std::string& prefix) const {
+    const toml::node* n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table())
+      fail(dotted(prefix, key), std::string("expected a table, got ") + type_name(n->type()));
+    return n->as_table();
+  }
+
+  double number(const toml::table& t, const std::string& key, const std::string& prefix, Range range,
+                double def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    double v;
+    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point()) v = f->get();
+    else fail(dotted(prefix, key), std::string("expected a number in ") + range.str() + ", got " + type_name(n->type()));
+    if (!std::isfinite(v) || !range.contains(v))
+      fail(dotted(prefix, key), "value " + num(v) + " out of range, allowed " + range.str());
+    return v;
+  }
+
+  double finite_number(const toml::table& t, const std::string& key, const std::string& prefix) const {
+    const toml::node* n = t.get(key);
+    double v = 0.0;
+    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point()) v = f->get();
+    else fail(dotted(prefix, key), std::string("expected a finite number, got ") + type_name(n->type()));
+    if (!std::isfinite(v)) fail(dotted(prefix, key), "expected a finite number, got " + num(v));
+    return v;
+  }
+
+  long long integer(const toml::table& t, const std::string& key, const std::string& prefix, long long lo,
+                    long long hi, long long def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    auto i = n->as_integer();
+    if (!i) fail(dotted(prefix, key), "expected an integer in " + range + ", got " + type_name(n->type()));
+    const long long v = i->get();
+    if (v < lo || v > hi) fail(dotted(prefix, key), "value " + std::to_string(v) + " out of range, allowed " + range);
+    return v;
+  }
+
+  std::string string(const toml::table& t, const std::string& key, const std::string& prefix,
+                     const std::string& def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    auto s = n->as_string();
+    if (!s) fail(dotted(prefix, key), std::string("expected a string, got ") + type_name(n->type()));
+    return s->get();
+  }
+
+  std::string choice(const toml::table& t, const std::string& key, const std::string& prefix,
+                     const std::vector<std::string>& allowed, const std::string& def) const {
+    const std::string v = string(t, key, prefix, def);
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+      fail(dotted(prefix, key), "\"" + v + "\" is not one of: " + join(allowed));
+    return v;
+  }
+};
+
+toml::table parse_toml_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, "", "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return toml::parse(ss.str(), path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ScenarioError(path, "",
+                        "invalid TOML at line " + std::to_string(b.line) + ", column " + std::to_string(b.column) +
+                            ": " + std::string(e.description()));
+  }
+}
+
+std::vector<std::string> aircraft_key_names() {
+  std::vector<std::string> keys;
+  for (const auto& k : kAircraftKeys) keys.emplace_back(k.key);
+  keys.emplace_back("n_wheels");
+  return keys;
+}
+
+void read_aircraft(const Reader& r, const toml::table& t, AircraftParams& p) {
+  r.check_keys(t, "aircraft", aircraft_key_names(), "aircraft key");
+  for (const auto& k : kAircraftKeys) p.*(k.field) = r.number(t, k.key, "aircraft", k.range, p.*(k.field));
+  p.n_wheels = static_cast<int>(r.integer(t, "n_wheels", "aircraft", 1, kMaxWheels, p.n_wheels));
+  p.x_max = p.p_max / p.cb;
+}
+
+void read_reference_aircraft(const std::string& path, AircraftParams& p) {
+  const toml::table root = parse_toml_file(path);
+  Reader r{path};
+  r.check_keys(root, "", {"aircraft"}, "table");
+  const toml::table* t = r.table(root, "aircraft", "");
+  if (!t) r.fail("aircraft", "missing [aircraft] table in the aircraft parameter file");
+  read_aircraft(r, *t, p);
+}
+
+RunwaySegment read_segment(const Reader& r, const toml::table& t, std::size_t index) {
+  const std::string prefix = "runway[" + std::to_string(index) + "]";
+  RunwaySegment seg;
+  const std::string model =
+      r.choice(t, "model", prefix, {"burckhardt", "pacejka", "paper_literal"}, "burckhardt");
+  std::vector<std::string> allowed = {"from", "model", "name"};
+  if (model == "burckhardt") allowed.insert(allowed.end(), {"c1", "c2", "c3"});
+  else if (model == "pacejka") allowed.insert(allowed.end(), {"B", "C", "D", "E"});
+  else allowed.insert(allowed.end(), {"D", "B", "C"});
+  r.check_keys(t, prefix, allowed, std::string("key for model " + model).c_str());
+
+  if (index > 0 && !t.get("from")) r.fail(prefix + ".from", "missing; required for every segment after the first");
+  seg.from_m = r.number(t, "from", prefix, closed(0.0, 1.0e6), 0.0);
+  seg.name = r.string(t, "name", prefix, "");
+  try {
+    if (model == "burckhardt") {
+      seg.tyre = TyreModel::make_burckhardt(r.number(t, "c1", prefix, open_closed(0.0, 5.0), 1.2801),
+                                            r.number(t, "c2", prefix, open_closed(0.0, 1000.0), 23.99),
+                                            r.number(t, "c3", prefix, closed(0.0, 5.0), 0.52));
+    } else if (model == "pacejka") {
+      seg.tyre = TyreModel::make_pacejka(r.number(t, "B", prefix, open_closed(0.0, 1000.0), 10.0),
+                                         r.number(t, "C", prefix, open_closed(0.0, 5.0), 1.9),
+                                         r.number(t, "D", prefix, open_closed(0.0, 5.0), 1.0),
+                                         r.number(t, "E", prefix, closed(-10.0, 1.0), 0.97));
+    } else {
+      const double D = r.number(t, "D", prefix, open_closed(0.0, 5.0), 1.2801);
+      const double B = r.number(t, "B", prefix, open_closed(0.0, 1000.0), 23.99);
+      const double C = r.number(t, "C", prefix, closed(0.0, 5.0), 0.52);
+      if (C == 0.0)
+        r.fail(prefix + ".C",
+               "paper_literal with C = 0 gives zero friction at every slip; allowed (0, 5] "
+               "(Table 1 is Burckhardt: use model = \"burckhardt\")");
+      seg.tyre = TyreModel::make_paper_literal(D, B, C);
+    }
+  } catch (const std::invalid_argument& e) {
+    r.fail(prefix + ".model", e.what());
+  }
+  return seg;
+}
+
+void read_channel(const Reader& r, const toml::table& sensors, const std::string& name, SensorChannelConfig& c) {
+  const toml::table* t = r.table(sensors, name, "sensors");
+  if (!t) return;
+  const std::string prefix = "sensors." + name;
+  r.check_keys(*t, prefix, {"noise_std", "quant_step", "delay_periods", "dropout"}, "sensor key");
+  c.noise_std = r.number(*t, "noise_std", prefix, closed(0.0, 1.0e12), c.noise_std);
+  c.quant_step = r.number(*t, "quant_step", prefix, closed(0.0, 1.0e12), c.quant_step);
+  c.delay_periods = static_cast<int>(r.integer(*t, "delay_periods", prefix, 0, kMaxSensorDelay, c.delay_periods));
+  c.dropout = r.number(*t, "dropout", prefix, Range{0.0, 1.0, false, true}, c.dropout);
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, std::string key, const std::string& message)
+    : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
+
+const std::vector<std::string>& controller_number_keys() { return kControllerNumberKeys; }
+const std::vector<std::string>& controller_algorithms() { return kAlgorithms; }
+std::string reference_aircraft_path() { return ABS_PLANT_REFERENCE_AIRCRAFT; }
+
+Scenario reference_scenario() {
+  Scenario s;
+  s.aircraft.x_max = s.aircraft.p_max / s.aircraft.cb;
+  s.pilot.demand_pa = s.aircraft.p_max;
+  return s;
+}
+
+const RunwaySegment& segment_at(const Scenario& scenario, double s_m) {
+  std::size_t i = 0;
+  while (i + 1 < scenario.runway.size() && s_m >= scenario.runway[i + 1].from_m) ++i;
+  return scenario.runway[i];
+}
+
+Scenario load_scenario(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  const Reader r{path};
+  r.check_keys(root, "", kTopLevel, "table");
+
+  Scenario sc = reference_scenario();
+  sc.source_path = path;
+
+  // [scenario]
+  static const toml::table kEmpty;
+  const toml::table* st = r.table(root, "scenario", "");
+  const toml::table& scen = st ? *st : kEmpty;
+  r.check_keys(scen, "scenario", {"name", "v0", "t_max", "aircraft_file"}, "scenario key");
+  sc.name = r.string(scen, "name", "scenario", std::filesystem::path(path).stem().string());
+  sc.v0 = r.number(scen, "v0", "scenario", open_closed(0.0, 200.0), sc.v0);
+  sc.t_max = r.number(scen, "t_max", "scenario", open_closed(0.0, 86400.0), sc.t_max);
+
+  // Reference aircraft file, then the scenario's overrides.
+  std::string aircraft_file = reference_aircraft_path();
+  if (scen.get("aircraft_file")) {
+    const std::filesystem::path rel = r.string(scen, "aircraft_file", "scenario", "");
+    aircraft_file = (rel.is_absolute() ? rel : std::filesystem::path(path).parent_path() / rel).string();
+  }
+  sc.aircraft_file = aircraft_file;
+  if (!std::ifstream(aircraft_file)) r.fail("scenario.aircraft_file", "cannot open aircraft file " + aircraft_file);
+  read_reference_aircraft(aircraft_file, sc.aircraft);
+  if (const toml::table* t = r.table(root, "aircraft", "")) read_aircraft(r, *t, sc.aircraft);
+  sc.pilot.demand_pa = sc.aircraft.p_max;
+
+  // [[runway]]
+  if (const toml::node* n = root.get("runway")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->empty())
+      r.fail("runway", std::string("expected an array of tables ([[runway]]), got ") +
+                           (arr ? "an empty array" : type_name(n->type())));
+    sc.runway.clear();
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table* t = (*arr)[i].as_table();
+      if (!t) r.fail("runway[" + std::to_string(i) + "]", "expected a table ([[runway]])");
+      sc.runway.push_back(read_segment(r, *t, i));
+    }
+    if (sc.runway.front().from_m != 0.0)
+      r.fail("runway[0].from", "the first segment must start at 0 m, got " + num(sc.runway.front().from_m));
+    for (std::size_t i = 1; i < sc.runway.size(); ++i)
+      if (!(sc.runway[i].from_m > sc.runway[i - 1].from_m))
+        r.fail("runway[" + std::to_string(i) + "].from",
+               "segments must start at increasing positions: " + num(sc.runway[i].from_m) + " m is not greater than " +
+                   num(sc.runway[i - 1].from_m) + " m");
+  }
+
+  // [controller]
+  if (const toml::table* t = r.table(root, "controller", "")) {
+    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p"};
+    allowed.insert(allowed.end(), kControllerNumberKeys.begin(), kControllerNumberKeys.end());
+    r.check_keys(*t, "controller", allowed, "controller key");
+    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", kAlgorithms, sc.controller.algorithm);
+    const Range unit_open{0.0, 1.0, true, true};
+    sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
+    sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
+    for (const auto& key : kControllerNumberKeys)
+      if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
+  }
+  if (!(sc.controller.lambda_p > sc.controller.lambda_d))
+    r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(sc.controller.lambda_d) +
+                                      "), got " + num(sc.controller.lambda_p));
+
+  // [sensors]
+  if (const toml::table* t = r.table(root, "sensors", "")) {
+    r.check_keys(*t, "sensors", {"seed", "wheel_speed", "ground_speed", "pressure", "accel"}, "sensor key");
+    sc.sensors.seed = static_cast<std::uint64_t>(
+        r.integer(*t, "seed", "sensors", 0, std::numeric_limits<long long>::max(), 1));
+    read_channel(r, *t, "wheel_speed", sc.sensors.wheel_speed);
+    read_channel(r, *t, "ground_speed", sc.sensors.ground_speed);
+    read_channel(r, *t, "pressure", sc.sensors.pressure);
+    read_channel(r, *t, "accel", sc.sensors.accel);
+  }
+
+  // [simulation]
+  if (const toml::table* t = r.table(root, "simulation", "")) {
+    r.check_keys(*t, "simulation", {"bcu_period_s", "substeps"}, "simulation key");
+    sc.simulation.bcu_period_s = r.number(*t, "bcu_period_s", "simulation", open_closed(0.0, 0.1), 0.001);
+    sc.simulation.substeps = static_cast<int>(r.integer(*t, "substeps", "simulation", 1, 256, 4));
+  }
+
+  // [pilot]
+  if (const toml::table* t = r.table(root, "pilot", "")) {
+    r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s"}, "pilot key");
+    sc.pilot.demand_pa = r.number(*t, "demand_pa", "pilot", closed(0.0, sc.aircraft.p_max), sc.aircraft.p_max);
+    sc.pilot.apply_time_s = r.number(*t, "apply_time_s", "pilot", closed(0.0, sc.t_max), 0.0);
+  }
+  return sc;
+}
+
+}  // namespace abs_plant
