@@ -71,7 +71,7 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->bs.u_max = 0.0f;
     p->bs.dx2d_tau = 0.005f;
 
-    p->pi.kp = 80.0f;
+    p->pi.kp = 240.0f;
     p->pi.ki = 400.0f;
     p->pi.g2 = 0.0f;
     p->pi.u_max = 0.0f;
@@ -87,7 +87,7 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->smc.u_max = 0.0f;
     p->smc.dx2d_tau = 0.005f;
 
-    p->pid.kp = 3.0e7f;
+    p->pid.kp = 1.0e7f;
     p->pid.ki = 3.0e8f;
     p->pid.kd = 0.0f;
     p->pid.d_tau = 0.005f;
@@ -96,8 +96,8 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
 
     p->etm.mode = ABS_ETM_NONE;
     p->etm.zeta = 20.0f;
-    p->etm.theta = 0.1f;
-    p->etm.gamma = 30.0f;
+    p->etm.theta = 0.5f;
+    p->etm.gamma = 10.0f;
     p->etm.heartbeat_periods = 20u;
     p->etm.min_interval_periods = 1u;
 

@@ -1,1 +1,7 @@
-# Closed-loop tests (label closed_loop).
+# Closed-loop tests (label closed_loop): plant and firmware together, physics asserted.
+abs_add_gtest(test_closed_loop LABEL closed_loop SOURCES test_closed_loop.cpp LIBS abs_hil)
+target_compile_definitions(test_closed_loop PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
+
+add_test(NAME abs_sim_refuses_bad_scenarios
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_abs_sim_cli.sh $<TARGET_FILE:abs-sim> ${PROJECT_SOURCE_DIR}/hil/scenarios)
+set_tests_properties(abs_sim_refuses_bad_scenarios PROPERTIES LABELS closed_loop)

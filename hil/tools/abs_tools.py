@@ -1,0 +1,103 @@
+"""Shared helpers of the project's Python tools (run with build/pyvenv/bin/python).
+
+Runs abs-sim on scenario files, with [controller] overrides written into a
+temporary copy of the scenario, and reads the JSON result records back.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib  # type: ignore
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "hil" / "scenarios"
+RUNWAYS = ("dry", "wet", "icy")
+ALGORITHMS = ("pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr")
+
+
+def find_abs_sim() -> Path:
+    for preset in ("release", "host"):
+        p = ROOT / "build" / preset / "hil" / "abs-sim"
+        if p.exists():
+            return p
+    raise SystemExit("abs-sim not built: run cmake --preset release && cmake --build --preset release")
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(float(v)) if isinstance(v, float) else str(v)
+    return json.dumps(str(v))
+
+
+def scenario_with(base: Path, controller: dict | None = None, name: str | None = None) -> str:
+    """Text of scenario `base` with [controller] keys replaced or added."""
+    text = base.read_text()
+    data = tomllib.loads(text)  # validates the base file
+    del data
+    out, in_ctrl, done = [], False, set()
+    controller = dict(controller or {})
+    for line in text.splitlines():
+        s = line.strip()
+        if s.startswith("["):
+            if in_ctrl:
+                out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+                done.update(controller)
+            in_ctrl = s == "[controller]"
+        elif in_ctrl and "=" in s and not s.startswith("#"):
+            key = s.split("=", 1)[0].strip()
+            if key in controller:
+                line = f"{key} = {_toml_value(controller[key])}"
+                done.add(key)
+        elif name and s.startswith("name") and "=" in s and not in_ctrl:
+            line = f"name = {_toml_value(name)}"
+        out.append(line)
+    if in_ctrl:
+        out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+    elif any(k not in done for k in controller):
+        out.append("[controller]")
+        out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+    return "\n".join(out) + "\n"
+
+
+def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | None = None,
+            trace: Path | None = None, trace_every: int = 1, name: str | None = None,
+            extra: list[str] | None = None) -> dict:
+    """Runs abs-sim and returns its JSON record; raises RuntimeError with abs-sim's message on failure."""
+    sim = find_abs_sim()
+    with tempfile.TemporaryDirectory() as tmp:
+        sc = Path(tmp) / "scenario.toml"
+        text = scenario_with(scenario, controller, name)
+        # keep relative aircraft_file references working
+        text = text.replace('aircraft_file = "', f'aircraft_file = "{scenario.parent}/')
+        sc.write_text(text)
+        js = Path(tmp) / "record.json"
+        cmd = [str(sim), str(sc), "--quiet", "--json", str(js)]
+        if algorithm:
+            cmd += ["--algorithm", algorithm]
+        if trace:
+            cmd += ["--trace", str(trace), "--trace-every", str(trace_every)]
+        cmd += extra or []
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode not in (0, 1) or not js.exists():
+            raise RuntimeError(f"abs-sim failed ({p.returncode}): {p.stderr.strip()}")
+        return json.loads(js.read_text())
+
+
+def load_trace(path: Path) -> dict:
+    """CSV trace of abs-sim / abs-plant as a dict of numpy arrays."""
+    import numpy as np
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {k: data[k] for k in data.dtype.names}
+
+
+def cpu_count() -> int:
+    return max(1, len(os.sched_getaffinity(0)))
