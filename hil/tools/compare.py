@@ -1,0 +1,196 @@
+"""The paper's Section 4 comparison: seven algorithms on the dry, wet and icy
+runways of Table 1, with a report folder of tables and figures.
+
+usage: build/pyvenv/bin/python hil/tools/compare.py [--out out/comparison]
+Writes OUT/table.md, OUT/table.json and OUT/fig06..fig13 PNG files.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from abs_plots import moving_mean, trigger_percent  # noqa: E402
+from abs_tools import ALGORITHMS, RUNWAYS, SCENARIOS, cpu_count, load_trace, run_sim  # noqa: E402
+
+COLUMNS = [
+    ("distance_m", "distance (m)", "{:.1f}"),
+    ("oracle_ratio", "x oracle", "{:.4f}"),
+    ("stop_time_s", "stop (s)", "{:.2f}"),
+    ("max_slip_after_onset", "max slip >0.3 s", "{:.4f}"),
+    ("lambda_p", "lambda_p", "{:.2f}"),
+    ("slip_efficiency", "slip eff.", "{:.3f}"),
+    ("trigger_ratio", "trigger", "{:.3f}"),
+    ("chattering", "chatter (rad/s^2)", "{:.0f}"),
+    ("bus_load", "bus load", "{:.1%}"),
+    ("locked_wheel_s", "locked (s)", "{:.3f}"),
+]
+TRACE_EVERY = {"dry": 1, "wet": 1, "icy": 5}
+COLOURS = dict(zip(ALGORITHMS, plt.get_cmap("tab10").colors))
+
+
+def markdown_table(records: list[dict]) -> str:
+    head = "| runway | algorithm | " + " | ".join(c[1] for c in COLUMNS) + " |"
+    lines = [head, "|" + "---|" * (len(COLUMNS) + 2)]
+    for r in records:
+        cells = []
+        for key, _, fmt in COLUMNS:
+            v = r[key]
+            cell = fmt.format(v)
+            if key == "max_slip_after_onset" and v >= r["lambda_p"]:
+                cell += " (over)"
+            cells.append(cell)
+        lines.append(f"| {r['runway']} | {r['algorithm']} | " + " | ".join(cells) + " |")
+    o = records[0]
+    del o
+    oracle = {r["runway"]: r["oracle_distance_m"] for r in records}
+    lines.append("")
+    lines.append("Oracle (every wheel at the runway's peak friction): " +
+                 ", ".join(f"{k} {v:.1f} m" for k, v in oracle.items()) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def figure_grid(traces, key_fn, title, ylabel, path, ylim=None, extra=None):
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.5))
+    for j, rw in enumerate(RUNWAYS):
+        a = ax[j]
+        for alg in ALGORITHMS:
+            tr = traces[(rw, alg)]
+            a.plot(tr["t"], key_fn(tr), lw=0.8, color=COLOURS[alg], label=alg)
+        if extra:
+            extra(a, rw)
+        a.set_title(f"{rw}"); a.set_xlabel("t (s)"); a.set_ylabel(ylabel); a.grid(alpha=0.3)
+        if ylim:
+            a.set_ylim(*ylim(rw) if callable(ylim) else ylim)
+    ax[0].legend(fontsize=7, ncol=2)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("out/comparison"))
+    args = ap.parse_args()
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp:
+        jobs = [(rw, alg) for rw in RUNWAYS for alg in ALGORITHMS]
+
+        def work(job):
+            rw, alg = job
+            tr = Path(tmp) / f"{rw}_{alg}.csv"
+            rec = run_sim(SCENARIOS / f"{rw}.toml", alg, trace=tr, trace_every=TRACE_EVERY[rw])
+            rec["runway"] = rw
+            return job, rec, load_trace(tr)
+
+        with ThreadPoolExecutor(max_workers=cpu_count()) as ex:
+            results = list(ex.map(work, jobs))
+    wall = time.monotonic() - t0
+    records = [r for _, r, _ in results]
+    traces = {job: tr for job, _, tr in results}
+    lam = {r["runway"]: (r["lambda_d"], r["lambda_p"]) for r in records}
+
+    (out / "table.md").write_text(markdown_table(records))
+    (out / "table.json").write_text(json.dumps({"records": records, "wall_time_s": wall}, indent=2))
+
+    # Fig. 6: aircraft speed and wheel linear speed
+    fig, ax = plt.subplots(len(ALGORITHMS), 3, figsize=(15, 2.0 * len(ALGORITHMS)), sharex="col")
+    for i, alg in enumerate(ALGORITHMS):
+        for j, rw in enumerate(RUNWAYS):
+            tr = traces[(rw, alg)]
+            a = ax[i, j]
+            a.plot(tr["t"], tr["V"], "k", lw=1, label="V")
+            a.plot(tr["t"], tr["w0"] * 0.35, color=COLOURS[alg], lw=0.8, label="R w (wheel 0)")
+            a.set_ylabel(alg); a.grid(alpha=0.3)
+            if i == 0:
+                a.set_title(rw)
+    ax[0, 0].legend(fontsize=7)
+    fig.suptitle("Fig. 6: aircraft and wheel speed (m/s)")
+    fig.tight_layout(); fig.savefig(out / "fig06_speeds.png", dpi=80); plt.close(fig)
+
+    def slip_lines(a, rw):
+        a.axhline(lam[rw][0], color="k", ls="--", lw=0.8, label="lambda_d")
+        a.axhline(lam[rw][1], color="r", ls=":", lw=1, label="lambda_p")
+
+    figure_grid(traces, lambda tr: tr["slip0"], "Fig. 7: slip tracking, wheel 0", "slip",
+                out / "fig07_slip.png", ylim=lambda rw: (0, 2.2 * lam[rw][1]), extra=slip_lines)
+    figure_grid(traces, lambda tr: tr["mu0"], "Fig. 8: friction coefficient, wheel 0", "mu", out / "fig08_mu.png")
+
+    # Fig. 9: control output, whole stop and 0-0.6 s
+    fig, ax = plt.subplots(2, 3, figsize=(16, 8))
+    for j, rw in enumerate(RUNWAYS):
+        for alg in ALGORITHMS:
+            tr = traces[(rw, alg)]
+            ax[0, j].plot(tr["t"], tr["cmd0"], lw=0.5, color=COLOURS[alg], label=alg)
+            z = tr["t"] <= 0.6
+            ax[1, j].plot(tr["t"][z], tr["cmd0"][z], lw=0.9, color=COLOURS[alg], label=alg)
+        ax[0, j].set_title(f"{rw}: w_m held by the EMAC (rad/s)")
+        ax[1, j].set_title(f"{rw}: 0-0.6 s")
+        for a in ax[:, j]:
+            a.grid(alpha=0.3); a.set_xlabel("t (s)")
+    ax[0, 0].legend(fontsize=7, ncol=2)
+    fig.suptitle("Fig. 9: control output")
+    fig.tight_layout(); fig.savefig(out / "fig09_control.png", dpi=80); plt.close(fig)
+
+    # Fig. 10: disturbance estimates of NSMCR against the true lumped disturbances
+    fig, ax = plt.subplots(2, 3, figsize=(16, 7))
+    for j, rw in enumerate(RUNWAYS):
+        tr = traces[(rw, "nsmcr")]
+        n = max(1, int(0.05 / np.median(np.diff(tr["t"]))))
+        ax[0, j].plot(tr["t"], moving_mean(tr["d1_true0"], n), color="0.6", label="d1 true (50 ms mean)")
+        ax[0, j].plot(tr["t"], tr["d1_hat0"], "b", label="d1_hat")
+        ax[1, j].plot(tr["t"], moving_mean(tr["d2_true0"], n) / 1e6, color="0.6", label="d2 true (50 ms mean)")
+        ax[1, j].plot(tr["t"], tr["d2_hat0"] / 1e6, "r", label="d2_hat")
+        ax[0, j].set_title(f"{rw}: d1 (1/s)"); ax[1, j].set_title(f"{rw}: d2 (MPa/s)")
+        for a in ax[:, j]:
+            a.grid(alpha=0.3); a.legend(fontsize=7); a.set_xlabel("t (s)")
+    fig.suptitle("Fig. 10: NSMCR disturbance estimates against the true lumped disturbances")
+    fig.tight_layout(); fig.savefig(out / "fig10_disturbances.png", dpi=80); plt.close(fig)
+
+    # Fig. 11: trigger percentage
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.5))
+    for j, rw in enumerate(RUNWAYS):
+        for alg in ("nsmc", "nsmcf", "nsmcr"):
+            tr = traces[(rw, alg)]
+            ax[j].plot(tr["t"], trigger_percent(tr["t"], tr["trig0"]), color=COLOURS[alg], label=alg)
+        ax[j].set_title(rw); ax[j].set_ylim(0, 105); ax[j].set_ylabel("% of periods (100 ms window)")
+        ax[j].grid(alpha=0.3); ax[j].set_xlabel("t (s)")
+    ax[0].legend()
+    fig.suptitle("Fig. 11: event-trigger percentage")
+    fig.tight_layout(); fig.savefig(out / "fig11_trigger.png", dpi=80); plt.close(fig)
+
+    # Fig. 12/13: bars
+    for key, name, fname in (("oracle_ratio", "distance / oracle", "fig12_distance.png"),
+                             ("slip_efficiency", "slip efficiency", "fig13_efficiency.png")):
+        fig, a = plt.subplots(figsize=(11, 4.5))
+        x = np.arange(len(RUNWAYS))
+        wdt = 0.8 / len(ALGORITHMS)
+        for i, alg in enumerate(ALGORITHMS):
+            vals = [next(r[key] for r in records if r["runway"] == rw and r["algorithm"] == alg) for rw in RUNWAYS]
+            a.bar(x + i * wdt, vals, wdt, color=COLOURS[alg], label=alg)
+        a.set_xticks(x + 0.4 - wdt / 2, RUNWAYS)
+        lo = min(r[key] for r in records)
+        hi = max(r[key] for r in records)
+        a.set_ylim(lo - 0.1 * (hi - lo) - 1e-3, hi + 0.1 * (hi - lo) + 1e-3)
+        a.set_ylabel(name); a.grid(alpha=0.3, axis="y"); a.legend(ncol=7, fontsize=8)
+        fig.suptitle(f"Fig. {fname[3:5]}: {name}")
+        fig.tight_layout(); fig.savefig(out / fname, dpi=80); plt.close(fig)
+
+    print(markdown_table(records))
+    print(f"21 runs in {wall:.1f} s wall on {cpu_count()} workers; report in {out}/")
+
+
+if __name__ == "__main__":
+    main()
