@@ -25,11 +25,16 @@ endif()
 set(ABS_FIRMWARE_C_FLAGS
     -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow
     -Wstrict-prototypes -Wmissing-prototypes -Werror)
+# Cross toolchains whose compiler takes other flags (cl2000) supply their own set.
+if(DEFINED ABS_FIRMWARE_C_FLAGS_OVERRIDE)
+  set(ABS_FIRMWARE_C_FLAGS ${ABS_FIRMWARE_C_FLAGS_OVERRIDE})
+endif()
 
 # The project's one Python home (cmake/install-deps.sh makes it).
 set(ABS_PYTHON "${CMAKE_SOURCE_DIR}/build/pyvenv/bin/python" CACHE FILEPATH "Python with cantools, matplotlib, numpy")
 
 add_subdirectory(firmware)
+add_subdirectory(hal)
 
 if(ABS_BUILD_HOST)
   add_subdirectory(plant_host)

@@ -10,3 +10,8 @@ target_link_libraries(abs_hil PUBLIC abs_plant abs_firmware)
 
 add_executable(abs-sim src/abs_sim_main.cpp)
 target_link_libraries(abs-sim PRIVATE abs_hil)
+
+# Benchmark of one BCU period (docs/performance.md); not a test.
+add_executable(abs-bench-bcu src/bench_bcu.cpp)
+target_link_libraries(abs-bench-bcu PRIVATE abs_hil)
+target_compile_definitions(abs-bench-bcu PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")

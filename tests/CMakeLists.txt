@@ -14,6 +14,7 @@ function(abs_add_gtest name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(dsp)
 if(ABS_BUILD_HOST)
   add_subdirectory(plant)
   add_subdirectory(closed_loop)

@@ -774,3 +774,32 @@ TEST(BusLoad, NominalTrafficFitsHalfOfOneMegabit)
     EXPECT_NEAR(load, 0.463, 1e-9);
     EXPECT_LE(load, 0.50);
 }
+
+// The firmware's table-driven CRC against the bitwise definition (MSB first,
+// poly 0x1D, init 0xFF, xorout 0xFF) over every single byte and random strings.
+static uint16_t crc8_bitwise(const uint_least8_t* b, uint16_t n) {
+    uint16_t crc = 0xFFu;
+    for (uint16_t i = 0; i < n; ++i) {
+        crc = static_cast<uint16_t>((crc ^ b[i]) & 0xFFu);
+        for (int k = 0; k < 8; ++k)
+            crc = static_cast<uint16_t>(((crc & 0x80u) ? ((crc << 1) ^ 0x1Du) : (crc << 1)) & 0xFFu);
+    }
+    return static_cast<uint16_t>(crc ^ 0xFFu);
+}
+
+TEST(Crc8, TableMatchesBitwiseDefinition) {
+    for (unsigned v = 0; v < 256; ++v) {
+        uint_least8_t b = static_cast<uint_least8_t>(v);
+        ASSERT_EQ(abs_crc8_j1850(&b, 1u), crc8_bitwise(&b, 1u)) << v;
+    }
+    uint32_t seed = 12345u;
+    for (int trial = 0; trial < 1000; ++trial) {
+        uint_least8_t buf[10];
+        uint16_t n = static_cast<uint16_t>(trial % 11);
+        for (uint16_t i = 0; i < n; ++i) {
+            seed = seed * 1103515245u + 12345u;
+            buf[i] = static_cast<uint_least8_t>((seed >> 16) & 0xFFu);
+        }
+        ASSERT_EQ(abs_crc8_j1850(buf, n), crc8_bitwise(buf, n));
+    }
+}

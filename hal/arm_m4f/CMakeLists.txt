@@ -1,0 +1,15 @@
+# Cortex-M4F bare-metal image: the firmware, a startup file, and a main that
+# runs a closed-loop self-test against a tiny embedded plant and reports over
+# semihosting (QEMU mps2-an386, docs/dsp.md).
+add_executable(abs_bcu_m4f m4f_startup.c m4f_semihost.c m4f_selftest.c m4f_main.c)
+set_target_properties(abs_bcu_m4f PROPERTIES SUFFIX ".elf")
+target_link_libraries(abs_bcu_m4f PRIVATE abs_firmware)
+target_compile_options(abs_bcu_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
+target_link_options(abs_bcu_m4f PRIVATE
+  -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+  -Wl,-Map=$<TARGET_FILE_DIR:abs_bcu_m4f>/abs_bcu_m4f.map
+  -Wl,--cref)
+set_property(TARGET abs_bcu_m4f APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+add_custom_command(TARGET abs_bcu_m4f POST_BUILD
+  COMMAND ${CMAKE_SIZE} $<TARGET_FILE:abs_bcu_m4f>
+  VERBATIM)

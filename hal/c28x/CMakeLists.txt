@@ -1,0 +1,36 @@
+# F28335 shim (issue 6, docs/dsp.md).
+set(ABS_C28X_SHIM_SOURCES
+  c28x_sysctrl.c
+  c28x_ecan.c
+  c28x_shim.c
+)
+
+if(CMAKE_C_COMPILER_ID STREQUAL "TI")
+  # Device build with cl2000 (c28x preset).
+  enable_language(ASM)
+  add_executable(abs_bcu_f28335 ${ABS_C28X_SHIM_SOURCES} c28x_main.c c28x_codestart.asm)
+  set_target_properties(abs_bcu_f28335 PROPERTIES SUFFIX ".out")
+  target_include_directories(abs_bcu_f28335 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(abs_bcu_f28335 PRIVATE "$<$<COMPILE_LANGUAGE:C>:${ABS_FIRMWARE_C_FLAGS}>")
+  # The control core runs from RAM too: every firmware function into .TI.ramfunc.
+  target_compile_options(abs_firmware PRIVATE --ramfunc=on)
+  target_link_options(abs_bcu_f28335 PRIVATE
+    --rom_model --reread_libs --warn_sections
+    --stack_size=0x400 --heap_size=0
+    --entry_point=code_start
+    "--search_path=${C2000_CGT_ROOT}/lib"
+    "--xml_link_info=abs_bcu_f28335_linkInfo.xml")
+  # Linker command file, then the run-time library (libc.a selects
+  # rts2800_fpu32.lib from the build options).
+  target_link_libraries(abs_bcu_f28335 PRIVATE
+    abs_hal_headers abs_firmware
+    ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd
+    "--library=libc.a")
+  set_property(TARGET abs_bcu_f28335 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  # Host: the same shim sources against the register model (tests/dsp).
+  add_library(abs_c28x_shim_host STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
+  target_include_directories(abs_c28x_shim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(abs_c28x_shim_host PUBLIC abs_hal_headers abs_firmware)
+  target_compile_options(abs_c28x_shim_host PRIVATE ${ABS_FIRMWARE_C_FLAGS})
+endif()

@@ -1,0 +1,30 @@
+# DSP-path checks (label dsp): the F28335 shim on the host register model,
+# cppcheck with the C28x platform file, and the Cortex-M4F cross build.
+abs_add_gtest(test_c28x_shim LABEL dsp SOURCES test_c28x_shim.cpp LIBS abs_c28x_shim_host)
+
+# cppcheck with the C28x platform file over firmware/ and hal/c28x/: any
+# finding fails; a missing cppcheck fails too (it is a required CI check).
+find_program(ABS_CPPCHECK cppcheck)
+add_test(NAME cppcheck_c28x
+         COMMAND ${CMAKE_COMMAND} -DCPPCHECK=${ABS_CPPCHECK} -DSRC=${CMAKE_SOURCE_DIR}
+                 -P ${CMAKE_SOURCE_DIR}/cmake/run-cppcheck.cmake)
+set_tests_properties(cppcheck_c28x PROPERTIES LABELS dsp)
+
+# Cortex-M4F cross build of the firmware (arm-m4f preset) in a sub-build:
+# no double-precision helpers, sizes and the BCU step's stack frame printed.
+add_test(NAME arm_m4f_build
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_arm_m4f.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/arm-m4f)
+set_tests_properties(arm_m4f_build PROPERTIES LABELS dsp TIMEOUT 600 FIXTURES_SETUP arm_m4f_image)
+
+# The same image under QEMU (MPS2-AN386, Cortex-M4 with FPU): closed-loop
+# self-test of the BCU against a tiny embedded plant, result over semihosting.
+find_program(ABS_QEMU_ARM qemu-system-arm)
+if(ABS_QEMU_ARM)
+  set(_qemu_cmd ${ABS_QEMU_ARM} -M mps2-an386 -nographic -semihosting -monitor none -serial none
+                -kernel ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f.elf)
+else()
+  set(_qemu_cmd ${CMAKE_COMMAND} -E echo "m4f_qemu_selftest: qemu-system-arm not found (apt-get install qemu-system-arm)")
+endif()
+add_test(NAME m4f_qemu_selftest COMMAND ${_qemu_cmd})
+set_tests_properties(m4f_qemu_selftest PROPERTIES LABELS dsp TIMEOUT 120
+                     FIXTURES_REQUIRED arm_m4f_image PASS_REGULAR_EXPRESSION "SELFTEST PASS")
