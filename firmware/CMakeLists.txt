@@ -3,11 +3,13 @@ add_library(abs_firmware STATIC
   src/abs_math.c
   src/tyre_nominal.c
   src/slip_blf.c
+  src/slip_reference.c
   src/pressure_csmc.c
   src/comparison_laws.c
   src/etm.c
   src/e2e.c
   src/messages.c
+  src/protections.c
   src/bcu.c
 )
 target_include_directories(abs_firmware PUBLIC include)

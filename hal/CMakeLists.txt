@@ -12,3 +12,7 @@ if(ABS_TARGET_ARM_M4F)
   add_subdirectory(arm_m4f)
 endif()
 
+# Linux shim + run-time CAN transport (SocketCAN / LCM) for the HIL processes.
+if(ABS_BUILD_HOST AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_subdirectory(linux)
+endif()

@@ -3,6 +3,7 @@ add_library(abs_hil STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
   src/closed_loop.cpp
+  src/faults.cpp
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -15,3 +16,10 @@ target_link_libraries(abs-sim PRIVATE abs_hil)
 add_executable(abs-bench-bcu src/bench_bcu.cpp)
 target_link_libraries(abs-bench-bcu PRIVATE abs_hil)
 target_compile_definitions(abs-bench-bcu PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
+
+# HIL processes over a bus (docs/hil.md): abs-bcu, abs-plant and the harness abs-hil.
+if(TARGET abs_hal_linux)
+  add_subdirectory(bcu)
+  add_subdirectory(plant)
+  add_subdirectory(abs_hil)
+endif()

@@ -40,6 +40,27 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->degraded_pressure_pa = 3.0e6f;
     p->ax_tau_s = 0.2f;
     p->f1_at_reference = true;
+    p->lambda_auto = false;
+    p->slipref.lambda_init = 0.10f;
+    p->slipref.lambda_min = 0.01f;
+    p->slipref.lambda_max = 0.25f;
+    p->slipref.k_b = 0.03f;
+    p->slipref.s_target = 0.5f;
+    p->slipref.search_gain = 0.1f;
+    p->slipref.search_rate_max = 0.2f;
+    p->slipref.filter_wn = 15.0f;
+    p->slipref.dither_amp = 0.003f;
+    p->slipref.dither_hz = 4.0f;
+    p->slipref.meas_tau_s = 0.01f;
+    p->slipref.highpass_tau_s = 0.1f;
+    p->slipref.demod_tau_s = 0.1f;
+    p->slipref.min_excitation = 2.0e-4f;
+    p->slipref.mu_tau_s = 0.03f;
+    p->slipref.settle_s = 0.3f;
+    p->slipref.wheel_inertia = 0.0f; /* copied from the model by init */
+    p->slipref.wheel_damping = 0.0f;
+    p->slipref.wheel_radius_m = 0.0f;
+    p->slipref.kb = 0.0f;
 
     p->blf.c1 = 0.05f;
     p->blf.r1 = 0.5f;
@@ -106,6 +127,7 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->demand_timeout_periods = 50u;
     p->status_every_periods = 10u;
     p->counter_max_delta = 1u;
+    abs_prot_default_params(&p->prot);
 }
 
 const char *abs_algorithm_name(abs_algorithm_t a)
@@ -163,7 +185,7 @@ static bool params_sane(const abs_bcu_params_t *p)
            (m->a_m > 0.0f) && (m->b_m > 0.0f) && (m->hc_m >= 0.0f) &&
            (m->wheel_radius_m > 0.0f) && (m->wheel_inertia > 0.0f) && (m->wheel_damping >= 0.0f) &&
            (m->kb > 0.0f) && (m->cb > 0.0f) && (m->l0 > 0.0f) &&
-           (p->lambda_d > 0.0f) && (p->lambda_p > p->lambda_d) && (p->lambda_p < 1.0f) &&
+           (p->lambda_auto || ((p->lambda_d > 0.0f) && (p->lambda_p > p->lambda_d) && (p->lambda_p < 1.0f))) &&
            (p->onset_time_s >= 0.0f) && (p->v_min_mps > 0.0f) &&
            (p->handover_speed_mps >= p->v_min_mps) && (p->handover_hyst_mps >= 0.0f) &&
            (p->handover_rate_pa_s > 0.0f) && (p->min_demand_pa >= 0.0f) &&
@@ -171,7 +193,8 @@ static bool params_sane(const abs_bcu_params_t *p)
            (p->degraded_pressure_pa >= 0.0f) && (p->ax_tau_s >= 0.0f) &&
            (p->sensor_timeout_periods >= 1u) && (p->fb_timeout_periods >= 1u) &&
            (p->demand_timeout_periods >= 1u) && (p->status_every_periods >= 1u) &&
-           (p->counter_max_delta >= 1u) && (p->counter_max_delta <= 14u);
+           (p->counter_max_delta >= 1u) && (p->counter_max_delta <= 14u) &&
+           abs_prot_params_valid(&p->prot);
 }
 
 static void channel_reset_laws(abs_bcu_channel_t *c)
@@ -184,6 +207,7 @@ static void channel_reset_laws(abs_bcu_channel_t *c)
     abs_pressure_pi_reset(&c->servo);
     abs_pressure_smc_reset(&c->smc);
     abs_pid_reset(&c->pid);
+    abs_slipref_reset(&c->slipref);
 }
 
 static void signals_clear(abs_bcu_channel_signals_t *s)
@@ -221,6 +245,10 @@ bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
     q->pid_servo.g2 = b->g2; q->pid_servo.u_max = q->u_max_radps;
     q->smc.g2 = b->g2;       q->smc.u_max = q->u_max_radps;
     q->pid.out_max = abs_minf(q->pid.out_max, q->p_max_pa);
+    q->slipref.wheel_inertia = q->model.wheel_inertia;
+    q->slipref.wheel_damping = q->model.wheel_damping;
+    q->slipref.wheel_radius_m = q->model.wheel_radius_m;
+    q->slipref.kb = q->model.kb;
     switch (q->algorithm) {
     case ABS_ALG_NSMCF: q->etm.mode = ABS_ETM_FIXED; break;
     case ABS_ALG_NSMCR: q->etm.mode = ABS_ETM_RELATIVE; break;
@@ -238,6 +266,7 @@ bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
         ok = abs_pressure_smc_init(&c->smc, &q->smc) && ok;
         ok = abs_pid_init(&c->pid, &q->pid) && ok;
         ok = abs_etm_init(&c->etm, &q->etm) && ok;
+        ok = abs_slipref_init(&c->slipref, &q->slipref) && ok;
     }
     ok = abs_tyre_init(&b->tyre, &q->model.tyre) && ok;
     if (!abs_is_finite(b->g2) || !(b->g2 > 0.0f)) {
@@ -295,7 +324,8 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->ax_primed = false;
     b->status_word = 0u;
     b->fault_word = 0u;
-    b->fault_latched = 0u;
+    b->fault_latched = ABS_FAULT_RESTART; /* reported once, in the first status frame */
+    abs_prot_init(&b->prot);
     b->status_countdown = 1u; /* first status frame in the first period */
     b->cmd_counter[0] = 0u;
     b->cmd_counter[1] = 0u;
@@ -413,6 +443,7 @@ typedef struct {
     float n_m;        /* nominal load per main wheel (N) */
     float demand;     /* pressure upper bound (Pa) */
     bool  rdu_ok[2];
+    bool  wheel_ok[ABS_MAX_WHEELS]; /* wheel speed plausible (protections.h) */
     bool  demand_stale;
 } step_ctx_t;
 
@@ -447,13 +478,51 @@ static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c
     if (x->demand < p->min_demand_pa) {
         return ABS_WHEEL_OFF;
     }
-    if (!x->rdu_ok[BANK_OF(w)]) {
+    if (!x->rdu_ok[BANK_OF(w)] || !x->wheel_ok[w]) {
         return ABS_WHEEL_DEGRADED;
     }
     if (prev == ABS_WHEEL_LOWSPEED) {
         return (x->v > p->handover_speed_mps + p->handover_hyst_mps) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
     }
     return (x->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
+}
+
+/* Protections (protections.h) on this period's inputs; their verdicts go to
+ * b->prot_out and into x (plausibility), the channels apply the rest. */
+static void run_protections(abs_bcu_t *b, step_ctx_t *x, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    const abs_bcu_inputs_t *in = &b->in;
+    abs_prot_input_t pi;
+    uint16_t k;
+
+    pi.n_wheels = p->n_wheels;
+    pi.wheel_radius_m = p->model.wheel_radius_m;
+    pi.dt_s = dt_s;
+    pi.wow = in->weight_on_wheels;
+    pi.braking = x->demand >= p->min_demand_pa;
+    for (k = 0u; k < 2u; ++k) {
+        pi.rdu_fresh[k] = in->seen_rdu[k] && (in->age_rdu[k] == 1u);
+        pi.rdu_ok[k] = x->rdu_ok[k];
+    }
+    pi.ground_speed_mps = in->ground_speed_mps;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
+        pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
+        pi.fb_ok[k] = in->age_fb[k] < p->fb_timeout_periods;
+        pi.pressure_pa[k] = in->pressure_pa[k];
+        pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
+        pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
+    }
+    b->prot_out = abs_prot_step(&b->prot, &p->prot, &pi);
+    b->fault_latched |= b->prot_out.latch;
+    if (!b->prot_out.ground_ok) {
+        x->rdu_ok[0] = false; /* no usable ground speed: no slip, every channel DEGRADED */
+        x->rdu_ok[1] = false;
+    }
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        x->wheel_ok[k] = b->prot_out.wheel_ok[k];
+    }
 }
 
 /* Runs one channel; returns the computed command u(t) (finite). */
@@ -472,12 +541,14 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     float kb = p->lambda_p - p->lambda_d;
     float x2d;
 
-    if ((mode == ABS_WHEEL_ANTISKID) && (s->mode != ABS_WHEEL_ANTISKID)) {
+    bool rearm = b->prot_out.rearm[w]; /* a locked-wheel release ended: onset again */
+
+    if ((mode == ABS_WHEEL_ANTISKID) && ((s->mode != ABS_WHEEL_ANTISKID) || rearm)) {
         /* brake onset (or return from hand-over): start the reference at the
          * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
-        c->lambda_start = abs_clampf(lambda, 0.0f, p->lambda_d);
+        c->lambda_start = abs_clampf(lambda, 0.0f, p->lambda_auto ? p->slipref.lambda_init : p->lambda_d);
         c->onset_elapsed_s = 0.0f;
-        if (s->mode == ABS_WHEEL_OFF) {
+        if ((s->mode == ABS_WHEEL_OFF) || rearm) {
             channel_reset_laws(c);
         }
     }
@@ -500,14 +571,29 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         float sph;
         float mu_nom;
 
-        /* onset ramp (smoothstep) and its derivative, fed forward */
-        if (p->onset_time_s > 0.0f) {
+        float target = p->lambda_d;     /* where the reference goes */
+        float dtarget = 0.0f;
+        float mu_measured = 0.0f;
+        if (p->lambda_auto) {
+            /* runway-agnostic reference (slip_reference.h) */
+            abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, b->in.pressure_pa[w],
+                                                       x->n_m, dt_s);
+            target = ro.lambda_ref;
+            dtarget = ro.dlambda_ref;
+            kb = ro.k_b;
+            mu_measured = ro.mu_hat;
+        }
+        /* onset ramp (smoothstep) from the measured slip to the target, its
+         * derivative fed forward */
+        if ((p->onset_time_s > 0.0f) && (c->onset_elapsed_s < p->onset_time_s)) {
+            float sm;
             sph = c->onset_elapsed_s / p->onset_time_s;
-            sin.lambda_ref = c->lambda_start + (p->lambda_d - c->lambda_start) * abs_smoothstep(sph);
-            sin.dlambda_ref = (p->lambda_d - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s;
+            sm = abs_smoothstep(sph);
+            sin.lambda_ref = c->lambda_start + (target - c->lambda_start) * sm;
+            sin.dlambda_ref = dtarget * sm + (target - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s;
         } else {
-            sin.lambda_ref = p->lambda_d;
-            sin.dlambda_ref = 0.0f;
+            sin.lambda_ref = target;
+            sin.dlambda_ref = dtarget;
         }
         c->onset_elapsed_s = abs_minf(c->onset_elapsed_s + dt_s, p->onset_time_s + 1.0f);
 
@@ -515,7 +601,11 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         /* With the friction term at the reference, the plant's own friction slope
          * f_1(lambda) - f_1(lambda_ref) stays in the loop as damping instead of being
          * cancelled through the lagging actuator (docs/control-law.md). */
-        mu_nom = abs_tyre_mu(&b->tyre, p->f1_at_reference ? sin.lambda_ref : lambda);
+        if (p->lambda_auto) {
+            mu_nom = mu_measured;  /* no runway is declared: the measured friction */
+        } else {
+            mu_nom = abs_tyre_mu(&b->tyre, p->f1_at_reference ? sin.lambda_ref : lambda);
+        }
         sin.lambda = lambda;
         sin.k_b = kb;
         sin.g1 = m->kb * r / (m->wheel_inertia * x->v_eff);
@@ -555,6 +645,9 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         s->lambda_ref = 0.0f;
     }
 
+    if (b->prot_out.inhibit[w] || b->prot_out.release[w]) {
+        x2d = 0.0f; /* touchdown or locked-wheel protection: released */
+    }
     if (!abs_is_finite(x2d)) {
         x2d = 0.0f;
         b->fault_latched |= ABS_FAULT_NONFINITE;
@@ -565,7 +658,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
 
     pin.x2d = x2d;
     pin.pressure = b->in.pressure_pa[w];
-    if (b->in.age_fb[w] >= p->fb_timeout_periods) {
+    if ((b->in.age_fb[w] >= p->fb_timeout_periods) || !b->prot_out.pressure_ok[w]) {
         /* pressure unknown: no closed pressure loop; hold the screw where it is */
         pout.u = 0.0f;
         pout.e2 = 0.0f;
@@ -680,6 +773,9 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
     if (x.demand >= p->min_demand_pa) {
         status |= ABS_STATUS_BRAKING;
     }
+    run_protections(b, &x, dt_s);
+    fault |= b->prot_out.fault;
+    status |= b->prot_out.status;
 
     for (k = 0u; k < p->n_wheels; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];
@@ -698,6 +794,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
         }
     }
     b->fault_word = fault;
+    b->fault_latched |= fault; /* the status frame reports every fault of its interval */
     b->status_word = status;
 
     /* command frames: a bank goes out when any of its channels fires; the other

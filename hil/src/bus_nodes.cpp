@@ -38,7 +38,7 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
   }
   for (int w = 0; w < n_; ++w) {
     if (!r.pressure_valid[w] || !std::isfinite(r.pressure_pa[w])) continue;
-    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), false, false};
+    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), in_fallback(), false};
     abs_can_frame_t f;
     if (abs_encode_emac_fb(&m, static_cast<uint16_t>(w), ctr_fb_[w], &f) == ABS_MSG_OK) {
       ctr_fb_[w] = static_cast<uint16_t>((ctr_fb_[w] + 1u) & 0xFu);
@@ -54,7 +54,18 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
     }
   }
   ++period_;
+  if (since_cmd_ < 0xFFFFFFFFu) ++since_cmd_;
   return out;
+}
+
+double PlantNodes::held_command(int wheel) const {
+  const double h = held_[static_cast<std::size_t>(wheel)];
+  if (!seen_ || since_cmd_ <= static_cast<uint32_t>(fallback_.hold_periods)) return h;
+  const double f = fallback_.ramp_periods > 0
+                       ? std::min(1.0, double(since_cmd_ - static_cast<uint32_t>(fallback_.hold_periods)) /
+                                           double(fallback_.ramp_periods))
+                       : 1.0;
+  return h + (fallback_.safe_radps - h) * f;
 }
 
 abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
@@ -73,6 +84,7 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
     }
     last_echo_ = c.echo;
     seen_ = true;
+    since_cmd_ = 0;
     return ABS_MSG_OK;
   }
   if (f.id == ABS_ID_BCU_STATUS) {

@@ -96,12 +96,18 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   p.model.kb = float(a.kb);
   p.model.cb = float(a.cb);
   p.model.l0 = float(a.l0);
-  p.model.tyre = nominal_tyre(sc.runway.front().tyre);
+  // The runway the crew declares (Table 1 curves); by default the true first segment.
+  const std::string& d = sc.controller.declared_runway;
+  if (d == "dry") p.model.tyre = abs_tyre_dry_asphalt();
+  else if (d == "wet") p.model.tyre = abs_tyre_wet_asphalt();
+  else if (d == "icy") p.model.tyre = abs_tyre_ice();
+  else p.model.tyre = nominal_tyre(sc.runway.front().tyre);
   p.p_max_pa = float(a.p_max);
   p.pid.out_max = float(a.p_max);
   p.u_max_radps = float(a.w_max);
   p.lambda_d = float(sc.controller.lambda_d);
   p.lambda_p = float(sc.controller.lambda_p);
+  p.lambda_auto = sc.controller.lambda_auto;
   const bool qlf = alg == ABS_ALG_QLF;
   const auto keys = number_keys(sc.simulation.bcu_period_s);
   for (const auto& [k, v] : sc.controller.numbers) {
@@ -136,7 +142,10 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
   abs_bcu_init(&bcu, &bp);
   abs_plant::Plant plant(sc);
   PlantNodes nodes(n);
-  Scorer scorer(sc, alg, sc.controller.lambda_d, sc.controller.lambda_p);
+  FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // [[fault]] entries (docs/scenarios.md)
+  const double nan = std::nan("");
+  Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
+                sc.controller.lambda_auto ? nan : sc.controller.lambda_p);
 
   if (opt.trace) {
     *opt.trace << "t,V,s,ax";
@@ -154,19 +163,30 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
   for (uint64_t k = 0; k < max_periods; ++k) {
     const abs_plant::PlantState st = plant.state();
     if (st.V < sc.aircraft.stop_speed) { stopped = true; break; }
+    if (faults.any()) {
+      faults.begin_period(st.t);
+      faults.plant(plant);
+      if (faults.restart_bcu()) abs_bcu_init(&bcu, &bp);
+    }
     abs_plant::SensorReadings r = plant.measure();
     unsigned bits = 0, cmd_frames = 0;
-    for (const abs_can_frame_t& f : nodes.sensor_frames(r, true)) {
+    if (faults.any()) faults.sensors(r);
+    std::vector<abs_can_frame_t> rx = nodes.sensor_frames(r, true);
+    if (faults.any()) rx = faults.to_bcu(rx);
+    for (const abs_can_frame_t& f : rx) {
       bits += frame_bits(f);
       abs_bcu_rx_frame(&bcu, &f);
     }
     abs_can_frame_t out[4];
     uint16_t m = abs_bcu_step(&bcu, float(dt), out, 4);
-    for (uint16_t i = 0; i < m; ++i) {
-      bits += frame_bits(out[i]);
-      if (out[i].id == ABS_ID_BCU_CMD_A || out[i].id == ABS_ID_BCU_CMD_B) ++cmd_frames;
-      nodes.receive(out[i]);
+    std::vector<abs_can_frame_t> tx(out, out + m);
+    if (faults.any()) tx = faults.to_plant(tx);
+    for (const abs_can_frame_t& f : tx) {
+      bits += frame_bits(f);
+      if (f.id == ABS_ID_BCU_CMD_A || f.id == ABS_ID_BCU_CMD_B) ++cmd_frames;
+      nodes.receive(f);
     }
+    if (opt.on_period) opt.on_period(PeriodView{k, st, bcu, nodes, out, m, faults});
     double held[4] = {0, 0, 0, 0};
     for (int w = 0; w < n; ++w) {
       held[w] = nodes.held_command(w);

@@ -14,6 +14,7 @@ constexpr double kOnsetWindow = 0.3;   // s, SPEC targets: "after the first 0.3 
 constexpr double kLockSlip = 0.9;
 constexpr double kLockSpeed = 5.0;     // m/s
 constexpr unsigned kModeAntiskid = 1;  // ABS_WHEEL_ANTISKID
+constexpr double kOverPeak = 0.03;     // issue 8: slip more than 0.03 above the surface's peak slip
 }  // namespace
 
 Scorer::Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p)
@@ -23,7 +24,12 @@ Scorer::Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, doub
   r_.lambda_d = lambda_d;
   r_.lambda_p = lambda_p;
   r_.oracle_distance_m = abs_plant::oracle_distance(sc);
-  for (const auto& seg : sc.runway) mu_peak_.push_back(seg.tyre.peak().mu_peak);
+  for (const auto& seg : sc.runway) {
+    const abs_plant::TyrePeak pk = seg.tyre.peak();
+    mu_peak_.push_back(pk.mu_peak);
+    lambda_peak_.push_back(pk.lambda_peak);
+  }
+  if (std::isnan(lambda_d)) r_.lambda_mode = "auto";
 }
 
 void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_t modes,
@@ -36,14 +42,17 @@ void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_
   const double mu_peak = mu_peak_[static_cast<size_t>(seg)];
   bool any_locked = false;
   bool any_active = false;
+  bool over_peak = false;
+  const double peak_slip = lambda_peak_[static_cast<size_t>(seg)];
   for (int w = 0; w < n_; ++w) {
     const auto& ws = st.wheel[w];
     if (ws.slip > kLockSlip) any_locked = true;
     bool active = ((modes >> (2 * w)) & 3u) == kModeAntiskid;
     if (!active) continue;
     any_active = true;
+    if (ws.slip > peak_slip + kOverPeak) over_peak = true;
     r_.max_slip = std::max(r_.max_slip, ws.slip);
-    r_.max_overshoot = std::max(r_.max_overshoot, ws.slip - r_.lambda_d);
+    if (r_.lambda_mode == "fixed") r_.max_overshoot = std::max(r_.max_overshoot, ws.slip - r_.lambda_d);
     if (st.t >= kOnsetWindow) {
       r_.max_slip_after_onset = std::max(r_.max_slip_after_onset, ws.slip);
       double e = ws.slip - r_.lambda_d;
@@ -54,6 +63,8 @@ void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_
     mu_peak_int_ += mu_peak * dt_;
   }
   if (any_active) r_.antiskid_time_s += dt_;
+  over_peak_run_ = over_peak ? over_peak_run_ + dt_ : 0.0;
+  r_.max_time_over_peak_s = std::max(r_.max_time_over_peak_s, over_peak_run_);
   if (any_locked && st.V > kLockSpeed) r_.locked_wheel_s += dt_;
   if (have_prev_) {
     for (int w = 0; w < n_; ++w) tv_ += std::fabs(held[w] - prev_cmd_[w]);
@@ -67,7 +78,8 @@ RunRecord Scorer::finish(const abs_plant::PlantState& st, bool stopped) {
   r_.distance_m = st.s;
   r_.stop_time_s = st.t;
   r_.oracle_ratio = r_.oracle_distance_m > 0 ? r_.distance_m / r_.oracle_distance_m : 0.0;
-  r_.slip_rms_error = sq_time_ > 0 ? std::sqrt(sq_ / sq_time_) : 0.0;
+  r_.slip_rms_error = sq_time_ > 0 ? std::sqrt(sq_ / sq_time_) : 0.0;  // NaN (null) in auto mode
+  if (r_.lambda_mode == "auto") r_.max_overshoot = std::nan("");
   r_.slip_efficiency = mu_peak_int_ > 0 ? mu_int_ / mu_peak_int_ : 0.0;
   double duration = static_cast<double>(r_.periods) * dt_;
   r_.trigger_ratio = r_.periods ? static_cast<double>(r_.command_frames) / static_cast<double>(r_.periods) : 0.0;
@@ -104,6 +116,7 @@ std::string to_json(const RunRecord& r) {
     << "  \"stop_time_s\": " << num(r.stop_time_s) << ",\n"
     << "  \"oracle_distance_m\": " << num(r.oracle_distance_m) << ",\n"
     << "  \"oracle_ratio\": " << num(r.oracle_ratio) << ",\n"
+    << "  \"lambda_mode\": " << str(r.lambda_mode) << ",\n"
     << "  \"lambda_d\": " << num(r.lambda_d) << ",\n"
     << "  \"lambda_p\": " << num(r.lambda_p) << ",\n"
     << "  \"max_slip\": " << num(r.max_slip) << ",\n"
@@ -115,6 +128,7 @@ std::string to_json(const RunRecord& r) {
     << "  \"chattering\": " << num(r.chattering) << ",\n"
     << "  \"bus_load\": " << num(r.bus_load) << ",\n"
     << "  \"locked_wheel_s\": " << num(r.locked_wheel_s) << ",\n"
+    << "  \"max_time_over_peak_s\": " << num(r.max_time_over_peak_s) << ",\n"
     << "  \"antiskid_time_s\": " << num(r.antiskid_time_s) << ",\n"
     << "  \"periods\": " << r.periods << ",\n"
     << "  \"command_frames\": " << r.command_frames << ",\n"
@@ -138,7 +152,8 @@ std::string summary(const RunRecord& r) {
                 "  trigger ratio %.3f  chattering %.1f rad/s^2  bus load %.1f %%  locked %.3f s  [%s/%s]\n",
                 r.scenario.c_str(), r.algorithm.c_str(), r.stopped ? "stopped" : "NOT STOPPED",
                 r.distance_m, r.oracle_distance_m, r.oracle_ratio, r.stop_time_s, r.max_slip,
-                r.max_slip_after_onset, r.lambda_p, r.max_slip_after_onset < r.lambda_p ? "kept" : "EXCEEDED",
+                r.max_slip_after_onset, r.lambda_p,
+                r.lambda_mode == "auto" ? "auto" : (r.max_slip_after_onset < r.lambda_p ? "kept" : "EXCEEDED"),
                 r.slip_rms_error, r.slip_efficiency, r.trigger_ratio, r.chattering, 100.0 * r.bus_load,
                 r.locked_wheel_s, r.transport.c_str(), r.mode.c_str());
   return buf;

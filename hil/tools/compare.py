@@ -2,7 +2,9 @@
 runways of Table 1, with a report folder of tables and figures.
 
 usage: build/pyvenv/bin/python hil/tools/compare.py [--out out/comparison]
-Writes OUT/table.md, OUT/table.json and OUT/fig06..fig13 PNG files.
+Writes OUT/table.md, OUT/table.json and OUT/fig06..fig13 PNG files, and
+OUT/table_auto.md / .json: NSMCR with lambda_d = "auto" against fixed lambda_d
+told the right and the wrong runway, on Table 1 and on switching runways.
 """
 from __future__ import annotations
 
@@ -77,9 +79,56 @@ def figure_grid(traces, key_fn, title, ylabel, path, ylim=None, extra=None):
     plt.close(fig)
 
 
+# Settings of Table 1 per declared runway (the paper's controller is told the runway)
+DECLARED = {"dry": {"lambda_d": 0.12, "lambda_p": 0.17, "declared_runway": "dry"},
+            "wet": {"lambda_d": 0.10, "lambda_p": 0.13, "declared_runway": "wet"},
+            "icy": {"lambda_d": 0.05, "lambda_p": 0.08, "declared_runway": "icy"}}
+SWITCHING = {"dry_to_wet": "dry", "wet_to_ice": "wet", "ice_to_dry": "icy", "mixed": "dry"}
+AUTO_COLUMNS = [("distance_m", "distance (m)", "{:.1f}"), ("oracle_ratio", "x oracle", "{:.4f}"),
+                ("max_slip_after_onset", "max slip >0.3 s", "{:.3f}"),
+                ("max_time_over_peak_s", "longest >peak+0.03 (s)", "{:.3f}"),
+                ("locked_wheel_s", "locked (s)", "{:.3f}"), ("slip_efficiency", "slip eff.", "{:.3f}"),
+                ("trigger_ratio", "trigger", "{:.3f}")]
+
+
+def auto_section(out: Path) -> str:
+    """NSMCR with lambda_d = "auto" against fixed lambda_d given the right and the wrong runway."""
+    jobs = []
+    for rw in RUNWAYS:
+        jobs.append((f"{rw}", f"auto", SCENARIOS / "auto" / f"{rw}.toml", None))
+        for decl in RUNWAYS:
+            label = f"fixed, told {decl}" + (" (correct)" if decl == rw else "")
+            jobs.append((rw, label, SCENARIOS / f"{rw}.toml", DECLARED[decl]))
+    for sw, first in SWITCHING.items():
+        jobs.append((sw, "auto", SCENARIOS / "auto" / f"{sw}.toml", None))
+        jobs.append((sw, f"fixed, told {first}", SCENARIOS / "auto" / f"{sw}.toml",
+                     {**DECLARED[first]}))
+
+    def work(job):
+        rw, label, path, ctrl = job
+        if ctrl is not None:
+            # a fixed reference on the same runway file: replace "auto" by the declared settings
+            rec = run_sim(path, "nsmcr", ctrl)
+        else:
+            rec = run_sim(path, "nsmcr")
+        return rw, label, rec
+
+    with ThreadPoolExecutor(max_workers=cpu_count()) as ex:
+        rows = list(ex.map(work, jobs))
+    head = "| runway | reference | " + " | ".join(c[1] for c in AUTO_COLUMNS) + " |"
+    lines = [head, "|" + "---|" * (len(AUTO_COLUMNS) + 2)]
+    for rw, label, r in rows:
+        lines.append(f"| {rw} | {label} | " + " | ".join(fmt.format(r[k]) for k, _, fmt in AUTO_COLUMNS) + " |")
+    text = "\n".join(lines) + "\n"
+    (out / "table_auto.md").write_text(text)
+    (out / "table_auto.json").write_text(json.dumps([{"runway": a, "reference": b, **r} for a, b, r in rows], indent=2))
+    return text
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("out/comparison"))
+    ap.add_argument("--skip-auto", action="store_true", help="only the seven-algorithm table")
     args = ap.parse_args()
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -189,7 +238,11 @@ def main() -> None:
         fig.tight_layout(); fig.savefig(out / fname, dpi=80); plt.close(fig)
 
     print(markdown_table(records))
-    print(f"21 runs in {wall:.1f} s wall on {cpu_count()} workers; report in {out}/")
+    print(f"21 runs in {wall:.1f} s wall on {cpu_count()} workers")
+    if not args.skip_auto:
+        print("\nRunway-agnostic reference (lambda_d = \"auto\") against fixed lambda_d told the right or the wrong runway:\n")
+        print(auto_section(out))
+    print(f"report in {out}/")
 
 
 if __name__ == "__main__":

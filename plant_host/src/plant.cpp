@@ -82,6 +82,9 @@ void Plant::reset() {
   y_[0] = scenario_.v0;
   for (int i = 0; i < n; ++i) y_[2 + i] = scenario_.v0 / p_.wheel_radius;  // free rolling
   cmd_.fill(0.0);
+  w_lim_.fill(p_.w_max);
+  stuck_.fill(false);
+  patch_on_ = false;
   rejected_commands_ = 0;
   state_ = PlantState{};
   state_.n_wheels = n;
@@ -110,6 +113,28 @@ void Plant::set_motor_command(int wheel, double w_m_radps) {
   cmd_[static_cast<std::size_t>(wheel)] = w_m_radps;
 }
 
+void Plant::set_motor_limit(int wheel, double w_max_radps) {
+  if (wheel < 0 || wheel >= n_ || !(w_max_radps >= 0.0))
+    throw std::out_of_range("abs_plant::Plant::set_motor_limit: bad wheel or limit");
+  w_lim_[static_cast<std::size_t>(wheel)] = std::min(w_max_radps, p_.w_max);
+}
+
+void Plant::set_actuator_stuck(int wheel, bool stuck) {
+  if (wheel < 0 || wheel >= n_) throw std::out_of_range("abs_plant::Plant::set_actuator_stuck: bad wheel");
+  stuck_[static_cast<std::size_t>(wheel)] = stuck;
+}
+
+void Plant::set_runway_patch(double from_m, double to_m, const TyreModel& tyre) {
+  tyre.validate();
+  patch_on_ = true;
+  patch_from_ = from_m;
+  patch_to_ = to_m;
+  patch_tyre_ = tyre;
+  max_slope_ = std::max(max_slope_, tyre.max_slope());
+}
+
+void Plant::clear_runway_patch() { patch_on_ = false; }
+
 int Plant::segment_index(double s) const {
   int i = 0;
   const int last = static_cast<int>(segments_.size()) - 1;
@@ -122,7 +147,8 @@ void Plant::derivatives(const StateVector& y, StateVector& dy, Aux* aux) const {
   const int iw = 2, ix = 2 + n, ia = 2 + 2 * n, ie = 2 + 3 * n;
   const double V = y[0];
   const int seg = segment_index(y[1]);
-  const TyreModel& tyre = segments_[static_cast<std::size_t>(seg)].tyre;
+  const bool on_patch = patch_on_ && y[1] >= patch_from_ && y[1] < patch_to_;
+  const TyreModel& tyre = on_patch ? patch_tyre_ : segments_[static_cast<std::size_t>(seg)].tyre;
   const double R = p_.wheel_radius;
   const double inv_denom = 1.0 / std::max(V, kSlipSpeedEps);
 
@@ -142,8 +168,8 @@ void Plant::derivatives(const StateVector& y, StateVector& dy, Aux* aux) const {
   dy[0] = dV;
   dy[1] = V;
 
-  const double w_lim = p_.w_max;
   for (int i = 0; i < n; ++i) {
+    const double w_lim = w_lim_[static_cast<std::size_t>(i)];
     const double w = y[iw + i];
     const double x = y[ix + i];
     const double wa = y[ia + i];
@@ -153,7 +179,7 @@ void Plant::derivatives(const StateVector& y, StateVector& dy, Aux* aux) const {
     // The brake is friction: it can hold the wheel at rest but never drive it backwards.
     const double dw = (w <= 0.0 && torque < 0.0) ? 0.0 : torque * inv_inertia_;
     const double cmd = std::clamp(cmd_[static_cast<std::size_t>(i)], -w_lim, w_lim);
-    double xdot = screw_lead_ * wa;  // eq. (9)
+    double xdot = stuck_[static_cast<std::size_t>(i)] ? 0.0 : screw_lead_ * wa;  // eq. (9)
     if ((x >= p_.x_max && xdot > 0.0) || (x <= 0.0 && xdot < 0.0)) xdot = 0.0;  // end stops
     dy[iw + i] = dw;
     dy[ix + i] = xdot;
@@ -189,7 +215,8 @@ void Plant::enforce_limits(StateVector& y) const {
     if (w < 0.0) w = 0.0;
     // Once the EMAC has settled, snap w_act onto the command: the lag would
     // otherwise decay into subnormal numbers, which are very slow to compute with.
-    const double cmd = std::clamp(cmd_[static_cast<std::size_t>(i)], -p_.w_max, p_.w_max);
+    const double lim = w_lim_[static_cast<std::size_t>(i)];
+    const double cmd = std::clamp(cmd_[static_cast<std::size_t>(i)], -lim, lim);
     if (std::fabs(wa - cmd) < 1e-9) wa = cmd;
     // At an end stop the screw, and with it the motor, is blocked.
     if (x >= p_.x_max) {

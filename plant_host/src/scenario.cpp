@@ -111,7 +111,30 @@ const std::vector<std::string> kControllerNumberKeys = {
 const std::vector<std::string> kAlgorithms = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};
 
 const std::vector<std::string> kTopLevel = {"scenario", "aircraft", "runway", "controller",
-                                            "sensors",  "simulation", "pilot"};
+                                            "sensors",  "simulation", "pilot", "fault"};
+
+// [[fault]] kinds and the keys each takes besides kind, start and duration.
+struct FaultKindKeys {
+  const char* kind;
+  std::vector<std::string> keys;
+};
+const std::vector<FaultKindKeys> kFaultKinds = {
+    {"sensor_dropout", {"signal", "wheel", "probability"}},
+    {"sensor_stuck", {"signal", "wheel", "value"}},
+    {"sensor_noise", {"signal", "wheel", "noise_std"}},
+    {"sensor_bitflip", {"signal", "wheel", "bit"}},
+    {"frame_loss", {"frame", "probability"}},
+    {"frame_delay", {"frame", "delay_periods"}},
+    {"frame_duplicate", {"frame", "probability"}},
+    {"frame_reorder", {"frame", "probability"}},
+    {"frame_corrupt", {"frame", "probability", "bit"}},
+    {"emac_saturation", {"wheel", "fraction"}},
+    {"actuator_stuck", {"wheel"}},
+    {"bcu_restart", {}},
+    {"runway_patch", {"patch_from", "patch_to", "c1", "c2", "c3"}},
+};
+const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure"};
+const std::vector<std::string> kFaultFrames = {"rdu", "emac_fb", "demand", "cmd", "status", "all"};
 
 // ---- reading helpers ----------------------------------------------------------
 
@@ -308,7 +331,60 @@ void read_channel(const Reader& r, const toml::table& sensors, const std::string
   c.dropout = r.number(*t, "dropout", prefix, Range{0.0, 1.0, false, true}, c.dropout);
 }
 
+FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index, const Scenario& sc) {
+  const std::string prefix = "fault[" + std::to_string(index) + "]";
+  std::vector<std::string> names;
+  for (const auto& k : kFaultKinds) names.emplace_back(k.kind);
+  if (!t.get("kind")) r.fail(prefix + ".kind", "missing; one of: " + join(names));
+  FaultConfig f;
+  f.kind = r.choice(t, "kind", prefix, names, "");
+  std::vector<std::string> allowed = {"kind", "start", "duration"};
+  for (const auto& k : kFaultKinds)
+    if (f.kind == k.kind) allowed.insert(allowed.end(), k.keys.begin(), k.keys.end());
+  r.check_keys(t, prefix, allowed, std::string("key for fault kind " + f.kind).c_str());
+  f.start_s = r.number(t, "start", prefix, closed(0.0, sc.t_max), 0.0);
+  f.duration_s = r.number(t, "duration", prefix, closed(0.0, 86400.0), 0.0);
+  f.signal = r.choice(t, "signal", prefix, kFaultSignals, f.signal);
+  f.wheel = static_cast<int>(r.integer(t, "wheel", prefix, -1, sc.aircraft.n_wheels - 1, -1));
+  if (f.signal == "ground_speed" && t.get("wheel"))
+    r.fail(prefix + ".wheel", "not used with signal = \"ground_speed\" (one ground speed)");
+  f.has_value = t.get("value") != nullptr;
+  f.value = r.number(t, "value", prefix, closed(0.0, 1.0e9), 0.0);
+  f.noise_std = r.number(t, "noise_std", prefix, closed(0.0, 1.0e9), 0.0);
+  f.bit = static_cast<int>(r.integer(t, "bit", prefix, 0, 63, 0));
+  if (f.kind == "sensor_bitflip" && f.bit > 15) r.fail(prefix + ".bit", "a raw signal has 16 bits: allowed [0, 15]");
+  f.probability = r.number(t, "probability", prefix, closed(0.0, 1.0), 1.0);
+  f.frame = r.choice(t, "frame", prefix, kFaultFrames, "all");
+  f.delay_periods = static_cast<int>(r.integer(t, "delay_periods", prefix, 1, 1000, 1));
+  f.fraction = r.number(t, "fraction", prefix, closed(0.0, 1.0), 0.1);
+  if (f.kind == "runway_patch") {
+    if (!t.get("patch_from") || !t.get("patch_to"))
+      r.fail(prefix + ".patch_from", "runway_patch needs patch_from and patch_to (m)");
+    f.patch_from_m = r.number(t, "patch_from", prefix, closed(0.0, 1.0e6), 0.0);
+    f.patch_to_m = r.number(t, "patch_to", prefix, closed(0.0, 1.0e6), 0.0);
+    if (!(f.patch_to_m > f.patch_from_m))
+      r.fail(prefix + ".patch_to", "must be greater than patch_from (" + num(f.patch_from_m) + ")");
+    try {
+      f.tyre = TyreModel::make_burckhardt(r.number(t, "c1", prefix, open_closed(0.0, 5.0), 0.05),
+                                          r.number(t, "c2", prefix, open_closed(0.0, 1000.0), 306.39),
+                                          r.number(t, "c3", prefix, closed(0.0, 5.0), 0.0));
+    } catch (const std::invalid_argument& e) {
+      r.fail(prefix + ".c1", e.what());
+    }
+  }
+  return f;
+}
+
 }  // namespace
+
+const std::vector<std::string>& fault_kinds() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& k : kFaultKinds) v.emplace_back(k.kind);
+    return v;
+  }();
+  return names;
+}
 
 ScenarioError::ScenarioError(std::string file, std::string key, const std::string& message)
     : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
@@ -382,17 +458,28 @@ Scenario load_scenario(const std::string& path) {
 
   // [controller]
   if (const toml::table* t = r.table(root, "controller", "")) {
-    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p"};
+    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway"};
     allowed.insert(allowed.end(), kControllerNumberKeys.begin(), kControllerNumberKeys.end());
     r.check_keys(*t, "controller", allowed, "controller key");
     sc.controller.algorithm = r.choice(*t, "algorithm", "controller", kAlgorithms, sc.controller.algorithm);
+    if (t->get("declared_runway"))
+      sc.controller.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
     const Range unit_open{0.0, 1.0, true, true};
-    sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
-    sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
+    const toml::node* ld = t->get("lambda_d");
+    if (ld && ld->is_string()) {
+      if (ld->as_string()->get() != "auto")
+        r.fail("controller.lambda_d", "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
+      sc.controller.lambda_auto = true;
+      if (t->get("lambda_p"))
+        r.fail("controller.lambda_p", "must not be given with lambda_d = \"auto\" (the BCU derives it)");
+    } else {
+      sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
+      sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
+    }
     for (const auto& key : kControllerNumberKeys)
       if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
   }
-  if (!(sc.controller.lambda_p > sc.controller.lambda_d))
+  if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))
     r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(sc.controller.lambda_d) +
                                       "), got " + num(sc.controller.lambda_p));
 
@@ -419,6 +506,17 @@ Scenario load_scenario(const std::string& path) {
     r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s"}, "pilot key");
     sc.pilot.demand_pa = r.number(*t, "demand_pa", "pilot", closed(0.0, sc.aircraft.p_max), sc.aircraft.p_max);
     sc.pilot.apply_time_s = r.number(*t, "apply_time_s", "pilot", closed(0.0, sc.t_max), 0.0);
+  }
+
+  // [[fault]] (docs/scenarios.md)
+  if (const toml::node* n = root.get("fault")) {
+    const toml::array* arr = n->as_array();
+    if (!arr) r.fail("fault", std::string("expected an array of tables ([[fault]]), got ") + type_name(n->type()));
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table* t = (*arr)[i].as_table();
+      if (!t) r.fail("fault[" + std::to_string(i) + "]", "expected a table ([[fault]])");
+      sc.faults.push_back(read_fault(r, *t, i, sc));
+    }
   }
   return sc;
 }

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Check that docs/abs.dbc describes what firmware/include/abs/messages.h implements.
 
+(plus the harness-only HIL_TICK / HIL_ACK of hal/linux/include/hal_linux/hil_frames.h)
+
 Checks, for every message of the set:
   * it exists in the DBC with the ID and DLC of the ABS_ID_* / ABS_DLC_* macros
     (parsed from messages.h, not copied here), and no other message does;
@@ -76,6 +78,21 @@ LAYOUT = {
     ]),
 }
 
+# Harness-only frames of the HIL rig (docs/messages.md "Harness-only frames"),
+# IDs and DLCs from hal/linux/include/hal_linux/hil_frames.h.
+HARNESS_LAYOUT = {
+    "HIL_TICK": ("ABS_ID_HIL_TICK", 0, "ABS_DLC_HIL_TICK", E2E + [
+        ("Seq", 16, 16, False, None),
+    ]),
+    "HIL_ACK": ("ABS_ID_HIL_ACK", 0, "ABS_DLC_HIL_ACK", E2E + [
+        ("Ready", 12, 1, False, None),
+        ("Stale", 13, 1, False, None),
+        ("Seq", 16, 16, False, None),
+        ("Frames", 32, 8, False, None),
+        ("DeadlineMisses", 48, 16, False, None),
+    ]),
+}
+
 UNIT_SCALE = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "rad/s": 1.0, "m/s": 1.0}
 
 
@@ -120,6 +137,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dbc", default=str(REPO / "docs" / "abs.dbc"))
     ap.add_argument("--header", default=str(REPO / "firmware" / "include" / "abs" / "messages.h"))
+    ap.add_argument("--harness-header", default=str(REPO / "hal" / "linux" / "include" / "hal_linux" / "hil_frames.h"),
+                    help="header defining the harness-only IDs (absent: harness frames not allowed)")
     args = ap.parse_args()
 
     errors = []
@@ -130,17 +149,31 @@ def main():
 
     header = pathlib.Path(args.header).read_text()
     macros = parse_macros(header)
+    db = cantools.database.load_file(args.dbc, strict=True)
+    layout = dict(LAYOUT)
+    harness = pathlib.Path(args.harness_header)
+    if harness.exists():
+        hmacros = parse_macros(harness.read_text())
+        clash = sorted(set(hmacros) & set(macros))
+        check(not clash, "harness header redefines %s" % clash)
+        macros.update(hmacros)
+        layout.update(HARNESS_LAYOUT)
+        for name in HARNESS_LAYOUT:
+            try:
+                check("HARNESS ONLY" in (db.get_message_by_name(name).comment or ""),
+                      "%s: DBC comment must mark it HARNESS ONLY" % name)
+            except KeyError:
+                pass
     resolutions = parse_resolutions(header)
     for q in ("wheel speed", "ground speed", "pressure", "motor speed"):
         check(q in resolutions, "messages.h: no resolution line for %r" % q)
-    db = cantools.database.load_file(args.dbc, strict=True)
 
     check(crc8_j1850(b"123456789") == 0x4B, "python CRC-8 J1850 fails its check value")
-    check(sorted(m.name for m in db.messages) == sorted(LAYOUT),
-          "message set differs: DBC %s, expected %s" % (sorted(m.name for m in db.messages), sorted(LAYOUT)))
+    check(sorted(m.name for m in db.messages) == sorted(layout),
+          "message set differs: DBC %s, expected %s" % (sorted(m.name for m in db.messages), sorted(layout)))
     check(macros.get("ABS_MAX_WHEELS") == 4, "ABS_MAX_WHEELS is not 4 (EMAC_FB_0..3 assumed)")
 
-    for name, (id_macro, id_offset, dlc_macro, signals) in LAYOUT.items():
+    for name, (id_macro, id_offset, dlc_macro, signals) in layout.items():
         try:
             msg = db.get_message_by_name(name)
         except KeyError:

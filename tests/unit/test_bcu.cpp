@@ -124,6 +124,10 @@ TEST(BcuTask, DesiredPressureNeverExceedsDemand) {
 
 TEST(BcuTask, LowSpeedHandsOverToPressureControl) {
     Bench b;
+    // this test jumps V and P in one period: no rate plausibility here
+    b.bcu.p.prot.ground_accel_max_mps2 = 1e9f;
+    b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+    b.bcu.p.prot.wheel_accel_max_radps2 = 1e9f;
     b.period(40.0f, 0.1f, 0.1f, 5e6f, 5e6f);
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
     float x2d = b.bcu.ch[0].sig.x2d_pa;

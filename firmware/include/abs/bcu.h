@@ -26,6 +26,8 @@
 #include "abs/pressure_csmc.h"
 #include "abs/comparison_laws.h"
 #include "abs/etm.h"
+#include "abs/protections.h"
+#include "abs/slip_reference.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -49,6 +51,8 @@ typedef enum {
 #define ABS_STATUS_ANTISKID    0x0004u /* at least one channel in slip control */
 #define ABS_STATUS_LOWSPEED    0x0008u /* at least one channel handed over to pressure control */
 #define ABS_STATUS_DEGRADED    0x0010u /* at least one channel in a degraded mode */
+#define ABS_STATUS_TOUCHDOWN   0x0020u /* touchdown protection holds a wheel released (not spun up) */
+#define ABS_STATUS_LOCK_RELEASE 0x0040u /* locked-wheel protection holds a wheel released */
 
 /* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
  * the next status frame has reported them. */
@@ -60,6 +64,13 @@ typedef enum {
 #define ABS_FAULT_NONFINITE      0x0020u /* latched: a law produced NaN/Inf; channel reset, command held */
 #define ABS_FAULT_CONFIG         0x0040u /* parameters refused: the BCU commands release only */
 #define ABS_FAULT_EMAC           0x0080u /* an EMAC reports a fault */
+/* protections.h, docs/safety.md */
+#define ABS_FAULT_WHEEL_SENSOR   0x0100u /* a wheel speed failed a range, rate or cross check: channel DEGRADED */
+#define ABS_FAULT_GROUND_SENSOR  0x0200u /* the ground speed failed a range, rate or cross check: all DEGRADED */
+#define ABS_FAULT_PRESSURE_SENSOR 0x0400u /* a pressure failed a range or rate check: pressure loop open */
+#define ABS_FAULT_LOCKED_WHEEL   0x0800u /* latched: locked-wheel protection released a wheel */
+#define ABS_FAULT_ACTUATOR       0x1000u /* an EMAC does not follow x_2d (|x_2d - P| too large too long) */
+#define ABS_FAULT_RESTART        0x2000u /* latched: the BCU (re)started since the last status frame */
 
 typedef enum {
     ABS_WHEEL_OFF = 0,
@@ -101,6 +112,9 @@ typedef struct {
     float u_max_radps;          /* motor-speed command limit */
     float degraded_pressure_pa; /* pressure limit without wheel-speed data */
     float ax_tau_s;             /* filter of the measured deceleration */
+    bool  lambda_auto;          /* lambda_d = "auto": slip_reference.h finds the peak; lambda_d,
+                                   lambda_p and the nominal tyre are then not used */
+    abs_slipref_params_t slipref; /* wheel and brake fields are copied from model by init */
     bool  f1_at_reference;      /* evaluate the nominal friction term of f_1 at lambda_ref
                                    instead of the measured lambda (docs/control-law.md, section 4) */
     abs_slip_blf_params_t blf;
@@ -117,6 +131,7 @@ typedef struct {
     uint16_t demand_timeout_periods;
     uint16_t status_every_periods;
     uint16_t counter_max_delta; /* alive-counter advance accepted without error */
+    abs_prot_params_t prot;     /* touchdown, locked wheel, plausibility (protections.h) */
 } abs_bcu_params_t;
 
 /* Per-channel signals for logging (e_1, e_2, x_2d, d1_hat, d2_hat, ...). */
@@ -147,6 +162,7 @@ typedef struct {
     abs_pressure_smc_t smc;
     abs_pid_t pid;
     abs_etm_t etm;
+    abs_slipref_t slipref;
     float lambda_start;
     float onset_elapsed_s;
     float x2d_prev_pa;
@@ -203,6 +219,8 @@ typedef struct {
     uint16_t cmd_counter[2];
     uint16_t status_counter;
     uint16_t bus_errors_external; /* from the CAN driver (bus-off etc.), added to the status frame */
+    abs_prot_t prot;           /* protections state */
+    abs_prot_output_t prot_out; /* this period's protection verdicts */
 } abs_bcu_t;
 
 /* Reference-aircraft model and the tuned gains of docs/control-law.md. */

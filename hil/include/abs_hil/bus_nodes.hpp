@@ -16,6 +16,16 @@ extern "C" {
 
 namespace abs_hil {
 
+// What an EMAC does when command frames stop (docs/safety.md): it holds the
+// last valid command for hold_periods after the last valid BCU_CMD frame, then
+// ramps it linearly over ramp_periods to safe_radps (0: the screw stops, the
+// brake pressure is held) and reports emac_fault in its feedback frames.
+struct EmacFallback {
+  int hold_periods = 50;
+  int ramp_periods = 50;
+  double safe_radps = 0.0;
+};
+
 class PlantNodes {
  public:
   explicit PlantNodes(int n_wheels, int demand_every_periods = 10);
@@ -30,7 +40,13 @@ class PlantNodes {
   // decode status; frames not for the EMACs return ABS_MSG_ERR_ID.
   abs_msg_status_t receive(const abs_can_frame_t& f);
 
-  double held_command(int wheel) const { return held_[wheel]; }
+  // The command the EMAC applies this period (the held one, or the fallback).
+  double held_command(int wheel) const;
+  void set_fallback(const EmacFallback& f) { fallback_ = f; }
+  const EmacFallback& fallback() const { return fallback_; }
+  // Periods since the last valid command frame (0 in the period of one).
+  uint32_t periods_since_command() const { return since_cmd_; }
+  bool in_fallback() const { return seen_ && since_cmd_ > static_cast<uint32_t>(fallback_.hold_periods); }
   uint16_t last_echo() const { return last_echo_; }
   bool command_seen() const { return seen_; }
   // last BCU_STATUS received (wheel modes, faults)
@@ -56,6 +72,8 @@ class PlantNodes {
   bool status_seen_ = false;
   uint32_t rejected_ = 0;
   uint32_t counter_errors_ = 0;
+  EmacFallback fallback_{};
+  uint32_t since_cmd_ = 0;
 };
 
 // Worst-case bits (stuffing counted) of a frame on a classic CAN bus.

@@ -19,6 +19,7 @@ struct RunRecord {
   double stop_time_s = 0.0;
   double oracle_distance_m = 0.0;
   double oracle_ratio = 0.0;
+  std::string lambda_mode = "fixed";  // "auto": the BCU finds the peak (lambda_d, lambda_p are null)
   double lambda_d = 0.0;
   double lambda_p = 0.0;
   double max_slip = 0.0;              // any wheel, while anti-skid active
@@ -30,6 +31,7 @@ struct RunRecord {
   double chattering = 0.0;            // total variation of held w_m per second, mean over wheels (rad/s^2)
   double bus_load = 0.0;              // fraction of 1 Mbit/s, worst-case stuffing
   double locked_wheel_s = 0.0;        // time with any slip > 0.9 while V > 5 m/s
+  double max_time_over_peak_s = 0.0;  // longest stretch with a slip > current surface's peak slip + 0.03, while active
   double antiskid_time_s = 0.0;
   uint64_t periods = 0;
   uint64_t command_frames = 0;
@@ -42,6 +44,8 @@ struct RunRecord {
 
 class Scorer {
  public:
+  // lambda_d, lambda_p: NaN when the BCU runs lambda_d = "auto" (slip error
+  // statistics are then not defined and reported as null)
   Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p);
 
   // One BCU period: plant state at its start, the EMAC-held commands after the
@@ -65,6 +69,8 @@ class Scorer {
   double sq_ = 0.0, sq_time_ = 0.0;
   double mu_int_ = 0.0, mu_peak_int_ = 0.0;
   double bits_ = 0.0;
+  std::vector<double> lambda_peak_;  // per runway segment
+  double over_peak_run_ = 0.0;
 };
 
 std::string to_json(const RunRecord& r);

@@ -115,6 +115,16 @@ class Plant {
 
   int rejected_commands() const { return rejected_commands_; }
 
+  /// Injected actuator and runway faults (hil/include/abs_hil/faults.hpp).
+  /// The EMAC's motor-speed limit of one wheel (saturation), default w_max.
+  void set_motor_limit(int wheel, double w_max_radps);
+  /// A stuck actuator: the screw and the motor do not move, whatever the command.
+  void set_actuator_stuck(int wheel, bool stuck);
+  /// A runway patch [from_m, to_m) with its own tyre-runway friction, taking
+  /// precedence over the segments while set; clear with clear_runway_patch().
+  void set_runway_patch(double from_m, double to_m, const TyreModel& tyre);
+  void clear_runway_patch();
+
  private:
   struct Segment {
     double from_m;
@@ -143,6 +153,11 @@ class Plant {
   std::array<double, kMaxWheels> cmd_{};
   PlantState state_;
   int rejected_commands_ = 0;
+  std::array<double, kMaxWheels> w_lim_{};
+  std::array<bool, kMaxWheels> stuck_{};
+  bool patch_on_ = false;
+  double patch_from_ = 0.0, patch_to_ = 0.0;
+  TyreModel patch_tyre_;
 
   // Sensor delay lines: newest sample at head_, ring of kRing periods.
   static constexpr int kRing = 128;

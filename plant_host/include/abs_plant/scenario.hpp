@@ -52,6 +52,8 @@ struct RunwaySegment {
 
 struct ControllerConfig {
   std::string algorithm = "nsmcr";  // pid qlf blf bsmc nsmc nsmcf nsmcr
+  bool lambda_auto = false;         // lambda_d = "auto": the BCU finds the peak (lambda_d, lambda_p unused)
+  std::string declared_runway;      // "" (the true first segment) | dry | wet | icy: the BCU's nominal tyre
   double lambda_d = 0.12;
   double lambda_p = 0.17;
   std::map<std::string, double> numbers;  // optional tuning, validated by the firmware
@@ -84,6 +86,29 @@ struct PilotConfig {
   double apply_time_s = 0.0;      // demand is zero before this time
 };
 
+/// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
+struct FaultConfig {
+  std::string kind;               // one of fault_kinds()
+  double start_s = 0.0;           // s after brake application
+  double duration_s = 0.0;        // s; 0 = until the end of the run
+  std::string signal = "wheel_speed";  // sensor_*: wheel_speed | ground_speed | pressure
+  int wheel = -1;                 // wheel index, -1 = every wheel
+  bool has_value = false;         // sensor_stuck: value given (else frozen at onset)
+  double value = 0.0;             // sensor_stuck value, signal units
+  double noise_std = 0.0;         // sensor_noise, signal units
+  int bit = 0;                    // sensor_bitflip / frame_corrupt: bit of the raw signal / frame
+  double probability = 1.0;       // sensor_dropout, frame_*: probability per reading / frame
+  std::string frame = "all";      // frame_*: rdu | emac_fb | demand | cmd | status | all
+  int delay_periods = 1;          // frame_delay
+  double fraction = 0.1;          // emac_saturation: motor-speed limit as a fraction of w_max
+  double patch_from_m = 0.0;      // runway_patch: [patch_from_m, patch_to_m)
+  double patch_to_m = 0.0;
+  TyreModel tyre;                 // runway_patch friction (Burckhardt c1 c2 c3)
+};
+
+/// Fault kinds accepted in [[fault]] (one table in scenario.cpp).
+const std::vector<std::string>& fault_kinds();
+
 struct Scenario {
   std::string name = "reference";
   double v0 = 80.0;               // m/s at brake application
@@ -94,6 +119,7 @@ struct Scenario {
   SensorConfig sensors;
   SimulationConfig simulation;
   PilotConfig pilot;
+  std::vector<FaultConfig> faults;  // [[fault]] entries, empty = fault-free
   std::string source_path;        // scenario file it came from ("" if built in code)
   std::string aircraft_file;      // parameter file that supplied the defaults
 };

@@ -1,0 +1,133 @@
+/*
+ * Protections around the anti-skid law (SPEC section 3, "what every real BCU
+ * has"; docs/safety.md has the state machine):
+ *
+ *   touchdown    no pressure on a wheel until it has spun up
+ *                (R w >= min(spinup_speed, spinup_ratio V)) or until weight
+ *                on wheels has been true for wow_delay_s; re-armed after
+ *                airborne_rearm_s without weight on wheels.
+ *   locked wheel a wheel far slower than the ground speed (R w < lock_ratio V)
+ *                or than its partner wheel (R w < lock_partner_ratio R w_p),
+ *                for lock_confirm_periods above lock_min_speed_mps, is
+ *                released (x_2d = 0) until R w >= lock_release_ratio V.
+ *   plausibility range and rate checks on every new wheel speed, ground speed
+ *                and pressure sample (a violation makes the signal invalid
+ *                for recover_periods); cross checks: a wheel faster than the
+ *                aircraft (overspeed) or a released wheel that does not spin
+ *                up within release_timeout_s marks that wheel's sensor bad,
+ *                the same on every wheel at once marks the ground speed bad
+ *                (both latched until the brake demand goes away).
+ *   actuator     |x_2d - P| above track_error_pa for track_timeout_s while a
+ *                channel brakes: the EMAC does not follow (flag only).
+ *
+ * The module only decides; bcu.c applies its outputs. No globals, no statics:
+ * everything lives in abs_prot_t, inside abs_bcu_t.
+ */
+#ifndef ABS_PROTECTIONS_H
+#define ABS_PROTECTIONS_H
+
+#include <stdint.h>
+#include <stdbool.h>
+#include "abs/messages.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    /* touchdown / spin-up */
+    float spinup_speed_mps;        /* wheel rim speed that counts as spun up */
+    float spinup_ratio;            /* ... or this fraction of the ground speed */
+    float wow_delay_s;             /* pressure allowed this long after weight on wheels */
+    float airborne_rearm_s;        /* no weight on wheels this long: touchdown protection re-armed */
+    /* locked wheel */
+    float lock_min_speed_mps;      /* protection active above this ground speed */
+    float lock_ratio;              /* locked: R w < lock_ratio V */
+    float lock_partner_ratio;      /* locked: R w < lock_partner_ratio R w_partner */
+    float lock_release_ratio;      /* release ends: R w >= lock_release_ratio V */
+    uint16_t lock_confirm_periods;
+    /* plausibility */
+    float wheel_speed_max_radps;
+    float wheel_accel_max_radps2;
+    float ground_speed_max_mps;
+    float ground_accel_max_mps2;
+    float pressure_max_pa;
+    float pressure_rate_max_pa_s;
+    uint16_t reseed_periods;       /* no good sample for this long: next one restarts the rate check */
+    uint16_t recover_periods;      /* a range/rate violation invalidates the signal this long */
+    float overspeed_ratio;         /* overspeed: R w > overspeed_ratio V + overspeed_margin_mps */
+    float overspeed_margin_mps;
+    uint16_t overspeed_confirm_periods;
+    float release_timeout_s;       /* a released wheel must spin up within this */
+    /* actuator supervision */
+    float track_error_pa;
+    float track_timeout_s;
+} abs_prot_params_t;
+
+/* What the BCU knows this period (after its own input supervision). */
+typedef struct {
+    uint16_t n_wheels;
+    float wheel_radius_m;
+    float dt_s;
+    bool  wow;                              /* weight on wheels (last RDU frame) */
+    bool  braking;                          /* brake demand present */
+    bool  rdu_fresh[2];                     /* a new RDU sample arrived this period, per bank */
+    bool  rdu_ok[2];                        /* the bank is not timed out */
+    float wheel_speed_radps[ABS_MAX_WHEELS];
+    float ground_speed_mps;
+    bool  fb_fresh[ABS_MAX_WHEELS];         /* a new pressure sample this period */
+    bool  fb_ok[ABS_MAX_WHEELS];            /* pressure feedback not timed out */
+    float pressure_pa[ABS_MAX_WHEELS];
+    bool  active[ABS_MAX_WHEELS];           /* the channel brakes (mode != OFF) */
+    float x2d_prev_pa[ABS_MAX_WHEELS];      /* last period's desired pressure */
+} abs_prot_input_t;
+
+typedef struct {
+    bool  wheel_ok[ABS_MAX_WHEELS];         /* wheel speed plausible */
+    bool  ground_ok;                        /* ground speed plausible */
+    bool  pressure_ok[ABS_MAX_WHEELS];      /* pressure plausible */
+    bool  inhibit[ABS_MAX_WHEELS];          /* touchdown protection: x_2d = 0 */
+    bool  release[ABS_MAX_WHEELS];          /* locked-wheel protection: x_2d = 0 */
+    bool  rearm[ABS_MAX_WHEELS];            /* a release ended this period: restart the onset */
+    uint16_t fault;                         /* ABS_FAULT_* bits standing this period */
+    uint16_t latch;                         /* ABS_FAULT_* events to latch */
+    uint16_t status;                        /* ABS_STATUS_* bits */
+} abs_prot_output_t;
+
+/* One plausibility-checked signal. */
+typedef struct {
+    float    last_good;
+    uint16_t age;                           /* periods since last_good */
+    bool     have;
+    uint16_t bad_countdown;
+} abs_prot_signal_t;
+
+typedef struct {
+    abs_prot_signal_t wheel[ABS_MAX_WHEELS];
+    abs_prot_signal_t ground;
+    abs_prot_signal_t pressure[ABS_MAX_WHEELS];
+    bool     spun[ABS_MAX_WHEELS];
+    float    wow_time_s;
+    float    airborne_time_s;
+    uint16_t lock_count[ABS_MAX_WHEELS];
+    bool     released[ABS_MAX_WHEELS];
+    float    release_time_s[ABS_MAX_WHEELS];
+    uint16_t over_count[ABS_MAX_WHEELS];
+    bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
+    bool     ground_bad;
+    float    track_time_s[ABS_MAX_WHEELS];
+    uint32_t implausible_samples;           /* range/rate violations seen */
+    uint32_t lock_releases;                 /* locked-wheel releases */
+} abs_prot_t;
+
+void abs_prot_default_params(abs_prot_params_t *p);
+bool abs_prot_params_valid(const abs_prot_params_t *p);
+void abs_prot_init(abs_prot_t *s);
+void abs_prot_reset(abs_prot_t *s);
+abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ABS_PROTECTIONS_H */

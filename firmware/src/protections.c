@@ -1,0 +1,319 @@
+/*
+ * Protections around the anti-skid law: touchdown / spin-up, locked wheel,
+ * sensor plausibility and actuator supervision (protections.h; the state
+ * machine and the figures are in docs/safety.md).
+ */
+#include "abs/protections.h"
+#include "abs/bcu.h"
+#include "abs/abs_math.h"
+#include <math.h>
+
+#define PROT_TIME_CAP_S 1000.0f
+
+void abs_prot_default_params(abs_prot_params_t *p)
+{
+    p->spinup_speed_mps = 15.0f;
+    p->spinup_ratio = 0.7f;
+    p->wow_delay_s = 3.0f;
+    p->airborne_rearm_s = 0.5f;
+
+    p->lock_min_speed_mps = 5.0f;
+    p->lock_ratio = 0.3f;
+    p->lock_partner_ratio = 0.3f;
+    p->lock_release_ratio = 0.8f;
+    p->lock_confirm_periods = 3u;
+
+    /* rim speed 140 m/s at R_g = 0.35 m; braking decelerates a wheel by at most
+     * about (K_b P_max + mu R N) / J = 16 000 rad/s^2, spin-up is slower */
+    p->wheel_speed_max_radps = 400.0f;
+    p->wheel_accel_max_radps2 = 30000.0f;
+    p->ground_speed_max_mps = 120.0f;
+    p->ground_accel_max_mps2 = 30.0f;
+    /* the EMA moves at most c_b L_0 w_max / (2 pi) = 1.6e8 Pa/s */
+    p->pressure_max_pa = 11.0e6f;
+    p->pressure_rate_max_pa_s = 4.0e8f;
+    p->reseed_periods = 100u;
+    p->recover_periods = 20u;
+    p->overspeed_ratio = 1.1f;
+    p->overspeed_margin_mps = 2.0f;
+    p->overspeed_confirm_periods = 10u;
+    p->release_timeout_s = 1.0f;
+
+    p->track_error_pa = 1.0e6f;
+    p->track_timeout_s = 0.3f;
+}
+
+bool abs_prot_params_valid(const abs_prot_params_t *p)
+{
+    return (p->spinup_speed_mps >= 0.0f) && (p->spinup_ratio >= 0.0f) && (p->spinup_ratio <= 1.0f) &&
+           (p->wow_delay_s >= 0.0f) && (p->airborne_rearm_s >= 0.0f) &&
+           (p->lock_min_speed_mps >= 0.0f) && (p->lock_ratio >= 0.0f) &&
+           (p->lock_release_ratio > p->lock_ratio) && (p->lock_release_ratio <= 1.0f) &&
+           (p->lock_partner_ratio >= 0.0f) && (p->lock_partner_ratio < 1.0f) &&
+           (p->lock_confirm_periods >= 1u) &&
+           (p->wheel_speed_max_radps > 0.0f) && (p->wheel_accel_max_radps2 > 0.0f) &&
+           (p->ground_speed_max_mps > 0.0f) && (p->ground_accel_max_mps2 > 0.0f) &&
+           (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
+           (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
+           (p->overspeed_margin_mps >= 0.0f) && (p->overspeed_confirm_periods >= 1u) &&
+           (p->release_timeout_s > 0.0f) && (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f);
+}
+
+static void signal_reset(abs_prot_signal_t *g)
+{
+    g->last_good = 0.0f;
+    g->age = 0u;
+    g->have = false;
+    g->bad_countdown = 0u;
+}
+
+void abs_prot_reset(abs_prot_t *s)
+{
+    uint16_t k;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        signal_reset(&s->wheel[k]);
+        signal_reset(&s->pressure[k]);
+        s->spun[k] = false;
+        s->lock_count[k] = 0u;
+        s->released[k] = false;
+        s->release_time_s[k] = 0.0f;
+        s->over_count[k] = 0u;
+        s->wheel_bad[k] = false;
+        s->track_time_s[k] = 0.0f;
+    }
+    signal_reset(&s->ground);
+    s->wow_time_s = 0.0f;
+    s->airborne_time_s = 0.0f;
+    s->ground_bad = false;
+}
+
+void abs_prot_init(abs_prot_t *s)
+{
+    abs_prot_reset(s);
+    s->implausible_samples = 0u;
+    s->lock_releases = 0u;
+}
+
+/* Range and rate check of one new sample; returns true on a violation. The
+ * rate is taken against the last good sample over the periods since it. */
+static bool signal_check(abs_prot_t *s, abs_prot_signal_t *g, float x, bool fresh, float max,
+                         float rate_max, float dt_s, uint16_t reseed, uint16_t recover)
+{
+    bool bad = false;
+    if (g->age < 0xFFFFu) {
+        g->age++;
+    }
+    if (fresh) {
+        bad = !(x >= 0.0f) || !(x <= max);
+        if (!bad && g->have && (g->age <= reseed)) {
+            float rate = fabsf(x - g->last_good) / ((float)g->age * dt_s);
+            bad = !(rate <= rate_max);
+        }
+        if (bad) {
+            g->bad_countdown = recover;
+            s->implausible_samples++;
+        } else {
+            g->last_good = x;
+            g->age = 0u;
+            g->have = true;
+        }
+    }
+    if (!bad && (g->bad_countdown > 0u)) {
+        g->bad_countdown--;
+    }
+    return bad;
+}
+
+static float time_add(float t, float dt_s)
+{
+    return abs_minf(t + dt_s, PROT_TIME_CAP_S);
+}
+
+/* true when every braking wheel other than w is in the given condition */
+static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
+{
+    uint16_t k;
+    if (in->n_wheels < 2u) {
+        return false;
+    }
+    for (k = 0u; k < in->n_wheels; ++k) {
+        if ((k != w) && !cond[k]) {
+            return false;
+        }
+    }
+    return true;
+}
+
+abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
+{
+    abs_prot_output_t o;
+    uint16_t n = (in->n_wheels > ABS_MAX_WHEELS) ? ABS_MAX_WHEELS : in->n_wheels;
+    uint16_t k;
+    float dt = in->dt_s;
+    float r = in->wheel_radius_m;
+    float v = in->ground_speed_mps;
+    bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
+    bool over[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
+
+    o.fault = 0u;
+    o.latch = 0u;
+    o.status = 0u;
+
+    if (!in->braking) {
+        /* cross-check verdicts hold for one brake application */
+        s->ground_bad = false;
+        for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+            s->wheel_bad[k] = false;
+        }
+    }
+
+    /* ---- plausibility: range and rate of every new sample */
+    (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2, dt,
+                       p->reseed_periods, p->recover_periods);
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], (k < n) && in->rdu_fresh[k / 2u],
+                           p->wheel_speed_max_radps, p->wheel_accel_max_radps2, dt, p->reseed_periods,
+                           p->recover_periods);
+        (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], (k < n) && in->fb_fresh[k],
+                           p->pressure_max_pa, p->pressure_rate_max_pa_s, dt, p->reseed_periods,
+                           p->recover_periods);
+    }
+    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
+        o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
+        o.inhibit[k] = false;
+        o.release[k] = false;
+        o.rearm[k] = false;
+    }
+
+    /* ---- cross check: a wheel faster than the aircraft */
+    for (k = 0u; k < n; ++k) {
+        bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
+        over[k] = usable && (r * in->wheel_speed_radps[k] > p->overspeed_ratio * v + p->overspeed_margin_mps);
+        s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
+    }
+    for (k = 0u; k < n; ++k) {
+        if (s->over_count[k] >= p->overspeed_confirm_periods) {
+            if (all_others(over, in, k)) {
+                s->ground_bad = true;   /* every wheel faster than the aircraft: it is the ground speed */
+            } else {
+                s->wheel_bad[k] = true;
+            }
+            s->over_count[k] = 0u;
+        }
+    }
+
+    /* ---- touchdown / spin-up */
+    if (in->wow) {
+        s->wow_time_s = time_add(s->wow_time_s, dt);
+        s->airborne_time_s = 0.0f;
+    } else {
+        s->airborne_time_s = time_add(s->airborne_time_s, dt);
+        if (s->airborne_time_s >= p->airborne_rearm_s) {
+            s->wow_time_s = 0.0f;
+            for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+                s->spun[k] = false;
+            }
+        }
+    }
+    for (k = 0u; k < n; ++k) {
+        float need = p->spinup_speed_mps;
+        if (o.ground_ok && in->rdu_ok[k / 2u]) {
+            need = abs_minf(need, p->spinup_ratio * v);
+        }
+        if (in->rdu_ok[k / 2u] && o.wheel_ok[k] && (r * in->wheel_speed_radps[k] >= need)) {
+            s->spun[k] = true;
+        }
+        o.inhibit[k] = !s->spun[k] && !(in->wow && (s->wow_time_s >= p->wow_delay_s));
+        if (o.inhibit[k]) {
+            o.status |= ABS_STATUS_TOUCHDOWN;
+        }
+    }
+
+    /* ---- locked wheel */
+    for (k = 0u; k < n; ++k) {
+        uint16_t partner = (uint16_t)(k ^ 1u);
+        float rim = r * in->wheel_speed_radps[k];
+        bool usable = in->active[k] && in->braking && in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok &&
+                      (v > p->lock_min_speed_mps);
+        if (!usable) {
+            s->released[k] = false;
+            s->lock_count[k] = 0u;
+            s->release_time_s[k] = 0.0f;
+            continue;
+        }
+        if (s->released[k]) {
+            if (rim >= p->lock_release_ratio * v) {
+                s->released[k] = false;
+                s->release_time_s[k] = 0.0f;
+                o.rearm[k] = true;
+            } else {
+                s->release_time_s[k] = time_add(s->release_time_s[k], dt);
+            }
+        } else {
+            bool locked = rim < p->lock_ratio * v;
+            if ((partner < n) && o.wheel_ok[partner]) {
+                float prim = r * in->wheel_speed_radps[partner];
+                locked = locked || ((prim > p->lock_min_speed_mps) && (rim < p->lock_partner_ratio * prim));
+            }
+            s->lock_count[k] = locked ? (uint16_t)(s->lock_count[k] + 1u) : 0u;
+            if (s->lock_count[k] >= p->lock_confirm_periods) {
+                s->released[k] = true;
+                s->release_time_s[k] = 0.0f;
+                s->lock_count[k] = 0u;
+                s->lock_releases++;
+                o.latch |= ABS_FAULT_LOCKED_WHEEL;
+            }
+        }
+        released_now[k] = s->released[k];
+    }
+    for (k = 0u; k < n; ++k) {
+        if (s->released[k] && (s->release_time_s[k] >= p->release_timeout_s)) {
+            /* released but not spinning up: the sensor, or the ground speed if
+             * every wheel is in the same state */
+            if (all_others(released_now, in, k)) {
+                s->ground_bad = true;
+            } else {
+                s->wheel_bad[k] = true;
+            }
+            s->released[k] = false;
+            s->release_time_s[k] = 0.0f;
+        }
+        o.release[k] = s->released[k];
+        if (o.release[k]) {
+            o.status |= ABS_STATUS_LOCK_RELEASE;
+        }
+    }
+
+    /* ---- actuator supervision */
+    for (k = 0u; k < n; ++k) {
+        bool watch = in->active[k] && in->fb_ok[k] && o.pressure_ok[k];
+        if (watch && (fabsf(in->x2d_prev_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
+            s->track_time_s[k] = time_add(s->track_time_s[k], dt);
+        } else {
+            s->track_time_s[k] = 0.0f;
+        }
+        if (s->track_time_s[k] >= p->track_timeout_s) {
+            o.fault |= ABS_FAULT_ACTUATOR;
+        }
+    }
+
+    /* ---- verdicts after the cross checks */
+    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
+    if (!o.ground_ok) {
+        o.fault |= ABS_FAULT_GROUND_SENSOR;
+    }
+    for (k = 0u; k < n; ++k) {
+        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
+        if (!o.wheel_ok[k]) {
+            o.fault |= ABS_FAULT_WHEEL_SENSOR;
+        }
+        if (!o.pressure_ok[k]) {
+            o.fault |= ABS_FAULT_PRESSURE_SENSOR;
+        }
+    }
+    o.latch |= o.fault;
+    return o;
+}

@@ -1,0 +1,106 @@
+/*
+ * The Linux CAN transport: one interface, two implementations chosen at run
+ * time through a function-pointer table (ARCHITECTURE.md lesson 2):
+ *
+ *   SocketCAN  CAN_RAW on a named interface (can0, vcan0): kernel receive
+ *              filters for the identifiers the node consumes, non-blocking,
+ *              error frames counted (bus-off, error passive).
+ *   LCM        the same classic CAN frames carried one per LCM message of type
+ *              abs_lcm.can_frame_t (hil/lcm/can_frame_t.lcm) on one channel
+ *              (default "ABS_CAN"): the channel is the bus, every node sees
+ *              every frame and filters by identifier in software.
+ *
+ * Both are non-blocking; abs_can_transport_fd() gives a descriptor to poll()
+ * for "a frame may be pending".
+ */
+#ifndef HAL_LINUX_CAN_TRANSPORT_H
+#define HAL_LINUX_CAN_TRANSPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdbool.h>
+#include "abs/messages.h"
+#include "hal/hal_can.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ABS_LCM_DEFAULT_URL     "udpm://239.255.76.67:7667?ttl=0"
+#define ABS_LCM_DEFAULT_CHANNEL "ABS_CAN"
+#define ABS_CAN_MAX_FILTERS     32u
+
+typedef enum {
+    ABS_CAN_TRANSPORT_SOCKETCAN = 0,
+    ABS_CAN_TRANSPORT_LCM = 1
+} abs_can_transport_kind_t;
+
+typedef struct {
+    abs_can_transport_kind_t kind;
+    const char *iface;        /* SocketCAN interface name (can0, vcan0) */
+    const char *lcm_url;      /* LCM provider URL; NULL: ABS_LCM_DEFAULT_URL */
+    const char *lcm_channel;  /* LCM channel carrying the bus; NULL: ABS_LCM_DEFAULT_CHANNEL */
+    uint32_t rx_ids[ABS_CAN_MAX_FILTERS]; /* identifiers this node receives */
+    uint16_t n_rx_ids;
+} abs_can_transport_config_t;
+
+typedef struct abs_can_transport abs_can_transport_t;
+
+typedef struct {
+    const char *name;
+    /* HAL_CAN_OK, HAL_CAN_BUSY (queue full: dropped), HAL_CAN_ERR_PARAM, HAL_CAN_ERR_HW */
+    hal_can_status_t (*send)(abs_can_transport_t *t, const abs_can_frame_t *f);
+    /* HAL_CAN_OK (one frame) or HAL_CAN_EMPTY; never blocks */
+    hal_can_status_t (*receive)(abs_can_transport_t *t, abs_can_frame_t *f);
+    int (*fd)(abs_can_transport_t *t);
+    void (*close)(abs_can_transport_t *t);
+} abs_can_transport_ops_t;
+
+struct abs_can_transport {
+    const abs_can_transport_ops_t *ops;
+    void *impl;
+    abs_can_transport_config_t cfg;
+    hal_can_stats_t stats;
+    uint32_t error_frames;       /* SocketCAN error frames received */
+    uint16_t pending_error_events;
+    int64_t last_rx_ns;          /* CLOCK_MONOTONIC time of the last frame taken by receive */
+};
+
+/* Opens the transport. On failure returns false and writes a one-line,
+ * actionable message into err (e.g. "this kernel has no CAN support"). */
+bool abs_can_transport_open(abs_can_transport_t *t, const abs_can_transport_config_t *cfg,
+                            char *err, size_t err_len);
+void abs_can_transport_close(abs_can_transport_t *t);
+
+hal_can_status_t abs_can_transport_send(abs_can_transport_t *t, const abs_can_frame_t *f);
+hal_can_status_t abs_can_transport_receive(abs_can_transport_t *t, abs_can_frame_t *f);
+int abs_can_transport_fd(abs_can_transport_t *t);
+
+/* Waits until a frame may be pending or the absolute CLOCK_MONOTONIC time
+ * deadline_ns passes; true if the descriptor became readable. */
+bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns);
+
+/* The LCM handle of an LCM transport (NULL for SocketCAN), so that the process
+ * can publish and receive its typed telemetry on the same instance. Its
+ * subscriptions are dispatched from abs_can_transport_receive. */
+struct _lcm_t *abs_can_transport_lcm(abs_can_transport_t *t);
+
+/* true if id is in the receive filter list. */
+bool abs_can_transport_accepts(const abs_can_transport_t *t, uint32_t id);
+
+/* "socketcan" / "lcm" -> kind. */
+bool abs_can_transport_kind_from_name(const char *name, abs_can_transport_kind_t *out);
+
+/* Opens an LCM instance on url and checks that it can hear itself (udpm needs
+ * a multicast route); NULL and a message in err when not. Used by the LCM
+ * transport and by processes that publish telemetry beside SocketCAN. */
+struct _lcm_t *abs_lcm_open_checked(const char *url, char *err, size_t err_len);
+
+/* CLOCK_MONOTONIC in nanoseconds. */
+int64_t abs_monotonic_ns(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HAL_LINUX_CAN_TRANSPORT_H */

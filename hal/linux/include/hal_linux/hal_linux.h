@@ -1,0 +1,55 @@
+/*
+ * The Linux shim of the HAL (hal/include/hal): what the BCU process links
+ * instead of the DSP shim.
+ *
+ *   time      CLOCK_MONOTONIC; the period loop sleeps with clock_nanosleep on
+ *             absolute deadlines (real time), or counts the plant's ticks (lockstep)
+ *   CAN       the run-time transport of can_transport.h, attached by the process
+ *   watchdog  a software supervisor: a period whose confirmation comes later
+ *             than 2 periods after the previous one counts as a miss; the
+ *             process supervisor (abs-hil) is the reset authority
+ *   fault     a log line on every change and a status field in the telemetry
+ */
+#ifndef HAL_LINUX_H
+#define HAL_LINUX_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdbool.h>
+#include "hal/hal.h"
+#include "hal_linux/can_transport.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Real-time hygiene: mlockall(MCL_CURRENT|MCL_FUTURE) and SCHED_FIFO at
+ * priority (1..99; 0 skips it). Returns true if both took effect; otherwise
+ * writes one warning line into warn (what failed and why). */
+bool hal_linux_rt_setup(int priority, char *warn, size_t warn_len);
+
+/* hal_can_* goes to this transport from now on (NULL detaches). */
+void hal_linux_can_attach(abs_can_transport_t *t);
+
+/* Time base. hal_time_start(period_us) anchors the grid at "now";
+ * hal_linux_time_anchor moves the grid origin to t0_ns (CLOCK_MONOTONIC). */
+void hal_linux_time_anchor(int64_t t0_ns);
+/* Absolute time of the start of period k (origin + k * period). */
+int64_t hal_linux_period_deadline_ns(uint32_t k);
+/* Sleeps until the deadline of period k (clock_nanosleep TIMER_ABSTIME,
+ * restarted on EINTR unless *stop becomes true); returns how late it woke, ns. */
+int64_t hal_linux_sleep_until_period(uint32_t k, const volatile int *stop);
+/* Marks one BCU period done (hal_time_periods counts these). */
+void hal_linux_time_tick(void);
+
+/* Software watchdog: misses counted since hal_watchdog_start. */
+uint32_t hal_linux_watchdog_misses(void);
+
+/* The process's log prefix for fault-output lines ("abs-bcu"). */
+void hal_linux_fault_set_log_name(const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HAL_LINUX_H */

@@ -1,0 +1,55 @@
+/*
+ * Harness-only frames of the HIL rig (docs/messages.md, "Harness-only frames").
+ * They never appear on the aircraft bus: the plant process sends HIL_TICK after
+ * a period's sensor frames, and the BCU process answers every BCU step with
+ * HIL_ACK. In lockstep the tick is the BCU's clock; in real time it is only a
+ * marker from which the plant measures sensor-to-command latency.
+ *
+ * Both carry the same E2E protection as every frame of docs/abs.dbc (byte 0
+ * CRC-8 SAE J1850 over ID low, ID high, bytes 1..dlc-1; byte 1 bits 3:0 alive
+ * counter), so a candump of a lockstep run decodes completely with the DBC.
+ * The BCU shim intercepts them: the firmware (abs_bcu_rx_frame) never sees them
+ * and the scorer does not count them in the bus load.
+ */
+#ifndef HAL_LINUX_HIL_FRAMES_H
+#define HAL_LINUX_HIL_FRAMES_H
+
+#include <stdint.h>
+#include <stdbool.h>
+#include "abs/messages.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ABS_ID_HIL_TICK  0x7F0u /* plant -> BCU, last frame of every plant period, DLC 4 (harness only) */
+#define ABS_ID_HIL_ACK   0x7F1u /* BCU -> plant, after every BCU step, DLC 8 (harness only) */
+
+#define ABS_DLC_HIL_TICK 4u
+#define ABS_DLC_HIL_ACK  8u
+
+#define ABS_HIL_ACK_READY 0x1u  /* flags: the BCU is up and waits for ticks (no step answered) */
+#define ABS_HIL_ACK_STALE 0x2u  /* flags: real time only; no new tick since the last step */
+
+typedef struct {
+    uint16_t seq;            /* plant period number mod 2^16 */
+} abs_hil_tick_t;
+
+typedef struct {
+    uint16_t seq;            /* sequence number of the tick this step answers */
+    uint16_t flags;          /* ABS_HIL_ACK_* (2 bits) */
+    uint16_t frames;         /* BCU frames sent by this step before the ack (0..255) */
+    uint16_t deadline_misses;/* BCU periods that started late, saturating at 65535 */
+} abs_hil_ack_t;
+
+void abs_encode_hil_tick(const abs_hil_tick_t *m, uint16_t counter, abs_can_frame_t *f);
+void abs_encode_hil_ack(const abs_hil_ack_t *m, uint16_t counter, abs_can_frame_t *f);
+/* ID, DLC, CRC and reserved-bit checks like the firmware's decoders. */
+abs_msg_status_t abs_decode_hil_tick(const abs_can_frame_t *f, abs_hil_tick_t *m, uint16_t *counter);
+abs_msg_status_t abs_decode_hil_ack(const abs_can_frame_t *f, abs_hil_ack_t *m, uint16_t *counter);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HAL_LINUX_HIL_FRAMES_H */

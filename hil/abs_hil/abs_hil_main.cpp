@@ -1,0 +1,340 @@
+// abs-hil: the HIL harness. Starts abs-bcu and abs-plant on one bus (SocketCAN
+// or LCM), in lockstep or real time, shows progress, collects the record,
+// prints the score table, writes DIR/record.json, DIR/trace.csv and the plots,
+// and stops both processes cleanly on success, on Ctrl-C and when either dies.
+//
+// For LCM over udpm both processes run inside a private network namespace
+// (CLONE_NEWNET as root, CLONE_NEWUSER|CLONE_NEWNET otherwise: what `unshare -n`
+// and `unshare -rn` do) with lo up, multicast on and 224.0.0.0/4 routed to lo,
+// so no traffic reaches a real interface and parallel runs cannot hear each other.
+#include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef ABS_BCU_PATH
+#define ABS_BCU_PATH "abs-bcu"
+#endif
+#ifndef ABS_PLANT_PATH
+#define ABS_PLANT_PATH "abs-plant"
+#endif
+#ifndef ABS_SOURCE_DIR
+#define ABS_SOURCE_DIR "."
+#endif
+#ifndef ABS_PYTHON
+#define ABS_PYTHON "python3"
+#endif
+
+namespace {
+
+const char* kProg = "abs-hil";
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: abs-hil run SCENARIO.toml --transport lcm|socketcan --mode lockstep|realtime\n"
+               "                   [--iface vcan0] --out DIR [--algorithm NAME] [--lcm-url URL]\n"
+               "                   [--timeout-ms N] [--trace-every N] [--lcm-log FILE] [--no-plots] [--no-netns] [--quiet]\n"
+               "  --lcm-log FILE: also run lcm-logger (inside the namespace) recording every channel to FILE\n"
+               "  lcm over udpm runs inside a private network namespace (no traffic leaves it);\n"
+               "  --no-netns uses the current namespace (needs a multicast route; never on a real network).\n");
+  return 2;
+}
+
+std::string describe(int status) {
+  char buf[96];
+  if (WIFEXITED(status)) std::snprintf(buf, sizeof buf, "exit status %d", WEXITSTATUS(status));
+  else if (WIFSIGNALED(status)) std::snprintf(buf, sizeof buf, "killed by signal %d (%s)", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  else std::snprintf(buf, sizeof buf, "status 0x%x", status);
+  return buf;
+}
+
+bool write_file(const char* path, const std::string& s) {
+  std::ofstream o(path);
+  if (!o) return false;
+  o << s;
+  return static_cast<bool>(o);
+}
+
+// Runs a helper command (ip) and waits; true on exit 0.
+bool run_cmd(const std::vector<std::string>& args, std::string* why) {
+  pid_t pid = fork();
+  if (pid < 0) { *why = std::string("fork: ") + std::strerror(errno); return false; }
+  if (pid == 0) {
+    std::vector<char*> av;
+    for (const auto& a : args) av.push_back(const_cast<char*>(a.c_str()));
+    av.push_back(nullptr);
+    execvp(av[0], av.data());
+    std::fprintf(stderr, "%s: cannot run %s: %s\n", kProg, av[0], std::strerror(errno));
+    _exit(127);
+  }
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
+  if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+    std::string cmd;
+    for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + a;
+    *why = "'" + cmd + "' failed (" + describe(st) + ")";
+    return false;
+  }
+  return true;
+}
+
+// Private network namespace with a loopback multicast route.
+bool enter_private_netns(std::string* why) {
+  const uid_t uid = geteuid();
+  const gid_t gid = getegid();
+  if (uid == 0) {
+    if (unshare(CLONE_NEWNET) != 0) { *why = std::string("unshare(CLONE_NEWNET): ") + std::strerror(errno); return false; }
+  } else {
+    if (unshare(CLONE_NEWUSER | CLONE_NEWNET) != 0) {
+      *why = std::string("unshare(CLONE_NEWUSER|CLONE_NEWNET): ") + std::strerror(errno) +
+             " (unprivileged user namespaces disabled? run as root)";
+      return false;
+    }
+    char map[64];
+    std::snprintf(map, sizeof map, "0 %u 1\n", static_cast<unsigned>(uid));
+    bool ok = write_file("/proc/self/setgroups", "deny\n") && write_file("/proc/self/uid_map", map);
+    std::snprintf(map, sizeof map, "0 %u 1\n", static_cast<unsigned>(gid));
+    ok = ok && write_file("/proc/self/gid_map", map);
+    if (!ok) { *why = "cannot write the user namespace id maps"; return false; }
+  }
+  return run_cmd({"ip", "link", "set", "lo", "up"}, why) && run_cmd({"ip", "link", "set", "lo", "multicast", "on"}, why) &&
+         run_cmd({"ip", "route", "add", "224.0.0.0/4", "dev", "lo"}, why);
+}
+
+struct Child {
+  const char* name;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;
+};
+
+pid_t spawn(Child& c, const std::vector<std::string>& args, pid_t pgid, const sigset_t& oldmask,
+            bool silence_stdout = false) {
+  const pid_t parent = getpid();
+  pid_t pid = fork();
+  if (pid < 0) {
+    std::fprintf(stderr, "%s: fork: %s\n", kProg, std::strerror(errno));
+    return -1;
+  }
+  if (pid == 0) {
+    setpgid(0, pgid);  // one process group for both: the harness signals it as a whole
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // the harness dying takes the children with it
+    if (getppid() != parent) _exit(1);
+    sigprocmask(SIG_SETMASK, &oldmask, nullptr);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    if (silence_stdout) {
+      FILE* devnull = std::fopen("/dev/null", "w");
+      if (devnull) dup2(fileno(devnull), STDOUT_FILENO);
+    }
+    std::vector<char*> av;
+    for (const auto& a : args) av.push_back(const_cast<char*>(a.c_str()));
+    av.push_back(nullptr);
+    execv(av[0], av.data());
+    std::fprintf(stderr, "%s: cannot start %s (%s): %s\n", kProg, c.name, av[0], std::strerror(errno));
+    _exit(127);
+  }
+  setpgid(pid, pgid == 0 ? pid : pgid);
+  c.pid = pid;
+  c.running = true;
+  return pid;
+}
+
+void reap(Child& c) {
+  if (!c.running) return;
+  int st = 0;
+  pid_t r = waitpid(c.pid, &st, WNOHANG);
+  if (r == c.pid) { c.running = false; c.status = st; }
+}
+
+// SIGTERM to the whole group, 2 s grace, then SIGKILL; every child reaped.
+void stop_group(pid_t pgid, const std::vector<Child*>& kids) {
+  if (pgid <= 0) return;
+  auto any_running = [&]() {
+    bool r = false;
+    for (Child* c : kids) { reap(*c); r = r || c->running; }
+    return r;
+  };
+  kill(-pgid, SIGTERM);
+  for (int i = 0; i < 40 && any_running(); ++i) {
+    struct timespec ts{0, 50000000L};
+    nanosleep(&ts, nullptr);
+  }
+  kill(-pgid, SIGKILL);  // also takes strays of the group
+  for (Child* c : kids) {
+    if (c->running) {
+      int st = 0;
+      while (waitpid(c->pid, &st, 0) < 0 && errno == EINTR) {}
+      c->running = false;
+      c->status = st;
+    }
+  }
+}
+
+bool file_exists(const std::string& p) {
+  struct stat sb;
+  return stat(p.c_str(), &sb) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") return usage();
+  if (std::string(argv[1]) != "run") { std::fprintf(stderr, "%s: unknown command '%s'\n", kProg, argv[1]); return usage(); }
+  std::string scenario, transport = "lcm", mode = "realtime", iface = "vcan0", out, algorithm;
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0", timeout_ms, trace_every, lcm_log;
+  bool plots = true, netns = true, quiet = false;
+  for (int i = 2; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str()); std::exit(2); }
+      return argv[++i];
+    };
+    if (a == "--transport") transport = value();
+    else if (a == "--mode") mode = value();
+    else if (a == "--iface") iface = value();
+    else if (a == "--out") out = value();
+    else if (a == "--algorithm") algorithm = value();
+    else if (a == "--lcm-url") lcm_url = value();
+    else if (a == "--timeout-ms") timeout_ms = value();
+    else if (a == "--trace-every") trace_every = value();
+    else if (a == "--lcm-log") lcm_log = value();
+    else if (a == "--no-plots") plots = false;
+    else if (a == "--no-netns") netns = false;
+    else if (a == "--quiet") quiet = true;
+    else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
+    else if (scenario.empty()) scenario = a;
+    else return usage();
+  }
+  if (scenario.empty() || out.empty()) return usage();
+  if (transport != "lcm" && transport != "socketcan") { std::fprintf(stderr, "%s: --transport lcm|socketcan\n", kProg); return 2; }
+  if (mode != "lockstep" && mode != "realtime") { std::fprintf(stderr, "%s: --mode lockstep|realtime\n", kProg); return 2; }
+  if (!file_exists(scenario)) { std::fprintf(stderr, "%s: no scenario file %s\n", kProg, scenario.c_str()); return 2; }
+  if (!run_cmd({"mkdir", "-p", out}, &algorithm) && !file_exists(out)) {
+    std::fprintf(stderr, "%s: cannot create %s\n", kProg, out.c_str());
+    return 2;
+  }
+
+  const bool udpm = transport == "lcm" && lcm_url.rfind("udpm://", 0) == 0;
+  if (udpm && netns) {
+    std::string why;
+    if (!enter_private_netns(&why)) {
+      std::fprintf(stderr, "%s: cannot set up the private network namespace for LCM udpm: %s\n", kProg, why.c_str());
+      return 3;
+    }
+  }
+
+  std::vector<std::string> common = {scenario, "--transport", transport, "--mode", mode};
+  if (transport == "socketcan") { common.push_back("--iface"); common.push_back(iface); }
+  else { common.push_back("--lcm-url"); common.push_back(lcm_url); }
+  if (!algorithm.empty()) { common.push_back("--algorithm"); common.push_back(algorithm); }
+
+  std::vector<std::string> bcu_args = {ABS_BCU_PATH};
+  bcu_args.insert(bcu_args.end(), common.begin(), common.end());
+  std::vector<std::string> plant_args = {ABS_PLANT_PATH};
+  plant_args.insert(plant_args.end(), common.begin(), common.end());
+  for (const char* o : {"--json", "record.json", "--trace", "trace.csv", "--summary", "summary.txt", "--timing", "timing.json"}) {
+    std::string s = o;
+    plant_args.push_back(s[0] == '-' ? s : out + "/" + s);
+  }
+  if (!timeout_ms.empty()) { plant_args.push_back("--timeout-ms"); plant_args.push_back(timeout_ms); }
+  if (!trace_every.empty()) { plant_args.push_back("--trace-every"); plant_args.push_back(trace_every); }
+  if (!quiet) plant_args.push_back("--progress");
+  std::remove((out + "/record.json").c_str());
+  std::remove((out + "/summary.txt").c_str());
+
+  sigset_t set, oldmask;
+  sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
+  sigprocmask(SIG_BLOCK, &set, &oldmask);
+
+  Child bcu{"abs-bcu"}, plant{"abs-plant"}, logger{"lcm-logger"};
+  pid_t pgid = 0;
+  if (!lcm_log.empty() && transport == "lcm") {
+    // logger first, so that it hears the run from its first frame
+    pgid = spawn(logger, {"/usr/bin/lcm-logger", "-f", "--lcm-url=" + lcm_url, lcm_log}, 0, oldmask, true);
+    if (pgid < 0) return 3;
+    struct timespec ts{0, 300000000L};
+    nanosleep(&ts, nullptr);
+  }
+  {
+    pid_t p = spawn(bcu, bcu_args, pgid, oldmask);
+    if (p < 0) { if (pgid > 0) kill(-pgid, SIGKILL); return 3; }
+    if (pgid == 0) pgid = p;
+  }
+  if (spawn(plant, plant_args, pgid, oldmask) < 0) { stop_group(pgid, {&bcu, &logger}); return 3; }
+  std::fprintf(stderr, "%s: %s over %s%s: abs-bcu pid %d, abs-plant pid %d (process group %d)\n", kProg,
+               mode.c_str(), transport.c_str(), udpm && netns ? " in a private network namespace" : "",
+               static_cast<int>(bcu.pid), static_cast<int>(plant.pid), static_cast<int>(pgid));
+
+  int rc = 0;
+  std::string error;
+  for (;;) {
+    reap(bcu);
+    reap(plant);
+    if (!plant.running) {
+      if (WIFEXITED(plant.status) && (WEXITSTATUS(plant.status) == 0 || WEXITSTATUS(plant.status) == 1)) {
+        rc = WEXITSTATUS(plant.status);
+      } else {
+        error = "abs-plant (pid " + std::to_string(plant.pid) + ") ended the run: " + describe(plant.status) +
+                (bcu.running ? "; stopping abs-bcu" : "");
+        rc = 3;
+      }
+      break;
+    }
+    if (!bcu.running) {
+      error = "abs-bcu (pid " + std::to_string(bcu.pid) + ") died during the run: " + describe(bcu.status) +
+              "; stopping abs-plant";
+      rc = 3;
+      break;
+    }
+    siginfo_t info;
+    struct timespec ts{0, 200000000L};
+    int sig = sigtimedwait(&set, &info, &ts);
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
+      error = std::string("interrupted (") + strsignal(sig) + "): stopping abs-bcu and abs-plant";
+      rc = 130;
+      break;
+    }
+  }
+  if (!error.empty()) std::fprintf(stderr, "\n%s: error: %s\n", kProg, error.c_str());
+  stop_group(pgid, {&bcu, &plant, &logger});
+  if (rc != 0 && rc != 1) {
+    std::fprintf(stderr, "%s: run failed; both processes stopped\n", kProg);
+    return rc;
+  }
+
+  std::ifstream sf(out + "/summary.txt");
+  std::stringstream ss;
+  ss << sf.rdbuf();
+  if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return 3; }
+  std::fputs(ss.str().c_str(), stdout);
+  std::fflush(stdout);
+
+  if (plots) {
+    const std::string script = std::string(ABS_SOURCE_DIR) + "/hil/tools/abs_plots.py";
+    if (!file_exists(script)) {
+      std::fprintf(stderr, "%s: %s not found: no plots (record and trace are written)\n", kProg, script.c_str());
+    } else {
+      std::string why;
+      sigprocmask(SIG_SETMASK, &oldmask, nullptr);
+      if (!run_cmd({ABS_PYTHON, script, "--trace", out + "/trace.csv", "--record", out + "/record.json", "--out", out}, &why))
+        std::fprintf(stderr, "%s: warning: plots failed: %s\n", kProg, why.c_str());
+    }
+  }
+  std::fprintf(stderr, "%s: report in %s (record.json, summary.txt, trace.csv, timing.json%s)\n", kProg, out.c_str(),
+               plots ? ", plots" : "");
+  return rc;
+}

@@ -1,0 +1,98 @@
+// Shared by abs-bcu and abs-plant: bus options, signal handling, opening the
+// transport with a clear message.
+#pragma once
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "hal_linux/can_transport.h"
+#include "hal_linux/hil_frames.h"
+}
+
+namespace abs_proc {
+
+inline volatile int g_stop = 0;
+inline volatile int g_stop_signal = 0;
+
+inline void on_signal(int sig) {
+  g_stop = 1;
+  g_stop_signal = sig;
+}
+
+// SIGINT/SIGTERM set g_stop; no SA_RESTART so blocking waits return early.
+inline void install_signals() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+struct BusOptions {
+  std::string transport = "lcm";
+  std::string iface = "vcan0";
+  std::string lcm_url = ABS_LCM_DEFAULT_URL;
+  std::string channel = ABS_LCM_DEFAULT_CHANNEL;
+  std::string mode = "lockstep";
+  bool lockstep() const { return mode == "lockstep"; }
+};
+
+// Consumes one bus option at argv[i]; true if it was one.
+inline bool parse_bus_option(const char* prog, int argc, char** argv, int& i, BusOptions& o) {
+  std::string a = argv[i];
+  auto value = [&]() -> std::string {
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s: %s needs a value\n", prog, a.c_str());
+      std::exit(2);
+    }
+    return argv[++i];
+  };
+  if (a == "--transport") o.transport = value();
+  else if (a == "--iface") o.iface = value();
+  else if (a == "--lcm-url") o.lcm_url = value();
+  else if (a == "--channel") o.channel = value();
+  else if (a == "--mode") o.mode = value();
+  else return false;
+  return true;
+}
+
+inline bool check_bus_options(const char* prog, const BusOptions& o) {
+  abs_can_transport_kind_t k;
+  if (!abs_can_transport_kind_from_name(o.transport.c_str(), &k)) {
+    std::fprintf(stderr, "%s: --transport must be lcm or socketcan, got '%s'\n", prog, o.transport.c_str());
+    return false;
+  }
+  if (o.mode != "lockstep" && o.mode != "realtime") {
+    std::fprintf(stderr, "%s: --mode must be lockstep or realtime, got '%s'\n", prog, o.mode.c_str());
+    return false;
+  }
+  return true;
+}
+
+// Opens the transport in place (t must not move afterwards). Exits with a
+// clear message on failure.
+inline void open_transport(const char* prog, const BusOptions& o, const std::vector<uint32_t>& rx_ids,
+                           abs_can_transport_t* t) {
+  abs_can_transport_config_t cfg;
+  std::memset(&cfg, 0, sizeof cfg);
+  abs_can_transport_kind_from_name(o.transport.c_str(), &cfg.kind);
+  cfg.iface = o.iface.c_str();
+  cfg.lcm_url = o.lcm_url.c_str();
+  cfg.lcm_channel = o.channel.c_str();
+  for (uint32_t id : rx_ids) cfg.rx_ids[cfg.n_rx_ids++] = id;
+  char err[512];
+  if (!abs_can_transport_open(t, &cfg, err, sizeof err)) {
+    std::fprintf(stderr, "%s: %s\n", prog, err);
+    std::exit(3);
+  }
+}
+
+}  // namespace abs_proc

@@ -1,0 +1,83 @@
+// Fault injection of the scenario's [[fault]] entries (docs/scenarios.md,
+// docs/safety.md). One object per run; the same object serves the in-process
+// loop and the HIL processes:
+//
+//   per period, plant side:   begin_period(t)
+//                             sensors(readings)          before PlantNodes::sensor_frames
+//                             frames = to_bcu(frames)    between PlantNodes and the BCU
+//                             plant(plant)               actuator and runway faults
+//   BCU side:                 if (restart_bcu()) abs_bcu_init(...)
+//                             frames = to_plant(frames)  between the BCU and PlantNodes
+//
+// Everything is deterministic (seeded); frames held back by frame_delay and
+// frame_reorder come out of a later to_bcu()/to_plant() call.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "abs_plant/plant.hpp"
+#include "abs_plant/scenario.hpp"
+
+extern "C" {
+#include "abs/messages.h"
+}
+
+namespace abs_hil {
+
+class FaultInjector {
+ public:
+  FaultInjector(const std::vector<abs_plant::FaultConfig>& faults, double dt_s, std::uint64_t seed = 1);
+
+  // Marks which faults are active at time t (s since brake application).
+  void begin_period(double t_s);
+
+  // Sensor faults on what the plant's sensors read.
+  void sensors(abs_plant::SensorReadings& r);
+
+  // Bus faults on one period's frames in each direction.
+  std::vector<abs_can_frame_t> to_bcu(const std::vector<abs_can_frame_t>& frames);
+  std::vector<abs_can_frame_t> to_plant(const std::vector<abs_can_frame_t>& frames);
+
+  // Actuator and runway faults, set and cleared on the plant as faults start and end.
+  void plant(abs_plant::Plant& p);
+
+  // True in the one period a bcu_restart fault fires.
+  bool restart_bcu();
+
+  bool any() const { return !faults_.empty(); }
+  bool active(std::size_t i) const { return active_[i]; }
+  // Start time of the earliest fault (infinity if none).
+  double first_start_s() const;
+
+  struct Counts {
+    std::uint64_t readings_changed = 0, frames_dropped = 0, frames_delayed = 0, frames_duplicated = 0,
+                  frames_reordered = 0, frames_corrupted = 0, restarts = 0;
+  };
+  const Counts& counts() const { return counts_; }
+
+ private:
+  struct Held {
+    std::uint64_t release_period;
+    bool after;  // released after the period's fresh frames (reordering)
+    abs_can_frame_t frame;
+  };
+  std::vector<abs_can_frame_t> bus(const std::vector<abs_can_frame_t>& in, bool to_bcu, std::deque<Held>& q);
+  bool matches(const abs_plant::FaultConfig& f, const abs_can_frame_t& fr, bool to_bcu) const;
+  double uniform01();
+  double gaussian();
+
+  std::vector<abs_plant::FaultConfig> faults_;
+  std::vector<bool> active_, was_active_, fired_;
+  std::vector<std::array<double, abs_plant::kMaxWheels>> frozen_;  // sensor_stuck without value: values at onset
+  double dt_;
+  std::uint64_t period_ = 0;
+  std::uint64_t rng_;
+  std::deque<Held> q_bcu_, q_plant_;
+  bool restart_due_ = false;
+  Counts counts_;
+};
+
+}  // namespace abs_hil

@@ -1,0 +1,539 @@
+// abs-plant: the plant (abs_plant::Plant) on its own loop, playing the RDU, EMAC
+// and cockpit nodes with hil's PlantNodes (the frames abs-sim puts on its
+// in-process bus), over SocketCAN or LCM.
+//
+// Per period, in the order run_in_process uses:
+//   state -> stop check -> measure -> sensor frames out (RDU_SENSOR_A last, then
+//   HIL_TICK) -> BCU frames in (until HIL_ACK answers this period) -> EMAC-held
+//   commands -> Scorer::sample -> trace row -> Plant::step
+//   lockstep   waits for the ack; a timeout re-sends the period once, then fails
+//   real time  sends on absolute deadlines, waits for the ack until a guard
+//              before the next deadline; a later answer counts as a miss and its
+//              commands apply from the next period (the EMAC holds the last one)
+// Writes the JSON record (abs_hil::to_json), the summary, a trace CSV with
+// run_in_process's columns (BCU-internal columns from the BCU's LCM telemetry,
+// empty without it) and, in real time, timing.json.
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm.h>
+
+#include "../bcu/process_common.hpp"
+#include "abs_hil/closed_loop.hpp"
+
+extern "C" {
+#include "abs_lcm_bcu_telemetry_t.h"
+#include "abs_lcm_plant_state_t.h"
+#include "hal_linux/hal_linux.h"
+}
+
+namespace {
+
+const char* kProg = "abs-plant";
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: abs-plant SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
+               "                 [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
+               "                 [--json FILE] [--trace FILE.csv] [--trace-every N] [--summary FILE]\n"
+               "                 [--timing FILE] [--substeps N] [--timeout-ms N] [--ready-timeout-ms N]\n"
+               "                 [--telemetry-url URL] [--no-state] [--rt-priority N] [--guard-us N] [--progress]\n");
+  return 2;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  double idx = p * static_cast<double>(v.size() - 1);
+  size_t lo = static_cast<size_t>(std::floor(idx));
+  size_t hi = std::min(lo + 1, v.size() - 1);
+  double f = idx - static_cast<double>(lo);
+  return v[lo] * (1.0 - f) + v[hi] * f;
+}
+
+struct TraceRow {
+  uint64_t k;
+  abs_plant::PlantState st;
+  double held[4];
+};
+
+struct Telemetry {
+  bool valid = false;
+  int32_t seq = -1;
+  abs_lcm_bcu_telemetry_t m;
+};
+
+constexpr size_t kTelRing = 4096;
+constexpr size_t kSeqRing = 4096;
+
+struct PlantProcess {
+  abs_plant::Scenario sc;
+  std::string alg;
+  abs_proc::BusOptions bus;
+  abs_can_transport_t* can = nullptr;
+  lcm_t* lcm_pub = nullptr;  // state + telemetry
+  abs_hil::PlantNodes* nodes = nullptr;
+
+  // this period's accumulators
+  unsigned bits = 0, cmd_frames = 0, frames_rx = 0;
+  bool answered = false;
+  int expected_frames = 0;
+  uint16_t cur_seq = 0;
+
+  // timing (real time)
+  std::vector<int64_t> send_ns = std::vector<int64_t>(kSeqRing, 0);
+  std::vector<uint8_t> seq_answered = std::vector<uint8_t>(kSeqRing, 0);
+  std::vector<double> latency_us;
+  std::vector<double> wake_late_us;
+  uint32_t bcu_misses = 0;
+  bool ready_seen = false;
+  uint64_t acks_stale = 0, acks_current = 0, acks_other = 0;
+
+  std::vector<Telemetry> tel = std::vector<Telemetry>(kTelRing);
+  bool telemetry_seen = false;
+
+  void on_frame(const abs_can_frame_t& f) {
+    if (f.id == ABS_ID_HIL_ACK) {
+      abs_hil_ack_t a;
+      uint16_t ctr;
+      if (abs_decode_hil_ack(&f, &a, &ctr) != ABS_MSG_OK) return;
+      if (a.flags & ABS_HIL_ACK_READY) { ready_seen = true; return; }
+      bcu_misses = a.deadline_misses;
+      if (a.flags & ABS_HIL_ACK_STALE) ++acks_stale;
+      else if (a.seq == cur_seq) ++acks_current;
+      else ++acks_other;
+      const size_t slot = a.seq % kSeqRing;
+      if (!(a.flags & ABS_HIL_ACK_STALE) && !seq_answered[slot] && send_ns[slot] != 0) {
+        seq_answered[slot] = 1;
+        latency_us.push_back(static_cast<double>(abs_monotonic_ns() - send_ns[slot]) / 1000.0);
+      }
+      if (a.seq == cur_seq && !(a.flags & ABS_HIL_ACK_STALE) && !answered) {
+        answered = true;
+        expected_frames = a.frames;
+      }
+      return;
+    }
+    // BCU frames: counted on the bus like run_in_process counts them
+    bits += abs_hil::frame_bits(f);
+    if (f.id == ABS_ID_BCU_CMD_A || f.id == ABS_ID_BCU_CMD_B) ++cmd_frames;
+    ++frames_rx;
+    nodes->receive(f);
+  }
+
+  void drain() {
+    abs_can_frame_t f;
+    while (abs_can_transport_receive(can, &f) == HAL_CAN_OK) on_frame(f);
+  }
+
+  // Receives until this period is answered (and its frames are in) or the
+  // absolute deadline passes.
+  bool wait_answer(int64_t deadline_ns) {
+    for (;;) {
+      drain();
+      if (answered && static_cast<int>(frames_rx) >= expected_frames) return true;
+      if (abs_proc::g_stop || abs_monotonic_ns() >= deadline_ns) return answered && static_cast<int>(frames_rx) >= expected_frames;
+      abs_can_transport_wait(can, deadline_ns);
+    }
+  }
+
+  void send(const abs_can_frame_t& f) {
+    hal_can_status_t st = abs_can_transport_send(can, &f);
+    if (st != HAL_CAN_OK) {
+      std::fprintf(stderr, "%s: transport send failed (%d)\n", kProg, static_cast<int>(st));
+    }
+  }
+};
+
+PlantProcess* g_pp = nullptr;
+
+void on_telemetry(const lcm_recv_buf_t*, const char*, const abs_lcm_bcu_telemetry_t* m, void*) {
+  if (!g_pp || m->seq < 0) return;
+  g_pp->telemetry_seen = true;
+  Telemetry& t = g_pp->tel[static_cast<size_t>(m->seq) % kTelRing];
+  if (t.valid && t.seq == m->seq) return;  // keep the step that answered the tick first
+  t.valid = true;
+  t.seq = m->seq;
+  t.m = *m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  abs_proc::BusOptions bus;
+  std::string scenario, algorithm, json, trace, summary_file, timing_file, telemetry_url;
+  std::string state_channel = "ABS_PLANT", bcu_channel = "ABS_BCU";
+  int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 80;
+  long guard_us = -1;
+  bool progress = false, publish_state = true;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str()); std::exit(2); }
+      return argv[++i];
+    };
+    if (abs_proc::parse_bus_option(kProg, argc, argv, i, bus)) continue;
+    if (a == "--algorithm") algorithm = value();
+    else if (a == "--json") json = value();
+    else if (a == "--trace") trace = value();
+    else if (a == "--trace-every") trace_every = std::atoi(value().c_str());
+    else if (a == "--summary") summary_file = value();
+    else if (a == "--timing") timing_file = value();
+    else if (a == "--substeps") substeps = std::atoi(value().c_str());
+    else if (a == "--timeout-ms") timeout_ms = std::atoi(value().c_str());
+    else if (a == "--ready-timeout-ms") ready_timeout_ms = std::atoi(value().c_str());
+    else if (a == "--telemetry-url") telemetry_url = value();
+    else if (a == "--state-channel") state_channel = value();
+    else if (a == "--bcu-channel") bcu_channel = value();
+    else if (a == "--no-state") publish_state = false;
+    else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
+    else if (a == "--guard-us") guard_us = std::atol(value().c_str());
+    else if (a == "--progress") progress = true;
+    else if (a == "-h" || a == "--help") { usage(); return 0; }
+    else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
+    else if (scenario.empty()) scenario = a;
+    else return usage();
+  }
+  if (scenario.empty()) return usage();
+  if (!abs_proc::check_bus_options(kProg, bus)) return 2;
+  if (trace_every < 1 || substeps < 0 || timeout_ms < 1) { std::fprintf(stderr, "%s: bad numeric option\n", kProg); return 2; }
+  abs_proc::install_signals();
+
+  static PlantProcess pp;
+  g_pp = &pp;
+  pp.bus = bus;
+  try {
+    pp.sc = abs_plant::load_scenario(scenario);
+    if (substeps > 0) pp.sc.simulation.substeps = substeps;
+    pp.alg = algorithm.empty() ? pp.sc.controller.algorithm : algorithm;
+    (void)abs_hil::bcu_params_from_scenario(pp.sc, pp.alg);  // same validation as abs-sim
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", kProg, e.what());
+    return 2;
+  }
+  const abs_plant::Scenario& sc = pp.sc;
+  const double dt = sc.simulation.bcu_period_s;
+  const int64_t T = std::llround(dt * 1e9);
+  const int n = sc.aircraft.n_wheels;
+  const float g2 = float(sc.aircraft.cb * sc.aircraft.l0 / (2.0 * M_PI));
+  if (guard_us < 0) guard_us = static_cast<long>(T / 4000);
+
+  std::ofstream tf;
+  if (!trace.empty()) {
+    tf.open(trace);
+    if (!tf) { std::fprintf(stderr, "%s: cannot write %s\n", kProg, trace.c_str()); return 2; }
+  }
+
+  if (!bus.lockstep()) {
+    char warn[512];
+    if (!hal_linux_rt_setup(rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
+  }
+  static abs_can_transport_t can;
+  abs_proc::open_transport(kProg, bus,
+                           {ABS_ID_BCU_CMD_A, ABS_ID_BCU_CMD_B, ABS_ID_BCU_STATUS, ABS_ID_HIL_ACK}, &can);
+  pp.can = &can;
+  if (!telemetry_url.empty()) {
+    char err[512];
+    pp.lcm_pub = abs_lcm_open_checked(telemetry_url.c_str(), err, sizeof err);
+    if (!pp.lcm_pub) { std::fprintf(stderr, "%s: telemetry: %s\n", kProg, err); return 3; }
+  } else {
+    pp.lcm_pub = abs_can_transport_lcm(&can);
+  }
+  if (pp.lcm_pub) {
+    abs_lcm_bcu_telemetry_t_subscription_t* s =
+        abs_lcm_bcu_telemetry_t_subscribe(pp.lcm_pub, bcu_channel.c_str(), on_telemetry, nullptr);
+    if (s) abs_lcm_bcu_telemetry_t_subscription_set_queue_capacity(s, 1000);
+  }
+  const bool separate_lcm = pp.lcm_pub && pp.lcm_pub != abs_can_transport_lcm(&can);
+  auto pump_separate = [&]() {
+    if (!separate_lcm) return;
+    while (lcm_handle_timeout(pp.lcm_pub, 0) > 0) {}
+  };
+
+  abs_plant::Plant plant(sc);
+  abs_hil::PlantNodes nodes(n);
+  pp.nodes = &nodes;
+  abs_hil::Scorer scorer(sc, pp.alg, sc.controller.lambda_d, sc.controller.lambda_p);
+
+  // --- wait for the BCU ---
+  {
+    const int64_t until = abs_monotonic_ns() + static_cast<int64_t>(ready_timeout_ms) * 1000000LL;
+    while (!pp.ready_seen && !abs_proc::g_stop && abs_monotonic_ns() < until) {
+      abs_can_transport_wait(&can, std::min<int64_t>(until, abs_monotonic_ns() + 50000000LL));
+      pp.drain();
+    }
+    if (abs_proc::g_stop) { std::fprintf(stderr, "%s: interrupted while waiting for the BCU\n", kProg); return 130; }
+    if (!pp.ready_seen) {
+      std::fprintf(stderr,
+                   "%s: no BCU answered within %.1f s on %s (channel/interface %s): is abs-bcu running with the "
+                   "same --transport, --channel/--iface and --lcm-url?\n",
+                   kProg, ready_timeout_ms / 1000.0, bus.transport.c_str(),
+                   bus.transport == "lcm" ? bus.channel.c_str() : bus.iface.c_str());
+      return 4;
+    }
+  }
+  std::fprintf(stderr, "%s: %s on %s, %s over %s, BCU ready\n", kProg, pp.alg.c_str(), sc.name.c_str(),
+               bus.mode.c_str(), bus.transport.c_str());
+
+  // --- trace (rows wait for the BCU's telemetry of their period) ---
+  if (tf.is_open()) {
+    tf << "t,V,s,ax";
+    for (int w = 0; w < n; ++w)
+      for (const char* c : {"w", "slip", "mu", "P", "cmd", "lambda_ref", "x2d", "u", "trig", "d1_hat", "d2_hat",
+                            "d1_true", "d2_true", "mode"})
+        tf << ',' << c << w;
+    tf << '\n';
+  }
+  std::deque<TraceRow> pending;
+  auto write_row = [&](const TraceRow& row) {
+    const Telemetry& t = pp.tel[static_cast<size_t>(row.k & 0xFFFFu) % kTelRing];
+    const bool have = t.valid && t.seq == static_cast<int32_t>(row.k & 0xFFFFu);
+    char buf[256];
+    const auto& st = row.st;
+    std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.4f,%.4f", st.t, st.V, st.s, st.ax);
+    tf << buf;
+    for (int w = 0; w < n; ++w) {
+      const auto& ws = st.wheel[w];
+      if (have) {
+        const auto& m = t.m;
+        double d1 = m.g1[w] > 0 ? ws.lambda_dot - (m.f1[w] + m.g1[w] * ws.P) : 0.0;
+        double d2 = ws.P_dot - g2 * row.held[w];
+        std::snprintf(buf, sizeof buf, ",%.4f,%.5f,%.5f,%.1f,%.3f,%.5f,%.1f,%.3f,%d,%.4f,%.1f,%.4f,%.1f,%d",
+                      ws.w, ws.slip, ws.mu, ws.P, row.held[w], m.lambda_ref[w], m.x2d_pa[w], m.u_radps[w],
+                      m.triggered[w] ? 1 : 0, m.d1_hat[w], m.d2_hat[w], d1, d2, int(m.mode[w]));
+      } else {
+        std::snprintf(buf, sizeof buf, ",%.4f,%.5f,%.5f,%.1f,%.3f,,,,,,,,,", ws.w, ws.slip, ws.mu, ws.P,
+                      row.held[w]);
+      }
+      tf << buf;
+    }
+    tf << '\n';
+  };
+  auto flush_rows = [&](uint64_t k_now, bool all) {
+    while (!pending.empty()) {
+      const TraceRow& row = pending.front();
+      const Telemetry& t = pp.tel[static_cast<size_t>(row.k & 0xFFFFu) % kTelRing];
+      const bool have = t.valid && t.seq == static_cast<int32_t>(row.k & 0xFFFFu);
+      if (!have && !all && k_now - row.k < 200) break;
+      write_row(row);
+      pending.pop_front();
+    }
+  };
+
+  // --- the loop ---
+  const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));
+  const bool lockstep = bus.lockstep();
+  bool stopped = false;
+  abs_plant::PlantState prev = plant.state();
+  int last_progress = -1;
+  uint16_t tick_counter = 0;
+  uint64_t plant_misses = 0, late_answers = 0;
+  int64_t t0 = abs_monotonic_ns() + 5000000LL;
+  std::vector<abs_can_frame_t> out;
+  std::string failure;
+  uint64_t k = 0;
+  const int64_t wall_start = abs_monotonic_ns();
+  for (; k < max_periods; ++k) {
+    const abs_plant::PlantState st = plant.state();
+    if (st.V < sc.aircraft.stop_speed) { stopped = true; break; }
+    abs_plant::SensorReadings r = plant.measure();
+    std::vector<abs_can_frame_t> frames = nodes.sensor_frames(r, true);
+    pp.bits = 0; pp.cmd_frames = 0; pp.frames_rx = 0; pp.answered = false; pp.expected_frames = 0;
+    pp.cur_seq = static_cast<uint16_t>(k & 0xFFFFu);
+    out.clear();
+    for (const abs_can_frame_t& f : frames) {
+      pp.bits += abs_hil::frame_bits(f);
+      if (f.id != ABS_ID_RDU_SENSOR_A) out.push_back(f);
+    }
+    for (const abs_can_frame_t& f : frames)
+      if (f.id == ABS_ID_RDU_SENSOR_A) out.push_back(f);
+    abs_hil_tick_t tick{pp.cur_seq};
+    abs_can_frame_t tf_tick;
+    abs_encode_hil_tick(&tick, tick_counter, &tf_tick);
+    tick_counter = static_cast<uint16_t>((tick_counter + 1u) & 0xFu);
+    out.push_back(tf_tick);
+
+    if (!lockstep) {
+      const int64_t due = t0 + static_cast<int64_t>(k) * T;
+      struct timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !abs_proc::g_stop) {}
+      const int64_t late = abs_monotonic_ns() - due;
+      pp.wake_late_us.push_back(static_cast<double>(late) / 1000.0);
+      if (late > T / 2) ++plant_misses;
+    }
+    if (abs_proc::g_stop) { failure = "interrupted"; break; }
+    const size_t slot = pp.cur_seq % kSeqRing;
+    pp.seq_answered[slot] = 0;
+    pp.send_ns[slot] = abs_monotonic_ns();
+    for (const abs_can_frame_t& f : out) pp.send(f);
+
+    if (lockstep) {
+      if (!pp.wait_answer(abs_monotonic_ns() + timeout_ms * 1000000LL)) {
+        if (abs_proc::g_stop) { failure = "interrupted"; break; }
+        std::fprintf(stderr, "%s: no answer to period %" PRIu64 " within %d ms: re-sending once\n", kProg, k,
+                     timeout_ms);
+        for (const abs_can_frame_t& f : out) pp.send(f);
+        if (!pp.wait_answer(abs_monotonic_ns() + timeout_ms * 1000000LL)) {
+          char buf[512];
+          if (pp.answered)
+            std::snprintf(buf, sizeof buf,
+                          "period %" PRIu64 " (t = %.3f s) was answered but %u of %d BCU frames arrived "
+                          "after a re-send: frames lost on the bus",
+                          k, st.t, pp.frames_rx, pp.expected_frames);
+          else
+            std::snprintf(buf, sizeof buf,
+                          "the BCU did not answer period %" PRIu64 " (t = %.3f s) within 2 x %d ms "
+                          "(sent, timed out, re-sent once, timed out): is abs-bcu still running?",
+                          k, st.t, timeout_ms);
+          failure = abs_proc::g_stop ? "interrupted" : buf;
+          break;
+        }
+      }
+    } else {
+      const int64_t guard_end = t0 + static_cast<int64_t>(k + 1) * T - guard_us * 1000LL;
+      if (!pp.wait_answer(guard_end)) ++late_answers;
+      if (abs_proc::g_stop) { failure = "interrupted"; break; }
+    }
+    pump_separate();
+
+    double held[4] = {0, 0, 0, 0};
+    for (int w = 0; w < n; ++w) {
+      held[w] = nodes.held_command(w);
+      plant.set_motor_command(w, held[w]);
+    }
+    scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, pp.bits, pp.cmd_frames);
+
+    if (tf.is_open() && (k % static_cast<uint64_t>(trace_every) == 0)) {
+      TraceRow row{k, st, {held[0], held[1], held[2], held[3]}};
+      pending.push_back(row);
+    }
+    if (tf.is_open()) flush_rows(k, false);
+    if (publish_state && pp.lcm_pub) {
+      abs_lcm_plant_state_t m;
+      std::memset(&m, 0, sizeof m);
+      m.utime = pp.send_ns[slot] / 1000;
+      m.period = static_cast<int32_t>(k);
+      m.t = st.t; m.V = st.V; m.s = st.s; m.ax = st.ax;
+      m.segment = static_cast<int8_t>(st.segment);
+      m.n_wheels = static_cast<int8_t>(n);
+      const uint16_t modes = nodes.status_seen() ? nodes.status().wheel_modes : 0u;
+      for (int w = 0; w < n; ++w) {
+        const auto& ws = st.wheel[w];
+        m.w[w] = ws.w; m.slip[w] = ws.slip; m.mu[w] = ws.mu; m.P[w] = ws.P;
+        m.w_cmd[w] = held[w]; m.w_act[w] = ws.w_act; m.N_m[w] = ws.N_m;
+        m.bcu_modes[w] = static_cast<int8_t>((modes >> (2 * w)) & 3u);
+      }
+      abs_lcm_plant_state_t_publish(pp.lcm_pub, state_channel.c_str(), &m);
+    }
+    if (progress) {
+      int pct = int(100.0 * (1.0 - st.V / sc.v0));
+      if (pct / 10 != last_progress) {
+        last_progress = pct / 10;
+        std::fprintf(stderr, "\r  t=%6.2f s  V=%5.1f m/s  s=%7.1f m", st.t, st.V, st.s);
+      }
+    }
+    prev = st;
+    plant.step(dt);
+  }
+  const double wall_s = static_cast<double>(abs_monotonic_ns() - wall_start) / 1e9;
+  if (progress) std::fprintf(stderr, "\n");
+  if (!failure.empty()) {
+    std::fprintf(stderr, "%s: run failed: %s\n", kProg, failure.c_str());
+    abs_can_transport_close(&can);
+    return failure == "interrupted" ? 130 : 5;
+  }
+  abs_plant::PlantState end = plant.state();
+  if (stopped && prev.V > end.V) {
+    double f = (prev.V - sc.aircraft.stop_speed) / (prev.V - end.V);
+    end.s = prev.s + f * (end.s - prev.s);
+    end.t = prev.t + f * (end.t - prev.t);
+  }
+  abs_hil::RunRecord rec = scorer.finish(end, stopped);
+  rec.transport = bus.transport;
+  rec.mode = bus.mode;
+  const double lat50 = percentile(pp.latency_us, 0.50), lat99 = percentile(pp.latency_us, 0.99);
+  const double latmax = pp.latency_us.empty() ? -1.0 : *std::max_element(pp.latency_us.begin(), pp.latency_us.end());
+  const uint64_t misses = plant_misses + late_answers + pp.bcu_misses;
+  if (!lockstep) {
+    rec.deadline_misses = static_cast<int64_t>(misses);
+    rec.latency_p50_us = lat50;
+    rec.latency_p99_us = lat99;
+    rec.latency_max_us = latmax;
+  }
+
+  // remaining telemetry for the trace
+  if (tf.is_open()) {
+    const int64_t until = abs_monotonic_ns() + 300000000LL;
+    while (!pending.empty() && pp.telemetry_seen && abs_monotonic_ns() < until) {
+      abs_can_transport_wait(&can, abs_monotonic_ns() + 20000000LL);
+      pp.drain();
+      pump_separate();
+      flush_rows(k, false);
+      const TraceRow& row = pending.front();
+      const Telemetry& t = pp.tel[static_cast<size_t>(row.k & 0xFFFFu) % kTelRing];
+      if (!(t.valid && t.seq == static_cast<int32_t>(row.k & 0xFFFFu)) && abs_monotonic_ns() > until - 200000000LL)
+        break;  // 100 ms without this row's telemetry: give up, leave its BCU columns empty
+    }
+    flush_rows(k, true);
+    tf.close();
+  }
+
+  const std::string text = abs_hil::summary(rec);
+  auto write_file = [&](const std::string& path, const std::string& body) {
+    if (path.empty()) return true;
+    std::ofstream o(path);
+    if (!o) { std::fprintf(stderr, "%s: cannot write %s\n", kProg, path.c_str()); return false; }
+    o << body;
+    return true;
+  };
+  bool ok = write_file(json, abs_hil::to_json(rec)) && write_file(summary_file, text);
+  {
+    char buf[2048];
+    const double sim_s = static_cast<double>(rec.periods) * dt;
+    std::snprintf(buf, sizeof buf,
+                  "{\n  \"mode\": \"%s\",\n  \"transport\": \"%s\",\n  \"period_us\": %.1f,\n  \"periods\": %" PRIu64
+                  ",\n  \"simulated_s\": %.4f,\n  \"wall_s\": %.4f,\n  \"speed_x_realtime\": %.3f",
+                  bus.mode.c_str(), bus.transport.c_str(), T / 1000.0, rec.periods, sim_s, wall_s,
+                  wall_s > 0 ? sim_s / wall_s : 0.0);
+    std::string body = buf;
+    if (!lockstep) {
+      std::snprintf(buf, sizeof buf,
+                    ",\n  \"latency_p50_us\": %.2f,\n  \"latency_p99_us\": %.2f,\n  \"latency_max_us\": %.2f,"
+                    "\n  \"latency_samples\": %zu,\n  \"wake_late_p50_us\": %.2f,\n  \"wake_late_p99_us\": %.2f,"
+                    "\n  \"wake_late_max_us\": %.2f,\n  \"plant_late_wakeups\": %" PRIu64
+                    ",\n  \"late_answers\": %" PRIu64 ",\n  \"bcu_deadline_misses\": %u,\n  \"deadline_misses\": %" PRIu64
+                    ",\n  \"miss_fraction\": %.6f,\n  \"guard_us\": %ld,\n  \"acks_in_period\": %llu,"
+                    "\n  \"acks_after_guard\": %llu,\n  \"acks_stale\": %llu",
+                    lat50, lat99, latmax, pp.latency_us.size(), percentile(pp.wake_late_us, 0.5),
+                    percentile(pp.wake_late_us, 0.99),
+                    pp.wake_late_us.empty() ? -1.0 : *std::max_element(pp.wake_late_us.begin(), pp.wake_late_us.end()),
+                    plant_misses, late_answers, pp.bcu_misses, misses,
+                    rec.periods ? static_cast<double>(misses) / static_cast<double>(rec.periods) : 0.0, guard_us,
+                    (unsigned long long)pp.acks_current, (unsigned long long)pp.acks_other,
+                    (unsigned long long)pp.acks_stale);
+      body += buf;
+    }
+    body += "\n}\n";
+    ok = write_file(timing_file, body) && ok;
+    if (!lockstep)
+      std::fprintf(stderr,
+                   "%s: latency p50 %.1f us, p99 %.1f us, max %.1f us; wake-up lateness p99 %.1f us; "
+                   "deadline misses %" PRIu64 " (%.3f %%: plant %" PRIu64 ", late answers %" PRIu64 ", BCU %u)\n",
+                   kProg, lat50, lat99, latmax, percentile(pp.wake_late_us, 0.99), misses,
+                   rec.periods ? 100.0 * double(misses) / double(rec.periods) : 0.0, plant_misses, late_answers,
+                   pp.bcu_misses);
+    else
+      std::fprintf(stderr, "%s: %.2f s simulated in %.2f s wall (%.1f x real time)\n", kProg, sim_s, wall_s,
+                   wall_s > 0 ? sim_s / wall_s : 0.0);
+  }
+  if (separate_lcm) lcm_destroy(pp.lcm_pub);
+  abs_can_transport_close(&can);
+  if (!ok) return 2;
+  return rec.stopped ? 0 : 1;
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The main job (README command one): on a fresh Debian 12 machine, as root (or a
+# user with sudo and unprivileged user namespaces), install what is missing,
+# build the release preset and run NSMCR on the dry runway in real time over LCM
+# (abs-bcu and abs-plant as two processes, in a private network namespace),
+# printing the score table and writing the report to out/main/.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+
+cmake/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release
+
+out="$here/out/main"
+mkdir -p "$out"
+echo "run_main: real-time HIL run, NSMCR, hil/scenarios/dry.toml, LCM udpm (private namespace)"
+rc=0
+build/release/hil/abs_hil/abs-hil run hil/scenarios/dry.toml --algorithm nsmcr \
+  --transport lcm --mode realtime --out "$out" || rc=$?
+if [ "$rc" -eq 0 ]; then
+  echo "run_main: report in $out (record.json, summary.txt, trace.csv, timing.json and plots)"
+else
+  echo "run_main: the HIL run failed (exit $rc); see the messages above; partial output in $out" >&2
+fi
+exit "$rc"

@@ -1,0 +1,135 @@
+#!/bin/sh
+# PID 1 of the SocketCAN VM (hil/vm/abs_vm.py puts it in the initramfs as /init).
+#
+# Loads the CAN and virtio modules of the stock Debian kernel, creates vcan0,
+# then either runs the CAN_RAW ping smoke test or, for each mode in $MODES, the
+# HIL processes abs-bcu and abs-plant over SocketCAN with the command lines
+# abs-hil uses, recording the bus with `abs-vm-tool candump`. Everything ends
+# up in /out, which is written as a tar archive onto the raw results disk
+# /dev/vda; the host reads it back. Progress lines start with "ABS-VM: ", the
+# last line is "ABS-VM-END ok|fail", then the VM powers off.
+export PATH=/bin
+mount -t proc proc /proc
+mount -t sysfs sysfs /sys
+mount -t devtmpfs devtmpfs /dev 2>/dev/null
+mount -t tmpfs tmpfs /tmp
+mkdir -p /out
+
+say() { echo "ABS-VM: $*"; }
+up() { cut -d' ' -f1 /proc/uptime; }
+finish() {
+  if [ -b /dev/vda ]; then
+    tar -cf /dev/vda -C /out . || echo "ABS-VM-FAIL: cannot write the results disk /dev/vda"
+    sync
+  fi
+  echo "ABS-VM-END $1"
+  poweroff -f
+  sleep 10
+}
+fail() {
+  echo "ABS-VM-FAIL: $*"
+  finish fail
+}
+# show a process's messages on the console, prefixed
+show() { [ -s "$2" ] && sed "s/^/ABS-VM: [$1] /" "$2"; }
+
+set -a
+. /vm.conf
+set +a
+say "init uptime=$(up) kernel=$(uname -r) cpus=$(grep -c ^processor /proc/cpuinfo)"
+echo "uptime_init=$(up)" >/out/vm-times.txt
+
+while read -r m; do
+  insmod "/lib/modules/$m" || fail "insmod $m failed"
+done </modules.list
+say "modules loaded: $(sed 's,.*/,,' /modules.list | tr '\n' ' ')"
+
+i=0
+while [ ! -b /dev/vda ]; do
+  i=$((i + 1))
+  [ "$i" -gt 100 ] && fail "no results disk /dev/vda (virtio_blk)"
+  sleep 0.05
+done
+abs-vm-tool vcan-add "$IFACE" || fail "cannot create $IFACE"
+say "clocksource $(cat /sys/devices/system/clocksource/clocksource0/current_clocksource)"
+ip link show "$IFACE" >/out/iface.txt 2>&1
+
+wait_file() {
+  i=0
+  while [ ! -e "$1" ]; do
+    i=$((i + 1))
+    [ "$i" -gt 100 ] && return 1
+    sleep 0.05
+  done
+  return 0
+}
+
+if [ "$SMOKE" = 1 ]; then
+  mkdir -p /out/smoke
+  rm -f /tmp/ready
+  abs-vm-tool pong "$IFACE" --rt 80 --ready /tmp/ready 2>/out/smoke/pong.err &
+  pong=$!
+  wait_file /tmp/ready || fail "pong did not start"
+  say "smoke start uptime=$(up)"
+  abs-vm-tool ping "$IFACE" "$PING_COUNT" --rt 80 >/out/smoke/ping.json 2>/out/smoke/ping.err
+  rc=$?
+  kill -TERM "$pong"
+  wait "$pong"
+  prc=$?
+  say "smoke end uptime=$(up) ping=$rc pong=$prc $(cat /out/smoke/ping.json)"
+  show ping /out/smoke/ping.err
+  show pong /out/smoke/pong.err
+  [ "$rc" = 0 ] && [ "$prc" = 0 ] || fail "CAN_RAW ping over $IFACE failed (ping $rc, pong $prc)"
+  finish ok
+fi
+
+if [ -n "$EXEC" ]; then
+  say "exec: $EXEC"
+  sh -c "$EXEC" 2>&1 | sed 's/^/ABS-VM: [exec] /'
+fi
+
+status=ok
+for mode in $MODES; do
+  d=/out/$mode
+  mkdir -p "$d"
+  rm -f /tmp/ready
+  abs-vm-tool candump "$IFACE" "$d/bus.log" --rt "$LOG_PRIO" --ready /tmp/ready 2>"$d/candump.err" &
+  dump=$!
+  wait_file /tmp/ready || fail "the bus logger did not start"
+  t0=$(up)
+  say "start mode=$mode uptime=$t0"
+  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress
+  # shellcheck disable=SC2086
+  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS 2>"$d/bcu.err" &
+  bcu=$!
+  # shellcheck disable=SC2086
+  abs-plant "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS \
+    --json "$d/record.json" --trace "$d/trace.csv" --summary "$d/summary.txt" --timing "$d/timing.json" $PLANTARGS \
+    2>"$d/plant.err"
+  prc=$?
+  if kill -0 "$bcu" 2>/dev/null; then
+    kill -TERM "$bcu"
+    wait "$bcu"
+    brc=$?
+  else
+    wait "$bcu"
+    brc="died:$?"
+  fi
+  kill -TERM "$dump"
+  wait "$dump"
+  drc=$?
+  t1=$(up)
+  echo "uptime_${mode}_start=$t0" >>/out/vm-times.txt
+  echo "uptime_${mode}_end=$t1" >>/out/vm-times.txt
+  say "end mode=$mode uptime=$t1 plant=$prc bcu=$brc candump=$drc"
+  show abs-plant "$d/plant.err"
+  show abs-bcu "$d/bcu.err"
+  show candump "$d/candump.err"
+  if [ "$prc" != 0 ] || [ "$brc" != 0 ] || [ "$drc" != 0 ]; then
+    echo "ABS-VM-FAIL: $mode run over $IFACE failed (abs-plant $prc, abs-bcu $brc, candump $drc)"
+    status=fail
+  fi
+done
+echo "uptime_done=$(up)" >>/out/vm-times.txt
+dmesg >/out/dmesg.txt
+finish "$status"

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Firmware line and branch coverage (gcovr) of the unit, closed_loop and faults
+# tests in the coverage preset (gcc --coverage). Goal: >= 95 % lines, >= 90 %
+# branches of firmware/. usage: tests/coverage.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+cmake --preset coverage >/dev/null
+cmake --build --preset coverage
+find build/coverage -name '*.gcda' -delete
+ctest --preset coverage -L 'unit|closed_loop|faults'
+gcovr --root "$root" --filter "$root/firmware/" --exclude-unreachable-branches \
+      --txt build/coverage/coverage-firmware.txt --print-summary build/coverage
+cat build/coverage/coverage-firmware.txt

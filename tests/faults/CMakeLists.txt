@@ -1,0 +1,5 @@
+# Fault matrix (label faults): every [[fault]] kind of hil/scenarios/faults/
+# in the in-process loop, plus the frame-rejection accounting of the BCU.
+abs_add_gtest(test_fault_matrix LABEL faults SOURCES test_fault_matrix.cpp LIBS abs_hil)
+target_compile_definitions(test_fault_matrix PRIVATE ABS_FAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios/faults")
+abs_add_gtest(test_protections LABEL faults SOURCES test_protections.cpp LIBS abs_firmware)

@@ -1,0 +1,350 @@
+// Protections (firmware/src/protections.c) and the BCU's rejection of bad
+// frames: every frame with a bad CRC, alive counter or DLC is rejected and counted.
+#include <gtest/gtest.h>
+#include <cmath>
+extern "C" {
+#include "abs/bcu.h"
+#include "abs/protections.h"
+}
+
+namespace {
+
+struct Prot {
+    abs_prot_params_t p{};
+    abs_prot_t s{};
+    abs_prot_input_t in{};
+    Prot() {
+        abs_prot_default_params(&p);
+        abs_prot_init(&s);
+        in.n_wheels = 2;
+        in.wheel_radius_m = 0.35f;
+        in.dt_s = 1e-3f;
+        in.wow = true;
+        in.braking = true;
+        for (int k = 0; k < 4; ++k) {
+            in.fb_ok[k] = true;
+            in.active[k] = true;
+        }
+    }
+    // one period with a fresh sample of everything
+    abs_prot_output_t step(float v, float w0, float w1, float p0 = 5e6f, float p1 = 5e6f) {
+        in.rdu_fresh[0] = true;
+        in.rdu_ok[0] = true;
+        in.ground_speed_mps = v;
+        in.wheel_speed_radps[0] = w0;
+        in.wheel_speed_radps[1] = w1;
+        in.fb_fresh[0] = in.fb_fresh[1] = true;
+        in.pressure_pa[0] = p0;
+        in.pressure_pa[1] = p1;
+        in.x2d_prev_pa[0] = p0;
+        in.x2d_prev_pa[1] = p1;
+        return abs_prot_step(&s, &p, &in);
+    }
+    static float w(float v, float slip) { return v * (1.0f - slip) / 0.35f; }
+};
+
+TEST(Protections, DefaultsAreValidAndBadOnesRefused) {
+    abs_prot_params_t p;
+    abs_prot_default_params(&p);
+    EXPECT_TRUE(abs_prot_params_valid(&p));
+    abs_prot_params_t q = p;
+    q.lock_release_ratio = q.lock_ratio;
+    EXPECT_FALSE(abs_prot_params_valid(&q));
+    q = p;
+    q.wheel_accel_max_radps2 = 0.0f;
+    EXPECT_FALSE(abs_prot_params_valid(&q));
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_NSMCR);
+    bp.prot.release_timeout_s = -1.0f;
+    abs_bcu_t b;
+    EXPECT_FALSE(abs_bcu_init(&b, &bp));
+}
+
+TEST(Protections, TouchdownHoldsUntilSpinUpOrWowDelay) {
+    Prot t;
+    t.in.wow = false;
+    auto o = t.step(70.0f, 0.0f, 0.0f);
+    EXPECT_TRUE(o.inhibit[0] && o.inhibit[1]);
+    EXPECT_TRUE(o.status & ABS_STATUS_TOUCHDOWN);
+    t.in.wow = true;
+    // wheel 0 spins up, wheel 1 stays (its sensor reads 0: after 3 s WOW it is allowed)
+    float w0 = 0.0f;
+    int spun_at = -1, wow_at = -1;
+    for (int k = 0; k < 3100; ++k) {
+        w0 = std::fmin(w0 + 5.0f, Prot::w(70.0f, 0.0f));
+        o = t.step(70.0f, w0, 0.0f);
+        if (spun_at < 0 && !o.inhibit[0]) spun_at = k;
+        if (wow_at < 0 && !o.inhibit[1]) wow_at = k;
+    }
+    EXPECT_GT(spun_at, 0);
+    EXPECT_LT(spun_at, 20);   // 15 m/s rim speed = 43 rad/s
+    EXPECT_NEAR(wow_at, 3000, 2);
+    // airborne again for 0.5 s: re-armed
+    t.in.wow = false;
+    for (int k = 0; k < 600; ++k) o = t.step(70.0f, 0.0f, 0.0f);
+    EXPECT_TRUE(o.inhibit[0]);
+}
+
+TEST(Protections, LockedWheelIsReleasedUntilItSpinsUp) {
+    Prot t;
+    for (int k = 0; k < 10; ++k) t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));
+    // wheel 0 decelerates hard toward lock, within the rate limit
+    float w0 = Prot::w(50.0f, 0.1f);
+    abs_prot_output_t o{};
+    int released_at = -1;
+    for (int k = 0; k < 30 && released_at < 0; ++k) {
+        w0 = std::fmax(0.0f, w0 - 15.0f);
+        o = t.step(50.0f, w0, Prot::w(50.0f, 0.1f));
+        if (o.release[0]) released_at = k;
+    }
+    ASSERT_GE(released_at, 0);
+    EXPECT_FALSE(o.release[1]);
+    EXPECT_TRUE(o.latch & ABS_FAULT_LOCKED_WHEEL);
+    EXPECT_TRUE(o.status & ABS_STATUS_LOCK_RELEASE);
+    bool rearmed = false;
+    for (int k = 0; k < 100 && !rearmed; ++k) {
+        w0 = std::fmin(w0 + 10.0f, Prot::w(50.0f, 0.05f));
+        o = t.step(50.0f, w0, Prot::w(50.0f, 0.1f));
+        rearmed = o.rearm[0];
+    }
+    EXPECT_TRUE(rearmed);
+    EXPECT_FALSE(o.release[0]);
+    EXPECT_EQ(t.s.lock_releases, 1u);
+}
+
+TEST(Protections, PartnerWheelCriterion) {
+    Prot t;
+    t.p.lock_ratio = 0.0f;  // only the partner criterion
+    for (int k = 0; k < 5; ++k) t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));
+    float w0 = Prot::w(50.0f, 0.1f);
+    abs_prot_output_t o{};
+    for (int k = 0; k < 20; ++k) {
+        w0 = std::fmax(0.0f, w0 - 15.0f);
+        o = t.step(50.0f, w0, Prot::w(50.0f, 0.1f));
+    }
+    EXPECT_TRUE(o.release[0]);
+}
+
+TEST(Protections, ReleasedWheelThatNeverSpinsUpMarksItsSensor) {
+    Prot t;
+    for (int k = 0; k < 5; ++k) t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));
+    float w0 = Prot::w(50.0f, 0.1f);
+    abs_prot_output_t o{};
+    for (int k = 0; k < 1200; ++k) {
+        w0 = std::fmax(0.0f, w0 - 15.0f);
+        o = t.step(50.0f, w0, Prot::w(50.0f, 0.1f));
+    }
+    EXPECT_FALSE(o.wheel_ok[0]);
+    EXPECT_TRUE(o.wheel_ok[1]);
+    EXPECT_TRUE(o.fault & ABS_FAULT_WHEEL_SENSOR);
+    // verdict held for the brake application, cleared when the demand goes
+    t.in.braking = false;
+    o = t.step(50.0f, Prot::w(50.0f, 0.0f), Prot::w(50.0f, 0.0f));
+    EXPECT_FALSE(t.s.wheel_bad[0]);
+}
+
+TEST(Protections, EveryWheelReleasedAndNotSpinningUpMarksTheGroundSpeed) {
+    Prot t;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 1200; ++k) o = t.step(50.0f, 10.0f, 10.0f);  // V reads 50, wheels at 3.5 m/s
+    EXPECT_FALSE(o.ground_ok);
+    EXPECT_TRUE(o.fault & ABS_FAULT_GROUND_SENSOR);
+}
+
+TEST(Protections, OverspeedMarksTheWheelOrTheGroundSpeed) {
+    Prot one;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 15; ++k) o = one.step(30.0f, Prot::w(40.0f, 0.0f), Prot::w(30.0f, 0.1f));
+    EXPECT_FALSE(o.wheel_ok[0]);
+    EXPECT_TRUE(o.wheel_ok[1]);
+    EXPECT_TRUE(o.ground_ok);
+    Prot all;
+    for (int k = 0; k < 15; ++k) o = all.step(30.0f, Prot::w(40.0f, 0.0f), Prot::w(40.0f, 0.0f));
+    EXPECT_FALSE(o.ground_ok);
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+}
+
+TEST(Protections, RangeAndRateViolationsInvalidateForRecoverPeriods) {
+    Prot t;
+    abs_prot_output_t o = t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));
+    EXPECT_TRUE(o.wheel_ok[0] && o.ground_ok && o.pressure_ok[0]);
+    o = t.step(50.0f, 500.0f, Prot::w(50.0f, 0.1f), 11.5e6f);  // wheel and pressure out of range
+    EXPECT_FALSE(o.wheel_ok[0]);
+    EXPECT_FALSE(o.pressure_ok[0]);
+    EXPECT_TRUE(o.fault & ABS_FAULT_PRESSURE_SENSOR);
+    o = t.step(51.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));  // ground +1 m/s in 1 ms
+    EXPECT_FALSE(o.ground_ok);
+    int back = -1;
+    for (int k = 0; k < 40 && back < 0; ++k) {
+        o = t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));
+        if (o.wheel_ok[0] && o.ground_ok && o.pressure_ok[0]) back = k;
+    }
+    EXPECT_NEAR(back, 19, 2);
+    EXPECT_EQ(t.s.implausible_samples, 3u);
+    // a long gap restarts the rate check instead of comparing with an old sample
+    t.in.rdu_fresh[0] = false;
+    t.in.fb_fresh[0] = t.in.fb_fresh[1] = false;
+    for (int k = 0; k < 150; ++k) abs_prot_step(&t.s, &t.p, &t.in);
+    o = t.step(20.0f, Prot::w(20.0f, 0.1f), Prot::w(20.0f, 0.1f), 1e6f, 1e6f);
+    EXPECT_TRUE(o.wheel_ok[0] && o.ground_ok && o.pressure_ok[0]);
+}
+
+TEST(Protections, ActuatorThatDoesNotFollowIsFlagged) {
+    Prot t;
+    abs_prot_output_t o{};
+    int flagged = -1;
+    for (int k = 0; k < 400 && flagged < 0; ++k) {
+        t.in.rdu_fresh[0] = true;
+        t.in.rdu_ok[0] = true;
+        t.in.ground_speed_mps = 50.0f;
+        t.in.wheel_speed_radps[0] = t.in.wheel_speed_radps[1] = Prot::w(50.0f, 0.1f);
+        t.in.fb_fresh[0] = t.in.fb_fresh[1] = true;
+        t.in.pressure_pa[0] = 0.0f;        // stuck open
+        t.in.x2d_prev_pa[0] = 6e6f;
+        t.in.pressure_pa[1] = t.in.x2d_prev_pa[1] = 6e6f;
+        o = abs_prot_step(&t.s, &t.p, &t.in);
+        if (o.fault & ABS_FAULT_ACTUATOR) flagged = k;
+    }
+    EXPECT_NEAR(flagged, 299, 2);
+}
+
+TEST(Protections, SingleWheelAircraft) {
+    Prot t;
+    t.in.n_wheels = 1;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 15; ++k) o = t.step(30.0f, Prot::w(40.0f, 0.0f), 0.0f);
+    EXPECT_FALSE(o.wheel_ok[0]);  // one wheel: the wheel is blamed, not the ground speed
+    EXPECT_TRUE(o.ground_ok);
+}
+
+// ---- the BCU with protections in the loop
+
+struct Bcu {
+    abs_bcu_t b{};
+    uint16_t ctr = 0, cfb[2] = {0, 0}, cdem = 0;
+    Bcu() {
+        abs_bcu_params_t p;
+        abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+        EXPECT_TRUE(abs_bcu_init(&b, &p));
+    }
+    abs_can_frame_t rdu(float v, float w0, float w1, bool wow = true) {
+        abs_rdu_sensor_t m{{w0, w1}, v, wow};
+        abs_can_frame_t f;
+        EXPECT_EQ(abs_encode_rdu_sensor(&m, 0, ctr++, &f), ABS_MSG_OK);
+        return f;
+    }
+    void period(float v, float slip0, float slip1, float p0, bool wow = true) {
+        abs_can_frame_t f = rdu(v, Prot::w(v, slip0), Prot::w(v, slip1), wow);
+        abs_bcu_rx_frame(&b, &f);
+        for (uint16_t i = 0; i < 2; ++i) {
+            abs_emac_fb_t m{p0, false, false};
+            abs_encode_emac_fb(&m, i, cfb[i]++, &f);
+            abs_bcu_rx_frame(&b, &f);
+        }
+        abs_pilot_demand_t d{10e6f, false};
+        abs_encode_pilot_demand(&d, cdem++, &f);
+        abs_bcu_rx_frame(&b, &f);
+        abs_can_frame_t out[4];
+        abs_bcu_step(&b, 1e-3f, out, 4);
+    }
+};
+
+TEST(BcuProtections, NoPressureBeforeTouchdownSpinUp) {
+    Bcu u;
+    for (int k = 0; k < 50; ++k) u.period(70.0f, 1.0f, 1.0f, 0.0f, false);  // airborne, wheels still
+    EXPECT_EQ(u.b.ch[0].sig.x2d_pa, 0.0f);
+    EXPECT_TRUE(u.b.status_word & ABS_STATUS_TOUCHDOWN);
+}
+
+TEST(BcuProtections, LockedWheelGetsZeroDesiredPressureAndOnsetAgain) {
+    Bcu u;
+    for (int k = 0; k < 100; ++k) u.period(50.0f, 0.1f, 0.1f, 5e6f);
+    float s = 0.1f;
+    for (int k = 0; k < 15; ++k) {
+        s = std::fmin(0.95f, s + 0.05f);
+        u.period(50.0f, s, 0.1f, 5e6f);
+    }
+    EXPECT_EQ(u.b.ch[0].sig.x2d_pa, 0.0f);
+    EXPECT_TRUE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
+    for (int k = 0; k < 30; ++k) {
+        s = std::fmax(0.05f, s - 0.05f);
+        u.period(50.0f, s, 0.1f, 1e6f);
+    }
+    EXPECT_FALSE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+}
+
+TEST(BcuProtections, ImplausibleWheelSpeedDegradesThatChannelOnly) {
+    Bcu u;
+    for (int k = 0; k < 20; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    u.period(50.0f, -1.0f, 0.1f, 3e6f);  // wheel 0 at twice the rim speed in one period
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_EQ(u.b.ch[1].sig.mode, ABS_WHEEL_ANTISKID);
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_WHEEL_SENSOR);
+}
+
+TEST(BcuProtections, ImplausiblePressureOpensThePressureLoop) {
+    Bcu u;
+    for (int k = 0; k < 20; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    u.period(50.0f, 0.1f, 0.1f, 9e6f);  // +6 MPa in 1 ms
+    EXPECT_EQ(u.b.ch[0].sig.u_radps, 0.0f);
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+}
+
+TEST(BcuProtections, RestartIsReportedOnceInTheFirstStatusFrame) {
+    Bcu u;
+    abs_can_frame_t out[4];
+    uint16_t n = abs_bcu_step(&u.b, 1e-3f, out, 4);
+    ASSERT_GE(n, 1u);
+    abs_bcu_status_t s;
+    uint16_t c;
+    ASSERT_EQ(abs_decode_bcu_status(&out[n - 1], &s, &c), ABS_MSG_OK);
+    EXPECT_TRUE(s.fault_word & ABS_FAULT_RESTART);
+    for (int k = 0; k < 10; ++k) n = abs_bcu_step(&u.b, 1e-3f, out, 4);
+    ASSERT_EQ(abs_decode_bcu_status(&out[n - 1], &s, &c), ABS_MSG_OK);
+    EXPECT_FALSE(s.fault_word & ABS_FAULT_RESTART);
+}
+
+TEST(BcuRejects, EveryBadCrcCounterOrDlcFrameIsRejectedAndCounted) {
+    Bcu u;
+    u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    const abs_bcu_counters_t c0 = u.b.cnt;
+    const float w_before = u.b.in.wheel_speed_radps[0];
+    int crc = 0, dlc = 0, rep = 0;
+    for (int k = 0; k < 64; ++k) {
+        abs_can_frame_t f = u.rdu(50.0f, 10.0f, 10.0f);
+        switch (k % 3) {
+        case 0:  // one bit anywhere after the CRC byte
+            f.data[1 + (k % 7)] = static_cast<uint_least8_t>((f.data[1 + (k % 7)] ^ (1u << (k % 8))) & 0xFFu);
+            EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_ERR_CRC);
+            ++crc;
+            break;
+        case 1:
+            f.dlc = static_cast<uint16_t>(k % 8);  // 0..7, never the right 8
+            EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_ERR_DLC);
+            ++dlc;
+            break;
+        default: {  // a valid frame, then the same again: the repeat is stale
+            EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_OK);
+            EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_ERR_REPEAT);
+            ++rep;
+            break;
+        }
+        }
+    }
+    EXPECT_EQ(u.b.cnt.rejected_crc - c0.rejected_crc, static_cast<uint32_t>(crc));
+    EXPECT_EQ(u.b.cnt.rejected_dlc - c0.rejected_dlc, static_cast<uint32_t>(dlc));
+    EXPECT_EQ(u.b.cnt.counter_repeat - c0.counter_repeat, static_cast<uint32_t>(rep));
+    (void)w_before;
+    abs_can_frame_t out[4];
+    uint16_t n = 0;
+    for (int k = 0; k < 10; ++k) n = abs_bcu_step(&u.b, 1e-3f, out, 4);
+    abs_bcu_status_t s;
+    uint16_t c;
+    ASSERT_EQ(abs_decode_bcu_status(&out[n - 1], &s, &c), ABS_MSG_OK);
+    EXPECT_TRUE(s.fault_word & ABS_FAULT_BAD_FRAME);
+    EXPECT_TRUE(s.fault_word & ABS_FAULT_COUNTER);
+    EXPECT_GE(s.bus_errors, 64u);  // every rejection counted (saturates at 255)
+}
+
+}  // namespace

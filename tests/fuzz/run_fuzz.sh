@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (-fsanitize=fuzzer,address,undefined)
+# and runs each for N seconds (default 60) on its corpus in tests/fuzz/corpus/.
+# Fails on any crash, leak or sanitizer report. usage: tests/fuzz/run_fuzz.sh [seconds]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+secs=${1:-60}
+out="$root/build/fuzz"
+cc=${CLANG:-$(command -v clang || command -v clang-14 || true)}
+[ -n "$cc" ] || { echo "run_fuzz: clang not found (cmake/install-deps.sh installs it)" >&2; exit 1; }
+mkdir -p "$out"
+fw=("$root"/firmware/src/*.c)
+flags=(-std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+       -fno-omit-frame-pointer -I"$root/firmware/include")
+status=0
+for t in decode bcu; do
+  "$cc" "${flags[@]}" "$root/tests/fuzz/fuzz_$t.c" "${fw[@]}" -lm -o "$out/fuzz_$t"
+  work="$out/corpus_$t"          # grows during the run; the seeds in the tree stay as they are
+  mkdir -p "$work"
+  log="$out/fuzz_$t.log"
+  echo "run_fuzz: fuzz_$t for $secs s"
+  if ! UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+       "$out/fuzz_$t" -max_total_time="$secs" -detect_leaks=1 -print_final_stats=1 \
+       -artifact_prefix="$out/crash_${t}_" "$work" "$root/tests/fuzz/corpus/$t" >"$log" 2>&1; then
+    echo "run_fuzz: fuzz_$t FAILED (log $log)" >&2
+    tail -40 "$log" >&2
+    status=1
+  fi
+  if grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$log"; then
+    echo "run_fuzz: fuzz_$t sanitizer report (log $log)" >&2
+    status=1
+  fi
+  grep -E '^stat::number_of_executed_units|^stat::peak_rss_mb' "$log" | sed "s/^/run_fuzz: fuzz_$t /" || true
+done
+exit $status

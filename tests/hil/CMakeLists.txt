@@ -1,0 +1,10 @@
+# HIL harness tests (label hil): the processes over LCM in private network
+# namespaces (parallel-safe), SocketCAN's error path on a kernel without CAN.
+if(TARGET abs-hil)
+  foreach(case lockstep_matches_sim realtime_dry killed_bcu killed_plant interrupt missing_route socketcan_unavailable)
+    add_test(NAME hil.${case}
+             COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_tests.py ${case}
+                     --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})
+    set_tests_properties(hil.${case} PROPERTIES LABELS hil TIMEOUT 120)
+  endforeach()
+endif()

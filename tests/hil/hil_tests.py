@@ -1,0 +1,340 @@
+#!/usr/bin/env python3
+"""HIL harness tests (label hil): abs-hil, abs-bcu and abs-plant as processes.
+
+Each case is one ctest test: hil_tests.py CASE --build BUILD_DIR --src SOURCE_DIR.
+Every LCM run happens inside its own private network namespace (abs-hil makes
+one per run), so the cases can run in parallel.
+"""
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"}
+
+
+class Env:
+    def __init__(self, build, src):
+        self.build = pathlib.Path(build)
+        self.src = pathlib.Path(src)
+        self.hil = self.build / "hil" / "abs_hil" / "abs-hil"
+        self.bcu = self.build / "hil" / "bcu" / "abs-bcu"
+        self.plant = self.build / "hil" / "plant" / "abs-plant"
+        self.sim = self.build / "hil" / "abs-sim"
+        self.dry = self.src / "hil" / "scenarios" / "dry.toml"
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-hil-test-"))
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def run(cmd, timeout):
+    print("$ " + " ".join(str(c) for c in cmd), flush=True)
+    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout)
+    sys.stdout.write(p.stdout)
+    sys.stdout.write(p.stderr)
+    return p
+
+
+class Harness:
+    """abs-hil in the background, its stderr collected line by line."""
+
+    def __init__(self, cmd):
+        print("$ " + " ".join(str(c) for c in cmd), flush=True)
+        self.p = subprocess.Popen([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.err = []
+        self.out = ""
+        self.t = threading.Thread(target=self._read, daemon=True)
+        self.t.start()
+
+    def _read(self):
+        for line in self.p.stderr:
+            self.err.append(line)
+
+    def wait_for(self, text, timeout):
+        end = time.time() + timeout
+        while time.time() < end:
+            if any(text in line for line in self.err):
+                return True
+            time.sleep(0.05)
+        return False
+
+    def pids(self):
+        for line in self.err:
+            if "abs-bcu pid" in line:
+                parts = line.replace(",", " ").split()
+                return int(parts[parts.index("abs-bcu") + 2]), int(parts[parts.index("abs-plant") + 2])
+        return None
+
+    def finish(self, timeout):
+        self.p.wait(timeout=timeout)
+        self.out = self.p.stdout.read()
+        self.t.join(5)
+        text = "".join(self.err)
+        sys.stdout.write(self.out)
+        sys.stdout.write(text)
+        return self.p.returncode, text
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # a zombie is gone for our purposes only if reaped; report it as alive
+    return True
+
+
+def processes_mentioning(token):
+    found = []
+    for d in pathlib.Path("/proc").iterdir():
+        if not d.name.isdigit() or int(d.name) == os.getpid():
+            continue
+        try:
+            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if token in cmd:
+            found.append((int(d.name), cmd))
+    return found
+
+
+def assert_no_orphans(env, pids):
+    time.sleep(0.2)
+    for pid in pids:
+        if alive(pid):
+            fail("process %d is still alive after the harness ended" % pid)
+    left = processes_mentioning(str(env.tmp))
+    if left:
+        fail("processes left behind: %r" % left)
+    print("no processes left behind: %s gone" % (pids,))
+
+
+def compare_records(a, b):
+    diffs = []
+    for k in sorted(set(a) | set(b)):
+        if k in TRANSPORT_FIELDS:
+            continue
+        if a.get(k) != b.get(k):
+            diffs.append("%s: in-process %r, lockstep %r" % (k, a.get(k), b.get(k)))
+    return diffs
+
+
+def read_lcm_log(path):
+    """LCM log events: (channel, payload). Format: sync 0xEDA1DA01, int64 event
+    number, int64 timestamp, int32 channel length, int32 data length, channel, data."""
+    data = pathlib.Path(path).read_bytes()
+    events, i = [], 0
+    while i + 28 <= len(data):
+        sync, _num, _ts, clen, dlen = struct.unpack(">IqqII", data[i:i + 28])
+        if sync != 0xEDA1DA01:
+            raise ValueError("bad sync at %d" % i)
+        i += 28
+        ch = data[i:i + clen].decode()
+        i += clen
+        events.append((ch, data[i:i + dlen]))
+        i += dlen
+    return events
+
+
+def case_lockstep_matches_sim(env):
+    sim_json = env.tmp / "sim.json"
+    sim_csv = env.tmp / "sim.csv"
+    p = run([env.sim, env.dry, "--json", sim_json, "--trace", sim_csv, "--quiet"], 120)
+    if p.returncode != 0:
+        fail("abs-sim failed")
+    out = env.tmp / "lockstep"
+    log = env.tmp / "lockstep.lcmlog"
+    p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "lockstep", "--out", out, "--no-plots",
+             "--quiet", "--lcm-log", log], 120)
+    if p.returncode != 0:
+        fail("abs-hil lockstep run failed (exit %d)" % p.returncode)
+    a = json.loads(sim_json.read_text())
+    b = json.loads((out / "record.json").read_text())
+    diffs = compare_records(a, b)
+    if diffs:
+        fail("lockstep record differs from abs-sim:\n  " + "\n  ".join(diffs))
+    if b["transport"] != "lcm" or b["mode"] != "lockstep":
+        fail("transport/mode fields: %r %r" % (b["transport"], b["mode"]))
+    if sim_csv.read_bytes() != (out / "trace.csv").read_bytes():
+        fail("lockstep trace.csv differs from abs-sim's trace")
+    print("record identical apart from transport/mode; trace identical (%d fields compared)" % len(a))
+
+    # the LCM log of the run: every bus frame decodes with docs/abs.dbc
+    import cantools
+    db = cantools.database.load_file(str(env.src / "docs" / "abs.dbc"), strict=True)
+    events = read_lcm_log(log)
+    frames = [e for e in events if e[0] == "ABS_CAN"]
+    channels = sorted({e[0] for e in events})
+    for need in ("ABS_CAN", "ABS_BCU", "ABS_PLANT"):
+        if need not in channels:
+            fail("channel %s missing from the LCM log (have %s)" % (need, channels))
+    ids = {}
+    for _, payload in frames:
+        # abs_lcm.can_frame_t: fingerprint(8) utime(8) id(4) dlc(1) data(8)
+        _fp, _ut, fid, dlc = struct.unpack(">qqib", payload[:21])
+        body = payload[21:21 + dlc]
+        msg = db.get_message_by_frame_id(fid)  # KeyError: an ID the DBC does not know
+        msg.decode(body)
+        crc_in = bytes([fid & 0xFF, (fid >> 8) & 0xFF]) + body[1:]
+        crc = 0xFF
+        for x in crc_in:
+            crc ^= x
+            for _ in range(8):
+                crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+        if (crc ^ 0xFF) != body[0]:
+            fail("frame 0x%03X: CRC mismatch" % fid)
+        ids[msg.name] = ids.get(msg.name, 0) + 1
+    for need in ("RDU_SENSOR_A", "EMAC_FB_0", "PILOT_DEMAND", "BCU_CMD_A", "BCU_STATUS", "HIL_TICK", "HIL_ACK"):
+        if need not in ids:
+            fail("no %s frame in the log" % need)
+    print("LCM log: %d events, %d CAN frames, all decode with abs.dbc and pass CRC: %s" % (len(events), len(frames), ids))
+
+
+def case_realtime_dry(env):
+    sim_json = env.tmp / "sim.json"
+    p = run([env.sim, env.dry, "--json", sim_json, "--quiet"], 120)
+    if p.returncode != 0:
+        fail("abs-sim failed")
+    out = env.tmp / "realtime"
+    p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+             "--quiet"], 120)
+    if p.returncode != 0:
+        fail("abs-hil realtime run failed (exit %d)" % p.returncode)
+    a = json.loads(sim_json.read_text())
+    b = json.loads((out / "record.json").read_text())
+    if not b["stopped"]:
+        fail("real-time run did not stop")
+    rel = abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
+    print("distance real time %.2f m, in-process %.2f m: %.3f %%" % (b["distance_m"], a["distance_m"], 100 * rel))
+    if rel > 0.01:
+        fail("real-time distance differs by %.2f %% (> 1 %%)" % (100 * rel))
+    for k in ("deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"):
+        if k not in b or b[k] < 0:
+            fail("real-time record lacks %s" % k)
+    if b["transport"] != "lcm" or b["mode"] != "realtime":
+        fail("transport/mode fields")
+    t = json.loads((out / "timing.json").read_text())
+    print("latency p50 %.1f us p99 %.1f us max %.1f us, misses %d (%.3f %%)" %
+          (t["latency_p50_us"], t["latency_p99_us"], t["latency_max_us"], t["deadline_misses"],
+           100 * t["miss_fraction"]))
+
+
+def killed_peer(env, victim):
+    out = env.tmp / ("killed_" + victim)
+    h = Harness([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+                 "--quiet"])
+    if not h.wait_for("BCU ready", 15):
+        h.p.kill()
+        h.finish(10)
+        fail("the run did not start")
+    pids = h.pids()
+    time.sleep(0.7)
+    target = pids[0] if victim == "bcu" else pids[1]
+    os.kill(target, signal.SIGKILL)
+    t0 = time.time()
+    rc, text = h.finish(20)
+    took = time.time() - t0
+    if rc in (0, 1):
+        fail("harness exit %d after its %s was killed" % (rc, victim))
+    name = "abs-bcu" if victim == "bcu" else "abs-plant"
+    expected = "%s (pid %d)" % (name, target)
+    if expected not in text or "killed by signal 9" not in text:
+        fail("no clear error naming %s and the signal" % expected)
+    if took > 5:
+        fail("the harness took %.1f s to notice" % took)
+    assert_no_orphans(env, list(pids))
+    print("killed %s: exit %d after %.2f s with a clear error" % (name, rc, took))
+
+
+def case_killed_bcu(env):
+    killed_peer(env, "bcu")
+
+
+def case_killed_plant(env):
+    killed_peer(env, "plant")
+
+
+def case_interrupt(env):
+    out = env.tmp / "interrupt"
+    h = Harness([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+                 "--quiet"])
+    if not h.wait_for("BCU ready", 15):
+        h.p.kill()
+        h.finish(10)
+        fail("the run did not start")
+    pids = h.pids()
+    time.sleep(0.5)
+    h.p.send_signal(signal.SIGINT)  # what Ctrl-C does to the harness
+    rc, text = h.finish(20)
+    if rc != 130 or "interrupted" not in text:
+        fail("Ctrl-C: exit %d, expected 130 with 'interrupted'" % rc)
+    assert_no_orphans(env, list(pids))
+
+
+def case_missing_route(env):
+    # a private namespace with lo up but no multicast route
+    unshare = ["unshare", "-n"] if os.geteuid() == 0 else ["unshare", "-rn"]
+    for prog in (env.bcu, env.plant):
+        p = run(unshare + ["sh", "-c", 'ip link set lo up && exec "$0" "$1" --transport lcm --mode lockstep',
+                           str(prog), str(env.dry)], 20)
+        if p.returncode == 0:
+            fail("%s ran without a multicast route" % prog.name)
+        if "no multicast route" not in p.stderr or "ip route add 224.0.0.0/4 dev lo" not in p.stderr:
+            fail("%s: no clear 'no multicast route' error" % prog.name)
+    print("missing route: both processes refuse with a clear error")
+
+
+def case_socketcan_unavailable(env):
+    have_can = True
+    try:
+        import socket
+        socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW).close()
+    except (OSError, AttributeError):
+        have_can = False
+    if have_can:
+        print("this kernel has AF_CAN: the SocketCAN run is tested in the VM (tests/vm); skipping")
+        return
+    p = run([env.bcu, env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep"], 20)
+    if p.returncode == 0 or "no AF_CAN support" not in p.stderr or "--transport lcm" not in p.stderr:
+        fail("abs-bcu: no clear AF_CAN error")
+    p = run([env.hil, "run", env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep",
+             "--out", env.tmp / "sc", "--no-plots", "--quiet"], 30)
+    if p.returncode in (0, 1) or "no AF_CAN support" not in p.stderr or \
+            ("abs-bcu (pid" not in p.stderr and "abs-plant (pid" not in p.stderr):
+        fail("abs-hil: SocketCAN failure not reported clearly")
+    print("SocketCAN: clear error without AF_CAN")
+
+
+CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case", choices=sorted(CASES))
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--src", required=True)
+    args = ap.parse_args()
+    env = Env(args.build, args.src)
+    try:
+        CASES[args.case](env)
+    finally:
+        shutil.rmtree(env.tmp, ignore_errors=True)
+    print("PASS: " + args.case)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,37 @@
+# SocketCAN in a VM (label vm; docs/hil.md "SocketCAN in a VM"). The kernels of
+# the build machines have no CAN, so abs-bcu and abs-plant run over vcan0 inside
+# QEMU (TCG) with Debian's stock kernel, booted by hil/vm/abs_vm.py.
+#
+# Under TCG the guest runs the code some 30 times slower than the host: the
+# Debug binaries of this tree need ~2.7 ms per 1 ms period, so the VM runs an
+# optimised (RelWithDebInfo) build of abs-bcu, abs-plant and abs-sim, made by the
+# first test (vm.build) in a private tree beside this directory. The lockstep
+# record is compared with abs-sim of that same tree.
+if(ABS_SANITIZE OR NOT TARGET abs-bcu OR NOT TARGET abs-plant)
+  return()
+endif()
+
+add_subdirectory(${PROJECT_SOURCE_DIR}/hil/vm ${CMAKE_BINARY_DIR}/hil/vm)
+
+set(vm_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vm_tests.py
+    --src ${PROJECT_SOURCE_DIR}
+    --release ${CMAKE_CURRENT_BINARY_DIR}/release
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out
+    --cache ${PROJECT_SOURCE_DIR}/build/vm-cache)
+
+add_test(NAME vm.build COMMAND ${vm_cmd} build)
+set_tests_properties(vm.build PROPERTIES LABELS vm TIMEOUT 1200 FIXTURES_SETUP vm_build)
+
+add_test(NAME vm.smoke COMMAND ${vm_cmd} smoke)
+set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+
+# boot + lockstep + real time: must finish in 180 s (checked inside); alone on
+# the machine, since real time in the guest is marginal (SPEC section 4)
+add_test(NAME vm.run COMMAND ${vm_cmd} run)
+set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON
+                     FIXTURES_REQUIRED vm_build FIXTURES_SETUP vm_run)
+
+foreach(case lockstep_matches_sim realtime_distance candump_decodes)
+  add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})
+  set_tests_properties(vm.${case} PROPERTIES LABELS vm TIMEOUT 120 FIXTURES_REQUIRED "vm_build;vm_run")
+endforeach()
