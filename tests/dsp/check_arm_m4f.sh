@@ -43,11 +43,11 @@ echo "--- size (bytes)"
 arm-none-eabi-size "$elf"
 
 echo "--- stack usage (-fstack-usage, own frame in bytes)"
-su_bcu=$(find "$bld/firmware" -name 'bcu.c.su' | head -1)
+su_bcu=$(find "$bld/firmware" -name 'bcu.c.su' | sed -n '1p')
 [ -n "$su_bcu" ] || { echo "arm_m4f_build: bcu.c.su not found" >&2; exit 1; }
 grep -E ':abs_bcu_step\b' "$su_bcu" || { echo "arm_m4f_build: abs_bcu_step missing from $su_bcu" >&2; exit 1; }
 echo "largest firmware frames:"
-find "$bld/firmware" -name '*.su' -exec cat {} + | sort -t$'\t' -k2,2nr | head -8
+find "$bld/firmware" -name '*.su' -exec cat {} + | sort -t$'\t' -k2,2nr | sed -n '1,8p'
 total=$(find "$bld/firmware" -name '*.su' -exec cat {} + | awk -F'\t' '{s+=$2} END {print s}')
 echo "sum of all firmware frames (crude upper bound of any call chain): $total"
 if grep -E 'dynamic' <(find "$bld/firmware" -name '*.su' -exec cat {} +); then
