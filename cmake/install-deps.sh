@@ -10,6 +10,7 @@ packages=(cmake ninja-build gcc g++ pkg-config libgtest-dev libeigen3-dev libtom
           python3 python3-venv python3-matplotlib python3-numpy
           liblcm-dev liblcm-bin libglib2.0-dev valgrind iproute2 util-linux
           cppcheck gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+          qemu-system-x86 busybox-static
           clang libclang-rt-14-dev gcovr)   # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
 
 missing=()

@@ -237,6 +237,12 @@ bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
     b->p = *p;
     q = &b->p;
     ok = params_sane(p);
+    if ((q->n_wheels < 1u) || (q->n_wheels > ABS_MAX_WHEELS)) {
+        q->n_wheels = ABS_MAX_WHEELS; /* refused set, release only: keep every loop in bounds */
+    }
+    if (q->status_every_periods < 1u) {
+        q->status_every_periods = 1u;
+    }
     b->g2 = q->model.cb * q->model.l0 / (2.0f * ABS_PI_F);
 
     q->csmc.g2 = b->g2;      q->csmc.u_max = q->u_max_radps;

@@ -46,6 +46,8 @@ int usage() {
                "usage: abs-hil run SCENARIO.toml --transport lcm|socketcan --mode lockstep|realtime\n"
                "                   [--iface vcan0] --out DIR [--algorithm NAME] [--lcm-url URL]\n"
                "                   [--timeout-ms N] [--trace-every N] [--lcm-log FILE] [--no-plots] [--no-netns] [--quiet]\n"
+               "                   [--bcu-opt ARG]... [--plant-opt ARG]...\n"
+               "  --bcu-opt/--plant-opt ARG: pass ARG on to abs-bcu/abs-plant (e.g. --bcu-opt --cpu --bcu-opt -1)\n"
                "  --lcm-log FILE: also run lcm-logger (inside the namespace) recording every channel to FILE\n"
                "  lcm over udpm runs inside a private network namespace (no traffic leaves it);\n"
                "  --no-netns uses the current namespace (needs a multicast route; never on a real network).\n");
@@ -196,6 +198,7 @@ int main(int argc, char** argv) {
   std::string scenario, transport = "lcm", mode = "realtime", iface = "vcan0", out, algorithm;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0", timeout_ms, trace_every, lcm_log;
   bool plots = true, netns = true, quiet = false;
+  std::vector<std::string> bcu_extra, plant_extra;
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -214,6 +217,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--no-netns") netns = false;
     else if (a == "--quiet") quiet = true;
+    else if (a == "--bcu-opt") bcu_extra.push_back(value());
+    else if (a == "--plant-opt") plant_extra.push_back(value());
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
     else if (scenario.empty()) scenario = a;
     else return usage();
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> bcu_args = {ABS_BCU_PATH};
   bcu_args.insert(bcu_args.end(), common.begin(), common.end());
+  bcu_args.insert(bcu_args.end(), bcu_extra.begin(), bcu_extra.end());
   std::vector<std::string> plant_args = {ABS_PLANT_PATH};
   plant_args.insert(plant_args.end(), common.begin(), common.end());
   for (const char* o : {"--json", "record.json", "--trace", "trace.csv", "--summary", "summary.txt", "--timing", "timing.json"}) {
@@ -252,6 +258,7 @@ int main(int argc, char** argv) {
   if (!timeout_ms.empty()) { plant_args.push_back("--timeout-ms"); plant_args.push_back(timeout_ms); }
   if (!trace_every.empty()) { plant_args.push_back("--trace-every"); plant_args.push_back(trace_every); }
   if (!quiet) plant_args.push_back("--progress");
+  plant_args.insert(plant_args.end(), plant_extra.begin(), plant_extra.end());
   std::remove((out + "/record.json").c_str());
   std::remove((out + "/summary.txt").c_str());
 

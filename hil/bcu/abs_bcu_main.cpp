@@ -1,8 +1,8 @@
 // abs-bcu: the BCU firmware in a Linux process (firmware + hal/linux shim).
 //
-//   real time  abs_bcu_step every period on absolute CLOCK_MONOTONIC deadlines
-//              (clock_nanosleep TIMER_ABSTIME), mlockall + SCHED_FIFO when
-//              permitted. The grid is anchored once at the first HIL_TICK; each
+//   real time  abs_bcu_step every period on absolute CLOCK_MONOTONIC deadlines,
+//              mlockall + SCHED_FIFO when permitted (--cpu pins it). The grid
+//              is locked to the plant's HIL_TICK arrivals (run_realtime); each
 //              period the BCU waits up to --rx-window-us for that period's
 //              sensor frames, then steps with whatever it has.
 //   lockstep   one step per HIL_TICK (the plant sends it after the period's
@@ -39,9 +39,11 @@ int usage() {
                "usage: abs-bcu SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
                "               [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
                "               [--telemetry-url URL | --no-telemetry] [--telemetry-channel ABS_BCU]\n"
-               "               [--rt-priority N] [--rx-window-us N] [--lead-us N]\n"
-               "  real time: the period grid starts lead-us (100) before the first HIL_TICK arrived; each\n"
-               "  period waits up to rx-window-us (0.8 period) past its deadline for that period's tick\n");
+               "               [--rt-priority N] [--rx-window-us N] [--lead-us N] [--spin-us N] [--cpu N]\n"
+               "  real time: the period grid follows the plant's HIL_TICK arrivals; each period starts\n"
+               "  lead-us (100) before its tick is due, spins on the socket for spin-us (150; 0: never spins)\n"
+               "  and waits up to rx-window-us (0.8 period) past its start for the tick; --cpu N pins it\n"
+               "  to CPU N (default -1: not pinned)\n");
   return 2;
 }
 
@@ -51,6 +53,7 @@ struct Bcu {
   uint32_t period_us = 1000;
   abs_can_transport_t* can = nullptr;
   lcm_t* telemetry = nullptr;
+  bool telemetry_direct = false;  // LCM transport in direct udpm mode: publish through it
   std::string telemetry_channel = "ABS_BCU";
   uint16_t ack_counter = 0;
   uint32_t deadline_misses = 0;
@@ -112,7 +115,7 @@ struct Bcu {
   }
 
   void publish_telemetry() {
-    if (!telemetry) return;
+    if (!telemetry && !telemetry_direct) return;
     abs_lcm_bcu_telemetry_t m;
     std::memset(&m, 0, sizeof m);
     m.utime = abs_monotonic_ns() / 1000;
@@ -142,7 +145,13 @@ struct Bcu {
       m.d2_hat[w] = s.d2_hat;
       m.triggered[w] = s.triggered ? 1 : 0;
     }
-    abs_lcm_bcu_telemetry_t_publish(telemetry, telemetry_channel.c_str(), &m);
+    if (telemetry) {
+      abs_lcm_bcu_telemetry_t_publish(telemetry, telemetry_channel.c_str(), &m);
+    } else {
+      static unsigned char buf[1400];
+      const int n = abs_lcm_bcu_telemetry_t_encode(buf, 0, static_cast<int>(sizeof buf), &m);
+      if (n > 0) abs_can_transport_lcm_publish(can, telemetry_channel.c_str(), buf, static_cast<size_t>(n));
+    }
   }
 };
 
@@ -186,51 +195,91 @@ void run_lockstep(Bcu& b) {
   }
 }
 
-void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns) {
+// Receives everything queued; remembers the newest tick at or after s_next
+// (unwrapped against s_last). Returns true when such a tick is in.
+bool take_ticks(Bcu& b, int64_t s_last, int64_t s_next, int64_t* s_got, int64_t* arrival) {
+  abs_can_frame_t f;
+  bool got = false;
+  while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
+    uint16_t s16;
+    if (!b.handle(f, &s16)) continue;
+    const int64_t s = s_last + static_cast<int16_t>(static_cast<uint16_t>(s16 - static_cast<uint16_t>(s_last)));
+    if (s < s_next) continue;  // an old tick that arrived late: its frames are in, its period is gone
+    if (!got || s > *s_got) {
+      *s_got = s;
+      *arrival = b.can->last_rx_ns;
+    }
+    got = true;
+  }
+  return got;
+}
+
+void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns, int64_t spin_ns) {
   int32_t first = wait_first_tick(b);
   if (first < 0) return;
   const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
-  // Grid anchored lead_ns before the first tick's arrival: each period wakes a
-  // little ahead of that period's frames and waits for them (bounded by the
-  // receive window), so the step runs as soon as the frames are in.
-  hal_linux_time_anchor(b.can->last_rx_ns - lead_ns);
-  // The first tick can arrive late (cold caches, page faults), so the phase is
-  // refined once: over the first kPhaseLearn periods the earliest arrival of
-  // tick seq relative to seq * T marks the plant's grid, and the BCU's grid is
-  // re-anchored lead_ns before it. After that the grid is fixed.
-  constexpr uint32_t kPhaseLearn = 200;
-  int64_t min_phase = b.can->last_rx_ns - static_cast<int64_t>(static_cast<uint16_t>(first)) * T;
+  // The BCU's grid is locked to the plant's ticks: tick s (the plant's period
+  // number, unwrapped from 16 bits) is expected at phase + s T, and BCU period
+  // s starts lead_ns before that. The phase follows the arrivals all the time
+  // (a PLL with an asymmetric gain): an earlier arrival moves it at once (the
+  // transport only ever adds delay), a later one pulls it by 1/64 of the error,
+  // and arrivals more than T/4 late (a stall) are ignored. Because the period
+  // index is the tick's own number, a stall cannot leave the BCU a period
+  // behind: afterwards it waits for the next tick the plant will send.
+  int64_t s_last = first;
+  int64_t phase = b.can->last_rx_ns - s_last * T;
+  hal_linux_time_anchor(phase - lead_ns);
   b.step(static_cast<uint16_t>(first), 0);
-  uint32_t k = 1;
+  int64_t s_next = s_last + 1;
+  int64_t prev_trigger = abs_monotonic_ns();
   while (!abs_proc::g_stop) {
-    if (k == kPhaseLearn) hal_linux_time_anchor(min_phase + static_cast<int64_t>(static_cast<uint16_t>(first)) * T - lead_ns);
-    int64_t late = hal_linux_sleep_until_period(k, &abs_proc::g_stop);
-    if (abs_proc::g_stop) break;
-    if (late > T) {  // whole periods lost: count them and rejoin the grid
-      uint32_t skip = static_cast<uint32_t>(late / T);
-      b.deadline_misses += skip;
-      k += skip;
-    } else if (late > T / 2) {
-      ++b.deadline_misses;
-    }
+    const int64_t start = phase + s_next * T - lead_ns;  // this period's deadline
+    const int64_t spin_end = start + spin_ns;
+    const int64_t window_end = start + rx_window_ns;
+    int64_t s_got = -1, arrival = 0;
     bool fresh = false;
-    uint16_t seq = static_cast<uint16_t>(b.last_seq);
-    const int64_t window_end = hal_linux_period_deadline_ns(k) + rx_window_ns;
-    for (;;) {
-      abs_can_frame_t f;
-      while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
-        uint16_t s;
-        if (b.handle(f, &s)) {
-          seq = s;
-          fresh = true;
-          if (k < kPhaseLearn) min_phase = std::min<int64_t>(min_phase, b.can->last_rx_ns - static_cast<int64_t>(s) * T);
-        }
-      }
-      if (fresh || abs_proc::g_stop || abs_monotonic_ns() >= window_end) break;
-      abs_can_transport_wait(b.can, window_end);
+    // The BCU's own misses: waking more than T/2 past its period start, or
+    // (when a late tick made the previous step end after this start) having
+    // taken more than T/2 from that step's trigger to here. A late tick is the
+    // plant's miss and is counted there, not here.
+    const int64_t entered = abs_monotonic_ns();
+    bool started = entered >= start;
+    if (started && entered - prev_trigger > T / 2) {
+      const int64_t late = entered - prev_trigger;
+      b.deadline_misses += late > T ? static_cast<uint32_t>(late / T) : 1u;
     }
-    b.step(seq, fresh ? 0 : ABS_HIL_ACK_STALE);
-    ++k;
+    // until the deadline: blocked on the socket (a frame wakes it), then spin
+    // up to spin_ns on the socket, then block again until the window closes
+    for (;;) {
+      const int64_t now = abs_monotonic_ns();
+      if (!started && now >= start) {
+        // the BCU's own lateness (its wake-up past its deadline), as before the
+        // grid followed the ticks: a late tick is the plant's miss, not this one
+        started = true;
+        const int64_t late = now - start;
+        if (late > T) b.deadline_misses += static_cast<uint32_t>(late / T);
+        else if (late > T / 2) ++b.deadline_misses;
+      }
+      fresh = take_ticks(b, s_last, s_next, &s_got, &arrival);
+      if (fresh || abs_proc::g_stop || now >= window_end) break;
+      if (now < start || now >= spin_end) abs_can_transport_wait(b.can, now < start ? start : window_end);
+    }
+    if (abs_proc::g_stop) break;
+    prev_trigger = fresh ? arrival : abs_monotonic_ns();
+    if (fresh) {
+      const int64_t err = arrival - (phase + s_got * T);
+      if (err < 0) phase += err;
+      else if (err < T / 4) phase += err / 64;
+      hal_linux_time_anchor(phase - lead_ns);
+      b.step(static_cast<uint16_t>(s_got), 0);
+      s_last = s_got;
+    } else {
+      // no tick by the end of the window: step on the timer with what it has
+      // (a DSP would); the ack says Stale and carries the last tick answered
+      b.step(static_cast<uint16_t>(b.last_seq), ABS_HIL_ACK_STALE);
+      s_last = s_next;
+    }
+    s_next = s_last + 1;
   }
 }
 
@@ -243,6 +292,8 @@ int main(int argc, char** argv) {
   int rt_priority = 80;
   long rx_window_us = -1;
   long lead_us = 100;
+  long spin_us = 150;
+  int cpu = -1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -257,6 +308,8 @@ int main(int argc, char** argv) {
     else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
     else if (a == "--rx-window-us") rx_window_us = std::atol(value().c_str());
     else if (a == "--lead-us") lead_us = std::atol(value().c_str());
+    else if (a == "--spin-us") spin_us = std::atol(value().c_str());
+    else if (a == "--cpu") cpu = std::atoi(value().c_str());
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
     else if (scenario.empty()) scenario = a;
@@ -282,6 +335,7 @@ int main(int argc, char** argv) {
 
   if (!bus.lockstep()) {
     char warn[512];
+    if (!hal_linux_pin_cpu(cpu, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
     if (!hal_linux_rt_setup(rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
   }
   static abs_can_transport_t can;
@@ -297,6 +351,7 @@ int main(int argc, char** argv) {
       if (!b.telemetry) { std::fprintf(stderr, "%s: telemetry: %s\n", kProg, err); return 3; }
     } else {
       b.telemetry = abs_can_transport_lcm(&can);  // LCM transport: same instance; SocketCAN: none
+      b.telemetry_direct = abs_can_transport_lcm_direct(&can);
     }
   }
   b.telemetry_channel = telemetry_channel;
@@ -314,10 +369,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "%s: %s, %s over %s%s%s, period %u us, telemetry %s\n", kProg,
                abs_algorithm_name(params.algorithm), bus.mode.c_str(), bus.transport.c_str(),
                bus.transport == "socketcan" ? " " : "", bus.transport == "socketcan" ? bus.iface.c_str() : "",
-               b.period_us, b.telemetry ? b.telemetry_channel.c_str() : "off");
+               b.period_us, (b.telemetry || b.telemetry_direct) ? b.telemetry_channel.c_str() : "off");
 
   if (bus.lockstep()) run_lockstep(b);
-  else run_realtime(b, rx_window_us * 1000LL, lead_us * 1000LL);
+  else run_realtime(b, rx_window_us * 1000LL, lead_us * 1000LL, spin_us * 1000LL);
 
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "

@@ -44,7 +44,10 @@ int usage() {
                "                 [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
                "                 [--json FILE] [--trace FILE.csv] [--trace-every N] [--summary FILE]\n"
                "                 [--timing FILE] [--substeps N] [--timeout-ms N] [--ready-timeout-ms N]\n"
-               "                 [--telemetry-url URL] [--no-state] [--rt-priority N] [--guard-us N] [--progress]\n");
+               "                 [--telemetry-url URL] [--no-state] [--rt-priority N] [--guard-us N] [--progress]\n"
+               "                 [--spin-us N] [--answer-spin-us N] [--cpu N]\n"
+               "  real time: spins the last spin-us (200) before each send and up to answer-spin-us (200)\n"
+               "  after it waiting for the answer (0: never spins); --cpu N pins it to CPU N (default -1: not pinned)\n");
   return 2;
 }
 
@@ -133,13 +136,15 @@ struct PlantProcess {
   }
 
   // Receives until this period is answered (and its frames are in) or the
-  // absolute deadline passes.
-  bool wait_answer(int64_t deadline_ns) {
+  // absolute deadline passes. Until spin_until it spins on the socket instead
+  // of blocking (real time: a blocked, halted vCPU takes tens of us to wake).
+  bool wait_answer(int64_t deadline_ns, int64_t spin_until_ns = 0) {
     for (;;) {
       drain();
       if (answered && static_cast<int>(frames_rx) >= expected_frames) return true;
-      if (abs_proc::g_stop || abs_monotonic_ns() >= deadline_ns) return answered && static_cast<int>(frames_rx) >= expected_frames;
-      abs_can_transport_wait(can, deadline_ns);
+      const int64_t now = abs_monotonic_ns();
+      if (abs_proc::g_stop || now >= deadline_ns) return answered && static_cast<int>(frames_rx) >= expected_frames;
+      if (now >= spin_until_ns) abs_can_transport_wait(can, deadline_ns);
     }
   }
 
@@ -152,6 +157,18 @@ struct PlantProcess {
 };
 
 PlantProcess* g_pp = nullptr;
+std::string g_bcu_channel = "ABS_BCU";
+
+void on_telemetry(const lcm_recv_buf_t*, const char*, const abs_lcm_bcu_telemetry_t* m, void*);
+
+// Direct udpm mode: messages on channels other than the bus, from inside the receive.
+void on_direct(const char* channel, const void* payload, size_t len, void*) {
+  if (g_bcu_channel != channel) return;
+  abs_lcm_bcu_telemetry_t m;
+  if (abs_lcm_bcu_telemetry_t_decode(payload, 0, static_cast<int>(len), &m) < 0) return;
+  on_telemetry(nullptr, channel, &m, nullptr);
+  abs_lcm_bcu_telemetry_t_decode_cleanup(&m);
+}
 
 void on_telemetry(const lcm_recv_buf_t*, const char*, const abs_lcm_bcu_telemetry_t* m, void*) {
   if (!g_pp || m->seq < 0) return;
@@ -170,7 +187,8 @@ int main(int argc, char** argv) {
   std::string scenario, algorithm, json, trace, summary_file, timing_file, telemetry_url;
   std::string state_channel = "ABS_PLANT", bcu_channel = "ABS_BCU";
   int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 80;
-  long guard_us = -1;
+  long guard_us = -1, spin_us = 200, answer_spin_us = 200;
+  int cpu = -1;
   bool progress = false, publish_state = true;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -194,6 +212,9 @@ int main(int argc, char** argv) {
     else if (a == "--no-state") publish_state = false;
     else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
     else if (a == "--guard-us") guard_us = std::atol(value().c_str());
+    else if (a == "--spin-us") spin_us = std::atol(value().c_str());
+    else if (a == "--answer-spin-us") answer_spin_us = std::atol(value().c_str());
+    else if (a == "--cpu") cpu = std::atoi(value().c_str());
     else if (a == "--progress") progress = true;
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
@@ -232,6 +253,7 @@ int main(int argc, char** argv) {
 
   if (!bus.lockstep()) {
     char warn[512];
+    if (!hal_linux_pin_cpu(cpu, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
     if (!hal_linux_rt_setup(rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
   }
   static abs_can_transport_t can;
@@ -245,6 +267,18 @@ int main(int argc, char** argv) {
   } else {
     pp.lcm_pub = abs_can_transport_lcm(&can);
   }
+  const bool direct = !pp.lcm_pub && abs_can_transport_lcm_direct(&can);
+  g_bcu_channel = bcu_channel;
+  if (direct) abs_can_transport_lcm_set_handler(&can, on_direct, nullptr);
+  auto publish_plant_state = [&](const abs_lcm_plant_state_t& m) {
+    if (pp.lcm_pub) {
+      abs_lcm_plant_state_t_publish(pp.lcm_pub, state_channel.c_str(), &m);
+    } else if (direct) {
+      static unsigned char buf[1400];
+      const int nb = abs_lcm_plant_state_t_encode(buf, 0, static_cast<int>(sizeof buf), &m);
+      if (nb > 0) abs_can_transport_lcm_publish(&can, state_channel.c_str(), buf, static_cast<size_t>(nb));
+    }
+  };
   if (pp.lcm_pub) {
     abs_lcm_bcu_telemetry_t_subscription_t* s =
         abs_lcm_bcu_telemetry_t_subscribe(pp.lcm_pub, bcu_channel.c_str(), on_telemetry, nullptr);
@@ -338,6 +372,8 @@ int main(int argc, char** argv) {
   std::vector<abs_can_frame_t> out;
   std::string failure;
   uint64_t k = 0;
+  pp.latency_us.reserve(max_periods);  // no reallocation inside the loop
+  pp.wake_late_us.reserve(max_periods);
   const int64_t wall_start = abs_monotonic_ns();
   for (; k < max_periods; ++k) {
     const abs_plant::PlantState st = plant.state();
@@ -361,9 +397,7 @@ int main(int argc, char** argv) {
 
     if (!lockstep) {
       const int64_t due = t0 + static_cast<int64_t>(k) * T;
-      struct timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !abs_proc::g_stop) {}
-      const int64_t late = abs_monotonic_ns() - due;
+      const int64_t late = hal_linux_sleep_until_ns(due, spin_us * 1000LL, &abs_proc::g_stop);
       pp.wake_late_us.push_back(static_cast<double>(late) / 1000.0);
       if (late > T / 2) ++plant_misses;
     }
@@ -397,7 +431,7 @@ int main(int argc, char** argv) {
       }
     } else {
       const int64_t guard_end = t0 + static_cast<int64_t>(k + 1) * T - guard_us * 1000LL;
-      if (!pp.wait_answer(guard_end)) ++late_answers;
+      if (!pp.wait_answer(guard_end, pp.send_ns[slot] + answer_spin_us * 1000LL)) ++late_answers;
       if (abs_proc::g_stop) { failure = "interrupted"; break; }
     }
     pump_separate();
@@ -414,7 +448,7 @@ int main(int argc, char** argv) {
       pending.push_back(row);
     }
     if (tf.is_open()) flush_rows(k, false);
-    if (publish_state && pp.lcm_pub) {
+    if (publish_state && (pp.lcm_pub || direct)) {
       abs_lcm_plant_state_t m;
       std::memset(&m, 0, sizeof m);
       m.utime = pp.send_ns[slot] / 1000;
@@ -429,7 +463,7 @@ int main(int argc, char** argv) {
         m.w_cmd[w] = held[w]; m.w_act[w] = ws.w_act; m.N_m[w] = ws.N_m;
         m.bcu_modes[w] = static_cast<int8_t>((modes >> (2 * w)) & 3u);
       }
-      abs_lcm_plant_state_t_publish(pp.lcm_pub, state_channel.c_str(), &m);
+      publish_plant_state(m);
     }
     if (progress) {
       int pct = int(100.0 * (1.0 - st.V / sc.v0));

@@ -229,11 +229,19 @@ def stripped(path, tmpdir):
     return path.read_bytes()
 
 
-def build_initramfs(kernel, build, conf, scenario_files, workdir):
+def find_tool(build, tool):
+    """abs-vm-tool: given, in the build tree, or in build/host."""
+    for cand in ([pathlib.Path(tool)] if tool else []) + [build / "hil" / "vm" / "abs-vm-tool",
+                                                          REPO / "build" / "host" / "hil" / "vm" / "abs-vm-tool"]:
+        if cand.exists():
+            return cand.resolve()
+    return build / "hil" / "vm" / "abs-vm-tool"
+
+
+def build_initramfs(kernel, build, tool, conf, scenario_files, workdir):
     vmlinuz, moddir, release = kernel
     bcu = build / "hil" / "bcu" / "abs-bcu"
     plant = build / "hil" / "plant" / "abs-plant"
-    tool = build / "hil" / "vm" / "abs-vm-tool"
     busybox = pathlib.Path(shutil.which("busybox") or "/bin/busybox")
     need = [(tool, "cmake --build %s (target abs-vm-tool)" % build)]
     if conf["SMOKE"] != "1":
@@ -324,7 +332,7 @@ def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=Non
             "-nographic", "-no-reboot", "-nodefaults", "-serial", "stdio", "-monitor", "none",
             "-kernel", str(vmlinuz), "-initrd", str(initrd),
             "-drive", "file=%s,format=raw,if=virtio,cache=unsafe" % disk,
-            "-append", ("console=ttyS0 panic=-1 oops=panic quiet loglevel=4 mitigations=off " + extra_args).strip()]
+            "-append", ("console=ttyS0 panic=-1 oops=panic quiet loglevel=4 mitigations=off idle=poll " + extra_args).strip()]
 
 
 def run_vm(cmd, console_path, timeout, echo):
@@ -411,6 +419,21 @@ def parse_times(out):
 
 
 def cmd_vm(args, smoke):
+    """One VM at a time per kernel cache: two guests on a 2-core host ruin each
+    other's real time, and parallel runs of one build tree share its OUT."""
+    import fcntl
+    cache = pathlib.Path(args.cache).resolve()
+    cache.mkdir(parents=True, exist_ok=True)
+    with open(cache / ".vm.lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            log("another VM run holds %s: waiting" % (cache / ".vm.lock"))
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        return _cmd_vm(args, smoke)
+
+
+def _cmd_vm(args, smoke):
     out = pathlib.Path(args.out).resolve()
     build = pathlib.Path(args.build).resolve()
     cache = pathlib.Path(args.cache).resolve()
@@ -428,7 +451,7 @@ def cmd_vm(args, smoke):
     kernel = fetch_kernel(cache, args.refresh_kernel)
     conf = {"IFACE": args.iface, "SMOKE": "1" if smoke else "0", "LOG_PRIO": "70", "MODES": "", "SCENARIO": "",
             "ALGARGS": "", "PING_COUNT": "0", "EXEC": args.exec,
-            "PLANTARGS": "--trace-every %d" % args.trace_every}
+            "PLANTARGS": "--trace-every %d" % getattr(args, "trace_every", 10)}
     scen = []
     if smoke:
         conf["PING_COUNT"] = str(args.count)
@@ -443,7 +466,7 @@ def cmd_vm(args, smoke):
         scen = scenario_files(scenario, build)
         conf.update({"MODES": " ".join(modes), "SCENARIO": str(scenario),
                      "ALGARGS": ("--algorithm " + args.algorithm) if args.algorithm else ""})
-    initrd, mods = build_initramfs(kernel, build, conf, scen, work)
+    initrd, mods = build_initramfs(kernel, build, find_tool(build, args.tool), conf, scen, work)
     t_prep = time.monotonic() - t0
     log("kernel %s, initramfs %.1f MB (modules: %s) in %.1f s" %
         (kernel[2], initrd.stat().st_size / 1e6, ", ".join(mods), t_prep))
@@ -497,6 +520,7 @@ def main():
     def common(p):
         p.add_argument("--build", default=str(REPO / "build" / "host"), help="build tree with abs-bcu, abs-plant, abs-vm-tool")
         p.add_argument("--cache", default=str(REPO / "build" / "vm-cache"), help="kernel cache (reused between runs)")
+        p.add_argument("--tool", default="", help="the static abs-vm-tool (default: BUILD/hil/vm, then build/host/hil/vm)")
         p.add_argument("--out", required=True)
         p.add_argument("--iface", default="vcan0")
         p.add_argument("--memory", default="512M")

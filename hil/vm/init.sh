@@ -12,7 +12,7 @@ export PATH=/bin
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t devtmpfs devtmpfs /dev 2>/dev/null
-mount -t tmpfs tmpfs /tmp
+mkdir -p /tmp   # the initramfs root is writable; no tmpfs over /tmp, which may hold the source tree (a clone under /tmp)
 mkdir -p /out
 
 say() { echo "ABS-VM: $*"; }
@@ -98,13 +98,18 @@ for mode in $MODES; do
   wait_file /tmp/ready || fail "the bus logger did not start"
   t0=$(up)
   say "start mode=$mode uptime=$t0"
-  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress
+  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress,
+  # and with no busy-waiting: on the VM's single vCPU a process that spins
+  # before its deadline takes the CPU from the peer it is waiting for; the
+  # plant accepts an answer up to 100 us (not 250 us) before its next deadline
+  # as this period's, since the guest's latency is several times the host's
   # shellcheck disable=SC2086
-  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS 2>"$d/bcu.err" &
+  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS --spin-us 0 2>"$d/bcu.err" &
   bcu=$!
   # shellcheck disable=SC2086
   abs-plant "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS \
     --json "$d/record.json" --trace "$d/trace.csv" --summary "$d/summary.txt" --timing "$d/timing.json" $PLANTARGS \
+    --spin-us 0 --answer-spin-us 0 --guard-us 100 \
     2>"$d/plant.err"
   prc=$?
   if kill -0 "$bcu" 2>/dev/null; then

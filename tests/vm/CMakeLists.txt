@@ -17,7 +17,8 @@ set(vm_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vm_tests.py
     --src ${PROJECT_SOURCE_DIR}
     --release ${CMAKE_CURRENT_BINARY_DIR}/release
     --out ${CMAKE_CURRENT_BINARY_DIR}/out
-    --cache ${PROJECT_SOURCE_DIR}/build/vm-cache)
+    --cache ${PROJECT_SOURCE_DIR}/build/vm-cache
+    --tool $<TARGET_FILE:abs-vm-tool>)
 
 add_test(NAME vm.build COMMAND ${vm_cmd} build)
 set_tests_properties(vm.build PROPERTIES LABELS vm TIMEOUT 1200 FIXTURES_SETUP vm_build)

@@ -14,6 +14,7 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 /* --- real-time hygiene ------------------------------------------------ */
 
@@ -43,6 +44,25 @@ bool hal_linux_rt_setup(int priority, char *warn, size_t warn_len)
         warn[0] = '\0';
     }
     return ok;
+}
+
+bool hal_linux_pin_cpu(int cpu, char *warn, size_t warn_len)
+{
+    cpu_set_t set;
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    if (cpu < 0) {
+        return true;
+    }
+    if (n > 0 && cpu >= n) {
+        cpu = cpu % (int)n;
+    }
+    CPU_ZERO(&set);
+    CPU_SET((size_t)cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+        snprintf(warn, warn_len, "warning: cannot pin to CPU %d: %s", cpu, strerror(errno));
+        return false;
+    }
+    return true;
 }
 
 /* --- time --------------------------------------------------------------- */
@@ -96,6 +116,25 @@ int64_t hal_linux_sleep_until_period(uint32_t k, const volatile int *stop)
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
         if (stop != NULL && *stop) {
             break;
+        }
+    }
+    return abs_monotonic_ns() - d;
+}
+
+int64_t hal_linux_sleep_until_ns(int64_t d, int64_t spin_ns, const volatile int *stop)
+{
+    int64_t wake = d - (spin_ns > 0 ? spin_ns : 0);
+    struct timespec ts;
+    ts.tv_sec = (time_t)(wake / 1000000000LL);
+    ts.tv_nsec = (long)(wake % 1000000000LL);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+        if (stop != NULL && *stop) {
+            return abs_monotonic_ns() - d;
+        }
+    }
+    if (spin_ns > 0) {
+        /* the last spin_ns spent awake: a halted (v)CPU takes tens of us to wake */
+        while (abs_monotonic_ns() < d && (stop == NULL || !*stop)) {
         }
     }
     return abs_monotonic_ns() - d;

@@ -85,6 +85,17 @@ bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns);
  * subscriptions are dispatched from abs_can_transport_receive. */
 struct _lcm_t *abs_can_transport_lcm(abs_can_transport_t *t);
 
+/* Direct udpm mode (the LCM transport on a udpm URL, unless the environment
+ * sets ABS_LCM_VIA_LIBLCM): the transport owns the socket and there is no
+ * lcm_t (abs_can_transport_lcm returns NULL). Typed messages are published
+ * with lcm-gen's *_encode and abs_can_transport_lcm_publish (same wire format
+ * as lcm_publish), and messages on channels other than the bus reach the
+ * handler from inside abs_can_transport_receive. */
+typedef void (*abs_lcm_raw_handler_t)(const char *channel, const void *payload, size_t len, void *user);
+bool abs_can_transport_lcm_direct(abs_can_transport_t *t);
+bool abs_can_transport_lcm_publish(abs_can_transport_t *t, const char *channel, const void *data, size_t len);
+void abs_can_transport_lcm_set_handler(abs_can_transport_t *t, abs_lcm_raw_handler_t fn, void *user);
+
 /* true if id is in the receive filter list. */
 bool abs_can_transport_accepts(const abs_can_transport_t *t, uint32_t id);
 

@@ -39,6 +39,13 @@ int64_t hal_linux_period_deadline_ns(uint32_t k);
 /* Sleeps until the deadline of period k (clock_nanosleep TIMER_ABSTIME,
  * restarted on EINTR unless *stop becomes true); returns how late it woke, ns. */
 int64_t hal_linux_sleep_until_period(uint32_t k, const volatile int *stop);
+/* Sleeps (clock_nanosleep TIMER_ABSTIME) until spin_ns before the absolute
+ * CLOCK_MONOTONIC time d_ns, then spins on the clock until d_ns; returns how
+ * late it returned (ns). spin_ns 0: sleep the whole way. */
+int64_t hal_linux_sleep_until_ns(int64_t d_ns, int64_t spin_ns, const volatile int *stop);
+/* Pins the calling thread to one CPU (cpu < 0: leaves it alone; cpu beyond the
+ * online count wraps). false and a warning line when the kernel refuses. */
+bool hal_linux_pin_cpu(int cpu, char *warn, size_t warn_len);
 /* Marks one BCU period done (hal_time_periods counts these). */
 void hal_linux_time_tick(void);
 

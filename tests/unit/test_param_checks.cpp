@@ -1,0 +1,84 @@
+// Every firmware parameter is validated: one invalid field at a time (NaN for
+// numbers, an out-of-range value for counts) makes abs_bcu_init refuse the set.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+extern "C" {
+#include "abs/bcu.h"
+}
+
+namespace {
+
+using Mut = std::function<void(abs_bcu_params_t&)>;
+struct Case {
+    std::string name;
+    Mut m;
+};
+
+#define NANF(field) Case{#field, [](abs_bcu_params_t& p) { p.field = NAN; }}
+#define SET(field, v) Case{#field "=" #v, [](abs_bcu_params_t& p) { p.field = v; }}
+
+std::vector<Case> cases() {
+    return {
+        SET(algorithm, ABS_ALG_COUNT), SET(n_wheels, 0), SET(n_wheels, 5),
+        NANF(model.mass_kg), NANF(model.g_mps2), NANF(model.rho), NANF(model.a_m), NANF(model.b_m),
+        NANF(model.hc_m), NANF(model.wheel_radius_m), NANF(model.wheel_inertia), NANF(model.wheel_damping),
+        NANF(model.kb), NANF(model.cb), NANF(model.l0), NANF(model.tyre.c1),
+        NANF(lambda_d), NANF(lambda_p), SET(lambda_p, 1.0f), NANF(onset_time_s), NANF(v_min_mps),
+        NANF(handover_speed_mps), NANF(handover_hyst_mps), NANF(handover_rate_pa_s), NANF(min_demand_pa),
+        NANF(p_max_pa), NANF(u_max_radps), NANF(degraded_pressure_pa), NANF(ax_tau_s),
+        NANF(blf.c1), NANF(blf.r1), NANF(blf.d1_min), NANF(blf.d1_max),
+        NANF(qlf.c1), NANF(qlf.r1), NANF(qlf.d1_min), NANF(qlf.d1_max),
+        NANF(csmc.c), NANF(csmc.eps1), NANF(csmc.eps2), NANF(csmc.phi), NANF(csmc.r2), NANF(csmc.d2_min),
+        NANF(csmc.d2_max), NANF(csmc.dx2d_tau),
+        NANF(bs.c2), NANF(bs.r2), NANF(bs.d2_min), NANF(bs.d2_max), NANF(bs.dx2d_tau),
+        NANF(pi.kp), NANF(pi.ki), NANF(pid_servo.kp), NANF(pid_servo.ki),
+        NANF(smc.c), NANF(smc.k), NANF(smc.dx2d_tau),
+        NANF(pid.kp), NANF(pid.ki), NANF(pid.kd), NANF(pid.d_tau), NANF(pid.out_min),
+        NANF(etm.zeta), NANF(etm.theta), NANF(etm.gamma), SET(etm.heartbeat_periods, 0),
+        SET(etm.min_interval_periods, 0),
+        SET(sensor_timeout_periods, 0), SET(fb_timeout_periods, 0), SET(demand_timeout_periods, 0),
+        SET(status_every_periods, 0), SET(counter_max_delta, 0), SET(counter_max_delta, 15),
+        NANF(prot.spinup_speed_mps), NANF(prot.spinup_ratio), SET(prot.spinup_ratio, 1.5f),
+        NANF(prot.wow_delay_s), NANF(prot.airborne_rearm_s), NANF(prot.lock_min_speed_mps),
+        NANF(prot.lock_ratio), NANF(prot.lock_release_ratio), SET(prot.lock_release_ratio, 1.5f),
+        NANF(prot.lock_partner_ratio), SET(prot.lock_partner_ratio, 1.0f), SET(prot.lock_confirm_periods, 0),
+        NANF(prot.wheel_speed_max_radps), NANF(prot.wheel_accel_max_radps2), NANF(prot.ground_speed_max_mps),
+        NANF(prot.ground_accel_max_mps2), NANF(prot.pressure_max_pa), NANF(prot.pressure_rate_max_pa_s),
+        SET(prot.reseed_periods, 0), NANF(prot.overspeed_ratio), NANF(prot.overspeed_margin_mps),
+        SET(prot.overspeed_confirm_periods, 0), NANF(prot.release_timeout_s), NANF(prot.track_error_pa),
+        NANF(prot.track_timeout_s),
+    };
+}
+
+TEST(ParamChecks, EveryInvalidFieldIsRefused) {
+    for (int a = 0; a < ABS_ALG_COUNT; a += 3) {
+        for (const Case& c : cases()) {
+            abs_bcu_params_t p;
+            abs_bcu_default_params(&p, (abs_algorithm_t)a);
+            c.m(p);
+            abs_bcu_t b;
+            EXPECT_FALSE(abs_bcu_init(&b, &p)) << c.name;
+            // a refused BCU only ever releases
+            abs_can_frame_t out[4];
+            (void)abs_bcu_step(&b, 1e-3f, out, 4);
+            EXPECT_TRUE(b.fault_word & ABS_FAULT_CONFIG) << c.name;
+        }
+    }
+}
+
+TEST(ParamChecks, DefaultsOfEveryAlgorithmAndWheelCountAreAccepted) {
+    for (int a = 0; a < ABS_ALG_COUNT; ++a) {
+        for (uint16_t n = 1; n <= 4; ++n) {
+            abs_bcu_params_t p;
+            abs_bcu_default_params(&p, (abs_algorithm_t)a);
+            p.n_wheels = n;
+            abs_bcu_t b;
+            EXPECT_TRUE(abs_bcu_init(&b, &p));
+        }
+    }
+}
+
+}  // namespace
