@@ -3,6 +3,7 @@ add_library(abs_hil STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
   src/closed_loop.cpp
+  src/trace.cpp
   src/faults.cpp
 )
 target_include_directories(abs_hil PUBLIC include)

@@ -61,7 +61,7 @@ static void put_u16le(abs_can_frame_t *f, uint16_t k, uint16_t v)
 }
 
 /* CRC over CAN ID low byte, CAN ID high byte, then data bytes 1..dlc-1. */
-static uint16_t frame_crc(const abs_can_frame_t *f)
+uint16_t abs_frame_crc(const abs_can_frame_t *f)
 {
     uint_least8_t buf[10];
     uint16_t n = 2u;
@@ -90,7 +90,7 @@ static void frame_begin(abs_can_frame_t *f, uint32_t id, uint16_t dlc)
 
 static void frame_seal(abs_can_frame_t *f)
 {
-    put_octet(f, 0u, (uint32_t)frame_crc(f));
+    put_octet(f, 0u, (uint32_t)abs_frame_crc(f));
 }
 
 /* ID, DLC and CRC checks shared by every decoder, in the documented order. */
@@ -102,7 +102,7 @@ static abs_msg_status_t frame_check(const abs_can_frame_t *f, uint32_t id, uint1
     if (f->dlc != dlc) {
         return ABS_MSG_ERR_DLC;
     }
-    if (frame_crc(f) != octet(f, 0u)) {
+    if (abs_frame_crc(f) != octet(f, 0u)) {
         return ABS_MSG_ERR_CRC;
     }
     return ABS_MSG_OK;

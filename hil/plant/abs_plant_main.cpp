@@ -26,6 +26,7 @@
 #include <lcm/lcm.h>
 
 #include "../bcu/process_common.hpp"
+#include "abs_hil/trace.hpp"
 #include "abs_hil/closed_loop.hpp"
 
 extern "C" {
@@ -316,38 +317,19 @@ int main(int argc, char** argv) {
                bus.mode.c_str(), bus.transport.c_str());
 
   // --- trace (rows wait for the BCU's telemetry of their period) ---
-  if (tf.is_open()) {
-    tf << "t,V,s,ax";
-    for (int w = 0; w < n; ++w)
-      for (const char* c : {"w", "slip", "mu", "P", "cmd", "lambda_ref", "x2d", "u", "trig", "d1_hat", "d2_hat",
-                            "d1_true", "d2_true", "mode"})
-        tf << ',' << c << w;
-    tf << '\n';
-  }
+  if (tf.is_open()) abs_hil::write_trace_header(tf, n);
   std::deque<TraceRow> pending;
   auto write_row = [&](const TraceRow& row) {
     const Telemetry& t = pp.tel[static_cast<size_t>(row.k & 0xFFFFu) % kTelRing];
     const bool have = t.valid && t.seq == static_cast<int32_t>(row.k & 0xFFFFu);
-    char buf[256];
-    const auto& st = row.st;
-    std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.4f,%.4f", st.t, st.V, st.s, st.ax);
-    tf << buf;
-    for (int w = 0; w < n; ++w) {
-      const auto& ws = st.wheel[w];
-      if (have) {
-        const auto& m = t.m;
-        double d1 = m.g1[w] > 0 ? ws.lambda_dot - (m.f1[w] + m.g1[w] * ws.P) : 0.0;
-        double d2 = ws.P_dot - g2 * row.held[w];
-        std::snprintf(buf, sizeof buf, ",%.4f,%.5f,%.5f,%.1f,%.3f,%.5f,%.1f,%.3f,%d,%.4f,%.1f,%.4f,%.1f,%d",
-                      ws.w, ws.slip, ws.mu, ws.P, row.held[w], m.lambda_ref[w], m.x2d_pa[w], m.u_radps[w],
-                      m.triggered[w] ? 1 : 0, m.d1_hat[w], m.d2_hat[w], d1, d2, int(m.mode[w]));
-      } else {
-        std::snprintf(buf, sizeof buf, ",%.4f,%.5f,%.5f,%.1f,%.3f,,,,,,,,,", ws.w, ws.slip, ws.mu, ws.P,
-                      row.held[w]);
-      }
-      tf << buf;
+    abs_hil::TraceBcuSignals sig[abs_plant::kMaxWheels];
+    if (have) {
+      const auto& m = t.m;
+      for (int w = 0; w < n; ++w)
+        sig[w] = abs_hil::TraceBcuSignals{m.lambda_ref[w], m.x2d_pa[w], m.u_radps[w], m.d1_hat[w], m.d2_hat[w],
+                                          m.f1[w], m.g1[w], m.triggered[w] != 0, int(m.mode[w])};
     }
-    tf << '\n';
+    abs_hil::write_trace_row(tf, row.st, n, row.held, have ? sig : nullptr, g2);
   };
   auto flush_rows = [&](uint64_t k_now, bool all) {
     while (!pending.empty()) {
@@ -465,13 +447,7 @@ int main(int argc, char** argv) {
       }
       publish_plant_state(m);
     }
-    if (progress) {
-      int pct = int(100.0 * (1.0 - st.V / sc.v0));
-      if (pct / 10 != last_progress) {
-        last_progress = pct / 10;
-        std::fprintf(stderr, "\r  t=%6.2f s  V=%5.1f m/s  s=%7.1f m", st.t, st.V, st.s);
-      }
-    }
+    if (progress) abs_hil::show_progress(last_progress, st, sc.v0);
     prev = st;
     plant.step(dt);
   }

@@ -1,4 +1,5 @@
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/trace.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -147,14 +148,7 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
                 sc.controller.lambda_auto ? nan : sc.controller.lambda_p);
 
-  if (opt.trace) {
-    *opt.trace << "t,V,s,ax";
-    for (int w = 0; w < n; ++w)
-      for (const char* c : {"w", "slip", "mu", "P", "cmd", "lambda_ref", "x2d", "u", "trig", "d1_hat", "d2_hat",
-                            "d1_true", "d2_true", "mode"})
-        *opt.trace << ',' << c << w;
-    *opt.trace << '\n';
-  }
+  if (opt.trace) write_trace_header(*opt.trace, n);
 
   const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));
   bool stopped = false;
@@ -195,29 +189,15 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
     scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, bits, cmd_frames);
 
     if (opt.trace && (k % static_cast<uint64_t>(std::max(1, opt.trace_every)) == 0)) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.4f,%.4f", st.t, st.V, st.s, st.ax);
-      *opt.trace << buf;
+      TraceBcuSignals sig[4];
       for (int w = 0; w < n; ++w) {
-        const auto& ws = st.wheel[w];
-        const abs_bcu_channel_signals_t& sg = bcu.ch[w].sig;
-        // lumped disturbances of eq. (12) as the BCU's nominal model sees them
-        double d1 = sg.g1 > 0 ? ws.lambda_dot - (sg.f1 + sg.g1 * ws.P) : 0.0;
-        double d2 = ws.P_dot - g2 * held[w];
-        std::snprintf(buf, sizeof buf, ",%.4f,%.5f,%.5f,%.1f,%.3f,%.5f,%.1f,%.3f,%d,%.4f,%.1f,%.4f,%.1f,%d",
-                      ws.w, ws.slip, ws.mu, ws.P, held[w], sg.lambda_ref, sg.x2d_pa, sg.u_radps,
-                      sg.triggered ? 1 : 0, sg.d1_hat, sg.d2_hat, d1, d2, int(sg.mode));
-        *opt.trace << buf;
+        const abs_bcu_channel_signals_t& g = bcu.ch[w].sig;
+        sig[w] = TraceBcuSignals{g.lambda_ref, g.x2d_pa, g.u_radps, g.d1_hat, g.d2_hat, g.f1, g.g1, g.triggered,
+                                 int(g.mode)};
       }
-      *opt.trace << '\n';
+      write_trace_row(*opt.trace, st, n, held, sig, g2);
     }
-    if (opt.progress) {
-      int pct = int(100.0 * (1.0 - st.V / sc.v0));
-      if (pct / 10 != last_progress) {
-        last_progress = pct / 10;
-        std::fprintf(stderr, "\r  t=%6.2f s  V=%5.1f m/s  s=%7.1f m", st.t, st.V, st.s);
-      }
-    }
+    if (opt.progress) show_progress(last_progress, st, sc.v0);
     prev = st;
     plant.step(dt);
   }

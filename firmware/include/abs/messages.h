@@ -96,6 +96,11 @@ typedef struct {
 /* CRC-8 SAE J1850: poly 0x1D, init 0xFF, final XOR 0xFF ("123456789" -> 0x4B). */
 uint16_t abs_crc8_j1850(const uint_least8_t *bytes, uint16_t n);
 
+/* The E2E CRC of a frame: CRC-8 SAE J1850 over (ID low byte, ID high byte,
+ * data bytes 1..dlc-1); byte 0 carries it. For frames outside this message
+ * set that follow the same scheme (the harness-only HIL frames). */
+uint16_t abs_frame_crc(const abs_can_frame_t *f);
+
 /*
  * Encoders fill *f completely (id, dlc, data, counter and CRC). counter is
  * taken mod 16. A NaN/Inf or out-of-range signal returns ABS_MSG_ERR_RANGE and

@@ -1,19 +1,6 @@
 /* Harness-only frames HIL_TICK / HIL_ACK (hal_linux/hil_frames.h). */
 #include "hal_linux/hil_frames.h"
 
-static uint16_t hil_crc(const abs_can_frame_t *f)
-{
-    uint_least8_t buf[10];
-    uint16_t n = 2u;
-    uint16_t k;
-    buf[0] = (uint_least8_t)(f->id & 0xFFu);
-    buf[1] = (uint_least8_t)((f->id >> 8) & 0xFFu);
-    for (k = 1u; k < f->dlc && k < 8u; ++k) {
-        buf[n++] = (uint_least8_t)(f->data[k] & 0xFFu);
-    }
-    return abs_crc8_j1850(buf, n);
-}
-
 static void hil_begin(abs_can_frame_t *f, uint32_t id, uint16_t dlc)
 {
     uint16_t k;
@@ -43,7 +30,7 @@ static abs_msg_status_t hil_check(const abs_can_frame_t *f, uint32_t id, uint16_
     if (f->dlc != dlc) {
         return ABS_MSG_ERR_DLC;
     }
-    if ((f->data[0] & 0xFFu) != hil_crc(f)) {
+    if ((f->data[0] & 0xFFu) != abs_frame_crc(f)) {
         return ABS_MSG_ERR_CRC;
     }
     return ABS_MSG_OK;
@@ -54,7 +41,7 @@ void abs_encode_hil_tick(const abs_hil_tick_t *m, uint16_t counter, abs_can_fram
     hil_begin(f, ABS_ID_HIL_TICK, ABS_DLC_HIL_TICK);
     f->data[1] = (uint_least8_t)(counter & 0xFu);
     put_u16(f, 2u, m->seq);
-    f->data[0] = (uint_least8_t)hil_crc(f);
+    f->data[0] = (uint_least8_t)abs_frame_crc(f);
 }
 
 void abs_encode_hil_ack(const abs_hil_ack_t *m, uint16_t counter, abs_can_frame_t *f)
@@ -64,7 +51,7 @@ void abs_encode_hil_ack(const abs_hil_ack_t *m, uint16_t counter, abs_can_frame_
     put_u16(f, 2u, m->seq);
     f->data[4] = (uint_least8_t)((m->frames > 255u ? 255u : m->frames) & 0xFFu);
     put_u16(f, 6u, m->deadline_misses);
-    f->data[0] = (uint_least8_t)hil_crc(f);
+    f->data[0] = (uint_least8_t)abs_frame_crc(f);
 }
 
 abs_msg_status_t abs_decode_hil_tick(const abs_can_frame_t *f, abs_hil_tick_t *m, uint16_t *counter)
