@@ -1,6 +1,5 @@
 # BCU firmware: pure C99 control core. No HAL headers, no heap, no globals.
 add_library(abs_firmware STATIC
-  src/abs_math.c
   src/tyre_nominal.c
   src/slip_blf.c
   src/slip_reference.c

@@ -171,11 +171,11 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2, dt,
                        p->reseed_periods, p->recover_periods);
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], (k < n) && in->rdu_fresh[k / 2u],
+    for (k = 0u; k < n; ++k) {  /* channels beyond n_wheels are never read */
+        (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u],
                            p->wheel_speed_max_radps, p->wheel_accel_max_radps2, dt, p->reseed_periods,
                            p->recover_periods);
-        (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], (k < n) && in->fb_fresh[k],
+        (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, dt, p->reseed_periods,
                            p->recover_periods);
     }
