@@ -10,6 +10,12 @@
 // After every step it sends HIL_ACK carrying the tick's 16-bit sequence number,
 // so the plant knows the period was answered even when the ETM sent nothing,
 // and publishes its internal signals as abs_lcm.bcu_telemetry_t on ABS_BCU.
+// A scenario's bcu_restart fault: abs-bcu keeps its own abs_hil::FaultInjector
+// (same scenario, same seed as abs-plant's) and asks it, right after the step
+// of period s, whether period s + 1 (t = (s + 1) T) restarts the BCU; if so it
+// re-initialises the firmware before any of that period's frames are fed to
+// it, which is where run_in_process restarts it. All other faults are the
+// plant's (abs-plant applies them to what it sends and receives).
 #include <cerrno>
 #include <cinttypes>
 #include <algorithm>
@@ -63,6 +69,27 @@ struct Bcu {
   uint32_t frames_rejected = 0;
   uint32_t ticks_gap = 0;
   uint32_t send_errors = 0;
+  // bcu_restart faults (only begin_period/restart_bcu are used here)
+  abs_hil::FaultInjector* faults = nullptr;
+  abs_bcu_params_t params{};
+  uint32_t restarts = 0;
+  int64_t prepared = -1;  // the last period prepare() was called for
+  double dt_s = 0.001;    // the scenario's period, double (dt is the firmware's float)
+
+  // Before period s's frames reach the firmware: the restart fault of period s.
+  // s is the plant's period number (unwrapped); the fault's time is s T.
+  void prepare(int64_t s) {
+    if (!faults || s <= prepared) return;
+    for (int64_t p = prepared + 1; p <= s; ++p) {
+      faults->begin_period(static_cast<double>(p) * static_cast<double>(dt_s));
+      if (faults->restart_bcu()) {
+        abs_bcu_init(&bcu, &params);
+        ++restarts;
+        std::fprintf(stderr, "abs-bcu: bcu_restart fault: firmware re-initialised before period %" PRId64 "\n", p);
+      }
+    }
+    prepared = s;
+  }
 
   void send(const abs_can_frame_t& f) {
     if (hal_can_send(&f) != HAL_CAN_OK) ++send_errors;
@@ -176,9 +203,12 @@ int32_t wait_first_tick(Bcu& b) {
 }
 
 void run_lockstep(Bcu& b) {
+  b.prepare(0);
   int32_t first = wait_first_tick(b);
   if (first < 0) return;
+  int64_t s_last = first;  // unwrapped
   b.step(static_cast<uint16_t>(first), 0);
+  b.prepare(s_last + 1);
   while (!abs_proc::g_stop) {
     abs_can_transport_wait(b.can, abs_monotonic_ns() + 200000000LL);
     abs_can_frame_t f;
@@ -190,7 +220,9 @@ void run_lockstep(Bcu& b) {
         continue;
       }
       if (seq != static_cast<uint16_t>(b.last_seq + 1)) ++b.ticks_gap;
+      s_last += static_cast<int16_t>(static_cast<uint16_t>(seq - static_cast<uint16_t>(s_last)));
       b.step(seq, 0);
+      b.prepare(s_last + 1);
     }
   }
 }
@@ -215,6 +247,7 @@ bool take_ticks(Bcu& b, int64_t s_last, int64_t s_next, int64_t* s_got, int64_t*
 }
 
 void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns, int64_t spin_ns) {
+  b.prepare(0);
   int32_t first = wait_first_tick(b);
   if (first < 0) return;
   const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
@@ -230,6 +263,7 @@ void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns, int64_t spin_ns
   int64_t phase = b.can->last_rx_ns - s_last * T;
   hal_linux_time_anchor(phase - lead_ns);
   b.step(static_cast<uint16_t>(first), 0);
+  b.prepare(s_last + 1);
   int64_t s_next = s_last + 1;
   int64_t prev_trigger = abs_monotonic_ns();
   while (!abs_proc::g_stop) {
@@ -279,6 +313,7 @@ void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns, int64_t spin_ns
       b.step(static_cast<uint16_t>(b.last_seq), ABS_HIL_ACK_STALE);
       s_last = s_next;
     }
+    b.prepare(s_last + 1);
     s_next = s_last + 1;
   }
 }
@@ -325,6 +360,10 @@ int main(int argc, char** argv) {
     abs_plant::Scenario sc = abs_plant::load_scenario(scenario);
     const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
     params = abs_hil::bcu_params_from_scenario(sc, alg);
+    static abs_hil::FaultInjector faults(sc.faults, sc.simulation.bcu_period_s, sc.sensors.seed);
+    if (faults.any()) b.faults = &faults;
+    b.params = params;
+    b.dt_s = sc.simulation.bcu_period_s;
     b.dt = static_cast<float>(sc.simulation.bcu_period_s);
     b.period_us = static_cast<uint32_t>(std::lround(sc.simulation.bcu_period_s * 1e6));
   } catch (const std::exception& e) {
@@ -377,9 +416,9 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "
                "%" PRIu32 " command frames, %" PRIu32 " deadline misses, %" PRIu32 " watchdog misses, "
-               "%" PRIu32 " tick gaps, %" PRIu32 " send errors\n",
+               "%" PRIu32 " tick gaps, %" PRIu32 " send errors, %" PRIu32 " restarts (bcu_restart faults)\n",
                kProg, hal_time_periods(), b.bcu.cnt.frames_ok, b.frames_rejected, b.bcu.cnt.cmd_frames_sent,
-               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors);
+               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors, b.restarts);
   if (b.telemetry && b.telemetry != abs_can_transport_lcm(&can)) lcm_destroy(b.telemetry);
   abs_can_transport_close(&can);
   return 0;

@@ -3,9 +3,14 @@
 // in-process bus), over SocketCAN or LCM.
 //
 // Per period, in the order run_in_process uses:
-//   state -> stop check -> measure -> sensor frames out (RDU_SENSOR_A last, then
-//   HIL_TICK) -> BCU frames in (until HIL_ACK answers this period) -> EMAC-held
-//   commands -> Scorer::sample -> trace row -> Plant::step
+//   state -> stop check -> [faults: begin_period, plant] -> measure ->
+//   [faults: sensors] -> sensor frames -> [faults: to_bcu] -> out (RDU_SENSOR_A
+//   last, then HIL_TICK) -> BCU frames in (until HIL_ACK answers this period)
+//   -> [faults: to_plant] -> PlantNodes::receive -> EMAC-held commands ->
+//   Scorer::sample -> trace row -> Plant::step
+//   The scenario's [[fault]] entries go through abs_hil::FaultInjector exactly
+//   as in run_in_process; HIL_TICK and HIL_ACK bypass it (the harness's own
+//   frames are never dropped or delayed). abs-bcu applies bcu_restart itself.
 //   lockstep   waits for the ack; a timeout re-sends the period once, then fails
 //   real time  sends on absolute deadlines, waits for the ack until a guard
 //              before the next deadline; a later answer counts as a miss and its
@@ -84,6 +89,7 @@ struct PlantProcess {
   abs_can_transport_t* can = nullptr;
   lcm_t* lcm_pub = nullptr;  // state + telemetry
   abs_hil::PlantNodes* nodes = nullptr;
+  std::vector<abs_can_frame_t> rx;  // this period's BCU frames as they came off the bus
 
   // this period's accumulators
   unsigned bits = 0, cmd_frames = 0, frames_rx = 0;
@@ -124,11 +130,26 @@ struct PlantProcess {
       }
       return;
     }
-    // BCU frames: counted on the bus like run_in_process counts them
-    bits += abs_hil::frame_bits(f);
-    if (f.id == ABS_ID_BCU_CMD_A || f.id == ABS_ID_BCU_CMD_B) ++cmd_frames;
+    // BCU frames: kept for take_rx (after the fault injector); frames_rx counts
+    // what the bus delivered, against the ack's frame count
     ++frames_rx;
-    nodes->receive(f);
+    rx.push_back(f);
+  }
+
+  // The period's BCU frames to the plant's nodes (through the fault injector
+  // when there is one), counted on the bus like run_in_process counts them.
+  void take_rx(abs_hil::FaultInjector& faults) {
+    auto deliver = [&](const abs_can_frame_t& f) {
+      bits += abs_hil::frame_bits(f);
+      if (f.id == ABS_ID_BCU_CMD_A || f.id == ABS_ID_BCU_CMD_B) ++cmd_frames;
+      nodes->receive(f);
+    };
+    if (faults.any()) {
+      for (const abs_can_frame_t& f : faults.to_plant(rx)) deliver(f);
+    } else {
+      for (const abs_can_frame_t& f : rx) deliver(f);
+    }
+    rx.clear();
   }
 
   void drain() {
@@ -294,6 +315,8 @@ int main(int argc, char** argv) {
   abs_plant::Plant plant(sc);
   abs_hil::PlantNodes nodes(n);
   pp.nodes = &nodes;
+  pp.rx.reserve(64);
+  abs_hil::FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // as run_in_process (docs/scenarios.md)
   abs_hil::Scorer scorer(sc, pp.alg, sc.controller.lambda_d, sc.controller.lambda_p);
 
   // --- wait for the BCU ---
@@ -360,9 +383,17 @@ int main(int argc, char** argv) {
   for (; k < max_periods; ++k) {
     const abs_plant::PlantState st = plant.state();
     if (st.V < sc.aircraft.stop_speed) { stopped = true; break; }
+    if (faults.any()) {
+      faults.begin_period(st.t);
+      faults.plant(plant);
+      (void)faults.restart_bcu();  // abs-bcu re-initialises its firmware itself (its own injector)
+    }
     abs_plant::SensorReadings r = plant.measure();
+    if (faults.any()) faults.sensors(r);
     std::vector<abs_can_frame_t> frames = nodes.sensor_frames(r, true);
+    if (faults.any()) frames = faults.to_bcu(frames);
     pp.bits = 0; pp.cmd_frames = 0; pp.frames_rx = 0; pp.answered = false; pp.expected_frames = 0;
+    pp.rx.clear();  // frames drained outside a period (before the first) are not this period's
     pp.cur_seq = static_cast<uint16_t>(k & 0xFFFFu);
     out.clear();
     for (const abs_can_frame_t& f : frames) {
@@ -417,6 +448,7 @@ int main(int argc, char** argv) {
       if (abs_proc::g_stop) { failure = "interrupted"; break; }
     }
     pump_separate();
+    pp.take_rx(faults);
 
     double held[4] = {0, 0, 0, 0};
     for (int w = 0; w < n; ++w) {

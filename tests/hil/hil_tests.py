@@ -203,6 +203,67 @@ def case_lockstep_matches_sim(env):
     print("LCM log: %d events, %d CAN frames, all decode with abs.dbc and pass CRC: %s" % (len(events), len(frames), ids))
 
 
+def without_faults(src, dst):
+    """The scenario with its [[fault]] tables removed (each runs to the next table header)."""
+    out, skip = [], False
+    for line in pathlib.Path(src).read_text().splitlines(True):
+        head = line.strip()
+        if head.startswith("["):
+            skip = head == "[[fault]]"
+        if not skip:
+            out.append(line)
+    pathlib.Path(dst).write_text("".join(out))
+
+
+def lockstep_fault(env, name):
+    """A fault scenario of hil/scenarios/faults/ over LCM in lockstep: abs-plant applies the
+    [[fault]] entries with FaultInjector like run_in_process, abs-bcu its bcu_restart; the
+    record and trace must be abs-sim's exactly, and differ from the fault-free run."""
+    sc = env.src / "hil" / "scenarios" / "faults" / (name + ".toml")
+    sim_json, sim_csv = env.tmp / "sim.json", env.tmp / "sim.csv"
+    p = run([env.sim, sc, "--json", sim_json, "--trace", sim_csv, "--quiet"], 60)
+    if p.returncode != 0:
+        fail("abs-sim failed")
+    clean, clean_json = env.tmp / "clean.toml", env.tmp / "clean.json"
+    without_faults(sc, clean)
+    p = run([env.sim, clean, "--json", clean_json, "--quiet"], 60)
+    if p.returncode != 0:
+        fail("abs-sim failed on the fault-free scenario")
+    out = env.tmp / "lockstep"
+    t0 = time.time()
+    p = run([env.hil, "run", sc, "--transport", "lcm", "--mode", "lockstep", "--out", out, "--no-plots",
+             "--quiet"], 60)
+    took = time.time() - t0
+    if p.returncode != 0:
+        fail("abs-hil lockstep run failed (exit %d)" % p.returncode)
+    a = json.loads(sim_json.read_text())
+    b = json.loads((out / "record.json").read_text())
+    c = json.loads(clean_json.read_text())
+    if not compare_records(a, c):
+        fail("the fault does not change abs-sim's record: the test would not notice a missing injector")
+    diffs = compare_records(a, b)
+    if diffs:
+        fail("lockstep record of %s differs from abs-sim:\n  " % name + "\n  ".join(diffs))
+    if sim_csv.read_bytes() != (out / "trace.csv").read_bytes():
+        fail("lockstep trace.csv of %s differs from abs-sim's trace" % name)
+    if name == "bcu_restart" and "firmware re-initialised before period 1000" not in p.stderr:
+        fail("abs-bcu did not report the restart at period 1000 (t = 1.0 s)")
+    print("%s: lockstep record and trace identical to abs-sim (%d fields; distance %.4f m, fault-free %.4f m); "
+          "%.1f s wall" % (name, len(a), b["distance_m"], c["distance_m"], took))
+
+
+def case_lockstep_fault_sensor_noise(env):
+    lockstep_fault(env, "sensor_noise")
+
+
+def case_lockstep_fault_frame_loss_random(env):
+    lockstep_fault(env, "frame_loss_random")
+
+
+def case_lockstep_fault_bcu_restart(env):
+    lockstep_fault(env, "bcu_restart")
+
+
 def case_realtime_dry(env):
     sim_json = env.tmp / "sim.json"
     p = run([env.sim, env.dry, "--json", sim_json, "--quiet"], 120)

@@ -16,6 +16,7 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
 
 import argparse
 import json
+import os
 import pathlib
 import re
 import subprocess
@@ -67,7 +68,8 @@ class Env:
         return json.loads(f.read_text())
 
     def sim_record(self):
-        out = self.out / "sim.json"
+        # one file per process: the cases that compare with abs-sim run in parallel
+        out = self.out / ("sim-%d.json" % os.getpid())
         p = run([self.sim, self.dry, "--json", out, "--quiet"], 120)
         if p.returncode != 0:
             fail("abs-sim failed (exit %d)" % p.returncode)
@@ -174,9 +176,12 @@ def case_realtime_distance(env):
         fail("real-time distance differs by %.2f %% (> 1 %%)" % (100 * rel))
 
 
-def check_log(db, crc8, path):
-    """Every line a candump frame of a known message with valid CRC and counter."""
+def check_log(db, crc8, path, resend_ok=False):
+    """Every line a candump frame of a known message with valid CRC and counter.
+    resend_ok (lockstep): a frame identical to the previous frame of its ID is
+    the plant's documented re-send of an unanswered period, not a stale counter."""
     last_counter, counts, errors = {}, {}, []
+    last_data, resends = {}, 0
     n, last_t, iface = 0, None, None
     for lineno, line in enumerate(path.read_text().splitlines(), 1):
         m = LINE.match(line)
@@ -204,10 +209,16 @@ def check_log(db, crc8, path):
         if crc8(bytes([fid & 0xFF, (fid >> 8) & 0xFF]) + data[1:]) != data[0]:
             errors.append("%s:%d: %s CRC 0x%02X is wrong" % (path.name, lineno, msg.name, data[0]))
         c = sig["Counter"]
+        if resend_ok and last_data.get(fid) == data:
+            resends += 1
+            continue
+        last_data[fid] = data
         if fid in last_counter and c != (last_counter[fid] + 1) % 16:
             errors.append("%s:%d: %s counter %d after %d" % (path.name, lineno, msg.name, c, last_counter[fid]))
         last_counter[fid] = c
         counts[msg.name] = counts.get(msg.name, 0) + 1
+    if resends:
+        print("%s: %d frames repeated unchanged (lockstep re-send after a time-out)" % (path.name, resends))
     return n, counts, errors
 
 
@@ -220,7 +231,7 @@ def case_candump_decodes(env):
         path = env.run_dir / mode / "bus.log"
         if not path.exists():
             fail("%s is missing: did vm.run pass?" % path)
-        n, counts, errors = check_log(db, crc8_j1850, path)
+        n, counts, errors = check_log(db, crc8_j1850, path, resend_ok=(mode == "lockstep"))
         if errors:
             fail("%s: %d problems in %d frames:\n  %s" % (path, len(errors), n, "\n  ".join(errors[:20])))
         periods = env.record(mode)["periods"]
