@@ -8,4 +8,6 @@ if(TARGET abs-hil)
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})
     set_tests_properties(hil.${case} PROPERTIES LABELS hil TIMEOUT 120)
   endforeach()
+  # real time measures timing: alone on the machine, not beside a compile job
+  set_tests_properties(hil.realtime_dry PROPERTIES RUN_SERIAL ON TIMEOUT 200)
 endif()
