@@ -3,7 +3,9 @@
 # user with sudo and unprivileged user namespaces), install what is missing,
 # build the release preset and run NSMCR on the dry runway in real time over LCM
 # (abs-bcu and abs-plant as two processes, in a private network namespace),
-# printing the score table and writing the report to out/main/.
+# printing the score table with its timing verdict and writing the report to
+# out/main/. Exit 0: a valid run; 4: the run completed but the host did not keep
+# real time (verdict degraded: not a clean result); other: the run failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
@@ -18,8 +20,13 @@ echo "run_main: real-time HIL run, NSMCR, hil/scenarios/dry.toml, LCM udpm (priv
 rc=0
 build/release/hil/abs_hil/abs-hil run hil/scenarios/dry.toml --algorithm nsmcr \
   --transport lcm --mode realtime --out "$out" || rc=$?
-if [ "$rc" -eq 0 ]; then
-  echo "run_main: report in $out (record.json, summary.txt, trace.csv, timing.json and plots)"
+if [ "$rc" -eq 0 ] && grep -q '"verdict": "degraded"' "$out/record.json"; then
+  echo "run_main: THIS HOST DID NOT HOLD REAL TIME: the run's timing verdict is 'degraded' (reasons under the" >&2
+  echo "run_main: score table, details in $out/timing.json and floor.json). Its numbers are not a clean result;" >&2
+  echo "run_main: run it again on a quieter machine (docs/performance.md, 'Real time on a shared host')." >&2
+  exit 4
+elif [ "$rc" -eq 0 ]; then
+  echo "run_main: the host kept real time (timing verdict 'valid'); report in $out (record.json, summary.txt, trace.csv, timing.json, floor.json and plots)"
 else
   echo "run_main: the HIL run failed (exit $rc); see the messages above; partial output in $out" >&2
 fi

@@ -9,12 +9,16 @@
 // so no traffic reaches a real interface and parallel runs cannot hear each other.
 #include <sched.h>
 #include <signal.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/prctl.h>
+#include <sys/signalfd.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -23,6 +27,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "host_rt.hpp"
 
 #ifndef ABS_BCU_PATH
 #define ABS_BCU_PATH "abs-bcu"
@@ -46,7 +52,10 @@ int usage() {
                "usage: abs-hil run SCENARIO.toml --transport lcm|socketcan --mode lockstep|realtime\n"
                "                   [--iface vcan0] --out DIR [--algorithm NAME] [--lcm-url URL]\n"
                "                   [--timeout-ms N] [--trace-every N] [--lcm-log FILE] [--no-plots] [--no-netns] [--quiet]\n"
-               "                   [--bcu-opt ARG]... [--plant-opt ARG]...\n"
+               "                   [--cpu auto|none|N] [--no-probe] [--bcu-opt ARG]... [--plant-opt ARG]...\n"
+               "  --cpu (real time): auto (default) pins both processes to one CPU, the one another process\n"
+               "  keeps busy if any, else kept from halting by a SCHED_IDLE thread (docs/performance.md);\n"
+               "  N: that CPU; none: not pinned. A wake-up probe beside the run writes DIR/floor.json.\n"
                "  --bcu-opt/--plant-opt ARG: pass ARG on to abs-bcu/abs-plant (e.g. --bcu-opt --cpu --bcu-opt -1)\n"
                "  --lcm-log FILE: also run lcm-logger (inside the namespace) recording every channel to FILE\n"
                "  lcm over udpm runs inside a private network namespace (no traffic leaves it);\n"
@@ -122,7 +131,7 @@ struct Child {
   int status = 0;
 };
 
-pid_t spawn(Child& c, const std::vector<std::string>& args, pid_t pgid, const sigset_t& oldmask,
+pid_t spawn(Child& c, const std::vector<std::string>& args, pid_t pgid, const sigset_t& oldmask, int err_fd,
             bool silence_stdout = false) {
   const pid_t parent = getpid();
   pid_t pid = fork();
@@ -137,6 +146,7 @@ pid_t spawn(Child& c, const std::vector<std::string>& args, pid_t pgid, const si
     sigprocmask(SIG_SETMASK, &oldmask, nullptr);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    if (err_fd >= 0) dup2(err_fd, STDERR_FILENO);
     if (silence_stdout) {
       FILE* devnull = std::fopen("/dev/null", "w");
       if (devnull) dup2(fileno(devnull), STDOUT_FILENO);
@@ -190,6 +200,50 @@ bool file_exists(const std::string& p) {
   return stat(p.c_str(), &sb) == 0;
 }
 
+// The processes' messages and the plant's progress on one terminal: on a TTY
+// the progress is one updating line and every message gets a line of its own
+// above it; piped, everything is plain lines.
+class Console {
+ public:
+  Console() : tty_(isatty(STDERR_FILENO) != 0) {}
+  void feed(const char* data, size_t n) {
+    buf_.append(data, n);
+    size_t nl;
+    while ((nl = buf_.find('\n')) != std::string::npos) {
+      line(buf_.substr(0, nl));
+      buf_.erase(0, nl + 1);
+    }
+  }
+  void line(const std::string& l) {
+    if (l.rfind("progress ", 0) == 0) {
+      progress_ = "  " + l.substr(9);
+      if (tty_) std::fprintf(stderr, "\r\033[K%s", progress_.c_str());
+      else std::fprintf(stderr, "%s\n", progress_.c_str());
+      return;
+    }
+    if (tty_ && !progress_.empty()) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", l.c_str());
+    if (tty_ && !progress_.empty()) std::fprintf(stderr, "%s", progress_.c_str());
+  }
+  void finish() {
+    if (!buf_.empty()) line(buf_);
+    buf_.clear();
+    if (tty_ && !progress_.empty()) std::fprintf(stderr, "\n");
+    progress_.clear();
+  }
+
+ private:
+  bool tty_;
+  std::string buf_, progress_;
+};
+
+// Everything the children wrote so far (non-blocking read end).
+void drain_pipe(int fd, Console& con) {
+  char b[4096];
+  ssize_t n;
+  while ((n = read(fd, b, sizeof b)) > 0) con.feed(b, static_cast<size_t>(n));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,7 +251,8 @@ int main(int argc, char** argv) {
   if (std::string(argv[1]) != "run") { std::fprintf(stderr, "%s: unknown command '%s'\n", kProg, argv[1]); return usage(); }
   std::string scenario, transport = "lcm", mode = "realtime", iface = "vcan0", out, algorithm;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0", timeout_ms, trace_every, lcm_log;
-  bool plots = true, netns = true, quiet = false;
+  bool plots = true, netns = true, quiet = false, probe_on = true;
+  std::string cpu_opt = "auto";
   std::vector<std::string> bcu_extra, plant_extra;
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
@@ -217,6 +272,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-plots") plots = false;
     else if (a == "--no-netns") netns = false;
     else if (a == "--quiet") quiet = true;
+    else if (a == "--cpu") cpu_opt = value();
+    else if (a == "--no-probe") probe_on = false;
     else if (a == "--bcu-opt") bcu_extra.push_back(value());
     else if (a == "--plant-opt") plant_extra.push_back(value());
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
@@ -226,6 +283,16 @@ int main(int argc, char** argv) {
   if (scenario.empty() || out.empty()) return usage();
   if (transport != "lcm" && transport != "socketcan") { std::fprintf(stderr, "%s: --transport lcm|socketcan\n", kProg); return 2; }
   if (mode != "lockstep" && mode != "realtime") { std::fprintf(stderr, "%s: --mode lockstep|realtime\n", kProg); return 2; }
+  int fixed_cpu = -1;
+  if (cpu_opt != "auto" && cpu_opt != "none") {
+    char* end = nullptr;
+    const long c = std::strtol(cpu_opt.c_str(), &end, 10);
+    if (cpu_opt.empty() || *end != '\0' || c < 0 || c > 1023) {
+      std::fprintf(stderr, "%s: --cpu auto|none|N, got '%s'\n", kProg, cpu_opt.c_str());
+      return 2;
+    }
+    fixed_cpu = static_cast<int>(c);
+  }
   if (!file_exists(scenario)) { std::fprintf(stderr, "%s: no scenario file %s\n", kProg, scenario.c_str()); return 2; }
   if (!run_cmd({"mkdir", "-p", out}, &algorithm) && !file_exists(out)) {
     std::fprintf(stderr, "%s: cannot create %s\n", kProg, out.c_str());
@@ -246,6 +313,24 @@ int main(int argc, char** argv) {
   else { common.push_back("--lcm-url"); common.push_back(lcm_url); }
   if (!algorithm.empty()) { common.push_back("--algorithm"); common.push_back(algorithm); }
 
+  sigset_t set, oldmask;
+  sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
+  // blocked before any thread starts: they inherit the mask, and the signals
+  // reach the harness through its signalfd
+  sigprocmask(SIG_BLOCK, &set, &oldmask);
+  // real time on a shared host: one CPU for both processes, kept awake (host_rt.hpp)
+  abs_host_rt::CpuKeeper keeper;
+  const bool place = mode == "realtime" && cpu_opt != "none";
+  if (place) {
+    std::string msg;
+    if (keeper.start(fixed_cpu, 300, &msg)) {
+      common.push_back("--cpu");
+      common.push_back(std::to_string(keeper.cpu()));
+    }
+    std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
+  }
+
   std::vector<std::string> bcu_args = {ABS_BCU_PATH};
   bcu_args.insert(bcu_args.end(), common.begin(), common.end());
   bcu_args.insert(bcu_args.end(), bcu_extra.begin(), bcu_extra.end());
@@ -262,33 +347,57 @@ int main(int argc, char** argv) {
   std::remove((out + "/record.json").c_str());
   std::remove((out + "/summary.txt").c_str());
 
-  sigset_t set, oldmask;
-  sigemptyset(&set);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
-  sigprocmask(SIG_BLOCK, &set, &oldmask);
+
+  // the children's stderr comes through the harness (Console)
+  int errp[2];
+  if (pipe2(errp, O_CLOEXEC) != 0) { std::fprintf(stderr, "%s: pipe: %s\n", kProg, std::strerror(errno)); return 3; }
+  fcntl(errp[0], F_SETFL, O_NONBLOCK);
+  // a full pipe must never block a real-time process: it loses the line instead
+  fcntl(errp[1], F_SETFL, O_NONBLOCK);
+  fcntl(errp[1], F_SETPIPE_SZ, 1 << 20);
+  Console con;
+  const int sfd = signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
+  if (sfd < 0) { std::fprintf(stderr, "%s: signalfd: %s\n", kProg, std::strerror(errno)); return 3; }
 
   Child bcu{"abs-bcu"}, plant{"abs-plant"}, logger{"lcm-logger"};
   pid_t pgid = 0;
   if (!lcm_log.empty() && transport == "lcm") {
     // logger first, so that it hears the run from its first frame
-    pgid = spawn(logger, {"/usr/bin/lcm-logger", "-f", "--lcm-url=" + lcm_url, lcm_log}, 0, oldmask, true);
+    pgid = spawn(logger, {"/usr/bin/lcm-logger", "-f", "--lcm-url=" + lcm_url, lcm_log}, 0, oldmask, errp[1], true);
     if (pgid < 0) return 3;
     struct timespec ts{0, 300000000L};
     nanosleep(&ts, nullptr);
   }
   {
-    pid_t p = spawn(bcu, bcu_args, pgid, oldmask);
+    pid_t p = spawn(bcu, bcu_args, pgid, oldmask, errp[1]);
     if (p < 0) { if (pgid > 0) kill(-pgid, SIGKILL); return 3; }
     if (pgid == 0) pgid = p;
   }
-  if (spawn(plant, plant_args, pgid, oldmask) < 0) { stop_group(pgid, {&bcu, &logger}); return 3; }
+  if (spawn(plant, plant_args, pgid, oldmask, errp[1]) < 0) { stop_group(pgid, {&bcu, &logger}); return 3; }
+  close(errp[1]);  // the children hold the write end: EOF once they are gone
   std::fprintf(stderr, "%s: %s over %s%s: abs-bcu pid %d, abs-plant pid %d (process group %d)\n", kProg,
                mode.c_str(), transport.c_str(), udpm && netns ? " in a private network namespace" : "",
                static_cast<int>(bcu.pid), static_cast<int>(plant.pid), static_cast<int>(pgid));
 
+  keeper.add(bcu.pid);
+  keeper.add(plant.pid);
+  abs_host_rt::WakeProbe probe;
+  const bool probing = mode == "realtime" && probe_on;
+  if (probing) {
+    std::string msg;
+    if (!probe.start(keeper.cpu(), 70, 1000u, &msg)) std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
+  }
+
   int rc = 0;
   std::string error;
   for (;;) {
+    if (place) {
+      const std::string moved = keeper.watch();
+      if (!moved.empty()) {
+        con.line(std::string(kProg) + ": " + moved);
+        probe.move(keeper.cpu());
+      }
+    }
     reap(bcu);
     reap(plant);
     if (!plant.running) {
@@ -307,17 +416,32 @@ int main(int argc, char** argv) {
       rc = 3;
       break;
     }
-    siginfo_t info;
-    struct timespec ts{0, 200000000L};
-    int sig = sigtimedwait(&set, &info, &ts);
+    struct pollfd pf[2] = {{sfd, POLLIN, 0}, {errp[0], POLLIN, 0}};
+    poll(pf, 2, 200);
+    drain_pipe(errp[0], con);
+    struct signalfd_siginfo si;
+    int sig = 0;
+    while (read(sfd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
+      if (si.ssi_signo != SIGCHLD) sig = static_cast<int>(si.ssi_signo);
+    }
     if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
       error = std::string("interrupted (") + strsignal(sig) + "): stopping abs-bcu and abs-plant";
       rc = 130;
       break;
     }
   }
-  if (!error.empty()) std::fprintf(stderr, "\n%s: error: %s\n", kProg, error.c_str());
+  const bool was_awake = keeper.keeping_awake();
+  keeper.stop();
+  const abs_host_rt::ProbeResult floor = probing ? probe.stop() : abs_host_rt::ProbeResult{};
   stop_group(pgid, {&bcu, &plant, &logger});
+  // what the children wrote until they ended (every writer is gone now)
+  drain_pipe(errp[0], con);
+  con.finish();
+  close(errp[0]);
+  close(sfd);
+  if (!error.empty()) std::fprintf(stderr, "%s: error: %s\n", kProg, error.c_str());
+  if (probing && floor.periods > 0) write_file((out + "/floor.json").c_str(),
+                                               abs_host_rt::probe_json(floor, keeper.cpu(), was_awake));
   if (rc != 0 && rc != 1) {
     std::fprintf(stderr, "%s: run failed; both processes stopped\n", kProg);
     return rc;
@@ -328,6 +452,14 @@ int main(int argc, char** argv) {
   ss << sf.rdbuf();
   if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return 3; }
   std::fputs(ss.str().c_str(), stdout);
+  if (probing && floor.periods > 0) {
+    std::printf("  platform floor: a bare SCHED_FIFO thread beside the run on CPU %d woke more than 500 us late in "
+                "%" PRIu64 " of %" PRIu64 " periods (%.2f %%), p99 %.0f us, max %.1f ms%s\n",
+                keeper.cpu(), floor.late_500us, floor.periods, 100.0 * floor.miss_fraction(), floor.p99_late_us,
+                floor.max_late_us / 1000.0, "");
+    if (keeper.moves() > 0)
+      std::printf("  placement: the real-time processes followed another process's load %d times\n", keeper.moves());
+  }
   std::fflush(stdout);
 
   if (plots) {

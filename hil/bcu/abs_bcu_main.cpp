@@ -1,12 +1,17 @@
 // abs-bcu: the BCU firmware in a Linux process (firmware + hal/linux shim).
 //
-//   real time  abs_bcu_step every period on absolute CLOCK_MONOTONIC deadlines,
-//              mlockall + SCHED_FIFO when permitted (--cpu pins it). The grid
-//              is locked to the plant's HIL_TICK arrivals (run_realtime); each
-//              period the BCU waits up to --rx-window-us for that period's
-//              sensor frames, then steps with whatever it has.
-//   lockstep   one step per HIL_TICK (the plant sends it after the period's
-//              sensor frames); a repeated tick re-sends the cached answer.
+// Both modes run one loop (run_loop): every HIL_TICK from the plant (its sync
+// frame, sent after the period's sensor frames) is one BCU period.
+//   lockstep   the plant waits for each answer; a repeated tick re-sends the
+//              cached answer.
+//   real time  the plant keeps its 1 kHz clock and does not wait; mlockall +
+//              SCHED_FIFO when permitted (--cpu pins it). When no tick arrives
+//              for --tick-timeout-ms (20), the BCU steps on its own 1 ms timer
+//              with whatever it has, as a DSP task would, until ticks return.
+//              A plant that is merely late (a stall of the host) therefore
+//              pauses the BCU with it instead of starving its sensor timeouts:
+//              the stall is the platform's, reported in the run's timing
+//              verdict, not an event of the aircraft.
 // After every step it sends HIL_ACK carrying the tick's 16-bit sequence number,
 // so the plant knows the period was answered even when the ETM sent nothing,
 // and publishes its internal signals as abs_lcm.bcu_telemetry_t on ABS_BCU.
@@ -45,11 +50,9 @@ int usage() {
                "usage: abs-bcu SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
                "               [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
                "               [--telemetry-url URL | --no-telemetry] [--telemetry-channel ABS_BCU]\n"
-               "               [--rt-priority N] [--rx-window-us N] [--lead-us N] [--spin-us N] [--cpu N]\n"
-               "  real time: the period grid follows the plant's HIL_TICK arrivals; each period starts\n"
-               "  lead-us (100) before its tick is due, spins on the socket for spin-us (150; 0: never spins)\n"
-               "  and waits up to rx-window-us (0.8 period) past its start for the tick; --cpu N pins it\n"
-               "  to CPU N (default -1: not pinned)\n");
+               "               [--rt-priority N] [--tick-timeout-ms N] [--cpu N]\n"
+               "  one period per HIL_TICK; real time: without a tick for tick-timeout-ms (20) it steps on its\n"
+               "  own timer until ticks return; --cpu N pins it to CPU N (default -1: not pinned)\n");
   return 2;
 }
 
@@ -202,15 +205,30 @@ int32_t wait_first_tick(Bcu& b) {
   return -1;
 }
 
-void run_lockstep(Bcu& b) {
+// One loop for both modes. Every HIL_TICK is one BCU period: the frames that
+// came before it are fed to the firmware, then it steps and answers, in the
+// order they come off the bus (ticks queued behind a stall are each stepped,
+// so the firmware sees every plant period once, as in lockstep). A repeated
+// tick is the plant's lockstep re-send: the cached answer goes out again.
+// Real time only: when no tick arrives for tick_timeout_ns (the plant is lost
+// or stalled that long), the BCU steps on its own 1 ms timer with what it has,
+// as a DSP would, and says Stale in its ack; each such step is a deadline miss.
+void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
   b.prepare(0);
   int32_t first = wait_first_tick(b);
   if (first < 0) return;
+  const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
   int64_t s_last = first;  // unwrapped
   b.step(static_cast<uint16_t>(first), 0);
   b.prepare(s_last + 1);
+  int64_t last_step_ns = abs_monotonic_ns();
+  bool lost = false;
   while (!abs_proc::g_stop) {
-    abs_can_transport_wait(b.can, abs_monotonic_ns() + 200000000LL);
+    // lockstep: wake now and then to notice a stop; real time: the tick time-out,
+    // then every period on the timer while the plant stays silent
+    const int64_t wake = realtime ? last_step_ns + (lost ? T : tick_timeout_ns) : abs_monotonic_ns() + 200000000LL;
+    abs_can_transport_wait(b.can, wake);
+    bool ticked = false;
     abs_can_frame_t f;
     while (!abs_proc::g_stop && abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
       uint16_t seq;
@@ -219,102 +237,29 @@ void run_lockstep(Bcu& b) {
         b.resend_cached();
         continue;
       }
-      if (seq != static_cast<uint16_t>(b.last_seq + 1)) ++b.ticks_gap;
-      s_last += static_cast<int16_t>(static_cast<uint16_t>(seq - static_cast<uint16_t>(s_last)));
+      const int64_t s = s_last + static_cast<int16_t>(static_cast<uint16_t>(seq - static_cast<uint16_t>(s_last)));
+      if (s <= s_last) continue;  // older than a period already answered
+      if (s != s_last + 1) ++b.ticks_gap;
+      s_last = s;
       b.step(seq, 0);
       b.prepare(s_last + 1);
+      ticked = true;
     }
-  }
-}
-
-// Receives everything queued; remembers the newest tick at or after s_next
-// (unwrapped against s_last). Returns true when such a tick is in.
-bool take_ticks(Bcu& b, int64_t s_last, int64_t s_next, int64_t* s_got, int64_t* arrival) {
-  abs_can_frame_t f;
-  bool got = false;
-  while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
-    uint16_t s16;
-    if (!b.handle(f, &s16)) continue;
-    const int64_t s = s_last + static_cast<int16_t>(static_cast<uint16_t>(s16 - static_cast<uint16_t>(s_last)));
-    if (s < s_next) continue;  // an old tick that arrived late: its frames are in, its period is gone
-    if (!got || s > *s_got) {
-      *s_got = s;
-      *arrival = b.can->last_rx_ns;
-    }
-    got = true;
-  }
-  return got;
-}
-
-void run_realtime(Bcu& b, int64_t rx_window_ns, int64_t lead_ns, int64_t spin_ns) {
-  b.prepare(0);
-  int32_t first = wait_first_tick(b);
-  if (first < 0) return;
-  const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
-  // The BCU's grid is locked to the plant's ticks: tick s (the plant's period
-  // number, unwrapped from 16 bits) is expected at phase + s T, and BCU period
-  // s starts lead_ns before that. The phase follows the arrivals all the time
-  // (a PLL with an asymmetric gain): an earlier arrival moves it at once (the
-  // transport only ever adds delay), a later one pulls it by 1/64 of the error,
-  // and arrivals more than T/4 late (a stall) are ignored. Because the period
-  // index is the tick's own number, a stall cannot leave the BCU a period
-  // behind: afterwards it waits for the next tick the plant will send.
-  int64_t s_last = first;
-  int64_t phase = b.can->last_rx_ns - s_last * T;
-  hal_linux_time_anchor(phase - lead_ns);
-  b.step(static_cast<uint16_t>(first), 0);
-  b.prepare(s_last + 1);
-  int64_t s_next = s_last + 1;
-  int64_t prev_trigger = abs_monotonic_ns();
-  while (!abs_proc::g_stop) {
-    const int64_t start = phase + s_next * T - lead_ns;  // this period's deadline
-    const int64_t spin_end = start + spin_ns;
-    const int64_t window_end = start + rx_window_ns;
-    int64_t s_got = -1, arrival = 0;
-    bool fresh = false;
-    // The BCU's own misses: waking more than T/2 past its period start, or
-    // (when a late tick made the previous step end after this start) having
-    // taken more than T/2 from that step's trigger to here. A late tick is the
-    // plant's miss and is counted there, not here.
-    const int64_t entered = abs_monotonic_ns();
-    bool started = entered >= start;
-    if (started && entered - prev_trigger > T / 2) {
-      const int64_t late = entered - prev_trigger;
-      b.deadline_misses += late > T ? static_cast<uint32_t>(late / T) : 1u;
-    }
-    // until the deadline: blocked on the socket (a frame wakes it), then spin
-    // up to spin_ns on the socket, then block again until the window closes
-    for (;;) {
-      const int64_t now = abs_monotonic_ns();
-      if (!started && now >= start) {
-        // the BCU's own lateness (its wake-up past its deadline), as before the
-        // grid followed the ticks: a late tick is the plant's miss, not this one
-        started = true;
-        const int64_t late = now - start;
-        if (late > T) b.deadline_misses += static_cast<uint32_t>(late / T);
-        else if (late > T / 2) ++b.deadline_misses;
+    const int64_t now = abs_monotonic_ns();
+    if (ticked) {
+      if (lost) std::fprintf(stderr, "%s: the plant's ticks are back at period %" PRId64 "\n", kProg, s_last);
+      lost = false;
+      last_step_ns = now;
+    } else if (realtime && !abs_proc::g_stop && now >= wake) {
+      if (!lost) {
+        std::fprintf(stderr, "%s: no tick for %.1f ms after period %" PRId64 ": stepping on the BCU's own timer\n",
+                     kProg, static_cast<double>(now - last_step_ns) / 1e6, s_last);
       }
-      fresh = take_ticks(b, s_last, s_next, &s_got, &arrival);
-      if (fresh || abs_proc::g_stop || now >= window_end) break;
-      if (now < start || now >= spin_end) abs_can_transport_wait(b.can, now < start ? start : window_end);
-    }
-    if (abs_proc::g_stop) break;
-    prev_trigger = fresh ? arrival : abs_monotonic_ns();
-    if (fresh) {
-      const int64_t err = arrival - (phase + s_got * T);
-      if (err < 0) phase += err;
-      else if (err < T / 4) phase += err / 64;
-      hal_linux_time_anchor(phase - lead_ns);
-      b.step(static_cast<uint16_t>(s_got), 0);
-      s_last = s_got;
-    } else {
-      // no tick by the end of the window: step on the timer with what it has
-      // (a DSP would); the ack says Stale and carries the last tick answered
+      lost = true;
+      ++b.deadline_misses;
       b.step(static_cast<uint16_t>(b.last_seq), ABS_HIL_ACK_STALE);
-      s_last = s_next;
+      last_step_ns = now;
     }
-    b.prepare(s_last + 1);
-    s_next = s_last + 1;
   }
 }
 
@@ -325,9 +270,7 @@ int main(int argc, char** argv) {
   std::string scenario, algorithm, telemetry_url, telemetry_channel = "ABS_BCU";
   bool telemetry_off = false;
   int rt_priority = 80;
-  long rx_window_us = -1;
-  long lead_us = 100;
-  long spin_us = 150;
+  long tick_timeout_ms = 20;
   int cpu = -1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -341,9 +284,7 @@ int main(int argc, char** argv) {
     else if (a == "--telemetry-channel") telemetry_channel = value();
     else if (a == "--no-telemetry") telemetry_off = true;
     else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
-    else if (a == "--rx-window-us") rx_window_us = std::atol(value().c_str());
-    else if (a == "--lead-us") lead_us = std::atol(value().c_str());
-    else if (a == "--spin-us") spin_us = std::atol(value().c_str());
+    else if (a == "--tick-timeout-ms") tick_timeout_ms = std::atol(value().c_str());
     else if (a == "--cpu") cpu = std::atoi(value().c_str());
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
@@ -370,7 +311,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return 2;
   }
-  if (rx_window_us < 0) rx_window_us = static_cast<long>(b.period_us) * 8 / 10;
+  if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
 
   if (!bus.lockstep()) {
     char warn[512];
@@ -410,8 +351,7 @@ int main(int argc, char** argv) {
                bus.transport == "socketcan" ? " " : "", bus.transport == "socketcan" ? bus.iface.c_str() : "",
                b.period_us, (b.telemetry || b.telemetry_direct) ? b.telemetry_channel.c_str() : "off");
 
-  if (bus.lockstep()) run_lockstep(b);
-  else run_realtime(b, rx_window_us * 1000LL, lead_us * 1000LL, spin_us * 1000LL);
+  run_loop(b, !bus.lockstep(), tick_timeout_ms * 1000000LL);
 
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "

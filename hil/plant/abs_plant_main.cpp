@@ -33,6 +33,7 @@
 #include "../bcu/process_common.hpp"
 #include "abs_hil/trace.hpp"
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/rt_timing.hpp"
 
 extern "C" {
 #include "abs_lcm_bcu_telemetry_t.h"
@@ -52,19 +53,12 @@ int usage() {
                "                 [--timing FILE] [--substeps N] [--timeout-ms N] [--ready-timeout-ms N]\n"
                "                 [--telemetry-url URL] [--no-state] [--rt-priority N] [--guard-us N] [--progress]\n"
                "                 [--spin-us N] [--answer-spin-us N] [--cpu N]\n"
-               "  real time: spins the last spin-us (200) before each send and up to answer-spin-us (200)\n"
-               "  after it waiting for the answer (0: never spins); --cpu N pins it to CPU N (default -1: not pinned)\n");
+               "  real time: sleeps to each deadline and blocks for the answer; --spin-us N spins the last N us\n"
+               "  before each send and --answer-spin-us N up to N us for the answer (default 0: spinning burns\n"
+               "  the CPU share a shared host gives, docs/performance.md); --cpu N pins it to CPU N (-1: not pinned);\n"
+               "  --rt-priority 81 (SCHED_FIFO) is above abs-bcu's 80: on a shared CPU the plant takes the answer\n"
+               "  the moment it arrives, before the BCU publishes its telemetry\n");
   return 2;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return -1.0;
-  std::sort(v.begin(), v.end());
-  double idx = p * static_cast<double>(v.size() - 1);
-  size_t lo = static_cast<size_t>(std::floor(idx));
-  size_t hi = std::min(lo + 1, v.size() - 1);
-  double f = idx - static_cast<double>(lo);
-  return v[lo] * (1.0 - f) + v[hi] * f;
 }
 
 struct TraceRow {
@@ -208,8 +202,8 @@ int main(int argc, char** argv) {
   abs_proc::BusOptions bus;
   std::string scenario, algorithm, json, trace, summary_file, timing_file, telemetry_url;
   std::string state_channel = "ABS_PLANT", bcu_channel = "ABS_BCU";
-  int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 80;
-  long guard_us = -1, spin_us = 200, answer_spin_us = 200;
+  int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 81;
+  long guard_us = -1, spin_us = 0, answer_spin_us = 0;
   int cpu = -1;
   bool progress = false, publish_state = true;
   for (int i = 1; i < argc; ++i) {
@@ -372,7 +366,8 @@ int main(int argc, char** argv) {
   abs_plant::PlantState prev = plant.state();
   int last_progress = -1;
   uint16_t tick_counter = 0;
-  uint64_t plant_misses = 0, late_answers = 0;
+  abs_hil::RtTiming rt;
+  uint64_t late_run = 0;
   int64_t t0 = abs_monotonic_ns() + 5000000LL;
   std::vector<abs_can_frame_t> out;
   std::string failure;
@@ -412,7 +407,16 @@ int main(int argc, char** argv) {
       const int64_t due = t0 + static_cast<int64_t>(k) * T;
       const int64_t late = hal_linux_sleep_until_ns(due, spin_us * 1000LL, &abs_proc::g_stop);
       pp.wake_late_us.push_back(static_cast<double>(late) / 1000.0);
-      if (late > T / 2) ++plant_misses;
+      if (late > T / 2) {
+        // A stall of the host: the world paused with the plant. Re-base the
+        // clock so this period gets its whole answer window, instead of
+        // running the missed periods unanswered in a burst; counted, and
+        // judged in the timing verdict.
+        ++rt.plant_stalls;
+        rt.paused_ms += static_cast<double>(late) / 1e6;
+        rt.longest_stall_ms = std::max(rt.longest_stall_ms, static_cast<double>(late) / 1e6);
+        t0 += late;
+      }
     }
     if (abs_proc::g_stop) { failure = "interrupted"; break; }
     const size_t slot = pp.cur_seq % kSeqRing;
@@ -444,7 +448,12 @@ int main(int argc, char** argv) {
       }
     } else {
       const int64_t guard_end = t0 + static_cast<int64_t>(k + 1) * T - guard_us * 1000LL;
-      if (!pp.wait_answer(guard_end, pp.send_ns[slot] + answer_spin_us * 1000LL)) ++late_answers;
+      if (!pp.wait_answer(guard_end, pp.send_ns[slot] + answer_spin_us * 1000LL)) {
+        ++rt.late_answers;
+        rt.longest_late_run = std::max(rt.longest_late_run, ++late_run);
+      } else {
+        late_run = 0;
+      }
       if (abs_proc::g_stop) { failure = "interrupted"; break; }
     }
     pump_separate();
@@ -484,7 +493,7 @@ int main(int argc, char** argv) {
     plant.step(dt);
   }
   const double wall_s = static_cast<double>(abs_monotonic_ns() - wall_start) / 1e9;
-  if (progress) std::fprintf(stderr, "\n");
+  if (progress) abs_hil::end_progress();
   if (!failure.empty()) {
     std::fprintf(stderr, "%s: run failed: %s\n", kProg, failure.c_str());
     abs_can_transport_close(&can);
@@ -499,14 +508,26 @@ int main(int argc, char** argv) {
   abs_hil::RunRecord rec = scorer.finish(end, stopped);
   rec.transport = bus.transport;
   rec.mode = bus.mode;
-  const double lat50 = percentile(pp.latency_us, 0.50), lat99 = percentile(pp.latency_us, 0.99);
-  const double latmax = pp.latency_us.empty() ? -1.0 : *std::max_element(pp.latency_us.begin(), pp.latency_us.end());
-  const uint64_t misses = plant_misses + late_answers + pp.bcu_misses;
   if (!lockstep) {
-    rec.deadline_misses = static_cast<int64_t>(misses);
-    rec.latency_p50_us = lat50;
-    rec.latency_p99_us = lat99;
-    rec.latency_max_us = latmax;
+    rt.periods = rec.periods;
+    rt.period_us = static_cast<double>(T) / 1000.0;
+    rt.bcu_timer_steps = pp.bcu_misses;
+    rt.latency_samples = pp.latency_us.size();
+    rt.latency_p50_us = abs_hil::percentile(pp.latency_us, 0.50);
+    rt.latency_p99_us = abs_hil::percentile(pp.latency_us, 0.99);
+    rt.latency_max_us = pp.latency_us.empty() ? -1.0 : *std::max_element(pp.latency_us.begin(), pp.latency_us.end());
+    rt.wake_late_p50_us = abs_hil::percentile(pp.wake_late_us, 0.50);
+    rt.wake_late_p99_us = abs_hil::percentile(pp.wake_late_us, 0.99);
+    rt.wake_late_max_us =
+        pp.wake_late_us.empty() ? -1.0 : *std::max_element(pp.wake_late_us.begin(), pp.wake_late_us.end());
+    rt.wall_s = wall_s;
+    abs_hil::judge(rt);
+    rec.deadline_misses = static_cast<int64_t>(rt.deadline_misses);
+    rec.latency_p50_us = rt.latency_p50_us;
+    rec.latency_p99_us = rt.latency_p99_us;
+    rec.latency_max_us = rt.latency_max_us;
+    rec.has_timing = true;
+    rec.timing = rt;
   }
 
   // remaining telemetry for the trace
@@ -546,30 +567,16 @@ int main(int argc, char** argv) {
     std::string body = buf;
     if (!lockstep) {
       std::snprintf(buf, sizeof buf,
-                    ",\n  \"latency_p50_us\": %.2f,\n  \"latency_p99_us\": %.2f,\n  \"latency_max_us\": %.2f,"
-                    "\n  \"latency_samples\": %zu,\n  \"wake_late_p50_us\": %.2f,\n  \"wake_late_p99_us\": %.2f,"
-                    "\n  \"wake_late_max_us\": %.2f,\n  \"plant_late_wakeups\": %" PRIu64
-                    ",\n  \"late_answers\": %" PRIu64 ",\n  \"bcu_deadline_misses\": %u,\n  \"deadline_misses\": %" PRIu64
-                    ",\n  \"miss_fraction\": %.6f,\n  \"guard_us\": %ld,\n  \"acks_in_period\": %llu,"
-                    "\n  \"acks_after_guard\": %llu,\n  \"acks_stale\": %llu",
-                    lat50, lat99, latmax, pp.latency_us.size(), percentile(pp.wake_late_us, 0.5),
-                    percentile(pp.wake_late_us, 0.99),
-                    pp.wake_late_us.empty() ? -1.0 : *std::max_element(pp.wake_late_us.begin(), pp.wake_late_us.end()),
-                    plant_misses, late_answers, pp.bcu_misses, misses,
-                    rec.periods ? static_cast<double>(misses) / static_cast<double>(rec.periods) : 0.0, guard_us,
-                    (unsigned long long)pp.acks_current, (unsigned long long)pp.acks_other,
+                    ",\n  \"guard_us\": %ld,\n  \"acks_in_period\": %llu,\n  \"acks_after_guard\": %llu,"
+                    "\n  \"acks_stale\": %llu,\n  \"timing\": ",
+                    guard_us, (unsigned long long)pp.acks_current, (unsigned long long)pp.acks_other,
                     (unsigned long long)pp.acks_stale);
-      body += buf;
+      body += buf + abs_hil::timing_json(rt, "  ");
     }
     body += "\n}\n";
     ok = write_file(timing_file, body) && ok;
     if (!lockstep)
-      std::fprintf(stderr,
-                   "%s: latency p50 %.1f us, p99 %.1f us, max %.1f us; wake-up lateness p99 %.1f us; "
-                   "deadline misses %" PRIu64 " (%.3f %%: plant %" PRIu64 ", late answers %" PRIu64 ", BCU %u)\n",
-                   kProg, lat50, lat99, latmax, percentile(pp.wake_late_us, 0.99), misses,
-                   rec.periods ? 100.0 * double(misses) / double(rec.periods) : 0.0, plant_misses, late_answers,
-                   pp.bcu_misses);
+      std::fprintf(stderr, "%s: %s", kProg, abs_hil::verdict_line(rt).c_str() + 2);
     else
       std::fprintf(stderr, "%s: %.2f s simulated in %.2f s wall (%.1f x real time)\n", kProg, sim_s, wall_s,
                    wall_s > 0 ? sim_s / wall_s : 0.0);

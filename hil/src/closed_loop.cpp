@@ -201,7 +201,7 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
     prev = st;
     plant.step(dt);
   }
-  if (opt.progress) std::fprintf(stderr, "\n");
+  if (opt.progress) end_progress();
   abs_plant::PlantState end = plant.state();
   if (stopped && prev.V > end.V) {
     // interpolate to the instant V crossed the stop speed

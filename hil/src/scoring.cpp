@@ -140,6 +140,7 @@ std::string to_json(const RunRecord& r) {
       << ",\n  \"latency_p99_us\": " << num(r.latency_p99_us)
       << ",\n  \"latency_max_us\": " << num(r.latency_max_us);
   }
+  if (r.has_timing) o << ",\n  \"timing\": " << timing_json(r.timing, "  ");
   o << "\n}\n";
   return o.str();
 }
@@ -156,7 +157,7 @@ std::string summary(const RunRecord& r) {
                 r.lambda_mode == "auto" ? "auto" : (r.max_slip_after_onset < r.lambda_p ? "kept" : "EXCEEDED"),
                 r.slip_rms_error, r.slip_efficiency, r.trigger_ratio, r.chattering, 100.0 * r.bus_load,
                 r.locked_wheel_s, r.transport.c_str(), r.mode.c_str());
-  return buf;
+  return r.has_timing ? buf + verdict_line(r.timing) : std::string(buf);
 }
 
 }  // namespace abs_hil

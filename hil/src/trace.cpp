@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include <unistd.h>
+
 namespace abs_hil {
 
 void write_trace_header(std::ostream& o, int n) {
@@ -39,8 +41,14 @@ void show_progress(int& last, const abs_plant::PlantState& st, double v0) {
   int decile = int(10.0 * (1.0 - st.V / v0));
   if (decile != last) {
     last = decile;
-    std::fprintf(stderr, "\r  t=%6.2f s  V=%5.1f m/s  s=%7.1f m", st.t, st.V, st.s);
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    std::fprintf(stderr, "%sprogress t=%6.2f s  V=%5.1f m/s  s=%7.1f m%s", tty ? "\r\033[K" : "", st.t, st.V, st.s,
+                 tty ? "" : "\n");
   }
+}
+
+void end_progress() {
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
 }
 
 }  // namespace abs_hil

@@ -327,12 +327,16 @@ def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=Non
     qemu = shutil.which("qemu-system-x86_64")
     if not qemu:
         raise VmError("qemu-system-x86_64 not found: install qemu-system-x86 (cmake/install-deps.sh)")
-    timing = ["-icount", "shift=%d,sleep=on" % icount] if icount is not None else []
+    # icount: the guest's clock is its instruction count (2^shift ns each) and
+    # idle time is skipped (sleep=off), so host load slows the VM's wall time
+    # but cannot make the guest's deadlines late (docs/hil.md "Guest time")
+    timing = ["-icount", "shift=%d,sleep=off" % icount] if icount is not None else []
     return [qemu, "-accel", "tcg", "-cpu", cpu, "-m", memory, "-smp", str(smp)] + timing + [
             "-nographic", "-no-reboot", "-nodefaults", "-serial", "stdio", "-monitor", "none",
             "-kernel", str(vmlinuz), "-initrd", str(initrd),
             "-drive", "file=%s,format=raw,if=virtio,cache=unsafe" % disk,
-            "-append", ("console=ttyS0 panic=-1 oops=panic quiet loglevel=4 mitigations=off idle=poll " + extra_args).strip()]
+            "-append", ("console=ttyS0 panic=-1 oops=panic quiet loglevel=4 mitigations=off " +
+                        ("" if icount is not None else "idle=poll ") + extra_args).strip()]
 
 
 def run_vm(cmd, console_path, timeout, echo):
@@ -475,7 +479,7 @@ def _cmd_vm(args, smoke):
     with open(disk, "wb") as f:
         f.truncate(256 << 20)
     events, end, wall = run_vm(qemu_command(kernel[0], initrd, disk, args.memory, args.smp, args.cpu, args.kernel_args,
-                                            args.icount),
+                                            args.icount_shift if args.clock == "icount" else None),
                                out / "console.log", args.timeout, args.verbose)
     unpack_results(disk, out)
     if not args.keep:
@@ -491,6 +495,9 @@ def _cmd_vm(args, smoke):
             host.setdefault(key.replace(" ", "_"), rel)
     fails = [line for _, line in events if line.startswith("ABS-VM-FAIL")]
     summary = {"status": end, "kernel": kernel[2], "failures": fails, "prepare_s": round(t_prep, 3),
+               "guest_clock": ("icount shift=%d (%.3g GIPS guest, idle skipped)" %
+                               (args.icount_shift, 1.0 / 2 ** args.icount_shift)) if args.clock == "icount"
+               else "host",
                "vm_wall_s": round(wall, 3), "total_s": round(time.monotonic() - t0, 3),
                "boot_to_init_s": round(host.get("init", -1.0), 3), "guest_uptime": times, "runs": {}}
     for mode in conf["MODES"].split():
@@ -526,8 +533,12 @@ def main():
         p.add_argument("--memory", default="512M")
         p.add_argument("--smp", type=int, default=1, help="vCPUs (1 measured best for real time, SPEC section 4)")
         p.add_argument("--cpu", default="max", help="QEMU CPU model (max: the host's FMA/AVX2, as libm picks them)")
-        p.add_argument("--icount", type=int, default=None, metavar="SHIFT",
-                       help="guest clock from the instruction count (2^SHIFT ns per instruction) instead of the host's")
+        p.add_argument("--clock", choices=("icount", "host"), default="icount",
+                       help="guest time: icount (default: the instruction count, 2^SHIFT ns each, idle skipped; "
+                            "immune to host load) or host (the host's clock: real time only on an idle host fast "
+                            "enough for TCG, docs/hil.md)")
+        p.add_argument("--icount-shift", type=int, default=0, metavar="SHIFT",
+                       help="with --clock icount: 2^SHIFT ns per guest instruction (0: a 1 GIPS guest)")
         p.add_argument("--kernel-args", default="", help="extra kernel command line")
         p.add_argument("--timeout", type=float, default=170.0, help="seconds for the whole VM run")
         p.add_argument("--refresh-kernel", action="store_true", help="fetch the kernel package again")

@@ -98,20 +98,15 @@ for mode in $MODES; do
   wait_file /tmp/ready || fail "the bus logger did not start"
   t0=$(up)
   say "start mode=$mode uptime=$t0"
-  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress,
-  # and with no busy-waiting: on the VM's single vCPU a process that spins
-  # before its deadline takes the CPU from the peer it is waiting for; the
-  # plant accepts an answer up to 100 us (not 250 us) before its next deadline
-  # as this period's, since the guest's latency is several times the host's,
-  # and waits 2 s (not 0.5 s) in lockstep before it re-sends a period
+  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress;
+  # the plant waits 2 s (not 0.5 s) in lockstep before it re-sends a period
   # shellcheck disable=SC2086
-  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS --spin-us 0 2>"$d/bcu.err" &
+  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS 2>"$d/bcu.err" &
   bcu=$!
   # shellcheck disable=SC2086
   abs-plant "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS \
     --json "$d/record.json" --trace "$d/trace.csv" --summary "$d/summary.txt" --timing "$d/timing.json" $PLANTARGS \
-    --spin-us 0 --answer-spin-us 0 --guard-us 100 --timeout-ms 2000 \
-    2>"$d/plant.err"
+    --timeout-ms 2000 2>"$d/plant.err"
   prc=$?
   if kill -0 "$bcu" 2>/dev/null; then
     kill -TERM "$bcu"

@@ -1,13 +1,14 @@
 # HIL harness tests (label hil): the processes over LCM in private network
 # namespaces (parallel-safe), SocketCAN's error path on a kernel without CAN.
 if(TARGET abs-hil)
-  foreach(case lockstep_matches_sim realtime_dry killed_bcu killed_plant interrupt missing_route socketcan_unavailable
+  foreach(case lockstep_matches_sim realtime_dry realtime_busy_core killed_bcu killed_plant interrupt missing_route socketcan_unavailable
                lockstep_fault_sensor_noise lockstep_fault_frame_loss_random lockstep_fault_bcu_restart)
     add_test(NAME hil.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_tests.py ${case}
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})
     set_tests_properties(hil.${case} PROPERTIES LABELS hil TIMEOUT 120)
   endforeach()
-  # real time measures timing: alone on the machine, not beside a compile job
-  set_tests_properties(hil.realtime_dry PROPERTIES RUN_SERIAL ON TIMEOUT 200)
+  # real time measures timing: alone on the machine, not beside a compile job;
+  # realtime_busy_core brings its own one-core load (a shell loop)
+  set_tests_properties(hil.realtime_dry hil.realtime_busy_core PROPERTIES RUN_SERIAL ON TIMEOUT 200)
 endif()

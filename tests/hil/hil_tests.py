@@ -20,7 +20,10 @@ import tempfile
 import threading
 import time
 
-TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"}
+TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
+                    "timing"}
+# real-time tests: all attempts together, whatever happens (a retry does not get a new budget)
+REALTIME_BUDGET_S = 150.0
 
 
 class Env:
@@ -264,40 +267,85 @@ def case_lockstep_fault_bcu_restart(env):
     lockstep_fault(env, "bcu_restart")
 
 
-def case_realtime_dry(env):
+def realtime_stop(env, label):
+    """The dry stop in real time over LCM, judged by its timing verdict.
+
+    A run counts only when it kept time (verdict "valid": deadline misses,
+    late answers, stalls and latency within the limits of docs/hil.md, which
+    bound the misses to 1 %); a valid run must stop within 1 % of abs-sim. A
+    run the host could not keep in time (verdict "degraded") is run again while
+    the budget lasts: all attempts share REALTIME_BUDGET_S, so a retry never
+    buys more time. A valid run outside the 1 % band fails at once: that is
+    the HIL's fault, not the host's."""
     sim_json = env.tmp / "sim.json"
     p = run([env.sim, env.dry, "--json", sim_json, "--quiet"], 120)
     if p.returncode != 0:
         fail("abs-sim failed")
     a = json.loads(sim_json.read_text())
-    # Real time on a shared 2-core machine: a burst of load from elsewhere makes
-    # answers late and moves the distance. The test runs alone (RUN_SERIAL) and
-    # allows one more run when the first misses the 1 % band; both are printed.
-    for attempt in (1, 2):
+    t_start = time.monotonic()
+    seen = []
+    attempt = 0
+    while True:
+        attempt += 1
+        left = REALTIME_BUDGET_S - (time.monotonic() - t_start)
+        if left < 30:
+            fail("%s: no real-time run kept time within the %.0f s budget (%d attempts):\n  %s" %
+                 (label, REALTIME_BUDGET_S, attempt - 1, "\n  ".join(seen)))
         out = env.tmp / ("realtime-%d" % attempt)
-        p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
-                 "--quiet"], 120)
+        try:
+            p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+                     "--quiet"], left)
+        except subprocess.TimeoutExpired:
+            fail("%s: attempt %d ran past the %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
         if p.returncode != 0:
             fail("abs-hil realtime run failed (exit %d)" % p.returncode)
         b = json.loads((out / "record.json").read_text())
+        if b["transport"] != "lcm" or b["mode"] != "realtime":
+            fail("transport/mode fields")
+        for k in ("deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"):
+            if k not in b or b[k] < 0:
+                fail("real-time record lacks %s" % k)
+        t = b.get("timing")
+        if not t or t.get("verdict") not in ("valid", "degraded"):
+            fail("the real-time record has no timing verdict: %r" % t)
+        if "timing: " not in p.stdout or ("DEGRADED" in p.stdout) != (t["verdict"] == "degraded"):
+            fail("abs-hil's output does not state the verdict of the record")
         if not b["stopped"]:
             fail("real-time run did not stop")
         rel = abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
-        print("attempt %d: distance real time %.2f m, in-process %.2f m: %.3f %%; deadline misses %d" %
-              (attempt, b["distance_m"], a["distance_m"], 100 * rel, b.get("deadline_misses", -1)))
-        if rel <= 0.01:
-            break
-    if rel > 0.01:
-        fail("real-time distance differs by %.2f %% (> 1 %%)" % (100 * rel))
-    for k in ("deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"):
-        if k not in b or b[k] < 0:
-            fail("real-time record lacks %s" % k)
-    if b["transport"] != "lcm" or b["mode"] != "realtime":
-        fail("transport/mode fields")
-    t = json.loads((out / "timing.json").read_text())
-    print("latency p50 %.1f us p99 %.1f us max %.1f us, misses %d (%.3f %%)" %
-          (t["latency_p50_us"], t["latency_p99_us"], t["latency_max_us"], t["deadline_misses"],
-           100 * t["miss_fraction"]))
+        floor = json.loads((out / "floor.json").read_text())
+        line = ("attempt %d: %s; distance %.2f m against %.2f m in-process (%.3f %%); misses %d of %d (%.3f %%), "
+                "latency p99 %.0f us, longest stall %.1f ms; probe floor %.3f %%" %
+                (attempt, t["verdict"], b["distance_m"], a["distance_m"], 100 * rel, t["deadline_misses"],
+                 t["periods"], 100 * t["miss_fraction"], t["latency_p99_us"], t["longest_stall_ms"],
+                 100 * floor["miss_fraction"]))
+        print(line, flush=True)
+        seen.append(line + ("" if t["verdict"] == "valid" else " [" + "; ".join(t["reasons"]) + "]"))
+        if t["verdict"] != "valid":
+            continue
+        if t["miss_fraction"] > t["limits"]["max_miss_fraction"]:
+            fail("a valid verdict with %.3f %% misses (limit %.3f %%)" %
+                 (100 * t["miss_fraction"], 100 * t["limits"]["max_miss_fraction"]))
+        if rel > 0.01:
+            fail("a run that kept time stopped %.2f %% away from abs-sim (> 1 %%)" % (100 * rel))
+        print("%s: PASS on attempt %d of a %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
+        return
+
+
+def case_realtime_dry(env):
+    realtime_stop(env, "idle host")
+
+
+def case_realtime_busy_core(env):
+    """The same with one core kept busy by another process, as a newcomer's
+    machine often is (issue 14): an unpinned shell loop, started first."""
+    load = subprocess.Popen(["sh", "-c", "while :; do :; done"])
+    try:
+        time.sleep(0.5)
+        realtime_stop(env, "one busy core")
+    finally:
+        load.kill()
+        load.wait()
 
 
 def killed_peer(env, victim):

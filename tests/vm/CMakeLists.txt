@@ -26,11 +26,16 @@ set_tests_properties(vm.build PROPERTIES LABELS vm TIMEOUT 1200 FIXTURES_SETUP v
 add_test(NAME vm.smoke COMMAND ${vm_cmd} smoke)
 set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
-# boot + lockstep + real time: must finish in 180 s (checked inside); alone on
-# the machine, since real time in the guest is marginal (SPEC section 4)
+# boot + lockstep + real time: must finish in 180 s (checked inside, a second
+# boot included); alone on the machine. The guest's clock is its instruction
+# count (docs/hil.md "Guest time"), so host load slows it but cannot make it late.
 add_test(NAME vm.run COMMAND ${vm_cmd} run)
 set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON
                      FIXTURES_REQUIRED vm_build FIXTURES_SETUP vm_run)
+
+# the same real-time run with one host core kept busy by another process
+add_test(NAME vm.realtime_busy_core COMMAND ${vm_cmd} realtime_busy_core)
+set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
 foreach(case lockstep_matches_sim realtime_distance candump_decodes)
   add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})

@@ -6,9 +6,13 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
 
   build                 configure + build the optimised tree DIR (abs-bcu, abs-plant, abs-sim)
   smoke                 boot, vcan0, a 2000-frame CAN_RAW ping-pong at 1 kHz
-  run                   boot, lockstep and real time over vcan0: must all finish within 180 s
+  run                   boot, lockstep and real time over vcan0: must all finish within 180 s, a second
+                        boot included (one is allowed when the first real-time run is not valid)
   lockstep_matches_sim  the lockstep record equals abs-sim's in-process record (all but transport fields)
-  realtime_distance     the real-time run stops within 1 % of abs-sim's distance
+  realtime_distance     the real-time run kept time (verdict valid, misses within the limits) and
+                        stops within 1 % of abs-sim's distance
+  realtime_busy_core    boot and a real-time run with one host core kept busy by another process:
+                        valid verdict, within 1 % of abs-sim, its candump log decodes (issue 14)
   candump_decodes       both candump logs decode completely with docs/abs.dbc (cantools):
                         every frame a known message of the right length, CRC-8 SAE J1850 valid,
                         alive counter +1 mod 16 per identifier
@@ -24,7 +28,8 @@ import sys
 import time
 
 # fields that depend on the transport and the run mode, not on the physics
-TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"}
+TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
+                    "timing"}
 BUDGET_S = 180.0
 LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]{0,16})$")
 
@@ -101,47 +106,57 @@ def case_smoke(env):
           (ping["received"], ping["rtt_p50_us"], ping["rtt_p99_us"], ping["rtt_max_us"], s["vm_wall_s"]))
 
 
-def realtime_error(env):
-    """Relative distance error of the real-time run against abs-sim, or None."""
+def realtime_judgement(env, run_dir):
+    """(kept time, relative distance error against abs-sim) of a real-time run, or None."""
     try:
-        a, b = env.sim_record(), env.record("realtime")
-        return abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
-    except (OSError, KeyError, ValueError):
+        a = env.sim_record()
+        b = json.loads((run_dir / "realtime" / "record.json").read_text())
+        return b["timing"]["verdict"] == "valid", abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
+    except (OSError, KeyError, ValueError, TypeError):
         return None
 
 
-def case_run(env):
+def boot_and_run(env, run_dir, modes, label):
+    """Boots the VM for modes; one more boot when the real-time run did not keep
+    time or missed the 1 % band. Both boots share BUDGET_S: the second gets what
+    the first left, and the test fails if the whole exceeds it."""
     t0 = time.monotonic()
-    p = env.vm("run", env.run_dir, ["--scenario", env.dry, "--modes", "lockstep,realtime", "--timeout", "200"], 230)
-    took = time.monotonic() - t0
-    if p.returncode != 0:
-        fail("the VM run failed (exit %d); console: %s" % (p.returncode, env.run_dir / "console.log"))
-    # Real time in a TCG guest on a shared 2-core host is marginal (SPEC section 4):
-    # a burst of host load makes commands late and moves the distance. One more
-    # boot is allowed when the first real-time run misses the 1 % band; the
-    # figures of both attempts are printed, and realtime_distance judges the last.
-    err = realtime_error(env)
-    if err is not None and err > 0.01:
-        print("first real-time run off by %.2f %% (host load?); booting the VM once more" % (100 * err))
-        t0 = time.monotonic()
-        p = env.vm("run", env.run_dir, ["--scenario", env.dry, "--modes", "lockstep,realtime", "--timeout", "200"], 230)
-        took = time.monotonic() - t0
+    for attempt in (1, 2):
+        left = BUDGET_S - (time.monotonic() - t0)
+        if left < 40:
+            fail("%s: %.0f s left of the %.0f s budget: no time for boot %d" % (label, left, BUDGET_S, attempt))
+        p = env.vm("run", run_dir, ["--scenario", env.dry, "--modes", modes, "--timeout", "%.0f" % (left - 5)],
+                   left + 10)
         if p.returncode != 0:
-            fail("the second VM run failed (exit %d); console: %s" % (p.returncode, env.run_dir / "console.log"))
-    s = json.loads((env.run_dir / "vm.json").read_text())
+            fail("%s: the VM run failed (exit %d); console: %s" % (label, p.returncode, run_dir / "console.log"))
+        j = realtime_judgement(env, run_dir) if "realtime" in modes else (True, 0.0)
+        if j is not None and j[0] and j[1] <= 0.01:
+            break
+        if attempt == 1:
+            print("%s: first real-time run %s; booting the VM once more within the same budget" %
+                  (label, "unreadable" if j is None else "%s, %.2f %% off" % ("valid" if j[0] else "degraded",
+                                                                           100 * j[1])))
+    took = time.monotonic() - t0
+    s = json.loads((run_dir / "vm.json").read_text())
     runs = s["runs"]
-    for mode in ("lockstep", "realtime"):
+    for mode in modes.split(","):
         if mode not in runs:
             fail("no %s run in vm.json" % mode)
-    print("timings: initramfs %.1f s, boot to init %.1f s, lockstep %.1f s, real time %.1f s, VM %.1f s, "
-          "total %.1f s (budget %.0f s)" % (s["prepare_s"], s["boot_to_init_s"], runs["lockstep"]["wall_s"],
-                                            runs["realtime"]["wall_s"], s["vm_wall_s"], took, BUDGET_S))
-    t = json.loads((env.run_dir / "realtime" / "timing.json").read_text())
-    print("real time in the VM: latency p50 %.0f us, p99 %.0f us, max %.0f us; deadline misses %d (%.1f %%)" %
-          (t["latency_p50_us"], t["latency_p99_us"], t["latency_max_us"], t["deadline_misses"],
-           100 * t["miss_fraction"]))
+    print("%s: guest clock %s; initramfs %.1f s, boot to init %.1f s, %s, VM %.1f s, total %.1f s (budget %.0f s)" %
+          (label, s.get("guest_clock", "?"), s["prepare_s"], s["boot_to_init_s"],
+           ", ".join("%s %.1f s" % (m, runs[m]["wall_s"]) for m in modes.split(",")), s["vm_wall_s"], took,
+           BUDGET_S))
+    if "realtime" in modes:
+        t = json.loads((run_dir / "realtime" / "timing.json").read_text())["timing"]
+        print("real time in the VM (guest time): %s; latency p50 %.0f us, p99 %.0f us, max %.0f us; "
+              "deadline misses %d (%.2f %%)" % (t["verdict"], t["latency_p50_us"], t["latency_p99_us"],
+                                                 t["latency_max_us"], t["deadline_misses"], 100 * t["miss_fraction"]))
     if took > BUDGET_S:
-        fail("boot plus both runs took %.1f s, more than %.0f s" % (took, BUDGET_S))
+        fail("%s: boot plus runs took %.1f s, more than %.0f s" % (label, took, BUDGET_S))
+
+
+def case_run(env):
+    boot_and_run(env, env.run_dir, "lockstep,realtime", "vm.run")
 
 
 def case_lockstep_matches_sim(env):
@@ -157,9 +172,8 @@ def case_lockstep_matches_sim(env):
           (len([k for k in a if k not in TRANSPORT_FIELDS]), b["distance_m"], b["periods"]))
 
 
-def case_realtime_distance(env):
+def check_realtime(env, b, label):
     a = env.sim_record()
-    b = env.record("realtime")
     if b.get("transport") != "socketcan" or b.get("mode") != "realtime":
         fail("real-time record: transport %r, mode %r" % (b.get("transport"), b.get("mode")))
     if not b["stopped"]:
@@ -167,13 +181,42 @@ def case_realtime_distance(env):
     for k in ("deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us"):
         if b.get(k) is None or b[k] < 0:
             fail("the real-time record lacks %s" % k)
+    t = b.get("timing") or {}
     rel = abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
-    print("distance: real time over vcan0 %.2f m, in-process %.2f m: %.3f %% (limit 1 %%); "
-          "deadline misses %d of %d periods, latency p50 %.0f us p99 %.0f us" %
-          (b["distance_m"], a["distance_m"], 100 * rel, b["deadline_misses"], b["periods"],
-           b["latency_p50_us"], b["latency_p99_us"]))
+    print("%s: distance real time over vcan0 %.2f m, in-process %.2f m: %.3f %% (limit 1 %%); timing %s: "
+          "deadline misses %d of %d periods (limit %.1f %%), latency p50 %.0f us p99 %.0f us" %
+          (label, b["distance_m"], a["distance_m"], 100 * rel, t.get("verdict"), b["deadline_misses"], b["periods"],
+           100 * t.get("limits", {}).get("max_miss_fraction", 0), b["latency_p50_us"], b["latency_p99_us"]))
+    if t.get("verdict") != "valid":
+        fail("%s: the real-time run did not keep time: %s" % (label, "; ".join(t.get("reasons", ["no verdict"]))))
+    if t["miss_fraction"] > t["limits"]["max_miss_fraction"]:
+        fail("%s: %.3f %% deadline misses" % (label, 100 * t["miss_fraction"]))
     if rel > 0.01:
-        fail("real-time distance differs by %.2f %% (> 1 %%)" % (100 * rel))
+        fail("%s: real-time distance differs by %.2f %% (> 1 %%)" % (label, 100 * rel))
+
+
+def case_realtime_distance(env):
+    check_realtime(env, env.record("realtime"), "vm.realtime_distance")
+
+
+def case_realtime_busy_core(env):
+    import cantools
+    sys.path.insert(0, str(env.src / "tests" / "unit"))
+    from check_dbc import crc8_j1850
+    run_dir = env.out / "busy"
+    load = subprocess.Popen(["sh", "-c", "while :; do :; done"])
+    try:
+        time.sleep(0.5)
+        boot_and_run(env, run_dir, "realtime", "vm.realtime_busy_core")
+    finally:
+        load.kill()
+        load.wait()
+    check_realtime(env, json.loads((run_dir / "realtime" / "record.json").read_text()), "vm.realtime_busy_core")
+    db = cantools.database.load_file(str(env.src / "docs" / "abs.dbc"), strict=True)
+    n, counts, errors = check_log(db, crc8_j1850, run_dir / "realtime" / "bus.log")
+    if errors:
+        fail("busy core: bus.log: %d problems in %d frames:\n  %s" % (len(errors), n, "\n  ".join(errors[:20])))
+    print("busy core: bus.log: %d frames, CRC and counters valid" % n)
 
 
 def check_log(db, crc8, path, resend_ok=False):

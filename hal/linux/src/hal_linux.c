@@ -97,30 +97,6 @@ uint32_t hal_time_now_us(void)
     return (uint32_t)((uint64_t)((abs_monotonic_ns() - g_origin_ns) / 1000) & 0xFFFFFFFFu);
 }
 
-void hal_linux_time_anchor(int64_t t0_ns)
-{
-    g_origin_ns = t0_ns;
-}
-
-int64_t hal_linux_period_deadline_ns(uint32_t k)
-{
-    return g_origin_ns + (int64_t)k * (int64_t)g_period_us * 1000LL;
-}
-
-int64_t hal_linux_sleep_until_period(uint32_t k, const volatile int *stop)
-{
-    int64_t d = hal_linux_period_deadline_ns(k);
-    struct timespec ts;
-    ts.tv_sec = (time_t)(d / 1000000000LL);
-    ts.tv_nsec = (long)(d % 1000000000LL);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
-        if (stop != NULL && *stop) {
-            break;
-        }
-    }
-    return abs_monotonic_ns() - d;
-}
-
 int64_t hal_linux_sleep_until_ns(int64_t d, int64_t spin_ns, const volatile int *stop)
 {
     int64_t wake = d - (spin_ns > 0 ? spin_ns : 0);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "abs_hil/rt_timing.hpp"
 #include "abs_plant/plant.hpp"
 
 namespace abs_hil {
@@ -40,6 +41,8 @@ struct RunRecord {
   // real-time runs only (negative: not measured)
   int64_t deadline_misses = -1;
   double latency_p50_us = -1.0, latency_p99_us = -1.0, latency_max_us = -1.0;
+  bool has_timing = false;  // real time: the timing verdict (rt_timing.hpp) is in the record
+  RtTiming timing;
 };
 
 class Scorer {

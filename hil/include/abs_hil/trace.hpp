@@ -27,7 +27,11 @@ void write_trace_header(std::ostream& o, int n_wheels);
 void write_trace_row(std::ostream& o, const abs_plant::PlantState& st, int n_wheels, const double* held,
                      const TraceBcuSignals* sig, double g2);
 
-// The one-line progress display of a stop on stderr (every 10 % of the speed lost).
+// The progress of a stop on stderr, every 10 % of the speed lost: one updating
+// line on a terminal, else one line "progress t=... V=... s=..." each time
+// (abs-hil reads those from abs-plant and draws them itself). end_progress
+// finishes the updating line.
 void show_progress(int& last_decile, const abs_plant::PlantState& st, double v0);
+void end_progress();
 
 }  // namespace abs_hil

@@ -31,14 +31,8 @@ bool hal_linux_rt_setup(int priority, char *warn, size_t warn_len);
 /* hal_can_* goes to this transport from now on (NULL detaches). */
 void hal_linux_can_attach(abs_can_transport_t *t);
 
-/* Time base. hal_time_start(period_us) anchors the grid at "now";
- * hal_linux_time_anchor moves the grid origin to t0_ns (CLOCK_MONOTONIC). */
-void hal_linux_time_anchor(int64_t t0_ns);
-/* Absolute time of the start of period k (origin + k * period). */
-int64_t hal_linux_period_deadline_ns(uint32_t k);
-/* Sleeps until the deadline of period k (clock_nanosleep TIMER_ABSTIME,
- * restarted on EINTR unless *stop becomes true); returns how late it woke, ns. */
-int64_t hal_linux_sleep_until_period(uint32_t k, const volatile int *stop);
+/* Time base: hal_time_start(period_us) sets the origin of hal_time_now_us to
+ * "now"; the BCU's periods are counted by hal_linux_time_tick. */
 /* Sleeps (clock_nanosleep TIMER_ABSTIME) until spin_ns before the absolute
  * CLOCK_MONOTONIC time d_ns, then spins on the clock until d_ns; returns how
  * late it returned (ns). spin_ns 0: sleep the whole way. */
