@@ -1,4 +1,12 @@
 #include "abs/bcu.h"
+
+/* Without a ground speed (P5) the speed estimate falls at the deceleration
+ * measured before the loss; every ABS_PROBE_EVERY_PERIODS one wheel in turn is
+ * released for ABS_PROBE_PERIODS so that it spins up to the aircraft's speed
+ * and re-anchors the estimate (a slicker runway than at the loss would
+ * otherwise let the estimate drift below the true speed). */
+#define ABS_PROBE_EVERY_PERIODS 1000u
+#define ABS_PROBE_PERIODS       100u
 #include "abs/abs_math.h"
 
 #define BANK_OF(w) ((uint16_t)((w) / 2u))
@@ -122,11 +130,13 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->etm.heartbeat_periods = 20u;
     p->etm.min_interval_periods = 1u;
 
-    p->sensor_timeout_periods = 5u;
-    p->fb_timeout_periods = 5u;
+    p->sensor_timeout_periods = 20u; /* P8: a gap of up to 20 ms is ridden through */
+    p->fb_timeout_periods = 20u;
     p->demand_timeout_periods = 50u;
     p->status_every_periods = 10u;
     p->counter_max_delta = 1u;
+    p->counter_max_jump = 4u; /* up to three frames lost: 3 ms of a 1 kHz stream */
+    p->gap_hold_periods = 2u;
     abs_prot_default_params(&p->prot);
 }
 
@@ -194,6 +204,9 @@ static bool params_sane(const abs_bcu_params_t *p)
            (p->sensor_timeout_periods >= 1u) && (p->fb_timeout_periods >= 1u) &&
            (p->demand_timeout_periods >= 1u) && (p->status_every_periods >= 1u) &&
            (p->counter_max_delta >= 1u) && (p->counter_max_delta <= 14u) &&
+           (p->counter_max_jump >= p->counter_max_delta) && (p->counter_max_jump <= 14u) &&
+           (p->gap_hold_periods >= 1u) && (p->gap_hold_periods <= p->sensor_timeout_periods) &&
+           (p->gap_hold_periods <= p->fb_timeout_periods) &&
            abs_prot_params_valid(&p->prot);
 }
 
@@ -295,6 +308,7 @@ void abs_bcu_reset(abs_bcu_t *b)
         c->lambda_start = 0.0f;
         c->onset_elapsed_s = 0.0f;
         c->x2d_prev_pa = 0.0f;
+        c->p_est_pa = 0.0f;
         signals_clear(&c->sig);
         in->wheel_speed_radps[k] = 0.0f;
         in->pressure_pa[k] = 0.0f;
@@ -326,6 +340,11 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->cnt.cmd_frames_sent = 0u;
     b->cnt.periods = 0u;
     b->v_prev_mps = 0.0f;
+    b->v_est_mps = 0.0f;
+    b->decel_hold_mps2 = 0.0f;
+    b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
+    b->probe_left = 0u;
+    b->probe_wheel = 0u;
     b->ax_mps2 = 0.0f;
     b->ax_primed = false;
     b->status_word = 0u;
@@ -357,16 +376,25 @@ static abs_msg_status_t account(abs_bcu_t *b, abs_msg_status_t st)
     return st;
 }
 
-/* Counter supervision: a repeat is stale and rejected; a jump means frames were
- * lost, the data itself is fresh and is used (the fault is latched). */
+/* Counter supervision (AUTOSAR E2E style): a repeat is stale and rejected; an
+ * advance of up to counter_max_jump means frames were lost, the data itself is
+ * fresh and is used (the jump is counted); a larger advance is an old or
+ * foreign frame and is rejected, the counter re-synchronised on it so that the
+ * next frame in sequence is accepted. */
 static bool counter_accepts(abs_bcu_t *b, abs_e2e_rx_t *rx, uint16_t counter, abs_msg_status_t *st)
 {
+    uint16_t before = rx->last;
+    bool had = rx->valid;
     *st = abs_e2e_rx_check(rx, counter);
     if (*st == ABS_MSG_ERR_REPEAT) {
         return false;
     }
     if (*st == ABS_MSG_ERR_COUNTER) {
+        uint16_t delta = (uint16_t)((uint16_t)((counter & 0xFu) + 16u - before) & 0xFu);
         (void)account(b, *st);
+        if (had && (delta > b->p.counter_max_jump)) {
+            return false;
+        }
         *st = ABS_MSG_OK;
     }
     return true;
@@ -451,6 +479,7 @@ typedef struct {
     bool  rdu_ok[2];
     bool  wheel_ok[ABS_MAX_WHEELS]; /* wheel speed plausible (protections.h) */
     bool  demand_stale;
+    int16_t probe;    /* the wheel released to re-anchor the speed estimate, or -1 */
 } step_ctx_t;
 
 static abs_pressure_output_t run_pressure_law(abs_bcu_t *b, abs_bcu_channel_t *c,
@@ -515,16 +544,55 @@ static void run_protections(abs_bcu_t *b, step_ctx_t *x, float dt_s)
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
-        pi.fb_ok[k] = in->age_fb[k] < p->fb_timeout_periods;
+        pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
         pi.pressure_pa[k] = in->pressure_pa[k];
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
     }
     b->prot_out = abs_prot_step(&b->prot, &p->prot, &pi);
     b->fault_latched |= b->prot_out.latch;
-    if (!b->prot_out.ground_ok) {
-        x->rdu_ok[0] = false; /* no usable ground speed: no slip, every channel DEGRADED */
-        x->rdu_ok[1] = false;
+    x->probe = -1;
+    if (b->prot_out.ground_ok) {
+        b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
+        b->probe_left = 0u;
+        b->v_est_mps = x->v;
+        if ((x->ax < 0.0f) && (x->ax > -15.0f)) {
+            b->decel_hold_mps2 = -x->ax;
+        }
+    } else {
+        /* No usable ground speed (P5): V from the fastest plausible wheel,
+         * falling no faster than the deceleration measured before the loss,
+         * so that slip control and the locked-wheel checks go on. Without a
+         * plausible wheel either, every channel is DEGRADED. */
+        float vmax = -1.0f;
+        for (k = 0u; k < p->n_wheels; ++k) {
+            if (x->rdu_ok[BANK_OF(k)] && b->prot_out.wheel_ok[k]) {
+                vmax = abs_maxf(vmax, p->model.wheel_radius_m * in->wheel_speed_radps[k]);
+            }
+        }
+        if (vmax >= 0.0f) {
+            if (b->probe_left > 0u) {
+                b->probe_left--;
+                if (b->probe_left == 0u) {
+                    b->probe_wheel = (uint16_t)((b->probe_wheel + 1u) % p->n_wheels);
+                }
+            } else {
+                b->probe_countdown--;
+                if (b->probe_countdown == 0u) {
+                    b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
+                    b->probe_left = ABS_PROBE_PERIODS;
+                }
+            }
+            x->probe = (b->probe_left > 0u) ? (int16_t)b->probe_wheel : (int16_t)-1;
+            b->v_est_mps = abs_maxf(vmax, b->v_est_mps - abs_maxf(b->decel_hold_mps2, 0.5f) * dt_s);
+            x->v = b->v_est_mps;
+            x->v_eff = abs_maxf(x->v, p->v_min_mps);
+            x->ax = -b->decel_hold_mps2;
+            x->n_m = nominal_wheel_load(b, x->v, x->ax);
+        } else {
+            x->rdu_ok[0] = false;
+            x->rdu_ok[1] = false;
+        }
     }
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         x->wheel_ok[k] = b->prot_out.wheel_ok[k];
@@ -548,6 +616,13 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     float x2d;
 
     bool rearm = b->prot_out.rearm[w]; /* a locked-wheel release ended: onset again */
+    uint16_t age_rdu = b->in.age_rdu[BANK_OF(w)];
+    uint16_t age_fb = b->in.age_fb[w];
+    /* a short gap (P8): this wheel's speed or pressure frames missed for more
+     * than gap_hold_periods but not yet timed out: ride it through */
+    bool gap = (mode != ABS_WHEEL_OFF) &&
+               (((age_rdu > p->gap_hold_periods) && (age_rdu <= p->sensor_timeout_periods)) ||
+                ((age_fb > p->gap_hold_periods) && (age_fb <= p->fb_timeout_periods)));
 
     if ((mode == ABS_WHEEL_ANTISKID) && ((s->mode != ABS_WHEEL_ANTISKID) || rearm)) {
         /* brake onset (or return from hand-over): start the reference at the
@@ -570,7 +645,9 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     pin.g1 = 0.0f;
     pin.z = 0.0f;
 
-    if (mode == ABS_WHEEL_ANTISKID) {
+    if ((mode == ABS_WHEEL_ANTISKID) && gap) {
+        x2d = c->x2d_prev_pa; /* laws frozen through the gap, reference kept */
+    } else if (mode == ABS_WHEEL_ANTISKID) {
         abs_slip_input_t sin;
         abs_slip_output_t sout;
         float r = m->wheel_radius_m;
@@ -651,8 +728,8 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         s->lambda_ref = 0.0f;
     }
 
-    if (b->prot_out.inhibit[w] || b->prot_out.release[w]) {
-        x2d = 0.0f; /* touchdown or locked-wheel protection: released */
+    if (b->prot_out.inhibit[w] || b->prot_out.release[w] || (x->probe == (int16_t)w)) {
+        x2d = 0.0f; /* touchdown or locked-wheel protection, or a re-anchoring probe: released */
     }
     if (!abs_is_finite(x2d)) {
         x2d = 0.0f;
@@ -662,12 +739,21 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     c->x2d_prev_pa = x2d;
     s->x2d_pa = x2d;
 
+    /* The pressure the laws close on: the measured one, or, while feedback is
+     * lost or implausible, the last one advanced by the motor speed the EMAC
+     * holds (dP/dt = g2 w_m, docs/safety.md). Release and braking keep their
+     * authority without feedback (P2, P4). */
+    if ((b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w]) {
+        c->p_est_pa = b->in.pressure_pa[w];
+    } else {
+        c->p_est_pa = abs_clampf(c->p_est_pa + b->g2 * c->etm.held * dt_s, 0.0f, p->p_max_pa);
+    }
     pin.x2d = x2d;
-    pin.pressure = b->in.pressure_pa[w];
-    if ((b->in.age_fb[w] >= p->fb_timeout_periods) || !b->prot_out.pressure_ok[w]) {
-        /* pressure unknown: no closed pressure loop; hold the screw where it is */
+    pin.pressure = c->p_est_pa;
+    if (gap) {
+        /* a short gap in the inputs (P8): hold the pressure, laws frozen */
         pout.u = 0.0f;
-        pout.e2 = 0.0f;
+        pout.e2 = x2d - pin.pressure;
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else if (mode == ABS_WHEEL_OFF) {
@@ -722,7 +808,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
 {
     const abs_bcu_params_t *p = &b->p;
     abs_bcu_inputs_t *in = &b->in;
-    step_ctx_t x;
+    step_ctx_t x = {0};
     uint16_t n = 0u;
     uint16_t k;
     uint16_t banks = (uint16_t)((p->n_wheels + 1u) / 2u);
@@ -741,12 +827,16 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
         x.rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
         if ((k < banks) && !x.rdu_ok[k]) {
             fault |= ABS_FAULT_RDU_TIMEOUT;
+        } else if ((k < banks) && in->seen_rdu[k] && (in->age_rdu[k] > p->gap_hold_periods)) {
+            fault |= ABS_FAULT_INPUT_GAP;
         }
     }
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         in->age_fb[k] = age_inc(in->age_fb[k]);
         if ((k < p->n_wheels) && (in->age_fb[k] > p->fb_timeout_periods)) {
             fault |= ABS_FAULT_FB_TIMEOUT;
+        } else if ((k < p->n_wheels) && in->seen_fb[k] && (in->age_fb[k] > p->gap_hold_periods)) {
+            fault |= ABS_FAULT_INPUT_GAP;
         }
         if ((k < p->n_wheels) && in->emac_fault[k]) {
             fault |= ABS_FAULT_EMAC;

@@ -55,7 +55,7 @@ abs_pressure_output_t abs_csmc_step(abs_csmc_t *s, const abs_pressure_input_t *i
     v = out.dx2d - s->d2_hat + p->c * p->c * s->integral + 0.5f * in->g1 * in->z +
         p->eps1 * out.e2 + p->eps2 * abs_sat(out.e2 / p->phi);
     v = v / p->g2;
-    out.u = abs_clampf(v, -p->u_max, p->u_max);
+    out.u = abs_is_nan(v) ? v : abs_clampf(v, -p->u_max, p->u_max); /* a NaN reaches the guard */
     out.saturated = (out.u != v);
 
     s->integral += abs_antiwindup_increment(out.e2, v, p->u_max, dt_s);

@@ -27,6 +27,7 @@ void abs_prot_default_params(abs_prot_params_t *p)
      * about (K_b P_max + mu R N) / J = 16 000 rad/s^2, spin-up is slower */
     p->wheel_speed_max_radps = 400.0f;
     p->wheel_accel_max_radps2 = 30000.0f;
+    p->ref_decel_mps2 = 12.0f; /* above any braked deceleration of the aircraft (mu <= 1.2) */
     p->ground_speed_max_mps = 120.0f;
     p->ground_accel_max_mps2 = 30.0f;
     /* the EMA moves at most c_b L_0 w_max / (2 pi) = 1.6e8 Pa/s */
@@ -53,6 +54,7 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->lock_confirm_periods >= 1u) &&
            (p->wheel_speed_max_radps > 0.0f) && (p->wheel_accel_max_radps2 > 0.0f) &&
            (p->ground_speed_max_mps > 0.0f) && (p->ground_accel_max_mps2 > 0.0f) &&
+           (p->ref_decel_mps2 > 0.0f) &&
            (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
            (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
            (p->overspeed_margin_mps >= 0.0f) && (p->overspeed_confirm_periods >= 1u) &&
@@ -81,6 +83,7 @@ void abs_prot_reset(abs_prot_t *s)
         s->wheel_bad[k] = false;
         s->track_time_s[k] = 0.0f;
     }
+    s->v_wheels_mps = 0.0f;
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
@@ -226,17 +229,32 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (in->rdu_ok[k / 2u] && o.wheel_ok[k] && (r * in->wheel_speed_radps[k] >= need)) {
             s->spun[k] = true;
         }
-        o.inhibit[k] = !s->spun[k] && !(in->wow && (s->wow_time_s >= p->wow_delay_s));
+        /* only while the RDU reports: without wheel-speed frames there is no
+         * spin-up to wait for, and the channel brakes DEGRADED (P4) */
+        o.inhibit[k] = in->rdu_ok[k / 2u] && !s->spun[k] && !(in->wow && (s->wow_time_s >= p->wow_delay_s));
         if (o.inhibit[k]) {
             o.status |= ABS_STATUS_TOUCHDOWN;
         }
     }
 
-    /* ---- locked wheel */
+    /* ---- locked wheel: against the ground speed, or, when that is lost or
+     * implausible, against the wheel-based estimate (P5) */
+    {
+        float vmax = 0.0f;
+        for (k = 0u; k < n; ++k) {
+            if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
+                vmax = abs_maxf(vmax, r * in->wheel_speed_radps[k]);
+            }
+        }
+        s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - p->ref_decel_mps2 * dt);
+    }
+    if (!o.ground_ok) {
+        v = s->v_wheels_mps;
+    }
     for (k = 0u; k < n; ++k) {
         uint16_t partner = (uint16_t)(k ^ 1u);
         float rim = r * in->wheel_speed_radps[k];
-        bool usable = in->active[k] && in->braking && in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok &&
+        bool usable = in->active[k] && in->braking && in->rdu_ok[k / 2u] && o.wheel_ok[k] &&
                       (v > p->lock_min_speed_mps);
         if (!usable) {
             s->released[k] = false;

@@ -25,15 +25,18 @@ struct Expect {
 // Latencies: status frames go out every 10 periods, so every figure includes up
 // to 10 periods of reporting delay (docs/safety.md, "Detection latency").
 const Expect kMatrix[] = {
-    {"sensor_dropout", ABS_FAULT_RDU_TIMEOUT, 16},
+    // gaps: ridden through (pressure held, ABS_FAULT_INPUT_GAP) after 2 periods,
+    // timed out (RDU_TIMEOUT, DEGRADED) after 20 (P8, docs/safety.md)
+    {"sensor_dropout", ABS_FAULT_RDU_TIMEOUT, 31},
     {"sensor_stuck", ABS_FAULT_WHEEL_SENSOR, 11},
     {"sensor_stuck_ground", ABS_FAULT_GROUND_SENSOR, 11},
     {"sensor_noise", ABS_FAULT_WHEEL_SENSOR, 15},
     {"sensor_bitflip", ABS_FAULT_PRESSURE_SENSOR, 11},
-    {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 16},
+    {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
     {"frame_loss_cmd", ABS_FAULT_EMAC, 62},
-    {"frame_delay", ABS_FAULT_RDU_TIMEOUT, 16},
+    // a 10-period delay starts with a 10 ms gap: ridden through, and reported
+    {"frame_delay", ABS_FAULT_INPUT_GAP, 13},
     {"frame_duplicate", ABS_FAULT_COUNTER, 11},
     {"frame_reorder", ABS_FAULT_COUNTER, 15},
     {"frame_corrupt", ABS_FAULT_BAD_FRAME, 25},

@@ -283,12 +283,17 @@ TEST(BcuProtections, ImplausibleWheelSpeedDegradesThatChannelOnly) {
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_WHEEL_SENSOR);
 }
 
-TEST(BcuProtections, ImplausiblePressureOpensThePressureLoop) {
+TEST(BcuProtections, ImplausiblePressureClosesTheLoopOnTheEstimate) {
     Bcu u;
     for (int k = 0; k < 20; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    const float before = u.b.ch[0].p_est_pa;
+    EXPECT_FLOAT_EQ(before, 3e6f);  // plausible feedback: the estimate is the measurement
     u.period(50.0f, 0.1f, 0.1f, 9e6f);  // +6 MPa in 1 ms
-    EXPECT_EQ(u.b.ch[0].sig.u_radps, 0.0f);
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+    // the implausible 9 MPa is not used: the estimate moved by the held command only
+    const float moved = u.b.g2 * u.b.ch[0].etm.held * 1e-3f;
+    EXPECT_LT(std::fabs(u.b.ch[0].p_est_pa - before), std::fabs(moved) + 0.05e6f);
+    EXPECT_LT(u.b.ch[0].p_est_pa, 4e6f);
 }
 
 TEST(BcuProtections, RestartIsReportedOnceInTheFirstStatusFrame) {

@@ -162,16 +162,82 @@ TEST(BcuTask, StaleWheelSpeedsDegradeAndFlag) {
     EXPECT_LE(b.bcu.ch[0].sig.x2d_pa, b.bcu.p.degraded_pressure_pa);
 }
 
-TEST(BcuTask, StalePressureHoldsTheScrew) {
+TEST(BcuTask, LostPressureFeedbackKeepsReleaseAuthority) {
+    // feedback lost while braking, then the pedal released (issue 12, finding 1):
+    // the screw must be driven back on the pressure estimate, not held
     Bench b;
-    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
-    for (int k = 0; k < 10; ++k) {
+    for (int k = 0; k < 50; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    for (int k = 0; k < 30; ++k) {  // no EMAC_FB frames from here on
         b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f));
         b.feed_demand(10e6f);
         b.step();
     }
     EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_FB_TIMEOUT);
-    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.u_radps, 0.0f);
+    float est_braking = b.bcu.ch[0].p_est_pa;
+    EXPECT_GT(est_braking, 1e6f);  // still braking on the estimate
+    int releasing = 0;
+    float est = est_braking;
+    for (int k = 0; k < 2000 && est > 0.1e6f; ++k) {
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f));
+        b.feed_demand(0.0f);  // pedal released
+        b.step();
+        if (k == 0) est_braking = b.bcu.ch[0].p_est_pa;  // where the release starts from
+        if (b.bcu.ch[0].sig.u_sent_radps < 0.0f) ++releasing;
+        // the estimate only falls once the EMAC holds the release command
+        // (the period of the release still integrates the apply command)
+        if (k >= 1) EXPECT_LE(b.bcu.ch[0].p_est_pa, est + 1.0f) << k;
+        est = b.bcu.ch[0].p_est_pa;
+    }
+    EXPECT_GT(releasing, 0);
+    EXPECT_LT(est, 0.5e6f);  // released on the estimate: below 0.5 MPa
+    // the release speed is a tenth of u_max: from 5 MPa that takes
+    // 5e6 / (g2 * 0.1 u_max) seconds; the estimate follows the held command
+    const float g2 = b.bcu.g2;
+    EXPECT_NEAR(est_braking / (g2 * 0.1f * b.bcu.p.u_max_radps), releasing * 1e-3f, 0.05f);
+}
+
+TEST(BcuTask, OldFrameBeyondTheCounterWindowIsRejected) {
+    Bench b;
+    b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    abs_rdu_sensor_t m{{100.0f, 100.0f}, 20.0f, true};
+    abs_can_frame_t f;
+    // an advance of 8: not "frames lost" but an old or foreign frame
+    ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, (uint16_t)(b.ctr_rdu + 7u), &f), ABS_MSG_OK);
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &f), ABS_MSG_ERR_COUNTER);
+    EXPECT_FLOAT_EQ(b.bcu.in.ground_speed_mps, 60.0f);  // not used
+    // re-synchronised on it: the next frame in sequence is accepted
+    m.ground_speed_mps = 59.0f;
+    ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, (uint16_t)(b.ctr_rdu + 8u), &f), ABS_MSG_OK);
+    EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &f), ABS_MSG_OK);
+    EXPECT_FLOAT_EQ(b.bcu.in.ground_speed_mps, 59.0f);
+}
+
+TEST(BcuTask, ShortGapHoldsThePressureWithoutDegrading) {
+    // P8: RDU frames missing for 10 periods: no DEGRADED, no release, the
+    // pressure held (u = 0), the gap reported; 25 periods: timed out, DEGRADED
+    Bench b;
+    for (int k = 0; k < 100; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    bool gap_seen = false;
+    for (int k = 0; k < 10; ++k) {
+        b.feed_fb(0, 5e6f);
+        b.feed_fb(1, 5e6f);
+        b.feed_demand(10e6f);
+        b.step();
+        EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID) << k;
+        EXPECT_FALSE(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT) << k;
+        if (k >= 2) EXPECT_EQ(b.bcu.ch[0].sig.u_radps, 0.0f) << k;
+        gap_seen = gap_seen || (b.bcu.fault_word & ABS_FAULT_INPUT_GAP);
+    }
+    EXPECT_TRUE(gap_seen);
+    for (int k = 0; k < 15; ++k) {
+        b.feed_fb(0, 5e6f);
+        b.feed_fb(1, 5e6f);
+        b.feed_demand(10e6f);
+        b.step();
+    }
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT);
 }
 
 TEST(BcuTask, CorruptAndStaleFramesAreRejectedAndCounted) {

@@ -25,6 +25,8 @@ extern "C" {
  * All helpers are static inline: they sit on the BCU period's hot path, and the
  * call overhead of a separate translation unit was a large share of it.
  *   abs_is_finite    true when x is neither NaN nor +-Inf (no isfinite() dependency)
+ *   abs_is_nan       true when x is NaN (a saturating law passes a NaN on to the guard
+ *                    after it, where an Inf saturates: its direction is known)
  *   abs_clampf       x clipped to [lo, hi]; NaN gives lo
  *   abs_sat          boundary-layer saturation of eq. (23): x clipped to [-1, 1], NaN gives 0
  *   abs_signf        sign with sign(0) = 0 (conventional SMC, BSMC)
@@ -35,6 +37,11 @@ extern "C" {
  *   abs_smoothstep   3s^2 - 2s^3 on s in [0, 1]; abs_smoothstep_deriv its derivative d/ds
  *   abs_lowpass      first-order low-pass y += (x - y) dt / (tau + dt); tau <= 0 returns x
  */
+static inline bool abs_is_nan(float x)
+{
+    return x != x; /* NOLINT: the NaN test without <math.h> */
+}
+
 static inline bool abs_is_finite(float x)
 {
     /* NaN fails every comparison; Inf exceeds FLT_MAX. */

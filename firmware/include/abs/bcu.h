@@ -71,6 +71,8 @@ typedef enum {
 #define ABS_FAULT_LOCKED_WHEEL   0x0800u /* latched: locked-wheel protection released a wheel */
 #define ABS_FAULT_ACTUATOR       0x1000u /* an EMAC does not follow x_2d (|x_2d - P| too large too long) */
 #define ABS_FAULT_RESTART        0x2000u /* latched: the BCU (re)started since the last status frame */
+#define ABS_FAULT_INPUT_GAP      0x4000u /* a wheel/ground speed or pressure stream paused for more than
+                                          * gap_hold_periods, short of its time-out: pressure held (P8) */
 
 typedef enum {
     ABS_WHEEL_OFF = 0,
@@ -131,6 +133,10 @@ typedef struct {
     uint16_t demand_timeout_periods;
     uint16_t status_every_periods;
     uint16_t counter_max_delta; /* alive-counter advance accepted without error */
+    uint16_t counter_max_jump;  /* largest advance accepted at all (frames lost between); a larger
+                                 * one is an old or foreign frame: rejected, counter re-synchronised */
+    uint16_t gap_hold_periods;  /* inputs older than this (but not yet timed out) hold the
+                                 * brake pressure: laws frozen, screw still (a short gap) */
     abs_prot_params_t prot;     /* touchdown, locked wheel, plausibility (protections.h) */
 } abs_bcu_params_t;
 
@@ -166,6 +172,8 @@ typedef struct {
     float lambda_start;
     float onset_elapsed_s;
     float x2d_prev_pa;
+    float p_est_pa;         /* the measured pressure, or, while feedback is lost, the last
+                             * one advanced by g2 times the command the EMAC holds */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
@@ -210,6 +218,11 @@ typedef struct {
     abs_bcu_inputs_t in;
     abs_bcu_counters_t cnt;
     float v_prev_mps;
+    float v_est_mps;           /* ground speed, or without one the wheels' estimate (P5) */
+    float decel_hold_mps2;     /* deceleration measured while the ground speed was good */
+    uint16_t probe_countdown;  /* without a ground speed: periods to the next re-anchoring release */
+    uint16_t probe_left;       /* periods left of the current one (0: none) */
+    uint16_t probe_wheel;      /* the wheel released to spin up to the aircraft's speed */
     float ax_mps2;             /* filtered dV/dt */
     bool  ax_primed;
     uint16_t status_word;

@@ -45,6 +45,8 @@ typedef struct {
     float lock_ratio;              /* locked: R w < lock_ratio V */
     float lock_partner_ratio;      /* locked: R w < lock_partner_ratio R w_partner */
     float lock_release_ratio;      /* release ends: R w >= lock_release_ratio V */
+    float ref_decel_mps2;          /* without a usable ground speed, V is estimated from the
+                                    * wheels: the fastest, falling at most this fast */
     uint16_t lock_confirm_periods;
     /* plausibility */
     float wheel_speed_max_radps;
@@ -115,6 +117,7 @@ typedef struct {
     uint16_t over_count[ABS_MAX_WHEELS];
     bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
     bool     ground_bad;
+    float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
     float    track_time_s[ABS_MAX_WHEELS];
     uint32_t implausible_samples;           /* range/rate violations seen */
     uint32_t lock_releases;                 /* locked-wheel releases */
