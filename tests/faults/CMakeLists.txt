@@ -3,3 +3,6 @@
 abs_add_gtest(test_fault_matrix LABEL faults SOURCES test_fault_matrix.cpp LIBS abs_hil)
 target_compile_definitions(test_fault_matrix PRIVATE ABS_FAULT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios/faults")
 abs_add_gtest(test_protections LABEL faults SOURCES test_protections.cpp LIBS abs_firmware)
+# Off-nominal hazards of docs/safety.md (issue 12): hil/scenarios/hazards/.
+abs_add_gtest(test_hazards LABEL faults SOURCES test_hazards.cpp LIBS abs_hil)
+target_compile_definitions(test_hazards PRIVATE ABS_HAZARD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios/hazards")

@@ -1,0 +1,117 @@
+// Off-nominal hazards of docs/safety.md (issue 12), each a scenario file of
+// hil/scenarios/hazards/ run in the in-process loop against the same scenario
+// without its fault. What each asserts is the property it is named after.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "abs/bcu.h"
+#include "abs/messages.h"
+#include "abs_hil/closed_loop.hpp"
+#include "abs_plant/scenario.hpp"
+
+namespace {
+
+const std::string kDir = ABS_HAZARD_SCENARIO_DIR;
+
+struct Seen {
+  double lock_s = 0.0;       // total time any wheel had slip > 0.9 above 5 m/s (P1)
+  uint16_t faults = 0;       // OR of every fault word the BCU reported
+  bool degraded = false;     // any channel DEGRADED
+  bool released = false;     // a locked-wheel release
+  bool finite = true;
+};
+
+abs_hil::RunRecord run(const abs_plant::Scenario& sc, Seen* seen) {
+  abs_hil::RunOptions opt;
+  const double dt = sc.simulation.bcu_period_s;
+  opt.on_period = [&](const abs_hil::PeriodView& v) {
+    if (!seen) return;
+    for (int w = 0; w < sc.aircraft.n_wheels; ++w) {
+      if (v.st.wheel[w].slip > 0.9 && v.st.V > 5.0) seen->lock_s += dt;
+      if (v.bcu.ch[w].sig.mode == ABS_WHEEL_DEGRADED) seen->degraded = true;
+      if (!std::isfinite(v.bcu.ch[w].sig.u_radps) || !std::isfinite(v.nodes.held_command(w))) seen->finite = false;
+    }
+    for (uint16_t i = 0; i < v.n_out; ++i) {
+      if (v.bcu_out[i].id != ABS_ID_BCU_STATUS) continue;
+      abs_bcu_status_t s;
+      uint16_t ctr;
+      if (abs_decode_bcu_status(&v.bcu_out[i], &s, &ctr) == ABS_MSG_OK) {
+        seen->faults |= s.fault_word;
+        if (s.status_word & ABS_STATUS_LOCK_RELEASE) seen->released = true;
+      }
+    }
+  };
+  return abs_hil::run_in_process(sc, opt);
+}
+
+struct Pair {
+  abs_hil::RunRecord with, without;
+  Seen seen;
+};
+
+Pair both(const std::string& file) {
+  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + file);
+  EXPECT_FALSE(sc.faults.empty()) << file;
+  Pair p;
+  p.with = run(sc, &p.seen);
+  sc.faults.clear();
+  p.without = run(sc, nullptr);
+  std::printf("%-22s distance %.1f m, without the fault %.1f m (x %.4f), oracle x %.3f, lock %.3f s, faults 0x%04x\n",
+              file.c_str(), p.with.distance_m, p.without.distance_m, p.with.distance_m / p.without.distance_m,
+              p.with.oracle_ratio, p.seen.lock_s, p.seen.faults);
+  return p;
+}
+
+}  // namespace
+
+// P5: a stuck ground speed costs at most 15 % distance on dry and wet, and the
+// wheels never lock (locked-wheel protection and slip control stay active).
+TEST(Hazards, GroundSpeedLostCostsAtMostFifteenPercent) {
+  for (const char* r : {"dry", "wet"}) {
+    Pair p = both(std::string("ground_lost_") + r + ".toml");
+    ASSERT_TRUE(p.with.stopped) << r;
+    EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR) << r;
+    EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m) << r;
+    EXPECT_LE(p.seen.lock_s, 0.1) << r;
+    EXPECT_TRUE(p.seen.finite) << r;
+  }
+}
+
+// The same on ice, where the speed estimate must not drift below the aircraft:
+// without the re-anchoring releases the wheels locked for 70 s (P1).
+TEST(Hazards, GroundSpeedLostOnIceDoesNotLock) {
+  Pair p = both("ground_lost_icy.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_LE(p.seen.lock_s, 0.1);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+}
+
+// P4: without any wheel-speed frame the BCU still brakes (DEGRADED, 3 MPa)
+// and stops within 2.5 x the oracle; before, touchdown protection held the
+// brakes off for the whole roll.
+TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
+  for (const char* r : {"dry", "wet"}) {
+    Pair p = both(std::string("no_rdu_") + r + ".toml");
+    ASSERT_TRUE(p.with.stopped) << r;
+    EXPECT_TRUE(p.seen.faults & ABS_FAULT_RDU_TIMEOUT) << r;
+    EXPECT_TRUE(p.seen.degraded) << r;
+    EXPECT_LE(p.with.distance_m, 2.5 * p.with.oracle_distance_m) << r;
+    EXPECT_LE(p.seen.lock_s, 0.1) << r;
+  }
+}
+
+// P8: a 10 ms gap in every input stream is ridden through: reported, no
+// DEGRADED, no release, at most 0.3 % distance.
+TEST(Hazards, TenMillisecondGapIsRiddenThrough) {
+  for (const char* r : {"dry", "wet"}) {
+    Pair p = both(std::string("gap_10ms_") + r + ".toml");
+    ASSERT_TRUE(p.with.stopped) << r;
+    EXPECT_TRUE(p.seen.faults & ABS_FAULT_INPUT_GAP) << r;
+    EXPECT_FALSE(p.seen.faults & (ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT)) << r;
+    EXPECT_FALSE(p.seen.degraded) << r;
+    EXPECT_FALSE(p.seen.released) << r;
+    EXPECT_LE(p.with.distance_m, 1.003 * p.without.distance_m) << r;
+  }
+}
