@@ -314,10 +314,12 @@ TEST(BcuRejects, EveryBadCrcCounterOrDlcFrameIsRejectedAndCounted) {
     Bcu u;
     u.period(50.0f, 0.1f, 0.1f, 3e6f);
     const abs_bcu_counters_t c0 = u.b.cnt;
-    const float w_before = u.b.in.wheel_speed_radps[0];
+    float expect_w = u.b.in.wheel_speed_radps[0];  // what a rejected frame must leave alone
+    ASSERT_NE(expect_w, 10.0f);
     int crc = 0, dlc = 0, rep = 0;
     for (int k = 0; k < 64; ++k) {
         abs_can_frame_t f = u.rdu(50.0f, 10.0f, 10.0f);
+        if (k % 3 == 1) f.data[3] = static_cast<uint_least8_t>(f.data[3] ^ 0x40u);  // a different speed, if used
         switch (k % 3) {
         case 0:  // one bit anywhere after the CRC byte
             f.data[1 + (k % 7)] = static_cast<uint_least8_t>((f.data[1 + (k % 7)] ^ (1u << (k % 8))) & 0xFFu);
@@ -331,16 +333,18 @@ TEST(BcuRejects, EveryBadCrcCounterOrDlcFrameIsRejectedAndCounted) {
             break;
         default: {  // a valid frame, then the same again: the repeat is stale
             EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_OK);
+            expect_w = u.b.in.wheel_speed_radps[0];
+            EXPECT_NEAR(expect_w, 10.0f, 0.01f);
             EXPECT_EQ(abs_bcu_rx_frame(&u.b, &f), ABS_MSG_ERR_REPEAT);
             ++rep;
             break;
         }
         }
+        EXPECT_FLOAT_EQ(u.b.in.wheel_speed_radps[0], expect_w) << k;  // rejected frames change nothing
     }
     EXPECT_EQ(u.b.cnt.rejected_crc - c0.rejected_crc, static_cast<uint32_t>(crc));
     EXPECT_EQ(u.b.cnt.rejected_dlc - c0.rejected_dlc, static_cast<uint32_t>(dlc));
     EXPECT_EQ(u.b.cnt.counter_repeat - c0.counter_repeat, static_cast<uint32_t>(rep));
-    (void)w_before;
     abs_can_frame_t out[4];
     uint16_t n = 0;
     for (int k = 0; k < 10; ++k) n = abs_bcu_step(&u.b, 1e-3f, out, 4);

@@ -11,4 +11,6 @@ if(TARGET abs-hil)
   # real time measures timing: alone on the machine, not beside a compile job;
   # realtime_busy_core brings its own one-core load (a shell loop)
   set_tests_properties(hil.realtime_dry hil.realtime_busy_core PROPERTIES RUN_SERIAL ON TIMEOUT 200)
+  # on a kernel with CAN the error path cannot be shown: skipped, not passed
+  set_tests_properties(hil.socketcan_unavailable PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -421,8 +421,10 @@ def case_socketcan_unavailable(env):
     except (OSError, AttributeError):
         have_can = False
     if have_can:
-        print("this kernel has AF_CAN: the SocketCAN run is tested in the VM (tests/vm); skipping")
-        return
+        # not a pass: ctest reports exit 77 as skipped (SKIP_RETURN_CODE)
+        print("SKIP: this kernel has AF_CAN, so its error path cannot be shown here; the SocketCAN run is "
+              "tested in the VM (tests/vm)")
+        sys.exit(77)
     p = run([env.bcu, env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep"], 20)
     if p.returncode == 0 or "no AF_CAN support" not in p.stderr or "--transport lcm" not in p.stderr:
         fail("abs-bcu: no clear AF_CAN error")

@@ -303,11 +303,19 @@ TEST(BcuTask, NoNanOrInfAtTheGuards) {
                         << abs_algorithm_name((abs_algorithm_t)a) << " v=" << v << " slip=" << s;
                     ASSERT_LE(std::fabs(g.u_radps), 1000.0f);
                 }
+                // the latch is cleared by every status frame: read both
                 EXPECT_FALSE(b.bcu.fault_latched & ABS_FAULT_NONFINITE);
                 for (auto &f : b.out) {
+                    uint16_t ctr;
+                    if (f.id == ABS_ID_BCU_STATUS) {
+                        abs_bcu_status_t st;
+                        ASSERT_EQ(abs_decode_bcu_status(&f, &st, &ctr), ABS_MSG_OK);
+                        EXPECT_FALSE(st.fault_word & ABS_FAULT_NONFINITE)
+                            << abs_algorithm_name((abs_algorithm_t)a) << " v=" << v << " slip=" << s;
+                        continue;
+                    }
                     if (f.id != ABS_ID_BCU_CMD_A) continue;
                     abs_bcu_cmd_t c;
-                    uint16_t ctr;
                     ASSERT_EQ(abs_decode_bcu_cmd(&f, 0, &c, &ctr), ABS_MSG_OK);
                 }
             }
@@ -327,7 +335,10 @@ TEST(BcuTask, RelativeEtmSendsLessThanEveryPeriodAndHonoursHeartbeat) {
         worst_gap = std::max(worst_gap, gap);
     }
     EXPECT_EQ(sent_t, 2000);
-    EXPECT_LT(sent_r, 2000);
+    // at a steady operating point the relative ETM sends little more than its
+    // heartbeat (one frame every heartbeat_periods)
+    EXPECT_LE(sent_r, 2 * 2000 / (int)r.bcu.p.etm.heartbeat_periods + 10) << sent_r;
+    EXPECT_GE(sent_r, 2000 / (int)r.bcu.p.etm.heartbeat_periods) << sent_r;
     EXPECT_LT(worst_gap, (int)r.bcu.p.etm.heartbeat_periods);
     EXPECT_EQ(r.bcu.cnt.cmd_frames_sent, (uint32_t)sent_r);
 }

@@ -104,6 +104,23 @@ TEST(BlfSlipLoop, KeepsErrorInsideBarrierFromAdmissibleStarts) {
     }
 }
 
+TEST(Guards, PressureLawsPassANanOnToTheirGuard) {
+    // a NaN must not be saturated into a silent full release (issue 12, finding 6)
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_NSMCR);
+    abs_bcu_t b;
+    ASSERT_TRUE(abs_bcu_init(&b, &bp));
+    abs_pressure_input_t in{};
+    in.x2d = 5e6f;
+    in.pressure = std::nanf("");
+    abs_pressure_output_t o = abs_csmc_step(&b.ch[0].csmc, &in, 1e-3f);
+    EXPECT_TRUE(std::isnan(o.u));
+    in.pressure = 1e30f;  // finite but huge: saturates, its direction is known
+    abs_csmc_reset(&b.ch[0].csmc);
+    o = abs_csmc_step(&b.ch[0].csmc, &in, 1e-3f);
+    EXPECT_TRUE(std::isfinite(o.u));
+}
+
 TEST(BlfSlipLoop, LyapunovV2DoesNotIncreaseWithoutDisturbance) {
     Loop L(true);
     L.lambda = 0.10f;
