@@ -285,6 +285,7 @@ void Plant::fill_state() {
   state_.drag = aux.loads.drag;
   state_.thrust = aux.loads.thrust;
   state_.segment = aux.segment;
+  state_.demand_pa = pilot_demand(scenario_.pilot, state_.t);
   for (int i = 0; i < n; ++i) {
     WheelState& ws = state_.wheel[static_cast<std::size_t>(i)];
     ws.w = y_[2 + i];
@@ -381,7 +382,7 @@ SensorReadings Plant::measure() {
         apply(cfg.pressure, delayed(cfg.pressure).P[k], last_.pressure_pa[k], false, r.pressure_valid[k]);
   }
   r.accel_mps2 = apply(cfg.accel, delayed(cfg.accel).ax, last_.accel_mps2, false, r.accel_valid);
-  r.brake_demand_pa = state_.t >= scenario_.pilot.apply_time_s ? scenario_.pilot.demand_pa : 0.0;
+  r.brake_demand_pa = state_.demand_pa;
   last_ = r;
   return r;
 }

@@ -375,7 +375,55 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
   return f;
 }
 
+// [pilot] profile = [[t_s, demand_pa], ...]: at least one point, times in
+// [0, 86400] s strictly increasing, demands in [0, p_max].
+std::vector<PilotPoint> read_profile(const Reader& r, const toml::node& n, double p_max) {
+  const std::string key = "pilot.profile";
+  const toml::array* arr = n.as_array();
+  if (!arr) r.fail(key, std::string("expected an array of [t_s, demand_pa] points, got ") + type_name(n.type()));
+  if (arr->empty()) r.fail(key, "needs at least one [t_s, demand_pa] point");
+  const Range time_range = closed(0.0, 86400.0);
+  const Range demand_range = closed(0.0, p_max);
+  std::vector<PilotPoint> points;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::string pkey = key + "[" + std::to_string(i) + "]";
+    const toml::array* pt = (*arr)[i].as_array();
+    if (!pt || pt->size() != 2)
+      r.fail(pkey, std::string("expected a point [t_s, demand_pa] of two numbers, got ") +
+                       (pt ? "an array of " + std::to_string(pt->size()) : std::string(type_name((*arr)[i].type()))));
+    double v[2];
+    for (std::size_t j = 0; j < 2; ++j) {
+      const toml::node& e = (*pt)[j];
+      if (auto iv = e.as_integer()) v[j] = static_cast<double>(iv->get());
+      else if (auto fv = e.as_floating_point()) v[j] = fv->get();
+      else r.fail(pkey, std::string(j == 0 ? "t_s" : "demand_pa") + ": expected a number, got " + type_name(e.type()));
+    }
+    if (!std::isfinite(v[0]) || !time_range.contains(v[0]))
+      r.fail(pkey, "t_s " + num(v[0]) + " s out of range, allowed " + time_range.str());
+    if (!std::isfinite(v[1]) || !demand_range.contains(v[1]))
+      r.fail(pkey, "demand_pa " + num(v[1]) + " Pa out of range, allowed " + demand_range.str() + " (aircraft.p_max)");
+    if (!points.empty() && !(v[0] > points.back().t_s))
+      r.fail(pkey, "times must strictly increase: t_s " + num(v[0]) + " s is not greater than " +
+                       num(points.back().t_s) + " s");
+    points.push_back(PilotPoint{v[0], v[1]});
+  }
+  return points;
+}
+
 }  // namespace
+
+double pilot_demand(const PilotConfig& pilot, double t_s) {
+  const std::vector<PilotPoint>& p = pilot.profile;
+  if (p.empty()) return t_s >= pilot.apply_time_s ? pilot.demand_pa : 0.0;
+  if (t_s < p.front().t_s) return 0.0;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (t_s < p[i].t_s) {
+      const double f = (t_s - p[i - 1].t_s) / (p[i].t_s - p[i - 1].t_s);
+      return p[i - 1].demand_pa + f * (p[i].demand_pa - p[i - 1].demand_pa);
+    }
+  }
+  return p.back().demand_pa;
+}
 
 const std::vector<std::string>& fault_kinds() {
   static const std::vector<std::string> names = [] {
@@ -503,9 +551,16 @@ Scenario load_scenario(const std::string& path) {
 
   // [pilot]
   if (const toml::table* t = r.table(root, "pilot", "")) {
-    r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s"}, "pilot key");
+    r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s", "profile"}, "pilot key");
     sc.pilot.demand_pa = r.number(*t, "demand_pa", "pilot", closed(0.0, sc.aircraft.p_max), sc.aircraft.p_max);
     sc.pilot.apply_time_s = r.number(*t, "apply_time_s", "pilot", closed(0.0, sc.t_max), 0.0);
+    if (t->get("profile")) {
+      for (const char* other : {"demand_pa", "apply_time_s"})
+        if (t->get(other))
+          r.fail("pilot.profile", std::string("not allowed together with pilot.") + other +
+                                      " (the profile replaces demand_pa and apply_time_s)");
+      sc.pilot.profile = read_profile(r, *t->get("profile"), sc.aircraft.p_max);
+    }
   }
 
   // [[fault]] (docs/scenarios.md)

@@ -226,7 +226,22 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"bad_algorithm.toml", "controller.algorithm", "pid qlf blf bsmc nsmc nsmcf nsmcr"},
                       BadCase{"wrong_model_key.toml", "runway[0].c1", "pacejka"},
                       BadCase{"bad_controller_number.toml", "controller.eps1", "got a string"},
-                      BadCase{"missing_aircraft_file.toml", "scenario.aircraft_file", "no_such_aircraft.toml"}),
+                      BadCase{"missing_aircraft_file.toml", "scenario.aircraft_file", "no_such_aircraft.toml"},
+                      // [pilot] profile, one file per rule
+                      BadCase{"pilot_profile_with_demand.toml", "pilot.profile", "not allowed together with pilot.demand_pa"},
+                      BadCase{"pilot_profile_with_apply_time.toml", "pilot.profile",
+                              "not allowed together with pilot.apply_time_s"},
+                      BadCase{"pilot_profile_empty.toml", "pilot.profile", "at least one [t_s, demand_pa] point"},
+                      BadCase{"pilot_profile_not_increasing.toml", "pilot.profile[2]",
+                              "strictly increase: t_s 2 s is not greater than 2 s"},
+                      BadCase{"pilot_profile_negative_time.toml", "pilot.profile[0]", "t_s -0.5 s out of range, allowed [0, 86400]"},
+                      BadCase{"pilot_profile_over_pmax.toml", "pilot.profile[1]",
+                              "demand_pa 12000000 Pa out of range, allowed [0, 10000000]"},
+                      BadCase{"pilot_profile_negative_demand.toml", "pilot.profile[0]",
+                              "demand_pa -100000 Pa out of range, allowed [0, 10000000]"},
+                      BadCase{"pilot_profile_bad_point.toml", "pilot.profile[0]", "two numbers, got an array of 3"},
+                      BadCase{"pilot_profile_not_number.toml", "pilot.profile[0]", "demand_pa: expected a number, got a string"},
+                      BadCase{"pilot_profile_wrong_type.toml", "pilot.profile", "expected an array of [t_s, demand_pa] points, got a string"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string n = info.param.file;
       return n.substr(0, n.find('.'));
@@ -265,4 +280,47 @@ TEST(plant_scenario, PilotDemandAboveMaxPressureIsRefused) {
     EXPECT_EQ(e.key(), "pilot.demand_pa");
     EXPECT_NE(std::string(e.what()).find("[0, 10000000]"), std::string::npos) << e.what();
   }
+}
+
+
+TEST(plant_scenario, PilotProfileIsReadInOrder) {
+  const Scenario sc = load_scenario(
+      write_temp("profile.toml", "[pilot]\nprofile = [[0, 3.0e6], [2.0, 3.0e6], [2.01, 1e7], [5, 0]]\n"));
+  ASSERT_EQ(sc.pilot.profile.size(), 4u);
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[0].t_s, 0.0);  // an integer literal is a number
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[0].demand_pa, 3.0e6);
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[2].t_s, 2.01);
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[2].demand_pa, 1.0e7);
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[3].t_s, 5.0);
+  EXPECT_DOUBLE_EQ(sc.pilot.profile[3].demand_pa, 0.0);
+  // a demand of exactly p_max is allowed; the bound follows aircraft.p_max
+  EXPECT_NO_THROW(load_scenario(write_temp("profile_pmax.toml", "[pilot]\nprofile = [[0.0, 10.0e6]]\n")));
+  EXPECT_NO_THROW(load_scenario(
+      write_temp("profile_pmax12.toml", "[aircraft]\np_max = 12.0e6\n[pilot]\nprofile = [[0.0, 12.0e6]]\n")));
+  EXPECT_THROW(load_scenario(write_temp("profile_pmax8.toml",
+                                        "[aircraft]\np_max = 8.0e6\n[pilot]\nprofile = [[0.0, 9.0e6]]\n")),
+               ScenarioError);
+}
+
+TEST(plant_scenario, PilotDemandFollowsTheProfile) {
+  PilotConfig p;
+  p.profile = {{1.0, 2.0e6}, {2.0, 6.0e6}, {3.0, 0.0}};
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 0.0), 0.0);        // zero before the first point
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 0.999), 0.0);
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 1.0), 2.0e6);      // on a point
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 1.25), 3.0e6);     // linear between points
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 2.0), 6.0e6);
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 2.75), 1.5e6);
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 100.0), 0.0);      // held after the last point
+  p.profile = {{0.0, 4.0e6}};
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 0.0), 4.0e6);
+  EXPECT_DOUBLE_EQ(pilot_demand(p, 50.0), 4.0e6);
+  // without a profile: demand_pa from apply_time_s on, zero before
+  PilotConfig q;
+  q.demand_pa = 7.0e6;
+  q.apply_time_s = 0.5;
+  EXPECT_DOUBLE_EQ(pilot_demand(q, 0.499), 0.0);
+  EXPECT_DOUBLE_EQ(pilot_demand(q, 0.5), 7.0e6);
+  EXPECT_DOUBLE_EQ(pilot_demand(q, 9.0), 7.0e6);
 }

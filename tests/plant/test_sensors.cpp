@@ -144,3 +144,22 @@ TEST(plant_sensors, PilotDemand) {
   for (int k = 0; k < 10; ++k) plant.step(0.001);
   EXPECT_DOUBLE_EQ(plant.measure().brake_demand_pa, 6.0e6);
 }
+
+TEST(plant_sensors, PilotDemandFollowsTheProfile) {
+  Scenario sc = dry();
+  sc.pilot.profile = {{0.0, 3.0e6}, {0.010, 3.0e6}, {0.020, 8.0e6}, {0.030, 0.0}};
+  Plant plant(sc);
+  // one reading per 1 ms period, from brake application: the plant reports the
+  // profile, linear between its points, held after the last
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.001 * k;
+    const SensorReadings r = plant.measure();
+    double want = 3.0e6;
+    if (k > 10 && k <= 20) want = 3.0e6 + 5.0e6 * (t - 0.010) / 0.010;
+    else if (k > 20 && k <= 30) want = 8.0e6 * (0.030 - t) / 0.010;
+    else if (k > 30) want = 0.0;
+    EXPECT_NEAR(r.brake_demand_pa, want, 1e-3) << "t = " << t;
+    EXPECT_DOUBLE_EQ(plant.state().demand_pa, r.brake_demand_pa);
+    plant.step(0.001);
+  }
+}

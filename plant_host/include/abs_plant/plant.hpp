@@ -62,6 +62,7 @@ struct PlantState {
   double drag = 0.0;        // N
   double thrust = 0.0;      // N
   int segment = 0;          // index of the runway segment under the aircraft
+  double demand_pa = 0.0;   // pilot pedal demand at t ([pilot], abs_plant::pilot_demand), Pa
   int substeps_last = 0;    // RK4 sub-steps used in the last period
   // Energy bookkeeping: integrals of force * V dt since reset, J.
   double work_friction = 0.0;  // main-wheel tyre friction

@@ -81,10 +81,23 @@ struct SimulationConfig {
   int substeps = 4;               // minimum RK4 sub-steps per BCU period
 };
 
+/// One point of a [pilot] profile: the pedal demand at a time after brake application.
+struct PilotPoint {
+  double t_s = 0.0;
+  double demand_pa = 0.0;
+};
+
 struct PilotConfig {
   double demand_pa = 10.0e6;      // default: aircraft p_max
   double apply_time_s = 0.0;      // demand is zero before this time
+  // [pilot] profile: piecewise-linear demand, zero before the first point, held
+  // after the last; times strictly increase. When not empty it replaces
+  // demand_pa and apply_time_s.
+  std::vector<PilotPoint> profile;
 };
+
+/// The pedal demand (Pa) at time t_s after brake application.
+double pilot_demand(const PilotConfig& pilot, double t_s);
 
 /// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
 struct FaultConfig {
