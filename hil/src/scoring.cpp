@@ -17,6 +17,44 @@ constexpr unsigned kModeAntiskid = 1;  // ABS_WHEEL_ANTISKID
 constexpr double kOverPeak = 0.03;     // issue 8: slip more than 0.03 above the surface's peak slip
 }  // namespace
 
+void ReleaseTracker::sample(double t, double demand, double max_p) {
+  if (open_) {
+    Release& r = releases_.back();
+    if (max_p < kReleasedPressurePa) {
+      r.duration_s = t - r.t_s;
+      r.completed = true;
+      open_ = false;
+    } else if (demand > kMinDemandPa) {
+      r.duration_s = t - r.t_s;
+      r.reapplied = true;
+      open_ = false;
+    }
+  }
+  if (demand > kMinDemandPa) {
+    armed_ = true;
+  } else if (demand <= 0.0 && armed_) {
+    armed_ = false;
+    Release r;
+    r.t_s = t;
+    if (max_p < kReleasedPressurePa) r.completed = true;
+    else open_ = true;
+    releases_.push_back(r);
+  }
+}
+
+void ReleaseTracker::finish(double t_end) {
+  if (!open_) return;
+  releases_.back().duration_s = std::max(0.0, t_end - releases_.back().t_s);
+  open_ = false;
+}
+
+double ReleaseTracker::longest_s() const {
+  if (releases_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double m = 0.0;
+  for (const Release& r : releases_) m = std::max(m, r.duration_s);
+  return m;
+}
+
 Scorer::Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p)
     : sc_(sc), dt_(sc.simulation.bcu_period_s), n_(sc.aircraft.n_wheels) {
   r_.scenario = sc.name;
@@ -66,6 +104,9 @@ void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_
   over_peak_run_ = over_peak ? over_peak_run_ + dt_ : 0.0;
   r_.max_time_over_peak_s = std::max(r_.max_time_over_peak_s, over_peak_run_);
   if (any_locked && st.V > kLockSpeed) r_.locked_wheel_s += dt_;
+  double max_p = 0.0;
+  for (int w = 0; w < n_; ++w) max_p = std::max(max_p, st.wheel[w].P);
+  releases_.sample(st.t, st.demand_pa, max_p);
   if (have_prev_) {
     for (int w = 0; w < n_; ++w) tv_ += std::fabs(held[w] - prev_cmd_[w]);
   }
@@ -74,6 +115,8 @@ void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_
 }
 
 RunRecord Scorer::finish(const abs_plant::PlantState& st, bool stopped) {
+  releases_.finish(st.t);
+  r_.release_time_s = releases_.longest_s();
   r_.stopped = stopped;
   r_.distance_m = st.s;
   r_.stop_time_s = st.t;
@@ -130,6 +173,7 @@ std::string to_json(const RunRecord& r) {
     << "  \"locked_wheel_s\": " << num(r.locked_wheel_s) << ",\n"
     << "  \"max_time_over_peak_s\": " << num(r.max_time_over_peak_s) << ",\n"
     << "  \"antiskid_time_s\": " << num(r.antiskid_time_s) << ",\n"
+    << "  \"release_time_s\": " << num(r.release_time_s) << ",\n"
     << "  \"periods\": " << r.periods << ",\n"
     << "  \"command_frames\": " << r.command_frames << ",\n"
     << "  \"transport\": " << str(r.transport) << ",\n"

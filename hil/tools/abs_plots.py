@@ -62,6 +62,8 @@ def plot_run(tr: dict, rec: dict, out: Path, radius: float = R_G) -> Path:
         a.plot(t, tr[f"mu{w}"], label=f"mu {w}")
     a.set_title("friction coefficient"); a.legend()
     a = ax[1, 1]
+    if "demand" in tr:  # the pilot's pedal demand, an upper bound for every brake
+        a.plot(t, tr["demand"] / 1e6, "k:", lw=0.8, label="pedal demand")
     for w in ws:
         a.plot(t, tr[f"P{w}"] / 1e6, label=f"P {w}")
         if f"x2d{w}" in tr:

@@ -2,7 +2,10 @@
 // (issue 3 targets; figures in docs/comparison.md).
 #include <gtest/gtest.h>
 #include <cmath>
+#include <algorithm>
+#include <cstdio>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "abs_hil/closed_loop.hpp"
@@ -111,4 +114,69 @@ TEST(Config, UnknownAlgorithmAndRefusedGainsNameTheKey) {
   } catch (const abs_plant::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.c1"), std::string::npos);
   }
+}
+
+namespace {
+// Dry stop from 40 m/s: 10 MPa, released at 2 s (20 ms ramp), re-applied at 3 s.
+abs_plant::Scenario released_at_two() {
+  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/dry.toml");
+  sc.v0 = 40.0;
+  sc.pilot.profile = {{0.0, 10e6}, {2.0, 10e6}, {2.02, 0.0}, {3.0, 0.0}, {3.02, 10e6}};
+  return sc;
+}
+}  // namespace
+
+TEST(Record, ReleaseTimeIsNullWhenThePedalIsNeverReleased) {
+  const abs_hil::RunRecord& r = cached("dry", "nsmcr");
+  EXPECT_TRUE(std::isnan(r.release_time_s));
+  EXPECT_NE(abs_hil::to_json(r).find("\"release_time_s\": null,"), std::string::npos);
+}
+
+TEST(Record, ReleaseTimeFromZeroDemandToEveryBrakeBelowHalfAMegapascal) {
+  const abs_plant::Scenario sc = released_at_two();
+  // what the plant does, seen period by period, independently of the scorer
+  double t_zero = -1.0, t_off = -1.0, p_at_zero = 0.0;
+  abs_hil::RunOptions opt;
+  opt.on_period = [&](const abs_hil::PeriodView& v) {
+    double p = 0.0;
+    for (int w = 0; w < sc.aircraft.n_wheels; ++w) p = std::max(p, v.st.wheel[w].P);
+    if (t_zero < 0 && v.st.demand_pa <= 0.0) {
+      t_zero = v.st.t;
+      p_at_zero = p;
+    }
+    if (t_zero >= 0 && t_off < 0 && p < 0.5e6) t_off = v.st.t;
+  };
+  const abs_hil::RunRecord r = abs_hil::run_in_process(sc, opt);
+  ASSERT_TRUE(r.stopped);
+  EXPECT_NEAR(t_zero, 2.02, 1.001e-3);  // the first period at or after 2.02 s (t sums periods)
+  EXPECT_GT(p_at_zero, 0.5e6);  // the brakes were on when the pedal reached zero
+  ASSERT_GT(t_off, t_zero);
+  EXPECT_NEAR(r.release_time_s, t_off - t_zero, 1e-9);
+  EXPECT_LT(r.release_time_s, 0.98);  // before the re-apply
+  char want[64];
+  std::snprintf(want, sizeof want, "\"release_time_s\": %.10g,", r.release_time_s);
+  EXPECT_NE(abs_hil::to_json(r).find(want), std::string::npos) << abs_hil::to_json(r);
+}
+
+TEST(Trace, CarriesThePedalDemandAfterTheAircraftColumns) {
+  const abs_plant::Scenario sc = released_at_two();
+  std::ostringstream trace;
+  abs_hil::RunOptions opt;
+  opt.trace = &trace;
+  abs_hil::run_in_process(sc, opt);
+  std::istringstream in(trace.str());
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.rfind("t,V,s,ax,demand,w0,", 0), 0u) << line.substr(0, 40);
+  int rows = 0, zero_rows = 0;
+  while (std::getline(in, line)) {
+    double t = 0, V = 0, s = 0, ax = 0, demand = -1;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,", &t, &V, &s, &ax, &demand), 5) << line;
+    // t is printed to 0.1 ms, the demand ramps at most 5e8 Pa/s: 3e4 Pa of rounding
+    EXPECT_NEAR(demand, abs_plant::pilot_demand(sc.pilot, t), 3e4) << "t = " << t;
+    zero_rows += demand == 0.0;
+    ++rows;
+  }
+  EXPECT_GT(rows, 3000);
+  EXPECT_GE(zero_rows, 975);  // 2.02 s to 3.0 s released
 }

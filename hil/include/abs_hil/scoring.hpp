@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct RunRecord {
   double locked_wheel_s = 0.0;        // time with any slip > 0.9 while V > 5 m/s
   double max_time_over_peak_s = 0.0;  // longest stretch with a slip > current surface's peak slip + 0.03, while active
   double antiskid_time_s = 0.0;
+  // Longest pedal release (ReleaseTracker): from the demand reaching zero to
+  // every brake below 0.5 MPa; NaN (JSON null) when the pedal is never released.
+  double release_time_s = std::numeric_limits<double>::quiet_NaN();
   uint64_t periods = 0;
   uint64_t command_frames = 0;
   std::string transport = "inprocess";
@@ -43,6 +47,37 @@ struct RunRecord {
   double latency_p50_us = -1.0, latency_p99_us = -1.0, latency_max_us = -1.0;
   bool has_timing = false;  // real time: the timing verdict (rt_timing.hpp) is in the record
   RtTiming timing;
+};
+
+// Pedal releases of a run (SPEC section 9). A release starts in the first
+// period whose pedal demand is zero (<= 0) after it was above the BCU's minimum
+// demand (0.1 MPa) and ends in the first period in which every brake pressure
+// is below 0.5 MPa. A release still open when the demand comes back above the
+// minimum demand, or when the run ends, lasts until then and is not completed.
+class ReleaseTracker {
+ public:
+  static constexpr double kMinDemandPa = 0.1e6;       // the BCU's min_demand_pa (docs/safety.md)
+  static constexpr double kReleasedPressurePa = 0.5e6;
+
+  struct Release {
+    double t_s = 0.0;         // the demand reached zero
+    double duration_s = 0.0;  // until every brake was below 0.5 MPa (or the re-apply / the end)
+    bool completed = false;   // every brake fell below 0.5 MPa
+    bool reapplied = false;   // ended by the pedal coming back before that
+  };
+
+  // One period: its time, the pedal demand and the highest brake pressure.
+  void sample(double t_s, double demand_pa, double max_pressure_pa);
+  // The run ended at t_end_s: an open release lasts until then.
+  void finish(double t_end_s);
+  const std::vector<Release>& releases() const { return releases_; }
+  // Longest release, NaN when there is none.
+  double longest_s() const;
+
+ private:
+  std::vector<Release> releases_;
+  bool armed_ = false;  // the demand was above the minimum since the last zero
+  bool open_ = false;   // releases_.back() is still running
 };
 
 class Scorer {
@@ -74,6 +109,7 @@ class Scorer {
   double bits_ = 0.0;
   std::vector<double> lambda_peak_;  // per runway segment
   double over_peak_run_ = 0.0;
+  ReleaseTracker releases_;
 };
 
 std::string to_json(const RunRecord& r);

@@ -16,7 +16,7 @@ struct TraceBcuSignals {
   int mode = 0;
 };
 
-// Header: t,V,s,ax then per wheel w: w,slip,mu,P,cmd,lambda_ref,x2d,u,trig,d1_hat,d2_hat,d1_true,d2_true,mode.
+// Header: t,V,s,ax,demand (the pilot's pedal demand, Pa) then per wheel w: w,slip,mu,P,cmd,lambda_ref,x2d,u,trig,d1_hat,d2_hat,d1_true,d2_true,mode.
 void write_trace_header(std::ostream& o, int n_wheels);
 
 // One row. held: the motor-speed commands the EMACs hold; sig: one entry per
