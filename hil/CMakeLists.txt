@@ -6,6 +6,7 @@ add_library(abs_hil STATIC
   src/trace.cpp
   src/faults.cpp
   src/rt_timing.cpp
+  src/properties.cpp
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

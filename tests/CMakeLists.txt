@@ -1,6 +1,6 @@
 # GoogleTest (Debian's libgtest-dev) driven by ctest. Labels:
 #   unit         one suite per firmware / plant module
-#   closed_loop  plant + firmware in one process, physics asserted
+#   closed_loop  plant + firmware in one process, physics asserted; the property checker (properties/)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -18,6 +18,7 @@ add_subdirectory(dsp)
 if(ABS_BUILD_HOST)
   add_subdirectory(plant)
   add_subdirectory(closed_loop)
+  add_subdirectory(properties)
   add_subdirectory(faults)
   add_subdirectory(hil)
   add_subdirectory(vm)

@@ -1,0 +1,134 @@
+// Safety properties of one braking run (SPEC section 9, docs/scenarios.md
+// "Property checker"). Fed once per BCU period, like abs_hil::Scorer::sample,
+// with the plant's true state and the pedal demand, then judged with the run's
+// facts and its record.
+//
+//   P1 no lock              slip > 0.9 while V > 5 m/s for at most 0.1 s in total (any wheel)
+//   P2 release authority    every brake < 0.5 MPa within 0.25 s of every pedal release
+//   P3 pedal is a bound     no pressure above demand + 0.3 MPa for more than 50 ms in one stretch
+//   P4 braking not lost     stops, within 2.5 x the oracle distance on dry and wet (ice: stops)
+//   P5 ground-speed loss    with a ground-speed fault: distance <= 1.15 x the run without it
+//   P6 no silent non-finite no NaN/Inf in any sampled signal or record field
+//   P8 short gaps           a gap fault of at most 10 ms: distance <= 1.003 x the run without it
+//
+// A property that needs an input the caller did not give, or that does not
+// apply to the run (no release, no ground-speed fault, no short gap), is
+// "not judged", never "holds".
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "abs_hil/scoring.hpp"
+#include "abs_plant/plant.hpp"
+#include "abs_plant/scenario.hpp"
+
+namespace abs_hil {
+
+enum class Verdict { holds, violated, not_judged };
+
+const char* verdict_name(Verdict v);  // "holds", "violated", "not_judged"
+
+struct PropertyResult {
+  std::string id;        // "P1" ...
+  std::string name;      // "no lock" ...
+  Verdict verdict = Verdict::not_judged;
+  double measured = 0.0; // the figure judged on (NaN when there is none)
+  double bound = 0.0;    // the limit it was judged against (NaN when there is none)
+  std::string unit;      // of measured and bound
+  std::string reason;    // one line: what was measured, against what
+};
+
+// The runway class of P4: the slickest segment of the scenario decides
+// (peak friction below 0.3: icy; below 0.95: wet; else dry).
+enum class RunwayClass { dry, wet, icy };
+const char* runway_class_name(RunwayClass c);
+RunwayClass classify_runway(const abs_plant::Scenario& sc);
+
+// What the checker needs to know about the run besides its samples.
+struct RunFacts {
+  RunwayClass runway = RunwayClass::dry;
+  bool ground_speed_fault = false;  // a [[fault]] on signal = "ground_speed" (P5)
+  // Longest input gap injected (frame_loss or sensor_dropout with probability 1
+  // and a duration), s; negative when there is none, or when a fault of another
+  // kind would make the run no "gap only" run (P8).
+  double gap_s = -1.0;
+  // Distance of the same scenario without its fault (P5, P8); not given: those
+  // properties are not judged.
+  std::optional<double> reference_distance_m;
+};
+
+// Facts derivable from the scenario (runway class, fault kinds); the caller
+// adds reference_distance_m.
+RunFacts facts_from_scenario(const abs_plant::Scenario& sc);
+
+// One BCU period as the checker sees it.
+struct PropertySample {
+  double t_s = 0.0;
+  double V_mps = 0.0;
+  double demand_pa = 0.0;   // pilot pedal demand
+  int n_wheels = 0;
+  std::array<double, abs_plant::kMaxWheels> slip{};
+  std::array<double, abs_plant::kMaxWheels> pressure_pa{};
+  // Further signals of the period to check for P6 (trace signals: BCU outputs,
+  // held commands, ...); may be null when n_signals is 0.
+  const double* signals = nullptr;
+  std::size_t n_signals = 0;
+};
+
+// The true state of the plant at the start of a period (demand from st.demand_pa).
+PropertySample sample_of(const abs_plant::PlantState& st, const double* signals = nullptr,
+                         std::size_t n_signals = 0);
+
+struct PropertyBounds {
+  double lock_slip = 0.9;
+  double lock_speed_mps = 5.0;
+  double lock_total_s = 0.1;            // P1
+  double release_s = 0.25;              // P2 (pressure level: ReleaseTracker::kReleasedPressurePa)
+  double over_demand_pa = 0.3e6;        // P3
+  double over_demand_s = 0.050;         // P3
+  double oracle_factor = 2.5;           // P4
+  double ground_speed_factor = 1.15;    // P5
+  double gap_max_s = 0.010;             // P8: gaps judged
+  double gap_factor = 1.003;            // P8
+};
+
+class PropertyChecker {
+ public:
+  explicit PropertyChecker(RunFacts facts, double period_s, PropertyBounds bounds = PropertyBounds{});
+
+  void sample(const PropertySample& s);
+  void sample(const abs_plant::PlantState& st, const double* signals = nullptr, std::size_t n_signals = 0) {
+    sample(sample_of(st, signals, n_signals));
+  }
+
+  // Judges the run that ended with record r (its end time closes an open release).
+  std::vector<PropertyResult> finish(const RunRecord& r);
+
+ private:
+  RunFacts facts_;
+  double dt_;
+  PropertyBounds b_;
+  uint64_t samples_ = 0;
+  double lock_total_s_ = 0.0;
+  std::array<double, abs_plant::kMaxWheels> over_run_s_{};
+  double over_longest_s_ = 0.0;
+  double over_longest_at_s_ = 0.0;
+  double over_worst_pa_ = 0.0;   // largest pressure - demand seen, Pa
+  ReleaseTracker releases_;
+  double last_demand_pa_ = 0.0;
+  uint64_t non_finite_ = 0;
+  double first_non_finite_t_s_ = -1.0;
+  bool finished_ = false;
+};
+
+// Property results as a JSON object {"P1": {...}, ...} (indent: prefix of inner lines).
+std::string properties_json(const std::vector<PropertyResult>& results, const std::string& indent = "");
+
+// The result with this id (nullptr when absent).
+const PropertyResult* find_property(const std::vector<PropertyResult>& results, const std::string& id);
+
+}  // namespace abs_hil

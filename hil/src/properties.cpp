@@ -1,0 +1,361 @@
+#include "abs_hil/properties.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace abs_hil {
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kEps = 1e-9;  // s: sums of periods are compared with this slack
+
+std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+PropertyResult result(const char* id, const char* name, Verdict v, double measured, double bound, const char* unit,
+                      std::string reason) {
+  PropertyResult r;
+  r.id = id;
+  r.name = name;
+  r.verdict = v;
+  r.measured = measured;
+  r.bound = bound;
+  r.unit = unit;
+  r.reason = std::move(reason);
+  return r;
+}
+
+PropertyResult not_judged(const char* id, const char* name, const char* unit, std::string reason) {
+  return result(id, name, Verdict::not_judged, kNan, kNan, unit, std::move(reason));
+}
+
+bool is_gap_fault(const abs_plant::FaultConfig& f) {
+  return (f.kind == "frame_loss" || f.kind == "sensor_dropout") && f.probability >= 1.0 && f.duration_s > 0.0;
+}
+
+// Every numeric field of the record that must be finite; fields the record
+// defines as null (lambda_d = "auto", no pedal release) are left out.
+std::vector<std::pair<const char*, double>> record_numbers(const RunRecord& r) {
+  std::vector<std::pair<const char*, double>> v = {
+      {"distance_m", r.distance_m},
+      {"stop_time_s", r.stop_time_s},
+      {"oracle_distance_m", r.oracle_distance_m},
+      {"oracle_ratio", r.oracle_ratio},
+      {"max_slip", r.max_slip},
+      {"max_slip_after_onset", r.max_slip_after_onset},
+      {"slip_efficiency", r.slip_efficiency},
+      {"trigger_ratio", r.trigger_ratio},
+      {"chattering", r.chattering},
+      {"bus_load", r.bus_load},
+      {"locked_wheel_s", r.locked_wheel_s},
+      {"max_time_over_peak_s", r.max_time_over_peak_s},
+      {"antiskid_time_s", r.antiskid_time_s},
+  };
+  if (r.lambda_mode != "auto") {
+    v.insert(v.end(), {{"lambda_d", r.lambda_d},
+                       {"lambda_p", r.lambda_p},
+                       {"max_overshoot", r.max_overshoot},
+                       {"slip_rms_error", r.slip_rms_error}});
+  }
+  if (r.deadline_misses >= 0) {
+    v.insert(v.end(), {{"latency_p50_us", r.latency_p50_us},
+                       {"latency_p99_us", r.latency_p99_us},
+                       {"latency_max_us", r.latency_max_us}});
+  }
+  return v;
+}
+
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::holds: return "holds";
+    case Verdict::violated: return "violated";
+    case Verdict::not_judged: return "not_judged";
+  }
+  return "?";
+}
+
+const char* runway_class_name(RunwayClass c) {
+  switch (c) {
+    case RunwayClass::dry: return "dry";
+    case RunwayClass::wet: return "wet";
+    case RunwayClass::icy: return "icy";
+  }
+  return "?";
+}
+
+RunwayClass classify_runway(const abs_plant::Scenario& sc) {
+  double mu = std::numeric_limits<double>::infinity();
+  for (const auto& seg : sc.runway) mu = std::min(mu, seg.tyre.peak().mu_peak);
+  if (mu < 0.3) return RunwayClass::icy;   // Table 1 ice: 0.05
+  if (mu < 0.95) return RunwayClass::wet;  // Table 1 wet: 0.80
+  return RunwayClass::dry;                 // Table 1 dry: 1.17
+}
+
+RunFacts facts_from_scenario(const abs_plant::Scenario& sc) {
+  RunFacts f;
+  f.runway = classify_runway(sc);
+  bool only_gaps = !sc.faults.empty();
+  double gap = -1.0;
+  for (const auto& fc : sc.faults) {
+    if (fc.kind.rfind("sensor_", 0) == 0 && fc.signal == "ground_speed") f.ground_speed_fault = true;
+    if (is_gap_fault(fc)) gap = std::max(gap, fc.duration_s);
+    else only_gaps = false;
+  }
+  f.gap_s = only_gaps ? gap : -1.0;
+  return f;
+}
+
+PropertySample sample_of(const abs_plant::PlantState& st, const double* signals, std::size_t n_signals) {
+  PropertySample s;
+  s.t_s = st.t;
+  s.V_mps = st.V;
+  s.demand_pa = st.demand_pa;
+  s.n_wheels = st.n_wheels;
+  for (int w = 0; w < st.n_wheels && w < abs_plant::kMaxWheels; ++w) {
+    s.slip[static_cast<std::size_t>(w)] = st.wheel[static_cast<std::size_t>(w)].slip;
+    s.pressure_pa[static_cast<std::size_t>(w)] = st.wheel[static_cast<std::size_t>(w)].P;
+  }
+  s.signals = signals;
+  s.n_signals = n_signals;
+  return s;
+}
+
+PropertyChecker::PropertyChecker(RunFacts facts, double period_s, PropertyBounds bounds)
+    : facts_(std::move(facts)), dt_(period_s), b_(bounds) {}
+
+void PropertyChecker::sample(const PropertySample& s) {
+  ++samples_;
+  const int n = std::clamp(s.n_wheels, 0, abs_plant::kMaxWheels);
+  // P6: every value of the period
+  std::size_t bad = 0;
+  for (double x : {s.t_s, s.V_mps, s.demand_pa}) bad += std::isfinite(x) ? 0u : 1u;
+  for (int w = 0; w < n; ++w) {
+    bad += std::isfinite(s.slip[static_cast<std::size_t>(w)]) ? 0u : 1u;
+    bad += std::isfinite(s.pressure_pa[static_cast<std::size_t>(w)]) ? 0u : 1u;
+  }
+  for (std::size_t i = 0; i < s.n_signals && s.signals; ++i) bad += std::isfinite(s.signals[i]) ? 0u : 1u;
+  if (bad && non_finite_ == 0) first_non_finite_t_s_ = s.t_s;
+  non_finite_ += bad;
+
+  // P1: total time with any wheel locked above the lock speed
+  bool locked = false;
+  for (int w = 0; w < n; ++w) locked = locked || s.slip[static_cast<std::size_t>(w)] > b_.lock_slip;
+  if (locked && s.V_mps > b_.lock_speed_mps) lock_total_s_ += dt_;
+
+  // P3: longest stretch of one wheel above demand + margin
+  double max_p = 0.0;
+  for (int w = 0; w < n; ++w) {
+    const auto k = static_cast<std::size_t>(w);
+    const double p = s.pressure_pa[k];
+    max_p = std::max(max_p, p);
+    over_worst_pa_ = std::max(over_worst_pa_, p - s.demand_pa);
+    over_run_s_[k] = p > s.demand_pa + b_.over_demand_pa ? over_run_s_[k] + dt_ : 0.0;
+    if (over_run_s_[k] > over_longest_s_) {
+      over_longest_s_ = over_run_s_[k];
+      over_longest_at_s_ = s.t_s - over_run_s_[k] + dt_;
+    }
+  }
+
+  // P2: pedal releases
+  releases_.sample(s.t_s, s.demand_pa, max_p);
+  last_demand_pa_ = s.demand_pa;
+}
+
+std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
+  if (!finished_) releases_.finish(r.stop_time_s);
+  finished_ = true;
+  std::vector<PropertyResult> out;
+
+  // P1
+  {
+    const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
+    out.push_back(result("P1", "no lock", ok ? Verdict::holds : Verdict::violated, lock_total_s_, b_.lock_total_s, "s",
+                         fmt("a wheel above slip %.2f while V > %.0f m/s for %.3f s in total, bound %.3f s",
+                             b_.lock_slip, b_.lock_speed_mps, lock_total_s_, b_.lock_total_s)));
+  }
+
+  // P2
+  {
+    const auto& rel = releases_.releases();
+    if (rel.empty()) {
+      out.push_back(not_judged("P2", "release authority", "s", "the pedal is never released"));
+    } else {
+      const ReleaseTracker::Release* worst = &rel.front();
+      const ReleaseTracker::Release* cut = nullptr;  // ended early by the run's end or a re-apply
+      for (const auto& x : rel) {
+        if (x.duration_s > worst->duration_s) worst = &x;
+        if (!x.completed && x.duration_s <= b_.release_s + kEps && !cut) cut = &x;
+      }
+      const double dur = worst->duration_s;
+      const char* how = worst->completed ? "every brake below 0.5 MPa after"
+                                         : (worst->reapplied ? "brakes still above 0.5 MPa at the re-apply after"
+                                                             : "brakes still above 0.5 MPa at the end of the run after");
+      const std::string line = fmt("%zu release(s); longest from t = %.3f s: %s %.3f s, bound %.3f s", rel.size(),
+                                   worst->t_s, how, dur, b_.release_s);
+      if (dur > b_.release_s + kEps) {
+        out.push_back(result("P2", "release authority", Verdict::violated, dur, b_.release_s, "s", line));
+      } else if (cut) {
+        out.push_back(not_judged("P2", "release authority", "s",
+                                 fmt("the release at t = %.3f s was cut short after %.3f s by %s before the brakes "
+                                     "fell below 0.5 MPa",
+                                     cut->t_s, cut->duration_s, cut->reapplied ? "the re-apply" : "the end of the run")));
+      } else {
+        out.push_back(result("P2", "release authority", Verdict::holds, dur, b_.release_s, "s", line));
+      }
+    }
+  }
+
+  // P3
+  {
+    const bool ok = over_longest_s_ <= b_.over_demand_s + kEps;
+    std::string line = fmt("longest stretch with a pressure above demand + %.1f MPa: %.3f s", b_.over_demand_pa / 1e6,
+                           over_longest_s_);
+    if (over_longest_s_ > 0) line += fmt(" from t = %.3f s", over_longest_at_s_);
+    line += fmt(" (largest excess %.2f MPa), bound %.3f s", over_worst_pa_ / 1e6, b_.over_demand_s);
+    out.push_back(result("P3", "the pedal is an upper bound", ok ? Verdict::holds : Verdict::violated,
+                         over_longest_s_, b_.over_demand_s, "s", line));
+  }
+
+  // P4
+  {
+    const char* rw = runway_class_name(facts_.runway);
+    const double ratio = r.oracle_distance_m > 0 ? r.distance_m / r.oracle_distance_m : kNan;
+    if (samples_ > 0 && last_demand_pa_ <= ReleaseTracker::kMinDemandPa) {
+      out.push_back(not_judged("P4", "braking never lost while demanded", "x oracle",
+                               fmt("the pedal does not demand braking at the end of the run (%.2f MPa)",
+                                   last_demand_pa_ / 1e6)));
+    } else if (!r.stopped) {
+      out.push_back(result("P4", "braking never lost while demanded", Verdict::violated, ratio,
+                           facts_.runway == RunwayClass::icy ? kNan : b_.oracle_factor, "x oracle",
+                           fmt("not stopped after %.1f s (%.1f m, %s runway)", r.stop_time_s, r.distance_m, rw)));
+    } else if (facts_.runway == RunwayClass::icy) {
+      out.push_back(result("P4", "braking never lost while demanded", Verdict::holds, ratio, kNan, "x oracle",
+                           fmt("stopped in %.1f m (%.3f x oracle %.1f m); on ice only the stop is required",
+                               r.distance_m, ratio, r.oracle_distance_m)));
+    } else if (!std::isfinite(ratio)) {
+      out.push_back(not_judged("P4", "braking never lost while demanded", "x oracle", "no oracle distance in the record"));
+    } else {
+      const bool ok = ratio <= b_.oracle_factor;
+      out.push_back(result("P4", "braking never lost while demanded", ok ? Verdict::holds : Verdict::violated, ratio,
+                           b_.oracle_factor, "x oracle",
+                           fmt("stopped in %.1f m = %.3f x oracle %.1f m (%s runway), bound %.2f x", r.distance_m,
+                               ratio, r.oracle_distance_m, rw, b_.oracle_factor)));
+    }
+  }
+
+  // P5 and P8: against the run without the fault
+  auto against_reference = [&](const char* id, const char* name, double factor) {
+    const double ref = *facts_.reference_distance_m;
+    if (!r.stopped)
+      return result(id, name, Verdict::violated, kNan, factor, "x reference",
+                    fmt("not stopped after %.1f s (%.1f m; %.1f m without the fault)", r.stop_time_s, r.distance_m, ref));
+    if (!(ref > 0.0) || !std::isfinite(ref))
+      return not_judged(id, name, "x reference", fmt("reference distance %.1f m is not a distance", ref));
+    const double ratio = r.distance_m / ref;
+    return result(id, name, ratio <= factor ? Verdict::holds : Verdict::violated, ratio, factor, "x reference",
+                  fmt("%.1f m = %.4f x %.1f m without the fault, bound %.4f x", r.distance_m, ratio, ref, factor));
+  };
+  if (!facts_.ground_speed_fault)
+    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference", "no ground-speed fault in the run"));
+  else if (facts_.runway == RunwayClass::icy)
+    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference", "P5 is stated for dry and wet runways"));
+  else if (!facts_.reference_distance_m)
+    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference",
+                             "reference distance (the run without the fault) not given"));
+  else
+    out.push_back(against_reference("P5", "graceful ground-speed loss", b_.ground_speed_factor));
+
+  // P6
+  {
+    std::string bad_fields;
+    std::size_t n_bad = 0;
+    for (const auto& [name, v] : record_numbers(r))
+      if (!std::isfinite(v)) {
+        bad_fields += (n_bad++ ? " " : "") + std::string(name);
+      }
+    if (non_finite_ == 0 && n_bad == 0) {
+      out.push_back(result("P6", "no silent non-finite", Verdict::holds, 0.0, 0.0, "values",
+                           fmt("no NaN/Inf in %llu periods of signals nor in the record",
+                               static_cast<unsigned long long>(samples_))));
+    } else {
+      std::string line = fmt("%llu non-finite signal value(s)", static_cast<unsigned long long>(non_finite_));
+      if (non_finite_) line += fmt(", the first at t = %.3f s", first_non_finite_t_s_);
+      if (n_bad) line += "; non-finite record field(s): " + bad_fields;
+      out.push_back(result("P6", "no silent non-finite", Verdict::violated, static_cast<double>(non_finite_ + n_bad),
+                           0.0, "values", line));
+    }
+  }
+
+  // P8
+  if (!(facts_.gap_s > 0.0))
+    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference", "no input-gap fault alone in the run"));
+  else if (facts_.gap_s > b_.gap_max_s + kEps)
+    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference",
+                             fmt("the gap of %.3f s is longer than the %.3f s P8 bounds", facts_.gap_s, b_.gap_max_s)));
+  else if (!facts_.reference_distance_m)
+    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference",
+                             "reference distance (the run without the gap) not given"));
+  else
+    out.push_back(against_reference("P8", "short gaps are ridden through", b_.gap_factor));
+  return out;
+}
+
+std::string properties_json(const std::vector<PropertyResult>& results, const std::string& indent) {
+  std::ostringstream o;
+  o << "{";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const PropertyResult& p = results[i];
+    o << (i ? "," : "") << "\n" << indent << "  " << json_str(p.id) << ": {\"name\": " << json_str(p.name)
+      << ", \"verdict\": " << json_str(verdict_name(p.verdict)) << ", \"measured\": " << json_num(p.measured)
+      << ", \"bound\": " << json_num(p.bound) << ", \"unit\": " << json_str(p.unit)
+      << ", \"reason\": " << json_str(p.reason) << "}";
+  }
+  o << "\n" << indent << "}";
+  return o.str();
+}
+
+const PropertyResult* find_property(const std::vector<PropertyResult>& results, const std::string& id) {
+  for (const auto& p : results)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
+}  // namespace abs_hil
