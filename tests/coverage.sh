@@ -8,7 +8,7 @@ cd "$root"
 cmake --preset coverage >/dev/null
 cmake --build --preset coverage
 find build/coverage -name '*.gcda' -delete
-ctest --preset coverage -L 'unit|closed_loop|faults'
+ctest --preset coverage -L 'unit|closed_loop|faults' -E 'FaultMatrix80'   # the 80 m/s matrix: same paths, 10 x the time
 gcovr --root "$root" --filter "$root/firmware/" --exclude-unreachable-branches \
       --txt build/coverage/coverage-firmware.txt --print-summary build/coverage
 cat build/coverage/coverage-firmware.txt

@@ -7,6 +7,8 @@
  * otherwise let the estimate drift below the true speed). */
 #define ABS_PROBE_EVERY_PERIODS 1000u
 #define ABS_PROBE_PERIODS       100u
+/* Time constant of the pressure's fall in a release (OFF). */
+#define ABS_RELEASE_TAU_S       0.010f
 #include "abs/abs_math.h"
 
 #define BANK_OF(w) ((uint16_t)((w) / 2u))
@@ -757,9 +759,15 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else if (mode == ABS_WHEEL_OFF) {
-        /* release: drive the screw back at a tenth of full speed until P ~ 0 */
+        /* release: drive the screw back with the pressure falling on a 10 ms
+         * time constant (at most full speed) until P ~ 0: all brakes below
+         * 0.5 MPa within 0.25 s of a pedal release (P2), the pressure never
+         * long above a falling pedal (P3). A tenth of full speed, as before,
+         * took 0.29 s from 5 MPa. */
         pout.e2 = -pin.pressure;
-        pout.u = (pin.pressure > p->min_demand_pa) ? -0.1f * p->u_max_radps : 0.0f;
+        pout.u = (pin.pressure > p->min_demand_pa)
+                     ? -abs_minf(p->u_max_radps, pin.pressure / (b->g2 * ABS_RELEASE_TAU_S))
+                     : 0.0f;
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else {

@@ -192,17 +192,22 @@ struct Bound80 {
 // 0.3 s onset ramp after it, rounded up; measured ratios (dry / wet / icy) in
 // the comment. Whole-stop faults are bounded by what they leave.
 const Bound80 kBounds80[] = {
-    // one of two brakes for 0.2 + 0.3 s; measured 1.011 / 1.0008 / 1.0000.
-    // icy P1: wheel 0 stays locked (slip > 0.9) for 140.13 s after the dropout
-    {"sensor_dropout", "sensor_dropout", 0, 1.04, 1.03, 1.004, "icy:P1"},
+    // one of two brakes for 0.2 + 0.3 s; measured 1.011 / 1.0008 / -. On ice
+    // the release cross-check blames the ground speed (the released wheel
+    // spins up slowly on ice), so the rest of the stop runs on the wheels'
+    // speed estimate with its re-anchoring releases (one brake of two for
+    // 0.1 s every second: 5 % of the braking, docs/safety.md); measured 1.027.
+    // icy P1: 0.179 s above slip 0.9 in total (140.13 s before the firmware
+    // learnt to estimate the speed from the wheels)
+    {"sensor_dropout", "sensor_dropout", 0, 1.04, 1.03, 1.05, "icy:P1"},
     // one brake for 0.5 + 0.3 s; measured 1.043 / 1.029 / 1.0008
     {"sensor_stuck", "sensor_stuck", 0, 1.06, 1.05, 1.007, ""},
-    // every channel DEGRADED (<= 3 MPa) for the rest of the stop (the ground-speed
-    // verdict is latched for the brake application, docs/safety.md): 2 x 3 MPa
-    // is 43 kN of brake force against about 120 kN (dry) / 85 kN (wet) at the
-    // peak, above the ice's limit; measured 1.624 / 1.265 / 1.0000.
-    // dry, wet P5 (at most 1.15): 1.624, 1.265; icy P1: a wheel locked for 141.13 s
-    {"sensor_stuck_ground", "sensor_stuck_ground", 0, 1.75, 1.35, 1.005, "dry:P5 wet:P5 icy:P1"},
+    // the rest of the stop on the wheels' speed estimate (the ground-speed
+    // verdict is latched for the brake application, docs/safety.md): P5's own
+    // 15 % on dry and wet; on ice the re-anchoring releases take 5 % of the
+    // braking; measured 1.123 / 1.127 / 1.027 (before the estimate: every
+    // channel DEGRADED at 3 MPa, 1.624 / 1.265, and a wheel locked 141 s on ice)
+    {"sensor_stuck_ground", "sensor_stuck_ground", 0, 1.15, 1.15, 1.05, ""},
     // one brake for 0.1 + 0.3 s; measured 1.0065 / 1.0037 / 1.0000
     {"sensor_noise", "sensor_noise", 0, 1.03, 1.025, 1.004, ""},
     // one pressure loop open (holding) for 0.05 + 0.3 s; measured 1.0022 / 1.0012 / 1.0000

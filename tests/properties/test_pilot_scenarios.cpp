@@ -31,12 +31,11 @@ const Case kCases[] = {
     {"step_dry", ""},
     {"step_wet", ""},
     {"partial_dry", ""},
-    // P3: a brake 0.3 MPa above the released pedal for 0.194 s in one stretch
-    // (from 2.515 s, excess up to 3.22 MPa; bound 50 ms)
-    {"pumping_wet", "P3"},
-    // P2: every brake below 0.5 MPa only 0.286 s after the release at 3.02 s (bound 0.25 s);
-    // P3: 0.309 s above the pedal + 0.3 MPa from 3.011 s (excess up to 4.98 MPa; bound 50 ms)
-    {"release_reapply_dry", "P2 P3"},
+    // P2 and P3 held once the release got its 10 ms time constant (a tenth of
+    // full speed before: P3 0.194 s above the pedal on pumping_wet, P2 0.286 s
+    // and P3 0.309 s on release_reapply_dry)
+    {"pumping_wet", ""},
+    {"release_reapply_dry", ""},
 };
 
 bool left_out(const Case& c, const std::string& id) {

@@ -190,10 +190,10 @@ TEST(BcuTask, LostPressureFeedbackKeepsReleaseAuthority) {
     }
     EXPECT_GT(releasing, 0);
     EXPECT_LT(est, 0.5e6f);  // released on the estimate: below 0.5 MPa
-    // the release speed is a tenth of u_max: from 5 MPa that takes
-    // 5e6 / (g2 * 0.1 u_max) seconds; the estimate follows the held command
-    const float g2 = b.bcu.g2;
-    EXPECT_NEAR(est_braking / (g2 * 0.1f * b.bcu.p.u_max_radps), releasing * 1e-3f, 0.05f);
+    // the release falls on a 10 ms time constant: below 0.1 MPa after about
+    // 10 ms * ln(P0 / 0.1 MPa) (plus the periods at full speed and of ETM lag)
+    EXPECT_LE(releasing * 1e-3f, 0.010f * std::log(est_braking / 0.1e6f) + 0.02f) << releasing;
+    EXPECT_LT(releasing * 1e-3f, 0.25f);  // P2's bound
 }
 
 TEST(BcuTask, OldFrameBeyondTheCounterWindowIsRejected) {
