@@ -703,9 +703,21 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
             sout.z = 0.0f;
             sout.x2d = x2d;
         } else if (p->algorithm == ABS_ALG_QLF) {
+            float d1_before = c->qlf.d1_hat;
             sout = abs_slip_qlf_step(&c->qlf, &sin, dt_s);
+            if (!(sout.x2d < upper) && (upper < p->p_max_pa)) {
+                c->qlf.d1_hat = d1_before; /* clamped by the pedal: no wind-up */
+            }
         } else {
+            float d1_before = c->blf.d1_hat;
             sout = abs_slip_blf_step(&c->blf, &sin, dt_s);
+            /* Clamped by the pedal (issue 12, finding 3): d1_hat would integrate
+             * a slip error the pedal, not the runway, causes, and release it
+             * as an overshoot when the pedal rises. At p_max it adapts on:
+             * there the estimate is what follows a runway change. */
+            if (!(sout.x2d < upper) && (upper < p->p_max_pa)) {
+                c->blf.d1_hat = d1_before;
+            }
         }
         x2d = sout.x2d;
         s->lambda_ref = sin.lambda_ref;

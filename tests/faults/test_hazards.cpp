@@ -115,3 +115,24 @@ TEST(Hazards, TenMillisecondGapIsRiddenThrough) {
     EXPECT_LE(p.with.distance_m, 1.003 * p.without.distance_m) << r;
   }
 }
+
+// Finding 3: a pedal step from 3 to 10 MPa at 2 s. While the pedal limits the
+// brake, the slip law must not wind up (d1_hat frozen while the pedal clamps
+// x_2d); before, the slip reached 1.0 on dry and 0.52 on wet. The step to full
+// pedal still overshoots the slip constraint a little (0.179 against 0.17 on
+// dry, 0.132 against 0.13 on wet, measured 2026-12-14): d1_hat adapts again
+// once x_2d is clamped by p_max, which the automatic reference needs on a
+// runway change. Bound: lambda_p + 0.02, and no lock, no release.
+TEST(Hazards, PedalStepDoesNotWindUpTheSlipLoop) {
+  for (const char* r : {"dry", "wet"}) {
+    abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/../pilot/step_" + r + ".toml");
+    Seen seen;
+    const abs_hil::RunRecord rec = run(sc, &seen);
+    std::printf("step_%s: max slip %.4f (lambda_p %.3f), lock %.3f s, distance %.1f m\n", r, rec.max_slip,
+                rec.lambda_p, seen.lock_s, rec.distance_m);
+    ASSERT_TRUE(rec.stopped) << r;
+    EXPECT_LE(rec.max_slip, rec.lambda_p + 0.02) << r;
+    EXPECT_EQ(seen.lock_s, 0.0) << r;
+    EXPECT_FALSE(seen.released) << r;  // no locked-wheel release was needed
+  }
+}
