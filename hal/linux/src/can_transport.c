@@ -87,7 +87,6 @@ hal_can_status_t abs_can_transport_receive(abs_can_transport_t *t, abs_can_frame
     st = t->ops->receive(t, f);
     if (st == HAL_CAN_OK) {
         t->stats.frames_rx++;
-        t->last_rx_ns = abs_monotonic_ns();
     }
     return st;
 }

@@ -63,7 +63,6 @@ struct abs_can_transport {
     hal_can_stats_t stats;
     uint32_t error_frames;       /* SocketCAN error frames received */
     uint16_t pending_error_events;
-    int64_t last_rx_ns;          /* CLOCK_MONOTONIC time of the last frame taken by receive */
 };
 
 /* Opens the transport. On failure returns false and writes a one-line,
