@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(abs_bcu VERSION 0.1.0 LANGUAGES C CXX)
 
 # Anti-skid brake control unit: firmware (C99), HAL, host plant (C++17) and HIL harness.
-# Presets in CMakePresets.json: host (Debug + tests), asan (ASan + UBSan), release (benchmarks).
+# Presets in CMakePresets.json: host (Debug at -O2 + tests), asan (ASan + UBSan), coverage, release (benchmarks).
 
 option(ABS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ABS_BUILD_HOST  "Build the host-side plant, simulator and harness (C++17, Eigen)" ON)

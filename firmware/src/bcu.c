@@ -51,6 +51,9 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->ax_tau_s = 0.2f;
     p->f1_at_reference = true;
     p->lambda_auto = false;
+    /* the paper's laws escalate; the comparison laws keep the fixed reference */
+    p->escalate_reference = (alg == ABS_ALG_NSMC) || (alg == ABS_ALG_NSMCF) || (alg == ABS_ALG_NSMCR);
+    p->escalate_d1_s = 0.1f;
     p->slipref.lambda_init = 0.10f;
     p->slipref.lambda_min = 0.01f;
     p->slipref.lambda_max = 0.25f;
@@ -198,7 +201,7 @@ static bool params_sane(const abs_bcu_params_t *p)
            (m->wheel_radius_m > 0.0f) && (m->wheel_inertia > 0.0f) && (m->wheel_damping >= 0.0f) &&
            (m->kb > 0.0f) && (m->cb > 0.0f) && (m->l0 > 0.0f) &&
            (p->lambda_auto || ((p->lambda_d > 0.0f) && (p->lambda_p > p->lambda_d) && (p->lambda_p < 1.0f))) &&
-           (p->onset_time_s >= 0.0f) && (p->v_min_mps > 0.0f) &&
+           (p->onset_time_s >= 0.0f) && (p->v_min_mps > 0.0f) && (p->escalate_d1_s > 0.0f) &&
            (p->handover_speed_mps >= p->v_min_mps) && (p->handover_hyst_mps >= 0.0f) &&
            (p->handover_rate_pa_s > 0.0f) && (p->min_demand_pa >= 0.0f) &&
            (p->p_max_pa > 0.0f) && (p->u_max_radps > 0.0f) &&
@@ -223,6 +226,7 @@ static void channel_reset_laws(abs_bcu_channel_t *c)
     abs_pressure_smc_reset(&c->smc);
     abs_pid_reset(&c->pid);
     abs_slipref_reset(&c->slipref);
+    c->d1_pinned_s = 0.0f;
 }
 
 static void signals_clear(abs_bcu_channel_signals_t *s)
@@ -243,23 +247,15 @@ static void signals_clear(abs_bcu_channel_signals_t *s)
     s->triggered = false;
 }
 
-bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
+/* Derives b->p's constants and initialises every module on it; false if a
+ * module refuses its parameters. */
+static bool configure(abs_bcu_t *b)
 {
     uint16_t k;
-    bool ok;
-    abs_bcu_params_t *q;
+    bool ok = true;
+    abs_bcu_params_t *q = &b->p;
 
-    b->p = *p;
-    q = &b->p;
-    ok = params_sane(p);
-    if ((q->n_wheels < 1u) || (q->n_wheels > ABS_MAX_WHEELS)) {
-        q->n_wheels = ABS_MAX_WHEELS; /* refused set, release only: keep every loop in bounds */
-    }
-    if (q->status_every_periods < 1u) {
-        q->status_every_periods = 1u;
-    }
     b->g2 = q->model.cb * q->model.l0 / (2.0f * ABS_PI_F);
-
     q->csmc.g2 = b->g2;      q->csmc.u_max = q->u_max_radps;
     q->bs.g2 = b->g2;        q->bs.u_max = q->u_max_radps;
     q->pi.g2 = b->g2;        q->pi.u_max = q->u_max_radps;
@@ -290,8 +286,29 @@ bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
         ok = abs_slipref_init(&c->slipref, &q->slipref) && ok;
     }
     ok = abs_tyre_init(&b->tyre, &q->model.tyre) && ok;
-    if (!abs_is_finite(b->g2) || !(b->g2 > 0.0f)) {
-        ok = false;
+    return ok && abs_is_finite(b->g2) && (b->g2 > 0.0f);
+}
+
+bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
+{
+    bool ok;
+    uint16_t n = p->n_wheels;
+
+    b->p = *p;
+    if (b->p.status_every_periods < 1u) {
+        b->p.status_every_periods = 1u;
+    }
+    ok = params_sane(p) && configure(b);
+    if (!ok) {
+        /* Refused (issue 12): the built-in set takes over, the F28335
+         * image's default (NSMCR, declared dry, escalating reference), on the
+         * channels wired if their number is valid, so that the pilot still
+         * brakes with anti-skid; ABS_FAULT_CONFIG stands (fault output). */
+        abs_bcu_default_params(&b->p, ABS_ALG_NSMCR);
+        if ((n >= 1u) && (n <= ABS_MAX_WHEELS)) {
+            b->p.n_wheels = n;
+        }
+        (void)configure(b); /* always accepted: DefaultsOfEveryAlgorithmAndWheelCountAreAccepted */
     }
     b->config_ok = ok;
     abs_bcu_reset(b);
@@ -347,6 +364,8 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
     b->probe_left = 0u;
     b->probe_wheel = 0u;
+    b->ref_escalated = false;
+    b->escalate_request = false;
     b->ax_mps2 = 0.0f;
     b->ax_primed = false;
     b->status_word = 0u;
@@ -481,6 +500,8 @@ typedef struct {
     bool  rdu_ok[2];
     bool  wheel_ok[ABS_MAX_WHEELS]; /* wheel speed plausible (protections.h) */
     bool  demand_stale;
+    bool  auto_ref;   /* the automatic reference: configured, or escalated to (P7) */
+    bool  ref_switched; /* escalated this period: every slip loop starts again */
     int16_t probe;    /* the wheel released to re-anchor the speed estimate, or -1 */
 } step_ctx_t;
 
@@ -543,7 +564,7 @@ static void run_protections(abs_bcu_t *b, step_ctx_t *x, float dt_s)
         pi.rdu_ok[k] = x->rdu_ok[k];
     }
     pi.ground_speed_mps = in->ground_speed_mps;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+    for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
         pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
@@ -617,7 +638,8 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     float kb = p->lambda_p - p->lambda_d;
     float x2d;
 
-    bool rearm = b->prot_out.rearm[w]; /* a locked-wheel release ended: onset again */
+    /* a locked-wheel release ended, or the reference escalated: onset again */
+    bool rearm = b->prot_out.rearm[w] || x->ref_switched;
     uint16_t age_rdu = b->in.age_rdu[BANK_OF(w)];
     uint16_t age_fb = b->in.age_fb[w];
     /* a short gap (P8): this wheel's speed or pressure frames missed for more
@@ -629,7 +651,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     if ((mode == ABS_WHEEL_ANTISKID) && ((s->mode != ABS_WHEEL_ANTISKID) || rearm)) {
         /* brake onset (or return from hand-over): start the reference at the
          * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
-        c->lambda_start = abs_clampf(lambda, 0.0f, p->lambda_auto ? p->slipref.lambda_init : p->lambda_d);
+        c->lambda_start = abs_clampf(lambda, 0.0f, x->auto_ref ? p->slipref.lambda_init : p->lambda_d);
         c->onset_elapsed_s = 0.0f;
         if ((s->mode == ABS_WHEEL_OFF) || rearm) {
             channel_reset_laws(c);
@@ -659,7 +681,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         float target = p->lambda_d;     /* where the reference goes */
         float dtarget = 0.0f;
         float mu_measured = 0.0f;
-        if (p->lambda_auto) {
+        if (x->auto_ref) {
             /* runway-agnostic reference (slip_reference.h) */
             abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, b->in.pressure_pa[w],
                                                        x->n_m, dt_s);
@@ -686,7 +708,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         /* With the friction term at the reference, the plant's own friction slope
          * f_1(lambda) - f_1(lambda_ref) stays in the loop as damping instead of being
          * cancelled through the lagging actuator (docs/control-law.md). */
-        if (p->lambda_auto) {
+        if (x->auto_ref) {
             mu_nom = mu_measured;  /* no runway is declared: the measured friction */
         } else {
             mu_nom = abs_tyre_mu(&b->tyre, p->f1_at_reference ? sin.lambda_ref : lambda);
@@ -720,6 +742,14 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
             }
         }
         x2d = sout.x2d;
+        if (p->escalate_reference && !x->auto_ref) {
+            /* P7: the BLF's disturbance estimate pinned at its bound (the
+             * projection holds it there exactly): the declared runway is not
+             * the one under the wheel */
+            float d1 = c->blf.d1_hat;
+            c->d1_pinned_s = ((d1 >= p->blf.d1_max) || (d1 <= p->blf.d1_min)) ? (c->d1_pinned_s + dt_s) : 0.0f;
+            b->escalate_request = b->escalate_request || (c->d1_pinned_s >= p->escalate_d1_s);
+        }
         s->lambda_ref = sin.lambda_ref;
         s->e1 = sout.e1;
         s->z = sout.z;
@@ -880,7 +910,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
     x.ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
     x.v_eff = abs_maxf(x.v, p->v_min_mps);
     x.n_m = nominal_wheel_load(b, x.v, x.ax);
-    x.demand = b->config_ok ? abs_clampf(in->demand_pa, 0.0f, p->p_max_pa) : 0.0f;
+    x.demand = abs_clampf(in->demand_pa, 0.0f, p->p_max_pa);
 
     if (!b->config_ok) {
         fault |= ABS_FAULT_CONFIG;
@@ -892,6 +922,24 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
     run_protections(b, &x, dt_s);
     fault |= b->prot_out.fault;
     status |= b->prot_out.status;
+
+    /* Runway surprise (P7): a fixed reference that locked a wheel, or whose
+     * slip loop ran out of adaptation range, is beyond this runway's peak;
+     * the automatic reference takes over for the rest of the landing (until
+     * the aircraft is airborne again). */
+    if (b->ref_escalated && (b->prot.airborne_time_s >= p->prot.airborne_rearm_s)) {
+        b->ref_escalated = false;
+    }
+    if (p->escalate_reference && !p->lambda_auto && !b->ref_escalated &&
+        (b->escalate_request || ((b->prot_out.latch & ABS_FAULT_LOCKED_WHEEL) != 0u))) {
+        b->ref_escalated = true; /* d1_hat pinned last period, or a wheel released now */
+        x.ref_switched = true;
+    }
+    b->escalate_request = false;
+    x.auto_ref = p->lambda_auto || b->ref_escalated;
+    if (b->ref_escalated) {
+        status |= ABS_STATUS_REF_ESCALATED;
+    }
 
     for (k = 0u; k < p->n_wheels; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];

@@ -344,7 +344,7 @@ int main(int argc, char** argv) {
   }
   if (!bus.lockstep()) hal_watchdog_start();  // in lockstep the plant sets the pace: nothing to supervise
   if (!abs_bcu_init(&b.bcu, &params)) {
-    std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG): commanding release\n", kProg);
+    std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG): braking on the built-in set (NSMCR, declared dry)\n", kProg);
   }
   std::fprintf(stderr, "%s: %s, %s over %s%s%s, period %u us, telemetry %s\n", kProg,
                abs_algorithm_name(params.algorithm), bus.mode.c_str(), bus.transport.c_str(),

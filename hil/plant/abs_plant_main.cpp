@@ -464,7 +464,8 @@ int main(int argc, char** argv) {
       held[w] = nodes.held_command(w);
       plant.set_motor_command(w, held[w]);
     }
-    scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, pp.bits, pp.cmd_frames);
+    scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, pp.bits, pp.cmd_frames,
+                  nodes.status_seen() ? nodes.status().status_word : 0u);
 
     if (tf.is_open() && (k % static_cast<uint64_t>(trace_every) == 0)) {
       TraceRow row{k, st, {held[0], held[1], held[2], held[3]}};

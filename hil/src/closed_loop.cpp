@@ -186,7 +186,8 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
       held[w] = nodes.held_command(w);
       plant.set_motor_command(w, held[w]);
     }
-    scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, bits, cmd_frames);
+    scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, bits, cmd_frames,
+                  nodes.status_seen() ? nodes.status().status_word : 0u);
 
     if (opt.trace && (k % static_cast<uint64_t>(std::max(1, opt.trace_every)) == 0)) {
       TraceBcuSignals sig[4];

@@ -124,6 +124,10 @@ const char* runway_class_name(RunwayClass c) {
 RunwayClass classify_runway(const abs_plant::Scenario& sc) {
   double mu = std::numeric_limits<double>::infinity();
   for (const auto& seg : sc.runway) mu = std::min(mu, seg.tyre.peak().mu_peak);
+  return classify_peak_mu(mu);
+}
+
+RunwayClass classify_peak_mu(double mu) {
   if (mu < 0.3) return RunwayClass::icy;   // Table 1 ice: 0.05
   if (mu < 0.95) return RunwayClass::wet;  // Table 1 wet: 0.80
   return RunwayClass::dry;                 // Table 1 dry: 1.17
@@ -140,6 +144,14 @@ RunFacts facts_from_scenario(const abs_plant::Scenario& sc) {
     else only_gaps = false;
   }
   f.gap_s = only_gaps ? gap : -1.0;
+  if (!sc.controller.lambda_auto && !sc.runway.empty()) {
+    const std::string& d = sc.controller.declared_runway;
+    const RunwayClass declared = d == "dry"   ? RunwayClass::dry
+                                 : d == "wet" ? RunwayClass::wet
+                                 : d == "icy" ? RunwayClass::icy
+                                              : classify_peak_mu(sc.runway.front().tyre.peak().mu_peak);
+    f.runway_surprise = static_cast<int>(f.runway) > static_cast<int>(declared);  // dry < wet < icy
+  }
   return f;
 }
 
@@ -322,6 +334,21 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
       out.push_back(result("P6", "no silent non-finite", Verdict::violated, static_cast<double>(non_finite_ + n_bad),
                            0.0, "values", line));
     }
+  }
+
+  // P7: P1 on a runway slicker than declared, with the escalation time
+  if (!facts_.runway_surprise) {
+    out.push_back(not_judged("P7", "runway surprise", "s",
+                             "the reference is automatic or no segment is slicker than the declared runway"));
+  } else {
+    const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
+    const std::string esc = std::isfinite(r.reference_escalated_s)
+                                ? fmt("reference escalated at t = %.3f s", r.reference_escalated_s)
+                                : std::string("reference never escalated");
+    out.push_back(result("P7", "runway surprise", ok ? Verdict::holds : Verdict::violated, lock_total_s_,
+                         b_.lock_total_s, "s",
+                         fmt("%s runway, slicker than declared: locked %.3f s in total, bound %.3f s; %s",
+                             runway_class_name(facts_.runway), lock_total_s_, b_.lock_total_s, esc.c_str())));
   }
 
   // P8

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "abs/bcu.h"
 #include "abs_plant/oracle.hpp"
 
 namespace abs_hil {
@@ -71,8 +72,10 @@ Scorer::Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, doub
 }
 
 void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_t modes,
-                    unsigned bus_bits, unsigned cmd_frames) {
+                    unsigned bus_bits, unsigned cmd_frames, uint16_t status_word) {
   r_.periods++;
+  if ((status_word & ABS_STATUS_REF_ESCALATED) != 0u && std::isnan(r_.reference_escalated_s))
+    r_.reference_escalated_s = st.t;
   r_.command_frames += cmd_frames;
   bits_ += bus_bits;
   const int seg = std::min(std::max(st.segment, 0), static_cast<int>(mu_peak_.size()) - 1);
@@ -174,6 +177,7 @@ std::string to_json(const RunRecord& r) {
     << "  \"max_time_over_peak_s\": " << num(r.max_time_over_peak_s) << ",\n"
     << "  \"antiskid_time_s\": " << num(r.antiskid_time_s) << ",\n"
     << "  \"release_time_s\": " << num(r.release_time_s) << ",\n"
+    << "  \"reference_escalated_s\": " << num(r.reference_escalated_s) << ",\n"
     << "  \"periods\": " << r.periods << ",\n"
     << "  \"command_frames\": " << r.command_frames << ",\n"
     << "  \"transport\": " << str(r.transport) << ",\n"

@@ -396,6 +396,40 @@ TEST(PropertyP8, NotJudgedWithoutAShortGapOrTheReference) {
   EXPECT_EQ(verdict(judge(100, nullptr, f), "P8"), Verdict::not_judged);  // no reference
 }
 
+// ---- P7 runway surprise ------------------------------------------------------------------
+
+TEST(PropertyP7, JudgedOnlyOnARunwaySlickerThanDeclared) {
+  RunFacts f;
+  EXPECT_EQ(verdict(judge(100, nullptr, f), "P7"), Verdict::not_judged);
+  f.runway_surprise = true;
+  RunRecord r = record(3000);
+  r.reference_escalated_s = 1.25;
+  auto v = judge(3000, [](PropertySample& s) {
+    if (in(s.t_s, 1.0, 1.1)) s.slip[0] = 0.95;  // 100 ms: at the bound
+  }, f, r);
+  EXPECT_EQ(verdict(v, "P7"), Verdict::holds) << get(v, "P7").reason;
+  EXPECT_NE(get(v, "P7").reason.find("escalated at t = 1.250 s"), std::string::npos) << get(v, "P7").reason;
+  r.reference_escalated_s = kNan;
+  v = judge(3000, [](PropertySample& s) {
+    if (in(s.t_s, 1.0, 1.11)) s.slip[0] = 0.95;  // 110 ms
+  }, f, r);
+  EXPECT_EQ(verdict(v, "P7"), Verdict::violated);
+  EXPECT_NEAR(get(v, "P7").measured, 0.110, 1e-9);
+  EXPECT_NE(get(v, "P7").reason.find("never escalated"), std::string::npos) << get(v, "P7").reason;
+}
+
+TEST(PropertyP7, SurpriseFactsFromTheScenario) {
+  using abs_plant::load_scenario;
+  using abs_hil::facts_from_scenario;
+  EXPECT_TRUE(facts_from_scenario(load_scenario(kDir + "/surprise/dry_told_icy.toml")).runway_surprise);
+  EXPECT_TRUE(facts_from_scenario(load_scenario(kDir + "/surprise/dry_told_wet.toml")).runway_surprise);
+  EXPECT_TRUE(facts_from_scenario(load_scenario(kDir + "/surprise/wet_to_ice.toml")).runway_surprise);
+  EXPECT_FALSE(facts_from_scenario(load_scenario(kDir + "/faults/runway_patch.toml")).runway_surprise);  // a fault
+  EXPECT_FALSE(facts_from_scenario(load_scenario(kDir + "/dry.toml")).runway_surprise);
+  EXPECT_FALSE(facts_from_scenario(load_scenario(kDir + "/icy.toml")).runway_surprise);
+  EXPECT_FALSE(facts_from_scenario(load_scenario(kDir + "/auto/wet_to_ice.toml")).runway_surprise);  // automatic
+}
+
 // ---- facts and JSON ------------------------------------------------------------------------
 
 TEST(Facts, FromTheScenario) {
@@ -426,13 +460,13 @@ TEST(Json, EveryPropertyWithVerdictFigureAndReason) {
   f.ground_speed_fault = true;
   f.reference_distance_m = 400.0;
   const auto v = judge(100, nullptr, f);
-  ASSERT_EQ(v.size(), 7u);
+  ASSERT_EQ(v.size(), 8u);
   const std::string j = abs_hil::properties_json(v);
-  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P8"})
+  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8"})
     EXPECT_NE(j.find(std::string("\"") + id + "\": {\"name\": "), std::string::npos) << id << "\n" << j;
   EXPECT_NE(j.find("\"verdict\": \"holds\""), std::string::npos);
   EXPECT_NE(j.find("\"verdict\": \"violated\""), std::string::npos);  // P5: 480 m = 1.2 x 400 m
-  EXPECT_NE(j.find("\"verdict\": \"not_judged\", \"measured\": null"), std::string::npos);  // P2, P8
+  EXPECT_NE(j.find("\"verdict\": \"not_judged\", \"measured\": null"), std::string::npos);  // P2, P7, P8
   EXPECT_EQ(j.find("nan"), std::string::npos);
   EXPECT_EQ(std::count(j.begin(), j.end(), '{'), std::count(j.begin(), j.end(), '}'));
   for (const PropertyResult& p : v) EXPECT_EQ(p.reason.find('\n'), std::string::npos) << p.id;

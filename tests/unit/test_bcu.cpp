@@ -93,16 +93,42 @@ TEST(BcuTask, FirstPeriodSendsCommandAndStatusWithEcho) {
     EXPECT_EQ(s.wheel_modes & 3u, (uint16_t)ABS_WHEEL_ANTISKID);
 }
 
-TEST(BcuTask, RefusedConfigurationOnlyReleases) {
+TEST(BcuTask, RefusedConfigurationBrakesOnTheBuiltInSet) {
+    // A refused set (issue 12, finding 7): the built-in set (NSMCR, declared
+    // dry, the F28335 image's default) takes over, so the pilot still brakes
+    // with anti-skid; CONFIG stands and CONFIG_OK is clear.
     abs_bcu_params_t p;
-    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    abs_bcu_default_params(&p, ABS_ALG_PID);
     p.lambda_p = p.lambda_d;  // no barrier
+    p.lambda_d = 0.2f;
+    p.n_wheels = 2;
     Bench b;
     EXPECT_FALSE(abs_bcu_init(&b.bcu, &p));
+    EXPECT_EQ(b.bcu.p.algorithm, ABS_ALG_NSMCR);
+    EXPECT_FLOAT_EQ(b.bcu.p.lambda_d, 0.12f);
     for (int k = 0; k < 20; ++k) b.period(60.0f, 0.02f, 0.02f, 2e6f, 2e6f);
-    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_OFF);
-    EXPECT_LE(b.bcu.ch[0].sig.u_radps, 0.0f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    EXPECT_GT(b.bcu.ch[0].sig.u_radps, 0.0f);  // slip below the reference: more pressure
+    EXPECT_GT(b.bcu.ch[0].sig.x2d_pa, 2e6f);
     EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_CONFIG);
+    EXPECT_FALSE(b.bcu.status_word & ABS_STATUS_CONFIG_OK);
+    // the pedal still rules: released, the screw is driven back
+    for (int k = 0; k < 5; ++k) b.period(60.0f, 0.02f, 0.02f, 2e6f, 2e6f, 0.0f);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_OFF);
+    EXPECT_LT(b.bcu.ch[0].sig.u_radps, 0.0f);
+}
+
+TEST(BcuTask, RefusedConfigurationKeepsAValidWheelCount) {
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_p = p.lambda_d;
+    p.n_wheels = 4;
+    abs_bcu_t b;
+    EXPECT_FALSE(abs_bcu_init(&b, &p));
+    EXPECT_EQ(b.p.n_wheels, 4u);
+    p.n_wheels = 7;  // out of range: the built-in two
+    EXPECT_FALSE(abs_bcu_init(&b, &p));
+    EXPECT_EQ(b.p.n_wheels, 2u);
 }
 
 TEST(BcuTask, NoDemandMeansOffAndRelease) {

@@ -61,7 +61,7 @@ TEST(ParamChecks, EveryInvalidFieldIsRefused) {
             c.m(p);
             abs_bcu_t b;
             EXPECT_FALSE(abs_bcu_init(&b, &p)) << c.name;
-            // a refused BCU only ever releases
+            // a refused BCU reports it and runs the built-in set
             abs_can_frame_t out[4];
             (void)abs_bcu_step(&b, 1e-3f, out, 4);
             EXPECT_TRUE(b.fault_word & ABS_FAULT_CONFIG) << c.name;

@@ -53,6 +53,8 @@ typedef enum {
 #define ABS_STATUS_DEGRADED    0x0010u /* at least one channel in a degraded mode */
 #define ABS_STATUS_TOUCHDOWN   0x0020u /* touchdown protection holds a wheel released (not spun up) */
 #define ABS_STATUS_LOCK_RELEASE 0x0040u /* locked-wheel protection holds a wheel released */
+#define ABS_STATUS_REF_ESCALATED 0x0080u /* the fixed slip reference was abandoned for the automatic
+                                          * one: the runway is slicker than declared (P7) */
 
 /* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
  * the next status frame has reported them. */
@@ -62,7 +64,7 @@ typedef enum {
 #define ABS_FAULT_BAD_FRAME      0x0008u /* latched: a frame failed ID/DLC/CRC/range checks */
 #define ABS_FAULT_COUNTER        0x0010u /* latched: an alive counter repeated or jumped */
 #define ABS_FAULT_NONFINITE      0x0020u /* latched: a law produced NaN/Inf; channel reset, command held */
-#define ABS_FAULT_CONFIG         0x0040u /* parameters refused: the BCU commands release only */
+#define ABS_FAULT_CONFIG         0x0040u /* parameters refused: the built-in set brakes (abs_bcu_init) */
 #define ABS_FAULT_EMAC           0x0080u /* an EMAC reports a fault */
 /* protections.h, docs/safety.md */
 #define ABS_FAULT_WHEEL_SENSOR   0x0100u /* a wheel speed failed a range, rate or cross check: channel DEGRADED */
@@ -117,6 +119,10 @@ typedef struct {
     bool  lambda_auto;          /* lambda_d = "auto": slip_reference.h finds the peak; lambda_d,
                                    lambda_p and the nominal tyre are then not used */
     abs_slipref_params_t slipref; /* wheel and brake fields are copied from model by init */
+    bool  escalate_reference;   /* fixed reference (P7): abandon it for the automatic one, for the
+                                   rest of the landing, at the first locked-wheel release or when
+                                   d1_hat has sat at its bound for escalate_d1_s */
+    float escalate_d1_s;
     bool  f1_at_reference;      /* evaluate the nominal friction term of f_1 at lambda_ref
                                    instead of the measured lambda (docs/control-law.md, section 4) */
     abs_slip_blf_params_t blf;
@@ -174,6 +180,7 @@ typedef struct {
     float x2d_prev_pa;
     float p_est_pa;         /* the measured pressure, or, while feedback is lost, the last
                              * one advanced by g2 times the command the EMAC holds */
+    float d1_pinned_s;      /* how long the BLF's d1_hat has sat at its bound (fixed reference, P7) */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
@@ -223,6 +230,8 @@ typedef struct {
     uint16_t probe_countdown;  /* without a ground speed: periods to the next re-anchoring release */
     uint16_t probe_left;       /* periods left of the current one (0: none) */
     uint16_t probe_wheel;      /* the wheel released to spin up to the aircraft's speed */
+    bool  ref_escalated;       /* the fixed reference was abandoned for the automatic one (P7) */
+    bool  escalate_request;    /* a channel's d1_hat sat at its bound for escalate_d1_s */
     float ax_mps2;             /* filtered dV/dt */
     bool  ax_primed;
     uint16_t status_word;
@@ -239,8 +248,9 @@ typedef struct {
 /* Reference-aircraft model and the tuned gains of docs/control-law.md. */
 void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg);
 
-/* Validates and derives; returns false if refused (the BCU then commands
- * release on every step and reports ABS_FAULT_CONFIG). */
+/* Validates and derives; returns false if refused: the built-in set of
+ * abs_bcu_default_params(NSMCR) then runs (on p's wheel count if that is
+ * valid) and ABS_FAULT_CONFIG stands (docs/safety.md). */
 bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p);
 void abs_bcu_reset(abs_bcu_t *b);
 

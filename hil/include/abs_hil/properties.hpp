@@ -9,6 +9,8 @@
 //   P4 braking not lost     stops, within 2.5 x the oracle distance on dry and wet (ice: stops)
 //   P5 ground-speed loss    with a ground-speed fault: distance <= 1.15 x the run without it
 //   P6 no silent non-finite no NaN/Inf in any sampled signal or record field
+//   P7 runway surprise      a fixed reference on a runway slicker than declared
+//                           (or than its first segment): P1 still holds
 //   P8 short gaps           a gap fault of at most 10 ms: distance <= 1.003 x the run without it
 //
 // A property that needs an input the caller did not give, or that does not
@@ -47,11 +49,15 @@ struct PropertyResult {
 enum class RunwayClass { dry, wet, icy };
 const char* runway_class_name(RunwayClass c);
 RunwayClass classify_runway(const abs_plant::Scenario& sc);
+RunwayClass classify_peak_mu(double mu_peak);
 
 // What the checker needs to know about the run besides its samples.
 struct RunFacts {
   RunwayClass runway = RunwayClass::dry;
   bool ground_speed_fault = false;  // a [[fault]] on signal = "ground_speed" (P5)
+  // A fixed reference and a segment slicker than the runway declared (by
+  // default the first segment) (P7).
+  bool runway_surprise = false;
   // Longest input gap injected (frame_loss or sensor_dropout with probability 1
   // and a duration), s; negative when there is none, or when a fault of another
   // kind would make the run no "gap only" run (P8).

@@ -38,6 +38,9 @@ struct RunRecord {
   // Longest pedal release (ReleaseTracker): from the demand reaching zero to
   // every brake below 0.5 MPa; NaN (JSON null) when the pedal is never released.
   double release_time_s = std::numeric_limits<double>::quiet_NaN();
+  // First time a BCU_STATUS frame reported ABS_STATUS_REF_ESCALATED (a fixed
+  // reference abandoned for the automatic one, P7); NaN (null) when never.
+  double reference_escalated_s = std::numeric_limits<double>::quiet_NaN();
   uint64_t periods = 0;
   uint64_t command_frames = 0;
   std::string transport = "inprocess";
@@ -89,9 +92,9 @@ class Scorer {
   // One BCU period: plant state at its start, the EMAC-held commands after the
   // period's frames, the wheel modes last reported by BCU_STATUS (2 bits per
   // wheel), the worst-case bits of every frame of the period, and how many
-  // of them were command frames.
+  // of them were command frames, and the status word last reported.
   void sample(const abs_plant::PlantState& st, const double* held_cmd, uint16_t wheel_modes,
-              unsigned bus_bits, unsigned cmd_frames);
+              unsigned bus_bits, unsigned cmd_frames, uint16_t status_word = 0u);
   // The run ended at plant state st.
   RunRecord finish(const abs_plant::PlantState& st, bool stopped);
 

@@ -1,0 +1,199 @@
+// Every scenario of hil/scenarios/pilot/ (pedal profiles) and of
+// hil/scenarios/surprise/ (runways slicker than declared, fixed reference) in
+// the in-process loop, judged by the property checker
+// (hil/include/abs_hil/properties.hpp): P1, P3, P4 and P6 hold everywhere, P2
+// where the pedal is released, P7 on every surprise, with NSMC, NSMCF and
+// NSMCR (kCases lists what is left out, with the figure, if anything).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "abs_hil/closed_loop.hpp"
+#include "abs_hil/properties.hpp"
+
+namespace {
+
+const std::string kDir = ABS_SCENARIO_DIR;
+
+struct Case {
+  const char* dir;        // hil/scenarios/<dir>/
+  const char* file;       // without .toml
+  const char* algorithm;  // "" = the scenario's (nsmcr)
+  const char* left_out;   // properties not asserted (space-separated ids), see below
+};
+
+// Every scenario of the two directories (EveryFileIsACase). A property that
+// fails on the current firmware is left out of the assertions for that
+// scenario, with the figure measured when it was left out, instead of being
+// weakened; the scenario's other properties are still asserted.
+const Case kCases[] = {
+    {"pilot", "step_dry", "", ""},
+    {"pilot", "step_wet", "", ""},
+    {"pilot", "partial_dry", "", ""},
+    // P2 and P3 held once the release got its 10 ms time constant (a tenth of
+    // full speed before: P3 0.194 s above the pedal on pumping_wet, P2 0.286 s
+    // and P3 0.309 s on release_reapply_dry)
+    {"pilot", "pumping_wet", "", ""},
+    {"pilot", "release_reapply_dry", "", ""},
+    // P7: before the escalation to the automatic reference, told dry on ice
+    // locked 15.7 s (352 releases), dry to ice 15.7 s, wet to ice 8.7 s, told
+    // wet on ice 8.7 s, told dry on wet 0.26 s. The declared-dry cases are the
+    // F28335 image's default configuration (DefaultConfigurationIsTheF28335Image).
+    {"surprise", "dry_told_icy", "nsmcr", ""},
+    {"surprise", "dry_told_icy", "nsmc", ""},
+    {"surprise", "dry_told_icy", "nsmcf", ""},
+    {"surprise", "dry_told_wet", "nsmcr", ""},
+    {"surprise", "dry_told_wet", "nsmc", ""},
+    {"surprise", "dry_told_wet", "nsmcf", ""},
+    {"surprise", "wet_told_icy", "nsmcr", ""},
+    {"surprise", "dry_to_ice", "nsmcr", ""},
+    {"surprise", "dry_to_ice", "nsmcf", ""},
+    {"surprise", "wet_to_ice", "nsmcr", ""},
+};
+
+std::string case_name(const Case& c) {
+  return std::string(c.dir) + "_" + c.file + (c.algorithm[0] ? std::string("_") + c.algorithm : std::string());
+}
+
+bool left_out(const Case& c, const std::string& id) {
+  const std::string list = std::string(" ") + c.left_out + " ";
+  return list.find(" " + id + " ") != std::string::npos;
+}
+
+// The pedal is released in the scenario: the demand reaches zero after it was above the minimum demand.
+bool releases_pedal(const abs_plant::Scenario& sc) {
+  bool armed = false;
+  for (const auto& p : sc.pilot.profile) {
+    if (p.demand_pa > abs_hil::ReleaseTracker::kMinDemandPa) armed = true;
+    else if (p.demand_pa <= 0.0 && armed) return true;
+  }
+  return false;
+}
+
+struct Judged {
+  abs_hil::RunRecord record;
+  std::vector<abs_hil::PropertyResult> results;
+};
+
+Judged judge(const abs_plant::Scenario& sc, const std::string& algorithm) {
+  abs_hil::PropertyChecker checker(abs_hil::facts_from_scenario(sc), sc.simulation.bcu_period_s);
+  const int n = sc.aircraft.n_wheels;
+  std::vector<double> signals;
+  abs_hil::RunOptions opt;
+  opt.algorithm = algorithm;
+  opt.on_period = [&](const abs_hil::PeriodView& v) {
+    // the trace's BCU signals and the commands the EMACs hold
+    signals.clear();
+    for (int w = 0; w < n; ++w) {
+      const abs_bcu_channel_signals_t& g = v.bcu.ch[w].sig;
+      for (float x : {g.lambda, g.lambda_ref, g.x2d_pa, g.u_radps, g.u_sent_radps, g.d1_hat, g.d2_hat, g.e2_pa, g.f1,
+                      g.g1})
+        signals.push_back(static_cast<double>(x));
+      signals.push_back(v.nodes.held_command(w));
+    }
+    checker.sample(v.st, signals.data(), signals.size());
+  };
+  Judged j;
+  j.record = abs_hil::run_in_process(sc, opt);
+  j.results = checker.finish(j.record);
+  return j;
+}
+
+class ScenarioProperties : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ScenarioProperties, HoldOnTheScenario) {
+  const Case& c = GetParam();
+  const std::string path = kDir + "/" + c.dir + "/" + c.file + ".toml";
+  const abs_plant::Scenario sc = abs_plant::load_scenario(path);
+  const bool surprise = std::string(c.dir) == "surprise";
+  if (surprise) {
+    ASSERT_FALSE(sc.controller.lambda_auto) << path << ": a surprise needs a fixed reference";
+    ASSERT_TRUE(abs_hil::facts_from_scenario(sc).runway_surprise) << path;
+  } else {
+    ASSERT_FALSE(sc.pilot.profile.empty()) << path << ": a pilot scenario without a profile";
+  }
+  const Judged j = judge(sc, c.algorithm);
+  std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::properties_json(j.results).c_str());
+  const bool released = releases_pedal(sc);
+  std::vector<std::string> asserted = {"P1", "P3", "P4", "P6"};
+  if (released) asserted.emplace_back("P2");
+  if (surprise) {
+    asserted.emplace_back("P7");
+    // the escalation is what keeps P1 (without it: the figures of kCases)
+    EXPECT_TRUE(std::isfinite(j.record.reference_escalated_s)) << c.file << ": the reference never escalated";
+  }
+  for (const std::string& id : asserted) {
+    const abs_hil::PropertyResult* p = abs_hil::find_property(j.results, id);
+    ASSERT_NE(p, nullptr) << id;
+    if (left_out(c, id)) {
+      std::printf("%s %s left out (firmware): %s %s\n", c.file, id.c_str(), abs_hil::verdict_name(p->verdict),
+                  p->reason.c_str());
+      continue;
+    }
+    EXPECT_EQ(p->verdict, abs_hil::Verdict::holds) << c.file << " " << id << ": " << p->reason;
+  }
+  // the record's release time agrees with the checker's P2 figure
+  const abs_hil::PropertyResult* p2 = abs_hil::find_property(j.results, "P2");
+  ASSERT_NE(p2, nullptr);
+  if (released) {
+    ASSERT_TRUE(std::isfinite(j.record.release_time_s));
+    EXPECT_DOUBLE_EQ(j.record.release_time_s, p2->measured);
+  } else {
+    EXPECT_EQ(p2->verdict, abs_hil::Verdict::not_judged) << c.file << " P2: " << p2->reason;
+    EXPECT_TRUE(std::isnan(j.record.release_time_s));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ScenarioProperties, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& i) { return case_name(i.param); });
+
+TEST(ScenarioProperties, EveryFileIsACase) {
+  for (const char* dir : {"pilot", "surprise"}) {
+    std::vector<std::string> listed;
+    for (const Case& c : kCases)
+      if (std::string(c.dir) == dir && std::find(listed.begin(), listed.end(), c.file) == listed.end())
+        listed.emplace_back(c.file);
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(kDir + "/" + dir))
+      if (e.path().extension() == ".toml") files.push_back(e.path().stem().string());
+    EXPECT_GE(files.size(), 5u) << dir;
+    for (const std::string& f : files)
+      EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << dir << "/" << f << ".toml: not in kCases";
+    for (const std::string& f : listed)
+      EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << dir << "/" << f << ".toml is listed but missing";
+  }
+}
+
+// The F28335 image runs abs_bcu_default_params(NSMCR) (hal/c28x/c28x_main.c):
+// the declared-dry surprise scenarios configure exactly that, so their cases
+// above are the image's default configuration on wet and icy runways, and
+// hil/scenarios/dry.toml is it on the dry one.
+TEST(ScenarioProperties, DefaultConfigurationIsTheF28335Image) {
+  abs_bcu_params_t d;
+  abs_bcu_default_params(&d, ABS_ALG_NSMCR);
+  for (const char* f : {"surprise/dry_told_icy", "surprise/dry_told_wet", "dry"}) {
+    const abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + f + ".toml");
+    const abs_bcu_params_t p = abs_hil::bcu_params_from_scenario(sc, sc.controller.algorithm);
+    EXPECT_EQ(p.algorithm, d.algorithm) << f;
+    EXPECT_EQ(p.n_wheels, d.n_wheels) << f;
+    EXPECT_EQ(p.lambda_auto, d.lambda_auto) << f;
+    EXPECT_EQ(p.escalate_reference, d.escalate_reference) << f;
+    EXPECT_FLOAT_EQ(p.escalate_d1_s, d.escalate_d1_s) << f;
+    EXPECT_FLOAT_EQ(p.lambda_d, d.lambda_d) << f;
+    EXPECT_FLOAT_EQ(p.lambda_p, d.lambda_p) << f;
+    EXPECT_EQ(p.model.tyre.kind, d.model.tyre.kind) << f;
+    EXPECT_FLOAT_EQ(p.model.tyre.c1, d.model.tyre.c1) << f;
+    EXPECT_FLOAT_EQ(p.model.tyre.c2, d.model.tyre.c2) << f;
+    EXPECT_FLOAT_EQ(p.model.tyre.c3, d.model.tyre.c3) << f;
+    EXPECT_FLOAT_EQ(p.model.mass_kg, d.model.mass_kg) << f;
+    EXPECT_FLOAT_EQ(p.blf.d1_max, d.blf.d1_max) << f;
+    EXPECT_FLOAT_EQ(p.p_max_pa, d.p_max_pa) << f;
+  }
+}
+
+}  // namespace
