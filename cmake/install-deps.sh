@@ -2,7 +2,10 @@
 # Installs what the project needs on Debian 12, only what is missing.
 # Debian packages through apt-get (as root, or through sudo); the project's one
 # Python home is a venv at build/pyvenv made from Debian's /usr/bin/python3 with
-# its system packages (matplotlib, numpy) plus cantools from PyPI.
+# its system packages (matplotlib, numpy) plus cantools and fmpy from PyPI.
+# fmpy (the FMU's tests, and the FMI 2.0 C headers the FMU is built against) is
+# pinned to 0.3.21: later releases require numpy >= 2, which would replace
+# Debian's numpy 1.24 in the venv and break Debian's matplotlib built against it.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
@@ -29,10 +32,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 venv="$here/build/pyvenv"
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import cantools, matplotlib, numpy" 2>/dev/null; then
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import cantools, fmpy, matplotlib, numpy" 2>/dev/null; then
   echo "install-deps: preparing the Python venv at $venv"
   rm -rf "$venv"
   mkdir -p "$here/build"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
-  "$venv/bin/pip" install -q --disable-pip-version-check cantools
+  "$venv/bin/pip" install -q --disable-pip-version-check cantools fmpy==0.3.21
 fi
