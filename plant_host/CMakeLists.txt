@@ -17,3 +17,6 @@ target_link_libraries(abs_plant PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlp
 # [scenario] aircraft_file = "..." (relative to the scenario file).
 target_compile_definitions(abs_plant PRIVATE
   ABS_PLANT_REFERENCE_AIRCRAFT="${CMAKE_CURRENT_SOURCE_DIR}/params/reference_aircraft.toml")
+
+# The plant as an FMI 2.0 co-simulation FMU (docs/fmu.md); the library above stays physics only.
+add_subdirectory(fmu)

@@ -1,6 +1,7 @@
 # GoogleTest (Debian's libgtest-dev) driven by ctest. Labels:
 #   unit         one suite per firmware / plant module
 #   closed_loop  plant + firmware in one process, physics asserted; the property checker (properties/)
+#   fmu          the plant as an FMI 2.0 FMU, through fmpy (fmu/, docs/fmu.md)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -22,4 +23,5 @@ if(ABS_BUILD_HOST)
   add_subdirectory(faults)
   add_subdirectory(hil)
   add_subdirectory(vm)
+  add_subdirectory(fmu)
 endif()

@@ -438,6 +438,16 @@ ScenarioError::ScenarioError(std::string file, std::string key, const std::strin
     : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
 
 const std::vector<std::string>& controller_number_keys() { return kControllerNumberKeys; }
+
+const std::vector<AircraftKeyInfo>& aircraft_keys() {
+  static const std::vector<AircraftKeyInfo> keys = [] {
+    std::vector<AircraftKeyInfo> v;
+    for (const auto& k : kAircraftKeys)
+      v.push_back(AircraftKeyInfo{k.key, k.field, k.range.lo, k.range.hi, k.range.lo_open, k.range.hi_open, k.unit});
+    return v;
+  }();
+  return keys;
+}
 const std::vector<std::string>& controller_algorithms() { return kAlgorithms; }
 std::string reference_aircraft_path() { return ABS_PLANT_REFERENCE_AIRCRAFT; }
 

@@ -158,6 +158,21 @@ Scenario reference_scenario();
 /// Path of the shipped reference aircraft parameter file (compile definition).
 std::string reference_aircraft_path();
 
+/// One numeric [aircraft] key of the parameter files: its field, the range the
+/// loader accepts (lo_open / hi_open: that end is excluded) and its unit. One
+/// table in scenario.cpp; the FMU (plant_host/fmu) checks its parameters with it.
+struct AircraftKeyInfo {
+  const char* key;
+  double AircraftParams::*field;
+  double lo, hi;
+  bool lo_open, hi_open;
+  const char* unit;
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+};
+
+/// Every numeric [aircraft] key (n_wheels, an integer in [1, kMaxWheels], is not in it).
+const std::vector<AircraftKeyInfo>& aircraft_keys();
+
 /// Names of the optional numeric controller keys (one table in scenario.cpp).
 const std::vector<std::string>& controller_number_keys();
 
