@@ -5,6 +5,13 @@
 # fmpy package in the project's venv (cmake/install-deps.sh), in fmpy/c-code/.
 # Without them the FMU targets are left out, with a message, and so are its tests.
 
+# Under the sanitizers the .so would need the sanitizer runtime preloaded into
+# the python that loads it; the sanitizer builds leave the FMU and its tests out.
+if(ABS_SANITIZE)
+  message(STATUS "abs-plant-fmu: not built with ABS_SANITIZE (docs/fmu.md)")
+  return()
+endif()
+
 set(_fmpy_c_code "")
 if(EXISTS "${ABS_PYTHON}")
   execute_process(
@@ -63,12 +70,17 @@ target_link_libraries(abs-plant-fmu-md PRIVATE abs_plant_fmu_core)
 
 set(_fmu_stage "${CMAKE_CURRENT_BINARY_DIR}/stage")
 set(ABS_PLANT_FMU "${CMAKE_CURRENT_BINARY_DIR}/abs_plant.fmu" CACHE INTERNAL "the plant FMU")
+set(_strip "")
+if(CMAKE_STRIP)  # the FMU carries the code, not the debug info (the build tree keeps it)
+  set(_strip COMMAND "${CMAKE_STRIP}" --strip-debug "${_fmu_stage}/binaries/linux64/abs_plant.so")
+endif()
 add_custom_command(
   OUTPUT "${ABS_PLANT_FMU}"
   COMMAND ${CMAKE_COMMAND} -E rm -rf "${_fmu_stage}"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_fmu_stage}/binaries/linux64" "${_fmu_stage}/documentation"
   COMMAND abs-plant-fmu-md "${_fmu_stage}/modelDescription.xml"
   COMMAND ${CMAKE_COMMAND} -E copy "$<TARGET_FILE:abs_plant_fmu_so>" "${_fmu_stage}/binaries/linux64/abs_plant.so"
+  ${_strip}
   COMMAND ${CMAKE_COMMAND} -E copy "${PROJECT_SOURCE_DIR}/docs/fmu.md" "${_fmu_stage}/documentation/fmu.md"
   COMMAND ${CMAKE_COMMAND} -E rm -f "${ABS_PLANT_FMU}"
   COMMAND ${CMAKE_COMMAND} -E chdir "${_fmu_stage}"

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -26,9 +27,52 @@ constexpr Table1Row kTable1[] = {
 
 constexpr double kInt32Max = 2147483647.0;
 
+// What each [aircraft] key means (plant_host/params/reference_aircraft.toml), and
+// its unit in Modelica's unit syntax, which FMI tools read.
+struct AircraftText {
+  const char* key;
+  const char* unit;
+  const char* description;
+};
+constexpr AircraftText kAircraftText[] = {
+    {"mass", "kg", "aircraft mass m"},
+    {"g", "m/s2", "gravitational acceleration"},
+    {"rho", "kg/m3", "air density"},
+    {"cy", "1", "lift coefficient C_y in ground-roll attitude"},
+    {"sy", "m2", "lift reference area S_y"},
+    {"cx", "1", "drag coefficient C_x"},
+    {"sx", "m2", "drag reference area S_x"},
+    {"ti", "N", "residual (idle) thrust at V = 0, T_i"},
+    {"kt", "N.s/m", "thrust change with speed k_t (T_0 = T_i + k_t V)"},
+    {"mu_r", "1", "nose wheel rolling friction coefficient"},
+    {"a", "m", "main gear to CG (horizontal)"},
+    {"b", "m", "nose gear to CG (horizontal)"},
+    {"hc", "m", "CG height above the runway h_c"},
+    {"ht", "m", "thrust line above the CG h_t"},
+    {"wheel_radius", "m", "rolling radius R_g"},
+    {"wheel_inertia", "kg.m2", "wheel + rotating brake parts inertia J_w"},
+    {"wheel_damping", "N.m.s", "bearing damping B_w"},
+    {"kb", "N.m/Pa", "brake torque gain K_b (T_b = K_b P)"},
+    {"cb", "Pa/m", "clamp pressure per metre of screw travel c_b (P = c_b x)"},
+    {"l0", "m/rev", "ball-screw lead through the gear L_0, m per motor revolution"},
+    {"w_max", "rad/s", "EMA motor speed limit"},
+    {"p_max", "Pa", "maximum brake pressure P_max (screw stroke p_max / cb)"},
+    {"tau_m", "s", "EMAC speed-loop time constant"},
+    {"stop_speed", "m/s", "the stop counts as complete below this ground speed (output stopped)"},
+};
+
+const AircraftText& aircraft_text(const std::string& key) {
+  for (const AircraftText& t : kAircraftText)
+    if (key == t.key) return t;
+  throw std::logic_error("abs_fmu: aircraft key " + key + " has no description in fmu_model.cpp");
+}
+
 std::string num(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 15; digits <= 17; ++digits) {  // the shortest form that reads back the same double
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 
@@ -74,10 +118,9 @@ std::vector<Variable> make_variables() {
 
   // ---- parameters: the reference aircraft (docs/parameters.md) ----
   for (const auto& k : abs_plant::aircraft_keys()) {
-    std::string unit = k.unit;
-    if (unit == "-") unit = "1";
-    b.param(k.key, Type::real, unit, std::string("aircraft: ") + k.key + " (docs/parameters.md)", ref.*(k.field),
-            k.lo, k.hi, k.lo_open, k.hi_open);
+    const AircraftText& t = aircraft_text(k.key);
+    b.param(k.key, Type::real, t.unit, std::string("aircraft: ") + t.description, ref.*(k.field), k.lo, k.hi,
+            k.lo_open, k.hi_open);
   }
   b.param("n_wheels", Type::integer, "", "aircraft: main wheels, one EMA brake each (inputs/outputs of wheels >= n_wheels are unused, read 0)",
           ref.n_wheels, 1, kMaxWheels);

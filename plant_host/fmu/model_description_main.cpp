@@ -2,6 +2,7 @@
 // variable table the FMU binary itself uses (fmu_model.cpp), so value
 // references, start values, ranges and the GUID cannot drift apart.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -27,7 +28,10 @@ std::string xml_escape(const std::string& s) {
 
 std::string num(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 15; digits <= 17; ++digits) {  // the shortest form that reads back the same double
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 
@@ -41,14 +45,12 @@ const std::map<std::string, std::string>& unit_table() {
       {"m2", "m=\"2\""},
       {"m/s", "m=\"1\" s=\"-1\""},
       {"m/s2", "m=\"1\" s=\"-2\""},
-      {"m/s^2", "m=\"1\" s=\"-2\""},
-      {"kg/m^3", "kg=\"1\" m=\"-3\""},
-      {"m^2", "m=\"2\""},
+      {"kg/m3", "kg=\"1\" m=\"-3\""},
       {"N", "kg=\"1\" m=\"1\" s=\"-2\""},
-      {"N s/m", "kg=\"1\" s=\"-1\""},
-      {"kg m^2", "kg=\"1\" m=\"2\""},
-      {"N m s", "kg=\"1\" m=\"2\" s=\"-1\""},
-      {"N m/Pa", "m=\"3\""},
+      {"N.s/m", "kg=\"1\" s=\"-1\""},
+      {"kg.m2", "kg=\"1\" m=\"2\""},
+      {"N.m.s", "kg=\"1\" m=\"2\" s=\"-1\""},
+      {"N.m/Pa", "m=\"3\""},
       {"Pa", "kg=\"1\" m=\"-1\" s=\"-2\""},
       {"Pa/m", "kg=\"1\" m=\"-2\" s=\"-2\""},
       {"m/rev", "m=\"1\" rad=\"-1\" factor=\"0.15915494309189535\""},  // 1 m/rev = 1/(2 pi) m/rad

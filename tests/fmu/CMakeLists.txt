@@ -16,4 +16,9 @@ if(TARGET abs-plant-fmu)
                      --src ${PROJECT_SOURCE_DIR} ${_sim})
     set_tests_properties(fmu.${case} PROPERTIES LABELS fmu TIMEOUT 60)
   endforeach()
+elseif(NOT ABS_SANITIZE)
+  # No FMI headers (no fmpy in the venv): shown as skipped, never as passed.
+  add_test(NAME fmu.not_built
+           COMMAND sh -c "echo 'abs-plant-fmu not built: no fmpy in ${ABS_PYTHON} (run cmake/install-deps.sh, reconfigure)'; exit 77")
+  set_tests_properties(fmu.not_built PROPERTIES LABELS fmu SKIP_RETURN_CODE 77)
 endif()
