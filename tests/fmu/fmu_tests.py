@@ -7,7 +7,8 @@ Cases:
   model_description  fmpy validates the FMU (schema and model structure), fmpy.dump
                      reads it; variables, units and start values are the project's
                      (reference_aircraft.toml); the binary needs only libc and libm
-  simulate           fmpy.simulate_fmu: a locked-wheel stop on the dry runway, physics checked
+  simulate           fmpy.simulate_fmu: brakes full on at 80 m/s on the dry runway (locked
+                     wheels, eq. (1) from the outputs), and a stop from 5 m/s to standstill
   matches_plant      a command sequence recorded from an abs-sim closed-loop run, replayed
                      into the FMU and into abs_plant::Plant directly: every output, every
                      step, bit for bit
@@ -260,30 +261,45 @@ def case_simulate(a, unzipdir, md, tmp):
     import numpy as np
     inp = np.array([(0.0, 400.0, 400.0, 0.0, 0.0, 10.0e6)],
                    dtype=[('time', float)] + [(f'motor_cmd_{w}', float) for w in range(4)] + [('pedal_demand', float)])
-    names = ['V', 'distance', 'slip_0', 'slip_1', 'pressure_0', 'mu_0', 'stopped', 'sensor_brake_demand',
-             'wheel_speed_2', 'pressure_3']
-    r = fmpy.simulate_fmu(a.fmu, validate=True, stop_time=25.0, step_size=H, output_interval=H, input=inp,
+    names = ['V', 'distance', 'ax', 'slip_0', 'slip_1', 'pressure_0', 'mu_0', 'stopped', 'sensor_brake_demand',
+             'wheel_speed_0', 'wheel_speed_2', 'pressure_3', 'friction_force_0', 'friction_force_1', 'nose_load',
+             'drag', 'thrust']
+    # 1. Brakes full on at 80 m/s on the dry runway, 4 s: the wheels lock.
+    r = fmpy.simulate_fmu(a.fmu, validate=True, stop_time=4.0, step_size=H, output_interval=H, input=inp,
                           start_values={'runway': 1}, output=names, terminate=True)
-    V = r['V']
-    check(V[0] == 80.0, f'V(0) = {V[0]}')
-    check(all(V[i + 1] <= V[i] for i in range(len(V) - 1)), 'V increased during a braked stop')
-    check(bool(r['stopped'][-1]), f'not stopped after 25 s (V = {V[-1]:.2f} m/s)')
+    V, t = r['V'], r['time']
+    check(len(V) == 4001 and V[0] == 80.0, f'{len(V)} samples, V(0) = {V[0]}')
+    check(all(V[i + 1] < V[i] for i in range(len(V) - 1)), 'V did not fall at every step of a braked run')
     p_max = 10.0e6
     check(max(r['pressure_0']) <= p_max and max(r['pressure_0']) >= 0.999 * p_max,
           f'pressure peak {max(r["pressure_0"])} (the screw end stop is at p_max = 10 MPa)')
     # locked wheels on dry asphalt: slip 1 and mu at Burckhardt's locked-wheel value 0.760
     i = len(V) // 2
-    check(r['slip_0'][i] == 1.0 and abs(r['mu_0'][i] - (1.2801 * (1 - math.exp(-23.99)) - 0.52)) < 1e-12,
-          f'mid-stop slip {r["slip_0"][i]}, mu {r["mu_0"][i]}')
+    mu_locked = 1.2801 * (1 - math.exp(-23.99)) - 0.52
+    check(r['slip_0'][i] == 1.0 and abs(r['mu_0'][i] - mu_locked) < 1e-12,
+          f'mid-run slip {r["slip_0"][i]}, mu {r["mu_0"][i]} (locked: 1, {mu_locked})')
+    # eq. (1) from the outputs: m dV/dt = -(drag + sum F_f + mu_r N_n - thrust)
+    m, mu_r = 12000.0, 0.02
+    for k in range(0, len(V), 250):
+        rhs = -(r['drag'][k] + r['friction_force_0'][k] + r['friction_force_1'][k] + mu_r * r['nose_load'][k]
+                - r['thrust'][k]) / m
+        check(abs(r['ax'][k] - rhs) <= 1e-12 * max(1.0, abs(rhs)), f't = {t[k]}: ax {r["ax"][k]} != forces/m {rhs}')
     # the distance integrates V (trapezoids over 1 ms against the plant's RK4)
-    t = r['time']
     trap = float(np.sum(0.5 * (V[1:] + V[:-1]) * np.diff(t)))
-    check(abs(trap - r['distance'][-1]) < 1e-3 * r['distance'][-1], f'distance {r["distance"][-1]} vs integral {trap}')
+    check(abs(trap - r['distance'][-1]) < 1e-4 * r['distance'][-1], f'distance {r["distance"][-1]} vs integral {trap}')
     check(all(x == 10.0e6 for x in r['sensor_brake_demand']), 'sensor_brake_demand is not the pedal_demand input')
     check(max(abs(x) for x in r['wheel_speed_2']) == 0 and max(abs(x) for x in r['pressure_3']) == 0,
           'wheels beyond n_wheels = 2 do not read 0')
-    stop_t = t[next(k for k in range(len(V)) if r['stopped'][k])]
-    print(f'locked-wheel stop on dry: {stop_t:.3f} s, {r["distance"][-1]:.1f} m, {len(V)} samples')
+    check(not any(r['stopped']), 'stopped at speed')
+    print(f'80 m/s, 4 s: V {V[-1]:.2f} m/s, {r["distance"][-1]:.1f} m, wheels locked, eq. (1) holds')
+    # 2. From 5 m/s to standstill: stopped, nothing rolls backwards.
+    r = fmpy.simulate_fmu(a.fmu, validate=True, stop_time=2.0, step_size=H, output_interval=H, input=inp,
+                          start_values={'runway': 1, 'v0': 5.0}, output=names, terminate=True)
+    check(bool(r['stopped'][-1]), f'not stopped after 2 s from 5 m/s (V = {r["V"][-1]})')
+    check(min(r['V']) >= 0.0 and min(r['wheel_speed_0']) >= 0.0, 'negative speed')
+    k = int(np.argmax(r['stopped']))
+    check(r['V'][k] < 0.5 <= r['V'][k - 1], 'stopped does not switch at stop_speed = 0.5 m/s')
+    print(f'5 m/s: stopped at t = {r["time"][k]:.3f} s after {r["distance"][k]:.2f} m')
 
 
 def case_matches_plant(a, unzipdir, md, tmp):
