@@ -423,8 +423,16 @@ def case_bad_parameters(a, unzipdir, md, tmp):
     got = s.get_all(['rejected_commands', 'V', 'pressure_0'])
     check(got['rejected_commands'] == 1.0 and math.isfinite(got['V']) and got['pressure_0'] > 0,
           f'NaN command: {got}')
-    s.close()
     print(f'NaN motor command: fmi2Warning, held and counted ({got["rejected_commands"]:.0f})')
+    # fmi2Reset: back to the start values; parameters can be set again, the run starts over
+    s.fmu.reset()
+    s.t = 0.0
+    s.init({'v0': 40.0, 'runway': 3})
+    got = s.get_all(['V', 'rejected_commands', 'pressure_0', 'mu_0'])
+    check(got == {'V': 40.0, 'rejected_commands': 0.0, 'pressure_0': 0.0, 'mu_0': 0.0}, f'after fmi2Reset: {got}')
+    s.step(H)
+    s.close()
+    print('fmi2Reset: start values back, new parameters taken')
     # a wrong GUID: fmi2Instantiate returns NULL with a logged message
     try:
         Slave(unzipdir, md, guid='{00000000-0000-0000-0000-000000000000}')
