@@ -5,13 +5,6 @@
 # fmpy package in the project's venv (cmake/install-deps.sh), in fmpy/c-code/.
 # Without them the FMU targets are left out, with a message, and so are its tests.
 
-# Under the sanitizers the .so would need the sanitizer runtime preloaded into
-# the python that loads it; the sanitizer builds leave the FMU and its tests out.
-if(ABS_SANITIZE)
-  message(STATUS "abs-plant-fmu: not built with ABS_SANITIZE (docs/fmu.md)")
-  return()
-endif()
-
 set(_fmpy_c_code "")
 if(EXISTS "${ABS_PYTHON}")
   execute_process(
@@ -56,8 +49,10 @@ target_link_libraries(abs_plant_fmu_so PRIVATE abs_plant_fmu_core)
 # Exported: the fmi2* functions and nothing else (not the static libstdc++ either).
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/fmi2.map" "{ global: fmi2*; local: *; };\n")
 target_link_options(abs_plant_fmu_so PRIVATE -Wl,--gc-sections -Wl,--as-needed -Wl,--no-undefined
-                    -Wl,--exclude-libs,ALL -Wl,--version-script=${CMAKE_CURRENT_BINARY_DIR}/fmi2.map
-                    -static-libstdc++ -static-libgcc)
+                    -Wl,--exclude-libs,ALL -Wl,--version-script=${CMAKE_CURRENT_BINARY_DIR}/fmi2.map)
+if(NOT ABS_SANITIZE)  # the sanitizer runtimes need the shared libstdc++ (tests/fmu preload libasan)
+  target_link_options(abs_plant_fmu_so PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 if(CMAKE_CXX_FLAGS MATCHES "--coverage")  # coverage preset: the module links gcov too
   target_link_options(abs_plant_fmu_so PRIVATE --coverage)
 endif()

@@ -252,7 +252,10 @@ def case_model_description(a, unzipdir, md, tmp):
         p = subprocess.run(['readelf', '-d', os.path.join(unzipdir, 'binaries', 'linux64', mi + '.so')],
                            capture_output=True, text=True, check=True)
         needed = sorted(l.split('[')[1].rstrip(']') for l in p.stdout.splitlines() if '(NEEDED)' in l)
-        check(set(needed) <= {'libc.so.6', 'libm.so.6', 'ld-linux-x86-64.so.2'}, f'the FMU binary needs {needed}')
+        allowed = {'libc.so.6', 'libm.so.6', 'ld-linux-x86-64.so.2'}
+        if a.sanitized:  # a sanitizer build: the runtimes and the shared libstdc++ too, still no toml++
+            allowed |= {'libasan.so.8', 'libubsan.so.1', 'libstdc++.so.6', 'libgcc_s.so.1'}
+        check(set(needed) <= allowed, f'the FMU binary needs {needed}')
         print(f'binary needs {needed}')
     print(f'{len(md.modelVariables)} variables valid; start values = reference_aircraft.toml ({len(ref)} keys)')
 
@@ -456,6 +459,7 @@ def main():
     ap.add_argument('--ref', required=True)
     ap.add_argument('--src', required=True)
     ap.add_argument('--sim')
+    ap.add_argument('--sanitized', action='store_true', help='the FMU is an ASan/UBSan build')
     a = ap.parse_args()
     if not os.path.isfile(a.fmu):
         print(f'fmu_tests: {a.fmu} not built (cmake --build --preset host --target abs-plant-fmu)', file=sys.stderr)
