@@ -189,7 +189,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
   }
   if (!ok) return fail(in, "fmi2ExitInitializationMode", err, true);
   in->state = State::stepping;
-  log(in, fmi2OK, "logInfo", "plant built: n_wheels etc. from the parameters, t = 0");
+  log(in, fmi2OK, "logInfo", "fmi2ExitInitializationMode: plant built from the parameters, t = 0 is brake application");
   return fmi2OK;
 }
 

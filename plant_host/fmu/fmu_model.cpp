@@ -225,9 +225,9 @@ std::vector<Variable> make_variables() {
   b.v.back().feedthrough = true;
   // ---- outputs: status ----
   b.out("stopped", Type::boolean, "", "V below the aircraft's stop_speed",
-        [](const Snapshot&) { return 0.0; });  // filled by Model::get (needs the aircraft's stop_speed)
+        [](const Snapshot& s) { return s.st.V < s.plant.scenario().aircraft.stop_speed ? 1.0 : 0.0; });
   b.out("rejected_commands", Type::integer, "", "non-finite motor commands rejected by the EMACs so far",
-        [](const Snapshot&) { return 0.0; });  // filled by Model::get (needs the plant)
+        [](const Snapshot& s) { return static_cast<double>(s.plant.rejected_commands()); });
   b.out("substeps_last", Type::integer, "", "RK4 sub-steps used in the last step",
         [](const Snapshot& s) { return static_cast<double>(s.st.substeps_last); });
   return b.v;
@@ -357,13 +357,7 @@ bool Model::get(unsigned vr, double& value, std::string& error) {
     value = 0.0;
     return true;
   }
-  if (x.name == "stopped") {
-    value = st.V < p->scenario().aircraft.stop_speed ? 1.0 : 0.0;
-  } else if (x.name == "rejected_commands") {
-    value = static_cast<double>(p->rejected_commands());
-  } else {
-    value = x.get(Snapshot{st, r, values_[vr_demand_]});
-  }
+  value = x.get(Snapshot{*p, st, r, values_[vr_demand_]});
   return true;
 }
 

@@ -16,9 +16,10 @@ namespace abs_fmu {
 enum class Type { real, integer, boolean };
 enum class Causality { parameter, input, output };
 
-/// What an output reads from: the state after the last step, the sensor
-/// readings taken at that communication point, and the pedal demand input.
+/// What an output reads from: the plant, its state after the last step, the
+/// sensor readings taken at that communication point, and the pedal demand input.
 struct Snapshot {
+  const abs_plant::Plant& plant;
   const abs_plant::PlantState& st;
   const abs_plant::SensorReadings& r;
   double pedal_demand;
