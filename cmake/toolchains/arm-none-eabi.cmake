@@ -20,7 +20,7 @@ set(CMAKE_NM_ARM  "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-nm"      CACHE FILEPATH "")
 set(CMAKE_OBJCOPY "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-objcopy" CACHE FILEPATH "")
 
 set(ABS_M4F_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
-set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
+set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
 set(CMAKE_CXX_FLAGS_INIT "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${ABS_M4F_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT

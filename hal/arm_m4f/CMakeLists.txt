@@ -13,3 +13,18 @@ set_property(TARGET abs_bcu_m4f APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOU
 add_custom_command(TARGET abs_bcu_m4f POST_BUILD
   COMMAND ${CMAKE_SIZE} $<TARGET_FILE:abs_bcu_m4f>
   VERBATIM)
+
+# Processor-in-the-loop image: the F28335 period task (hal/c28x on the
+# register model) stepped per HIL_TICK received over UART0 as SLCAN text
+# (docs/dsp.md "Processor in the loop"). Its objects are also what the stack
+# bound (tests/dsp/stack_bound.py) analyses from the period entry.
+add_executable(abs_bcu_m4f_pil m4f_startup.c m4f_semihost.c m4f_uart.c m4f_pil_main.c
+               ${PROJECT_SOURCE_DIR}/hal/linux/src/hil_frames.c)
+set_target_properties(abs_bcu_m4f_pil PROPERTIES SUFFIX ".elf")
+target_include_directories(abs_bcu_m4f_pil PRIVATE ${PROJECT_SOURCE_DIR}/hal/linux/include)
+target_link_libraries(abs_bcu_m4f_pil PRIVATE abs_c28x_shim_m4f abs_firmware)
+target_compile_options(abs_bcu_m4f_pil PRIVATE ${ABS_FIRMWARE_C_FLAGS})
+target_link_options(abs_bcu_m4f_pil PRIVATE
+  -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+  -Wl,-Map=$<TARGET_FILE_DIR:abs_bcu_m4f_pil>/abs_bcu_m4f_pil.map)
+set_property(TARGET abs_bcu_m4f_pil APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)

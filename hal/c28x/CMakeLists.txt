@@ -27,6 +27,15 @@ if(CMAKE_C_COMPILER_ID STREQUAL "TI")
     ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd
     "--library=libc.a")
   set_property(TARGET abs_bcu_f28335 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd)
+elseif(ABS_TARGET_ARM_M4F)
+  # Cortex-M4F: the same shim sources on the register model, so that the M4F
+  # images run the F28335's period task c28x_bcu_period (stack bound and PIL,
+  # docs/dsp.md). The model's access functions stand in for the device's
+  # plain loads and stores.
+  add_library(abs_c28x_shim_m4f STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
+  target_include_directories(abs_c28x_shim_m4f PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(abs_c28x_shim_m4f PUBLIC abs_hal_headers abs_firmware)
+  target_compile_options(abs_c28x_shim_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 elseif(NOT CMAKE_CROSSCOMPILING)
   # Host: the same shim sources against the register model (tests/dsp).
   add_library(abs_c28x_shim_host STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)

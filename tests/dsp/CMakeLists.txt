@@ -28,3 +28,18 @@ endif()
 add_test(NAME m4f_qemu_selftest COMMAND ${_qemu_cmd})
 set_tests_properties(m4f_qemu_selftest PROPERTIES LABELS dsp TIMEOUT 120
                      FIXTURES_REQUIRED arm_m4f_image PASS_REGULAR_EXPRESSION "SELFTEST PASS")
+
+# Worst-case stack of the period task (c28x_timer0_isr -> c28x_bcu_period ->
+# firmware) from the M4F objects' -fcallgraph-info=su and the PIL image's
+# disassembly: no recursion, no unresolved indirect call, within the M4F
+# image's stack and the F28335 estimate within --stack_size=0x400 words
+# (docs/dsp.md "Worst-case stack"). The second test shows the check can fail.
+set(_stack_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/stack_bound.py
+    --build ${CMAKE_BINARY_DIR}/arm-m4f --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf
+    --infeasible __ieee754_rem_pio2f:__kernel_rem_pio2f)
+add_test(NAME m4f_stack_bound COMMAND ${_stack_cmd} --json ${CMAKE_BINARY_DIR}/arm-m4f/stack_bound.json)
+set_tests_properties(m4f_stack_bound PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_REQUIRED arm_m4f_image)
+add_test(NAME m4f_stack_bound_detects_overflow COMMAND ${_stack_cmd} --c28x-stack-words 256)
+set_tests_properties(m4f_stack_bound_detects_overflow PROPERTIES LABELS dsp TIMEOUT 60
+                     FIXTURES_REQUIRED arm_m4f_image
+                     PASS_REGULAR_EXPRESSION "FAIL: F28335 estimate [0-9]+ words exceeds --stack_size 256 words")

@@ -1,0 +1,348 @@
+/*
+ * Processor-in-the-loop image of the Cortex-M4F (docs/dsp.md "Processor in the
+ * loop"): the F28335's own period task, c28x_bcu_period() of hal/c28x (the
+ * eCAN, fault and watchdog paths on the register model), stepped once per
+ * HIL_TICK that arrives over UART0 as SLCAN text ("tIIIL<data>\r", the format
+ * of slcand and python-can). Every other frame goes into the receive mailbox
+ * the F28335 gives its identifier, as the eCAN module would; after the period
+ * the transmit mailboxes the task filled are sent back as SLCAN frames,
+ * followed by HIL_ACK(seq, frames), the same lockstep protocol as abs-bcu.
+ *
+ * The instruction cost of each period (SysTick on the processor clock around
+ * the task, with QEMU's -icount the clock counts instructions) is kept in a
+ * histogram; the SLCAN close command "C\r" prints the figures over
+ * semihosting and ends the program.
+ */
+#include <stdint.h>
+#include <stdbool.h>
+
+#include "abs/bcu.h"
+#include "c28x_hw.h"
+#include "c28x_shim.h"
+#include "hal_linux/hil_frames.h"
+#include "m4f_semihost.h"
+#include "m4f_uart.h"
+
+#define PIL_LINE_MAX   32u
+#define PIL_RX_MAX     16u    /* frames buffered between two ticks */
+#define PIL_HIST_BINS  16384u
+#define PIL_HIST_SHIFT 2u     /* 4 ticks per bin */
+
+typedef struct {
+    abs_can_frame_t rx[PIL_RX_MAX];
+    uint16_t rx_n;
+    abs_can_frame_t answer[C28X_TX_CAP + 1u];
+    uint16_t answer_n;
+    int32_t last_seq;
+    uint16_t ack_counter;
+    uint32_t periods;
+    uint32_t bad_lines;
+    uint32_t rx_dropped;      /* frames without a receive mailbox, or over PIL_RX_MAX */
+    uint32_t ticks_max;
+    uint32_t ticks_over;      /* periods beyond the histogram */
+    uint64_t ticks_sum;
+    uint32_t calib_ticks;
+    uint16_t hist[PIL_HIST_BINS];
+} pil_state_t;
+
+static pil_state_t pil;
+static abs_bcu_params_t pil_params;
+
+static int hexval(char c)
+{
+    if (c >= '0' && c <= '9') {
+        return c - '0';
+    }
+    if (c >= 'a' && c <= 'f') {
+        return c - 'a' + 10;
+    }
+    if (c >= 'A' && c <= 'F') {
+        return c - 'A' + 10;
+    }
+    return -1;
+}
+
+/* "tIIIL<2L hex digits>" without the CR; false if malformed. */
+static bool parse_frame(const char *s, uint16_t len, abs_can_frame_t *f)
+{
+    uint16_t k;
+    int v;
+    uint32_t id = 0u;
+    if (len < 5u || s[0] != 't') {
+        return false;
+    }
+    for (k = 1u; k <= 3u; k++) {
+        v = hexval(s[k]);
+        if (v < 0) {
+            return false;
+        }
+        id = (id << 4) | (uint32_t)v;
+    }
+    v = hexval(s[4]);
+    if (v < 0 || v > 8 || len != (uint16_t)(5u + 2u * (uint16_t)v)) {
+        return false;
+    }
+    f->id = id;
+    f->dlc = (uint16_t)v;
+    for (k = 0u; k < 8u; k++) {
+        f->data[k] = 0u;
+    }
+    for (k = 0u; k < f->dlc; k++) {
+        int hi = hexval(s[5u + 2u * k]);
+        int lo = hexval(s[6u + 2u * k]);
+        if (hi < 0 || lo < 0) {
+            return false;
+        }
+        f->data[k] = (uint_least8_t)((hi << 4) | lo);
+    }
+    return true;
+}
+
+static void put_frame(const abs_can_frame_t *f)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    char line[PIL_LINE_MAX];
+    uint16_t n = 0u;
+    uint16_t k;
+    line[n++] = 't';
+    line[n++] = hex[(f->id >> 8) & 0xFu];
+    line[n++] = hex[(f->id >> 4) & 0xFu];
+    line[n++] = hex[f->id & 0xFu];
+    line[n++] = hex[f->dlc & 0xFu];
+    for (k = 0u; k < f->dlc && k < 8u; k++) {
+        line[n++] = hex[(f->data[k] >> 4) & 0xFu];
+        line[n++] = hex[f->data[k] & 0xFu];
+    }
+    line[n++] = '\r';
+    line[n] = '\0';
+    m4f_uart_puts(line);
+}
+
+static void send_ack(uint16_t seq, uint16_t flags, uint16_t frames)
+{
+    abs_hil_ack_t a;
+    abs_can_frame_t f;
+    a.seq = seq;
+    a.flags = flags;
+    a.frames = frames;
+    a.deadline_misses = 0u;
+    abs_encode_hil_ack(&a, pil.ack_counter, &f);
+    pil.ack_counter = (uint16_t)((pil.ack_counter + 1u) & 0xFu);
+    put_frame(&f);
+    pil.answer[pil.answer_n] = f;
+}
+
+/* The bus: each buffered frame into the receive mailbox of its identifier. */
+static void deliver_pending(void)
+{
+    uint16_t i;
+    uint16_t k;
+    for (i = 0u; i < pil.rx_n; i++) {
+        const abs_can_frame_t *f = &pil.rx[i];
+        bool placed = false;
+        for (k = 0u; k < C28X_MBOX_COUNT; k++) {
+            if (c28x_mbox_map[k].receive && c28x_mbox_map[k].id == f->id) {
+                c28x_model_ecan_deliver(c28x_mbox_map[k].mbox, f->id, f->dlc, f->data);
+                placed = true;
+                break;
+            }
+        }
+        if (!placed) {
+            pil.rx_dropped++;
+        }
+    }
+    pil.rx_n = 0u;
+}
+
+/* The CAN core: every mailbox whose transmission the task requested, in the
+ * order the task queued them, then TRS -> TA. */
+static uint16_t collect_tx(void)
+{
+    const uint32_t trs = c28x_model.ecana.CANTRS;
+    uint16_t n = 0u;
+    uint16_t i;
+    uint16_t k;
+    for (i = 0u; i < c28x_dev.tx_last && n < C28X_TX_CAP; i++) {
+        for (k = 0u; k < C28X_MBOX_COUNT; k++) {
+            const c28x_mbox_map_t *m = &c28x_mbox_map[k];
+            if (!m->receive && m->id == c28x_dev.tx[i].id && (trs & (1UL << m->mbox)) != 0u) {
+                const volatile c28x_ecan_mbox_t *b = &c28x_model.ecana_mbox.mbox[m->mbox];
+                abs_can_frame_t f;
+                uint16_t j;
+                f.id = (b->MSGID >> C28X_MSGID_STD_SHIFT) & C28X_MSGID_STD_MASK;
+                f.dlc = (uint16_t)(b->MSGCTRL & C28X_MSGCTRL_DLC_MASK);
+                for (j = 0u; j < 8u; j++) {
+                    uint32_t w = (j < 4u) ? b->MDL : b->MDH;
+                    f.data[j] = (uint_least8_t)((w >> (24u - 8u * (uint32_t)(j & 3u))) & 0xFFu);
+                }
+                put_frame(&f);
+                pil.answer[n++] = f;
+                break;
+            }
+        }
+    }
+    c28x_model_ecan_complete_tx();
+    return n;
+}
+
+static void record_ticks(uint32_t t)
+{
+    uint32_t bin = t >> PIL_HIST_SHIFT;
+    if (t > pil.ticks_max) {
+        pil.ticks_max = t;
+    }
+    pil.ticks_sum += t;
+    if (bin < PIL_HIST_BINS) {
+        if (pil.hist[bin] < 0xFFFFu) {
+            pil.hist[bin]++;
+        }
+    } else {
+        pil.ticks_over++;
+    }
+}
+
+static void period(uint16_t seq)
+{
+    uint32_t t0;
+    uint32_t t1;
+    uint16_t n;
+    deliver_pending();
+    t0 = m4f_systick_now();
+    c28x_timer0_isr();
+    t1 = m4f_systick_now();
+    record_ticks(m4f_systick_elapsed(t0, t1));
+    pil.periods++;
+    n = collect_tx();
+    pil.answer_n = n;
+    send_ack(seq, 0u, n);
+    pil.last_seq = (int32_t)seq;
+    c28x_background_once();
+}
+
+static void on_frame(const abs_can_frame_t *f)
+{
+    if (f->id == ABS_ID_HIL_TICK) {
+        abs_hil_tick_t t;
+        uint16_t ctr;
+        uint16_t k;
+        if (abs_decode_hil_tick(f, &t, &ctr) != ABS_MSG_OK) {
+            pil.bad_lines++;
+            return;
+        }
+        if ((int32_t)t.seq == pil.last_seq) {   /* the plant re-sent the tick: answer again */
+            for (k = 0u; k <= pil.answer_n; k++) {
+                put_frame(&pil.answer[k]);
+            }
+            return;
+        }
+        period(t.seq);
+        return;
+    }
+    if (pil.rx_n < PIL_RX_MAX) {
+        pil.rx[pil.rx_n++] = *f;
+    } else {
+        pil.rx_dropped++;
+    }
+}
+
+/* Ticks for a loop of 2 x 4096 + a few instructions (subs + bne per pass). */
+static uint32_t calibrate(void)
+{
+    uint32_t n = 4096u;
+    uint32_t t0 = m4f_systick_now();
+    __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+    return m4f_systick_elapsed(t0, m4f_systick_now());
+}
+
+static uint32_t percentile_ticks(uint32_t permille)
+{
+    uint64_t want = ((uint64_t)pil.periods * permille + 999u) / 1000u;
+    uint64_t seen = 0u;
+    uint32_t b;
+    for (b = 0u; b < PIL_HIST_BINS; b++) {
+        seen += pil.hist[b];
+        if (seen >= want) {
+            return ((b + 1u) << PIL_HIST_SHIFT) - 1u;   /* upper edge of the bin */
+        }
+    }
+    return pil.ticks_max;
+}
+
+static void report(void)
+{
+    m4f_puts("PIL periods ");
+    m4f_put_int((int32_t)pil.periods);
+    m4f_puts("\nPIL calib_ticks_8192 ");
+    m4f_put_int((int32_t)pil.calib_ticks);
+    m4f_puts("\nPIL ticks_max ");
+    m4f_put_int((int32_t)pil.ticks_max);
+    m4f_puts("\nPIL ticks_p99 ");
+    m4f_put_int((int32_t)percentile_ticks(990u));
+    m4f_puts("\nPIL ticks_p50 ");
+    m4f_put_int((int32_t)percentile_ticks(500u));
+    m4f_puts("\nPIL ticks_mean ");
+    m4f_put_int((int32_t)((pil.periods > 0u) ? (pil.ticks_sum / pil.periods) : 0u));
+    m4f_puts("\nPIL ticks_over_hist ");
+    m4f_put_int((int32_t)pil.ticks_over);
+    m4f_puts("\nPIL bad_lines ");
+    m4f_put_int((int32_t)pil.bad_lines);
+    m4f_puts("\nPIL rx_dropped ");
+    m4f_put_int((int32_t)pil.rx_dropped);
+    m4f_puts("\nPIL tx_refused ");
+    m4f_put_int((int32_t)c28x_dev.tx_refused);
+    m4f_puts("\nPIL bcu_ok ");
+    m4f_put_int(c28x_dev.bcu_ok ? 1 : 0);
+    m4f_puts("\nPIL END\n");
+}
+
+int main(void)
+{
+    char line[PIL_LINE_MAX];
+    uint16_t len = 0u;
+    bool overlong = false;
+
+    m4f_uart_init();
+    m4f_systick_start();
+    pil.calib_ticks = calibrate();
+    pil.last_seq = -1;
+    abs_bcu_default_params(&pil_params, ABS_ALG_NSMCR);
+    c28x_model_reset();
+    (void)c28x_bcu_unit_init(&pil_params);
+    send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
+
+    for (;;) {
+        char c = (char)m4f_uart_getc();
+        if (c != '\r' && c != '\n') {
+            if (len < PIL_LINE_MAX - 1u) {
+                line[len++] = c;
+            } else {
+                overlong = true;
+            }
+            continue;
+        }
+        if (len == 0u) {
+            continue;
+        }
+        if (overlong) {
+            pil.bad_lines++;
+        } else if (line[0] == 't') {
+            abs_can_frame_t f;
+            if (parse_frame(line, len, &f)) {
+                on_frame(&f);
+            } else {
+                pil.bad_lines++;
+            }
+        } else if (line[0] == 'O') {          /* channel open: say we are up */
+            send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
+        } else if (line[0] == 'C') {          /* channel close: report and end */
+            report();
+            m4f_exit(pil.bad_lines == 0u && c28x_dev.bcu_ok);
+        } else if (line[0] == 'S') {
+            m4f_uart_putc('\r');              /* bit rate: accepted, the link has none */
+        } else {
+            pil.bad_lines++;
+        }
+        len = 0u;
+        overlong = false;
+    }
+}
