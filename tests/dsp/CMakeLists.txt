@@ -43,3 +43,11 @@ add_test(NAME m4f_stack_bound_detects_overflow COMMAND ${_stack_cmd} --c28x-stac
 set_tests_properties(m4f_stack_bound_detects_overflow PROPERTIES LABELS dsp TIMEOUT 60
                      FIXTURES_REQUIRED arm_m4f_image
                      PASS_REGULAR_EXPRESSION "FAIL: F28335 estimate [0-9]+ words exceeds --stack_size 256 words")
+
+# Code and data size of the PIL image (the F28335 task on the M4F) against the
+# budgets of docs/dsp.md "Code and data size".
+add_test(NAME m4f_size_budget
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.py
+                 --map ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.map
+                 --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
+set_tests_properties(m4f_size_budget PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_REQUIRED arm_m4f_image)
