@@ -50,9 +50,11 @@ int usage() {
                "usage: abs-bcu SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
                "               [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
                "               [--telemetry-url URL | --no-telemetry] [--telemetry-channel ABS_BCU]\n"
-               "               [--rt-priority N] [--tick-timeout-ms N] [--cpu N]\n"
+               "               [--rt-priority N] [--tick-timeout-ms N] [--cpu N] [--no-harness]\n"
                "  one period per HIL_TICK; real time: without a tick for tick-timeout-ms (20) it steps on its\n"
-               "  own timer until ticks return; --cpu N pins it to CPU N (default -1: not pinned)\n");
+               "  own timer until ticks return; --cpu N pins it to CPU N (default -1: not pinned)\n"
+               "  --no-harness (real time): as a DSP would, no HIL_ACK, HIL_TICK ignored, one step per period of its\n"
+               "  own 1 ms timer (for abs-plant --free-running)\n");
   return 2;
 }
 
@@ -78,6 +80,7 @@ struct Bcu {
   uint32_t restarts = 0;
   int64_t prepared = -1;  // the last period prepare() was called for
   double dt_s = 0.001;    // the scenario's period, double (dt is the firmware's float)
+  bool harness = true;    // false (--no-harness): no HIL_ACK, ticks ignored
 
   // Before period s's frames reach the firmware: the restart fault of period s.
   // s is the plant's period number (unwrapped); the fault's time is s T.
@@ -99,6 +102,7 @@ struct Bcu {
   }
 
   void send_ack(uint16_t seq, uint16_t flags, uint16_t frames) {
+    if (!harness) return;
     abs_hil_ack_t a{seq, flags, frames, static_cast<uint16_t>(deadline_misses > 0xFFFFu ? 0xFFFFu : deadline_misses)};
     abs_can_frame_t f;
     abs_encode_hil_ack(&a, ack_counter, &f);
@@ -130,7 +134,7 @@ struct Bcu {
     }
     cache_n = n;
     send_ack(seq, flags, n);
-    last_seq = seq;
+    last_seq = harness ? seq : -1;  // no harness: telemetry carries no plant period
     const bool fault = !bcu.config_ok || (bcu.status_word & ABS_STATUS_DEGRADED) != 0u ||
                        (bcu.fault_word & (ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | ABS_FAULT_CONFIG |
                                           ABS_FAULT_EMAC | ABS_FAULT_NONFINITE)) != 0u;
@@ -263,12 +267,43 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
   }
 }
 
+// --no-harness: the BCU on its own clock, as on the DSP. Frames are taken as
+// they arrive; one step per period at absolute deadlines t0 + kT; a wake-up
+// more than T/2 late counts as a deadline miss and re-bases the clock.
+void run_free(Bcu& b) {
+  const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
+  int64_t next = abs_monotonic_ns() + T;
+  int64_t s = 0;
+  b.prepare(0);
+  while (!abs_proc::g_stop) {
+    for (;;) {
+      abs_can_frame_t f;
+      while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
+        uint16_t seq;
+        (void)b.handle(f, &seq);  // a HIL_TICK is decoded and dropped
+      }
+      if (abs_proc::g_stop || abs_monotonic_ns() >= next) break;
+      abs_can_transport_wait(b.can, next);
+    }
+    if (abs_proc::g_stop) break;
+    const int64_t late = abs_monotonic_ns() - next;
+    if (late > T / 2) {
+      ++b.deadline_misses;
+      next += late;
+    }
+    b.step(static_cast<uint16_t>(s & 0xFFFF), 0);
+    ++s;
+    b.prepare(s);
+    next += T;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   abs_proc::BusOptions bus;
   std::string scenario, algorithm, telemetry_url, telemetry_channel = "ABS_BCU";
-  bool telemetry_off = false;
+  bool telemetry_off = false, no_harness = false;
   int rt_priority = 80;
   long tick_timeout_ms = 20;
   int cpu = -1;
@@ -286,6 +321,7 @@ int main(int argc, char** argv) {
     else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
     else if (a == "--tick-timeout-ms") tick_timeout_ms = std::atol(value().c_str());
     else if (a == "--cpu") cpu = std::atoi(value().c_str());
+    else if (a == "--no-harness") no_harness = true;
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
     else if (scenario.empty()) scenario = a;
@@ -311,6 +347,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return 2;
   }
+  if (no_harness && bus.lockstep()) {
+    std::fprintf(stderr, "%s: --no-harness needs --mode realtime (without ticks there is no lockstep)\n", kProg);
+    return 2;
+  }
+  b.harness = !no_harness;
   if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
 
   if (!bus.lockstep()) {
@@ -351,7 +392,11 @@ int main(int argc, char** argv) {
                bus.transport == "socketcan" ? " " : "", bus.transport == "socketcan" ? bus.iface.c_str() : "",
                b.period_us, (b.telemetry || b.telemetry_direct) ? b.telemetry_channel.c_str() : "off");
 
-  run_loop(b, !bus.lockstep(), tick_timeout_ms * 1000000LL);
+  if (no_harness) {
+    run_free(b);
+  } else {
+    run_loop(b, !bus.lockstep(), tick_timeout_ms * 1000000LL);
+  }
 
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "

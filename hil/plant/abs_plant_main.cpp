@@ -15,6 +15,13 @@
 //   real time  sends on absolute deadlines, waits for the ack until a guard
 //              before the next deadline; a later answer counts as a miss and its
 //              commands apply from the next period (the EMAC holds the last one)
+//   --free-running (real time, for a BCU that knows nothing of the harness:
+//              a DSP, or abs-bcu --no-harness): no HIL_TICK is sent and no
+//              HIL_ACK awaited; the BCU is up when its BCU_STATUS arrives; the
+//              plant applies at the guard whatever valid BCU_CMD the EMACs hold
+//              and judges the BCU's timing from its frames: BCU_CMD's Echo
+//              (the RDU_SENSOR counter it answers) gives the command's age and
+//              the sensor-to-command latency, BCU_STATUS's cadence the BCU clock
 // Writes the JSON record (abs_hil::to_json), the summary, a trace CSV with
 // run_in_process's columns (BCU-internal columns from the BCU's LCM telemetry,
 // empty without it) and, in real time, timing.json.
@@ -52,7 +59,9 @@ int usage() {
                "                 [--json FILE] [--trace FILE.csv] [--trace-every N] [--summary FILE]\n"
                "                 [--timing FILE] [--substeps N] [--timeout-ms N] [--ready-timeout-ms N]\n"
                "                 [--telemetry-url URL] [--no-state] [--rt-priority N] [--guard-us N] [--progress]\n"
-               "                 [--spin-us N] [--answer-spin-us N] [--cpu N]\n"
+               "                 [--spin-us N] [--answer-spin-us N] [--cpu N] [--free-running]\n"
+               "  --free-running (real time): no HIL_TICK/HIL_ACK, for a BCU that knows nothing of the harness\n"
+               "  (a DSP on can0, abs-bcu --no-harness); timing judged from BCU_CMD's Echo and BCU_STATUS\n"
                "  real time: sleeps to each deadline and blocks for the answer; --spin-us N spins the last N us\n"
                "  before each send and --answer-spin-us N up to N us for the answer (default 0: spinning burns\n"
                "  the CPU share a shared host gives, docs/performance.md); --cpu N pins it to CPU N (-1: not pinned);\n"
@@ -103,7 +112,49 @@ struct PlantProcess {
   std::vector<Telemetry> tel = std::vector<Telemetry>(kTelRing);
   bool telemetry_seen = false;
 
+  // free-running: the BCU judged from its frames
+  bool free_running = false;
+  uint64_t cur_k = 0;
+  int64_t rdu_period[16];          // plant period that last sent RDU_SENSOR_A with this counter (-1: none)
+  std::vector<double> cmd_age;     // periods, per BCU_CMD at arrival
+  uint64_t cmd_unmatched = 0;
+  std::vector<double> status_gap_ms;
+  int64_t last_status_ns = 0;
+
+  void on_free_frame(const abs_can_frame_t& f) {
+    const int64_t now = abs_monotonic_ns();
+    if (f.id == ABS_ID_BCU_STATUS) {
+      abs_bcu_status_t st;
+      uint16_t ctr;
+      if (abs_decode_bcu_status(&f, &st, &ctr) != ABS_MSG_OK) return;
+      ready_seen = true;
+      if (last_status_ns != 0) status_gap_ms.push_back(static_cast<double>(now - last_status_ns) / 1e6);
+      last_status_ns = now;
+      return;
+    }
+    if (f.id != ABS_ID_BCU_CMD_A && f.id != ABS_ID_BCU_CMD_B) return;
+    abs_bcu_cmd_t c;
+    uint16_t ctr;
+    if (abs_decode_bcu_cmd(&f, f.id == ABS_ID_BCU_CMD_A ? 0u : 1u, &c, &ctr) != ABS_MSG_OK) return;
+    const int64_t p = rdu_period[c.echo & 0xFu];
+    if (p < 0 || static_cast<uint64_t>(p) > cur_k || cur_k - static_cast<uint64_t>(p) >= 16u) {
+      ++cmd_unmatched;
+      return;
+    }
+    const uint64_t age = cur_k - static_cast<uint64_t>(p);
+    cmd_age.push_back(static_cast<double>(age));
+    const int64_t sent = send_ns[static_cast<size_t>(p) % kSeqRing];
+    if (sent != 0) latency_us.push_back(static_cast<double>(now - sent) / 1000.0);
+  }
+
   void on_frame(const abs_can_frame_t& f) {
+    if (free_running) {
+      if (f.id == ABS_ID_HIL_ACK) return;  // not expected from a harness-free BCU
+      on_free_frame(f);
+      ++frames_rx;
+      rx.push_back(f);
+      return;
+    }
     if (f.id == ABS_ID_HIL_ACK) {
       abs_hil_ack_t a;
       uint16_t ctr;
@@ -205,7 +256,7 @@ int main(int argc, char** argv) {
   int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 81;
   long guard_us = -1, spin_us = 0, answer_spin_us = 0;
   int cpu = -1;
-  bool progress = false, publish_state = true;
+  bool progress = false, publish_state = true, free_running = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -232,6 +283,7 @@ int main(int argc, char** argv) {
     else if (a == "--answer-spin-us") answer_spin_us = std::atol(value().c_str());
     else if (a == "--cpu") cpu = std::atoi(value().c_str());
     else if (a == "--progress") progress = true;
+    else if (a == "--free-running") free_running = true;
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
     else if (scenario.empty()) scenario = a;
@@ -240,16 +292,23 @@ int main(int argc, char** argv) {
   if (scenario.empty()) return usage();
   if (!abs_proc::check_bus_options(kProg, bus)) return 2;
   if (trace_every < 1 || substeps < 0 || timeout_ms < 1) { std::fprintf(stderr, "%s: bad numeric option\n", kProg); return 2; }
+  if (free_running && bus.lockstep()) {
+    std::fprintf(stderr, "%s: --free-running needs --mode realtime (a free-running BCU has no lockstep)\n", kProg);
+    return 2;
+  }
   abs_proc::install_signals();
 
   static PlantProcess pp;
   g_pp = &pp;
   pp.bus = bus;
+  pp.free_running = free_running;
+  for (int64_t& p : pp.rdu_period) p = -1;
+  uint32_t status_every = 10;
   try {
     pp.sc = abs_plant::load_scenario(scenario);
     if (substeps > 0) pp.sc.simulation.substeps = substeps;
     pp.alg = algorithm.empty() ? pp.sc.controller.algorithm : algorithm;
-    (void)abs_hil::bcu_params_from_scenario(pp.sc, pp.alg);  // same validation as abs-sim
+    status_every = abs_hil::bcu_params_from_scenario(pp.sc, pp.alg).status_every_periods;  // same validation as abs-sim
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return 2;
@@ -323,15 +382,18 @@ int main(int argc, char** argv) {
     if (abs_proc::g_stop) { std::fprintf(stderr, "%s: interrupted while waiting for the BCU\n", kProg); return 130; }
     if (!pp.ready_seen) {
       std::fprintf(stderr,
-                   "%s: no BCU answered within %.1f s on %s (channel/interface %s): is abs-bcu running with the "
-                   "same --transport, --channel/--iface and --lcm-url?\n",
+                   free_running
+                       ? "%s: no BCU_STATUS within %.1f s on %s (channel/interface %s): is the BCU powered and on "
+                         "the bus (abs-bcu --no-harness with the same --transport, --channel/--iface, --lcm-url)?\n"
+                       : "%s: no BCU answered within %.1f s on %s (channel/interface %s): is abs-bcu running with the "
+                         "same --transport, --channel/--iface and --lcm-url?\n",
                    kProg, ready_timeout_ms / 1000.0, bus.transport.c_str(),
                    bus.transport == "lcm" ? bus.channel.c_str() : bus.iface.c_str());
       return 4;
     }
   }
-  std::fprintf(stderr, "%s: %s on %s, %s over %s, BCU ready\n", kProg, pp.alg.c_str(), sc.name.c_str(),
-               bus.mode.c_str(), bus.transport.c_str());
+  std::fprintf(stderr, "%s: %s on %s, %s%s over %s, BCU ready\n", kProg, pp.alg.c_str(), sc.name.c_str(),
+               bus.mode.c_str(), free_running ? " (free-running)" : "", bus.transport.c_str());
 
   // --- trace (rows wait for the BCU's telemetry of their period) ---
   if (tf.is_open()) abs_hil::write_trace_header(tf, n);
@@ -373,6 +435,8 @@ int main(int argc, char** argv) {
   std::string failure;
   uint64_t k = 0;
   pp.latency_us.reserve(max_periods);  // no reallocation inside the loop
+  pp.cmd_age.reserve(max_periods);
+  pp.status_gap_ms.reserve(max_periods / 4 + 16);
   pp.wake_late_us.reserve(max_periods);
   const int64_t wall_start = abs_monotonic_ns();
   for (; k < max_periods; ++k) {
@@ -390,18 +454,24 @@ int main(int argc, char** argv) {
     pp.bits = 0; pp.cmd_frames = 0; pp.frames_rx = 0; pp.answered = false; pp.expected_frames = 0;
     pp.rx.clear();  // frames drained outside a period (before the first) are not this period's
     pp.cur_seq = static_cast<uint16_t>(k & 0xFFFFu);
+    pp.cur_k = k;
     out.clear();
     for (const abs_can_frame_t& f : frames) {
       pp.bits += abs_hil::frame_bits(f);
       if (f.id != ABS_ID_RDU_SENSOR_A) out.push_back(f);
     }
     for (const abs_can_frame_t& f : frames)
-      if (f.id == ABS_ID_RDU_SENSOR_A) out.push_back(f);
-    abs_hil_tick_t tick{pp.cur_seq};
-    abs_can_frame_t tf_tick;
-    abs_encode_hil_tick(&tick, tick_counter, &tf_tick);
-    tick_counter = static_cast<uint16_t>((tick_counter + 1u) & 0xFu);
-    out.push_back(tf_tick);
+      if (f.id == ABS_ID_RDU_SENSOR_A) {
+        out.push_back(f);
+        if (free_running) pp.rdu_period[f.data[1] & 0xFu] = static_cast<int64_t>(k);  // its alive counter
+      }
+    if (!free_running) {
+      abs_hil_tick_t tick{pp.cur_seq};
+      abs_can_frame_t tf_tick;
+      abs_encode_hil_tick(&tick, tick_counter, &tf_tick);
+      tick_counter = static_cast<uint16_t>((tick_counter + 1u) & 0xFu);
+      out.push_back(tf_tick);
+    }
 
     if (!lockstep) {
       const int64_t due = t0 + static_cast<int64_t>(k) * T;
@@ -446,6 +516,11 @@ int main(int argc, char** argv) {
           break;
         }
       }
+    } else if (free_running) {
+      // no answer to wait for: take what arrives until the guard
+      const int64_t guard_end = t0 + static_cast<int64_t>(k + 1) * T - guard_us * 1000LL;
+      (void)pp.wait_answer(guard_end, pp.send_ns[slot] + answer_spin_us * 1000LL);
+      if (abs_proc::g_stop) { failure = "interrupted"; break; }
     } else {
       const int64_t guard_end = t0 + static_cast<int64_t>(k + 1) * T - guard_us * 1000LL;
       if (!pp.wait_answer(guard_end, pp.send_ns[slot] + answer_spin_us * 1000LL)) {
@@ -521,6 +596,33 @@ int main(int argc, char** argv) {
     rt.wake_late_max_us =
         pp.wake_late_us.empty() ? -1.0 : *std::max_element(pp.wake_late_us.begin(), pp.wake_late_us.end());
     rt.wall_s = wall_s;
+    if (free_running) {
+      rt.free_running = true;
+      rt.bcu_timer_steps = 0;  // no HIL_ACK: the BCU's own count is not known
+      rt.cmd_samples = pp.cmd_age.size();
+      rt.cmd_unmatched = pp.cmd_unmatched;
+      rt.cmd_age_p50 = abs_hil::percentile(pp.cmd_age, 0.50);
+      rt.cmd_age_p99 = abs_hil::percentile(pp.cmd_age, 0.99);
+      rt.cmd_age_max = pp.cmd_age.empty() ? -1.0 : *std::max_element(pp.cmd_age.begin(), pp.cmd_age.end());
+      rt.stale_commands = static_cast<uint64_t>(std::count_if(pp.cmd_age.begin(), pp.cmd_age.end(),
+                                                              [](double a) { return a >= 2.0; }));
+      rt.status_frames = pp.status_gap_ms.size() + (pp.last_status_ns != 0 ? 1u : 0u);
+      rt.status_interval_p50_ms = abs_hil::percentile(pp.status_gap_ms, 0.50);
+      rt.status_interval_p99_ms = abs_hil::percentile(pp.status_gap_ms, 0.99);
+      rt.status_interval_max_ms =
+          pp.status_gap_ms.empty() ? -1.0 : *std::max_element(pp.status_gap_ms.begin(), pp.status_gap_ms.end());
+      double sum = 0.0;
+      uint64_t silences = 0;
+      const double nominal_ms = static_cast<double>(status_every) * dt * 1e3;
+      for (double g : pp.status_gap_ms) {
+        sum += g;
+        if (g > 3.0 * nominal_ms) ++silences;
+      }
+      rt.bcu_silences = silences;
+      rt.bcu_period_est_us = pp.status_gap_ms.empty()
+                                 ? -1.0
+                                 : sum / static_cast<double>(pp.status_gap_ms.size()) / status_every * 1e3;
+    }
     abs_hil::judge(rt);
     rec.deadline_misses = static_cast<int64_t>(rt.deadline_misses);
     rec.latency_p50_us = rt.latency_p50_us;

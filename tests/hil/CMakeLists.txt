@@ -1,7 +1,7 @@
 # HIL harness tests (label hil): the processes over LCM in private network
 # namespaces (parallel-safe), SocketCAN's error path on a kernel without CAN.
 if(TARGET abs-hil)
-  foreach(case lockstep_matches_sim realtime_dry realtime_busy_core killed_bcu killed_plant interrupt missing_route socketcan_unavailable
+  foreach(case lockstep_matches_sim realtime_dry realtime_busy_core realtime_free_running killed_bcu killed_plant interrupt missing_route socketcan_unavailable
                lockstep_fault_sensor_noise lockstep_fault_frame_loss_random lockstep_fault_bcu_restart)
     add_test(NAME hil.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_tests.py ${case}
@@ -10,7 +10,7 @@ if(TARGET abs-hil)
   endforeach()
   # real time measures timing: alone on the machine, not beside a compile job;
   # realtime_busy_core brings its own one-core load (a shell loop)
-  set_tests_properties(hil.realtime_dry hil.realtime_busy_core PROPERTIES RUN_SERIAL ON TIMEOUT 200)
+  set_tests_properties(hil.realtime_dry hil.realtime_busy_core hil.realtime_free_running PROPERTIES RUN_SERIAL ON TIMEOUT 200)
   # on a kernel with CAN the error path cannot be shown: skipped, not passed
   set_tests_properties(hil.socketcan_unavailable PROPERTIES SKIP_RETURN_CODE 77)
 endif()

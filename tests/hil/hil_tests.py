@@ -267,7 +267,7 @@ def case_lockstep_fault_bcu_restart(env):
     lockstep_fault(env, "bcu_restart")
 
 
-def realtime_stop(env, label):
+def realtime_stop(env, label, extra=(), check=None):
     """The dry stop in real time over LCM, judged by its timing verdict.
 
     A run counts only when it kept time (verdict "valid": deadline misses,
@@ -294,7 +294,7 @@ def realtime_stop(env, label):
         out = env.tmp / ("realtime-%d" % attempt)
         try:
             p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
-                     "--quiet"], left)
+                     "--quiet"] + list(extra), left)
         except subprocess.TimeoutExpired:
             fail("%s: attempt %d ran past the %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
         if p.returncode != 0:
@@ -328,6 +328,8 @@ def realtime_stop(env, label):
                  (100 * t["miss_fraction"], 100 * t["limits"]["max_miss_fraction"]))
         if rel > 0.01:
             fail("a run that kept time stopped %.2f %% away from abs-sim (> 1 %%)" % (100 * rel))
+        if check:
+            check(b, t)
         print("%s: PASS on attempt %d of a %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
         return
 
@@ -346,6 +348,32 @@ def case_realtime_busy_core(env):
     finally:
         load.kill()
         load.wait()
+
+
+def case_realtime_free_running(env):
+    """A BCU that knows nothing of the harness (abs-bcu --no-harness: no
+    HIL_ACK, its own 1 ms timer) against abs-plant --free-running, which judges
+    the BCU from its frames alone (BCU_CMD's Echo, BCU_STATUS's cadence).
+    Same budget and rule as realtime_dry: only runs whose verdict is valid
+    count, and they must stop within 1 % of abs-sim."""
+    def check(b, t):
+        fr = t.get("free_running")
+        if not fr:
+            fail("the free-running record has no timing.free_running section: %r" % t)
+        print("free-running: %d commands, age p99 %.0f max %.0f periods, %d stale; %d BCU_STATUS, "
+              "interval p50 %.2f ms p99 %.2f ms; BCU period %.1f us" %
+              (fr["cmd_samples"], fr["cmd_age_p99_periods"], fr["cmd_age_max_periods"], fr["stale_commands"],
+               fr["status_frames"], fr["status_interval_p50_ms"], fr["status_interval_p99_ms"],
+               fr["bcu_period_est_us"]), flush=True)
+        if fr["cmd_samples"] < 100 or fr["status_frames"] < 100:
+            fail("too few BCU frames judged (%d commands, %d status)" % (fr["cmd_samples"], fr["status_frames"]))
+        if not 0.0 <= fr["cmd_age_p99_periods"] <= 1.0:
+            fail("a valid free-running run with command age p99 %.1f periods (> 1)" % fr["cmd_age_p99_periods"])
+        # the BCU ran on its own timer: its period, seen through BCU_STATUS, is 1 ms
+        if abs(fr["bcu_period_est_us"] - 1000.0) > 20.0:
+            fail("the BCU's period seen from BCU_STATUS is %.1f us (1000 +- 20)" % fr["bcu_period_est_us"])
+
+    realtime_stop(env, "free-running BCU", ["--bcu-opt", "--no-harness", "--plant-opt", "--free-running"], check)
 
 
 def killed_peer(env, victim):

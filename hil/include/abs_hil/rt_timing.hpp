@@ -20,6 +20,9 @@ struct RtLimits {
   double max_paused_fraction = 0.01;    // time the world paused / simulated time
   double max_latency_p99_us = 500.0;    // tick sent -> ack received, 99th percentile
   uint64_t max_bcu_timer_steps = 0;     // BCU periods stepped without a tick (the plant was lost)
+  // free-running (a BCU without harness frames): judged from its frames alone
+  double max_free_latency_p99_periods = 2.0;  // sensor frame sent -> command echoing it, in periods
+  uint64_t max_bcu_silences = 0;        // BCU_STATUS gaps longer than 3 status intervals
 };
 
 struct RtTiming {
@@ -40,6 +43,20 @@ struct RtTiming {
   double wake_late_p50_us = -1.0, wake_late_p99_us = -1.0, wake_late_max_us = -1.0;
   size_t latency_samples = 0;
   double wall_s = 0.0;
+  // Free-running mode (abs-plant --free-running): no HIL_TICK/HIL_ACK. The
+  // latency above is then sensor frame sent -> BCU_CMD whose Echo names it
+  // arrived; a command is stale when it answers a sensor frame two or more
+  // plant periods old (it counts as a late answer); the BCU's own clock is
+  // seen through the 10-period cadence of BCU_STATUS.
+  bool free_running = false;
+  uint64_t cmd_samples = 0;          // BCU_CMD frames with a valid CRC whose Echo matched a sent period
+  uint64_t cmd_unmatched = 0;        // valid BCU_CMD whose Echo matched no recent period
+  double cmd_age_p50 = -1.0, cmd_age_p99 = -1.0, cmd_age_max = -1.0;  // periods, at arrival
+  uint64_t stale_commands = 0;       // age >= 2 periods
+  uint64_t status_frames = 0;
+  double status_interval_p50_ms = -1.0, status_interval_p99_ms = -1.0, status_interval_max_ms = -1.0;
+  double bcu_period_est_us = -1.0;   // mean BCU_STATUS interval / the BCU's status_every_periods
+  uint64_t bcu_silences = 0;         // BCU_STATUS gaps > 3 nominal intervals
   RtLimits limits;
   bool valid = false;
   std::vector<std::string> reasons;  // why degraded (empty when valid)
