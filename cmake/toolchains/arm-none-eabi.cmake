@@ -20,11 +20,19 @@ set(CMAKE_NM_ARM  "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-nm"      CACHE FILEPATH "")
 set(CMAKE_OBJCOPY "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-objcopy" CACHE FILEPATH "")
 
 set(ABS_M4F_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
-set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
+# -fno-short-enums: enums of int size, as on the x86-64 host (and, in its own
+# 16-bit int, on the C28x), so that abs_bcu_params_t has the host's layout and
+# the processor-in-the-loop image can take the plant's parameter set byte for
+# byte (checked by abs_pil_params_layout, docs/dsp.md). arm-none-eabi's default
+# is variable-size enums, and newlib is built so: ld warns per libm object.
+# No enum crosses the firmware/newlib interface (float functions and
+# memcpy/memset only), so --no-enum-size-warning silences a harmless warning.
+set(ABS_M4F_ENUM_FLAGS "-fno-short-enums")
+set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections ${ABS_M4F_ENUM_FLAGS} -fstack-usage -fcallgraph-info=su")
 set(CMAKE_CXX_FLAGS_INIT "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${ABS_M4F_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT
-    "${ABS_M4F_CPU_FLAGS} -nostartfiles -Wl,--gc-sections --specs=nano.specs --specs=nosys.specs")
+    "${ABS_M4F_CPU_FLAGS} -nostartfiles -Wl,--gc-sections -Wl,--no-enum-size-warning --specs=nano.specs --specs=nosys.specs")
 
 # No executable can be linked without our startup code and linker script.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)

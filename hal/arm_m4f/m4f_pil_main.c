@@ -8,6 +8,12 @@
  * the transmit mailboxes the task filled are sent back as SLCAN frames,
  * followed by HIL_ACK(seq, frames), the same lockstep protocol as abs-bcu.
  *
+ * Before the first tick the plant may send the scenario's parameter set
+ * (abs-plant --pil-params: PIL_PARAM_BEGIN, then PIL_PARAM_DATA frames,
+ * hil_frames.h); the image checks size, layout fingerprint and checksum and
+ * re-initialises the unit with it, else keeps abs_bcu_default_params(NSMCR)
+ * (a refused set ends the program with a message: nothing runs on a guess).
+ *
  * The instruction cost of each period (SysTick on the processor clock around
  * the task, with QEMU's -icount the clock counts instructions) is kept in a
  * histogram; the SLCAN close command "C\r" prints the figures over
@@ -42,6 +48,10 @@ typedef struct {
     uint32_t ticks_over;      /* periods beyond the histogram */
     uint64_t ticks_sum;
     uint32_t calib_ticks;
+    uint16_t param_size;      /* announced by PIL_PARAM_BEGIN (0: none) */
+    uint16_t param_sum;
+    uint16_t param_got;       /* bytes received */
+    bool params_from_plant;
     uint16_t hist[PIL_HIST_BINS];
 } pil_state_t;
 
@@ -219,8 +229,67 @@ static void period(uint16_t seq)
     c28x_background_once();
 }
 
+static uint16_t get_u16(const abs_can_frame_t *f, uint16_t k)
+{
+    return (uint16_t)(((uint16_t)f->data[k] & 0xFFu) | (uint16_t)(((uint16_t)f->data[k + 1u] & 0xFFu) << 8));
+}
+
+static void refuse_params(const char *why)
+{
+    m4f_puts("PIL parameter set refused: ");
+    m4f_puts(why);
+    m4f_puts("\n");
+    m4f_exit(false);
+}
+
+static void on_param_frame(const abs_can_frame_t *f)
+{
+    uint16_t k;
+    if (f->dlc != 8u) {
+        refuse_params("PIL_PARAM frame with DLC other than 8");
+    }
+    if (f->id == ABS_ID_PIL_PARAM_BEGIN) {
+        uint32_t layout = (uint32_t)get_u16(f, 2u) | ((uint32_t)get_u16(f, 4u) << 16);
+        pil.param_size = get_u16(f, 0u);
+        pil.param_sum = get_u16(f, 6u);
+        pil.param_got = 0u;
+        if (pil.param_size != (uint16_t)sizeof pil_params) {
+            refuse_params("size differs from this image's abs_bcu_params_t");
+        }
+        if (layout != abs_pil_params_layout()) {
+            refuse_params("layout fingerprint differs (abs_pil_params_layout)");
+        }
+        return;
+    }
+    {
+        uint16_t off = get_u16(f, 0u);
+        uint_least8_t *dst = (uint_least8_t *)&pil_params;
+        if (pil.param_size == 0u || off != pil.param_got || off >= pil.param_size) {
+            refuse_params("PIL_PARAM_DATA out of order or without BEGIN");
+        }
+        for (k = 0u; k < ABS_PIL_PARAM_CHUNK && (uint16_t)(off + k) < pil.param_size; k++) {
+            dst[off + k] = f->data[2u + k];
+            pil.param_got++;
+        }
+        if (pil.param_got == pil.param_size) {
+            if (abs_pil_fletcher16(dst, pil.param_size) != pil.param_sum) {
+                refuse_params("checksum mismatch");
+            }
+            c28x_model_reset();
+            (void)c28x_bcu_unit_init(&pil_params);
+            pil.params_from_plant = true;
+            pil.param_size = 0u;
+            send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
+        }
+    }
+}
+
 static void on_frame(const abs_can_frame_t *f)
 {
+    if (f->id == ABS_ID_PIL_PARAM_BEGIN || f->id == ABS_ID_PIL_PARAM_DATA) {
+        on_param_frame(f);
+        return;
+    }
     if (f->id == ABS_ID_HIL_TICK) {
         abs_hil_tick_t t;
         uint16_t ctr;
@@ -290,6 +359,8 @@ static void report(void)
     m4f_put_int((int32_t)pil.rx_dropped);
     m4f_puts("\nPIL tx_refused ");
     m4f_put_int((int32_t)c28x_dev.tx_refused);
+    m4f_puts("\nPIL params_from_plant ");
+    m4f_put_int(pil.params_from_plant ? 1 : 0);
     m4f_puts("\nPIL bcu_ok ");
     m4f_put_int(c28x_dev.bcu_ok ? 1 : 0);
     m4f_puts("\nPIL END\n");

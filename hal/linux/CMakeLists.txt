@@ -29,6 +29,7 @@ add_library(abs_hal_linux STATIC
   src/can_transport.c
   src/socketcan.c
   src/lcm_transport.c
+  src/slcan.c
   src/hil_frames.c
 )
 target_include_directories(abs_hal_linux PUBLIC include)

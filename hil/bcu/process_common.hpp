@@ -67,7 +67,7 @@ inline bool parse_bus_option(const char* prog, int argc, char** argv, int& i, Bu
 inline bool check_bus_options(const char* prog, const BusOptions& o) {
   abs_can_transport_kind_t k;
   if (!abs_can_transport_kind_from_name(o.transport.c_str(), &k)) {
-    std::fprintf(stderr, "%s: --transport must be lcm or socketcan, got '%s'\n", prog, o.transport.c_str());
+    std::fprintf(stderr, "%s: --transport must be lcm, socketcan or slcan, got '%s'\n", prog, o.transport.c_str());
     return false;
   }
   if (o.mode != "lockstep" && o.mode != "realtime") {

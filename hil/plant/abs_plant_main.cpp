@@ -62,6 +62,8 @@ int usage() {
                "                 [--spin-us N] [--answer-spin-us N] [--cpu N] [--free-running]\n"
                "  --free-running (real time): no HIL_TICK/HIL_ACK, for a BCU that knows nothing of the harness\n"
                "  (a DSP on can0, abs-bcu --no-harness); timing judged from BCU_CMD's Echo and BCU_STATUS\n"
+               "  --pil-params: first send the scenario's BCU parameter set (PIL_PARAM frames, docs/dsp.md) to a\n"
+               "  target BCU that has no scenario loader (the Cortex-M4F processor in the loop)\n"
                "  real time: sleeps to each deadline and blocks for the answer; --spin-us N spins the last N us\n"
                "  before each send and --answer-spin-us N up to N us for the answer (default 0: spinning burns\n"
                "  the CPU share a shared host gives, docs/performance.md); --cpu N pins it to CPU N (-1: not pinned);\n"
@@ -256,7 +258,7 @@ int main(int argc, char** argv) {
   int trace_every = 1, substeps = 0, timeout_ms = 500, ready_timeout_ms = 5000, rt_priority = 81;
   long guard_us = -1, spin_us = 0, answer_spin_us = 0;
   int cpu = -1;
-  bool progress = false, publish_state = true, free_running = false;
+  bool progress = false, publish_state = true, free_running = false, pil_params = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -284,6 +286,7 @@ int main(int argc, char** argv) {
     else if (a == "--cpu") cpu = std::atoi(value().c_str());
     else if (a == "--progress") progress = true;
     else if (a == "--free-running") free_running = true;
+    else if (a == "--pil-params") pil_params = true;
     else if (a == "-h" || a == "--help") { usage(); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
     else if (scenario.empty()) scenario = a;
@@ -304,11 +307,13 @@ int main(int argc, char** argv) {
   pp.free_running = free_running;
   for (int64_t& p : pp.rdu_period) p = -1;
   uint32_t status_every = 10;
+  abs_bcu_params_t bcu_params{};
   try {
     pp.sc = abs_plant::load_scenario(scenario);
     if (substeps > 0) pp.sc.simulation.substeps = substeps;
     pp.alg = algorithm.empty() ? pp.sc.controller.algorithm : algorithm;
-    status_every = abs_hil::bcu_params_from_scenario(pp.sc, pp.alg).status_every_periods;  // same validation as abs-sim
+    bcu_params = abs_hil::bcu_params_from_scenario(pp.sc, pp.alg);  // same validation as abs-sim
+    status_every = bcu_params.status_every_periods;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return 2;
@@ -371,6 +376,32 @@ int main(int argc, char** argv) {
   pp.rx.reserve(64);
   abs_hil::FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // as run_in_process (docs/scenarios.md)
   abs_hil::Scorer scorer(sc, pp.alg, sc.controller.lambda_d, sc.controller.lambda_p);
+
+  if (pil_params) {
+    // the parameter set, byte for byte, with the layout fingerprint the target checks
+    const auto* bytes = reinterpret_cast<const uint_least8_t*>(&bcu_params);
+    const uint16_t size = static_cast<uint16_t>(sizeof bcu_params);
+    const uint32_t layout = abs_pil_params_layout();
+    const uint16_t sum = abs_pil_fletcher16(bytes, size);
+    abs_can_frame_t f{};
+    f.id = ABS_ID_PIL_PARAM_BEGIN;
+    f.dlc = 8;
+    const uint8_t hdr[8] = {uint8_t(size & 0xFF), uint8_t(size >> 8), uint8_t(layout & 0xFF), uint8_t(layout >> 8 & 0xFF),
+                            uint8_t(layout >> 16 & 0xFF), uint8_t(layout >> 24), uint8_t(sum & 0xFF), uint8_t(sum >> 8)};
+    for (int i = 0; i < 8; ++i) f.data[i] = hdr[i];
+    pp.send(f);
+    for (uint16_t off = 0; off < size; off = static_cast<uint16_t>(off + ABS_PIL_PARAM_CHUNK)) {
+      abs_can_frame_t d{};
+      d.id = ABS_ID_PIL_PARAM_DATA;
+      d.dlc = 8;
+      d.data[0] = static_cast<uint_least8_t>(off & 0xFF);
+      d.data[1] = static_cast<uint_least8_t>(off >> 8);
+      for (uint16_t j = 0; j < ABS_PIL_PARAM_CHUNK && off + j < size; ++j) d.data[2 + j] = bytes[off + j];
+      pp.send(d);
+    }
+    std::fprintf(stderr, "%s: parameter set sent (%u bytes, layout %08x)\n", kProg, static_cast<unsigned>(size),
+                 static_cast<unsigned>(layout));
+  }
 
   // --- wait for the BCU ---
   {

@@ -30,6 +30,10 @@ bool abs_can_transport_kind_from_name(const char *name, abs_can_transport_kind_t
         *out = ABS_CAN_TRANSPORT_LCM;
         return true;
     }
+    if (strcmp(name, "slcan") == 0) {
+        *out = ABS_CAN_TRANSPORT_SLCAN;
+        return true;
+    }
     return false;
 }
 
@@ -48,6 +52,8 @@ bool abs_can_transport_open(abs_can_transport_t *t, const abs_can_transport_conf
         return abs_socketcan_open(t, err, err_len);
     case ABS_CAN_TRANSPORT_LCM:
         return abs_lcm_transport_open(t, err, err_len);
+    case ABS_CAN_TRANSPORT_SLCAN:
+        return abs_slcan_open(t, err, err_len);
     default:
         snprintf(err, err_len, "CAN transport: unknown kind %d", (int)cfg->kind);
         return false;
@@ -101,7 +107,7 @@ bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns)
     struct pollfd p;
     int64_t left_ns = deadline_ns - abs_monotonic_ns();
     int rc;
-    if (abs_can_transport_pending(t)) {
+    if (abs_can_transport_pending(t) || abs_slcan_pending(t)) {
         return true;
     }
     p.fd = abs_can_transport_fd(t);

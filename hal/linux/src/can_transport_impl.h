@@ -6,6 +6,8 @@
 
 bool abs_socketcan_open(abs_can_transport_t *t, char *err, size_t err_len);
 bool abs_lcm_transport_open(abs_can_transport_t *t, char *err, size_t err_len);
+bool abs_slcan_open(abs_can_transport_t *t, char *err, size_t err_len);
+bool abs_slcan_pending(abs_can_transport_t *t);
 struct _lcm_t *abs_lcm_transport_handle(abs_can_transport_t *t);
 /* Frames already queued inside the transport (LCM decodes into a queue). */
 bool abs_can_transport_pending(abs_can_transport_t *t);

@@ -32,12 +32,13 @@ extern "C" {
 
 typedef enum {
     ABS_CAN_TRANSPORT_SOCKETCAN = 0,
-    ABS_CAN_TRANSPORT_LCM = 1
+    ABS_CAN_TRANSPORT_LCM = 1,
+    ABS_CAN_TRANSPORT_SLCAN = 2   /* slcand's ASCII lines over a serial device or unix:PATH (src/slcan.c) */
 } abs_can_transport_kind_t;
 
 typedef struct {
     abs_can_transport_kind_t kind;
-    const char *iface;        /* SocketCAN interface name (can0, vcan0) */
+    const char *iface;        /* SocketCAN interface name (can0, vcan0); SLCAN: device or unix:PATH */
     const char *lcm_url;      /* LCM provider URL; NULL: ABS_LCM_DEFAULT_URL */
     const char *lcm_channel;  /* LCM channel carrying the bus; NULL: ABS_LCM_DEFAULT_CHANNEL */
     uint32_t rx_ids[ABS_CAN_MAX_FILTERS]; /* identifiers this node receives */
@@ -98,7 +99,7 @@ void abs_can_transport_lcm_set_handler(abs_can_transport_t *t, abs_lcm_raw_handl
 /* true if id is in the receive filter list. */
 bool abs_can_transport_accepts(const abs_can_transport_t *t, uint32_t id);
 
-/* "socketcan" / "lcm" -> kind. */
+/* "socketcan" / "lcm" / "slcan" -> kind. */
 bool abs_can_transport_kind_from_name(const char *name, abs_can_transport_kind_t *out);
 
 /* Opens an LCM instance on url and checks that it can hear itself (udpm needs

@@ -28,6 +28,15 @@ extern "C" {
 #define ABS_DLC_HIL_TICK 4u
 #define ABS_DLC_HIL_ACK  8u
 
+/* Processor in the loop only (docs/dsp.md): the plant hands the scenario's
+ * parameter set to a target BCU, which has no scenario loader. BEGIN: size
+ * (u16), layout fingerprint (u32, abs_pil_params_layout), Fletcher-16 of the
+ * bytes (u16); then DATA frames: byte offset (u16) and 6 bytes. The target
+ * refuses a set whose size or layout differs from its own. */
+#define ABS_ID_PIL_PARAM_BEGIN 0x7F2u
+#define ABS_ID_PIL_PARAM_DATA  0x7F3u
+#define ABS_PIL_PARAM_CHUNK    6u
+
 #define ABS_HIL_ACK_READY 0x1u  /* flags: the BCU is up and waits for ticks (no step answered) */
 #define ABS_HIL_ACK_STALE 0x2u  /* flags: real time only; no new tick since the last step */
 
@@ -47,6 +56,11 @@ void abs_encode_hil_ack(const abs_hil_ack_t *m, uint16_t counter, abs_can_frame_
 /* ID, DLC, CRC and reserved-bit checks like the firmware's decoders. */
 abs_msg_status_t abs_decode_hil_tick(const abs_can_frame_t *f, abs_hil_tick_t *m, uint16_t *counter);
 abs_msg_status_t abs_decode_hil_ack(const abs_can_frame_t *f, abs_hil_ack_t *m, uint16_t *counter);
+
+/* FNV-1a over sizeof(abs_bcu_params_t) and the offset and size of each of
+ * its members: equal on two compilers only if they lay the struct out alike. */
+uint32_t abs_pil_params_layout(void);
+uint16_t abs_pil_fletcher16(const uint_least8_t *b, uint16_t n);
 
 #ifdef __cplusplus
 }
