@@ -16,6 +16,9 @@ lockstep reproduces exactly, hil.lockstep_matches_sim):
 and reports the instructions per period (SysTick ticks / ticks per
 instruction of a calibration loop) beside the F28335 budget of 150 000
 cycles per 1 ms period; a maximum above it fails.
+With --refusal-check instead: starts the image, sends it a parameter set
+announced with a size other than its own and checks that it refuses it
+with the reason and exit status 1 (nothing runs on a foreign layout).
 Exit 0 pass, 1 fail, 2 bad input, 77 QEMU missing.
 """
 import argparse
@@ -33,11 +36,52 @@ BUDGET_CYCLES = 150000
 CALIB_INSNS = 2 * 4096  # subs + bne per pass of m4f_pil_main.c's calibrate()
 
 
+def refusal_check(qemu, elf):
+    import socket
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-pil-"))
+    sock = tmp / "uart0.sock"
+    q = subprocess.Popen([qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none", "-semihosting",
+                          "-serial", f"unix:{sock},server=on,wait=on", "-kernel", elf],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        s = None
+        for _ in range(200):
+            try:
+                s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+                s.connect(str(sock))
+                break
+            except OSError:
+                s.close()
+                s = None
+                time.sleep(0.05)
+        if s is None:
+            print("run_pil: FAIL: QEMU's UART socket did not appear")
+            return 1
+        # PIL_PARAM_BEGIN (0x7F2), size 12 (little endian), any layout and sum
+        s.sendall(b"S8\rO\rt7F280C0001020304AABB\r")
+        try:
+            out, _ = q.communicate(timeout=30)
+        finally:
+            s.close()
+        print(out.strip())
+        if q.returncode == 1 and "PIL parameter set refused: size differs" in out:
+            print("run_pil: PASS (a foreign parameter set is refused, exit 1)")
+            return 0
+        print(f"run_pil: FAIL: expected the refusal and exit 1, got exit {q.returncode}")
+        return 1
+    finally:
+        if q.poll() is None:
+            q.kill()
+            q.wait()
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", required=True)
+    ap.add_argument("--build")
     ap.add_argument("--elf", required=True)
-    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--scenario")
+    ap.add_argument("--refusal-check", action="store_true")
     ap.add_argument("--out")
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--max-rel-distance", type=float, default=0.001)
@@ -45,6 +89,18 @@ def main():
     ap.add_argument("--timeout", type=float, default=600.0)
     a = ap.parse_args()
 
+    if a.refusal_check:
+        qemu = shutil.which(a.qemu)
+        if not qemu:
+            print(f"run_pil: {a.qemu} not found (apt-get install qemu-system-arm): skipped", file=sys.stderr)
+            return 77
+        if not pathlib.Path(a.elf).exists():
+            print(f"run_pil: {a.elf}: not found", file=sys.stderr)
+            return 2
+        return refusal_check(qemu, a.elf)
+    if not a.build or not a.scenario:
+        print("run_pil: --build and --scenario are required (or --refusal-check)", file=sys.stderr)
+        return 2
     build = pathlib.Path(a.build)
     plant = build / "hil" / "plant" / "abs-plant"
     sim = build / "hil" / "abs-sim"

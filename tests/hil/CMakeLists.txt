@@ -14,3 +14,9 @@ if(TARGET abs-hil)
   # on a kernel with CAN the error path cannot be shown: skipped, not passed
   set_tests_properties(hil.socketcan_unavailable PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# In-process (label unit): the SLCAN transport against a Unix socket the test
+# serves, and the free-running timing verdict.
+if(TARGET abs_hal_linux AND TARGET abs_hil)
+  abs_add_gtest(test_slcan_free_running LABEL unit SOURCES test_slcan_free_running.cpp LIBS abs_hil abs_hal_linux)
+endif()

@@ -45,10 +45,11 @@ static int hexval(char c)
     return -1;
 }
 
-static bool write_all(int fd, const char *buf, size_t n)
+/* send(MSG_NOSIGNAL) on a socket: a peer that is gone is an error, not SIGPIPE. */
+static bool write_all(int fd, bool is_socket, const char *buf, size_t n)
 {
     while (n > 0u) {
-        ssize_t w = write(fd, buf, n);
+        ssize_t w = is_socket ? send(fd, buf, n, MSG_NOSIGNAL) : write(fd, buf, n);
         if (w > 0) {
             buf += w;
             n -= (size_t)w;
@@ -86,7 +87,7 @@ static hal_can_status_t sl_send(abs_can_transport_t *t, const abs_can_frame_t *f
         buf[n++] = hex[f->data[k] & 0xFu];
     }
     buf[n++] = '\r';
-    return write_all(s->fd, buf, n) ? HAL_CAN_OK : HAL_CAN_ERR_HW;
+    return write_all(s->fd, s->is_socket, buf, n) ? HAL_CAN_OK : HAL_CAN_ERR_HW;
 }
 
 static void parse_line(abs_can_transport_t *t, slcan_t *s)
@@ -189,7 +190,7 @@ static void sl_close(abs_can_transport_t *t)
              * its end of the stream (the PIL image exits on "C"), at most 2 s
              * on a socket and 100 ms on a device. */
             const int64_t until = abs_monotonic_ns() + (s->is_socket ? 2000000000LL : 100000000LL);
-            if (write_all(s->fd, "C\r", 2u)) {
+            if (write_all(s->fd, s->is_socket, "C\r", 2u)) {
                 for (;;) {
                     char buf[256];
                     struct pollfd p;
@@ -301,7 +302,7 @@ bool abs_slcan_open(abs_can_transport_t *t, char *err, size_t err_len)
     s->is_socket = strncmp(iface, "unix:", 5u) == 0;
     t->impl = s;
     t->ops = &slcan_ops;
-    if (!write_all(fd, "S8\rO\r", 5u)) {
+    if (!write_all(fd, s->is_socket, "S8\rO\r", 5u)) {
         snprintf(err, err_len, "SLCAN: cannot write to %s: %s", iface, strerror(errno));
         sl_close(t);
         t->ops = NULL;

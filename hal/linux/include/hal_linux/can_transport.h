@@ -1,5 +1,5 @@
 /*
- * The Linux CAN transport: one interface, two implementations chosen at run
+ * The Linux CAN transport: one interface, three implementations chosen at run
  * time through a function-pointer table (ARCHITECTURE.md lesson 2):
  *
  *   SocketCAN  CAN_RAW on a named interface (can0, vcan0): kernel receive
@@ -9,6 +9,9 @@
  *              abs_lcm.can_frame_t (hil/lcm/can_frame_t.lcm) on one channel
  *              (default "ABS_CAN"): the channel is the bus, every node sees
  *              every frame and filters by identifier in software.
+ *   SLCAN      slcand's ASCII frame lines over a serial device or a Unix
+ *              socket (unix:PATH), e.g. QEMU's UART for the M4F processor in
+ *              the loop; software filtering (src/slcan.c).
  *
  * Both are non-blocking; abs_can_transport_fd() gives a descriptor to poll()
  * for "a frame may be pending".
