@@ -4,6 +4,15 @@ add_library(abs_hal_headers INTERFACE)
 target_include_directories(abs_hal_headers INTERFACE include)
 target_link_libraries(abs_hal_headers INTERFACE abs_firmware)
 
+# Cortex-M4F: int-sized enums (the host's layout of abs_bcu_params_t, for the
+# PIL parameter hand-over) and GCC's call graph for the stack bound, on the
+# firmware library and on every target below (cmake/toolchains/arm-none-eabi.cmake).
+if(ABS_TARGET_ARM_M4F)
+  target_compile_options(abs_firmware PRIVATE ${ABS_M4F_ENUM_FLAGS} -fcallgraph-info=su)
+  add_compile_options(${ABS_M4F_ENUM_FLAGS} -fcallgraph-info=su)
+  add_link_options(-Wl,--no-enum-size-warning)
+endif()
+
 # F28335 shim: the device image with cl2000, the register-model library on the host.
 add_subdirectory(c28x)
 

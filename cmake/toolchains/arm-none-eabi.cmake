@@ -27,12 +27,15 @@ set(ABS_M4F_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=har
 # is variable-size enums, and newlib is built so: ld warns per libm object.
 # No enum crosses the firmware/newlib interface (float functions and
 # memcpy/memset only), so --no-enum-size-warning silences a harmless warning.
+# Applied, with -fcallgraph-info=su (stack bound), by hal/CMakeLists.txt to
+# every target of the build: options there reach build trees configured before
+# they existed, where CMAKE_C_FLAGS_INIT would not.
 set(ABS_M4F_ENUM_FLAGS "-fno-short-enums")
-set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections ${ABS_M4F_ENUM_FLAGS} -fstack-usage -fcallgraph-info=su")
+set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
 set(CMAKE_CXX_FLAGS_INIT "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${ABS_M4F_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT
-    "${ABS_M4F_CPU_FLAGS} -nostartfiles -Wl,--gc-sections -Wl,--no-enum-size-warning --specs=nano.specs --specs=nosys.specs")
+    "${ABS_M4F_CPU_FLAGS} -nostartfiles -Wl,--gc-sections --specs=nano.specs --specs=nosys.specs")
 
 # No executable can be linked without our startup code and linker script.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)

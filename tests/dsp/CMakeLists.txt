@@ -51,3 +51,27 @@ add_test(NAME m4f_size_budget
                  --map ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.map
                  --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
 set_tests_properties(m4f_size_budget PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_REQUIRED arm_m4f_image)
+
+# Processor in the loop (docs/dsp.md): the M4F image running the F28335 task
+# under QEMU, abs-plant in lockstep over SLCAN on the emulated UART, dry and
+# wet stops against abs-sim (= host lockstep), instructions per period.
+# About 45 s (dry) and 50 s (wet) of wall time: also labelled pil, so that the
+# ASan and coverage passes can leave them out (-LE pil); the target image does
+# not change under the host's sanitizers.
+if(TARGET abs-plant AND TARGET abs-sim)
+  foreach(scn dry wet)
+    add_test(NAME m4f_pil_${scn}
+             COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.py --build ${CMAKE_BINARY_DIR}
+                     --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf
+                     --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${scn}.toml
+                     --out ${CMAKE_BINARY_DIR}/arm-m4f/pil)
+    set_tests_properties(m4f_pil_${scn} PROPERTIES LABELS "dsp;pil" TIMEOUT 600
+                         FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+# The image refuses a parameter set of another size (about 1 s).
+add_test(NAME m4f_pil_refuses_foreign_params
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.py --refusal-check
+                 --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
+set_tests_properties(m4f_pil_refuses_foreign_params PROPERTIES LABELS dsp TIMEOUT 60
+                     FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
