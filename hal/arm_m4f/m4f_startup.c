@@ -12,19 +12,28 @@ void m4f_fault(void)
     }
 }
 
+/* IRQ 0 of the AN386 is UART0's receive interrupt; only the PIL image enables
+ * it and defines the handler (m4f_uart.c). */
+void m4f_uart0_rx_irq(void) __attribute__((weak));
+void m4f_uart0_rx_irq(void)
+{
+    m4f_fault();
+}
+
 /* Initial SP, then reset, NMI, HardFault, MemManage, BusFault, UsageFault,
- * four reserved, SVCall, DebugMon, reserved, PendSV, SysTick. */
+ * four reserved, SVCall, DebugMon, reserved, PendSV, SysTick; IRQ 0. */
 typedef union {
     void (*handler)(void);
     void *stack;
 } m4f_vector_t;
 
 __attribute__((section(".vectors"), used))
-static const m4f_vector_t m4f_vectors[16] = {
+static const m4f_vector_t m4f_vectors[17] = {
     { .stack = &_stack_top }, { .handler = m4f_reset }, { .handler = m4f_fault }, { .handler = m4f_fault },
     { .handler = m4f_fault }, { .handler = m4f_fault }, { .handler = m4f_fault }, { .handler = 0 },
     { .handler = 0 }, { .handler = 0 }, { .handler = 0 }, { .handler = m4f_fault },
     { .handler = m4f_fault }, { .handler = 0 }, { .handler = m4f_fault }, { .handler = m4f_fault },
+    { .handler = m4f_uart0_rx_irq },
 };
 
 void m4f_reset(void)

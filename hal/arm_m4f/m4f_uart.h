@@ -6,6 +6,8 @@
 #include <stdbool.h>
 
 void m4f_uart_init(void);
+/* UART0 receive interrupt (IRQ 0): wakes the core from WFI in m4f_uart_getc. */
+void m4f_uart0_rx_irq(void);
 /* Blocks until one byte is received. */
 uint8_t m4f_uart_getc(void);
 void m4f_uart_putc(uint8_t c);
