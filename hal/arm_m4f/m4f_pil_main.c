@@ -217,9 +217,12 @@ static void period(uint16_t seq)
     uint32_t t1;
     uint16_t n;
     deliver_pending();
+    /* the UART interrupt stays pending meanwhile: nothing but the task is counted */
+    __asm volatile("cpsid i" ::: "memory");
     t0 = m4f_systick_now();
     c28x_timer0_isr();
     t1 = m4f_systick_now();
+    __asm volatile("cpsie i" ::: "memory");
     record_ticks(m4f_systick_elapsed(t0, t1));
     pil.periods++;
     n = collect_tx();
