@@ -55,7 +55,7 @@ set_tests_properties(m4f_size_budget PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_R
 # Processor in the loop (docs/dsp.md): the M4F image running the F28335 task
 # under QEMU, abs-plant in lockstep over SLCAN on the emulated UART, dry and
 # wet stops against abs-sim (= host lockstep), instructions per period.
-# About 45 s (dry) and 50 s (wet) of wall time: also labelled pil, so that the
+# 30 to 50 s of wall time each (dry, wet) here: also labelled pil, so that the
 # ASan and coverage passes can leave them out (-LE pil); the target image does
 # not change under the host's sanitizers.
 if(TARGET abs-plant AND TARGET abs-sim)
