@@ -20,6 +20,17 @@ set(CMAKE_NM_ARM  "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-nm"      CACHE FILEPATH "")
 set(CMAKE_OBJCOPY "${ABS_ARM_BIN}/${ABS_ARM_TRIPLE}-objcopy" CACHE FILEPATH "")
 
 set(ABS_M4F_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
+# -fno-short-enums: enums of int size, as on the x86-64 host (and, in its own
+# 16-bit int, on the C28x), so that abs_bcu_params_t has the host's layout and
+# the processor-in-the-loop image can take the plant's parameter set byte for
+# byte (checked by abs_pil_params_layout, docs/dsp.md). arm-none-eabi's default
+# is variable-size enums, and newlib is built so: ld warns per libm object.
+# No enum crosses the firmware/newlib interface (float functions and
+# memcpy/memset only), so --no-enum-size-warning silences a harmless warning.
+# Applied, with -fcallgraph-info=su (stack bound), by hal/CMakeLists.txt to
+# every target of the build: options there reach build trees configured before
+# they existed, where CMAKE_C_FLAGS_INIT would not.
+set(ABS_M4F_ENUM_FLAGS "-fno-short-enums")
 set(CMAKE_C_FLAGS_INIT   "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
 set(CMAKE_CXX_FLAGS_INIT "${ABS_M4F_CPU_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${ABS_M4F_CPU_FLAGS}")

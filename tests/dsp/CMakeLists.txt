@@ -28,3 +28,50 @@ endif()
 add_test(NAME m4f_qemu_selftest COMMAND ${_qemu_cmd})
 set_tests_properties(m4f_qemu_selftest PROPERTIES LABELS dsp TIMEOUT 120
                      FIXTURES_REQUIRED arm_m4f_image PASS_REGULAR_EXPRESSION "SELFTEST PASS")
+
+# Worst-case stack of the period task (c28x_timer0_isr -> c28x_bcu_period ->
+# firmware) from the M4F objects' -fcallgraph-info=su and the PIL image's
+# disassembly: no recursion, no unresolved indirect call, within the M4F
+# image's stack and the F28335 estimate within --stack_size=0x400 words
+# (docs/dsp.md "Worst-case stack"). The second test shows the check can fail.
+set(_stack_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/stack_bound.py
+    --build ${CMAKE_BINARY_DIR}/arm-m4f --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf
+    --infeasible __ieee754_rem_pio2f:__kernel_rem_pio2f)
+add_test(NAME m4f_stack_bound COMMAND ${_stack_cmd} --json ${CMAKE_BINARY_DIR}/arm-m4f/stack_bound.json)
+set_tests_properties(m4f_stack_bound PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_REQUIRED arm_m4f_image)
+add_test(NAME m4f_stack_bound_detects_overflow COMMAND ${_stack_cmd} --c28x-stack-words 256)
+set_tests_properties(m4f_stack_bound_detects_overflow PROPERTIES LABELS dsp TIMEOUT 60
+                     FIXTURES_REQUIRED arm_m4f_image
+                     PASS_REGULAR_EXPRESSION "FAIL: F28335 estimate [0-9]+ words exceeds --stack_size 256 words")
+
+# Code and data size of the PIL image (the F28335 task on the M4F) against the
+# budgets of docs/dsp.md "Code and data size".
+add_test(NAME m4f_size_budget
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.py
+                 --map ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.map
+                 --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
+set_tests_properties(m4f_size_budget PROPERTIES LABELS dsp TIMEOUT 60 FIXTURES_REQUIRED arm_m4f_image)
+
+# Processor in the loop (docs/dsp.md): the M4F image running the F28335 task
+# under QEMU, abs-plant in lockstep over SLCAN on the emulated UART, dry and
+# wet stops against abs-sim (= host lockstep), instructions per period.
+# 30 to 50 s of wall time each (dry, wet) here: also labelled pil, so that the
+# ASan and coverage passes can leave them out (-LE pil); the target image does
+# not change under the host's sanitizers.
+if(TARGET abs-plant AND TARGET abs-sim)
+  foreach(scn dry wet)
+    add_test(NAME m4f_pil_${scn}
+             COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.py --build ${CMAKE_BINARY_DIR}
+                     --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf
+                     --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${scn}.toml
+                     --out ${CMAKE_BINARY_DIR}/arm-m4f/pil)
+    set_tests_properties(m4f_pil_${scn} PROPERTIES LABELS "dsp;pil" TIMEOUT 600
+                         FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+# The image refuses a parameter set of another size (about 1 s).
+add_test(NAME m4f_pil_refuses_foreign_params
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.py --refusal-check
+                 --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
+set_tests_properties(m4f_pil_refuses_foreign_params PROPERTIES LABELS dsp TIMEOUT 60
+                     FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
