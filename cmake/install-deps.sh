@@ -2,7 +2,8 @@
 # Installs what the project needs on Debian 12, only what is missing.
 # Debian packages through apt-get (as root, or through sudo); the project's one
 # Python home is a venv at build/pyvenv made from Debian's /usr/bin/python3 with
-# its system packages (matplotlib, numpy) plus cantools from PyPI.
+# its system packages (matplotlib, numpy) plus cantools and python-can from PyPI and
+# the project's hil/python/abs_can (editable).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
@@ -29,10 +30,18 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 venv="$here/build/pyvenv"
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import cantools, matplotlib, numpy" 2>/dev/null; then
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import matplotlib, numpy" 2>/dev/null; then
   echo "install-deps: preparing the Python venv at $venv"
   rm -rf "$venv"
   mkdir -p "$here/build"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
-  "$venv/bin/pip" install -q --disable-pip-version-check cantools
+fi
+# PyPI: cantools (DBC), python-can (bus logs, the abs-lcm interface's base); the
+# project's own package hil/python/abs_can (abs-lcm interface, abs-replay), editable
+if ! "$venv/bin/python" -c "import cantools, can, abs_can" 2>/dev/null ||
+   [ "$("$venv/bin/python" -c "import abs_can, os; print(os.path.realpath(abs_can.__file__))" 2>/dev/null)" != \
+     "$(realpath "$here/hil/python/abs_can/abs_can/__init__.py")" ]; then
+  echo "install-deps: installing cantools, python-can and hil/python/abs_can into $venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check cantools python-can
+  "$venv/bin/pip" install -q --disable-pip-version-check -e "$here/hil/python/abs_can"
 fi

@@ -1,0 +1,223 @@
+// abs-replay-bcu: the firmware stepped by recorded frames (the engine of
+// hil/python/abs_can/abs_can/replay.py, `abs-replay`; docs/hil.md).
+//
+// stdin: one received frame per line, in bus order: "ID DLC HEX" (ID in hex,
+// HEX the DLC data bytes, e.g. "100 8 a1103a0b3a0bd01f"). Only the frames the
+// BCU's receive filter passes are meant to come here (RDU, EMAC feedback,
+// demand, HIL_TICK); anything else is handed to the firmware as abs-bcu's
+// transport filter would not, so the driver filters.
+// stdout: for every BCU period "STEP SEQ" followed by "F ID DLC HEX" for each
+// frame the firmware sent in that step (BCU_CMD_*, BCU_STATUS; not HIL_ACK);
+// Every HIL_TICK line gets exactly one answer: that, or "REPEAT SEQ" for a
+// repeated tick (the lockstep plant's re-send, which abs-bcu answers from its
+// cache), "OLD SEQ" for a tick older than one already stepped, "BAD" for a
+// tick that does not decode (CRC, DLC), so the driver can align the log.
+//
+// The loop is abs-bcu's run_loop without a clock: frames before a tick are fed
+// to the firmware, the tick steps it; the scenario's bcu_restart faults are
+// applied as abs-bcu applies them (abs_hil::FaultInjector, same seed).
+// --set KEY=VALUE overrides one [controller] tuning number (docs/scenarios.md)
+// before the parameters are derived, e.g. to replay with a changed gain.
+#include <cctype>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "abs_hil/closed_loop.hpp"
+
+extern "C" {
+#include "abs/bcu.h"
+#include "hal_linux/hil_frames.h"
+}
+
+namespace {
+
+const char* kProg = "abs-replay-bcu";
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: abs-replay-bcu SCENARIO.toml [--algorithm NAME] [--set KEY=VALUE]...\n"
+               "  frames on stdin (\"ID DLC HEX\" per line), the firmware's frames per period on stdout\n");
+  return 2;
+}
+
+struct Replay {
+  abs_bcu_t bcu;
+  abs_bcu_params_t params{};
+  float dt = 0.001f;
+  double dt_s = 0.001;
+  abs_hil::FaultInjector* faults = nullptr;
+  int64_t prepared = -1;
+  uint32_t restarts = 0;
+  uint32_t steps = 0;
+  uint32_t rejected = 0;
+
+  void prepare(int64_t s) {
+    if (!faults || s <= prepared) return;
+    for (int64_t p = prepared + 1; p <= s; ++p) {
+      faults->begin_period(static_cast<double>(p) * dt_s);
+      if (faults->restart_bcu()) {
+        abs_bcu_init(&bcu, &params);
+        ++restarts;
+      }
+    }
+    prepared = s;
+  }
+
+  bool handle(const abs_can_frame_t& f, uint16_t* seq) {
+    if (f.id == ABS_ID_HIL_TICK) {
+      abs_hil_tick_t t;
+      uint16_t ctr;
+      if (abs_decode_hil_tick(&f, &t, &ctr) != ABS_MSG_OK) return false;
+      *seq = t.seq;
+      return true;
+    }
+    if (abs_bcu_rx_frame(&bcu, &f) != ABS_MSG_OK) ++rejected;
+    return false;
+  }
+
+  void step(uint16_t seq) {
+    abs_bcu_report_bus_errors(&bcu, 0u);  // a recorded bus has no error events for the firmware
+    abs_can_frame_t out[8];
+    const uint16_t n = abs_bcu_step(&bcu, dt, out, 8);
+    ++steps;
+    std::printf("STEP %u\n", static_cast<unsigned>(seq));
+    for (uint16_t i = 0; i < n; ++i) {
+      std::printf("F %" PRIX32 " %u ", static_cast<uint32_t>(out[i].id), static_cast<unsigned>(out[i].dlc));
+      for (uint16_t k = 0; k < out[i].dlc; ++k) std::printf("%02x", static_cast<unsigned>(out[i].data[k] & 0xFFu));
+      std::printf("\n");
+    }
+  }
+};
+
+int hexval(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// "ID DLC HEX" -> frame; false on anything malformed.
+bool parse_frame(const char* line, abs_can_frame_t* f) {
+  char* end = nullptr;
+  const unsigned long id = std::strtoul(line, &end, 16);
+  if (end == line || id > 0x7FFul) return false;
+  const char* p = end;
+  const unsigned long dlc = std::strtoul(p, &end, 10);
+  if (end == p || dlc > 8ul) return false;
+  p = end;
+  while (*p == ' ') ++p;
+  std::memset(f, 0, sizeof *f);
+  f->id = static_cast<uint32_t>(id);
+  f->dlc = static_cast<uint16_t>(dlc);
+  for (unsigned long k = 0; k < dlc; ++k) {
+    const int hi = hexval(p[2 * k]);
+    const int lo = hi < 0 ? -1 : hexval(p[2 * k + 1]);
+    if (hi < 0 || lo < 0) return false;
+    f->data[k] = static_cast<uint_least8_t>(hi * 16 + lo);
+  }
+  p += 2 * dlc;
+  while (*p == ' ' || *p == '\r' || *p == '\n') ++p;
+  return *p == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario, algorithm;
+  std::vector<std::pair<std::string, double>> sets;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if ((a == "--algorithm" || a == "--set") && i + 1 >= argc) {
+      std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str());
+      return 2;
+    }
+    if (a == "--algorithm") {
+      algorithm = argv[++i];
+    } else if (a == "--set") {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || eq == 0 || end == kv.c_str() + eq + 1 || *end != '\0') {
+        std::fprintf(stderr, "%s: --set wants KEY=NUMBER, got '%s'\n", kProg, kv.c_str());
+        return 2;
+      }
+      sets.emplace_back(kv.substr(0, eq), v);
+    } else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str());
+      return usage();
+    } else if (scenario.empty()) {
+      scenario = a;
+    } else {
+      return usage();
+    }
+  }
+  if (scenario.empty()) return usage();
+
+  static Replay r;
+  try {
+    abs_plant::Scenario sc = abs_plant::load_scenario(scenario);
+    for (const auto& [k, v] : sets) sc.controller.numbers[k] = v;  // checked by bcu_params_from_scenario
+    const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
+    r.params = abs_hil::bcu_params_from_scenario(sc, alg);
+    static abs_hil::FaultInjector faults(sc.faults, sc.simulation.bcu_period_s, sc.sensors.seed);
+    if (faults.any()) r.faults = &faults;
+    r.dt_s = sc.simulation.bcu_period_s;
+    r.dt = static_cast<float>(sc.simulation.bcu_period_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", kProg, e.what());
+    return 2;
+  }
+  if (!abs_bcu_init(&r.bcu, &r.params)) {
+    std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG)\n", kProg);
+  }
+
+  // abs-bcu's run_loop, driven by the recorded frames instead of the bus
+  r.prepare(0);
+  bool started = false;
+  int64_t s_last = 0;
+  int32_t last_seq = -1;
+  char line[256];
+  unsigned long lineno = 0;
+  while (std::fgets(line, sizeof line, stdin) != nullptr) {
+    ++lineno;
+    abs_can_frame_t f;
+    if (!parse_frame(line, &f)) {
+      std::fprintf(stderr, "%s: stdin line %lu: not \"ID DLC HEX\": %s", kProg, lineno, line);
+      return 2;
+    }
+    uint16_t seq;
+    if (!r.handle(f, &seq)) {
+      if (f.id == ABS_ID_HIL_TICK) std::printf("BAD\n");  // not a valid tick: the firmware refused it
+      continue;
+    }
+    if (!started) {
+      started = true;
+      s_last = seq;
+    } else {
+      if (seq == static_cast<uint16_t>(last_seq)) {
+        std::printf("REPEAT %u\n", static_cast<unsigned>(seq));
+        continue;
+      }
+      const int64_t s = s_last + static_cast<int16_t>(static_cast<uint16_t>(seq - static_cast<uint16_t>(s_last)));
+      if (s <= s_last) {
+        std::printf("OLD %u\n", static_cast<unsigned>(seq));
+        continue;
+      }
+      s_last = s;
+    }
+    r.step(seq);
+    last_seq = seq;
+    r.prepare(s_last + 1);
+  }
+  std::fflush(stdout);
+  std::fprintf(stderr, "%s: %" PRIu32 " steps, %" PRIu32 " frames accepted, %" PRIu32 " refused, %" PRIu32
+               " restarts (bcu_restart faults)\n", kProg, r.steps, r.bcu.cnt.frames_ok, r.rejected, r.restarts);
+  return 0;
+}
