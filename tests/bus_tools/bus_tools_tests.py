@@ -395,7 +395,7 @@ def first_cmd_difference(a_csv, b_csv):
 def case_replay_changed_gain(env):
     """A replay with a changed gain diverges at the period where abs-sim's command first changes."""
     r = Recording(env, extra_logger=False)
-    key, value = "c1", "60"
+    key, value = "handover_speed_mps", "12"
     # the oracle: abs-sim with and without the change, the first period whose held command differs
     changed = env.tmp / "changed.toml"
     text = env.scenario.read_text()

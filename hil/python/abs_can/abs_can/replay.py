@@ -35,6 +35,7 @@ ID_FB = (0x110, 0x111, 0x112, 0x113)
 ID_DEMAND, ID_STATUS, ID_TICK, ID_ACK = 0x180, 0x200, 0x7F0, 0x7F1
 BCU_INPUTS = {ID_RDU_A, ID_RDU_B, ID_DEMAND, ID_TICK, *ID_FB}
 BCU_OUTPUTS = {ID_CMD_A, ID_CMD_B, ID_STATUS}
+E2E = ("CRC", "Counter")  # differ whenever anything does: not listed as signals
 NAMES = {ID_CMD_A: "BCU_CMD_A", ID_CMD_B: "BCU_CMD_B", ID_STATUS: "BCU_STATUS"}
 
 SRC = pathlib.Path(__file__).resolve().parents[4]  # hil/python/abs_can/abs_can -> the checkout
@@ -186,7 +187,7 @@ def compare(periods, db, max_report):
                 if sa is None or sb is None:
                     continue
                 for sig in sa:
-                    if sig not in sb:
+                    if sig in E2E or sig not in sb:
                         continue
                     diff = abs(float(sa[sig]) - float(sb[sig]))
                     key = (NAMES.get(fid, hex(fid)), sig)
