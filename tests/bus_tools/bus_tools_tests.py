@@ -321,37 +321,69 @@ def case_lockstep_logs(env):
     print("BLF, ASC (one client) and candump (python -m can.logger) hold the same %d frames" % len(logs[names[0]]))
 
 
-def case_player_to_lcm(env):
-    """python -m can.player sends a recorded ASC onto the bus; lcm-logger (liblcm) receives the same frames."""
+def case_player_into_bcu(env):
+    """python -m can.player plays a run's plant-side frames into a fresh abs-bcu over LCM: same answers."""
+    import can
     r = Recording(env, extra_logger=False)
-    frames = read_can_log(r.asc)
-    lcm_logger = shutil.which("lcm-logger") or "/usr/bin/lcm-logger"
-    if not os.path.exists(lcm_logger):
-        skip("no lcm-logger")
-    got = env.tmp / "player.lcmlog"
-    lg = subprocess.Popen([lcm_logger, "-f", "--lcm-url=udpm://239.255.76.67:7667?ttl=0", str(got)],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    end = time.time() + 10
-    while len(udp_queues()) < 1:
-        if time.time() > end:
-            lg.kill()
-            fail("lcm-logger did not start")
-        time.sleep(0.05)
-    time.sleep(0.3)
-    p = run([env.py, "-m", "can.player", "-i", "abs-lcm", "-c", "ABS_CAN", "--ignore-timestamps", r.asc], 120)
-    wait_drained()
-    drops = udp_queues()
-    lg.send_signal(signal.SIGINT)
-    lg.communicate(timeout=10)
-    if p.returncode != 0:
-        fail("can.player failed (exit %d)" % p.returncode)
+    frames = list(can.LogReader(str(r.asc)))
+    inputs = env.tmp / "plant_side.asc"
+    ids_in = {0x100, 0x101, 0x110, 0x111, 0x112, 0x113, 0x180, 0x7F0}
+    ids_out = {0x0A0, 0x0A1, 0x200}
+    with can.ASCWriter(str(inputs)) as w:
+        for m in frames:
+            if m.arbitration_id in ids_in:
+                w.on_message_received(m)
+    sent = [(m.arbitration_id, bytes(m.data)) for m in frames if m.arbitration_id in ids_in]
+    answers = [(m.arbitration_id, bytes(m.data)) for m in frames if m.arbitration_id in ids_out]
+    # a python-can client logs the live bus; then abs-bcu alone, fed by can.player
+    live_blf, live_asc, ready = env.tmp / "live.blf", env.tmp / "live.asc", env.tmp / "live.ready"
+    client = subprocess.Popen([env.py, str(env.tmp / "client.py"), str(live_blf), str(live_asc), str(ready)],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    bcu = None
+    try:
+        end = time.time() + 20
+        while not ready.exists():
+            if time.time() > end or client.poll() is not None:
+                fail("the python-can client did not start")
+            time.sleep(0.05)
+        bcu = subprocess.Popen([env.build / "hil" / "bcu" / "abs-bcu", env.scenario, "--transport", "lcm",
+                                "--mode", "lockstep", "--no-telemetry"], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+        while len(udp_queues()) < 2:
+            if time.time() > end or bcu.poll() is not None:
+                fail("abs-bcu did not start")
+            time.sleep(0.05)
+        time.sleep(0.3)  # past its self-test
+        p = run([env.py, "-m", "can.player", "-i", "abs-lcm", "-c", "ABS_CAN", "--ignore-timestamps", "-g", "0", inputs], 120)
+        if p.returncode != 0:
+            fail("can.player failed (exit %d)" % p.returncode)
+        wait_drained()
+        drops = udp_queues()
+    finally:
+        for proc in (bcu, client):
+            if proc is not None and proc.poll() is None:
+                proc.send_signal(signal.SIGTERM)
+        bout = bcu.communicate(timeout=20)[0] if bcu else ""
+        cout = client.communicate(timeout=20)[0]
+        print(bout + cout)
     if any(d for _, d in drops):
         fail("datagrams dropped: %r" % drops)
-    sent = read_lcm_log(got)
-    if sent != frames:
-        fail("lcm-logger received %d frames, the ASC holds %d; first difference at %s" % (
-            len(sent), len(frames), next((i for i, (a, b) in enumerate(zip(sent, frames)) if a != b), "the end")))
-    print("can.player -> abs-lcm -> lcm-logger: all %d frames identical" % len(sent))
+    live = read_can_log(live_asc)
+    got_in = [f for f in live if f[0] in ids_in]
+    got_out = [f for f in live if f[0] in ids_out]
+    if got_in != sent:
+        fail("the client heard %d of can.player's %d frames (first difference at %s)" % (
+            len(got_in), len(sent), next((i for i, (a, b) in enumerate(zip(got_in, sent)) if a != b), "the end")))
+    m = re.search(r"abs-bcu: stopped after (\d+) steps", bout)
+    if not m or int(m.group(1)) != r.bcu_steps:
+        fail("abs-bcu fed by can.player stepped %s times, the run had %d periods" % (
+            m.group(1) if m else "?", r.bcu_steps))
+    if got_out != answers:
+        fail("abs-bcu answered %d BCU_CMD/BCU_STATUS frames, the run recorded %d; first difference at %s" % (
+            len(got_out), len(answers),
+            next((i for i, (a, b) in enumerate(zip(got_out, answers)) if a != b), "the end")))
+    print("can.player -> abs-lcm -> abs-bcu: %d frames in, %d steps, all %d BCU_CMD/BCU_STATUS frames "
+          "identical to the run's" % (len(sent), r.bcu_steps, len(answers)))
 
 
 def replay(env, log, *extra):
@@ -476,7 +508,7 @@ def case_replay_bad_input(env):
 CASES = {
     "fingerprint": (case_fingerprint, False),
     "lockstep_logs": (case_lockstep_logs, True),
-    "player_to_lcm": (case_player_to_lcm, True),
+    "player_into_bcu": (case_player_into_bcu, True),
     "replay_exact": (case_replay_exact, True),
     "replay_changed_gain": (case_replay_changed_gain, True),
     "replay_bad_input": (case_replay_bad_input, False),
