@@ -409,6 +409,16 @@ def case_replay_exact(env):
         if compared != bcu_frames or compared == 0:
             fail("%s: %d BCU frames compared, the log has %d" % (path.name, compared, bcu_frames))
         print("%s: %d periods, %d BCU frames, exact" % (path.name, periods, compared))
+    # the same BLF with 64 bytes in its middle overwritten (inside a compressed container): exit 2
+    data = bytearray(r.blf.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 64] = bytes((b ^ 0x5A) for b in data[mid:mid + 64])
+    broken = env.tmp / "broken.blf"
+    broken.write_bytes(bytes(data))
+    p = replay(env, broken)
+    if p.returncode != 2 or "broken.blf" not in p.stderr:
+        fail("a BLF damaged in its middle: exit %d, expected 2 naming the file" % p.returncode)
+    print("broken.blf (64 bytes damaged at %d of %d): exit 2" % (mid, len(data)))
 
 
 def first_cmd_difference(a_csv, b_csv):

@@ -37,7 +37,8 @@ set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON
 add_test(NAME vm.realtime_busy_core COMMAND ${vm_cmd} realtime_busy_core)
 set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
-foreach(case lockstep_matches_sim realtime_distance candump_decodes)
+# replay_candump: abs-replay (docs/hil.md) of the lockstep candump log into a fresh firmware
+foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump)
   add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})
   set_tests_properties(vm.${case} PROPERTIES LABELS vm TIMEOUT 120 FIXTURES_REQUIRED "vm_build;vm_run")
 endforeach()

@@ -87,10 +87,10 @@ def case_build(env):
              "-DABS_BUILD_TESTS=OFF"], 600)
     if p.returncode != 0:
         fail("configuring the optimised tree %s failed" % env.release)
-    p = run(["cmake", "--build", env.release, "--target", "abs-bcu", "abs-plant", "abs-sim"], 1200)
+    p = run(["cmake", "--build", env.release, "--target", "abs-bcu", "abs-plant", "abs-sim", "abs-replay-bcu"], 1200)
     if p.returncode != 0:
-        fail("building abs-bcu, abs-plant, abs-sim in %s failed" % env.release)
-    print("optimised abs-bcu, abs-plant, abs-sim ready in %.1f s" % (time.monotonic() - t0))
+        fail("building abs-bcu, abs-plant, abs-sim, abs-replay-bcu in %s failed" % env.release)
+    print("optimised abs-bcu, abs-plant, abs-sim, abs-replay-bcu ready in %.1f s" % (time.monotonic() - t0))
 
 
 def case_smoke(env):
@@ -286,6 +286,22 @@ def case_candump_decodes(env):
             fail("%s: %d HIL_TICK frames for %d periods" % (path, counts["HIL_TICK"], periods))
         print("%s: %d frames, all known to abs.dbc, CRC and counters valid: %s" %
               (path.relative_to(env.out), n, ", ".join("%s %d" % kv for kv in sorted(counts.items()))))
+
+
+def case_replay_candump(env):
+    """The VM's lockstep candump log (vcan0, kernel timestamps) replays exactly into a fresh host firmware."""
+    path = env.run_dir / "lockstep" / "bus.log"
+    if not path.exists():
+        fail("%s is missing: did vm.run pass?" % path)
+    stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
+    p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", env.dry, "--stepper", stepper], 300)
+    if p.returncode != 0:
+        fail("abs-replay of %s: exit %d, expected 0 (exact)" % (path, p.returncode))
+    m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
+    periods = env.record("lockstep")["periods"]
+    if not m or int(m.group(1)) != periods or int(m.group(2)) == 0:
+        fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", periods))
+    print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
 
 
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
