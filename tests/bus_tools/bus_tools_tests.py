@@ -386,9 +386,28 @@ def case_player_into_bcu(env):
           "identical to the run's" % (len(sent), r.bcu_steps, len(answers)))
 
 
+class Result:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
 def replay(env, log, *extra):
-    return run([env.py, "-m", "abs_can.replay", log, "--scenario", env.scenario, "--stepper", env.stepper] +
-               list(extra), 300)
+    """abs-replay in this process (its main(), as the console script calls it): one import of python-can
+    and cantools for all the replays of a case."""
+    import contextlib
+    import io
+    from abs_can import replay as rp
+    argv = [str(log), "--scenario", str(env.scenario), "--stepper", str(env.stepper)] + [str(x) for x in extra]
+    print("$ abs-replay " + " ".join(argv), flush=True)
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = rp.main(argv)
+        except SystemExit as e:  # argparse
+            rc = e.code
+    sys.stdout.write(out.getvalue())
+    sys.stdout.write(err.getvalue())
+    return Result(rc, out.getvalue(), err.getvalue())
 
 
 def case_replay_exact(env):
