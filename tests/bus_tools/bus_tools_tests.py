@@ -428,6 +428,20 @@ def case_replay_exact(env):
         if compared != bcu_frames or compared == 0:
             fail("%s: %d BCU frames compared, the log has %d" % (path.name, compared, bcu_frames))
         print("%s: %d periods, %d BCU frames, exact" % (path.name, periods, compared))
+    # a "foreign" log: the same run without the harness's HIL_TICK / HIL_ACK (what a real bus would
+    # carry); cut at each RDU_SENSOR_A, the last sensor frame of a period, it replays exactly as well
+    import can
+    foreign = env.tmp / "foreign.asc"
+    with can.ASCWriter(str(foreign)) as w:
+        for m in can.LogReader(str(r.asc)):
+            if m.arbitration_id not in (0x7F0, 0x7F1):
+                w.on_message_received(m)
+    p = replay(env, foreign)
+    m = re.search(r"(\d+) periods \(no HIL_TICK: cut at RDU_SENSOR_A\)", p.stdout)
+    if p.returncode != 0 or not m or int(m.group(1)) != r.bcu_steps:
+        fail("the log without HIL frames: exit %d, %s periods (expected 0 and %d)" % (
+            p.returncode, m.group(1) if m else "?", r.bcu_steps))
+    print("foreign.asc (no HIL_TICK/HIL_ACK): %s periods cut at RDU_SENSOR_A, exact" % m.group(1))
     # the same BLF with 64 bytes in its middle overwritten (inside a compressed container): exit 2
     data = bytearray(r.blf.read_bytes())
     mid = len(data) // 2
