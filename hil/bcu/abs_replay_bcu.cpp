@@ -189,7 +189,9 @@ int main(int argc, char** argv) {
     ++lineno;
     abs_can_frame_t f;
     if (!parse_frame(line, &f)) {
-      std::fprintf(stderr, "%s: stdin line %lu: not \"ID DLC HEX\": %s", kProg, lineno, line);
+      line[std::strcspn(line, "\r\n")] = '\0';
+      std::fprintf(stderr, "%s: stdin line %lu: not \"ID DLC HEX\" (at most 8 data bytes): %.40s\n", kProg, lineno,
+                   line);
       return 2;
     }
     uint16_t seq;
