@@ -289,19 +289,27 @@ def case_candump_decodes(env):
 
 
 def case_replay_candump(env):
-    """The VM's lockstep candump log (vcan0, kernel timestamps) replays exactly into a fresh host firmware."""
-    path = env.run_dir / "lockstep" / "bus.log"
-    if not path.exists():
-        fail("%s is missing: did vm.run pass?" % path)
+    """The VM's candump logs (vcan0, kernel timestamps) replay exactly into a fresh host firmware: the
+    lockstep one always, the real-time one when every answer came within its period (no late answers, no
+    BCU timer steps: then each period's answer lies between its tick and the next in the log)."""
     stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
-    p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", env.dry, "--stepper", stepper], 300)
-    if p.returncode != 0:
-        fail("abs-replay of %s: exit %d, expected 0 (exact)" % (path, p.returncode))
-    m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
-    periods = env.record("lockstep")["periods"]
-    if not m or int(m.group(1)) != periods or int(m.group(2)) == 0:
-        fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", periods))
-    print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
+    for mode in ("lockstep", "realtime"):
+        path = env.run_dir / mode / "bus.log"
+        if not path.exists():
+            fail("%s is missing: did vm.run pass?" % path)
+        rec = env.record(mode)
+        timing = rec.get("timing") or {}
+        if mode == "realtime" and (timing.get("late_answers", 1) or timing.get("bcu_timer_steps", 1)):
+            print("%s: not replayed: %s late answers, %s BCU timer steps (answers outside their period)" % (
+                path.relative_to(env.out), timing.get("late_answers"), timing.get("bcu_timer_steps")))
+            continue
+        p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", env.dry, "--stepper", stepper], 300)
+        if p.returncode != 0:
+            fail("abs-replay of %s: exit %d, expected 0 (exact)" % (path, p.returncode))
+        m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
+        if not m or int(m.group(1)) != rec["periods"] or int(m.group(2)) == 0:
+            fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", rec["periods"]))
+        print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
 
 
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
