@@ -50,6 +50,8 @@ std::map<std::string, NumberKey> number_keys(double dt) {
       {"min_interval_s", {dt, 1, [dt](abs_bcu_params_t& p, double v, bool) { p.etm.min_interval_periods = periods_of(v, dt); }}},
       {"onset_time_s", {0, 5, [](abs_bcu_params_t& p, double v, bool) { p.onset_time_s = float(v); }}},
       {"handover_speed_mps", {1, 30, [](abs_bcu_params_t& p, double v, bool) { p.handover_speed_mps = float(v); }}},
+      {"escalate", {0, 1, [](abs_bcu_params_t& p, double v, bool) { p.escalate_reference = v >= 0.5; }}},
+      {"escalate_d1_s", {1e-3, 10, [](abs_bcu_params_t& p, double v, bool) { p.escalate_d1_s = float(v); }}},
   };
 }
 

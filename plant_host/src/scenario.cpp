@@ -106,6 +106,7 @@ const std::vector<std::string> kControllerNumberKeys = {
     "etm_zeta",  "etm_theta", "etm_gamma",                     // event trigger (24)-(28)
     "heartbeat_s", "min_interval_s",                           // bus protection
     "onset_time_s", "handover_speed_mps",                      // brake onset, low-speed hand-over
+    "escalate",  "escalate_d1_s",                              // runway surprise (P7)
 };
 
 const std::vector<std::string> kAlgorithms = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};

@@ -197,3 +197,24 @@ TEST(ScenarioProperties, DefaultConfigurationIsTheF28335Image) {
 }
 
 }  // namespace
+
+namespace {
+
+// The escalation is what keeps P1: the same surprise with `escalate = 0` (the
+// paper's fixed reference throughout) locks the wheels and never reports it.
+TEST(ScenarioProperties, WithoutTheEscalationTheSurpriseLocks) {
+  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/surprise/dry_told_wet.toml");
+  sc.controller.numbers["escalate"] = 0.0;
+  const Judged off = judge(sc, "");
+  const abs_hil::PropertyResult* p7 = abs_hil::find_property(off.results, "P7");
+  ASSERT_NE(p7, nullptr);
+  EXPECT_EQ(p7->verdict, abs_hil::Verdict::violated) << p7->reason;
+  EXPECT_GT(off.record.locked_wheel_s, 0.2);  // 0.259 s when measured
+  EXPECT_TRUE(std::isnan(off.record.reference_escalated_s));
+  sc.controller.numbers.erase("escalate");
+  const Judged on = judge(sc, "");
+  EXPECT_LE(on.record.locked_wheel_s, 0.1);
+  EXPECT_TRUE(std::isfinite(on.record.reference_escalated_s));
+}
+
+}  // namespace

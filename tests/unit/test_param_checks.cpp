@@ -27,6 +27,7 @@ std::vector<Case> cases() {
         NANF(model.hc_m), NANF(model.wheel_radius_m), NANF(model.wheel_inertia), NANF(model.wheel_damping),
         NANF(model.kb), NANF(model.cb), NANF(model.l0), NANF(model.tyre.c1),
         NANF(lambda_d), NANF(lambda_p), SET(lambda_p, 1.0f), NANF(onset_time_s), NANF(v_min_mps),
+        NANF(escalate_d1_s), SET(escalate_d1_s, 0.0f),
         NANF(handover_speed_mps), NANF(handover_hyst_mps), NANF(handover_rate_pa_s), NANF(min_demand_pa),
         NANF(p_max_pa), NANF(u_max_radps), NANF(degraded_pressure_pa), NANF(ax_tau_s),
         NANF(blf.c1), NANF(blf.r1), NANF(blf.d1_min), NANF(blf.d1_max),
