@@ -787,7 +787,8 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
      * lost or implausible, the last one advanced by the motor speed the EMAC
      * holds (dP/dt = g2 w_m, docs/safety.md). Release and braking keep their
      * authority without feedback (P2, P4). */
-    if ((b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w]) {
+    bool fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
+    if (fb_trusted) {
         c->p_est_pa = b->in.pressure_pa[w];
     } else {
         c->p_est_pa = abs_clampf(c->p_est_pa + b->g2 * c->etm.held * dt_s, 0.0f, p->p_max_pa);
@@ -807,9 +808,15 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
          * long above a falling pedal (P3). A tenth of full speed, as before,
          * took 0.29 s from 5 MPa. */
         pout.e2 = -pin.pressure;
-        pout.u = (pin.pressure > p->min_demand_pa)
-                     ? -abs_minf(p->u_max_radps, pin.pressure / (b->g2 * ABS_RELEASE_TAU_S))
-                     : 0.0f;
+        if (!fb_trusted && b->in.seen_fb[w]) {
+            /* blind (feedback lost or implausible): the estimate runs ahead of
+             * the lagging screw, so retract at full speed to the end stop */
+            pout.u = -p->u_max_radps;
+        } else {
+            pout.u = (pin.pressure > p->min_demand_pa)
+                         ? -abs_minf(p->u_max_radps, pin.pressure / (b->g2 * ABS_RELEASE_TAU_S))
+                         : 0.0f;
+        }
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else {

@@ -163,14 +163,6 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     o.latch = 0u;
     o.status = 0u;
 
-    if (!in->braking) {
-        /* cross-check verdicts hold for one brake application */
-        s->ground_bad = false;
-        for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-            s->wheel_bad[k] = false;
-        }
-    }
-
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2, dt,
                        p->reseed_periods, p->recover_periods);
@@ -215,9 +207,15 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     } else {
         s->airborne_time_s = time_add(s->airborne_time_s, dt);
         if (s->airborne_time_s >= p->airborne_rearm_s) {
+            /* a new landing: touchdown protection re-armed, and the
+             * cross-check verdicts, which hold for the whole landing (a
+             * stuck sensor does not heal when the pilot lifts the pedal),
+             * cleared */
             s->wow_time_s = 0.0f;
+            s->ground_bad = false;
             for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
                 s->spun[k] = false;
+                s->wheel_bad[k] = false;
             }
         }
     }

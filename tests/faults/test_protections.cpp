@@ -137,10 +137,18 @@ TEST(Protections, ReleasedWheelThatNeverSpinsUpMarksItsSensor) {
     EXPECT_FALSE(o.wheel_ok[0]);
     EXPECT_TRUE(o.wheel_ok[1]);
     EXPECT_TRUE(o.fault & ABS_FAULT_WHEEL_SENSOR);
-    // verdict held for the brake application, cleared when the demand goes
+    // verdict held through a pedal release (a stuck sensor does not heal
+    // when the pilot lifts the pedal: issue 12, release and re-apply with the
+    // ground speed stuck went 4.7 km on dry) ...
     t.in.braking = false;
     o = t.step(50.0f, Prot::w(50.0f, 0.0f), Prot::w(50.0f, 0.0f));
+    EXPECT_TRUE(t.s.wheel_bad[0]);
+    EXPECT_FALSE(o.wheel_ok[0]);
+    // ... and cleared for the next landing, once airborne (0.5 s without weight on wheels)
+    t.in.wow = false;
+    for (int k = 0; k < 600; ++k) o = t.step(50.0f, Prot::w(50.0f, 0.0f), Prot::w(50.0f, 0.0f));
     EXPECT_FALSE(t.s.wheel_bad[0]);
+    EXPECT_TRUE(o.wheel_ok[0]);
 }
 
 TEST(Protections, EveryWheelReleasedAndNotSpinningUpMarksTheGroundSpeed) {

@@ -172,7 +172,7 @@ TEST(plant_scenario, EveryControllerNumberKeyIsAccepted) {
   for (const auto& k : controller_number_keys()) text += k + " = -1.5\n";
   const Scenario sc = load_scenario(write_temp("numbers.toml", text));
   EXPECT_EQ(sc.controller.numbers.size(), controller_number_keys().size());
-  EXPECT_EQ(controller_number_keys().size(), 24u);
+  EXPECT_EQ(controller_number_keys().size(), 26u);
 }
 
 TEST(plant_scenario, AircraftFileRelativeToScenario) {

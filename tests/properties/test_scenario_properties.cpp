@@ -1,7 +1,7 @@
 // Every scenario of hil/scenarios/pilot/ (pedal profiles) and of
 // hil/scenarios/surprise/ (runways slicker than declared, fixed reference) in
 // the in-process loop, judged by the property checker
-// (hil/include/abs_hil/properties.hpp): P1, P3, P4 and P6 hold everywhere, P2
+// (hil/include/abs_hil/properties.hpp): P1, P3 and P6 hold everywhere, P4 where the pedal still brakes at the end, P2
 // where the pedal is released, P7 on every surprise, with NSMC, NSMCF and
 // NSMCR (kCases lists what is left out, with the figure, if anything).
 #include <gtest/gtest.h>
@@ -40,6 +40,17 @@ const Case kCases[] = {
     // and P3 0.309 s on release_reapply_dry)
     {"pilot", "pumping_wet", "", ""},
     {"pilot", "release_reapply_dry", "", ""},
+    // P2 with a signal lost at the release (issue 12): the brakes fall on the
+    // BCU's pressure estimate without feedback, on a frozen (plausible)
+    // pressure reading, in DEGRADED without wheel speeds, and with the
+    // ground speed stuck. The last one went 4.7 km on dry (9.8 x the oracle,
+    // P4) while the pedal release cleared the ground-speed verdict: the
+    // re-applied brakes took the stuck 0 m/s as the aircraft's speed long
+    // enough to corrupt the wheels' speed estimate.
+    {"pilot", "release_fb_lost_dry", "", ""},
+    {"pilot", "release_pressure_stuck_wet", "", ""},
+    {"pilot", "release_rdu_lost_wet", "", ""},
+    {"pilot", "release_ground_stuck_dry", "", ""},
     // P7: before the escalation to the automatic reference, told dry on ice
     // locked 15.7 s (352 releases), dry to ice 15.7 s, wet to ice 8.7 s, told
     // wet on ice 8.7 s, told dry on wet 0.26 s. The declared-dry cases are the
@@ -120,8 +131,15 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
   const Judged j = judge(sc, c.algorithm);
   std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::properties_json(j.results).c_str());
   const bool released = releases_pedal(sc);
-  std::vector<std::string> asserted = {"P1", "P3", "P4", "P6"};
+  std::vector<std::string> asserted = {"P1", "P3", "P6"};
   if (released) asserted.emplace_back("P2");
+  // P4 where the pedal still demands braking at the end; a run that ends
+  // with the pedal released is not judged on it
+  const bool ends_braking = sc.pilot.profile.empty() || sc.pilot.profile.back().demand_pa > 0.0;
+  const abs_hil::PropertyResult* p4 = abs_hil::find_property(j.results, "P4");
+  ASSERT_NE(p4, nullptr);
+  if (ends_braking) asserted.emplace_back("P4");
+  else EXPECT_EQ(p4->verdict, abs_hil::Verdict::not_judged) << c.file << " P4: " << p4->reason;
   if (surprise) {
     asserted.emplace_back("P7");
     // the escalation is what keeps P1 (without it: the figures of kCases)

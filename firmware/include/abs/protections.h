@@ -16,7 +16,7 @@
  *                aircraft (overspeed) or a released wheel that does not spin
  *                up within release_timeout_s marks that wheel's sensor bad,
  *                the same on every wheel at once marks the ground speed bad
- *                (both latched until the brake demand goes away).
+ *                (both latched for the landing: cleared when airborne again).
  *   actuator     |x_2d - P| above track_error_pa for track_timeout_s while a
  *                channel brakes: the EMAC does not follow (flag only).
  *
