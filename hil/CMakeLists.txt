@@ -7,6 +7,7 @@ add_library(abs_hil STATIC
   src/faults.cpp
   src/rt_timing.cpp
   src/properties.cpp
+  src/judged_run.cpp
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -8,3 +8,7 @@ set_tests_properties(abs_sim_refuses_bad_scenarios PROPERTIES LABELS closed_loop
 
 abs_add_gtest(test_auto_reference LABEL closed_loop SOURCES test_auto_reference.cpp LIBS abs_hil)
 target_compile_definitions(test_auto_reference PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
+
+add_test(NAME abs_sim_properties
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_abs_sim_properties.sh $<TARGET_FILE:abs-sim> ${PROJECT_SOURCE_DIR}/hil/scenarios)
+set_tests_properties(abs_sim_properties PROPERTIES LABELS closed_loop)
