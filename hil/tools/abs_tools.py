@@ -70,8 +70,9 @@ def scenario_with(base: Path, controller: dict | None = None, name: str | None =
 
 def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | None = None,
             trace: Path | None = None, trace_every: int = 1, name: str | None = None,
-            extra: list[str] | None = None) -> dict:
-    """Runs abs-sim and returns its JSON record; raises RuntimeError with abs-sim's message on failure."""
+            extra: list[str] | None = None, properties: bool = False) -> dict:
+    """Runs abs-sim and returns its JSON record; raises RuntimeError with abs-sim's message on failure.
+    properties: judge the run (abs-sim --properties --reference-run); the record then has "properties"."""
     sim = find_abs_sim()
     with tempfile.TemporaryDirectory() as tmp:
         sc = Path(tmp) / "scenario.toml"
@@ -85,6 +86,8 @@ def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | Non
             cmd += ["--algorithm", algorithm]
         if trace:
             cmd += ["--trace", str(trace), "--trace-every", str(trace_every)]
+        if properties:
+            cmd += ["--properties", str(Path(tmp) / "properties.json"), "--reference-run"]
         cmd += extra or []
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode not in (0, 1) or not js.exists():

@@ -4,7 +4,10 @@ runways of Table 1, with a report folder of tables and figures.
 usage: build/pyvenv/bin/python hil/tools/compare.py [--out out/comparison]
 Writes OUT/table.md, OUT/table.json and OUT/fig06..fig13 PNG files, and
 OUT/table_auto.md / .json: NSMCR with lambda_d = "auto" against fixed lambda_d
-told the right and the wrong runway, on Table 1 and on switching runways.
+told the right and the wrong runway, on Table 1 and on switching runways, and
+OUT/table_properties.md / .json: the properties P1-P8 (abs-sim --properties)
+each law breaks per runway, on the nominal stop and on the off-nominal
+scenario files (pedal steps, lost ground speed, short gaps, no wheel speed).
 """
 from __future__ import annotations
 
@@ -125,10 +128,70 @@ def auto_section(out: Path) -> str:
     return text
 
 
+# Off-nominal stops judged per runway class (hil/scenarios/, docs/safety.md): (label, file, [controller] overrides)
+OFF_NOMINAL = {
+    "dry": [("step", "pilot/step_dry", None), ("partial", "pilot/partial_dry", None),
+            ("release", "pilot/release_reapply_dry", None), ("ground lost", "hazards/ground_lost_dry", None),
+            ("10 ms gap", "hazards/gap_10ms_dry", None), ("no RDU", "hazards/no_rdu_dry", None),
+            ("told wet", "dry", DECLARED["wet"])],
+    "wet": [("step", "pilot/step_wet", None), ("pumping", "pilot/pumping_wet", None),
+            ("ground lost", "hazards/ground_lost_wet", None), ("10 ms gap", "hazards/gap_10ms_wet", None),
+            ("no RDU", "hazards/no_rdu_wet", None), ("told dry", "wet", DECLARED["dry"]),
+            ("dry-to-wet told dry", "auto/dry_to_wet", DECLARED["dry"])],
+    "icy": [("ground lost", "hazards/ground_lost_icy", None), ("told dry", "icy", DECLARED["dry"]),
+            ("told wet", "icy", DECLARED["wet"]), ("wet-to-ice told wet", "auto/wet_to_ice", DECLARED["wet"])],
+}
+
+
+def broken(props: dict) -> list[str]:
+    return sorted(k for k, v in props.items() if v["verdict"] == "violated")
+
+
+def properties_section(out: Path, nominal: list[dict]) -> str:
+    """Which properties each law breaks, per runway: on the nominal stop, and on the off-nominal files."""
+    jobs = [(rw, alg, case) for rw in RUNWAYS for alg in ALGORITHMS for case in OFF_NOMINAL[rw]]
+
+    def work(job):
+        rw, alg, (label, f, ctrl) = job
+        return (rw, alg, label), run_sim(SCENARIOS / f"{f}.toml", alg, ctrl, properties=True)
+
+    with ThreadPoolExecutor(max_workers=cpu_count()) as ex:
+        off = list(ex.map(work, jobs))
+    nom = {(r["runway"], r["algorithm"]): broken(r["properties"]) for r in nominal}
+    rows, data = [], []
+    for alg in ALGORITHMS:
+        cells = []
+        for rw in RUNWAYS:
+            n = nom[(rw, alg)]
+            hits: dict[str, list[str]] = {}
+            for (r2, a2, label), rec in off:
+                if r2 == rw and a2 == alg:
+                    for pid in broken(rec["properties"]):
+                        hits.setdefault(pid, []).append(label)
+                    data.append({"runway": rw, "algorithm": alg, "case": label, "scenario": rec["scenario"],
+                                 "violated": broken(rec["properties"]), "properties": rec["properties"]})
+            off_txt = ", ".join(f"{pid} ({', '.join(v)})" for pid, v in sorted(hits.items()))
+            cells.append((" ".join(n) or "none") + " / " + (off_txt or "none"))
+        rows.append(f"| {alg} | " + " | ".join(cells) + " |")
+    head = ("| law | " + " | ".join(f"{rw}: nominal / off-nominal ({len(OFF_NOMINAL[rw])} stops)" for rw in RUNWAYS)
+            + " |")
+    text = "\n".join([head, "|---|" + "---|" * len(RUNWAYS)] + rows) + "\n"
+    text += ("\nOff-nominal stops: " + "; ".join(f"{rw}: " + ", ".join(f"{lab} ({f}.toml)" for lab, f, _ in OFF_NOMINAL[rw])
+                                                  for rw in RUNWAYS)
+             + ". \"told X\": a fixed reference with the Table 1 settings of runway X. Each cell lists the properties"
+             " broken and, for the off-nominal stops, on which.\n")
+    (out / "table_properties.md").write_text(text)
+    (out / "table_properties.json").write_text(json.dumps(
+        {"nominal": [{"runway": r["runway"], "algorithm": r["algorithm"], "violated": broken(r["properties"]),
+                      "properties": r["properties"]} for r in nominal], "off_nominal": data}, indent=2))
+    return text
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("out/comparison"))
-    ap.add_argument("--skip-auto", action="store_true", help="only the seven-algorithm table")
+    ap.add_argument("--skip-auto", action="store_true", help="no table of the runway-agnostic reference")
+    ap.add_argument("--skip-properties", action="store_true", help="no table of the properties per law")
     args = ap.parse_args()
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -140,7 +203,7 @@ def main() -> None:
         def work(job):
             rw, alg = job
             tr = Path(tmp) / f"{rw}_{alg}.csv"
-            rec = run_sim(SCENARIOS / f"{rw}.toml", alg, trace=tr, trace_every=TRACE_EVERY[rw])
+            rec = run_sim(SCENARIOS / f"{rw}.toml", alg, trace=tr, trace_every=TRACE_EVERY[rw], properties=True)
             rec["runway"] = rw
             return job, rec, load_trace(tr)
 
@@ -152,7 +215,8 @@ def main() -> None:
     lam = {r["runway"]: (r["lambda_d"], r["lambda_p"]) for r in records}
 
     (out / "table.md").write_text(markdown_table(records))
-    (out / "table.json").write_text(json.dumps({"records": records, "wall_time_s": wall}, indent=2))
+    (out / "table.json").write_text(json.dumps({"records": [{k: v for k, v in r.items() if k != "properties"}
+                                                            for r in records], "wall_time_s": wall}, indent=2))
 
     # Fig. 6: aircraft speed and wheel linear speed
     fig, ax = plt.subplots(len(ALGORITHMS), 3, figsize=(15, 2.0 * len(ALGORITHMS)), sharex="col")
@@ -242,6 +306,9 @@ def main() -> None:
     if not args.skip_auto:
         print("\nRunway-agnostic reference (lambda_d = \"auto\") against fixed lambda_d told the right or the wrong runway:\n")
         print(auto_section(out))
+    if not args.skip_properties:
+        print("\nProperties broken per law and runway (abs-sim --properties; docs/scenarios.md):\n")
+        print(properties_section(out, records))
     print(f"report in {out}/")
 
 
