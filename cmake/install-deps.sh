@@ -2,7 +2,7 @@
 # Installs what the project needs on Debian 12, only what is missing.
 # Debian packages through apt-get (as root, or through sudo); the project's one
 # Python home is a venv at build/pyvenv made from Debian's /usr/bin/python3 with
-# its system packages (matplotlib, numpy) plus cantools from PyPI.
+# its system packages (matplotlib, numpy) plus cantools and dask[distributed] from PyPI.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
@@ -35,4 +35,9 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import cantools, matp
   mkdir -p "$here/build"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install -q --disable-pip-version-check cantools
+fi
+# the dispersion campaign's engine (hil/tools/abs_campaign.py, docs/campaign.md)
+if ! "$venv/bin/python" -c "import dask.distributed" 2>/dev/null; then
+  echo "install-deps: adding dask[distributed] to the Python venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check "dask[distributed]"
 fi
