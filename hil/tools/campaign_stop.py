@@ -1,0 +1,160 @@
+"""One stop of a dispersion campaign (docs/campaign.md): its scenario as TOML
+text, its run through abs-sim --properties, and its shrinking.
+
+This module is what the Dask workers execute; it needs only the standard
+library and an abs-sim binary. It is shipped to the workers by value
+(cloudpickle), so a worker needs the project's build, not this file on its path.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+# ---------------------------------------------------------------- TOML writing
+
+
+def _value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ValueError(f"non-finite value {v!r} in a scenario")
+        return repr(v)  # shortest text that reads back as the same double
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def scenario_toml(sc: dict, header: str = "") -> str:
+    """TOML text of a scenario dict: {"scenario": {...}, "aircraft": {...}, "runway": [...],
+    "controller": {...}, "sensors": {..., "wheel_speed": {...}}, "pilot": {...}, "fault": [...]}."""
+    out = [header.rstrip("\n")] if header else []
+
+    def table(name, d):
+        scalars = {k: v for k, v in d.items() if not isinstance(v, dict)}
+        subs = {k: v for k, v in d.items() if isinstance(v, dict)}
+        out.append(f"\n[{name}]")
+        out.extend(f"{k} = {_value(v)}" for k, v in scalars.items())
+        for k, v in subs.items():
+            table(f"{name}.{k}", v)
+
+    for name in ("scenario", "aircraft", "controller", "sensors", "pilot"):
+        if sc.get(name):
+            table(name, sc[name])
+    for name in ("runway", "fault"):
+        for entry in sc.get(name, []):
+            out.append(f"\n[[{name}]]")
+            out.extend(f"{k} = {_value(v)}" for k, v in entry.items())
+    return "\n".join(out).lstrip("\n") + "\n"
+
+
+# ---------------------------------------------------------------- one run
+
+
+def run_stop(abs_sim: str, toml_text: str, time_limit_s: float, stop: int | None = None) -> dict:
+    """Runs abs-sim on the scenario text with --properties --reference-run.
+    Returns {"status": ok | timeout | crash | error, "exit": rc, "record": ..., "properties": ...,
+    "violated": [...], "message": ...}; never raises for a misbehaving abs-sim."""
+    with tempfile.TemporaryDirectory(prefix="abs-stop-") as tmp:
+        sc = Path(tmp) / "stop.toml"
+        sc.write_text(toml_text)
+        rec, props = Path(tmp) / "record.json", Path(tmp) / "properties.json"
+        cmd = [abs_sim, str(sc), "--quiet", "--json", str(rec), "--properties", str(props), "--reference-run"]
+        t0 = time.monotonic()
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit_s,
+                               env={**os.environ, "ABS_CAMPAIGN_STOP": str(stop if stop is not None else -1)})
+        except subprocess.TimeoutExpired:
+            return {"status": "timeout", "exit": None, "record": None, "properties": None,
+                    "violated": ["time_limit"],
+                    "message": f"abs-sim still running after the {time_limit_s:g} s limit per stop; killed"}
+        except OSError as e:
+            return {"status": "crash", "exit": None, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim could not start: {e}"}
+        wall = time.monotonic() - t0
+        err = (p.stderr or "").strip().splitlines()
+        msg = err[-1] if err else ""
+        if p.returncode == 2:
+            return {"status": "error", "exit": 2, "record": None, "properties": None, "violated": ["refused"],
+                    "message": f"abs-sim refused the scenario: {msg}"}
+        if p.returncode not in (0, 1) or not rec.exists() or not props.exists():
+            sig = f" (signal {-p.returncode})" if p.returncode < 0 else ""
+            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim exited {p.returncode}{sig}: {msg}"}
+        try:
+            record = json.loads(rec.read_text())
+            verdicts = json.loads(props.read_text())
+        except (ValueError, OSError) as e:
+            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim wrote an unreadable record: {e}"}
+        return {"status": "ok", "exit": p.returncode, "record": record, "properties": verdicts["properties"],
+                "violated": list(verdicts["violated"]), "message": "", "wall_s": wall}
+
+
+# ---------------------------------------------------------------- shrinking
+
+
+def _candidates(sc: dict):
+    """Simpler forms of a scenario, simplest step first."""
+    if sc.get("fault"):
+        yield "no fault", {**sc, "fault": []}
+    rw = sc.get("runway", [])
+    if len(rw) > 1:
+        # the slickest surface alone, then each segment dropped
+        slick = min(rw, key=lambda s: s["c1"])
+        yield "slickest surface only", {**sc, "runway": [{**slick, "from": 0.0}]}
+        for i in range(1, len(rw)):
+            yield f"runway segment {i} dropped", {**sc, "runway": rw[:i] + rw[i + 1:]}
+    pilot = sc.get("pilot", {})
+    if "profile" in pilot:
+        yield "full pedal", {**sc, "pilot": {}}
+        peak = max(d for _, d in pilot["profile"])
+        yield "constant pedal", {**sc, "pilot": {"demand_pa": float(peak)}}
+    elif pilot:
+        yield "full pedal", {**sc, "pilot": {}}
+    sens = sc.get("sensors", {})
+    tables = [k for k, v in sens.items() if isinstance(v, dict)]
+    if tables:
+        yield "no sensor noise", {**sc, "sensors": {k: v for k, v in sens.items() if not isinstance(v, dict)}}
+        for k in tables:
+            yield f"no {k} noise", {**sc, "sensors": {a: b for a, b in sens.items() if a != k}}
+    v0 = sc["scenario"]["v0"]
+    for f in (0.5, 0.75, 0.9):
+        v = round(v0 * f, 3)
+        if v >= 10.0:
+            yield f"v0 {v:g} m/s", {**sc, "scenario": {**sc["scenario"], "v0": v}}
+    ac = sc.get("aircraft", {})
+    if ac:
+        yield "reference aircraft", {**sc, "aircraft": {}}
+
+
+def shrink_stop(abs_sim: str, sc: dict, violated: list[str], time_limit_s: float, header: str = "",
+                max_runs: int = 40) -> dict:
+    """Greedy shrinking: takes the first simpler form that still violates one of the properties
+    the stop violated, until no simpler form does or max_runs runs were spent.
+    Returns {"scenario": dict, "steps": [...], "violated": [...], "runs": n}."""
+    want = set(violated)
+    cur, cur_violated, steps, runs = sc, list(violated), [], 0
+    progress = True
+    while progress and runs < max_runs:
+        progress = False
+        for what, cand in _candidates(cur):
+            if runs >= max_runs:
+                break
+            runs += 1
+            r = run_stop(abs_sim, scenario_toml(cand, header), time_limit_s)
+            still = [p for p in r["violated"] if p in want]
+            if r["status"] == "ok" and still:
+                cur, cur_violated, progress = cand, still, True
+                steps.append(what)
+                break
+    return {"scenario": cur, "steps": steps, "violated": cur_violated, "runs": runs}

@@ -1,0 +1,24 @@
+# Dispersion campaign tests (label campaign; docs/campaign.md): abs-campaign
+# (hil/tools/abs_campaign.py, Dask) driving the abs-sim of this build.
+# Not for the asan preset (each stop is a separate abs-sim process: slow under
+# the sanitizers and no C++ of its own to check): ctest --preset asan -LE campaign.
+foreach(case determinism bad_files shrink resume hang cluster)
+  add_test(NAME campaign.${case}
+           COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py ${case}
+                   --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
+  set_tests_properties(campaign.${case} PROPERTIES LABELS campaign TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()
+# each starts two worker processes: one at a time
+set_tests_properties(campaign.determinism campaign.resume campaign.cluster campaign.shrink campaign.hang
+                     PROPERTIES RUN_SERIAL ON)
+
+# The issue's 300-stop envelope campaign (hil/campaigns/envelope.toml) for NSMCR,
+# automatic and fixed reference: only in an optimised build (about a minute in
+# RelWithDebInfo on two cores; far longer in Debug). ctest --preset release -L campaign_envelope
+if(CMAKE_BUILD_TYPE MATCHES "Rel")
+  add_test(NAME campaign.envelope_300
+           COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py envelope
+                   --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
+  set_tests_properties(campaign.envelope_300 PROPERTIES LABELS "campaign;campaign_envelope" TIMEOUT 900
+                       SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+endif()
