@@ -452,11 +452,16 @@ def run_campaign(args) -> int:
         if todo:
             client, cluster = _make_client(args)
             from dask.distributed import as_completed
-            futures = [client.submit(_task, abs_sim, text, limit, i, key=f"stop-{args.seed}-{i}", pure=False,
-                                     retries=2) for i, text in todo]
+            futures = {client.submit(_task, abs_sim, text, limit, i, key=f"stop-{args.seed}-{i}", pure=False,
+                                     retries=2): i for i, text in todo}
             with rec_path.open("a") as rf:
-                for fut in as_completed(futures):
-                    r = fut.result()
+                for fut in as_completed(list(futures)):
+                    try:
+                        r = fut.result()
+                    except Exception as e:  # the task itself failed on three workers: a failed stop, not a crash
+                        r = {"stop": futures[fut], "status": "crash", "exit": None, "record": None,
+                             "properties": None, "violated": ["crash"],
+                             "message": f"the stop's task failed: {type(e).__name__}: {e}"}
                     i = r["stop"]
                     if i in done:  # a task run twice (worker lost after finishing): keep the first
                         continue
