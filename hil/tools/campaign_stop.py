@@ -130,7 +130,7 @@ def _candidates(sc: dict):
     v0 = sc["scenario"]["v0"]
     for f in (0.5, 0.75, 0.9):
         v = round(v0 * f, 3)
-        if v >= 10.0:
+        if v >= 6.0:  # above the lock speed of P1 (5 m/s)
             yield f"v0 {v:g} m/s", {**sc, "scenario": {**sc["scenario"], "v0": v}}
     ac = sc.get("aircraft", {})
     if ac:

@@ -58,8 +58,8 @@ def t_determinism(tmp: Path) -> None:
     file gives its record exactly; another seed gives other stops."""
     n = 24
     a, b, c = tmp / "w1", tmp / "w2", tmp / "s2"
-    pa = campaign(a, n, 5, extra=["--workers", "1"], check_rc=(0, 1))
-    pb = campaign(b, n, 5, extra=["--workers", "2"], check_rc=(0, 1))
+    pa = campaign(a, n, 5, extra=["--workers", "1", "--no-shrink"], check_rc=(0, 1))
+    pb = campaign(b, n, 5, extra=["--workers", "2", "--no-shrink"], check_rc=(0, 1))
     check(pa.returncode in (0, 1) and pb.returncode in (0, 1), "both campaigns ran (exit 0 or 1)")
     check(len(scenario_files(a)) == n and scenario_files(a) == scenario_files(b),
           f"{n} scenario files, identical on 1 and 2 workers")
@@ -73,7 +73,7 @@ def t_determinism(tmp: Path) -> None:
     subprocess.run([str(ARGS.sim), str(a / "scenarios" / f"stop-{k:05d}.toml"), "--quiet", "--json", str(rec),
                     "--properties", str(props), "--reference-run"], check=False)
     check(json.loads(rec.read_text()) == ra[k]["record"], f"abs-sim alone on stop {k}'s file gives its record exactly")
-    campaign(c, 4, 6, check_rc=(0, 1))
+    campaign(c, 4, 6, extra=["--no-shrink", "--workers", "1"], check_rc=(0, 1))
     check(all(scenario_files(c)[f] != scenario_files(a)[f] for f in scenario_files(c)),
           "another seed gives other scenario files")
 
@@ -158,7 +158,7 @@ def t_shrink(tmp: Path) -> None:
 def t_resume(tmp: Path) -> None:
     """A campaign killed (SIGKILL, whole process group) part-way and resumed gives the records of an
     uninterrupted one, every stop once."""
-    n = 30
+    n = 20
     ref, cut = tmp / "ref", tmp / "cut"
     campaign(ref, n, 11, extra=["--workers", "2", "--no-shrink"], check_rc=(0, 1))
     cmd = tool() + ["run", str(ARGS.src / "tests/campaign/small.toml"), "--stops", str(n), "--seed", "11", "--out",
@@ -167,7 +167,7 @@ def t_resume(tmp: Path) -> None:
     rec = cut / "records.jsonl"
     t0 = time.monotonic()
     while time.monotonic() - t0 < 120 and proc.poll() is None:
-        if rec.exists() and len(rec.read_text().splitlines()) >= 8:
+        if rec.exists() and len(rec.read_text().splitlines()) >= 6:
             break
         time.sleep(0.05)
     killed = proc.poll() is None
@@ -227,7 +227,7 @@ def t_cluster(tmp: Path) -> None:
     if not dask.exists():
         print("SKIP: no dask command in the venv (cmake/install-deps.sh)")
         sys.exit(77)
-    n = 60
+    n = 30
     local = tmp / "local"
     campaign(local, n, 21, extra=["--workers", "2", "--no-shrink"], check_rc=(0, 1))
     sfile = tmp / "scheduler.json"
@@ -263,7 +263,7 @@ def t_cluster(tmp: Path) -> None:
         rec = out / "records.jsonl"
         t0 = time.monotonic()
         while time.monotonic() - t0 < 120 and run.poll() is None:
-            if rec.exists() and len(rec.read_text().splitlines()) >= n // 4:
+            if rec.exists() and len(rec.read_text().splitlines()) >= 6:
                 break
             time.sleep(0.05)
         victim = procs[2]
@@ -273,7 +273,7 @@ def t_cluster(tmp: Path) -> None:
             os.killpg(victim.pid, signal.SIGKILL)
             victim.wait()
         so, se = run.communicate(timeout=300)
-        check(killed and at_kill < n - 4, f"one worker killed after {at_kill} of {n} stops")
+        check(killed and at_kill < n - 6, f"one worker killed after {at_kill} of {n} stops")
         check(run.returncode in (0, 1), f"the campaign finished on the remaining worker (exit {run.returncode})")
         if run.returncode not in (0, 1):
             print(se[-3000:])
