@@ -308,7 +308,8 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     params = {"algorithm": algorithm, "reference": reference, "law": f"{algorithm}/{reference}", "v0": v0,
               "mass": mass, "a": a, "hc": hc, "segments": n_seg, "surfaces": classes, "runway_class": runway_class,
               "declared": declared, "declared_wrong": bool(declared and declared != classes[0]),
-              "pedal": family, "fault": fault_kind}
+              "pedal": family, "fault": fault_kind, "wheel_speed_noise": ws["noise_std"],
+              "ground_speed_noise": gs["noise_std"], "pressure_noise": ps["noise_std"]}
     return sc, params
 
 
@@ -606,14 +607,24 @@ def make_plots(out: Path, done: dict) -> None:
                 ax[j].legend(fontsize=7)
         fig.suptitle(f"CDF of {label} per runway class")
         fig.tight_layout(); fig.savefig(out / fname, dpi=80); plt.close(fig)
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     runs = list(done.values())
     bad = [r for r in runs if r["violated"]]
     good = [r for r in runs if not r["violated"]]
-    for a, (x, y) in zip(ax, (("v0", "mass"), ("v0", "hc"), ("mass", "a"))):
+    fig, ax = plt.subplots(2, 3, figsize=(15, 8.4))
+    for a, (x, y) in zip(ax[0], (("v0", "mass"), ("v0", "ground_speed_noise"), ("wheel_speed_noise", "pressure_noise"))):
         a.scatter([r["params"][x] for r in good], [r["params"][y] for r in good], s=4, c="0.7", label="kept")
         a.scatter([r["params"][x] for r in bad], [r["params"][y] for r in bad], s=14, c="r", label="violating")
         a.set_xlabel(x); a.set_ylabel(y); a.grid(alpha=0.3); a.legend(fontsize=7)
+    for a, key in zip(ax[1], ("pedal", "fault", "runway_class")):
+        groups: dict = {}
+        for r in runs:
+            g = groups.setdefault(str(r["params"][key]), [0, 0])
+            g[0] += 1
+            g[1] += 1 if r["violated"] else 0
+        names = sorted(groups)
+        a.bar(range(len(names)), [groups[k][1] / groups[k][0] for k in names], color="r")
+        a.set_xticks(range(len(names)), [f"{k} ({groups[k][0]})" for k in names], rotation=40, ha="right", fontsize=7)
+        a.set_ylabel("fraction violating"); a.set_title(key); a.set_ylim(0, 1); a.grid(alpha=0.3, axis="y")
     fig.suptitle("violations against the sampled parameters")
     fig.tight_layout(); fig.savefig(out / "violations.png", dpi=80); plt.close(fig)
 
