@@ -67,6 +67,8 @@ def t_determinism(tmp: Path) -> None:
     check([r["stop"] for r in ra] == list(range(n)), "records.jsonl: every stop once, in order")
     check(ra == rb, "records identical on 1 and 2 workers")
     check(len({json.dumps(r["params"], sort_keys=True) for r in ra}) == n, "the stops differ from each other")
+    check(all(r["status"] == "ok" for r in ra), "abs-sim accepted every generated scenario and ran it: "
+          + str(sorted({r["status"] for r in ra})))
     # abs-sim alone reproduces a record exactly
     k = next((r for r in ra if r["status"] == "ok" and r["params"]["fault"]), ra[0])["stop"]
     rec, props = tmp / "r.json", tmp / "p.json"
@@ -302,6 +304,8 @@ def t_envelope(tmp: Path) -> None:
     print(p.stdout)
     recs = records(out)
     check(len(recs) == 300, "300 stops recorded")
+    check(all(r["status"] == "ok" for r in recs), "abs-sim accepted every generated scenario and ran it within the "
+          "time limit: " + str({s: sum(r["status"] == s for r in recs) for s in {r["status"] for r in recs}}))
     for ref in ("auto", "fixed"):
         mine = [r for r in recs if r["params"]["reference"] == ref]
         bad = [r for r in mine if r["violated"]]
