@@ -2,7 +2,8 @@
 # Installs what the project needs on Debian 12, only what is missing.
 # Debian packages through apt-get (as root, or through sudo); the project's one
 # Python home is a venv at build/pyvenv made from Debian's /usr/bin/python3 with
-# its system packages (matplotlib, numpy) plus, from PyPI, cantools, python-can and fmpy,
+# its system packages (matplotlib, numpy) plus, from PyPI, cantools, python-can, fmpy and
+# dask[distributed],
 # and the project's hil/python/abs_can (editable).
 # fmpy (the FMU's tests, and the FMI 2.0 C headers the FMU is built against) is
 # pinned to 0.3.21: later releases require numpy >= 2, which would replace
@@ -47,4 +48,9 @@ if ! "$venv/bin/python" -c "import cantools, can, fmpy, abs_can" 2>/dev/null ||
   echo "install-deps: installing cantools, python-can, fmpy and hil/python/abs_can into $venv"
   "$venv/bin/pip" install -q --disable-pip-version-check cantools python-can fmpy==0.3.21
   "$venv/bin/pip" install -q --disable-pip-version-check -e "$here/hil/python/abs_can"
+fi
+# the dispersion campaign's engine (hil/tools/abs_campaign.py, docs/campaign.md)
+if ! "$venv/bin/python" -c "import dask.distributed" 2>/dev/null; then
+  echo "install-deps: adding dask[distributed] to the Python venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check "dask[distributed]"
 fi
