@@ -763,9 +763,20 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         x2d = abs_minf(upper, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
         s->lambda_ref = 0.0f;
     } else if (mode == ABS_WHEEL_DEGRADED) {
-        /* no wheel-speed data: anti-skid off, pressure limited */
-        float lim = abs_minf(upper, p->degraded_pressure_pa);
-        x2d = abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
+        uint16_t q = (uint16_t)(w ^ 1u);
+        if ((q < p->n_wheels) && x->rdu_ok[BANK_OF(w)] && x->wheel_ok[q] &&
+            (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID)) {
+            /* this wheel's speed lost, its partner's good and in slip
+             * control: brake as the partner does but never above the
+             * degraded limit (pair control: a fixed 3 MPa locks a wheel on
+             * ice; the partner's full pressure can hold a wheel that is past
+             * the peak locked on wet) */
+            x2d = abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[q].x2d_prev_pa);
+        } else {
+            /* no wheel-speed data: anti-skid off, pressure limited */
+            float lim = abs_minf(upper, p->degraded_pressure_pa);
+            x2d = abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
+        }
         s->lambda_ref = 0.0f;
     } else {
         x2d = 0.0f;
@@ -799,6 +810,13 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         /* a short gap in the inputs (P8): hold the pressure, laws frozen */
         pout.u = 0.0f;
         pout.e2 = x2d - pin.pressure;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if ((mode != ABS_WHEEL_OFF) && b->prot_out.release[w]) {
+        /* locked-wheel release: retract at full speed whatever the pressure
+         * reading says (a reading stuck at 0 held 10 MPa on a locked wheel) */
+        pout.e2 = -pin.pressure;
+        pout.u = -p->u_max_radps;
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else if (mode == ABS_WHEEL_OFF) {

@@ -30,6 +30,7 @@ void abs_prot_default_params(abs_prot_params_t *p)
     p->ref_decel_mps2 = 12.0f; /* above any braked deceleration of the aircraft (mu <= 1.2) */
     p->ground_speed_max_mps = 120.0f;
     p->ground_accel_max_mps2 = 30.0f;
+    p->ground_noise_mps = 1.0f; /* 7 sigma of the difference of two readings with 0.1 m/s rms noise */
     /* the EMA moves at most c_b L_0 w_max / (2 pi) = 1.6e8 Pa/s */
     p->pressure_max_pa = 11.0e6f;
     p->pressure_rate_max_pa_s = 4.0e8f;
@@ -54,6 +55,7 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->lock_confirm_periods >= 1u) &&
            (p->wheel_speed_max_radps > 0.0f) && (p->wheel_accel_max_radps2 > 0.0f) &&
            (p->ground_speed_max_mps > 0.0f) && (p->ground_accel_max_mps2 > 0.0f) &&
+           (p->ground_noise_mps >= 0.0f) &&
            (p->ref_decel_mps2 > 0.0f) &&
            (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
            (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
@@ -98,9 +100,10 @@ void abs_prot_init(abs_prot_t *s)
 }
 
 /* Range and rate check of one new sample; returns true on a violation. The
- * rate is taken against the last good sample over the periods since it. */
+ * change from the last good sample may be rate_max times the time since it,
+ * plus margin (the sensor's noise). */
 static bool signal_check(abs_prot_t *s, abs_prot_signal_t *g, float x, bool fresh, float max,
-                         float rate_max, float dt_s, uint16_t reseed, uint16_t recover)
+                         float rate_max, float margin, float dt_s, uint16_t reseed, uint16_t recover)
 {
     bool bad = false;
     if (g->age < 0xFFFFu) {
@@ -109,8 +112,7 @@ static bool signal_check(abs_prot_t *s, abs_prot_signal_t *g, float x, bool fres
     if (fresh) {
         bad = !(x >= 0.0f) || !(x <= max);
         if (!bad && g->have && (g->age <= reseed)) {
-            float rate = fabsf(x - g->last_good) / ((float)g->age * dt_s);
-            bad = !(rate <= rate_max);
+            bad = !(fabsf(x - g->last_good) <= rate_max * ((float)g->age * dt_s) + margin);
         }
         if (bad) {
             g->bad_countdown = recover;
@@ -164,14 +166,14 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     o.status = 0u;
 
     /* ---- plausibility: range and rate of every new sample */
-    (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2, dt,
-                       p->reseed_periods, p->recover_periods);
+    (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
+                       p->ground_noise_mps, dt, p->reseed_periods, p->recover_periods);
     for (k = 0u; k < n; ++k) {  /* channels beyond n_wheels are never read */
         (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u],
-                           p->wheel_speed_max_radps, p->wheel_accel_max_radps2, dt, p->reseed_periods,
+                           p->wheel_speed_max_radps, p->wheel_accel_max_radps2, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
-                           p->pressure_max_pa, p->pressure_rate_max_pa_s, dt, p->reseed_periods,
+                           p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
     }
     o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;

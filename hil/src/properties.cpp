@@ -144,6 +144,7 @@ RunFacts facts_from_scenario(const abs_plant::Scenario& sc) {
     else only_gaps = false;
   }
   f.gap_s = only_gaps ? gap : -1.0;
+  f.pressure_slew_pa_s = sc.aircraft.cb * sc.aircraft.l0 * sc.aircraft.w_max / (2.0 * 3.14159265358979323846);
   if (!sc.controller.lambda_auto && !sc.runway.empty()) {
     const std::string& d = sc.controller.declared_runway;
     const RunwayClass declared = d == "dry"   ? RunwayClass::dry
@@ -199,10 +200,20 @@ void PropertyChecker::sample(const PropertySample& s) {
     const double p = s.pressure_pa[k];
     max_p = std::max(max_p, p);
     over_worst_pa_ = std::max(over_worst_pa_, p - s.demand_pa);
-    over_run_s_[k] = p > s.demand_pa + b_.over_demand_pa ? over_run_s_[k] + dt_ : 0.0;
-    if (over_run_s_[k] > over_longest_s_) {
+    const bool over = p > s.demand_pa + b_.over_demand_pa;
+    over_run_s_[k] = over ? over_run_s_[k] + dt_ : 0.0;
+    over_excess_pa_[k] = over ? std::max(over_excess_pa_[k], p - s.demand_pa) : 0.0;
+    // the stretch beyond the time the screw needs at full speed to shed the
+    // excess (a pedal may fall faster than any actuator can follow)
+    const double need_s = facts_.pressure_slew_pa_s > 0.0
+                              ? std::max(0.0, over_excess_pa_[k] - b_.over_demand_pa) / facts_.pressure_slew_pa_s
+                              : 0.0;
+    const double late = over_run_s_[k] - need_s;
+    if (over && late > over_late_s_) {
+      over_late_s_ = late;
       over_longest_s_ = over_run_s_[k];
       over_longest_at_s_ = s.t_s - over_run_s_[k] + dt_;
+      over_need_s_ = need_s;
     }
   }
 
@@ -257,13 +268,14 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
 
   // P3
   {
-    const bool ok = over_longest_s_ <= b_.over_demand_s + kEps;
-    std::string line = fmt("longest stretch with a pressure above demand + %.1f MPa: %.3f s", b_.over_demand_pa / 1e6,
+    const bool ok = over_late_s_ <= b_.over_demand_s + kEps;
+    std::string line = fmt("worst stretch with a pressure above demand + %.1f MPa: %.3f s", b_.over_demand_pa / 1e6,
                            over_longest_s_);
     if (over_longest_s_ > 0) line += fmt(" from t = %.3f s", over_longest_at_s_);
-    line += fmt(" (largest excess %.2f MPa), bound %.3f s", over_worst_pa_ / 1e6, b_.over_demand_s);
+    line += fmt(", of which %.3f s the screw needs at full speed: %.3f s late (largest excess %.2f MPa), bound %.3f s",
+                over_need_s_, over_late_s_, over_worst_pa_ / 1e6, b_.over_demand_s);
     out.push_back(result("P3", "the pedal is an upper bound", ok ? Verdict::holds : Verdict::violated,
-                         over_longest_s_, b_.over_demand_s, "s", line));
+                         over_late_s_, b_.over_demand_s, "s", line));
   }
 
   // P4

@@ -30,7 +30,7 @@ from campaign_stop import run_stop, scenario_toml, shrink_stop  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 ALGORITHMS = ("pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr")
-REFERENCES = ("auto", "fixed")
+REFERENCES = ("auto", "fixed", "paper")
 CLASSES = ("dry", "wet", "icy")
 # Table 1 (Burckhardt c1, c2, c3) and the paper's slip settings per declared runway
 SURFACES = {"dry": (1.2801, 23.99, 0.52), "wet": (0.857, 33.822, 0.347), "icy": (0.05, 306.39, 0.0)}
@@ -225,6 +225,8 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
             declared = rng.choice([x for x in CLASSES if x != classes[0]])
         controller["lambda_d"], controller["lambda_p"] = DECLARED[declared]
         controller["declared_runway"] = declared
+        if reference == "paper":
+            controller["escalate"] = 0  # the paper's fixed reference, never escalated (P7)
 
     # pedal
     family = _pick(rng, pl["families"])

@@ -130,7 +130,7 @@ def t_bad_files(tmp: Path) -> None:
 
 
 def t_shrink(tmp: Path) -> None:
-    """A fixed reference told the wrong runway on ice breaks P1 on every stop; each failure file is
+    """A fixed reference that never escalates (reference "paper"), told the wrong runway on ice breaks P1 on every stop; each failure file is
     shrunk (no fault, one surface, full pedal, no noise, lower speed) and still breaks P1 when replayed."""
     out = tmp / "broken"
     p = campaign(out, 2, 1, file="tests/campaign/broken.toml", extra=["--workers", "2"], check_rc=(1,))

@@ -180,7 +180,7 @@ TEST(Protections, RangeAndRateViolationsInvalidateForRecoverPeriods) {
     EXPECT_FALSE(o.wheel_ok[0]);
     EXPECT_FALSE(o.pressure_ok[0]);
     EXPECT_TRUE(o.fault & ABS_FAULT_PRESSURE_SENSOR);
-    o = t.step(51.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));  // ground +1 m/s in 1 ms
+    o = t.step(51.2f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));  // ground +1.2 m/s in 1 ms: 30 m/s^2 + 1 m/s of noise exceeded
     EXPECT_FALSE(o.ground_ok);
     int back = -1;
     for (int k = 0; k < 40 && back < 0; ++k) {

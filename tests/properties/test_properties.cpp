@@ -259,6 +259,29 @@ TEST(PropertyP3, ViolatedByOneStretchLongerThanFiftyMilliseconds) {
   EXPECT_NE(get(v, "P3").reason.find("from t = 1.000 s"), std::string::npos) << get(v, "P3").reason;
 }
 
+// The pedal may fall faster than the screw can follow: the time the EMA needs at
+// full speed to shed the excess (c_b L_0 w_max / (2 pi) = 1.59e8 Pa/s for the
+// reference aircraft) is not counted against the 50 ms.
+TEST(PropertyP3, TheTimeTheScrewNeedsAtFullSpeedIsNotCounted) {
+  RunFacts f;
+  f.pressure_slew_pa_s = 1.6e8;
+  auto stretch = [&](int periods) {
+    return judge(3000, [=](PropertySample& s) {
+      s.demand_pa = 3e6;
+      s.pressure_pa = {2.5e6, 2.9e6, 0.0, 0.0};
+      if (in(s.t_s, 1.0, 1.0 + periods * kDt)) s.pressure_pa[1] = 9e6;  // 6 MPa above: 35.6 ms at full speed
+    }, f);
+  };
+  auto v = stretch(85);
+  EXPECT_EQ(verdict(v, "P3"), Verdict::holds) << get(v, "P3").reason;
+  EXPECT_NEAR(get(v, "P3").measured, 0.085 - 5.7e6 / 1.6e8, 1e-9);
+  v = stretch(87);
+  EXPECT_EQ(verdict(v, "P3"), Verdict::violated) << get(v, "P3").reason;
+  EXPECT_NE(get(v, "P3").reason.find("the screw needs at full speed"), std::string::npos) << get(v, "P3").reason;
+  EXPECT_NEAR(abs_hil::facts_from_scenario(abs_plant::load_scenario(kDir + "/dry.toml")).pressure_slew_pa_s,
+              5.0e9 * 2.0e-4 * 1000.0 / (2.0 * 3.14159265358979), 1.0);
+}
+
 // ---- P4 braking never lost while demanded ----------------------------------------------
 
 TEST(PropertyP4, WithinTwoAndAHalfOraclesOnDryAndWet) {

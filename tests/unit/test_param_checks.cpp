@@ -47,7 +47,7 @@ std::vector<Case> cases() {
         NANF(prot.lock_ratio), NANF(prot.lock_release_ratio), SET(prot.lock_release_ratio, 1.5f),
         NANF(prot.lock_partner_ratio), SET(prot.lock_partner_ratio, 1.0f), SET(prot.lock_confirm_periods, 0),
         NANF(prot.wheel_speed_max_radps), NANF(prot.wheel_accel_max_radps2), NANF(prot.ground_speed_max_mps),
-        NANF(prot.ground_accel_max_mps2), NANF(prot.pressure_max_pa), NANF(prot.pressure_rate_max_pa_s),
+        NANF(prot.ground_accel_max_mps2), NANF(prot.ground_noise_mps), SET(prot.ground_noise_mps, -1.0f), NANF(prot.pressure_max_pa), NANF(prot.pressure_rate_max_pa_s),
         SET(prot.reseed_periods, 0), NANF(prot.overspeed_ratio), NANF(prot.overspeed_margin_mps),
         SET(prot.overspeed_confirm_periods, 0), NANF(prot.release_timeout_s), NANF(prot.track_error_pa),
         NANF(prot.track_timeout_s),

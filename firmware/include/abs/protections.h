@@ -53,6 +53,9 @@ typedef struct {
     float wheel_accel_max_radps2;
     float ground_speed_max_mps;
     float ground_accel_max_mps2;
+    float ground_noise_mps;        /* the ground-speed rate check allows this much besides
+                                    * ground_accel_max_mps2 times the time since the last good
+                                    * sample (sensor noise: 0.1 m/s rms is ordinary) */
     float pressure_max_pa;
     float pressure_rate_max_pa_s;
     uint16_t reseed_periods;       /* no good sample for this long: next one restarts the rate check */

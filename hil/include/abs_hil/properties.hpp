@@ -6,6 +6,7 @@
 //   P1 no lock              slip > 0.9 while V > 5 m/s for at most 0.1 s in total (any wheel)
 //   P2 release authority    every brake < 0.5 MPa within 0.25 s of every pedal release
 //   P3 pedal is a bound     no pressure above demand + 0.3 MPa for more than 50 ms in one stretch
+//                           beyond the time the screw needs at full speed to shed the excess
 //   P4 braking not lost     stops, within 2.5 x the oracle distance on dry and wet (ice: stops)
 //   P5 ground-speed loss    with a ground-speed fault: distance <= 1.15 x the run without it
 //   P6 no silent non-finite no NaN/Inf in any sampled signal or record field
@@ -55,6 +56,9 @@ RunwayClass classify_peak_mu(double mu_peak);
 struct RunFacts {
   RunwayClass runway = RunwayClass::dry;
   bool ground_speed_fault = false;  // a [[fault]] on signal = "ground_speed" (P5)
+  // Fastest pressure change of the EMA, c_b L_0 w_max / (2 pi), Pa/s (P3); 0:
+  // not known, P3 then judges the bare stretch.
+  double pressure_slew_pa_s = 0.0;
   // A fixed reference and a segment slicker than the runway declared (by
   // default the first segment) (P7).
   bool runway_surprise = false;
@@ -121,6 +125,9 @@ class PropertyChecker {
   uint64_t samples_ = 0;
   double lock_total_s_ = 0.0;
   std::array<double, abs_plant::kMaxWheels> over_run_s_{};
+  std::array<double, abs_plant::kMaxWheels> over_excess_pa_{};  // largest excess of the current stretch
+  double over_late_s_ = 0.0;     // worst stretch less the time the screw needed
+  double over_need_s_ = 0.0;
   double over_longest_s_ = 0.0;
   double over_longest_at_s_ = 0.0;
   double over_worst_pa_ = 0.0;   // largest pressure - demand seen, Pa
