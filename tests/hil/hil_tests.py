@@ -218,11 +218,13 @@ def without_faults(src, dst):
     pathlib.Path(dst).write_text("".join(out))
 
 
-def lockstep_fault(env, name):
+def lockstep_fault(env, name, sc=None):
     """A fault scenario of hil/scenarios/faults/ over LCM in lockstep: abs-plant applies the
     [[fault]] entries with FaultInjector like run_in_process, abs-bcu its bcu_restart; the
-    record and trace must be abs-sim's exactly, and differ from the fault-free run."""
-    sc = env.src / "hil" / "scenarios" / "faults" / (name + ".toml")
+    record and trace must be abs-sim's exactly, and differ from the fault-free run (when the
+    scenario has faults: the off-nominal scenarios of issue 12 need not)."""
+    sc = sc or env.src / "hil" / "scenarios" / "faults" / (name + ".toml")
+    has_faults = "[[fault]]" in pathlib.Path(sc).read_text()
     sim_json, sim_csv = env.tmp / "sim.json", env.tmp / "sim.csv"
     p = run([env.sim, sc, "--json", sim_json, "--trace", sim_csv, "--quiet"], 60)
     if p.returncode != 0:
@@ -242,7 +244,7 @@ def lockstep_fault(env, name):
     a = json.loads(sim_json.read_text())
     b = json.loads((out / "record.json").read_text())
     c = json.loads(clean_json.read_text())
-    if not compare_records(a, c):
+    if has_faults and not compare_records(a, c):
         fail("the fault does not change abs-sim's record: the test would not notice a missing injector")
     diffs = compare_records(a, b)
     if diffs:
@@ -265,6 +267,25 @@ def case_lockstep_fault_frame_loss_random(env):
 
 def case_lockstep_fault_bcu_restart(env):
     lockstep_fault(env, "bcu_restart")
+
+
+# Off-nominal scenarios of issue 12 over LCM in lockstep, equal to abs-sim: a pedal
+# released with the pressure feedback lost, a runway slicker than declared (the fixed
+# reference escalates), a 10 ms gap in every frame, a pedal step.
+def case_lockstep_pilot_release_fb_lost(env):
+    lockstep_fault(env, "release_fb_lost_dry", env.src / "hil/scenarios/pilot/release_fb_lost_dry.toml")
+
+
+def case_lockstep_surprise_dry_told_wet(env):
+    lockstep_fault(env, "dry_told_wet", env.src / "hil/scenarios/surprise/dry_told_wet.toml")
+
+
+def case_lockstep_hazard_gap_10ms_wet(env):
+    lockstep_fault(env, "gap_10ms_wet", env.src / "hil/scenarios/hazards/gap_10ms_wet.toml")
+
+
+def case_lockstep_pilot_step_wet(env):
+    lockstep_fault(env, "step_wet", env.src / "hil/scenarios/pilot/step_wet.toml")
 
 
 def realtime_stop(env, label, extra=(), check=None):

@@ -73,15 +73,21 @@ struct Loop {
         p += dp * dt;
     }
     // V_2 of eq. (33) with the true (constant) disturbances.
-    float lyapunov_v2() const {
-        float e1 = lambda_d - lambda;
-        float e2 = so.x2d - p;
-        float sg = e2 + bp.csmc.c * csmc.integral;
-        float sc = e2 - bp.csmc.c * csmc.integral;
-        float d1t = d1 - blf.d1_hat, d2t = d2 - csmc.d2_hat;
-        return 0.5f * (sg * sg + sc * sc) / (1e6f * 1e6f)  // scaled: Pa^2 -> MPa^2
-               + abs_blf_value(e1, kb, bp.blf.barrier_guard) +
-               0.5f * d1t * d1t / bp.blf.r1;
+    // V_2 of (33), every term with its own weight and unit, as the proof has it:
+    // 0.5 (S_g^2 + S_c^2) + d2~^2 / (2 r_2) + V_1, V_1 = BLF(e_1) + d1~^2 / (2 r_1).
+    // In double: the pressure part (Pa^2) is some 1e12 times the slip part.
+    double lyapunov_v2() const {
+        const double e1 = double(lambda_d) - double(lambda);
+        const double e2 = double(so.x2d) - double(p);
+        const double c = bp.csmc.c, I = csmc.integral;
+        const double sg = e2 + c * I, sc = e2 - c * I;
+        const double d1t = double(d1) - double(blf.d1_hat), d2t = double(d2) - double(csmc.d2_hat);
+        const double v1 = double(abs_blf_value(float(e1), kb, bp.blf.barrier_guard)) + 0.5 * d1t * d1t / bp.blf.r1;
+        return 0.5 * (sg * sg + sc * sc) + 0.5 * d2t * d2t / bp.csmc.r2 + v1;
+    }
+    double lyapunov_v1() const {
+        const double d1t = double(d1) - double(blf.d1_hat);
+        return double(abs_blf_value(lambda_d - lambda, kb, bp.blf.barrier_guard)) + 0.5 * d1t * d1t / bp.blf.r1;
     }
 };
 
@@ -127,17 +133,21 @@ TEST(BlfSlipLoop, LyapunovV2DoesNotIncreaseWithoutDisturbance) {
     L.p = -L.m.f1(L.lambda) / L.m.g1();
     L.step(1e-5f);  // prime the dx2d difference
     L.step(1e-5f);
-    float v_prev = L.lyapunov_v2();
-    float v_start = v_prev;
+    L.d2 = 0.0f;
+    L.csmc.d2_hat = 2.0e6f;  // an estimate away from the (zero) disturbance: its term is in V_2
+    double v_prev = L.lyapunov_v2();
+    const double v_start = v_prev;
+    const double v1_start = L.lyapunov_v1();
     int increases = 0;
     for (int k = 0; k < 100000; ++k) {  // 1 s at 10 us
         L.step(1e-5f);
-        float v = L.lyapunov_v2();
-        if (v > v_prev + 1e-6f * (1.0f + v_prev)) ++increases;
+        const double v = L.lyapunov_v2();
+        if (v > v_prev * (1.0 + 1e-9) + 1e-12) ++increases;
         v_prev = v;
     }
     EXPECT_EQ(increases, 0);
-    EXPECT_LT(v_prev, 0.01f * v_start);
+    EXPECT_LT(v_prev, v_start);
+    EXPECT_LT(L.lyapunov_v1(), 0.01 * v1_start);  // the slip part converges too
 }
 
 TEST(Adaptation, EstimatesConvergeToConstantDisturbances) {
