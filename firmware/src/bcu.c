@@ -969,7 +969,11 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
     for (k = 0u; k < p->n_wheels; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];
         float u = channel_step(b, k, &x, dt_s);
-        abs_etm_decision_t d = abs_etm_step(&c->etm, u);
+        abs_etm_decision_t d;
+        if (b->prot_out.release[k]) {
+            abs_etm_force(&c->etm); /* a locked-wheel release goes out every period: a lost frame costs 1 ms */
+        }
+        d = abs_etm_step(&c->etm, u);
         c->sig.triggered = (d != ABS_ETM_HOLD);
         c->sig.u_sent_radps = c->etm.held;
         if (c->sig.triggered) {
