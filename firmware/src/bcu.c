@@ -328,6 +328,7 @@ void abs_bcu_reset(abs_bcu_t *b)
         c->onset_elapsed_s = 0.0f;
         c->x2d_prev_pa = 0.0f;
         c->p_est_pa = 0.0f;
+        c->slip_controlled = false;
         signals_clear(&c->sig);
         in->wheel_speed_radps[k] = 0.0f;
         in->pressure_pa[k] = 0.0f;
@@ -660,6 +661,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     if (mode == ABS_WHEEL_OFF && s->mode != ABS_WHEEL_OFF) {
         channel_reset_laws(c);
     }
+    c->slip_controlled = (mode == ABS_WHEEL_ANTISKID) || (c->slip_controlled && (mode != ABS_WHEEL_OFF));
 
     s->lambda = lambda;
     s->f1 = 0.0f;
@@ -773,9 +775,12 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
              * the peak locked on wet) */
             x2d = abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[q].x2d_prev_pa);
         } else {
-            /* no wheel-speed data: anti-skid off, pressure limited */
+            /* no wheel-speed data: anti-skid off, pressure limited; after slip
+             * control the last slip-controlled pressure is held (ramping to
+             * 3 MPa locked both wheels on ice in 0.15 s of lost RDU frames) */
             float lim = abs_minf(upper, p->degraded_pressure_pa);
-            x2d = abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
+            x2d = c->slip_controlled ? abs_minf(lim, c->x2d_prev_pa)
+                                     : abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
         }
         s->lambda_ref = 0.0f;
     } else {

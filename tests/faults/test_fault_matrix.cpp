@@ -197,9 +197,10 @@ const Bound80 kBounds80[] = {
     // spins up slowly on ice), so the rest of the stop runs on the wheels'
     // speed estimate with its re-anchoring releases (one brake of two for
     // 0.1 s every second: 5 % of the braking, docs/safety.md); measured 1.027.
-    // icy P1: 0.179 s above slip 0.9 in total (140.13 s before the firmware
-    // learnt to estimate the speed from the wheels)
-    {"sensor_dropout", "sensor_dropout", 0, 1.04, 1.03, 1.05, "icy:P1"},
+    // icy P1 held since DEGRADED holds the last slip-controlled pressure
+    // instead of ramping to 3 MPa (0.176 s above slip 0.9 before; 140.13 s
+    // before the firmware learnt to estimate the speed from the wheels)
+    {"sensor_dropout", "sensor_dropout", 0, 1.04, 1.03, 1.05, ""},
     // one brake for 0.5 + 0.3 s; measured 1.043 / 1.029 / 1.0008
     {"sensor_stuck", "sensor_stuck", 0, 1.06, 1.05, 1.007, ""},
     // the rest of the stop on the wheels' speed estimate (the ground-speed

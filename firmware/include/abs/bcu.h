@@ -181,6 +181,8 @@ typedef struct {
     float p_est_pa;         /* the measured pressure, or, while feedback is lost, the last
                              * one advanced by g2 times the command the EMAC holds */
     float d1_pinned_s;      /* how long the BLF's d1_hat has sat at its bound (fixed reference, P7) */
+    bool  slip_controlled;  /* in slip control since the brakes were applied: DEGRADED then holds
+                             * that pressure (at most degraded_pressure_pa) instead of ramping */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
