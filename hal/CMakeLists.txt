@@ -13,6 +13,11 @@ if(ABS_TARGET_ARM_M4F)
   add_link_options(-Wl,--no-enum-size-warning)
 endif()
 
+# The BCU period task of every target (hal/app/bcu_task.c, docs/hal.md): C99 on
+# the HAL headers and the firmware, compiled into each target's image next to
+# that target's HAL implementation.
+set(ABS_BCU_TASK_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/app/bcu_task.c)
+
 # F28335 shim: the device image with cl2000, the register-model library on the host.
 add_subdirectory(c28x)
 

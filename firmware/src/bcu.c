@@ -1013,3 +1013,15 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
     }
     return n;
 }
+
+/* ------------------------------------------------------------------------- */
+/* Fault output (one rule for every target, docs/safety.md "Fault output")   */
+/* ------------------------------------------------------------------------- */
+bool abs_bcu_fault_output(const abs_bcu_t *b)
+{
+    if (b == 0) {
+        return true;
+    }
+    return !b->config_ok || ((b->fault_word & ABS_FAULT_CAUTION_MASK) != 0u) ||
+           ((b->status_word & ABS_STATUS_DEGRADED) != 0u);
+}

@@ -1,9 +1,11 @@
 # Cortex-M4F bare-metal image: the firmware, a startup file, and a main that
-# runs a closed-loop self-test against a tiny embedded plant and reports over
-# semihosting (QEMU mps2-an386, docs/dsp.md).
-add_executable(abs_bcu_m4f m4f_startup.c m4f_semihost.c m4f_selftest.c m4f_main.c)
+# runs a closed-loop self-test against a tiny embedded plant, through the BCU
+# task (hal/app/bcu_task.c) on an in-memory bus (m4f_loop_hal.c), and reports
+# over semihosting (QEMU mps2-an386, docs/dsp.md).
+add_executable(abs_bcu_m4f m4f_startup.c m4f_semihost.c m4f_selftest.c m4f_main.c m4f_loop_hal.c
+               ${ABS_BCU_TASK_SOURCE})
 set_target_properties(abs_bcu_m4f PROPERTIES SUFFIX ".elf")
-target_link_libraries(abs_bcu_m4f PRIVATE abs_firmware)
+target_link_libraries(abs_bcu_m4f PRIVATE abs_hal_headers abs_firmware)
 target_compile_options(abs_bcu_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 target_link_options(abs_bcu_m4f PRIVATE
   -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld

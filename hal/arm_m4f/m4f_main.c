@@ -23,6 +23,10 @@ int main(void)
     m4f_puts("  mean slip      "); m4f_put_milli(milli(r.mean_slip)); m4f_puts("\n");
     m4f_puts("  max slip       "); m4f_put_milli(milli(r.max_slip)); m4f_puts("\n");
     m4f_puts("  command frames "); m4f_put_int((int32_t)r.cmd_frames); m4f_puts("\n");
+    m4f_puts("  fault periods  "); m4f_put_int((int32_t)r.fault_periods); m4f_puts("\n");
+    m4f_puts("  fault at end   "); m4f_put_int(r.fault_at_end ? 1 : 0); m4f_puts("\n");
+    m4f_puts("  rx/tx refused  "); m4f_put_int((int32_t)r.rx_refused); m4f_puts(" ");
+    m4f_put_int((int32_t)r.tx_refused); m4f_puts("\n");
     m4f_puts(ok ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
     m4f_exit(ok);
     return 0;

@@ -172,7 +172,7 @@ static uint16_t collect_tx(void)
     uint16_t n = 0u;
     uint16_t i;
     uint16_t k;
-    for (i = 0u; i < c28x_dev.tx_last && n < C28X_TX_CAP; i++) {
+    for (i = 0u; i < c28x_dev.task.tx_n && n < C28X_TX_CAP; i++) {
         for (k = 0u; k < C28X_MBOX_COUNT; k++) {
             const c28x_mbox_map_t *m = &c28x_mbox_map[k];
             if (!m->receive && m->id == c28x_dev.tx[i].id && (trs & (1UL << m->mbox)) != 0u) {
@@ -361,7 +361,7 @@ static void report(void)
     m4f_puts("\nPIL rx_dropped ");
     m4f_put_int((int32_t)pil.rx_dropped);
     m4f_puts("\nPIL tx_refused ");
-    m4f_put_int((int32_t)c28x_dev.tx_refused);
+    m4f_put_int((int32_t)c28x_dev.task.tx_refused);
     m4f_puts("\nPIL params_from_plant ");
     m4f_put_int(pil.params_from_plant ? 1 : 0);
     m4f_puts("\nPIL bcu_ok ");

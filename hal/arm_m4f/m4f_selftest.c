@@ -3,12 +3,16 @@
  * two braked main wheels with a Pacejka-style friction curve different from
  * the BCU's nominal one, and EMACs whose pressure integrates the commanded
  * motor speed (dP/dt = c_b L_0 / (2 pi) u). Explicit Euler at 10 kHz inside
- * each 1 kHz BCU period. Frames go through the real encoders and decoders.
+ * each 1 kHz BCU period. Frames go through the real encoders and decoders,
+ * and the BCU runs as on every target: the BCU task (hal/app/bcu_task.c) on
+ * this image's HAL, an in-memory bus (m4f_loop_hal.c).
  */
 #include "m4f_selftest.h"
 
 #include <math.h>
 #include "abs/abs_math.h"
+#include "hal/bcu_task.h"
+#include "m4f_loop_hal.h"
 
 #define ST_DT_S        0.001f
 #define ST_SUBSTEPS    10u
@@ -72,16 +76,23 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
     st_plant_t s;
     abs_can_frame_t f;
     abs_can_frame_t out[4];
+    abs_can_frame_t tx[4];
+    abs_bcu_task_t task;
     uint16_t counter = 0u;
     float slip_sum = 0.0f;
     uint32_t slip_n = 0u;
     uint32_t k;
     const abs_bcu_model_t *m;
 
+    hal_fault_init();
+    if (hal_can_init(1000000UL) != HAL_CAN_OK || !hal_time_start(1000u)) {
+        return false;
+    }
     abs_bcu_default_params(&p, ABS_ALG_NSMCR);
     if (!abs_bcu_init(bcu, &p)) {
         return false;
     }
+    abs_bcu_task_init(&task, bcu, tx, 4u, M4F_LOOP_QUEUE);
     m = &bcu->p.model;
     s.v_mps = ST_V0_MPS;
     s.x_m = 0.0f;
@@ -92,6 +103,7 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
     r->bad_frames = 0u;
     r->max_slip = 0.0f;
     r->stopped = false;
+    r->fault_periods = 0u;
 
     for (k = 0u; (float)k * ST_DT_S < ST_T_MAX_S; k++) {
         abs_rdu_sensor_t rdu;
@@ -105,14 +117,14 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
         rdu.ground_speed_mps = s.v_mps;
         rdu.weight_on_wheels = true;
         if (abs_encode_rdu_sensor(&rdu, 0u, counter, &f) == ABS_MSG_OK) {
-            (void)abs_bcu_rx_frame(bcu, &f);
+            (void)m4f_loop_put(&f);
         }
         for (i = 0u; i < 2u; i++) {
             fb.pressure_pa = s.p_pa[i];
             fb.emac_fault = false;
             fb.emac_saturated = false;
             if (abs_encode_emac_fb(&fb, i, counter, &f) == ABS_MSG_OK) {
-                (void)abs_bcu_rx_frame(bcu, &f);
+                (void)m4f_loop_put(&f);
             }
         }
         if ((k % 10u) == 0u) {
@@ -120,12 +132,17 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
             d.demand_pa = ST_DEMAND_PA;
             d.parking = false;
             if (abs_encode_pilot_demand(&d, (uint16_t)((k / 10u) & 0xFu), &f) == ABS_MSG_OK) {
-                (void)abs_bcu_rx_frame(bcu, &f);
+                (void)m4f_loop_put(&f);
             }
         }
         counter = (uint16_t)((counter + 1u) & 0xFu);
 
-        n = abs_bcu_step(bcu, ST_DT_S, out, 4u);
+        abs_bcu_task_period(&task, ST_DT_S);
+        m4f_loop_tick();
+        if (hal_fault_get(HAL_FAULT_BCU)) {
+            r->fault_periods++;
+        }
+        n = m4f_loop_take(out, 4u);
         for (i = 0u; i < n; i++) {
             abs_bcu_cmd_t cmd;
             uint16_t c;
@@ -161,6 +178,11 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
     r->distance_m = s.x_m;
     r->v_end_mps = s.v_mps;
     r->mean_slip = (slip_n > 0u) ? slip_sum / (float)slip_n : 0.0f;
-    return r->stopped && r->bad_frames == 0u && r->max_slip < 0.5f &&
+    r->fault_at_end = hal_fault_get(HAL_FAULT_BCU);
+    r->rx_refused = task.rx_refused;
+    r->tx_refused = task.tx_refused + m4f_loop.dropped;
+    /* a healthy stop: frames all taken, the cockpit caution off at the end */
+    return r->stopped && r->bad_frames == 0u && r->max_slip < 0.5f && !r->fault_at_end &&
+           r->rx_refused == 0u && r->tx_refused == 0u &&
            r->mean_slip > 0.03f && r->mean_slip < 0.25f;
 }

@@ -3,6 +3,7 @@ set(ABS_C28X_SHIM_SOURCES
   c28x_sysctrl.c
   c28x_ecan.c
   c28x_shim.c
+  ${ABS_BCU_TASK_SOURCE}
 )
 
 if(CMAKE_C_COMPILER_ID STREQUAL "TI")

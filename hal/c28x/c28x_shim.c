@@ -1,6 +1,7 @@
 /*
  * F28335 shim: device state, CPU Timer 0 (hal_time.h), the GPIO fault output
- * (hal_fault.h) and the BCU period task run by the Timer 0 interrupt.
+ * (hal_fault.h) and the Timer 0 interrupt that runs the BCU task of every
+ * target (hal/app/bcu_task.c).
  */
 #include "c28x_shim.h"
 #include "c28x_hw.h"
@@ -14,6 +15,8 @@ void c28x_device_reset(void)
 {
     memset(&c28x_dev, 0, sizeof c28x_dev);
     c28x_dev.sysclk_hz = C28X_SYSCLK_HZ;
+    /* at most one frame per receive mailbox and period */
+    abs_bcu_task_init(&c28x_dev.task, &c28x_dev.bcu, c28x_dev.tx, C28X_TX_CAP, C28X_MBOX_COUNT);
 }
 
 /* ------------------------------------------------------------ CPU Timer 0 */
@@ -137,10 +140,6 @@ bool hal_fault_get(hal_fault_output_t out)
 ABS_RAMFUNC void c28x_bcu_period(void)
 {
     c28x_device_t *d = &c28x_dev;
-    abs_can_frame_t f;
-    uint16_t n;
-    uint16_t k;
-    uint16_t events;
     const float dt_s = (float)d->period_us * 1.0e-6f;
 
     /* acknowledge: timer flag, then the PIE group so INT1 can fire again */
@@ -148,27 +147,7 @@ ABS_RAMFUNC void c28x_bcu_period(void)
     C28X_WR16(C28X_PIE->PIEACK, C28X_PIEACK_GROUP1);
     d->periods = d->periods + 1u;
 
-    hal_can_poll_status();
-    events = hal_can_take_error_events();
-    if (events != 0u) {
-        abs_bcu_report_bus_errors(&d->bcu, events);
-    }
-    /* every pending frame, bounded: at most one per receive mailbox and pass */
-    for (k = 0u; k < C28X_MBOX_COUNT; k++) {
-        if (hal_can_receive(&f) != HAL_CAN_OK) {
-            break;
-        }
-        (void)abs_bcu_rx_frame(&d->bcu, &f);
-    }
-    n = abs_bcu_step(&d->bcu, dt_s, d->tx, C28X_TX_CAP);
-    d->tx_last = n;
-    for (k = 0u; k < n; k++) {
-        if (hal_can_send(&d->tx[k]) != HAL_CAN_OK) {
-            d->tx_refused++;
-        }
-    }
-    hal_fault_set(HAL_FAULT_BCU, !d->bcu_ok || (d->bcu.fault_word & C28X_FAULT_OUTPUT_MASK) != 0u);
-    hal_watchdog_service_period();
+    abs_bcu_task_period(&d->task, dt_s);
 }
 
 ABS_RAMFUNC C28X_INTERRUPT void c28x_timer0_isr(void)

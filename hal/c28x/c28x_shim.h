@@ -6,7 +6,8 @@
  *                   clocks, PIE vector table, watchdog (hal_watchdog.h)
  *   c28x_ecan.c     eCAN-A at 1 Mbit/s, one mailbox per DBC message (hal_can.h)
  *   c28x_shim.c     CPU Timer 0 at the BCU rate (hal_time.h), GPIO fault
- *                   output (hal_fault.h), the period task run by the timer ISR
+ *                   output (hal_fault.h), the timer ISR that runs the BCU
+ *                   task of every target (hal/app/bcu_task.c)
  *   c28x_main.c     main() and the interrupt entry points (device build only)
  *
  * Device-level state lives in ONE struct, c28x_dev (defined in c28x_shim.c).
@@ -22,6 +23,7 @@
 #include "abs/abs_math.h"
 #include "abs/bcu.h"
 #include "hal/hal.h"
+#include "hal/bcu_task.h"
 #include "c28x_regs.h"
 
 #ifdef __cplusplus
@@ -39,10 +41,6 @@ extern "C" {
 #define C28X_FAULT_GPIO       34u          /* GPIO34 (port B bit 2): high = fault */
 #define C28X_TX_CAP           4u           /* frames abs_bcu_step may emit per period */
 #define C28X_POLL_LIMIT       100000UL     /* bound of every busy-wait on a status bit */
-
-/* Fault bits that light the BCU fault output. */
-#define C28X_FAULT_OUTPUT_MASK (ABS_FAULT_CONFIG | ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | \
-                                ABS_FAULT_NONFINITE | ABS_FAULT_EMAC)
 
 /* eCAN bit timing derived from SYSCLKOUT (the eCAN module clock is SYSCLKOUT/2). */
 typedef struct {
@@ -91,8 +89,8 @@ typedef struct {
     bool     bcu_ok;
     abs_bcu_t bcu;
     abs_can_frame_t tx[C28X_TX_CAP];
-    uint16_t tx_last;                /* frames produced by the last step */
-    uint32_t tx_refused;             /* hal_can_send results other than OK */
+    abs_bcu_task_t task;             /* the BCU task (hal/app/bcu_task.c) on bcu and tx:
+                                      * task.tx_n frames of the last step, task.tx_refused */
     uint32_t unexpected_interrupts;
 } c28x_device_t;
 
@@ -123,8 +121,9 @@ void c28x_device_reset(void);
  * fault output then stays asserted). */
 bool c28x_bcu_unit_init(const abs_bcu_params_t *p);
 
-/* The period task, run by the CPU Timer 0 ISR: acknowledge, CAN status,
- * receive, BCU step, transmit, fault output, periodic watchdog half. */
+/* The period, run by the CPU Timer 0 ISR: acknowledge the timer and the PIE,
+ * count the period, then the BCU task (abs_bcu_task_period: receive, CAN
+ * status, BCU step, transmit, fault output, periodic watchdog half). */
 void c28x_bcu_period(void);
 C28X_INTERRUPT void c28x_timer0_isr(void);
 

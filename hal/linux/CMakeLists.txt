@@ -31,6 +31,7 @@ add_library(abs_hal_linux STATIC
   src/lcm_transport.c
   src/slcan.c
   src/hil_frames.c
+  ${ABS_BCU_TASK_SOURCE}
 )
 target_include_directories(abs_hal_linux PUBLIC include)
 target_link_libraries(abs_hal_linux PUBLIC abs_hal_headers abs_firmware abs_lcm_types PkgConfig::LCM)

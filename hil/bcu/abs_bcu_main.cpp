@@ -38,6 +38,7 @@
 extern "C" {
 #include "abs/bcu.h"
 #include "abs_lcm_bcu_telemetry_t.h"
+#include "hal/bcu_task.h"
 #include "hal_linux/hal_linux.h"
 }
 
@@ -58,8 +59,18 @@ int usage() {
   return 2;
 }
 
+// The BCU task of every target (hal/app/bcu_task.c) does the period's work:
+// frames from hal_can_receive into the firmware, the step, the transmission,
+// the fault output and the watchdog. What is this process's own is the
+// harness glue: HIL_TICK (the period boundary) is the task's end_id, so the
+// drain stops at it and hands it back, and after each step the process sends
+// HIL_ACK, keeps the answer for a re-sent tick, counts the period
+// (hal_linux_time_tick) and publishes telemetry.
 struct Bcu {
   abs_bcu_t bcu;
+  abs_bcu_task_t task;
+  abs_can_frame_t tx[8];
+  uint16_t tick_seq = 0;  // of the HIL_TICK that ended the last drain_to_tick
   float dt = 0.001f;
   uint32_t period_us = 1000;
   abs_can_transport_t* can = nullptr;
@@ -71,7 +82,6 @@ struct Bcu {
   int32_t last_seq = -1;
   abs_can_frame_t cache[9];
   uint16_t cache_n = 0;
-  uint32_t frames_rejected = 0;
   uint32_t ticks_gap = 0;
   uint32_t send_errors = 0;
   // bcu_restart faults (only begin_period/restart_bcu are used here)
@@ -111,36 +121,35 @@ struct Bcu {
     cache[cache_n] = f;
   }
 
-  // Frames other than the tick go to the firmware; returns true for a tick.
-  bool handle(const abs_can_frame_t& f, uint16_t* seq) {
-    if (f.id == ABS_ID_HIL_TICK) {
+  void bind() {
+    abs_bcu_task_init(&task, &bcu, tx, 8, 0xFFFFu);
+    abs_bcu_task_set_end_id(&task, ABS_ID_HIL_TICK);  // never the firmware's
+  }
+
+  // Drains the bus into the firmware up to the next HIL_TICK; true when one
+  // ended the drain (its seq in tick_seq). Without the harness, and when it
+  // does not decode, a tick is dropped and the drain goes on.
+  bool drain_to_tick() {
+    while (!abs_proc::g_stop) {
+      const abs_bcu_task_drain_t r = abs_bcu_task_drain(&task);
+      if (r == ABS_BCU_TASK_DRAIN_EMPTY) return false;
+      if (r == ABS_BCU_TASK_DRAIN_LIMIT) continue;
       abs_hil_tick_t t;
       uint16_t ctr;
-      if (abs_decode_hil_tick(&f, &t, &ctr) != ABS_MSG_OK) return false;
-      *seq = t.seq;
+      if (!harness || abs_decode_hil_tick(&task.end_frame, &t, &ctr) != ABS_MSG_OK) continue;
+      tick_seq = t.seq;
       return true;
     }
-    if (abs_bcu_rx_frame(&bcu, &f) != ABS_MSG_OK) ++frames_rejected;
     return false;
   }
 
   void step(uint16_t seq, uint16_t flags) {
-    abs_bcu_report_bus_errors(&bcu, hal_can_take_error_events());
-    abs_can_frame_t out[8];
-    uint16_t n = abs_bcu_step(&bcu, dt, out, 8);
-    for (uint16_t i = 0; i < n; ++i) {
-      send(out[i]);
-      cache[i] = out[i];
-    }
-    cache_n = n;
-    send_ack(seq, flags, n);
+    abs_bcu_task_step(&task, dt);
+    for (uint16_t i = 0; i < task.tx_n; ++i) cache[i] = task.tx[i];
+    cache_n = task.tx_n;
+    send_ack(seq, flags, task.tx_n);
     last_seq = harness ? seq : -1;  // no harness: telemetry carries no plant period
-    const bool fault = !bcu.config_ok || (bcu.status_word & ABS_STATUS_DEGRADED) != 0u ||
-                       (bcu.fault_word & (ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | ABS_FAULT_CONFIG |
-                                          ABS_FAULT_EMAC | ABS_FAULT_NONFINITE)) != 0u;
-    hal_fault_set(HAL_FAULT_BCU, fault);
     hal_linux_time_tick();
-    hal_watchdog_service_period();
     publish_telemetry();
   }
 
@@ -161,7 +170,7 @@ struct Bcu {
     m.deadline_misses = static_cast<int32_t>(deadline_misses);
     m.watchdog_misses = static_cast<int32_t>(hal_linux_watchdog_misses());
     m.frames_ok = static_cast<int32_t>(bcu.cnt.frames_ok);
-    m.frames_rejected = static_cast<int32_t>(frames_rejected);
+    m.frames_rejected = static_cast<int32_t>(task.rx_refused);
     m.n_wheels = static_cast<int8_t>(bcu.p.n_wheels);
     for (int w = 0; w < static_cast<int>(bcu.p.n_wheels) && w < 4; ++w) {
       const abs_bcu_channel_signals_t& s = bcu.ch[w].sig;
@@ -200,11 +209,7 @@ int32_t wait_first_tick(Bcu& b) {
       next_ready = now + 20000000LL;
     }
     abs_can_transport_wait(b.can, next_ready);
-    abs_can_frame_t f;
-    while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
-      uint16_t seq;
-      if (b.handle(f, &seq)) return seq;
-    }
+    if (b.drain_to_tick()) return b.tick_seq;
   }
   return -1;
 }
@@ -233,10 +238,8 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
     const int64_t wake = realtime ? last_step_ns + (lost ? T : tick_timeout_ns) : abs_monotonic_ns() + 200000000LL;
     abs_can_transport_wait(b.can, wake);
     bool ticked = false;
-    abs_can_frame_t f;
-    while (!abs_proc::g_stop && abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
-      uint16_t seq;
-      if (!b.handle(f, &seq)) continue;
+    while (!abs_proc::g_stop && b.drain_to_tick()) {
+      const uint16_t seq = b.tick_seq;
       if (seq == static_cast<uint16_t>(b.last_seq)) {  // the plant timed out and re-sent: answer again
         b.resend_cached();
         continue;
@@ -277,11 +280,7 @@ void run_free(Bcu& b) {
   b.prepare(0);
   while (!abs_proc::g_stop) {
     for (;;) {
-      abs_can_frame_t f;
-      while (abs_can_transport_receive(b.can, &f) == HAL_CAN_OK) {
-        uint16_t seq;
-        (void)b.handle(f, &seq);  // a HIL_TICK is decoded and dropped
-      }
+      (void)b.drain_to_tick();  // without the harness the hook drops every HIL_TICK
       if (abs_proc::g_stop || abs_monotonic_ns() >= next) break;
       abs_can_transport_wait(b.can, next);
     }
@@ -352,6 +351,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   b.harness = !no_harness;
+  b.bind();
   if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
 
   if (!bus.lockstep()) {
@@ -402,8 +402,8 @@ int main(int argc, char** argv) {
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "
                "%" PRIu32 " command frames, %" PRIu32 " deadline misses, %" PRIu32 " watchdog misses, "
                "%" PRIu32 " tick gaps, %" PRIu32 " send errors, %" PRIu32 " restarts (bcu_restart faults)\n",
-               kProg, hal_time_periods(), b.bcu.cnt.frames_ok, b.frames_rejected, b.bcu.cnt.cmd_frames_sent,
-               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors, b.restarts);
+               kProg, hal_time_periods(), b.bcu.cnt.frames_ok, b.task.rx_refused, b.bcu.cnt.cmd_frames_sent,
+               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors + b.task.tx_refused, b.restarts);
   if (b.telemetry && b.telemetry != abs_can_transport_lcm(&can)) lcm_destroy(b.telemetry);
   abs_can_transport_close(&can);
   return 0;

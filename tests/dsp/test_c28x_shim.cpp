@@ -277,9 +277,9 @@ TEST_F(C28xShim, PeriodHandsEveryPendingFrameToTheBcu)
     EXPECT_EQ(c28x_model.timer0.TCR & C28X_TCR_TIF, 0u);     // acknowledged
     EXPECT_EQ(c28x_model.pie.PIEACK & C28X_PIEACK_GROUP1, 0u);
     // The first period sends at least the status frame through its mailbox.
-    ASSERT_GE(c28x_dev.tx_last, 1u);
+    ASSERT_GE(c28x_dev.task.tx_n, 1u);
     EXPECT_NE(c28x_model.ecana.CANTRS & kBit(map_for(ABS_ID_BCU_STATUS)->mbox), 0u);
-    EXPECT_EQ(c28x_dev.tx_refused, 0u);
+    EXPECT_EQ(c28x_dev.task.tx_refused, 0u);
 }
 
 TEST_F(C28xShim, BusOffAndErrorPassiveAreCountedAndReportedToTheBcu)

@@ -10,5 +10,6 @@ add_test(NAME dbc_matches_messages_h
                  --header ${CMAKE_SOURCE_DIR}/firmware/include/abs/messages.h)
 set_tests_properties(dbc_matches_messages_h PROPERTIES LABELS unit)
 abs_add_gtest(test_bcu LABEL unit SOURCES test_bcu.cpp LIBS abs_firmware)
+abs_add_gtest(test_fault_output LABEL unit SOURCES test_fault_output.cpp LIBS abs_firmware)
 abs_add_gtest(test_param_checks LABEL unit SOURCES test_param_checks.cpp LIBS abs_firmware)
 abs_add_gtest(test_slip_reference LABEL unit SOURCES test_slip_reference.cpp LIBS abs_firmware)

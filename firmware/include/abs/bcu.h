@@ -270,6 +270,19 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
 const char *abs_algorithm_name(abs_algorithm_t a);
 bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out);
 
+/* The BCU fault output (HAL_FAULT_BCU, the cockpit caution), decided once for
+ * every target (docs/safety.md "Fault output"): asserted whenever the BCU does
+ * not give full anti-skid braking that follows the pedal, i.e. a refused
+ * configuration or any of ABS_FAULT_CAUTION_MASK in this period's fault word,
+ * or a channel in DEGRADED. The latched one-off events (bad frame, counter,
+ * locked-wheel release, restart) and a short input gap do not light it.
+ * NULL (no BCU) reads as asserted. */
+#define ABS_FAULT_CAUTION_MASK (ABS_FAULT_CONFIG | ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | \
+                                ABS_FAULT_DEMAND_TIMEOUT | ABS_FAULT_NONFINITE | ABS_FAULT_EMAC | \
+                                ABS_FAULT_WHEEL_SENSOR | ABS_FAULT_GROUND_SENSOR | \
+                                ABS_FAULT_PRESSURE_SENSOR | ABS_FAULT_ACTUATOR)
+bool abs_bcu_fault_output(const abs_bcu_t *b);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,185 @@
+// The BCU fault output (cockpit caution), decided once by abs_bcu_fault_output
+// for every target (docs/safety.md "Fault output"). The expected table below is
+// written independently of ABS_FAULT_CAUTION_MASK: a bit moved in or out of the
+// mask without this table (and the docs) following fails the test.
+#include <gtest/gtest.h>
+#include <vector>
+extern "C" {
+#include "abs/bcu.h"
+#include "abs/messages.h"
+}
+
+namespace {
+
+struct Rule {
+    uint16_t bit;
+    bool caution;
+    const char *name;
+};
+
+// Every fault word bit and whether it alone lights the caution.
+const Rule kRules[] = {
+    {ABS_FAULT_RDU_TIMEOUT, true, "RDU_TIMEOUT"},
+    {ABS_FAULT_FB_TIMEOUT, true, "FB_TIMEOUT"},
+    {ABS_FAULT_DEMAND_TIMEOUT, true, "DEMAND_TIMEOUT"},
+    {ABS_FAULT_BAD_FRAME, false, "BAD_FRAME"},
+    {ABS_FAULT_COUNTER, false, "COUNTER"},
+    {ABS_FAULT_NONFINITE, true, "NONFINITE"},
+    {ABS_FAULT_CONFIG, true, "CONFIG"},
+    {ABS_FAULT_EMAC, true, "EMAC"},
+    {ABS_FAULT_WHEEL_SENSOR, true, "WHEEL_SENSOR"},
+    {ABS_FAULT_GROUND_SENSOR, true, "GROUND_SENSOR"},
+    {ABS_FAULT_PRESSURE_SENSOR, true, "PRESSURE_SENSOR"},
+    {ABS_FAULT_LOCKED_WHEEL, false, "LOCKED_WHEEL"},
+    {ABS_FAULT_ACTUATOR, true, "ACTUATOR"},
+    {ABS_FAULT_RESTART, false, "RESTART"},
+    {ABS_FAULT_INPUT_GAP, false, "INPUT_GAP"},
+};
+
+abs_bcu_t healthy_bcu()
+{
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    abs_bcu_t b;
+    EXPECT_TRUE(abs_bcu_init(&b, &p));
+    b.fault_word = 0u;
+    b.status_word = ABS_STATUS_CONFIG_OK;
+    return b;
+}
+
+// The closed loop of test_bcu.cpp's bench, reduced: frames through the real
+// encoders into abs_bcu_rx_frame, then a step.
+struct Bench {
+    abs_bcu_t bcu{};
+    uint16_t ctr_rdu = 0, ctr_fb[2] = {0, 0}, ctr_dem = 0;
+    explicit Bench(const abs_bcu_params_t *p = nullptr) {
+        abs_bcu_params_t d;
+        abs_bcu_default_params(&d, ABS_ALG_NSMCR);
+        ok = abs_bcu_init(&bcu, p ? p : &d);
+    }
+    bool ok = false;
+    void rdu(float v, float slip) {
+        const float w = v * (1.0f - slip) / 0.35f;
+        abs_rdu_sensor_t m{{w, w}, v, true};
+        abs_can_frame_t f;
+        ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, ctr_rdu++, &f), ABS_MSG_OK);
+        ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+    }
+    void fb(float p) {
+        for (uint16_t i = 0; i < 2; ++i) {
+            abs_emac_fb_t m{p, false, false};
+            abs_can_frame_t f;
+            ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
+            ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+        }
+    }
+    void demand(float d) {
+        abs_pilot_demand_t m{d, false};
+        abs_can_frame_t f;
+        ASSERT_EQ(abs_encode_pilot_demand(&m, ctr_dem++, &f), ABS_MSG_OK);
+        ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
+    }
+    void step() {
+        abs_can_frame_t out[4];
+        (void)abs_bcu_step(&bcu, 1e-3f, out, 4);
+    }
+    void period(bool with_rdu = true) {
+        if (with_rdu) rdu(60.0f, 0.1f);
+        fb(5e6f);
+        demand(10e6f);
+        step();
+    }
+};
+
+}  // namespace
+
+TEST(FaultOutput, HealthyBcuIsNotAsserted)
+{
+    abs_bcu_t b = healthy_bcu();
+    EXPECT_FALSE(abs_bcu_fault_output(&b));
+}
+
+TEST(FaultOutput, NoBcuIsAsserted)
+{
+    EXPECT_TRUE(abs_bcu_fault_output(nullptr));
+}
+
+TEST(FaultOutput, EachFaultBitAloneFollowsTheTable)
+{
+    uint16_t covered = 0u;
+    for (const Rule &r : kRules) {
+        abs_bcu_t b = healthy_bcu();
+        b.fault_word = r.bit;
+        EXPECT_EQ(abs_bcu_fault_output(&b), r.caution) << r.name;
+        covered = static_cast<uint16_t>(covered | r.bit);
+    }
+    // every bit the mask names is in the table (a new caution bit needs a row)
+    EXPECT_EQ(static_cast<uint16_t>(ABS_FAULT_CAUTION_MASK & ~covered), 0u);
+}
+
+TEST(FaultOutput, NonCautionBitsTogetherStayOff)
+{
+    abs_bcu_t b = healthy_bcu();
+    for (const Rule &r : kRules) {
+        if (!r.caution) b.fault_word = static_cast<uint16_t>(b.fault_word | r.bit);
+    }
+    b.status_word = static_cast<uint16_t>(ABS_STATUS_CONFIG_OK | ABS_STATUS_BRAKING | ABS_STATUS_ANTISKID |
+                                          ABS_STATUS_LOWSPEED | ABS_STATUS_TOUCHDOWN | ABS_STATUS_LOCK_RELEASE |
+                                          ABS_STATUS_REF_ESCALATED);
+    EXPECT_FALSE(abs_bcu_fault_output(&b));
+    b.status_word = static_cast<uint16_t>(b.status_word | ABS_STATUS_DEGRADED);
+    EXPECT_TRUE(abs_bcu_fault_output(&b));
+}
+
+TEST(FaultOutput, RefusedConfigurationIsAssertedEvenWithoutTheBit)
+{
+    abs_bcu_t b = healthy_bcu();
+    b.config_ok = false;
+    EXPECT_TRUE(abs_bcu_fault_output(&b));
+}
+
+// Through the firmware: the conditions as abs_bcu_step sets them.
+TEST(FaultOutput, FollowsTheFirmwareThroughALanding)
+{
+    Bench b;
+    ASSERT_TRUE(b.ok);
+    // before any input: every time-out stands, the caution is on (power-up)
+    for (int k = 0; k < 60; ++k) b.step();
+    EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
+    // full anti-skid braking: off
+    for (int k = 0; k < 100; ++k) b.period();
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_CAUTION_MASK, 0u);
+    EXPECT_FALSE(abs_bcu_fault_output(&b.bcu));
+    // a 10-period gap in the wheel speeds is ridden through: still off
+    bool gap_seen = false;
+    for (int k = 0; k < 10; ++k) {
+        b.period(false);
+        gap_seen = gap_seen || (b.bcu.fault_word & ABS_FAULT_INPUT_GAP) != 0u;
+        EXPECT_FALSE(abs_bcu_fault_output(&b.bcu)) << k;
+    }
+    EXPECT_TRUE(gap_seen);
+    // the gap becomes a time-out: DEGRADED and RDU_TIMEOUT, on
+    for (int k = 0; k < 15; ++k) b.period(false);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
+    // wheel speeds back: off again once the channels left DEGRADED
+    bool off_again = false;
+    for (int k = 0; k < 200 && !off_again; ++k) {
+        b.period();
+        off_again = !abs_bcu_fault_output(&b.bcu);
+    }
+    EXPECT_TRUE(off_again);
+}
+
+TEST(FaultOutput, RefusedParameterSetStaysAssertedWhileBraking)
+{
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_p = p.lambda_d;  // no barrier: refused
+    Bench b(&p);
+    ASSERT_FALSE(b.ok);
+    for (int k = 0; k < 100; ++k) b.period();
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);  // the built-in set brakes
+    EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
+}
