@@ -1,4 +1,4 @@
-# cppcheck of firmware/ and hal/c28x/ for the C28x (ctest: cppcheck_c28x, label dsp).
+# cppcheck of firmware/, hal/c28x/ and hal/app/ (the BCU task) for the C28x (ctest: cppcheck_c28x, label dsp).
 #   cmake -DCPPCHECK=<path or NOTFOUND> -DSRC=<source dir> -P run-cppcheck.cmake
 # Two configurations, both with the C28x platform file (16-bit char and int,
 # 32-bit long, float and double): the device build (__TMS320C28XX__, as cl2000
@@ -23,15 +23,15 @@ execute_process(
   COMMAND ${CPPCHECK} ${common}
           -D__TMS320C28XX__=1 -D__TI_COMPILER_VERSION__=22006001 -D__cregister= -D__interrupt=
           -i ${SRC}/hal/c28x/regmodel
-          ${SRC}/firmware/src ${SRC}/hal/c28x
+          ${SRC}/firmware/src ${SRC}/hal/c28x ${SRC}/hal/app
   RESULT_VARIABLE rc1)
 # 2. register-model build (what tests/dsp runs), regmodel included
 execute_process(
   COMMAND ${CPPCHECK} ${common} -U__TMS320C28XX__
-          ${SRC}/firmware/src ${SRC}/hal/c28x
+          ${SRC}/firmware/src ${SRC}/hal/c28x ${SRC}/hal/app
   RESULT_VARIABLE rc2)
 
 if(NOT rc1 EQUAL 0 OR NOT rc2 EQUAL 0)
   message(FATAL_ERROR "cppcheck_c28x: findings above (device build rc=${rc1}, register-model build rc=${rc2})")
 endif()
-message(STATUS "cppcheck_c28x: no findings in firmware/ and hal/c28x/ (device and register-model builds)")
+message(STATUS "cppcheck_c28x: no findings in firmware/, hal/c28x/ and hal/app/ (device and register-model builds)")

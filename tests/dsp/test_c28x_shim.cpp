@@ -392,4 +392,67 @@ TEST_F(C28xShim, FaultOutputFollowsBcuSensorTimeout)
     EXPECT_NE(c28x_model.gpiodata.GPBDAT & kBit(2), 0u);
 }
 
+// The shim drives GPIO34 from the one firmware rule (abs_bcu_fault_output, the
+// same call the Linux process makes through the BCU task), period by period:
+// through power-up (time-outs), healthy braking, a wheel-speed loss (DEGRADED),
+// and for a refused parameter set.
+TEST_F(C28xShim, FaultOutputIsTheFirmwareRuleEveryPeriod)
+{
+    unit_up();
+    uint16_t ctr = 0u;
+    bool seen_on = false, seen_off = false;
+    for (uint32_t k = 0; k < 400u; k++) {
+        abs_can_frame_t f{};
+        const bool rdu_lost = (k >= 250u);
+        if (k >= 60u) {
+            if (!rdu_lost) {
+                abs_rdu_sensor_t rdu{};
+                rdu.wheel_speed_radps[0] = rdu.wheel_speed_radps[1] = 60.0f * 0.9f / 0.35f;
+                rdu.ground_speed_mps = 60.0f;
+                rdu.weight_on_wheels = true;
+                ASSERT_EQ(abs_encode_rdu_sensor(&rdu, 0u, ctr, &f), ABS_MSG_OK);
+                deliver(f);
+            }
+            abs_emac_fb_t fb{};
+            fb.pressure_pa = 5.0e6f;
+            for (uint16_t i = 0; i < 2u; i++) {
+                ASSERT_EQ(abs_encode_emac_fb(&fb, i, ctr, &f), ABS_MSG_OK);
+                deliver(f);
+            }
+            abs_pilot_demand_t dem{};
+            dem.demand_pa = 10.0e6f;
+            ASSERT_EQ(abs_encode_pilot_demand(&dem, ctr, &f), ABS_MSG_OK);
+            deliver(f);
+            ctr = static_cast<uint16_t>((ctr + 1u) & 0xFu);
+        }
+        c28x_background_once();
+        c28x_bcu_period();
+        c28x_model_ecan_complete_tx();
+        const bool rule = abs_bcu_fault_output(&c28x_dev.bcu);
+        ASSERT_EQ(hal_fault_get(HAL_FAULT_BCU), rule) << k;
+        ASSERT_EQ((c28x_model.gpiodata.GPBDAT & kBit(2)) != 0u, rule) << k;
+        seen_on = seen_on || rule;
+        seen_off = seen_off || !rule;
+    }
+    EXPECT_TRUE(seen_on);
+    EXPECT_TRUE(seen_off);   // healthy braking between power-up and the loss
+    EXPECT_NE(c28x_dev.bcu.status_word & ABS_STATUS_DEGRADED, 0u);
+    EXPECT_TRUE(hal_fault_get(HAL_FAULT_BCU));
+
+    // a refused set: the built-in set runs, the output stays asserted
+    c28x_model_reset();
+    c28x_device_reset();
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_p = p.lambda_d;
+    ASSERT_TRUE(c28x_bcu_unit_init(&p));
+    EXPECT_FALSE(c28x_dev.bcu_ok);
+    for (uint32_t k = 0; k < 5u; k++) {
+        c28x_background_once();
+        c28x_bcu_period();
+        c28x_model_ecan_complete_tx();
+        EXPECT_TRUE(hal_fault_get(HAL_FAULT_BCU));
+    }
+}
+
 } // namespace
