@@ -280,7 +280,7 @@ void run_free(Bcu& b) {
   b.prepare(0);
   while (!abs_proc::g_stop) {
     for (;;) {
-      (void)b.drain_to_tick();  // without the harness the hook drops every HIL_TICK
+      (void)b.drain_to_tick();  // without the harness drain_to_tick drops every HIL_TICK
       if (abs_proc::g_stop || abs_monotonic_ns() >= next) break;
       abs_can_transport_wait(b.can, next);
     }
