@@ -11,6 +11,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import shutil
 import signal
 import struct
@@ -204,6 +205,53 @@ def case_lockstep_matches_sim(env):
         if need not in ids:
             fail("no %s frame in the log" % need)
     print("LCM log: %d events, %d CAN frames, all decode with abs.dbc and pass CRC: %s" % (len(events), len(frames), ids))
+    # the dry run brakes at full performance from the first step: the caution stays clear
+    check_fault_output(env, [e for e in events if e[0] == "ABS_BCU"], {False})
+
+
+def bcu_header_bits(env):
+    """The ABS_FAULT_*/ABS_STATUS_* values and the bit names of ABS_FAULT_CAUTION_MASK, read
+    from firmware/include/abs/bcu.h (so that this check follows the header, not a copy)."""
+    text = (env.src / "firmware" / "include" / "abs" / "bcu.h").read_text()
+    values = {m.group(1): int(m.group(2), 16)
+              for m in re.finditer(r"#define\s+(ABS_(?:FAULT|STATUS)_\w+)\s+0x([0-9A-Fa-f]+)u", text)}
+    m = re.search(r"#define\s+ABS_FAULT_CAUTION_MASK\s+\(([^()]*)\)", text)
+    if not m:
+        fail("ABS_FAULT_CAUTION_MASK not found in bcu.h")
+    names = re.findall(r"ABS_FAULT_\w+", m.group(1))
+    if not names or any(n not in values for n in names):
+        fail("ABS_FAULT_CAUTION_MASK names unknown bits: %s" % names)
+    mask = 0
+    for n in names:
+        mask |= values[n]
+    return values, mask
+
+
+def check_fault_output(env, telemetry, expect_seen):
+    """Every bcu_telemetry_t of abs-bcu: the fault output it drove is the firmware's rule
+    (abs_bcu_fault_output: parameters refused, a caution bit of the fault word, or a channel
+    DEGRADED) for that step's status and fault words, the rule the F28335 shim's test checks
+    on GPIO34 (C28xShim.FaultOutputIsTheFirmwareRuleEveryPeriod). expect_seen: the set of
+    values the run must show ({False, True}: it lights and clears)."""
+    values, mask = bcu_header_bits(env)
+    if not telemetry:
+        fail("no ABS_BCU telemetry in the LCM log")
+    seen = set()
+    for k, (_, payload) in enumerate(telemetry):
+        # abs_lcm.bcu_telemetry_t: fingerprint(8) utime(8) period(4) seq(4) status(2) fault(2) fault_output(1)
+        _fp, _ut, period, _seq, status, fault, out = struct.unpack(">qqiihhb", payload[:29])
+        status &= 0xFFFF
+        fault &= 0xFFFF
+        rule = (not (status & values["ABS_STATUS_CONFIG_OK"])) or bool(fault & mask) or \
+            bool(status & values["ABS_STATUS_DEGRADED"])
+        if bool(out) != rule:
+            fail("telemetry %d (period %d): fault output %d, but status 0x%04X fault 0x%04X give %d"
+                 % (k, period, out, status, fault, rule))
+        seen.add(bool(out))
+    if seen != expect_seen:
+        fail("fault output values seen %s, expected %s" % (sorted(seen), sorted(expect_seen)))
+    print("fault output: the firmware rule in all %d telemetry messages (mask 0x%04X), values seen %s"
+          % (len(telemetry), mask, sorted(seen)))
 
 
 def without_faults(src, dst):
@@ -218,11 +266,12 @@ def without_faults(src, dst):
     pathlib.Path(dst).write_text("".join(out))
 
 
-def lockstep_fault(env, name, sc=None):
+def lockstep_fault(env, name, sc=None, caution=None):
     """A fault scenario of hil/scenarios/faults/ over LCM in lockstep: abs-plant applies the
     [[fault]] entries with FaultInjector like run_in_process, abs-bcu its bcu_restart; the
     record and trace must be abs-sim's exactly, and differ from the fault-free run (when the
-    scenario has faults: the off-nominal scenarios of issue 12 need not)."""
+    scenario has faults: the off-nominal scenarios of issue 12 need not). caution: when given,
+    the run's LCM log is kept and abs-bcu's fault output checked (check_fault_output)."""
     sc = sc or env.src / "hil" / "scenarios" / "faults" / (name + ".toml")
     has_faults = "[[fault]]" in pathlib.Path(sc).read_text()
     sim_json, sim_csv = env.tmp / "sim.json", env.tmp / "sim.csv"
@@ -236,8 +285,9 @@ def lockstep_fault(env, name, sc=None):
         fail("abs-sim failed on the fault-free scenario")
     out = env.tmp / "lockstep"
     t0 = time.time()
+    log = env.tmp / "lockstep.lcmlog"
     p = run([env.hil, "run", sc, "--transport", "lcm", "--mode", "lockstep", "--out", out, "--no-plots",
-             "--quiet"], 60)
+             "--quiet"] + (["--lcm-log", log] if caution is not None else []), 60)
     took = time.time() - t0
     if p.returncode != 0:
         fail("abs-hil lockstep run failed (exit %d)" % p.returncode)
@@ -255,6 +305,8 @@ def lockstep_fault(env, name, sc=None):
         fail("abs-bcu did not report the restart at period 1000 (t = 1.0 s)")
     print("%s: lockstep record and trace identical to abs-sim (%d fields; distance %.4f m, fault-free %.4f m); "
           "%.1f s wall" % (name, len(a), b["distance_m"], c["distance_m"], took))
+    if caution is not None:
+        check_fault_output(env, [e for e in read_lcm_log(log) if e[0] == "ABS_BCU"], caution)
 
 
 def case_lockstep_fault_sensor_noise(env):
@@ -273,7 +325,9 @@ def case_lockstep_fault_bcu_restart(env):
 # released with the pressure feedback lost, a runway slicker than declared (the fixed
 # reference escalates), a 10 ms gap in every frame, a pedal step.
 def case_lockstep_pilot_release_fb_lost(env):
-    lockstep_fault(env, "release_fb_lost_dry", env.src / "hil/scenarios/pilot/release_fb_lost_dry.toml")
+    # the feedback lost lights the caution (FB_TIMEOUT), before that it is clear
+    lockstep_fault(env, "release_fb_lost_dry", env.src / "hil/scenarios/pilot/release_fb_lost_dry.toml",
+                   caution={False, True})
 
 
 def case_lockstep_surprise_dry_told_wet(env):
@@ -281,7 +335,8 @@ def case_lockstep_surprise_dry_told_wet(env):
 
 
 def case_lockstep_hazard_gap_10ms_wet(env):
-    lockstep_fault(env, "gap_10ms_wet", env.src / "hil/scenarios/hazards/gap_10ms_wet.toml")
+    # a 10 ms gap is ridden through (INPUT_GAP): no caution at any step
+    lockstep_fault(env, "gap_10ms_wet", env.src / "hil/scenarios/hazards/gap_10ms_wet.toml", caution={False})
 
 
 def case_lockstep_pilot_step_wet(env):
