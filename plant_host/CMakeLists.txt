@@ -19,4 +19,7 @@ target_compile_definitions(abs_plant PRIVATE
   ABS_PLANT_REFERENCE_AIRCRAFT="${CMAKE_CURRENT_SOURCE_DIR}/params/reference_aircraft.toml")
 
 # The plant as an FMI 2.0 co-simulation FMU (docs/fmu.md); the library above stays physics only.
-add_subdirectory(fmu)
+option(ABS_BUILD_FMU "Build the plant FMU (plant_host/fmu) and its tests" ON)
+if(ABS_BUILD_FMU)
+  add_subdirectory(fmu)
+endif()
