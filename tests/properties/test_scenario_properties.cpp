@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/judged_run.hpp"
 #include "abs_hil/properties.hpp"
 
 namespace {
@@ -86,33 +87,18 @@ bool releases_pedal(const abs_plant::Scenario& sc) {
   return false;
 }
 
+// One run judged by the property checker (abs_hil::run_judged, as abs-sim
+// --properties and the campaign do).
 struct Judged {
   abs_hil::RunRecord record;
   std::vector<abs_hil::PropertyResult> results;
 };
 
 Judged judge(const abs_plant::Scenario& sc, const std::string& algorithm) {
-  abs_hil::PropertyChecker checker(abs_hil::facts_from_scenario(sc), sc.simulation.bcu_period_s);
-  const int n = sc.aircraft.n_wheels;
-  std::vector<double> signals;
   abs_hil::RunOptions opt;
   opt.algorithm = algorithm;
-  opt.on_period = [&](const abs_hil::PeriodView& v) {
-    // the trace's BCU signals and the commands the EMACs hold
-    signals.clear();
-    for (int w = 0; w < n; ++w) {
-      const abs_bcu_channel_signals_t& g = v.bcu.ch[w].sig;
-      for (float x : {g.lambda, g.lambda_ref, g.x2d_pa, g.u_radps, g.u_sent_radps, g.d1_hat, g.d2_hat, g.e2_pa, g.f1,
-                      g.g1})
-        signals.push_back(static_cast<double>(x));
-      signals.push_back(v.nodes.held_command(w));
-    }
-    checker.sample(v.st, signals.data(), signals.size());
-  };
-  Judged j;
-  j.record = abs_hil::run_in_process(sc, opt);
-  j.results = checker.finish(j.record);
-  return j;
+  abs_hil::JudgedRun r = abs_hil::run_judged(sc, opt);
+  return Judged{r.record, r.properties};
 }
 
 class ScenarioProperties : public ::testing::TestWithParam<Case> {};
