@@ -11,6 +11,10 @@ function(abs_add_gtest name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  # The test sources themselves at -O0: the time of a closed-loop test is spent in
+  # the libraries (firmware, plant, harness: -O2 in the host preset), and gtest
+  # sources compile about three times faster unoptimised.
+  target_compile_options(${name} PRIVATE -O0)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
