@@ -12,20 +12,6 @@
 #include "abs_hil/properties.hpp"
 
 namespace {
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
 
 int usage() {
   std::fprintf(stderr,
@@ -116,7 +102,7 @@ int main(int argc, char** argv) {
       char ref[64] = "null";
       if (j.reference_distance_m) std::snprintf(ref, sizeof ref, "%.10g", *j.reference_distance_m);
       const std::string body = abs_hil::properties_json(j.properties, "  ");
-      pf << "{\n  \"scenario\": " << json_string(r.scenario) << ",\n  \"algorithm\": " << json_string(r.algorithm)
+      pf << "{\n  \"scenario\": " << abs_hil::json_string(r.scenario) << ",\n  \"algorithm\": " << abs_hil::json_string(r.algorithm)
          << ",\n  \"reference_distance_m\": " << ref
          << ",\n  \"reference_run\": " << (j.reference_was_run ? "true" : "false") << ",\n  \"violated\": ["
          << violated << "],\n  \"properties\": " << body << "\n}\n";

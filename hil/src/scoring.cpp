@@ -141,7 +141,10 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
-std::string str(const std::string& s) {
+std::string str(const std::string& s) { return json_string(s); }
+}  // namespace
+
+std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') { o += '\\'; o += c; }
@@ -150,7 +153,6 @@ std::string str(const std::string& s) {
   }
   return o + "\"";
 }
-}  // namespace
 
 std::string to_json(const RunRecord& r) {
   std::ostringstream o;

@@ -116,6 +116,9 @@ class Scorer {
 };
 
 std::string to_json(const RunRecord& r);
+
+// s as a JSON string literal (quotes, backslashes and control characters escaped).
+std::string json_string(const std::string& s);
 // The human-readable summary abs-sim and abs-hil print.
 std::string summary(const RunRecord& r);
 
