@@ -9,6 +9,25 @@
 #define ABS_PROBE_PERIODS       100u
 /* Time constant of the pressure's fall in a release (OFF). */
 #define ABS_RELEASE_TAU_S       0.010f
+/* Pressure response check: after the screw has driven this much rise (at full
+ * speed about 13 ms), the reading must have risen by this fraction of it;
+ * a reading that is not trusted again when it is this close to the estimate. */
+#define ABS_RESPONSE_MIN_PA     2.0e6f
+#define ABS_RESPONSE_RATIO      0.2f
+#define ABS_RESPONSE_AGREE_PA   0.5e6f
+/* Longest round trip (a BCU_CMD out, an EMAC_FB echoing it in) the slip loop
+ * is closed through. In a healthy loop it is 1-2 periods; with every frame
+ * late by 4 periods or more (8 of round trip) the slip loop on ice goes
+ * unstable (docs/safety.md), and the bank's channels hold their pressure. */
+#define ABS_LATENCY_MAX_PERIODS 8u
+/* A command not answered after this many periods, while pressure frames come
+ * in, is sent again every period until one is (it was lost, and the event
+ * trigger might not fire again for long). */
+#define ABS_RESEND_PERIODS      3u
+/* Stamps are compared mod 256: a wait this long is given up (still late). */
+#define ABS_STAMP_SPAN_PERIODS  100u
+#define STAMP_NOW(b)            ((uint16_t)((b)->cnt.periods & 0xFFu))
+#define STAMP_AGE(b, s)         ((uint16_t)((STAMP_NOW(b) + 256u - (s)) & 0xFFu))
 #include "abs/abs_math.h"
 
 #define BANK_OF(w) ((uint16_t)((w) / 2u))
@@ -329,10 +348,16 @@ void abs_bcu_reset(abs_bcu_t *b)
         c->x2d_prev_pa = 0.0f;
         c->p_est_pa = 0.0f;
         c->slip_controlled = false;
+        c->resp_anchor_pa = 0.0f;
+        c->resp_expect_pa = 0.0f;
+        c->resp_bad = false;
+        c->mu_nom_at = -1.0f; /* no slip evaluated yet (a slip is never below -1) */
+        c->mu_nom = 0.0f;
         signals_clear(&c->sig);
         in->wheel_speed_radps[k] = 0.0f;
         in->pressure_pa[k] = 0.0f;
         in->emac_fault[k] = false;
+        in->emac_saturated[k] = false;
         in->age_fb[k] = 0xFFFFu;
         in->seen_fb[k] = false;
         abs_e2e_rx_init(&in->e2e_fb[k], b->p.counter_max_delta);
@@ -376,6 +401,11 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->status_countdown = 1u; /* first status frame in the first period */
     b->cmd_counter[0] = 0u;
     b->cmd_counter[1] = 0u;
+    for (k = 0u; k < 2u; ++k) {
+        b->rtt[k].wait_since = 0u;
+        b->rtt[k].waiting = false;
+        b->rtt[k].late = false;
+    }
     b->status_counter = 0u;
     b->bus_errors_external = 0u;
 }
@@ -449,8 +479,19 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
         uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
         st = abs_decode_emac_fb(f, i, &m, &counter);
         if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_fb[i], counter, &st)) {
+            abs_bcu_rtt_t *r = &b->rtt[BANK_OF(i)];
             in->pressure_pa[i] = m.pressure_pa;
             in->emac_fault[i] = m.emac_fault;
+            in->emac_saturated[i] = m.emac_saturated;
+            /* the EMAC applied a command sent at or after the oldest one
+             * waiting (a lost one is passed by a later one): its round trip */
+            if (r->waiting) {
+                uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
+                if (rtt <= STAMP_AGE(b, r->wait_since)) {
+                    r->late = rtt > ABS_LATENCY_MAX_PERIODS;
+                    r->waiting = false;
+                }
+            }
             in->age_fb[i] = 0u;
             in->seen_fb[i] = true;
         }
@@ -537,7 +578,7 @@ static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c
     if (x->demand < p->min_demand_pa) {
         return ABS_WHEEL_OFF;
     }
-    if (!x->rdu_ok[BANK_OF(w)] || !x->wheel_ok[w]) {
+    if (!x->rdu_ok[BANK_OF(w)] || !x->wheel_ok[w] || b->rtt[BANK_OF(w)].late) {
         return ABS_WHEEL_DEGRADED;
     }
     if (prev == ABS_WHEEL_LOWSPEED) {
@@ -713,7 +754,12 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         if (x->auto_ref) {
             mu_nom = mu_measured;  /* no runway is declared: the measured friction */
         } else {
-            mu_nom = abs_tyre_mu(&b->tyre, p->f1_at_reference ? sin.lambda_ref : lambda);
+            float at = p->f1_at_reference ? sin.lambda_ref : lambda;
+            if (!(at == c->mu_nom_at)) { /* the reference mostly stands still: evaluate once */
+                c->mu_nom_at = at;
+                c->mu_nom = abs_tyre_mu(&b->tyre, at);
+            }
+            mu_nom = c->mu_nom;
         }
         sin.lambda = lambda;
         sin.k_b = kb;
@@ -804,6 +850,27 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
      * holds (dP/dt = g2 w_m, docs/safety.md). Release and braking keep their
      * authority without feedback (P2, P4). */
     bool fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
+    if (fb_trusted) {
+        /* Pressure response: while the EMAC holds an apply speed the reading
+         * must rise with the screw (a reading stuck low, or one that arrives
+         * late, does not). Untrusted until it meets the estimate again. */
+        float meas = b->in.pressure_pa[w];
+        if (c->resp_bad) {
+            c->resp_bad = (meas > c->p_est_pa + ABS_RESPONSE_AGREE_PA) || (meas < c->p_est_pa - ABS_RESPONSE_AGREE_PA);
+        } else if ((c->etm.held > 0.0f) && !b->in.emac_saturated[w]) {
+            c->resp_expect_pa += b->g2 * c->etm.held * dt_s;
+            if (c->resp_expect_pa >= ABS_RESPONSE_MIN_PA) {
+                c->resp_bad = (meas - c->resp_anchor_pa) < (ABS_RESPONSE_RATIO * c->resp_expect_pa);
+                c->p_est_pa = c->resp_anchor_pa + c->resp_expect_pa;
+                c->resp_anchor_pa = meas;
+                c->resp_expect_pa = 0.0f;
+            }
+        } else {
+            c->resp_anchor_pa = meas;
+            c->resp_expect_pa = 0.0f;
+        }
+        fb_trusted = !c->resp_bad;
+    }
     if (fb_trusted) {
         c->p_est_pa = b->in.pressure_pa[w];
     } else {
@@ -922,6 +989,19 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
             fault |= ABS_FAULT_EMAC;
         }
     }
+    for (k = 0u; k < banks; ++k) {
+        abs_bcu_rtt_t *r = &b->rtt[k];
+        if (r->waiting) {
+            /* pressure frames come in, none answers: late too (with no frames
+             * at all it is the feedback time-out's, not this) */
+            uint16_t age = STAMP_AGE(b, r->wait_since);
+            r->late = r->late || ((age > ABS_LATENCY_MAX_PERIODS) && (in->age_fb[2u * k] == 1u));
+            r->waiting = age < ABS_STAMP_SPAN_PERIODS;
+        }
+        if (r->late) {
+            fault |= ABS_FAULT_LATENCY;
+        }
+    }
     in->age_demand = age_inc(in->age_demand);
     x.demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
     if (x.demand_stale) {
@@ -975,14 +1055,22 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
         abs_bcu_channel_t *c = &b->ch[k];
         float u = channel_step(b, k, &x, dt_s);
         abs_etm_decision_t d;
-        if (b->prot_out.release[k]) {
-            abs_etm_force(&c->etm); /* a locked-wheel release goes out every period: a lost frame costs 1 ms */
+        const abs_bcu_rtt_t *r = &b->rtt[BANK_OF(k)];
+        if (b->prot_out.release[k] || (r->waiting && (b->in.age_fb[k] == 1u) &&
+                                       (STAMP_AGE(b, r->wait_since) >= ABS_RESEND_PERIODS))) {
+            /* a locked-wheel release goes out every period (a lost frame costs
+             * 1 ms); a command not echoed in time goes out again (it was lost,
+             * and the event trigger might not fire for long) */
+            abs_etm_force(&c->etm);
         }
         d = abs_etm_step(&c->etm, u);
         c->sig.triggered = (d != ABS_ETM_HOLD);
         c->sig.u_sent_radps = c->etm.held;
         if (c->sig.triggered) {
             send_bank[BANK_OF(k)] = true;
+        }
+        if (c->resp_bad) {
+            fault |= ABS_FAULT_PRESSURE_SENSOR; /* the reading does not follow the screw */
         }
         switch (c->sig.mode) {
         case ABS_WHEEL_ANTISKID: status |= ABS_STATUS_ANTISKID; break;
@@ -1006,7 +1094,13 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
         cmd.motor_speed_radps[0] = b->ch[w0].etm.held;
         cmd.motor_speed_radps[1] = (w0 + 1u < p->n_wheels) ? b->ch[w0 + 1u].etm.held : 0.0f;
         cmd.echo = in->rdu_counter_a;
+        cmd.stamp = STAMP_NOW(b);
         if (abs_encode_bcu_cmd(&cmd, k, b->cmd_counter[k], &out[n]) == ABS_MSG_OK) {
+            abs_bcu_rtt_t *r = &b->rtt[k];
+            if (!r->waiting) {
+                r->waiting = true;
+                r->wait_since = cmd.stamp;
+            }
             b->cmd_counter[k] = (uint16_t)((b->cmd_counter[k] + 1u) & 0xFu);
             b->cnt.cmd_frames_sent++;
             n++;

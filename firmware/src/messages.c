@@ -234,6 +234,7 @@ abs_msg_status_t abs_encode_emac_fb(const abs_emac_fb_t *m, uint16_t index, uint
     put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | (m->emac_fault ? 0x10u : 0u) |
                          (m->emac_saturated ? 0x20u : 0u));
     put_u16le(f, 2u, p);
+    put_octet(f, 4u, (uint32_t)(m->cmd_stamp & 0xFFu));
     frame_seal(f);
     return ABS_MSG_OK;
 }
@@ -242,6 +243,7 @@ abs_msg_status_t abs_decode_emac_fb(const abs_can_frame_t *f, uint16_t index, ab
 {
     abs_msg_status_t st;
     uint16_t b1;
+    uint16_t b4;
     uint16_t p;
 
     if (index >= ABS_MAX_WHEELS) {
@@ -253,6 +255,7 @@ abs_msg_status_t abs_decode_emac_fb(const abs_can_frame_t *f, uint16_t index, ab
     }
     b1 = octet(f, 1u);
     p = get_u16le(f, 2u);
+    b4 = octet(f, 4u);
     if (((b1 & 0xC0u) != 0u) || (p > PRESSURE_RAW_MAX)) {
         return ABS_MSG_ERR_RANGE;
     }
@@ -260,6 +263,7 @@ abs_msg_status_t abs_decode_emac_fb(const abs_can_frame_t *f, uint16_t index, ab
     m->pressure_pa = (float)p * PRESSURE_FACTOR;
     m->emac_fault = (b1 & 0x10u) != 0u;
     m->emac_saturated = (b1 & 0x20u) != 0u;
+    m->cmd_stamp = b4;
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }
@@ -328,6 +332,7 @@ abs_msg_status_t abs_encode_bcu_cmd(const abs_bcu_cmd_t *m, uint16_t bank, uint1
     put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | ((uint32_t)(m->echo & COUNTER_MASK) << 4));
     put_u16le(f, 2u, s0);
     put_u16le(f, 4u, s1);
+    put_octet(f, 6u, (uint32_t)(m->stamp & 0xFFu));
     frame_seal(f);
     return ABS_MSG_OK;
 }
@@ -357,6 +362,7 @@ abs_msg_status_t abs_decode_bcu_cmd(const abs_can_frame_t *f, uint16_t bank, abs
     m->motor_speed_radps[0] = (float)s0 * MOTOR_SPEED_FACTOR;
     m->motor_speed_radps[1] = (float)s1 * MOTOR_SPEED_FACTOR;
     m->echo = (uint16_t)((b1 >> 4) & COUNTER_MASK);
+    m->stamp = octet(f, 6u);
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }

@@ -79,6 +79,7 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
     abs_can_frame_t tx[4];
     abs_bcu_task_t task;
     uint16_t counter = 0u;
+    uint16_t stamp = 0u;
     float slip_sum = 0.0f;
     uint32_t slip_n = 0u;
     uint32_t k;
@@ -123,6 +124,7 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
             fb.pressure_pa = s.p_pa[i];
             fb.emac_fault = false;
             fb.emac_saturated = false;
+            fb.cmd_stamp = stamp; /* of the last BCU_CMD_A applied */
             if (abs_encode_emac_fb(&fb, i, counter, &f) == ABS_MSG_OK) {
                 (void)m4f_loop_put(&f);
             }
@@ -150,6 +152,7 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
                 if (abs_decode_bcu_cmd(&out[i], 0u, &cmd, &c) == ABS_MSG_OK) {
                     s.u_radps[0] = cmd.motor_speed_radps[0];
                     s.u_radps[1] = cmd.motor_speed_radps[1];
+                    stamp = cmd.stamp;
                     r->cmd_frames++;
                 } else {
                     r->bad_frames++;

@@ -38,7 +38,9 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
   }
   for (int w = 0; w < n_; ++w) {
     if (!r.pressure_valid[w] || !std::isfinite(r.pressure_pa[w])) continue;
-    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), in_fallback(), false};
+    // the stamp of the last BCU_CMD of this wheel's bank the EMAC applied (the BCU's round trip)
+    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), in_fallback(), r.motor_limited[w],
+                    cmd_stamp_[static_cast<std::size_t>(w / 2)]};
     abs_can_frame_t f;
     if (abs_encode_emac_fb(&m, static_cast<uint16_t>(w), ctr_fb_[w], &f) == ABS_MSG_OK) {
       ctr_fb_[w] = static_cast<uint16_t>((ctr_fb_[w] + 1u) & 0xFu);
@@ -83,6 +85,7 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
       if (w < n_) held_[w] = c.motor_speed_radps[k];
     }
     last_echo_ = c.echo;
+    cmd_stamp_[bank] = c.stamp;
     seen_ = true;
     since_cmd_ = 0;
     return ABS_MSG_OK;

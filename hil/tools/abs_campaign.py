@@ -288,7 +288,10 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
         elif fault_kind.startswith("frame_"):
             f["frame"] = rng.choice(["rdu", "emac_fb", "demand", "cmd", "status", "all"])
             if fault_kind == "frame_delay":
-                f["delay_periods"] = rng.randint(1, 20)
+                # The BCU-EMAC loop's round trip is supervised (docs/safety.md): any delay
+                # there is detected. The RDU's own delay is not (no room for a stamp in
+                # RDU_SENSOR): the design bound is 16 periods (docs/campaign.md).
+                f["delay_periods"] = rng.randint(1, 16 if f["frame"] == "rdu" else 20)
             else:
                 f["probability"] = prob
             if fault_kind == "frame_corrupt":

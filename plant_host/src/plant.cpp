@@ -383,6 +383,12 @@ SensorReadings Plant::measure() {
   }
   r.accel_mps2 = apply(cfg.accel, delayed(cfg.accel).ax, last_.accel_mps2, false, r.accel_valid);
   r.brake_demand_pa = state_.demand_pa;
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double cmd = cmd_[k];
+    const double x = state_.wheel[k].x;
+    r.motor_limited[k] = std::fabs(cmd) > w_lim_[k] || (cmd > 0.0 && x >= p_.x_max) || (cmd < 0.0 && x <= 0.0);
+  }
   last_ = r;
   return r;
 }

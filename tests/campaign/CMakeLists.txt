@@ -13,9 +13,12 @@ set_tests_properties(campaign.determinism campaign.resume campaign.cluster campa
                      PROPERTIES RUN_SERIAL ON)
 
 # The issue's 300-stop envelope campaign (hil/campaigns/envelope.toml) for NSMCR,
-# automatic and fixed reference: only in an optimised build (about a minute in
-# RelWithDebInfo on two cores; far longer in Debug). ctest --preset release -L campaign_envelope
-if(CMAKE_BUILD_TYPE MATCHES "Rel")
+# automatic and fixed reference: zero violating stops. Only in an optimised build
+# (about a minute at -O2 on two cores; far longer at -O0): the release preset and
+# the host preset (Debug type at -O2), so the README's test command runs it.
+# ctest --preset host -L campaign_envelope
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _abs_bt)
+if(CMAKE_BUILD_TYPE MATCHES "Rel" OR "${CMAKE_C_FLAGS_${_abs_bt}}" MATCHES "-O[23s]")
   add_test(NAME campaign.envelope_300
            COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py envelope
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})

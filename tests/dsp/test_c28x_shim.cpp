@@ -415,6 +415,8 @@ TEST_F(C28xShim, FaultOutputIsTheFirmwareRuleEveryPeriod)
             }
             abs_emac_fb_t fb{};
             fb.pressure_pa = 5.0e6f;
+            // the EMACs applied this period's command (they echo its stamp: the BCU's round trip)
+            fb.cmd_stamp = static_cast<uint16_t>(c28x_dev.bcu.cnt.periods & 0xFFu);
             for (uint16_t i = 0; i < 2u; i++) {
                 ASSERT_EQ(abs_encode_emac_fb(&fb, i, ctr, &f), ABS_MSG_OK);
                 deliver(f);

@@ -230,6 +230,11 @@ TEST(Protections, SingleWheelAircraft) {
 struct Bcu {
     abs_bcu_t b{};
     uint16_t ctr = 0, cfb[2] = {0, 0}, cdem = 0;
+    // The EMACs echo the stamp of the command sent this many periods ago (the
+    // BCU's round trip); stuck_stamp >= 0 echoes that stamp for ever instead.
+    uint16_t echo_lag = 0;
+    int stuck_stamp = -1;
+    uint32_t cmd_frames = 0;
     Bcu() {
         abs_bcu_params_t p;
         abs_bcu_default_params(&p, ABS_ALG_NSMCR);
@@ -245,7 +250,9 @@ struct Bcu {
         abs_can_frame_t f = rdu(v, Prot::w(v, slip0), Prot::w(v, slip1), wow);
         abs_bcu_rx_frame(&b, &f);
         for (uint16_t i = 0; i < 2; ++i) {
-            abs_emac_fb_t m{p0, false, false};
+            const uint16_t stamp = stuck_stamp >= 0 ? static_cast<uint16_t>(stuck_stamp)
+                                                    : static_cast<uint16_t>((b.cnt.periods - echo_lag) & 0xFFu);
+            abs_emac_fb_t m{p0, false, false, stamp};
             abs_encode_emac_fb(&m, i, cfb[i]++, &f);
             abs_bcu_rx_frame(&b, &f);
         }
@@ -253,8 +260,11 @@ struct Bcu {
         abs_encode_pilot_demand(&d, cdem++, &f);
         abs_bcu_rx_frame(&b, &f);
         abs_can_frame_t out[4];
-        abs_bcu_step(&b, 1e-3f, out, 4);
+        const uint16_t n = abs_bcu_step(&b, 1e-3f, out, 4);
+        for (uint16_t k = 0; k < n; ++k) cmd_frames += out[k].id == ABS_ID_BCU_CMD_A ? 1u : 0u;
     }
+    // A pressure reading that follows the screw: P += g2 * w_held * dt.
+    float follow(float p, uint16_t w = 0) const { return p + b.g2 * b.ch[w].etm.held * 1e-3f; }
 };
 
 TEST(BcuProtections, NoPressureBeforeTouchdownSpinUp) {
@@ -293,15 +303,84 @@ TEST(BcuProtections, ImplausibleWheelSpeedDegradesThatChannelOnly) {
 
 TEST(BcuProtections, ImplausiblePressureClosesTheLoopOnTheEstimate) {
     Bcu u;
-    for (int k = 0; k < 20; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    float p = 3e6f;
+    for (int k = 0; k < 20; ++k) {
+        u.period(50.0f, 0.1f, 0.1f, p);
+        p = u.follow(p);
+    }
     const float before = u.b.ch[0].p_est_pa;
-    EXPECT_FLOAT_EQ(before, 3e6f);  // plausible feedback: the estimate is the measurement
-    u.period(50.0f, 0.1f, 0.1f, 9e6f);  // +6 MPa in 1 ms
+    EXPECT_FLOAT_EQ(before, u.b.in.pressure_pa[0]);  // plausible feedback: the estimate is the measurement
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+    u.period(50.0f, 0.1f, 0.1f, before + 6e6f);  // +6 MPa in 1 ms
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
     // the implausible 9 MPa is not used: the estimate moved by the held command only
     const float moved = u.b.g2 * u.b.ch[0].etm.held * 1e-3f;
     EXPECT_LT(std::fabs(u.b.ch[0].p_est_pa - before), std::fabs(moved) + 0.05e6f);
-    EXPECT_LT(u.b.ch[0].p_est_pa, 4e6f);
+    EXPECT_LT(u.b.ch[0].p_est_pa, before + 1e6f);
+}
+
+// Pressure response (docs/safety.md): a reading that stays put while the EMAC
+// drives the screw in is not trusted; the loop closes on the estimate, which
+// carries the rise the screw drove, until the reading meets it again.
+TEST(BcuProtections, PressureThatDoesNotFollowTheScrewIsNotTrusted) {
+    Bcu u;
+    bool tripped = false;
+    for (int k = 0; k < 200 && !tripped; ++k) {
+        u.period(50.0f, 0.05f, 0.05f, 1e6f);  // slip below the reference: the BCU applies
+        tripped = u.b.ch[0].resp_bad;
+    }
+    ASSERT_TRUE(tripped);
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+    EXPECT_GT(u.b.ch[0].p_est_pa, 1e6f + 1.5e6f);  // the screw's 2 MPa of rise, not the stuck 1 MPa
+    // while the reading stays stuck it is not trusted again
+    for (int k = 0; k < 50; ++k) u.period(50.0f, 0.05f, 0.05f, 1e6f);
+    EXPECT_TRUE(u.b.ch[0].resp_bad);
+    // a reading that meets the estimate is trusted again (once the rate check,
+    // which saw it jump from the stuck value, lets it through)
+    for (int k = 0; k < 60; ++k) u.period(50.0f, 0.05f, 0.05f, u.b.ch[0].p_est_pa);
+    EXPECT_FALSE(u.b.ch[0].resp_bad);
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+}
+
+TEST(BcuProtections, PressureThatFollowsTheScrewStaysTrusted) {
+    Bcu u;
+    float p = 1e6f;
+    for (int k = 0; k < 300; ++k) {
+        u.period(50.0f, 0.05f, 0.05f, p);
+        p = u.follow(p);
+        ASSERT_FALSE(u.b.ch[0].resp_bad) << k;
+    }
+    EXPECT_GT(p, 2e6f);  // the screw did drive more than one check window
+}
+
+// Round trip (docs/safety.md): EMAC_FB echoes the stamp of the BCU_CMD its
+// EMAC applied. A late echo degrades the bank; a prompt one restores it.
+TEST(BcuProtections, LateEchoDegradesTheBankAndAPromptOneRestoresIt) {
+    Bcu u;
+    for (int k = 0; k < 50; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY);
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    u.echo_lag = 12;  // every frame 6 periods late each way
+    for (int k = 0; k < 40; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_LATENCY);
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_EQ(u.b.ch[1].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_TRUE(abs_bcu_fault_output(&u.b));
+    u.echo_lag = 8;  // at the limit: still within it
+    for (int k = 0; k < 40; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY);
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+}
+
+TEST(BcuProtections, EchoThatNeverAnswersIsLateAndTheCommandIsResent) {
+    Bcu u;
+    for (int k = 0; k < 50; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    u.stuck_stamp = static_cast<int>((u.b.cnt.periods - 1u) & 0xFFu);  // the EMAC hears no more commands
+    const uint32_t before = u.cmd_frames;
+    for (int k = 0; k < 30; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_LATENCY);
+    // from 3 periods without an answer the command goes out every period
+    EXPECT_GE(u.cmd_frames - before, 25u);
 }
 
 TEST(BcuProtections, RestartIsReportedOnceInTheFirstStatusFrame) {

@@ -48,6 +48,7 @@ def _cmd(e0, e1):
         ("Echo", 12, 4, False, None),
         ("MotorSpeed%d" % e0, 16, 16, True, "motor speed"),
         ("MotorSpeed%d" % e1, 32, 16, True, "motor speed"),
+        ("Stamp", 48, 8, False, None),
     ]
 
 
@@ -55,6 +56,7 @@ EMAC_FB = E2E + [
     ("EmacFault", 12, 1, False, None),
     ("EmacSaturated", 13, 1, False, None),
     ("Pressure", 16, 16, False, "pressure"),
+    ("CmdStamp", 32, 8, False, None),
 ]
 
 LAYOUT = {
@@ -215,18 +217,18 @@ def main():
             raw_hi = (1 << (length - 1)) - 1 if signed else (1 << length) - 1
             check(hi / factor <= raw_hi + 1e-6, "%s: valid range does not fit the raw type" % where)
 
-    # Golden frame: EMAC_FB_1, 3.2 MPa, fault set, counter 5 (see test_messages.cpp).
+    # Golden frame: EMAC_FB_1, 3.2 MPa, fault set, counter 5, command stamp 42 (see test_messages.cpp).
     try:
         msg = db.get_message_by_name("EMAC_FB_1")
         data = bytearray(msg.encode({"CRC": 0, "Counter": 5, "EmacFault": 1, "EmacSaturated": 0,
-                                     "Pressure": 3.2e6}, strict=True))
+                                     "Pressure": 3.2e6, "CmdStamp": 42}, strict=True))
         crc_input = bytes([msg.frame_id & 0xFF, (msg.frame_id >> 8) & 0xFF]) + bytes(data[1:])
         data[0] = crc8_j1850(crc_input)
-        golden = bytes([0xBD, 0x15, 0x80, 0x3E])
+        golden = bytes([0x83, 0x15, 0x80, 0x3E, 0x2A])
         check(bytes(data) == golden, "EMAC_FB_1 golden frame: DBC gives %s, C codec gives %s"
               % (bytes(data).hex(" "), golden.hex(" ")))
         back = msg.decode(bytes(data))
-        check(back["CRC"] == 0xBD and back["Counter"] == 5 and close(back["Pressure"], 3.2e6),
+        check(back["CRC"] == 0x83 and back["CmdStamp"] == 42 and back["Counter"] == 5 and close(back["Pressure"], 3.2e6),
               "EMAC_FB_1 golden frame does not decode back: %r" % (back,))
     except KeyError:
         pass

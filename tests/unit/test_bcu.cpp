@@ -26,7 +26,8 @@ struct Bench {
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
     }
     void feed_fb(uint16_t i, float p) {
-        abs_emac_fb_t m{p, false, false};
+        // the EMAC applied this period's command (it echoes its stamp: the BCU's round trip)
+        abs_emac_fb_t m{p, false, false, static_cast<uint16_t>(bcu.cnt.periods & 0xFFu)};
         abs_can_frame_t f;
         ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);

@@ -3,6 +3,7 @@
 // written independently of ABS_FAULT_CAUTION_MASK: a bit moved in or out of the
 // mask without this table (and the docs) following fails the test.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <vector>
 extern "C" {
 #include "abs/bcu.h"
@@ -34,6 +35,7 @@ const Rule kRules[] = {
     {ABS_FAULT_ACTUATOR, true, "ACTUATOR"},
     {ABS_FAULT_RESTART, false, "RESTART"},
     {ABS_FAULT_INPUT_GAP, false, "INPUT_GAP"},
+    {ABS_FAULT_LATENCY, true, "LATENCY"},
 };
 
 abs_bcu_t healthy_bcu()
@@ -65,9 +67,13 @@ struct Bench {
         ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, ctr_rdu++, &f), ABS_MSG_OK);
         ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
     }
-    void fb(float p) {
+    // The EMACs: the pressure follows the screw (P += g2 w_held dt, from 5 MPa),
+    // and each echoes the stamp of this period's command.
+    float p_pa[2] = {5e6f, 5e6f};
+    void fb() {
         for (uint16_t i = 0; i < 2; ++i) {
-            abs_emac_fb_t m{p, false, false};
+            p_pa[i] = std::min(12e6f, std::max(0.0f, p_pa[i] + bcu.g2 * bcu.ch[i].etm.held * 1e-3f));
+            abs_emac_fb_t m{p_pa[i], false, false, static_cast<uint16_t>(bcu.cnt.periods & 0xFFu)};
             abs_can_frame_t f;
             ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
             ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
@@ -85,7 +91,7 @@ struct Bench {
     }
     void period(bool with_rdu = true) {
         if (with_rdu) rdu(60.0f, 0.1f);
-        fb(5e6f);
+        fb();
         demand(10e6f);
         step();
     }

@@ -182,18 +182,19 @@ TEST(Crc8J1850, EmptyInputIsInitXorOut)
 // from docs/abs.dbc with cantools and expects the same bytes.
 TEST(Messages, GoldenEmacFb1Frame)
 {
-    abs_emac_fb_t m{3.2e6f, true, false};
+    abs_emac_fb_t m{3.2e6f, true, false, 42u};
     abs_can_frame_t f;
     ASSERT_EQ(abs_encode_emac_fb(&m, 1u, 5u, &f), ABS_MSG_OK);
     EXPECT_EQ(f.id, 0x111u);
-    EXPECT_EQ(f.dlc, 4u);
-    // 3.2 MPa / 200 Pa = 16000 = 0x3E80; b1 = counter 5 | fault (bit 4).
+    EXPECT_EQ(f.dlc, 5u);
+    // 3.2 MPa / 200 Pa = 16000 = 0x3E80; b1 = counter 5 | fault (bit 4); b4 = command stamp 42.
     EXPECT_EQ(f.data[1], 0x15u);
     EXPECT_EQ(f.data[2], 0x80u);
     EXPECT_EQ(f.data[3], 0x3Eu);
-    const uint_least8_t crc_in[] = {0x11, 0x01, 0x15, 0x80, 0x3E};
-    EXPECT_EQ(f.data[0], abs_crc8_j1850(crc_in, 5u));
-    EXPECT_EQ(f.data[0], 0xBDu);  // same literal as check_dbc.py
+    EXPECT_EQ(f.data[4], 0x2Au);
+    const uint_least8_t crc_in[] = {0x11, 0x01, 0x15, 0x80, 0x3E, 0x2A};
+    EXPECT_EQ(f.data[0], abs_crc8_j1850(crc_in, 6u));
+    EXPECT_EQ(f.data[0], 0x83u);  // same literal as check_dbc.py
 }
 
 // ----------------------------------------------------------- round trips
@@ -754,6 +755,7 @@ TEST(BusLoad, WorstCaseFrameBits)
 {
     EXPECT_EQ(abs_can_frame_bits_worst(0u), 55u);
     EXPECT_EQ(abs_can_frame_bits_worst(4u), 95u);
+    EXPECT_EQ(abs_can_frame_bits_worst(5u), 105u);
     EXPECT_EQ(abs_can_frame_bits_worst(6u), 115u);
     EXPECT_EQ(abs_can_frame_bits_worst(8u), 135u);
     EXPECT_EQ(abs_can_frame_bits_worst(15u), 135u);  // DLC 9..15 carry 8 bytes
@@ -769,9 +771,9 @@ TEST(BusLoad, NominalTrafficFitsHalfOfOneMegabit)
         abs_can_frame_bits_worst(ABS_DLC_PILOT_DEMAND) + abs_can_frame_bits_worst(ABS_DLC_BCU_STATUS);
     const double bits_per_ms = per_ms_x10 / 10.0;
     const double load = bits_per_ms / 1000.0;  // 1 Mbit/s = 1000 bits per ms
-    // 135 + 2*95 + 115 + (95 + 135)/10 = 463 bits per ms (docs/messages.md).
-    EXPECT_EQ(per_ms_x10, 4630u);
-    EXPECT_NEAR(load, 0.463, 1e-9);
+    // 135 + 2*105 + 125 + (95 + 135)/10 = 493 bits per ms (docs/messages.md).
+    EXPECT_EQ(per_ms_x10, 4930u);
+    EXPECT_NEAR(load, 0.493, 1e-9);
     EXPECT_LE(load, 0.50);
 }
 

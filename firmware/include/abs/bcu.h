@@ -75,6 +75,8 @@ typedef enum {
 #define ABS_FAULT_RESTART        0x2000u /* latched: the BCU (re)started since the last status frame */
 #define ABS_FAULT_INPUT_GAP      0x4000u /* a wheel/ground speed or pressure stream paused for more than
                                           * gap_hold_periods, short of its time-out: pressure held (P8) */
+#define ABS_FAULT_LATENCY        0x8000u /* a bank's round trip (a BCU_CMD out, an EMAC_FB echoing its
+                                          * stamp in) took longer than 8 periods: its channels DEGRADED */
 
 typedef enum {
     ABS_WHEEL_OFF = 0,
@@ -183,6 +185,12 @@ typedef struct {
     float d1_pinned_s;      /* how long the BLF's d1_hat has sat at its bound (fixed reference, P7) */
     bool  slip_controlled;  /* in slip control since the brakes were applied: DEGRADED then holds
                              * that pressure (at most degraded_pressure_pa) instead of ramping */
+    float mu_nom_at;        /* the slip the nominal friction was last evaluated at, and its value */
+    float mu_nom;
+    float resp_anchor_pa;   /* pressure response check: the reading when the apply stretch began */
+    float resp_expect_pa;   /* the rise g2 * w_held * dt the screw has driven since then */
+    bool  resp_bad;         /* the reading did not follow the screw: not trusted until it meets
+                             * the estimate again (docs/safety.md) */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
@@ -193,6 +201,7 @@ typedef struct {
     bool  weight_on_wheels;
     float pressure_pa[ABS_MAX_WHEELS];
     bool  emac_fault[ABS_MAX_WHEELS];
+    bool  emac_saturated[ABS_MAX_WHEELS]; /* the EMAC's motor is at a speed or stroke limit */
     float demand_pa;
     uint16_t age_rdu[2];             /* periods since last valid frame, per bank */
     uint16_t age_fb[ABS_MAX_WHEELS];
@@ -218,6 +227,16 @@ typedef struct {
     uint32_t periods;
 } abs_bcu_counters_t;
 
+/* Round trip of one bank's commands (docs/safety.md): every BCU_CMD carries
+ * the BCU's period count mod 256 (its stamp) and every EMAC_FB echoes the
+ * stamp of the last command its EMAC applied. */
+typedef struct {
+    uint16_t wait_since;       /* stamp of the oldest command not yet answered */
+    bool     waiting;          /* a command is out and no echo at or after it came back */
+    bool     late;             /* the last round trip took longer than ABS_LATENCY_MAX_PERIODS,
+                                * or pressure frames come in without answering in that time */
+} abs_bcu_rtt_t;
+
 typedef struct {
     abs_bcu_params_t p;
     bool config_ok;
@@ -241,6 +260,7 @@ typedef struct {
     uint16_t fault_latched;
     uint16_t status_countdown;
     uint16_t cmd_counter[2];
+    abs_bcu_rtt_t rtt[2];      /* per bank */
     uint16_t status_counter;
     uint16_t bus_errors_external; /* from the CAN driver (bus-off etc.), added to the status frame */
     abs_prot_t prot;           /* protections state */
@@ -282,7 +302,7 @@ bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out);
 #define ABS_FAULT_CAUTION_MASK (ABS_FAULT_CONFIG | ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | \
                                 ABS_FAULT_DEMAND_TIMEOUT | ABS_FAULT_NONFINITE | ABS_FAULT_EMAC | \
                                 ABS_FAULT_WHEEL_SENSOR | ABS_FAULT_GROUND_SENSOR | \
-                                ABS_FAULT_PRESSURE_SENSOR | ABS_FAULT_ACTUATOR)
+                                ABS_FAULT_PRESSURE_SENSOR | ABS_FAULT_ACTUATOR | ABS_FAULT_LATENCY)
 bool abs_bcu_fault_output(const abs_bcu_t *b);
 
 #ifdef __cplusplus

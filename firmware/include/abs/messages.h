@@ -26,19 +26,19 @@ extern "C" {
 #endif
 
 /* CAN 2.0A identifiers (lower = higher priority: commands win arbitration). */
-#define ABS_ID_BCU_CMD_A      0x0A0u /* BCU -> EMAC 0,1   1 kHz or event-triggered, DLC 6 */
+#define ABS_ID_BCU_CMD_A      0x0A0u /* BCU -> EMAC 0,1   1 kHz or event-triggered, DLC 7 */
 #define ABS_ID_BCU_CMD_B      0x0A1u /* BCU -> EMAC 2,3   (4-wheel aircraft only)          */
 #define ABS_ID_RDU_SENSOR_A   0x100u /* RDU -> BCU  wheels 0,1 + ground speed, 1 kHz, DLC 8 */
 #define ABS_ID_RDU_SENSOR_B   0x101u /* RDU -> BCU  wheels 2,3 + ground speed              */
-#define ABS_ID_EMAC_FB_BASE   0x110u /* EMAC i -> BCU at 0x110 + i, pressure, 1 kHz, DLC 4   */
+#define ABS_ID_EMAC_FB_BASE   0x110u /* EMAC i -> BCU at 0x110 + i, pressure, 1 kHz, DLC 5   */
 #define ABS_ID_PILOT_DEMAND   0x180u /* cockpit -> BCU brake demand, 100 Hz, DLC 4          */
 #define ABS_ID_BCU_STATUS     0x200u /* BCU -> all  status and faults, 100 Hz, DLC 8         */
 
 #define ABS_MAX_WHEELS 4u
 
-#define ABS_DLC_BCU_CMD      6u
+#define ABS_DLC_BCU_CMD      7u
 #define ABS_DLC_RDU_SENSOR   8u
-#define ABS_DLC_EMAC_FB      4u
+#define ABS_DLC_EMAC_FB      5u
 #define ABS_DLC_PILOT_DEMAND 4u
 #define ABS_DLC_BCU_STATUS   8u
 
@@ -71,6 +71,8 @@ typedef struct {
     float pressure_pa;
     bool  emac_fault;        /* EMAC reports an internal fault */
     bool  emac_saturated;    /* motor at its speed or stroke limit */
+    uint16_t cmd_stamp;      /* the stamp (0..255) of the last BCU_CMD frame of this EMAC's
+                              * bank that it applied: the BCU measures the round trip with it */
 } abs_emac_fb_t;
 
 /* PILOT_DEMAND: pedal brake demand expressed as a pressure. */
@@ -83,6 +85,7 @@ typedef struct {
 typedef struct {
     float motor_speed_radps[2];
     uint16_t echo;           /* 4-bit alive counter of the RDU_SENSOR frame this answers */
+    uint16_t stamp;          /* the BCU's period count mod 256 when sent (echoed in EMAC_FB) */
 } abs_bcu_cmd_t;
 
 /* BCU_STATUS. */

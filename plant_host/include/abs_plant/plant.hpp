@@ -85,6 +85,9 @@ struct SensorReadings {
   double accel_mps2 = 0.0;
   bool accel_valid = true;
   double brake_demand_pa = 0.0;   // pilot pedal demand (exact)
+  // The EMAC's motor held short of its command by a speed limit or an end stop
+  // (the EMAC_FB saturated flag; not a sensor, so never delayed or noisy).
+  std::array<bool, kMaxWheels> motor_limited{};
 };
 
 class Plant {
