@@ -1,3 +1,4 @@
+#include <stddef.h>
 #include "abs/bcu.h"
 
 /* Without a ground speed (P5) the speed estimate falls at the deceleration
@@ -177,7 +178,7 @@ static bool same_name(const char *a, const char *b)
 bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out)
 {
     uint16_t k;
-    if (name == 0) {
+    if (name == NULL) {
         return false;
     }
     for (k = 0u; k < (uint16_t)ABS_ALG_COUNT; ++k) {
@@ -435,7 +436,7 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
         st = abs_decode_rdu_sensor(f, bank, &m, &counter);
         if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
             in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
-            in->wheel_speed_radps[2u * bank + 1u] = m.wheel_speed_radps[1];
+            in->wheel_speed_radps[(2u * bank) + 1u] = m.wheel_speed_radps[1];
             in->ground_speed_mps = m.ground_speed_mps;
             in->weight_on_wheels = m.weight_on_wheels;
             in->age_rdu[bank] = 0u;
@@ -444,7 +445,7 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
                 in->rdu_counter_a = counter;
             }
         }
-    } else if ((id >= ABS_ID_EMAC_FB_BASE) && (id < ABS_ID_EMAC_FB_BASE + ABS_MAX_WHEELS)) {
+    } else if ((id >= ABS_ID_EMAC_FB_BASE) && (id < (ABS_ID_EMAC_FB_BASE + ABS_MAX_WHEELS))) {
         abs_emac_fb_t m;
         uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
         st = abs_decode_emac_fb(f, i, &m, &counter);
@@ -488,7 +489,7 @@ static float nominal_wheel_load(const abs_bcu_t *b, float v, float ax)
 {
     const abs_bcu_model_t *m = &b->p.model;
     float lift = 0.5f * m->cy * m->rho * m->sy_m2 * v * v;
-    float total = ((m->mass_kg * m->g_mps2 - lift) * m->b_m + m->mass_kg * ax * m->hc_m) / (m->a_m + m->b_m);
+    float total = ((((m->mass_kg * m->g_mps2) - lift) * m->b_m) + (m->mass_kg * ax * m->hc_m)) / (m->a_m + m->b_m);
     return abs_maxf(total, 0.0f) / (float)b->p.n_wheels;
 }
 
@@ -541,7 +542,7 @@ static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c
         return ABS_WHEEL_DEGRADED;
     }
     if (prev == ABS_WHEEL_LOWSPEED) {
-        return (x->v > p->handover_speed_mps + p->handover_hyst_mps) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
+        return (x->v > (p->handover_speed_mps + p->handover_hyst_mps)) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
     }
     return (x->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
 }
@@ -634,7 +635,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     abs_pressure_input_t pin;
     abs_pressure_output_t pout;
     float wheel = b->in.wheel_speed_radps[w];
-    float lambda = abs_clampf((x->v - m->wheel_radius_m * wheel) / x->v_eff, -1.0f, 1.0f);
+    float lambda = abs_clampf((x->v - (m->wheel_radius_m * wheel)) / x->v_eff, -1.0f, 1.0f);
     float upper = abs_minf(p->p_max_pa, x->demand);
     float kb = p->lambda_p - p->lambda_d;
     float x2d;
@@ -658,7 +659,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
             channel_reset_laws(c);
         }
     }
-    if (mode == ABS_WHEEL_OFF && s->mode != ABS_WHEEL_OFF) {
+    if ((mode == ABS_WHEEL_OFF) && (s->mode != ABS_WHEEL_OFF)) {
         channel_reset_laws(c);
     }
     c->slip_controlled = (mode == ABS_WHEEL_ANTISKID) || (c->slip_controlled && (mode != ABS_WHEEL_OFF));
@@ -699,7 +700,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
             sph = c->onset_elapsed_s / p->onset_time_s;
             sm = abs_smoothstep(sph);
             sin.lambda_ref = c->lambda_start + (target - c->lambda_start) * sm;
-            sin.dlambda_ref = dtarget * sm + (target - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s;
+            sin.dlambda_ref = (dtarget * sm) + ((target - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s);
         } else {
             sin.lambda_ref = target;
             sin.dlambda_ref = dtarget;
@@ -718,8 +719,8 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         sin.lambda = lambda;
         sin.k_b = kb;
         sin.g1 = m->kb * r / (m->wheel_inertia * x->v_eff);
-        sin.f1 = ((1.0f - lambda) * x->ax -
-                  (r / m->wheel_inertia) * (r * mu_nom * x->n_m - m->wheel_damping * wheel)) / x->v_eff;
+        sin.f1 = (((1.0f - lambda) * x->ax) -
+                  ((r / m->wheel_inertia) * ((r * mu_nom * x->n_m) - (m->wheel_damping * wheel)))) / x->v_eff;
         if (p->algorithm == ABS_ALG_PID) {
             float e1 = sin.lambda_ref - lambda;
             x2d = abs_pid_step(&c->pid, e1, upper, dt_s);
@@ -762,7 +763,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     } else if (mode == ABS_WHEEL_LOWSPEED) {
         /* hand-over: pressure control toward the demand, rate limited */
         /* rate limited on the way up only: a lower demand is followed at once */
-        x2d = abs_minf(upper, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
+        x2d = abs_minf(upper, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
         s->lambda_ref = 0.0f;
     } else if (mode == ABS_WHEEL_DEGRADED) {
         uint16_t q = (uint16_t)(w ^ 1u);
@@ -780,7 +781,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
              * 3 MPa locked both wheels on ice in 0.15 s of lost RDU frames) */
             float lim = abs_minf(upper, p->degraded_pressure_pa);
             x2d = c->slip_controlled ? abs_minf(lim, c->x2d_prev_pa)
-                                     : abs_minf(lim, c->x2d_prev_pa + p->handover_rate_pa_s * dt_s);
+                                     : abs_minf(lim, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
         }
         s->lambda_ref = 0.0f;
     } else {
@@ -807,7 +808,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     if (fb_trusted) {
         c->p_est_pa = b->in.pressure_pa[w];
     } else {
-        c->p_est_pa = abs_clampf(c->p_est_pa + b->g2 * c->etm.held * dt_s, 0.0f, p->p_max_pa);
+        c->p_est_pa = abs_clampf(c->p_est_pa + (b->g2 * c->etm.held * dt_s), 0.0f, p->p_max_pa);
     }
     pin.x2d = x2d;
     pin.pressure = c->p_est_pa;
@@ -884,8 +885,9 @@ static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint
     return n;
 }
 
-uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t cap)
+uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16_t cap)
 {
+    float dt_s = dt_arg_s;
     const abs_bcu_params_t *p = &b->p;
     abs_bcu_inputs_t *in = &b->in;
     step_ctx_t x = {0};
@@ -909,6 +911,8 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
             fault |= ABS_FAULT_RDU_TIMEOUT;
         } else if ((k < banks) && in->seen_rdu[k] && (in->age_rdu[k] > p->gap_hold_periods)) {
             fault |= ABS_FAULT_INPUT_GAP;
+        } else {
+            /* fresh, or a bank this unit does not have */
         }
     }
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
@@ -917,6 +921,8 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
             fault |= ABS_FAULT_FB_TIMEOUT;
         } else if ((k < p->n_wheels) && in->seen_fb[k] && (in->age_fb[k] > p->gap_hold_periods)) {
             fault |= ABS_FAULT_INPUT_GAP;
+        } else {
+            /* fresh, or a wheel this unit does not have */
         }
         if ((k < p->n_wheels) && in->emac_fault[k]) {
             fault |= ABS_FAULT_EMAC;
@@ -1004,7 +1010,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
             continue;
         }
         cmd.motor_speed_radps[0] = b->ch[w0].etm.held;
-        cmd.motor_speed_radps[1] = (w0 + 1u < p->n_wheels) ? b->ch[w0 + 1u].etm.held : 0.0f;
+        cmd.motor_speed_radps[1] = ((w0 + 1u) < p->n_wheels) ? b->ch[w0 + 1u].etm.held : 0.0f;
         cmd.echo = in->rdu_counter_a;
         if (abs_encode_bcu_cmd(&cmd, k, b->cmd_counter[k], &out[n]) == ABS_MSG_OK) {
             b->cmd_counter[k] = (uint16_t)((b->cmd_counter[k] + 1u) & 0xFu);
@@ -1028,7 +1034,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t c
 /* ------------------------------------------------------------------------- */
 bool abs_bcu_fault_output(const abs_bcu_t *b)
 {
-    if (b == 0) {
+    if (b == NULL) {
         return true;
     }
     return !b->config_ok || ((b->fault_word & ABS_FAULT_CAUTION_MASK) != 0u) ||

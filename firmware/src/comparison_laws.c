@@ -33,7 +33,7 @@ float abs_pid_step(abs_pid_t *s, float e, float out_max, float dt_s)
         s->primed = true;
     }
     s->e_prev = e;
-    raw = p->kp * e + s->integral + p->kd * s->d_filt;
+    raw = (p->kp * e) + s->integral + (p->kd * s->d_filt);
     out = abs_is_nan(raw) ? raw : abs_clampf(raw, p->out_min, hi); /* a NaN reaches the guard */
     di = p->ki * e * dt_s;
     if (!(((raw >= hi) && (di > 0.0f)) || ((raw <= p->out_min) && (di < 0.0f)))) {
@@ -60,7 +60,7 @@ abs_slip_output_t abs_slip_qlf_step(abs_slip_qlf_t *s, const abs_slip_input_t *i
     out.e1 = in->lambda_ref - in->lambda;
     out.z = out.e1;
     if (in->g1 > 0.0f) {
-        out.x2d = (-in->f1 + in->dlambda_ref - s->d1_hat + s->p.c1 * out.e1) / in->g1;
+        out.x2d = (-in->f1 + in->dlambda_ref - s->d1_hat + (s->p.c1 * out.e1)) / in->g1;
     } else {
         out.x2d = 0.0f;
     }
@@ -94,7 +94,7 @@ abs_pressure_output_t abs_pressure_bs_step(abs_pressure_bs_t *s, const abs_press
 
     out.e2 = in->x2d - in->pressure;
     out.dx2d = abs_dx2d_update(&s->x2d_prev, &s->dx2d, &s->primed, in->x2d, p->dx2d_tau, dt_s);
-    v = (out.dx2d - s->d2_hat + in->g1 * in->z + p->c2 * out.e2) / p->g2;
+    v = (out.dx2d - s->d2_hat + (in->g1 * in->z) + (p->c2 * out.e2)) / p->g2;
     out.u = abs_is_nan(v) ? v : abs_clampf(v, -p->u_max, p->u_max); /* a NaN reaches the guard */
     out.saturated = (out.u != v);
     rate = -p->r2 * out.e2;
@@ -123,7 +123,7 @@ abs_pressure_output_t abs_pressure_pi_step(abs_pressure_pi_t *s, const abs_press
 
     out.e2 = in->x2d - in->pressure;
     out.dx2d = 0.0f;
-    v = (p->kp * out.e2 + p->ki * s->integral) / p->g2;
+    v = ((p->kp * out.e2) + (p->ki * s->integral)) / p->g2;
     out.u = abs_is_nan(v) ? v : abs_clampf(v, -p->u_max, p->u_max); /* a NaN reaches the guard */
     out.saturated = (out.u != v);
     s->integral += abs_antiwindup_increment(out.e2, v, p->u_max, dt_s);
@@ -155,8 +155,8 @@ abs_pressure_output_t abs_pressure_smc_step(abs_pressure_smc_t *s, const abs_pre
 
     out.e2 = in->x2d - in->pressure;
     out.dx2d = abs_dx2d_update(&s->x2d_prev, &s->dx2d, &s->primed, in->x2d, p->dx2d_tau, dt_s);
-    surface = out.e2 + p->c * s->integral;
-    v = (out.dx2d + p->c * out.e2 + in->g1 * in->z + p->k * abs_signf(surface)) / p->g2;
+    surface = out.e2 + (p->c * s->integral);
+    v = (out.dx2d + (p->c * out.e2) + (in->g1 * in->z) + (p->k * abs_signf(surface))) / p->g2;
     out.u = abs_is_nan(v) ? v : abs_clampf(v, -p->u_max, p->u_max); /* a NaN reaches the guard */
     out.saturated = (out.u != v);
     s->integral += abs_antiwindup_increment(out.e2, v, p->u_max, dt_s);

@@ -139,7 +139,7 @@ static bool scale_signed(float x, float max, float scale, uint16_t *raw)
     r = round_to_i32(x * scale);
     /* Two's complement by arithmetic on non-negative values only. */
     if (r < 0) {
-        *raw = (uint16_t)(uint32_t)(65536 + r);
+        *raw = (uint16_t)(uint32_t)(int32_t)(65536 + r);
     } else {
         *raw = (uint16_t)(uint32_t)r;
     }
@@ -177,7 +177,7 @@ abs_msg_status_t abs_encode_rdu_sensor(const abs_rdu_sensor_t *m, uint16_t bank,
     }
 
     frame_begin(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
-    put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u));
+    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u));
     put_u16le(f, 2u, w0);
     put_u16le(f, 4u, w1);
     put_u16le(f, 6u, vg);
@@ -231,7 +231,7 @@ abs_msg_status_t abs_encode_emac_fb(const abs_emac_fb_t *m, uint16_t index, uint
     }
 
     frame_begin(f, ABS_ID_EMAC_FB_BASE + (uint32_t)index, ABS_DLC_EMAC_FB);
-    put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | (m->emac_fault ? 0x10u : 0u) |
+    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->emac_fault ? 0x10u : 0u) |
                          (m->emac_saturated ? 0x20u : 0u));
     put_u16le(f, 2u, p);
     frame_seal(f);
@@ -275,7 +275,7 @@ abs_msg_status_t abs_encode_pilot_demand(const abs_pilot_demand_t *m, uint16_t c
     }
 
     frame_begin(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
-    put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u));
+    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u));
     put_u16le(f, 2u, p);
     frame_seal(f);
     return ABS_MSG_OK;
@@ -325,7 +325,7 @@ abs_msg_status_t abs_encode_bcu_cmd(const abs_bcu_cmd_t *m, uint16_t bank, uint1
 
     frame_begin(f, bcu_cmd_id(bank), ABS_DLC_BCU_CMD);
     /* echo is an alive counter too: taken mod 16 like counter. */
-    put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK) | ((uint32_t)(m->echo & COUNTER_MASK) << 4));
+    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (((uint32_t)m->echo & COUNTER_MASK) << 4));
     put_u16le(f, 2u, s0);
     put_u16le(f, 4u, s1);
     frame_seal(f);
@@ -370,7 +370,7 @@ abs_msg_status_t abs_encode_bcu_status(const abs_bcu_status_t *m, uint16_t count
     }
 
     frame_begin(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
-    put_octet(f, 1u, (uint32_t)(counter & COUNTER_MASK));
+    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK));
     put_u16le(f, 2u, m->status_word);
     put_u16le(f, 4u, m->fault_word);
     put_octet(f, 6u, (uint32_t)m->wheel_modes);

@@ -52,8 +52,8 @@ abs_pressure_output_t abs_csmc_step(abs_csmc_t *s, const abs_pressure_input_t *i
     out.e2 = in->x2d - in->pressure;
     out.dx2d = abs_dx2d_update(&s->x2d_prev, &s->dx2d, &s->primed, in->x2d, p->dx2d_tau, dt_s);
     /* corrected eq. (20) + (22): every term a pressure rate (Pa/s) */
-    v = out.dx2d - s->d2_hat + p->c * p->c * s->integral + 0.5f * in->g1 * in->z +
-        p->eps1 * out.e2 + p->eps2 * abs_sat(out.e2 / p->phi);
+    v = out.dx2d - s->d2_hat + (p->c * p->c * s->integral) + (0.5f * in->g1 * in->z) +
+        (p->eps1 * out.e2) + (p->eps2 * abs_sat(out.e2 / p->phi));
     v = v / p->g2;
     out.u = abs_is_nan(v) ? v : abs_clampf(v, -p->u_max, p->u_max); /* a NaN reaches the guard */
     out.saturated = (out.u != v);

@@ -188,7 +188,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     /* ---- cross check: a wheel faster than the aircraft */
     for (k = 0u; k < n; ++k) {
         bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
-        over[k] = usable && (r * in->wheel_speed_radps[k] > p->overspeed_ratio * v + p->overspeed_margin_mps);
+        over[k] = usable && ((r * in->wheel_speed_radps[k]) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
         s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
     }
     for (k = 0u; k < n; ++k) {
@@ -226,7 +226,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (o.ground_ok && in->rdu_ok[k / 2u]) {
             need = abs_minf(need, p->spinup_ratio * v);
         }
-        if (in->rdu_ok[k / 2u] && o.wheel_ok[k] && (r * in->wheel_speed_radps[k] >= need)) {
+        if (in->rdu_ok[k / 2u] && o.wheel_ok[k] && ((r * in->wheel_speed_radps[k]) >= need)) {
             s->spun[k] = true;
         }
         /* only while the RDU reports: without wheel-speed frames there is no
@@ -246,7 +246,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                 vmax = abs_maxf(vmax, r * in->wheel_speed_radps[k]);
             }
         }
-        s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - p->ref_decel_mps2 * dt);
+        s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * dt));
     }
     if (!o.ground_ok) {
         v = s->v_wheels_mps;
@@ -263,7 +263,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             continue;
         }
         if (s->released[k]) {
-            if (rim >= p->lock_release_ratio * v) {
+            if (rim >= (p->lock_release_ratio * v)) {
                 s->released[k] = false;
                 s->release_time_s[k] = 0.0f;
                 o.rearm[k] = true;
@@ -271,10 +271,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                 s->release_time_s[k] = time_add(s->release_time_s[k], dt);
             }
         } else {
-            bool locked = rim < p->lock_ratio * v;
+            bool locked = rim < (p->lock_ratio * v);
             if ((partner < n) && o.wheel_ok[partner]) {
                 float prim = r * in->wheel_speed_radps[partner];
-                locked = locked || ((prim > p->lock_min_speed_mps) && (rim < p->lock_partner_ratio * prim));
+                locked = locked || ((prim > p->lock_min_speed_mps) && (rim < (p->lock_partner_ratio * prim)));
             }
             s->lock_count[k] = locked ? (uint16_t)(s->lock_count[k] + 1u) : 0u;
             if (s->lock_count[k] >= p->lock_confirm_periods) {

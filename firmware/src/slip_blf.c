@@ -28,7 +28,7 @@ float abs_blf_gradient(float e1, float kb, float guard)
         return 0.0f;
     }
     e = guarded_error(e1, kb, guard);
-    return e / (kb * kb - e * e);
+    return e / ((kb * kb) - (e * e));
 }
 
 float abs_blf_value(float e1, float kb, float guard)
@@ -38,7 +38,7 @@ float abs_blf_value(float e1, float kb, float guard)
         return 0.0f;
     }
     e = guarded_error(e1, kb, guard);
-    return 0.5f * logf((kb * kb) / (kb * kb - e * e));
+    return 0.5f * logf((kb * kb) / ((kb * kb) - (e * e)));
 }
 
 abs_slip_output_t abs_slip_blf_step(abs_slip_blf_t *s, const abs_slip_input_t *in, float dt_s)
@@ -48,7 +48,7 @@ abs_slip_output_t abs_slip_blf_step(abs_slip_blf_t *s, const abs_slip_input_t *i
     out.z = abs_blf_gradient(out.e1, in->k_b, s->p.barrier_guard);
     /* eq. (14) */
     if (in->g1 > 0.0f) {
-        out.x2d = (-in->f1 + in->dlambda_ref - s->d1_hat + s->p.c1 * out.z) / in->g1;
+        out.x2d = (-in->f1 + in->dlambda_ref - s->d1_hat + (s->p.c1 * out.z)) / in->g1;
     } else {
         out.x2d = 0.0f; /* no authority: ask for no pressure */
     }

@@ -9,7 +9,7 @@ bool abs_slipref_init(abs_slipref_t *s, const abs_slipref_params_t *p)
     return (p->lambda_min > 0.0f) && (p->lambda_max > p->lambda_min) && (p->lambda_max < 0.5f) &&
            (p->lambda_init >= p->lambda_min) && (p->lambda_init <= p->lambda_max) &&
            (p->k_b > 0.0f) && (p->k_b < 0.2f) && (p->search_gain >= 0.0f) && (p->search_rate_max > 0.0f) &&
-           (p->filter_wn > 0.0f) && (p->dither_amp >= 0.0f) && (p->dither_amp < 0.5f * p->k_b) &&
+           (p->filter_wn > 0.0f) && (p->dither_amp >= 0.0f) && (p->dither_amp < (0.5f * p->k_b)) &&
            (p->dither_hz >= 0.0f) && (p->meas_tau_s >= 0.0f) && (p->highpass_tau_s > 0.0f) &&
            (p->demod_tau_s > 0.0f) && (p->min_excitation > 0.0f) && (p->mu_tau_s >= 0.0f) && (p->settle_s >= 0.0f) &&
            (p->wheel_inertia > 0.0f) && (p->wheel_radius_m > 0.0f) && (p->kb > 0.0f);
@@ -56,7 +56,7 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     float two_pi_f = 2.0f * ABS_PI_F * p->dither_hz;
 
     /* friction from the wheel equation, all terms through one low-pass */
-    wdot = s->primed ? (wheel_radps - s->w_prev) / dt_s : 0.0f;
+    wdot = s->primed ? ((wheel_radps - s->w_prev) / dt_s) : 0.0f;
     if (!s->primed) {
         s->w_f = wheel_radps;
         s->p_f = pressure_pa;
@@ -68,7 +68,7 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     s->w_f = abs_lowpass(s->w_f, wheel_radps, p->meas_tau_s, dt_s);
     s->p_f = abs_lowpass(s->p_f, pressure_pa, p->meas_tau_s, dt_s);
     s->lambda_f = abs_lowpass(s->lambda_f, lambda, p->meas_tau_s, dt_s);
-    mu_m = (p->wheel_inertia * s->wdot_f + p->wheel_damping * s->w_f + p->kb * s->p_f) /
+    mu_m = ((p->wheel_inertia * s->wdot_f) + (p->wheel_damping * s->w_f) + (p->kb * s->p_f)) /
            (p->wheel_radius_m * n);
     if (!s->primed) {
         s->mu_lp = mu_m;
@@ -88,36 +88,36 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     s->ql = abs_lowpass(s->ql, x * cs, p->demod_tau_s, dt_s);
     s->im = abs_lowpass(s->im, y * sn, p->demod_tau_s, dt_s);
     s->qm = abs_lowpass(s->qm, y * cs, p->demod_tau_s, dt_s);
-    a2 = s->il * s->il + s->ql * s->ql;
+    a2 = (s->il * s->il) + (s->ql * s->ql);
     s->elapsed_s = abs_minf(s->elapsed_s + dt_s, 1.0e6f);
     if (s->elapsed_s < p->settle_s) {
         rate = 0.0f;
-    } else if (lambda > s->lambda_d + p->k_b) {
+    } else if (lambda > (s->lambda_d + p->k_b)) {
         /* skid: the reference is past the peak */
         rate = -p->search_rate_max;
-    } else if (a2 > p->min_excitation * p->min_excitation) {
-        s->slope = (s->im * s->il + s->qm * s->ql) / a2;
+    } else if (a2 > (p->min_excitation * p->min_excitation)) {
+        s->slope = ((s->im * s->il) + (s->qm * s->ql)) / a2;
         /* search: climb while the curve is still steep, fall where it flattens */
         rate = p->search_gain * (s->slope / abs_maxf(s->mu_hat, 0.01f) - p->s_target);
     } else {
         rate = 0.0f;
     }
     rate = abs_clampf(rate, -p->search_rate_max, p->search_rate_max);
-    s->lambda_star = abs_clampf(s->lambda_star + rate * dt_s, p->lambda_min, p->lambda_max);
+    s->lambda_star = abs_clampf(s->lambda_star + (rate * dt_s), p->lambda_min, p->lambda_max);
 
     /* critically damped second-order filter: continuous lambda_d, dlambda_d, d2lambda_d */
-    acc = p->filter_wn * p->filter_wn * (s->lambda_star - s->lambda_d) - 2.0f * p->filter_wn * s->dlambda_d;
+    acc = (p->filter_wn * p->filter_wn * (s->lambda_star - s->lambda_d)) - (2.0f * p->filter_wn * s->dlambda_d);
     s->dlambda_d += acc * dt_s;
     s->lambda_d += s->dlambda_d * dt_s;
 
     s->phase += two_pi_f * dt_s;
-    if (s->phase > 2.0f * ABS_PI_F) {
+    if (s->phase > (2.0f * ABS_PI_F)) {
         s->phase -= 2.0f * ABS_PI_F;
     }
     sn = sinf(s->phase);
     cs = cosf(s->phase);
-    out.lambda_ref = s->lambda_d + p->dither_amp * sn;
-    out.dlambda_ref = s->dlambda_d + p->dither_amp * two_pi_f * cs;
+    out.lambda_ref = s->lambda_d + (p->dither_amp * sn);
+    out.dlambda_ref = s->dlambda_d + (p->dither_amp * two_pi_f * cs);
     out.k_b = p->k_b;
     out.mu_hat = s->mu_hat;
     return out;

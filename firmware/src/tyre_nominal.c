@@ -6,9 +6,9 @@ static float mu_positive(const abs_tyre_params_t *p, float lambda)
 {
     if (p->kind == ABS_TYRE_PACEJKA) {
         float bl = p->B * lambda;
-        return p->D * sinf(p->C * atanf(bl - p->E * (bl - atanf(bl))));
+        return p->D * sinf(p->C * atanf(bl - (p->E * (bl - atanf(bl)))));
     }
-    return p->c1 * (1.0f - expf(-p->c2 * lambda)) - p->c3 * lambda;
+    return (p->c1 * (1.0f - expf(-p->c2 * lambda))) - (p->c3 * lambda);
 }
 
 float abs_tyre_mu(const abs_tyre_t *t, float lambda)
@@ -53,8 +53,8 @@ bool abs_tyre_init(abs_tyre_t *t, const abs_tyre_params_t *p)
     lo = abs_maxf(best_l - 0.005f, 0.0f);
     hi = abs_minf(best_l + 0.005f, 1.0f);
     for (k = 0u; k < 40u; ++k) {
-        float x1 = hi - gr * (hi - lo);
-        float x2 = lo + gr * (hi - lo);
+        float x1 = hi - (gr * (hi - lo));
+        float x2 = lo + (gr * (hi - lo));
         if (mu_positive(p, x1) < mu_positive(p, x2)) {
             lo = x1;
         } else {

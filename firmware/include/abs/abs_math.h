@@ -98,13 +98,13 @@ static inline float abs_proj(float estimate, float rate, float lo, float hi)
 static inline float abs_proj_step(float estimate, float rate, float lo, float hi, float dt_s)
 {
     float r = abs_proj(estimate, rate, lo, hi);
-    return abs_clampf(estimate + r * dt_s, lo, hi);
+    return abs_clampf(estimate + (r * dt_s), lo, hi);
 }
 
 static inline float abs_smoothstep(float s)
 {
     float c = abs_clampf(s, 0.0f, 1.0f);
-    return c * c * (3.0f - 2.0f * c);
+    return c * c * (3.0f - (2.0f * c));
 }
 
 static inline float abs_smoothstep_deriv(float s)

@@ -88,8 +88,10 @@ typedef struct {
     float mass_kg;
     float g_mps2;
     float rho;              /* air density (kg/m^3) */
-    float cy, sy_m2;        /* lift coefficient and area */
-    float a_m, b_m;         /* main / nose gear to CG */
+    float cy;               /* lift coefficient and area */
+    float sy_m2;
+    float a_m;              /* main / nose gear to CG */
+    float b_m;
     float hc_m;             /* CG height */
     float wheel_radius_m;
     float wheel_inertia;    /* kg m^2 */
@@ -263,10 +265,11 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f);
 /* Bus-level error events counted by the CAN driver (bus-off, error passive). */
 void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count);
 
-/* One BCU period of dt_s seconds. Writes the frames to transmit this period
- * (command frames when an ETM fires, the status frame every
- * status_every_periods) into out[0..cap-1] and returns their number. */
-uint16_t abs_bcu_step(abs_bcu_t *b, float dt_s, abs_can_frame_t *out, uint16_t cap);
+/* One BCU period of dt_arg_s seconds (not positive or not finite: 1 ms).
+ * Writes the frames to transmit this period (command frames when an ETM
+ * fires, the status frame every status_every_periods) into out[0..cap-1]
+ * and returns their number. */
+uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16_t cap);
 
 /* Algorithm names as used in scenario files ("nsmcr"); NULL-safe lookup. */
 const char *abs_algorithm_name(abs_algorithm_t a);

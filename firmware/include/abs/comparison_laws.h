@@ -24,7 +24,8 @@ typedef struct {
     float ki;          /* Pa per (unit slip * s) */
     float kd;          /* Pa s per unit slip */
     float d_tau;       /* derivative filter time constant (s) */
-    float out_min, out_max; /* output clamp (Pa); the BCU narrows out_max to the demand */
+    float out_min;          /* output clamp (Pa); the BCU narrows out_max to the demand */
+    float out_max;
 } abs_pid_params_t;
 
 typedef struct {
@@ -46,7 +47,8 @@ float abs_pid_step(abs_pid_t *s, float e, float out_max, float dt_s);
 typedef struct {
     float c1;          /* 1/s */
     float r1;
-    float d1_min, d1_max;
+    float d1_min;
+    float d1_max;
 } abs_slip_qlf_params_t;
 
 typedef struct {
@@ -63,14 +65,18 @@ abs_slip_output_t abs_slip_qlf_step(abs_slip_qlf_t *s, const abs_slip_input_t *i
 typedef struct {
     float c2;          /* 1/s */
     float r2;
-    float d2_min, d2_max;
-    float g2, u_max, dx2d_tau;
+    float d2_min;
+    float d2_max;
+    float g2;
+    float u_max;
+    float dx2d_tau;
 } abs_pressure_bs_params_t;
 
 typedef struct {
     abs_pressure_bs_params_t p;
     float d2_hat;
-    float x2d_prev, dx2d;
+    float x2d_prev;
+    float dx2d;
     bool  primed;
 } abs_pressure_bs_t;
 
@@ -83,7 +89,8 @@ abs_pressure_output_t abs_pressure_bs_step(abs_pressure_bs_t *s, const abs_press
 typedef struct {
     float kp;          /* 1/s   (pressure-rate per Pa of error) */
     float ki;          /* 1/s^2 */
-    float g2, u_max;
+    float g2;
+    float u_max;
 } abs_pressure_pi_params_t;
 
 typedef struct {
@@ -100,13 +107,16 @@ abs_pressure_output_t abs_pressure_pi_step(abs_pressure_pi_t *s, const abs_press
 typedef struct {
     float c;           /* 1/s */
     float k;           /* switching gain (Pa/s) */
-    float g2, u_max, dx2d_tau;
+    float g2;
+    float u_max;
+    float dx2d_tau;
 } abs_pressure_smc_params_t;
 
 typedef struct {
     abs_pressure_smc_params_t p;
     float integral;
-    float x2d_prev, dx2d;
+    float x2d_prev;
+    float dx2d;
     bool  primed;
 } abs_pressure_smc_t;
 

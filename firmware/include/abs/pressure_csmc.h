@@ -27,7 +27,8 @@ typedef struct {
     float eps2;           /* switching gain (Pa/s) */
     float phi;            /* boundary-layer thickness (Pa) */
     float r2;             /* adaptation gain of d2_hat */
-    float d2_min, d2_max; /* projection bounds of d2_hat (Pa/s) */
+    float d2_min;         /* projection bounds of d2_hat (Pa/s) */
+    float d2_max;
     float g2;             /* c_b L_0 / (2 pi) (Pa per rad) */
     float u_max;          /* motor-speed command limit (rad/s) */
     float dx2d_tau;       /* time constant of the dx_2d/dt filter (s) */

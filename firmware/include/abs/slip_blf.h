@@ -26,7 +26,8 @@ extern "C" {
 typedef struct {
     float c1;            /* barrier gain (1/s, in units of z) */
     float r1;            /* adaptation gain of d1_hat */
-    float d1_min, d1_max;/* projection bounds of d1_hat (1/s) */
+    float d1_min;        /* projection bounds of d1_hat (1/s) */
+    float d1_max;
     float barrier_guard; /* fraction of k_b kept as margin in z, e.g. 0.02 */
 } abs_slip_blf_params_t;
 

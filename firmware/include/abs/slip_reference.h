@@ -49,21 +49,31 @@ typedef struct {
     float min_excitation;   /* |A_lambda| below which the slope is not trusted (slip) */
     float mu_tau_s;         /* low-pass of mu_m for the nominal model */
     float settle_s;         /* no search before this time after reset (brake onset transient) */
-    float wheel_inertia, wheel_damping, wheel_radius_m, kb; /* wheel and brake (copied by the BCU) */
+    float wheel_inertia;    /* wheel and brake (copied by the BCU) */
+    float wheel_damping;
+    float wheel_radius_m;
+    float kb;
 } abs_slipref_params_t;
 
 typedef struct {
     abs_slipref_params_t p;
     bool  primed;
     float w_prev;
-    float wdot_f, w_f, p_f;  /* filtered wheel acceleration, speed, pressure */
+    float wdot_f;            /* filtered wheel acceleration, speed, pressure */
+    float w_f;
+    float p_f;
     float lambda_f;          /* filtered slip (same filter) */
-    float lambda_lp, mu_lp;  /* slow means removed by the high-pass */
-    float il, ql, im, qm;    /* I/Q amplitudes of lambda and mu at the dither frequency */
+    float lambda_lp;         /* slow means removed by the high-pass */
+    float mu_lp;
+    float il;                /* I/Q amplitudes of lambda and mu at the dither frequency */
+    float ql;
+    float im;
+    float qm;
     float slope;             /* d mu / d lambda estimate */
     float mu_hat;            /* filtered measured friction */
     float lambda_star;       /* search state */
-    float lambda_d, dlambda_d; /* filtered reference and its derivative (no dither) */
+    float lambda_d;          /* filtered reference and its derivative (no dither) */
+    float dlambda_d;
     float phase;             /* dither phase (rad) */
     float elapsed_s;         /* since reset */
 } abs_slipref_t;

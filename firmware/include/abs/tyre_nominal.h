@@ -23,8 +23,13 @@ typedef enum {
 
 typedef struct {
     abs_tyre_kind_t kind;
-    float c1, c2, c3;        /* Burckhardt */
-    float B, C, D, E;        /* Pacejka */
+    float c1;                /* Burckhardt */
+    float c2;
+    float c3;
+    float B;                 /* Pacejka */
+    float C;
+    float D;
+    float E;
 } abs_tyre_params_t;
 
 typedef struct {
