@@ -11,6 +11,7 @@
  * byte 4 MDH[31:24], byte 7 MDH[7:0]. Each byte travels in a uint_least8_t
  * (16 bits wide on the C28x) and is masked with 0xFF.
  */
+#include <stddef.h>
 #include "c28x_shim.h"
 #include "c28x_hw.h"
 
@@ -48,8 +49,8 @@ bool c28x_can_timing(uint32_t sysclk_hz, uint32_t bitrate_bps, uint16_t sample_p
     bool found = false;
     uint32_t best_err = 0xFFFFFFFFUL;
 
-    if (t == 0 || bitrate_bps == 0u || sysclk_hz == 0u ||
-        sample_point_permille < 500u || sample_point_permille > 950u) {
+    if ((t == NULL) || (bitrate_bps == 0u) || (sysclk_hz == 0u) ||
+        (sample_point_permille < 500u) || (sample_point_permille > 950u)) {
         return false;
     }
     can_clk = sysclk_hz / 2u;
@@ -67,20 +68,21 @@ bool c28x_can_timing(uint32_t sysclk_hz, uint32_t bitrate_bps, uint16_t sample_p
             continue;
         }
         brp = quanta / n;
-        if (brp < 1u || brp > 256u) {
+        if ((brp < 1u) || (brp > 256u)) {
             continue;
         }
         /* tseg2 = n - round(n * sp) with the sample point after sync + tseg1 */
-        tseg2 = (uint32_t)n - (((uint32_t)n * sample_point_permille + 500u) / 1000u);
+        tseg2 = (uint32_t)n - ((((uint32_t)n * sample_point_permille) + 500u) / 1000u);
         if (tseg2 < 2u) { tseg2 = 2u; }
         if (tseg2 > 8u) { tseg2 = 8u; }
         tseg1 = (uint32_t)n - 1u - tseg2;
-        if (tseg1 < 3u || tseg1 > 16u || tseg1 < tseg2) {
+        if ((tseg1 < 3u) || (tseg1 > 16u) || (tseg1 < tseg2)) {
             continue;
         }
         sp = (1000u * (1u + tseg1)) / (uint32_t)n;
-        err = (sp > sample_point_permille) ? (sp - sample_point_permille) : (sample_point_permille - sp);
-        if (!found || err <= best_err) {
+        err = (sp > sample_point_permille) ? (sp - (uint32_t)sample_point_permille)
+                                           : ((uint32_t)sample_point_permille - sp);
+        if (!found || (err <= best_err)) {
             uint32_t sjw = (tseg2 < 4u) ? tseg2 : 4u;
             found = true;
             best_err = err;
@@ -228,11 +230,11 @@ ABS_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
     uint16_t k;
     volatile c28x_ecan_mbox_t *mb;
 
-    if (f == 0 || f->dlc > 8u || !d->can_ready) {
+    if ((f == NULL) || (f->dlc > 8u) || !d->can_ready) {
         return HAL_CAN_ERR_PARAM;
     }
     m = map_for_id(f->id);
-    if (m == 0 || m->receive) {
+    if ((m == NULL) || m->receive) {
         return HAL_CAN_ERR_ID;
     }
     if ((C28X_RD32(C28X_ECANA->CANES) & C28X_CANES_BO) != 0u) {
@@ -247,9 +249,9 @@ ABS_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
     for (k = 0u; k < f->dlc; k++) {
         uint32_t byte = (uint32_t)f->data[k] & 0xFFu;
         if (k < 4u) {
-            lo |= byte << (24u - 8u * (uint32_t)k);
+            lo |= byte << (24u - (8u * (uint32_t)k));
         } else {
-            hi |= byte << (24u - 8u * (uint32_t)(k - 4u));
+            hi |= byte << (24u - (8u * ((uint32_t)k - 4u)));
         }
     }
     mb = &C28X_ECANA_MB->mbox[m->mbox];
@@ -273,7 +275,7 @@ ABS_RAMFUNC hal_can_status_t hal_can_receive(abs_can_frame_t *f)
     uint32_t rmp;
     uint16_t i;
 
-    if (f == 0 || !d->can_ready) {
+    if ((f == NULL) || !d->can_ready) {
         return HAL_CAN_ERR_PARAM;
     }
     rmp = C28X_RD32(C28X_ECANA->CANRMP);
@@ -304,7 +306,7 @@ ABS_RAMFUNC hal_can_status_t hal_can_receive(abs_can_frame_t *f)
             f->dlc = dlc;
             for (b = 0u; b < 8u; b++) {
                 uint32_t w = (b < 4u) ? lo : hi;
-                uint32_t shift = 24u - 8u * (uint32_t)(b & 3u);
+                uint32_t shift = 24u - (8u * ((uint32_t)b & 3u));
                 f->data[b] = (uint_least8_t)((b < dlc) ? ((w >> shift) & 0xFFu) : 0u);
             }
             d->rx_next = (uint16_t)((k + 1u) % C28X_MBOX_COUNT);
@@ -345,7 +347,7 @@ ABS_RAMFUNC void hal_can_poll_status(void)
 
 void hal_can_get_stats(hal_can_stats_t *s)
 {
-    if (s != 0) {
+    if (s != NULL) {
         *s = c28x_dev.can_stats;
     }
 }

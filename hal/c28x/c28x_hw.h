@@ -24,6 +24,10 @@
 #define C28X_ON_TARGET 0
 #endif
 
+#if !C28X_ON_TARGET
+#include "regmodel/c28x_regmodel.h"
+#endif
+
 #if C28X_ON_TARGET
 
 #define C28X_SYSCTRL   ((volatile c28x_sysctrl_regs_t *)C28X_ADDR_SYSCTRL)
@@ -52,9 +56,7 @@ extern __cregister volatile unsigned int IER;
 #define C28X_ENABLE_INTERRUPTS()  __asm(" CLRC INTM, DBGM")
 #define C28X_DISABLE_INTERRUPTS() __asm(" SETC INTM, DBGM")
 
-#else /* register model */
-
-#include "regmodel/c28x_regmodel.h"
+#else /* register model (regmodel/c28x_regmodel.h, included above) */
 
 #define C28X_SYSCTRL   (&c28x_model.sysctrl)
 #define C28X_TIMER0    (&c28x_model.timer0)

@@ -57,7 +57,6 @@ typedef struct {
 #define C28X_PLLSTS_PLLLOCKS   0x0001u  /* bit 0: PLL locked */
 #define C28X_PLLSTS_PLLOFF     0x0004u  /* bit 2 */
 #define C28X_PLLSTS_MCLKSTS    0x0008u  /* bit 3: missing clock detected (limp mode) */
-#define C28X_PLLSTS_MCLKCLR    0x0010u  /* bit 4 */
 #define C28X_PLLSTS_OSCOFF     0x0020u  /* bit 5 */
 #define C28X_PLLSTS_MCLKOFF    0x0040u  /* bit 6: missing clock detect disabled */
 #define C28X_PLLSTS_DIVSEL_SHIFT 7u     /* bits 8:7: 0,1 = /4, 2 = /2, 3 = /1 */
@@ -91,8 +90,6 @@ typedef struct {
 
 #define C28X_TCR_TSS   0x0010u  /* bit 4: 1 = stopped */
 #define C28X_TCR_TRB   0x0020u  /* bit 5: write 1 to reload TIM and the prescaler */
-#define C28X_TCR_SOFT  0x0400u  /* bit 10 */
-#define C28X_TCR_FREE  0x0800u  /* bit 11: run through emulation halts */
 #define C28X_TCR_TIE   0x4000u  /* bit 14: interrupt enable */
 #define C28X_TCR_TIF   0x8000u  /* bit 15: interrupt flag; write 1 to clear */
 
@@ -163,41 +160,25 @@ typedef struct {
     uint32_t CANTOS;   /* 0x32 time-out status */
 } c28x_ecan_regs_t;
 
-#define C28X_CANMC_MBNR_MASK ((uint32_t)0x0000001FUL)
+/* CANMC: MBNR 4:0, STM 6, CDR 8, WUBA 9, PDR 11, TCC 14, MBCC 15 are not used. */
 #define C28X_CANMC_SRES   ((uint32_t)0x00000020UL)  /* bit 5: software reset */
-#define C28X_CANMC_STM    ((uint32_t)0x00000040UL)  /* bit 6: self-test (loop-back) mode */
 #define C28X_CANMC_ABO    ((uint32_t)0x00000080UL)  /* bit 7: automatic bus-on after bus-off */
-#define C28X_CANMC_CDR    ((uint32_t)0x00000100UL)  /* bit 8: change data request */
-#define C28X_CANMC_WUBA   ((uint32_t)0x00000200UL)  /* bit 9 */
 #define C28X_CANMC_DBO    ((uint32_t)0x00000400UL)  /* bit 10: 0 = data byte 0 in MDL[31:24] */
-#define C28X_CANMC_PDR    ((uint32_t)0x00000800UL)  /* bit 11: power-down request */
 #define C28X_CANMC_CCR    ((uint32_t)0x00001000UL)  /* bit 12: change configuration request */
 #define C28X_CANMC_SCB    ((uint32_t)0x00002000UL)  /* bit 13: eCAN mode (32 mailboxes) */
-#define C28X_CANMC_TCC    ((uint32_t)0x00004000UL)  /* bit 14 */
-#define C28X_CANMC_MBCC   ((uint32_t)0x00008000UL)  /* bit 15 */
 #define C28X_CANMC_SUSP   ((uint32_t)0x00010000UL)  /* bit 16: 1 = free run under emulation halt */
 
 /* CANBTC: TSEG2REG 2:0, TSEG1REG 6:3, SAM 7, SJWREG 9:8, BRPREG 23:16. */
 #define C28X_CANBTC_TSEG2_SHIFT 0u
 #define C28X_CANBTC_TSEG1_SHIFT 3u
-#define C28X_CANBTC_SAM         ((uint32_t)0x00000080UL)
 #define C28X_CANBTC_SJW_SHIFT   8u
 #define C28X_CANBTC_BRP_SHIFT   16u
 
-#define C28X_CANES_TM    ((uint32_t)0x00000001UL)
-#define C28X_CANES_RM    ((uint32_t)0x00000002UL)
-#define C28X_CANES_PDA   ((uint32_t)0x00000008UL)
+/* CANES: TM 0, RM 1, PDA 3, SMA 5 and the error flags ACKE 19 .. FE 24 are not used. */
 #define C28X_CANES_CCE   ((uint32_t)0x00000010UL)   /* bit 4: configuration change enabled */
-#define C28X_CANES_SMA   ((uint32_t)0x00000020UL)
 #define C28X_CANES_EW    ((uint32_t)0x00010000UL)   /* bit 16: warning level (96) */
 #define C28X_CANES_EP    ((uint32_t)0x00020000UL)   /* bit 17: error passive */
 #define C28X_CANES_BO    ((uint32_t)0x00040000UL)   /* bit 18: bus-off */
-#define C28X_CANES_ACKE  ((uint32_t)0x00080000UL)
-#define C28X_CANES_SE    ((uint32_t)0x00100000UL)
-#define C28X_CANES_CRCE  ((uint32_t)0x00200000UL)
-#define C28X_CANES_SA1   ((uint32_t)0x00400000UL)
-#define C28X_CANES_BE    ((uint32_t)0x00800000UL)
-#define C28X_CANES_FE    ((uint32_t)0x01000000UL)
 
 #define C28X_CANTIOC_TXFUNC ((uint32_t)0x00000008UL) /* bit 3: pin is CANTX */
 #define C28X_CANRIOC_RXFUNC ((uint32_t)0x00000008UL) /* bit 3: pin is CANRX */
@@ -215,12 +196,10 @@ typedef struct {
     c28x_ecan_mbox_t mbox[C28X_ECAN_MBOXES];
 } c28x_ecan_mboxes_t;
 
-#define C28X_MSGID_IDE        ((uint32_t)0x80000000UL)
-#define C28X_MSGID_AME        ((uint32_t)0x40000000UL)
+/* MSGID.IDE (31) and MSGID.AME (30) stay 0: standard IDs, no acceptance mask. */
 #define C28X_MSGID_STD_SHIFT  18u
 #define C28X_MSGID_STD_MASK   ((uint32_t)0x7FFUL)
 #define C28X_MSGCTRL_DLC_MASK ((uint32_t)0x0000000FUL)
-#define C28X_MSGCTRL_RTR      ((uint32_t)0x00000010UL)
 #define C28X_MSGCTRL_TPL_SHIFT 8u
 
 /* ----------------------------------------------------------- GPIO 0x6F80 */

@@ -13,7 +13,7 @@ c28x_device_t c28x_dev;
 
 void c28x_device_reset(void)
 {
-    memset(&c28x_dev, 0, sizeof c28x_dev);
+    (void)memset(&c28x_dev, 0, sizeof c28x_dev);
     c28x_dev.sysclk_hz = C28X_SYSCLK_HZ;
     /* at most one frame per receive mailbox and period */
     abs_bcu_task_init(&c28x_dev.task, &c28x_dev.bcu, c28x_dev.tx, C28X_TX_CAP, C28X_MBOX_COUNT);
@@ -28,14 +28,14 @@ void c28x_device_reset(void)
 uint32_t c28x_timer_period_counts(uint32_t sysclk_hz, uint32_t period_us)
 {
     uint32_t mhz;
-    if ((sysclk_hz % 1000000UL) != 0u || period_us == 0u) {
+    if (((sysclk_hz % 1000000UL) != 0u) || (period_us == 0u)) {
         return 0u;
     }
     mhz = sysclk_hz / 1000000UL;
-    if (period_us > 0xFFFFFFFFUL / mhz) {
+    if (period_us > (0xFFFFFFFFUL / mhz)) {
         return 0u;
     }
-    return mhz * period_us - 1u;
+    return (mhz * period_us) - 1u;
 }
 
 bool hal_time_start(uint32_t period_us)
@@ -77,7 +77,7 @@ uint32_t hal_time_now_us(void)
     uint32_t tim;
     uint16_t tries = 0u;
 
-    if (d->period_us == 0u || mhz == 0u) {
+    if ((d->period_us == 0u) || (mhz == 0u)) {
         return 0u;
     }
     /* Re-read if the ISR advanced the period count while we sampled TIM. */
@@ -86,11 +86,11 @@ uint32_t hal_time_now_us(void)
         tim = C28X_RD32(C28X_TIMER0->TIM);
         after = d->periods;
         tries++;
-    } while (before != after && tries < 4u);
+    } while ((before != after) && (tries < 4u));
     if (tim > d->timer_prd) {
         tim = d->timer_prd;
     }
-    return after * d->period_us + (d->timer_prd - tim) / mhz;
+    return (after * d->period_us) + ((d->timer_prd - tim) / mhz);
 }
 
 /* ------------------------------------------------------------ fault output */

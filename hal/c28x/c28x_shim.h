@@ -33,7 +33,7 @@ extern "C" {
 /* Board configuration (TMS320F28335 controlCARD / experimenter kit style). */
 #define C28X_OSCCLK_HZ        30000000UL   /* crystal */
 #define C28X_PLL_MULT         10u          /* VCO = 30 MHz x 10 = 300 MHz */
-#define C28X_SYSCLK_HZ        150000000UL  /* VCO / 2 (PLLSTS.DIVSEL = 2) */
+#define C28X_SYSCLK_HZ        ((C28X_OSCCLK_HZ * C28X_PLL_MULT) / 2UL) /* VCO / 2 (PLLSTS.DIVSEL = 2): 150 MHz */
 #define C28X_BCU_RATE_HZ      1000UL
 #define C28X_BCU_PERIOD_US    (1000000UL / C28X_BCU_RATE_HZ)
 #define C28X_CAN_BITRATE_BPS  1000000UL

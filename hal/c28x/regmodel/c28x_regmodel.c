@@ -7,7 +7,7 @@ c28x_model_t c28x_model;
 
 void c28x_model_reset(void)
 {
-    memset(&c28x_model, 0, sizeof c28x_model);
+    (void)memset(&c28x_model, 0, sizeof c28x_model);
     /* Reset values the shim depends on (reference guides). */
     c28x_model.sysctrl.PLLSTS = 0x0001u;   /* PLL locked at its reset multiplier, DIVSEL /4 */
     c28x_model.sysctrl.LOSPCP = 0x0002u;
@@ -63,7 +63,7 @@ static void wdkey_write(uint16_t v)
     m->sysctrl.WDKEY = v;
     if (v == C28X_WDKEY_ARM) {
         m->wd_armed = true;
-    } else if (v == C28X_WDKEY_CONFIRM && m->wd_armed) {
+    } else if ((v == C28X_WDKEY_CONFIRM) && m->wd_armed) {
         m->wd_armed = false;
         m->sysctrl.WDCNTR = 0u;
         m->wd_counter_resets++;
@@ -189,7 +189,7 @@ void c28x_model_ecan_deliver(uint16_t mb, uint32_t id, uint16_t dlc, const uint_
     uint32_t hi = 0u;
     uint16_t k;
 
-    if (mb >= C28X_ECAN_MBOXES || dlc > 8u) {
+    if ((mb >= C28X_ECAN_MBOXES) || (dlc > 8u)) {
         return;
     }
     b = &m->ecana_mbox.mbox[mb];
@@ -197,9 +197,9 @@ void c28x_model_ecan_deliver(uint16_t mb, uint32_t id, uint16_t dlc, const uint_
     for (k = 0u; k < dlc; k++) {
         uint32_t byte = (uint32_t)data[k] & 0xFFu;
         if (k < 4u) {
-            lo |= byte << (24u - 8u * k);
+            lo |= byte << (24u - (8u * (uint32_t)k));
         } else {
-            hi |= byte << (24u - 8u * (uint32_t)(k - 4u));
+            hi |= byte << (24u - (8u * ((uint32_t)k - 4u)));
         }
     }
     b->MSGID = (b->MSGID & ~(C28X_MSGID_STD_MASK << C28X_MSGID_STD_SHIFT)) |
