@@ -10,6 +10,25 @@ add_test(NAME cppcheck_c28x
                  -P ${CMAKE_SOURCE_DIR}/cmake/run-cppcheck.cmake)
 set_tests_properties(cppcheck_c28x PROPERTIES LABELS dsp)
 
+# MISRA C:2012 (docs/misra.md): cppcheck's misra addon over firmware/, hal/c28x/
+# and hal/app/ in the F28335 image view and the register-model view; fails on
+# any finding not covered by tests/dsp/misra/deviations.txt, on an entry there
+# that covers nothing, and when cppcheck is missing. About 20 s here (two full
+# cppcheck runs). The second test shows that the check can fail (about 2 s).
+add_test(NAME cppcheck_misra
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/misra/check_misra.py
+                 --cppcheck ${ABS_CPPCHECK} --src ${CMAKE_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/misra)
+set_tests_properties(cppcheck_misra PROPERTIES LABELS dsp TIMEOUT 300)
+add_test(NAME cppcheck_misra_detects
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/misra/check_misra.py
+                 --cppcheck ${ABS_CPPCHECK} --src ${CMAKE_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/misra-selftest --doc none
+                 --deviations ${CMAKE_CURRENT_SOURCE_DIR}/misra/selftest/deviations.txt
+                 --files tests/dsp/misra/selftest/bad.c)
+set_tests_properties(cppcheck_misra_detects PROPERTIES LABELS dsp TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "15\\.5 +1 +1.*not covered by a deviation: tests/dsp/misra/selftest/bad\\.c:16:[0-9]+: misra-c2012-12\\.1.*stale deviation \\(matches nothing\\) tests/dsp/misra/selftest/deviations\\.txt:3: 17\\.7")
+
 # Cortex-M4F cross build of the firmware (arm-m4f preset) in a sub-build:
 # no double-precision helpers, sizes and the BCU step's stack frame printed.
 add_test(NAME arm_m4f_build

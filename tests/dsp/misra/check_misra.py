@@ -230,6 +230,11 @@ def main():
         print('check_misra: %-6s %9d %9d' % (rule, per_rule[rule][0], per_rule[rule][1]))
     print('check_misra: total  %9d %9d' % (sum(v[0] for v in per_rule.values()),
                                             sum(v[1] for v in per_rule.values())))
+    if a.list:
+        for e in entries:
+            print('check_misra: entry %s:%d %-5s %-38s %-4s %-4s %3d  %s'
+                  % (os.path.basename(a.deviations), e['line'], e['rule'], e['glob'], e['view'],
+                     e['section'], e['hits'], e['text']))
     view_names = set(views(src, a.files))
     stale = [e for e in entries if e['hits'] == 0 and (e['view'] == '*' or e['view'] in view_names)]
     status = 0
