@@ -6,9 +6,10 @@
 
 Views (each a full cppcheck run with the addon; docs/misra.md "What was checked"):
   c28x  the F28335 image: firmware/src, hal/c28x (without regmodel/) and
-        hal/app as cl2000 sees them (__TMS320C28XX__ defined, TI keywords
-        blanked), cmake/c28x-platform.xml (16-bit char and int) and
-        c28x-stdint.cfg (TI's <stdint.h> types for that platform);
+        hal/app as cl2000 sees them (__TMS320C2000__, __TMS320C28XX__ and
+        __TI_COMPILER_VERSION__ defined, TI keywords blanked),
+        cmake/c28x-platform.xml (16-bit char and int) and c28x-stdint.cfg
+        (TI's <stdint.h> types for that platform);
   host  the register-model build (host tests, the Cortex-M4F PIL image):
         the same directories plus hal/c28x/regmodel, __TMS320C28XX__ not
         defined, platform unix32 (ILP32, as arm-none-eabi).
@@ -48,7 +49,7 @@ TEMPLATE = SEP.join(['{file}', '{line}', '{column}', '{severity}', '{id}', '{mes
 RULE_RE = re.compile(r'^\d+\.\d+$')
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-C28X_DEFINES = ['-D__TMS320C28XX__=1', '-D__TI_COMPILER_VERSION__=22006001',
+C28X_DEFINES = ['-D__TMS320C2000__=1', '-D__TMS320C28XX__=1', '-D__TI_COMPILER_VERSION__=22006001',
                 '-D__cregister=', '-D__interrupt=']
 
 
