@@ -857,7 +857,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
          * late, does not). Untrusted until it meets the estimate again. */
         float meas = b->in.pressure_pa[w];
         if (c->resp_bad) {
-            c->resp_bad = (meas > c->p_est_pa + ABS_RESPONSE_AGREE_PA) || (meas < c->p_est_pa - ABS_RESPONSE_AGREE_PA);
+            c->resp_bad = (meas > (c->p_est_pa + ABS_RESPONSE_AGREE_PA)) || (meas < (c->p_est_pa - ABS_RESPONSE_AGREE_PA));
         } else if ((c->etm.held > 0.0f) && !b->in.emac_saturated[w]) {
             c->resp_expect_pa += b->g2 * c->etm.held * dt_s;
             if (c->resp_expect_pa >= ABS_RESPONSE_MIN_PA) {
