@@ -17,12 +17,19 @@ disk image. A VM failure, a kernel panic or a timeout is a clear error and a
 nonzero exit.
 
   abs_vm.py run  [--build build/host] [--scenario hil/scenarios/dry.toml]
-                 [--modes lockstep,realtime] [--algorithm NAME] --out DIR
+                 [--modes lockstep,realtime,free_running] [--algorithm NAME]
+                 [--python-can [--python build/pyvenv/bin/python]] --out DIR
   abs_vm.py smoke [--count 2000] --out DIR     CAN_RAW ping over vcan0 only
   abs_vm.py kernel                              fetch (or show) the cached kernel
 
+free_running is abs-bcu --no-harness against abs-plant --free-running (real time,
+no HIL_TICK/HIL_ACK, issue 15). --python-can shares the host's / read-only into
+the VM over virtio-9p and runs python-can's stock socketcan interface
+(hil/vm/pycan_client.py) beside each run, with the host's python in a chroot.
+
 DIR gets console.log, vm.json (timings, status) and, per mode, MODE/record.json,
-summary.txt, trace.csv, timing.json, bus.log (candump -L format), *.err.
+summary.txt, trace.csv, timing.json, bus.log (candump -L format), *.err, and with
+--python-can MODE/pycan.blf, MODE/pycan.asc, MODE/pycan.json.
 Exit status: 0 ok, 1 a run failed inside the VM, 2 usage, 3 VM/boot/setup error.
 """
 
@@ -47,6 +54,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 KERNEL_META = "linux-image-amd64"
 CAN_MODULES = ["can", "can-raw", "can-dev", "vcan"]
 DISK_MODULES = ["virtio_pci", "virtio_blk"]
+# the host's root filesystem over virtio-9p, for the host's python (--python-can)
+NINEP_MODULES = ["9p", "9pnet_virtio"]
+MODES = ("lockstep", "realtime", "free_running")
 PROG = "abs-vm"
 
 
@@ -272,7 +282,8 @@ def build_initramfs(kernel, build, tool, conf, scenario_files, workdir):
             bins.append(sim)
     for vm_path, host in ldd_closure(bins):
         c.file(vm_path, host.read_bytes(), 0o755)
-    mods = module_closure(moddir, release, CAN_MODULES + DISK_MODULES)
+    mods = module_closure(moddir, release, CAN_MODULES + DISK_MODULES +
+                          (NINEP_MODULES if conf.get("HOSTROOT") == "1" else []))
     listing = []
     for ko in mods:
         rel = ko.relative_to(moddir).as_posix()
@@ -323,7 +334,7 @@ def scenario_files(scenario, build):
 # --- QEMU ------------------------------------------------------------------------------
 
 
-def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=None):
+def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=None, hostroot=False):
     qemu = shutil.which("qemu-system-x86_64")
     if not qemu:
         raise VmError("qemu-system-x86_64 not found: install qemu-system-x86 (cmake/install-deps.sh)")
@@ -331,7 +342,11 @@ def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=Non
     # idle time is skipped (sleep=off), so host load slows the VM's wall time
     # but cannot make the guest's deadlines late (docs/hil.md "Guest time")
     timing = ["-icount", "shift=%d,sleep=off" % icount] if icount is not None else []
-    return [qemu, "-accel", "tcg", "-cpu", cpu, "-m", memory, "-smp", str(smp)] + timing + [
+    # --python-can: the host's / read-only over virtio-9p (multidevs=remap: inode numbers of
+    # different host file systems cannot collide in the guest)
+    share = ["-virtfs", "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap"] \
+        if hostroot else []
+    return [qemu, "-accel", "tcg", "-cpu", cpu, "-m", memory, "-smp", str(smp)] + timing + share + [
             "-nographic", "-no-reboot", "-nodefaults", "-serial", "stdio", "-monitor", "none",
             "-kernel", str(vmlinuz), "-initrd", str(initrd),
             "-drive", "file=%s,format=raw,if=virtio,cache=unsafe" % disk,
@@ -442,7 +457,7 @@ def _cmd_vm(args, smoke):
     build = pathlib.Path(args.build).resolve()
     cache = pathlib.Path(args.cache).resolve()
     if out.exists():
-        for name in ("lockstep", "realtime", "smoke"):
+        for name in MODES + ("smoke",):
             shutil.rmtree(out / name, ignore_errors=True)
         for name in ("vm.json", "console.log", "vm-times.txt", "iface.txt"):
             (out / name).unlink(missing_ok=True)
@@ -455,15 +470,23 @@ def _cmd_vm(args, smoke):
     kernel = fetch_kernel(cache, args.refresh_kernel)
     conf = {"IFACE": args.iface, "SMOKE": "1" if smoke else "0", "LOG_PRIO": "70", "MODES": "", "SCENARIO": "",
             "ALGARGS": "", "PING_COUNT": "0", "EXEC": args.exec,
-            "PLANTARGS": "--trace-every %d" % getattr(args, "trace_every", 10)}
+            "PLANTARGS": "--trace-every %d" % getattr(args, "trace_every", 10),
+            "HOSTROOT": "0", "PYCAN": "0", "PYTHON": "", "PYCAN_CLIENT": "", "HOSTOUT": str(out)}
+    if getattr(args, "python_can", False):
+        python = pathlib.Path(os.path.abspath(args.python))  # not resolved: a venv's python is a symlink
+        if not python.exists():
+            raise SystemExit("%s: --python: no interpreter %s (cmake/install-deps.sh makes build/pyvenv)" %
+                             (PROG, python))
+        conf.update({"HOSTROOT": "1", "PYCAN": "1", "PYTHON": str(python),
+                     "PYCAN_CLIENT": str(HERE / "pycan_client.py")})
     scen = []
     if smoke:
         conf["PING_COUNT"] = str(args.count)
     else:
         modes = [m for m in args.modes.split(",") if m]
         for m in modes:
-            if m not in ("lockstep", "realtime"):
-                raise SystemExit("%s: --modes: lockstep and/or realtime, got %r" % (PROG, m))
+            if m not in MODES:
+                raise SystemExit("%s: --modes: any of %s, got %r" % (PROG, ", ".join(MODES), m))
         scenario = pathlib.Path(args.scenario).resolve()
         if not scenario.exists():
             raise SystemExit("%s: no scenario file %s" % (PROG, scenario))
@@ -479,7 +502,8 @@ def _cmd_vm(args, smoke):
     with open(disk, "wb") as f:
         f.truncate(256 << 20)
     events, end, wall = run_vm(qemu_command(kernel[0], initrd, disk, args.memory, args.smp, args.cpu, args.kernel_args,
-                                            args.icount_shift if args.clock == "icount" else None),
+                                            args.icount_shift if args.clock == "icount" else None,
+                                            conf["HOSTROOT"] == "1"),
                                out / "console.log", args.timeout, args.verbose)
     unpack_results(disk, out)
     if not args.keep:
@@ -488,7 +512,7 @@ def _cmd_vm(args, smoke):
     times = parse_times(out)
     host = {}
     for rel, line in events:
-        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end)", line)
+        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end|python-can client)", line)
         if m:
             key = m.group(1).split(" ")[0] if not (m.group(2) or m.group(3)) else \
                 ("start_" + m.group(2) if m.group(2) else "end_" + m.group(3))
@@ -500,6 +524,8 @@ def _cmd_vm(args, smoke):
                else "host",
                "vm_wall_s": round(wall, 3), "total_s": round(time.monotonic() - t0, 3),
                "boot_to_init_s": round(host.get("init", -1.0), 3), "guest_uptime": times, "runs": {}}
+    if "python-can" in host:  # --python-can: boot to the first python-can client ready (wall time)
+        summary["boot_to_python_s"] = round(host["python-can"], 3)
     for mode in conf["MODES"].split():
         if "start_" + mode in host and "end_" + mode in host:
             summary["runs"][mode] = {"wall_s": round(host["end_" + mode] - host["start_" + mode], 3)}
@@ -549,7 +575,14 @@ def main():
     r = sub.add_parser("run", help="the scenario over SocketCAN in the VM")
     common(r)
     r.add_argument("--scenario", default=str(REPO / "hil" / "scenarios" / "dry.toml"))
-    r.add_argument("--modes", default="lockstep,realtime")
+    r.add_argument("--modes", default="lockstep,realtime",
+                   help="comma-separated: lockstep, realtime, free_running (abs-bcu --no-harness against "
+                        "abs-plant --free-running)")
+    r.add_argument("--python-can", action="store_true",
+                   help="also log each mode with python-can's socketcan interface to MODE/pycan.blf and "
+                        "MODE/pycan.asc, run by the host's python (--python) over a read-only 9p share of /")
+    r.add_argument("--python", default=str(REPO / "build" / "pyvenv" / "bin" / "python"),
+                   help="with --python-can: the interpreter, a host path (the project venv's)")
     r.add_argument("--algorithm", default="")
     r.add_argument("--trace-every", type=int, default=10,
                    help="trace one period in N (abs-hil --trace-every): writing the CSV every period costs "

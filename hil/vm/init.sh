@@ -54,11 +54,11 @@ abs-vm-tool vcan-add "$IFACE" || fail "cannot create $IFACE"
 say "clocksource $(cat /sys/devices/system/clocksource/clocksource0/current_clocksource)"
 ip link show "$IFACE" >/out/iface.txt 2>&1
 
-wait_file() {
+wait_file() {  # FILE [TRIES of 50 ms, default 100]
   i=0
   while [ ! -e "$1" ]; do
     i=$((i + 1))
-    [ "$i" -gt 100 ] && return 1
+    [ "$i" -gt "${2:-100}" ] && return 1
     sleep 0.05
   done
   return 0
@@ -83,6 +83,25 @@ if [ "$SMOKE" = 1 ]; then
   finish ok
 fi
 
+# The host's root filesystem, read-only over virtio-9p (abs_vm.py --python-can):
+# the project venv's python runs in a chroot of it, so python-can and its
+# dependencies need not be copied into the initramfs. The chroot gets its own
+# /proc, /sys and /dev, and the host path of OUT (HOSTOUT, which exists on the
+# host) is /out itself, so what python writes there lands in the results.
+# While python waits for 9p the guest is idle and its clock (icount, sleep=off)
+# jumps ahead: its uptime says nothing about python's start-up; the console's
+# host timestamps do.
+if [ "$HOSTROOT" = 1 ]; then
+  mkdir -p /host
+  mount -t 9p -o trans=virtio,version=9p2000.L,ro,cache=loose,msize=524288 hostroot /host ||
+    fail "cannot mount the host's root filesystem (9p, tag hostroot)"
+  mount -t proc proc /host/proc && mount -t sysfs sysfs /host/sys && mount -t devtmpfs devtmpfs /host/dev &&
+    mount -o bind /out "/host$HOSTOUT" || fail "cannot prepare the chroot /host (proc, sys, dev, $HOSTOUT)"
+  # inside the chroot: a venv's python is a symlink to the host's /usr/bin/python3
+  chroot /host /bin/sh -c '[ -x "$1" ]' sh "$PYTHON" || fail "no python $PYTHON on the host's root filesystem"
+  say "host root on /host (9p, read-only), python $PYTHON"
+fi
+
 if [ -n "$EXEC" ]; then
   say "exec: $EXEC"
   sh -c "$EXEC" 2>&1 | sed 's/^/ABS-VM: [exec] /'
@@ -92,19 +111,38 @@ status=ok
 for mode in $MODES; do
   d=/out/$mode
   mkdir -p "$d"
+  # free_running: a BCU that knows nothing of the harness (no HIL_ACK, ticks
+  # ignored, its own 1 ms clock) against the free-running plant (issue 15)
+  case "$mode" in
+    free_running) run_mode=realtime; bcu_extra=--no-harness; plant_extra=--free-running ;;
+    *) run_mode=$mode; bcu_extra=; plant_extra= ;;
+  esac
   rm -f /tmp/ready
   abs-vm-tool candump "$IFACE" "$d/bus.log" --rt "$LOG_PRIO" --ready /tmp/ready 2>"$d/candump.err" &
   dump=$!
   wait_file /tmp/ready || fail "the bus logger did not start"
+  pyc=
+  if [ "$PYCAN" = 1 ]; then
+    # python-can's stock socketcan interface logs the bus to BLF and ASC (hil/vm/pycan_client.py)
+    rm -f "$d/pycan.ready"
+    # chroot, not py: a backgrounded shell function is a subshell, and $! would not be python
+    chroot /host "$PYTHON" "$PYCAN_CLIENT" log "$IFACE" "$HOSTOUT/$mode/pycan.blf" "$HOSTOUT/$mode/pycan.asc" \
+      "$HOSTOUT/$mode/pycan.ready" >"$d/pycan.json" 2>"$d/pycan.err" &
+    pyc=$!
+    wait_file "$d/pycan.ready" 6000 ||
+      fail "the python-can client did not start: $(tail -3 "$d/pycan.err" | tr '\n' ' ')"
+    say "python-can client on $IFACE: $(cat "$d/pycan.ready")"
+  fi
   t0=$(up)
   say "start mode=$mode uptime=$t0"
   # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress;
   # the plant waits 2 s (not 0.5 s) in lockstep before it re-sends a period
   # shellcheck disable=SC2086
-  abs-bcu "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS 2>"$d/bcu.err" &
+  abs-bcu "$SCENARIO" --transport socketcan --mode "$run_mode" --iface "$IFACE" $ALGARGS $bcu_extra \
+    2>"$d/bcu.err" &
   bcu=$!
   # shellcheck disable=SC2086
-  abs-plant "$SCENARIO" --transport socketcan --mode "$mode" --iface "$IFACE" $ALGARGS \
+  abs-plant "$SCENARIO" --transport socketcan --mode "$run_mode" --iface "$IFACE" $ALGARGS $plant_extra \
     --json "$d/record.json" --trace "$d/trace.csv" --summary "$d/summary.txt" --timing "$d/timing.json" $PLANTARGS \
     --timeout-ms 2000 2>"$d/plant.err"
   prc=$?
@@ -119,6 +157,16 @@ for mode in $MODES; do
   kill -TERM "$dump"
   wait "$dump"
   drc=$?
+  pycrc=0
+  if [ -n "$pyc" ]; then
+    # it drains what is still queued, then closes its files
+    kill -TERM "$pyc"
+    wait "$pyc"
+    pycrc=$?
+    say "python-can client: exit $pycrc; $(cat "$d/pycan.json")"
+    show python-can "$d/pycan.err"
+    [ "$pycrc" = 0 ] || { echo "ABS-VM-FAIL: the python-can client on $IFACE failed (exit $pycrc)"; status=fail; }
+  fi
   t1=$(up)
   echo "uptime_${mode}_start=$t0" >>/out/vm-times.txt
   echo "uptime_${mode}_end=$t1" >>/out/vm-times.txt

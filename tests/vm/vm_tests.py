@@ -16,6 +16,13 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
   candump_decodes       both candump logs decode completely with docs/abs.dbc (cantools):
                         every frame a known message of the right length, CRC-8 SAE J1850 valid,
                         alive counter +1 mod 16 per identifier
+  free_running          boot and abs-bcu --no-harness against abs-plant --free-running over vcan0
+                        (issue 15): valid verdict, within 1 % of abs-sim, the BCU judged from its
+                        frames alone, no harness frame on the bus, the candump log decodes
+  python_can            boot with the host's root over 9p; during a lockstep run a python-can client
+                        (stock socketcan interface) logs vcan0 to BLF and ASC (issue 16): cantools
+                        decodes every frame of both, counts per ID equal the candump log's and the
+                        record's, the three logs hold the same frames, BLF and ASC replay exactly
 """
 
 import argparse
@@ -106,30 +113,30 @@ def case_smoke(env):
           (ping["received"], ping["rtt_p50_us"], ping["rtt_p99_us"], ping["rtt_max_us"], s["vm_wall_s"]))
 
 
-def realtime_judgement(env, run_dir):
+def realtime_judgement(env, run_dir, rt_mode="realtime"):
     """(kept time, relative distance error against abs-sim) of a real-time run, or None."""
     try:
         a = env.sim_record()
-        b = json.loads((run_dir / "realtime" / "record.json").read_text())
+        b = json.loads((run_dir / rt_mode / "record.json").read_text())
         return b["timing"]["verdict"] == "valid", abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
     except (OSError, KeyError, ValueError, TypeError):
         return None
 
 
-def boot_and_run(env, run_dir, modes, label):
-    """Boots the VM for modes; one more boot when the real-time run did not keep
-    time or missed the 1 % band. Both boots share BUDGET_S: the second gets what
-    the first left, and the test fails if the whole exceeds it."""
+def boot_and_run(env, run_dir, modes, label, rt_mode="realtime", scenario=None, extra=()):
+    """Boots the VM for modes; one more boot when the real-time run (rt_mode) did
+    not keep time or missed the 1 % band. Both boots share BUDGET_S: the second
+    gets what the first left, and the test fails if the whole exceeds it."""
     t0 = time.monotonic()
     for attempt in (1, 2):
         left = BUDGET_S - (time.monotonic() - t0)
         if left < 40:
             fail("%s: %.0f s left of the %.0f s budget: no time for boot %d" % (label, left, BUDGET_S, attempt))
-        p = env.vm("run", run_dir, ["--scenario", env.dry, "--modes", modes, "--timeout", "%.0f" % (left - 5)],
-                   left + 10)
+        p = env.vm("run", run_dir, ["--scenario", scenario or env.dry, "--modes", modes,
+                                    "--timeout", "%.0f" % (left - 5)] + list(extra), left + 10)
         if p.returncode != 0:
             fail("%s: the VM run failed (exit %d); console: %s" % (label, p.returncode, run_dir / "console.log"))
-        j = realtime_judgement(env, run_dir) if "realtime" in modes else (True, 0.0)
+        j = realtime_judgement(env, run_dir, rt_mode) if rt_mode in modes.split(",") else (True, 0.0)
         if j is not None and j[0] and j[1] <= 0.01:
             break
         if attempt == 1:
@@ -146,13 +153,14 @@ def boot_and_run(env, run_dir, modes, label):
           (label, s.get("guest_clock", "?"), s["prepare_s"], s["boot_to_init_s"],
            ", ".join("%s %.1f s" % (m, runs[m]["wall_s"]) for m in modes.split(",")), s["vm_wall_s"], took,
            BUDGET_S))
-    if "realtime" in modes:
-        t = json.loads((run_dir / "realtime" / "timing.json").read_text())["timing"]
+    if rt_mode in modes.split(","):
+        t = json.loads((run_dir / rt_mode / "timing.json").read_text())["timing"]
         print("real time in the VM (guest time): %s; latency p50 %.0f us, p99 %.0f us, max %.0f us; "
               "deadline misses %d (%.2f %%)" % (t["verdict"], t["latency_p50_us"], t["latency_p99_us"],
                                                  t["latency_max_us"], t["deadline_misses"], 100 * t["miss_fraction"]))
     if took > BUDGET_S:
         fail("%s: boot plus runs took %.1f s, more than %.0f s" % (label, took, BUDGET_S))
+    return s
 
 
 def case_run(env):
@@ -310,6 +318,144 @@ def case_replay_candump(env):
         if not m or int(m.group(1)) != rec["periods"] or int(m.group(2)) == 0:
             fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", rec["periods"]))
         print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
+
+
+def check_free_running(fr, label):
+    """The BCU judged from its frames alone (the checks of hil.realtime_free_running)."""
+    if not fr:
+        fail("%s: the record has no timing.free_running section" % label)
+    print("%s: %d commands, age p99 %.0f max %.0f periods, %d stale; %d BCU_STATUS, interval p50 %.2f ms "
+          "p99 %.2f ms; BCU period %.1f us (guest time)" %
+          (label, fr["cmd_samples"], fr["cmd_age_p99_periods"], fr["cmd_age_max_periods"], fr["stale_commands"],
+           fr["status_frames"], fr["status_interval_p50_ms"], fr["status_interval_p99_ms"],
+           fr["bcu_period_est_us"]), flush=True)
+    if fr["cmd_samples"] < 100 or fr["status_frames"] < 100:
+        fail("%s: too few BCU frames judged (%d commands, %d status)" % (label, fr["cmd_samples"],
+                                                                         fr["status_frames"]))
+    if not 0.0 <= fr["cmd_age_p99_periods"] <= 1.0:
+        fail("%s: command age p99 %.1f periods (> 1)" % (label, fr["cmd_age_p99_periods"]))
+    if abs(fr["bcu_period_est_us"] - 1000.0) > 20.0:
+        fail("%s: the BCU's period seen from BCU_STATUS is %.1f us (1000 +- 20)" % (label, fr["bcu_period_est_us"]))
+
+
+def case_free_running(env):
+    """Issue 15 over vcan0: abs-bcu --no-harness (its own 1 ms clock, no HIL_ACK, ticks ignored) against
+    abs-plant --free-running (no HIL_TICK; the BCU judged from BCU_CMD.Echo and BCU_STATUS), both in the
+    VM. Only a valid run counts (one more boot within the budget otherwise); it must stop within 1 % of
+    abs-sim, as hil.realtime_free_running over LCM."""
+    import cantools
+    sys.path.insert(0, str(env.src / "tests" / "unit"))
+    from check_dbc import crc8_j1850
+    label = "vm.free_running"
+    run_dir = env.out / "free"
+    boot_and_run(env, run_dir, "free_running", label, rt_mode="free_running")
+    b = json.loads((run_dir / "free_running" / "record.json").read_text())
+    check_realtime(env, b, label)
+    check_free_running((b.get("timing") or {}).get("free_running"), label)
+    db = cantools.database.load_file(str(env.src / "docs" / "abs.dbc"), strict=True)
+    path = run_dir / "free_running" / "bus.log"
+    n, counts, errors = check_log(db, crc8_j1850, path)
+    if errors:
+        fail("%s: %s: %d problems in %d frames:\n  %s" % (label, path, len(errors), n, "\n  ".join(errors[:20])))
+    harness = {k: counts[k] for k in ("HIL_TICK", "HIL_ACK") if k in counts}
+    if harness:
+        fail("%s: harness frames on a bus without a harness: %r" % (label, harness))
+    for need in ("RDU_SENSOR_A", "EMAC_FB_0", "EMAC_FB_1", "PILOT_DEMAND", "BCU_CMD_A", "BCU_STATUS"):
+        if need not in counts:
+            fail("%s: %s: no %s frame" % (label, path, need))
+    if counts["RDU_SENSOR_A"] != b["periods"]:
+        fail("%s: %d RDU_SENSOR_A frames for %d plant periods" % (label, counts["RDU_SENSOR_A"], b["periods"]))
+    print("%s: %s: %d frames, CRC and counters valid, no HIL_TICK/HIL_ACK: %s" %
+          (label, path.relative_to(env.out), n, ", ".join("%s %d" % kv for kv in sorted(counts.items()))))
+
+
+def short_scenario(env, d):
+    """dry.toml from 25 m/s (about 3400 periods), as the bus_tools tests use."""
+    text = env.dry.read_text()
+    text, n = re.subn(r"(?m)^v0\s*=\s*80\.0", "v0    = 25.0", text)
+    if n != 1:
+        fail("cannot make the short scenario: no 'v0 = 80.0' line in %s" % env.dry)
+    d.mkdir(parents=True, exist_ok=True)
+    f = d / "short.toml"
+    f.write_text(text)
+    return f
+
+
+def case_python_can(env):
+    """Issue 16 over vcan0: python-can's stock socketcan interface, run by the project venv's python (the
+    host's root over virtio-9p, read-only), logs a lockstep run to BLF and ASC. cantools decodes every frame
+    of both; the counts per ID equal the candump log's and the harness record's; BLF, ASC and candump hold
+    the same frames in the same order; the BLF and the ASC replay exactly into a fresh firmware."""
+    import can
+    import cantools
+    sys.path.insert(0, str(env.src / "tests" / "unit"))
+    from check_dbc import crc8_j1850
+    label = "vm.python_can"
+    run_dir = env.out / "pycan"
+    scenario = short_scenario(env, env.out / "pycan-scenario")
+    s = boot_and_run(env, run_dir, "lockstep", label, scenario=scenario,
+                     extra=["--python-can", "--python", sys.executable])
+    print("%s: boot to python-can imported %.1f s (wall)" % (label, s.get("boot_to_python_s", -1)))
+    d = run_dir / "lockstep"
+    rec = json.loads((d / "record.json").read_text())
+    periods, commands = rec["periods"], rec["command_frames"]
+    db = cantools.database.load_file(str(env.src / "docs" / "abs.dbc"), strict=True)
+    n, _, errors = check_log(db, crc8_j1850, d / "bus.log", resend_ok=True)
+    if errors:
+        fail("%s: bus.log: %d problems in %d frames:\n  %s" % (label, len(errors), n, "\n  ".join(errors[:20])))
+    dump = [(int(m.group(4), 16), bytes.fromhex(m.group(5)))
+            for m in map(LINE.match, (d / "bus.log").read_text().splitlines())]
+    # the harness's own counts (as bus_tools.lockstep_logs): one tick, RDU_SENSOR_A, EMAC_FB_0/1 per period,
+    # its command frames, PILOT_DEMAND and BCU_STATUS every 10 ms
+    want = {0x7F0: periods, 0x100: periods, 0x110: periods, 0x111: periods, 0x0A0: commands,
+            0x180: (periods + 9) // 10, 0x200: (periods + 9) // 10}
+    for path in (d / "pycan.blf", d / "pycan.asc"):
+        if not path.exists():
+            fail("%s: %s is missing" % (label, path))
+        msgs = list(can.LogReader(str(path)))
+        frames = [(m.arbitration_id, bytes(m.data)) for m in msgs]
+        for i, (m, (fid, data)) in enumerate(zip(msgs, frames)):
+            if m.is_extended_id or m.is_remote_frame or m.is_error_frame:
+                fail("%s: %s frame %d: not a classic 11-bit data frame: %r" % (label, path.name, i, m))
+            try:
+                db.get_message_by_frame_id(fid).decode(data)
+            except Exception as e:  # noqa: BLE001
+                fail("%s: %s frame %d (ID 0x%03X, %s): cantools cannot decode it: %s" %
+                     (label, path.name, i, fid, data.hex(), e))
+            if crc8_j1850(bytes([fid & 0xFF, (fid >> 8) & 0xFF]) + data[1:]) != data[0]:
+                fail("%s: %s frame %d (ID 0x%03X): CRC does not check" % (label, path.name, i, fid))
+        c = {}
+        for fid, _ in frames:
+            c[fid] = c.get(fid, 0) + 1
+        total = {fid: sum(1 for f, _ in dump if f == fid) for fid in set(f for f, _ in dump)}
+        if c != total:
+            fail("%s: %s: counts per ID %r, the candump log %r" % (label, path.name, c, total))
+        bad = {"%03X" % k: (c.get(k, 0), v) for k, v in want.items() if c.get(k, 0) != v}
+        if bad:
+            fail("%s: %s: counts per ID differ from record.json (log, harness): %r" % (label, path.name, bad))
+        # HIL_ACK: one per period plus the Ready acks before the first tick
+        if not periods <= c.get(0x7F1, 0) <= periods + 100:
+            fail("%s: %s: %d HIL_ACK for %d periods" % (label, path.name, c.get(0x7F1, 0), periods))
+        if set(c) != set(want) | {0x7F1}:
+            fail("%s: %s: unexpected set of IDs %s" % (label, path.name, sorted("%03X" % k for k in c)))
+        if any(b.timestamp < a.timestamp for a, b in zip(msgs, msgs[1:])):
+            fail("%s: %s: time goes backwards" % (label, path.name))
+        if frames != dump:
+            i = next((i for i, (x, y) in enumerate(zip(frames, dump)) if x != y), min(len(frames), len(dump)))
+            fail("%s: %s and bus.log differ from frame %d on" % (label, path.name, i))
+        print("%s: %s: %d frames, every one decoded by cantools, CRC valid; counts per ID equal the candump "
+              "log's and the record's: %s" % (label, path.name, len(frames),
+                                              ", ".join("%03X:%d" % kv for kv in sorted(c.items()))))
+    stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
+    for path in (d / "pycan.blf", d / "pycan.asc"):
+        p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", scenario, "--stepper", stepper], 300)
+        if p.returncode != 0:
+            fail("%s: abs-replay of %s: exit %d, expected 0 (exact)" % (label, path.name, p.returncode))
+        m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
+        if not m or int(m.group(1)) != periods or int(m.group(2)) == 0:
+            fail("%s: abs-replay of %s compared %s periods, the record has %d" %
+                 (label, path.name, m.group(1) if m else "?", periods))
+        print("%s: %s: %s periods, %s BCU frames replayed exactly" % (label, path.name, m.group(1), m.group(2)))
 
 
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
