@@ -457,7 +457,7 @@ def _cmd_vm(args, smoke):
     build = pathlib.Path(args.build).resolve()
     cache = pathlib.Path(args.cache).resolve()
     if out.exists():
-        for name in MODES + ("smoke",):
+        for name in MODES + ("smoke", "player"):
             shutil.rmtree(out / name, ignore_errors=True)
         for name in ("vm.json", "console.log", "vm-times.txt", "iface.txt"):
             (out / name).unlink(missing_ok=True)
@@ -471,14 +471,17 @@ def _cmd_vm(args, smoke):
     conf = {"IFACE": args.iface, "SMOKE": "1" if smoke else "0", "LOG_PRIO": "70", "MODES": "", "SCENARIO": "",
             "ALGARGS": "", "PING_COUNT": "0", "EXEC": args.exec,
             "PLANTARGS": "--trace-every %d" % getattr(args, "trace_every", 10),
-            "HOSTROOT": "0", "PYCAN": "0", "PYTHON": "", "PYCAN_CLIENT": "", "HOSTOUT": str(out)}
+            "HOSTROOT": "0", "PYCAN": "0", "PYTHON": "", "PYCAN_CLIENT": "", "HOSTOUT": str(out),
+            "PLAYER_PERIODS": "0"}
     if getattr(args, "python_can", False):
         python = pathlib.Path(os.path.abspath(args.python))  # not resolved: a venv's python is a symlink
         if not python.exists():
             raise SystemExit("%s: --python: no interpreter %s (cmake/install-deps.sh makes build/pyvenv)" %
                              (PROG, python))
         conf.update({"HOSTROOT": "1", "PYCAN": "1", "PYTHON": str(python),
-                     "PYCAN_CLIENT": str(HERE / "pycan_client.py")})
+                     "PYCAN_CLIENT": str(HERE / "pycan_client.py"), "PLAYER_PERIODS": str(args.player_periods)})
+    elif getattr(args, "player_periods", 0):
+        raise SystemExit("%s: --player-periods needs --python-can" % PROG)
     scen = []
     if smoke:
         conf["PING_COUNT"] = str(args.count)
@@ -512,7 +515,7 @@ def _cmd_vm(args, smoke):
     times = parse_times(out)
     host = {}
     for rel, line in events:
-        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end|python-can client)", line)
+        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end|python-can client|player start|player end)", line)
         if m:
             key = m.group(1).split(" ")[0] if not (m.group(2) or m.group(3)) else \
                 ("start_" + m.group(2) if m.group(2) else "end_" + m.group(3))
@@ -526,6 +529,10 @@ def _cmd_vm(args, smoke):
                "boot_to_init_s": round(host.get("init", -1.0), 3), "guest_uptime": times, "runs": {}}
     if "python-can" in host:  # --python-can: boot to the first python-can client ready (wall time)
         summary["boot_to_python_s"] = round(host["python-can"], 3)
+    if "player" in host:  # the events' keys are their first words: player start, player end
+        ends = [rel for rel, line in events if line.startswith("ABS-VM: player end")]
+        if ends:
+            summary["player_wall_s"] = round(ends[0] - host["player"], 3)
     for mode in conf["MODES"].split():
         if "start_" + mode in host and "end_" + mode in host:
             summary["runs"][mode] = {"wall_s": round(host["end_" + mode] - host["start_" + mode], 3)}
@@ -581,6 +588,9 @@ def main():
     r.add_argument("--python-can", action="store_true",
                    help="also log each mode with python-can's socketcan interface to MODE/pycan.blf and "
                         "MODE/pycan.asc, run by the host's python (--python) over a read-only 9p share of /")
+    r.add_argument("--player-periods", type=int, default=0, metavar="N",
+                   help="with --python-can and lockstep: after the runs, python -m can.player plays the plant-side "
+                        "frames of the first N periods into a fresh abs-bcu (OUT/player/bus.log, bcu.err)")
     r.add_argument("--python", default=str(REPO / "build" / "pyvenv" / "bin" / "python"),
                    help="with --python-can: the interpreter, a host path (the project venv's)")
     r.add_argument("--algorithm", default="")

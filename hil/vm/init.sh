@@ -125,12 +125,23 @@ for mode in $MODES; do
   if [ "$PYCAN" = 1 ]; then
     # python-can's stock socketcan interface logs the bus to BLF and ASC (hil/vm/pycan_client.py)
     rm -f "$d/pycan.ready"
-    # chroot, not py: a backgrounded shell function is a subshell, and $! would not be python
+    plant_side=
+    [ "$mode" = lockstep ] && [ "$PLAYER_PERIODS" -gt 0 ] &&
+      plant_side="$HOSTOUT/$mode/pycan-plant.asc $PLAYER_PERIODS"
+    # shellcheck disable=SC2086
     chroot /host "$PYTHON" "$PYCAN_CLIENT" log "$IFACE" "$HOSTOUT/$mode/pycan.blf" "$HOSTOUT/$mode/pycan.asc" \
-      "$HOSTOUT/$mode/pycan.ready" >"$d/pycan.json" 2>"$d/pycan.err" &
+      "$HOSTOUT/$mode/pycan.ready" $plant_side >"$d/pycan.json" 2>"$d/pycan.err" &
     pyc=$!
-    wait_file "$d/pycan.ready" 6000 ||
-      fail "the python-can client did not start: $(tail -3 "$d/pycan.err" | tr '\n' ' ')"
+    i=0
+    while [ ! -e "$d/pycan.ready" ]; do
+      if ! kill -0 "$pyc" 2>/dev/null; then
+        wait "$pyc"
+        fail "the python-can client exited ($?) before its bus was open: $(tail -3 "$d/pycan.err" | tr '\n' ' ')"
+      fi
+      i=$((i + 1))
+      [ "$i" -gt 6000 ] && fail "the python-can client did not open its bus: $(tail -3 "$d/pycan.err" | tr '\n' ' ')"
+      sleep 0.05
+    done
     say "python-can client on $IFACE: $(cat "$d/pycan.ready")"
   fi
   t0=$(up)
@@ -179,6 +190,47 @@ for mode in $MODES; do
     status=fail
   fi
 done
+
+# python -m can.player (stock socketcan interface) plays the lockstep run's
+# plant-side frames of its first PLAYER_PERIODS periods into a fresh abs-bcu;
+# the bus is recorded again, and the host compares the BCU's answers with the
+# run's (tests/vm/vm_tests.py python_can)
+if [ "$PYCAN" = 1 ] && [ "$PLAYER_PERIODS" -gt 0 ] && [ -s /out/lockstep/pycan-plant.asc ]; then
+  p=/out/player
+  mkdir -p "$p"
+  rm -f /tmp/ready
+  abs-vm-tool candump "$IFACE" "$p/bus.log" --rt "$LOG_PRIO" --ready /tmp/ready 2>"$p/candump.err" &
+  dump=$!
+  wait_file /tmp/ready || fail "the bus logger did not start"
+  # shellcheck disable=SC2086
+  abs-bcu "$SCENARIO" --transport socketcan --mode lockstep --iface "$IFACE" $ALGARGS 2>"$p/bcu.err" &
+  bcu=$!
+  sleep 0.5
+  say "player start uptime=$(up)"
+  chroot /host "$PYTHON" -m can.player -i socketcan -c "$IFACE" --ignore-timestamps -g 0 \
+    "$HOSTOUT/lockstep/pycan-plant.asc" >"$p/player.out" 2>"$p/player.err"
+  plrc=$?
+  sleep 0.5  # guest time: the BCU answers what is still queued
+  if kill -0 "$bcu" 2>/dev/null; then
+    kill -TERM "$bcu"
+    wait "$bcu"
+    brc=$?
+  else
+    wait "$bcu"
+    brc="died:$?"
+  fi
+  kill -TERM "$dump"
+  wait "$dump"
+  drc=$?
+  say "player end uptime=$(up) can.player=$plrc bcu=$brc candump=$drc"
+  show can.player "$p/player.err"
+  show abs-bcu "$p/bcu.err"
+  show candump "$p/candump.err"
+  if [ "$plrc" != 0 ] || [ "$brc" != 0 ] || [ "$drc" != 0 ]; then
+    echo "ABS-VM-FAIL: can.player into abs-bcu over $IFACE failed (can.player $plrc, abs-bcu $brc, candump $drc)"
+    status=fail
+  fi
+fi
 echo "uptime_done=$(up)" >>/out/vm-times.txt
 dmesg >/out/dmesg.txt
 finish "$status"

@@ -4,10 +4,14 @@
 Run inside the VM by hil/vm/init.sh, with the project venv's python from the
 host's root filesystem (virtio-9p, read-only, entered through chroot):
 
-  pycan_client.py log IFACE BLF ASC READY    python-can's stock "socketcan"
-        interface; every frame into a BLF and an ASC file (python-can's own
-        writers) until SIGTERM, then what is still queued, then the files are
-        closed. READY is written once the bus is open (versions and the bus class).
+  pycan_client.py log IFACE BLF ASC READY [PLANT_ASC PERIODS]
+        python-can's stock "socketcan" interface; every frame into a BLF and an
+        ASC file (python-can's own writers) until SIGTERM, then what is still
+        queued, then the files are closed. READY is written once the bus is open
+        (versions and the bus class). With PLANT_ASC, the plant-side frames (the
+        BCU's inputs and HIL_TICK) of the first PERIODS periods also go into an
+        ASC file of their own, for `python -m can.player` to play into a fresh
+        abs-bcu after the run.
 
 The socket's receive queue is raised to 64 MB (SO_RCVBUFFORCE, root in the VM):
 a lockstep run goes faster than a Python logger under TCG, which then catches up
@@ -24,7 +28,12 @@ import sys
 import time
 
 
-def cmd_log(iface, blf, asc, ready):
+# the frames abs-bcu consumes (docs/messages.md): RDU_SENSOR_A/B, EMAC_FB_0..3, PILOT_DEMAND, HIL_TICK
+PLANT_SIDE = {0x100, 0x101, 0x110, 0x111, 0x112, 0x113, 0x180, 0x7F0}
+HIL_TICK = 0x7F0
+
+
+def cmd_log(iface, blf, asc, ready, plant_asc=None, periods="0"):
     import can
     stop = []
     signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
@@ -39,6 +48,8 @@ def cmd_log(iface, blf, asc, ready):
             except OSError:
                 continue
     writers = [can.BLFWriter(blf), can.ASCWriter(asc)]
+    plant = can.ASCWriter(plant_asc) if plant_asc else None
+    ticks_left = int(periods)
     with open(ready, "w") as f:
         f.write("python %s, python-can %s, interface %s\n" % (sys.version.split()[0], can.__version__,
                                                                type(bus).__name__))
@@ -52,7 +63,10 @@ def cmd_log(iface, blf, asc, ready):
         n += 1
         for w in writers:
             w.on_message_received(m)
-    for w in writers:
+        if plant is not None and ticks_left > 0 and m.arbitration_id in PLANT_SIDE:
+            plant.on_message_received(m)
+            ticks_left -= m.arbitration_id == HIL_TICK
+    for w in writers + ([plant] if plant is not None else []):
         w.stop()
     rcvbuf = sock.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF) if sock is not None else None
     bus.shutdown()
@@ -61,7 +75,7 @@ def cmd_log(iface, blf, asc, ready):
 
 
 def main(argv):
-    if len(argv) == 5 and argv[0] == "log":
+    if len(argv) in (5, 7) and argv[0] == "log":
         return cmd_log(*argv[1:])
     print(__doc__, file=sys.stderr)
     return 2

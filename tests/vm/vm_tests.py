@@ -22,7 +22,9 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
   python_can            boot with the host's root over 9p; during a lockstep run a python-can client
                         (stock socketcan interface) logs vcan0 to BLF and ASC (issue 16): cantools
                         decodes every frame of both, counts per ID equal the candump log's and the
-                        record's, the three logs hold the same frames, BLF and ASC replay exactly
+                        record's, the three logs hold the same frames; python -m can.player plays the
+                        first 1000 periods into a fresh abs-bcu: identical answers; BLF and ASC replay
+                        exactly (abs-replay)
 """
 
 import argparse
@@ -381,11 +383,54 @@ def short_scenario(env, d):
     return f
 
 
+PLAYER_PERIODS = 1000
+PLANT_SIDE = {0x100, 0x101, 0x110, 0x111, 0x112, 0x113, 0x180, 0x7F0}
+BCU_ANSWERS = {0x0A0, 0x0A1, 0x200}
+
+
+def check_player(label, run_dir, dump, summary):
+    """python -m can.player -i socketcan played the run's plant-side frames of its first PLAYER_PERIODS periods
+    into a fresh abs-bcu (lockstep): the bus carried exactly those frames, the BCU stepped once per period, and
+    its BCU_CMD/BCU_STATUS frames equal the run's answers to those periods (recorded before the next tick)."""
+    import can
+    pl = run_dir / "player"
+    played = [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(run_dir / "lockstep" / "pycan-plant.asc"))]
+    ticks = [i for i, (fid, _) in enumerate(dump) if fid == 0x7F0]
+    if len(ticks) <= PLAYER_PERIODS:
+        fail("%s: the run has %d ticks, fewer than the %d periods to play" % (label, len(ticks), PLAYER_PERIODS))
+    # in lockstep the answers to period k lie between tick k and the next period's first frame
+    head = dump[:ticks[PLAYER_PERIODS]]
+    if played != [f for f in dump[:ticks[PLAYER_PERIODS - 1] + 1] if f[0] in PLANT_SIDE]:
+        fail("%s: pycan-plant.asc (%d frames) is not the run's plant-side frames of its first %d periods" %
+             (label, len(played), PLAYER_PERIODS))
+    live = [(int(m.group(4), 16), bytes.fromhex(m.group(5)))
+            for m in map(LINE.match, (pl / "bus.log").read_text().splitlines())]
+    got_in = [f for f in live if f[0] in PLANT_SIDE]
+    if got_in != played:
+        fail("%s: vcan0 carried %d plant-side frames, can.player had %d to play (first difference at %s)" % (
+            label, len(got_in), len(played),
+            next((i for i, (a, b) in enumerate(zip(got_in, played)) if a != b), "the end")))
+    want = [f for f in head if f[0] in BCU_ANSWERS]
+    got = [f for f in live if f[0] in BCU_ANSWERS]
+    if got != want:
+        fail("%s: the BCU fed by can.player sent %d BCU_CMD/BCU_STATUS frames, the run %d in those periods; first "
+             "difference at %s" % (label, len(got), len(want),
+                                   next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), "the end")))
+    m = re.search(r"abs-bcu: stopped after (\d+) steps", (pl / "bcu.err").read_text())
+    if not m or int(m.group(1)) != PLAYER_PERIODS:
+        fail("%s: the BCU fed by can.player stepped %s times, %d periods were played" %
+             (label, m.group(1) if m else "?", PLAYER_PERIODS))
+    print("%s: python -m can.player -i socketcan -> vcan0 -> fresh abs-bcu: %d frames played, %d steps, all %d "
+          "BCU_CMD/BCU_STATUS frames identical to the run's (%.1f s wall)" %
+          (label, len(played), PLAYER_PERIODS, len(want), summary.get("player_wall_s", -1)))
+
+
 def case_python_can(env):
     """Issue 16 over vcan0: python-can's stock socketcan interface, run by the project venv's python (the
     host's root over virtio-9p, read-only), logs a lockstep run to BLF and ASC. cantools decodes every frame
     of both; the counts per ID equal the candump log's and the harness record's; BLF, ASC and candump hold
-    the same frames in the same order; the BLF and the ASC replay exactly into a fresh firmware."""
+    the same frames in the same order; python -m can.player plays the first periods into a fresh abs-bcu with
+    identical answers; the BLF and the ASC replay exactly into a fresh firmware (abs-replay)."""
     import can
     import cantools
     sys.path.insert(0, str(env.src / "tests" / "unit"))
@@ -394,7 +439,7 @@ def case_python_can(env):
     run_dir = env.out / "pycan"
     scenario = short_scenario(env, env.out / "pycan-scenario")
     s = boot_and_run(env, run_dir, "lockstep", label, scenario=scenario,
-                     extra=["--python-can", "--python", sys.executable])
+                     extra=["--python-can", "--python", sys.executable, "--player-periods", str(PLAYER_PERIODS)])
     print("%s: boot to python-can imported %.1f s (wall)" % (label, s.get("boot_to_python_s", -1)))
     d = run_dir / "lockstep"
     rec = json.loads((d / "record.json").read_text())
@@ -446,6 +491,7 @@ def case_python_can(env):
         print("%s: %s: %d frames, every one decoded by cantools, CRC valid; counts per ID equal the candump "
               "log's and the record's: %s" % (label, path.name, len(frames),
                                               ", ".join("%03X:%d" % kv for kv in sorted(c.items()))))
+    check_player(label, run_dir, dump, s)
     stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
     for path in (d / "pycan.blf", d / "pycan.asc"):
         p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", scenario, "--stepper", stepper], 300)
