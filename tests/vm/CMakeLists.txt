@@ -43,10 +43,11 @@ add_test(NAME vm.free_running COMMAND ${vm_cmd} free_running)
 set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
 # issue 16: python-can's stock socketcan interface in the VM (the host's root over virtio-9p, the
-# venv's python in a chroot of it) logs a lockstep run to BLF and ASC; the python logger under TCG
-# sets the pace: 60-130 s on this machine, within the 180 s budget checked inside
+# venv's python in a chroot of it) logs a lockstep run to BLF and ASC, then can.player plays 1000
+# periods into a fresh abs-bcu; the Python logger under TCG sets the pace: 38-135 s on this machine
+# (135 s beside a busy core), within the 240 s budget checked inside
 add_test(NAME vm.python_can COMMAND ${vm_cmd} python_can)
-set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
 # replay_candump: abs-replay (docs/hil.md) of the lockstep candump log into a fresh firmware
 foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump)

@@ -40,6 +40,8 @@ import time
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
 BUDGET_S = 180.0
+# vm.python_can: one boot, no retry; the Python logger under TCG sets its pace (38-135 s measured)
+PYCAN_BUDGET_S = 240.0
 LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]{0,16})$")
 
 
@@ -125,15 +127,15 @@ def realtime_judgement(env, run_dir, rt_mode="realtime"):
         return None
 
 
-def boot_and_run(env, run_dir, modes, label, rt_mode="realtime", scenario=None, extra=()):
+def boot_and_run(env, run_dir, modes, label, rt_mode="realtime", scenario=None, extra=(), budget=BUDGET_S):
     """Boots the VM for modes; one more boot when the real-time run (rt_mode) did
-    not keep time or missed the 1 % band. Both boots share BUDGET_S: the second
+    not keep time or missed the 1 % band. Both boots share the budget: the second
     gets what the first left, and the test fails if the whole exceeds it."""
     t0 = time.monotonic()
     for attempt in (1, 2):
-        left = BUDGET_S - (time.monotonic() - t0)
+        left = budget - (time.monotonic() - t0)
         if left < 40:
-            fail("%s: %.0f s left of the %.0f s budget: no time for boot %d" % (label, left, BUDGET_S, attempt))
+            fail("%s: %.0f s left of the %.0f s budget: no time for boot %d" % (label, left, budget, attempt))
         p = env.vm("run", run_dir, ["--scenario", scenario or env.dry, "--modes", modes,
                                     "--timeout", "%.0f" % (left - 5)] + list(extra), left + 10)
         if p.returncode != 0:
@@ -154,14 +156,14 @@ def boot_and_run(env, run_dir, modes, label, rt_mode="realtime", scenario=None, 
     print("%s: guest clock %s; initramfs %.1f s, boot to init %.1f s, %s, VM %.1f s, total %.1f s (budget %.0f s)" %
           (label, s.get("guest_clock", "?"), s["prepare_s"], s["boot_to_init_s"],
            ", ".join("%s %.1f s" % (m, runs[m]["wall_s"]) for m in modes.split(",")), s["vm_wall_s"], took,
-           BUDGET_S))
+           budget))
     if rt_mode in modes.split(","):
         t = json.loads((run_dir / rt_mode / "timing.json").read_text())["timing"]
         print("real time in the VM (guest time): %s; latency p50 %.0f us, p99 %.0f us, max %.0f us; "
               "deadline misses %d (%.2f %%)" % (t["verdict"], t["latency_p50_us"], t["latency_p99_us"],
                                                  t["latency_max_us"], t["deadline_misses"], 100 * t["miss_fraction"]))
-    if took > BUDGET_S:
-        fail("%s: boot plus runs took %.1f s, more than %.0f s" % (label, took, BUDGET_S))
+    if took > budget:
+        fail("%s: boot plus runs took %.1f s, more than %.0f s" % (label, took, budget))
     return s
 
 
@@ -439,7 +441,8 @@ def case_python_can(env):
     run_dir = env.out / "pycan"
     scenario = short_scenario(env, env.out / "pycan-scenario")
     s = boot_and_run(env, run_dir, "lockstep", label, scenario=scenario,
-                     extra=["--python-can", "--python", sys.executable, "--player-periods", str(PLAYER_PERIODS)])
+                     extra=["--python-can", "--python", sys.executable, "--player-periods", str(PLAYER_PERIODS)],
+                     budget=PYCAN_BUDGET_S)
     print("%s: boot to python-can imported %.1f s (wall)" % (label, s.get("boot_to_python_s", -1)))
     d = run_dir / "lockstep"
     rec = json.loads((d / "record.json").read_text())
