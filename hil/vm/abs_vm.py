@@ -64,6 +64,10 @@ class VmError(Exception):
     """Setup, boot or VM failure: exit 3."""
 
 
+class UsageError(Exception):
+    """A bad option or a missing input file: exit 2."""
+
+
 def log(msg):
     print("%s: %s" % (PROG, msg), file=sys.stderr, flush=True)
 
@@ -441,6 +445,7 @@ def cmd_vm(args, smoke):
     """One VM at a time per kernel cache: two guests on a 2-core host ruin each
     other's real time, and parallel runs of one build tree share its OUT."""
     import fcntl
+    check_options(args, smoke)
     cache = pathlib.Path(args.cache).resolve()
     cache.mkdir(parents=True, exist_ok=True)
     with open(cache / ".vm.lock", "w") as lock:
@@ -450,6 +455,27 @@ def cmd_vm(args, smoke):
             log("another VM run holds %s: waiting" % (cache / ".vm.lock"))
             fcntl.flock(lock, fcntl.LOCK_EX)
         return _cmd_vm(args, smoke)
+
+
+def check_options(args, smoke):
+    """The options that need no VM, checked before anything is touched."""
+    if smoke:
+        return
+    for m in [m for m in args.modes.split(",") if m] or [""]:
+        if m not in MODES:
+            raise UsageError("--modes: any of %s, got %r" % (", ".join(MODES), m))
+    if not pathlib.Path(args.scenario).exists():
+        raise UsageError("no scenario file %s" % pathlib.Path(args.scenario).resolve())
+    if args.player_periods < 0:
+        raise UsageError("--player-periods: must be >= 0, got %d" % args.player_periods)
+    if args.python_can:
+        python = pathlib.Path(os.path.abspath(args.python))
+        if not python.exists():
+            raise UsageError("--python: no interpreter %s (cmake/install-deps.sh makes build/pyvenv)" % python)
+        if "lockstep" not in args.modes.split(",") and args.player_periods:
+            raise UsageError("--player-periods plays a lockstep run's frames: --modes must include lockstep")
+    elif args.player_periods:
+        raise UsageError("--player-periods needs --python-can")
 
 
 def _cmd_vm(args, smoke):
@@ -473,26 +499,16 @@ def _cmd_vm(args, smoke):
             "PLANTARGS": "--trace-every %d" % getattr(args, "trace_every", 10),
             "HOSTROOT": "0", "PYCAN": "0", "PYTHON": "", "PYCAN_CLIENT": "", "HOSTOUT": str(out),
             "PLAYER_PERIODS": "0"}
-    if getattr(args, "python_can", False):
+    if not smoke and args.python_can:
         python = pathlib.Path(os.path.abspath(args.python))  # not resolved: a venv's python is a symlink
-        if not python.exists():
-            raise SystemExit("%s: --python: no interpreter %s (cmake/install-deps.sh makes build/pyvenv)" %
-                             (PROG, python))
         conf.update({"HOSTROOT": "1", "PYCAN": "1", "PYTHON": str(python),
                      "PYCAN_CLIENT": str(HERE / "pycan_client.py"), "PLAYER_PERIODS": str(args.player_periods)})
-    elif getattr(args, "player_periods", 0):
-        raise SystemExit("%s: --player-periods needs --python-can" % PROG)
     scen = []
     if smoke:
         conf["PING_COUNT"] = str(args.count)
     else:
         modes = [m for m in args.modes.split(",") if m]
-        for m in modes:
-            if m not in MODES:
-                raise SystemExit("%s: --modes: any of %s, got %r" % (PROG, ", ".join(MODES), m))
         scenario = pathlib.Path(args.scenario).resolve()
-        if not scenario.exists():
-            raise SystemExit("%s: no scenario file %s" % (PROG, scenario))
         scen = scenario_files(scenario, build)
         conf.update({"MODES": " ".join(modes), "SCENARIO": str(scenario),
                      "ALGARGS": ("--algorithm " + args.algorithm) if args.algorithm else ""})
@@ -544,7 +560,7 @@ def _cmd_vm(args, smoke):
     (out / "vm.json").write_text(json.dumps(summary, indent=2) + "\n")
     log("VM %s: boot to init %.1f s, %s, VM %.1f s, total %.1f s (%s)" % (
         end, summary["boot_to_init_s"],
-        ", ".join("%s %.1f s" % (k, v["wall_s"]) for k, v in summary["runs"].items()) or "smoke",
+        ", ".join("%s %.1f s" % (k, v["wall_s"]) for k, v in summary["runs"].items()) or ("smoke" if smoke else "no run finished"),
         wall, summary["total_s"], out / "vm.json"))
     if end != "ok":
         for f in fails:
@@ -610,6 +626,9 @@ def main():
             print("%s\n%s\n%s" % (release, vmlinuz, moddir))
             return 0
         return cmd_vm(args, smoke=args.cmd == "smoke")
+    except UsageError as e:
+        log("error: %s" % e)
+        return 2
     except VmError as e:
         log("error: %s" % e)
         return 3

@@ -49,6 +49,10 @@ set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL
 add_test(NAME vm.python_can COMMAND ${vm_cmd} python_can)
 set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
 
+# abs_vm.py refuses bad options with exit 2 before it boots anything (about 2 s)
+add_test(NAME vm.bad_options COMMAND ${vm_cmd} bad_options)
+set_tests_properties(vm.bad_options PROPERTIES LABELS vm TIMEOUT 120)
+
 # replay_candump: abs-replay (docs/hil.md) of the lockstep candump log into a fresh firmware
 foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump)
   add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})

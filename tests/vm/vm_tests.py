@@ -19,6 +19,7 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
   free_running          boot and abs-bcu --no-harness against abs-plant --free-running over vcan0
                         (issue 15): valid verdict, within 1 % of abs-sim, the BCU judged from its
                         frames alone, no harness frame on the bus, the candump log decodes
+  bad_options           abs_vm.py's options refused with exit 2 and a clear message, no VM booted
   python_can            boot with the host's root over 9p; during a lockstep run a python-can client
                         (stock socketcan interface) logs vcan0 to BLF and ASC (issue 16): cantools
                         decodes every frame of both, counts per ID equal the candump log's and the
@@ -505,6 +506,26 @@ def case_python_can(env):
             fail("%s: abs-replay of %s compared %s periods, the record has %d" %
                  (label, path.name, m.group(1) if m else "?", periods))
         print("%s: %s: %s periods, %s BCU frames replayed exactly" % (label, path.name, m.group(1), m.group(2)))
+
+
+def case_bad_options(env):
+    """abs_vm.py's new options refuse bad values with exit 2 and a message naming the option or file, before
+    any VM is booted or OUT is touched."""
+    out = env.out / "bad-options"
+    cases = [(["--modes", "lockstep,bogus"], "--modes"),
+             (["--scenario", env.out / "no-such.toml"], "no-such.toml"),
+             (["--player-periods", "5"], "--player-periods needs --python-can"),
+             (["--python-can", "--python", env.out / "no-such-python"], "no-such-python"),
+             (["--python-can", "--player-periods", "-1"], "--player-periods"),
+             (["--python-can", "--modes", "free_running", "--player-periods", "10"], "--modes must include lockstep")]
+    for extra, want in cases:
+        p = env.vm("run", out, extra, 60)
+        if p.returncode != 2 or want not in p.stderr or "Traceback" in p.stderr:
+            fail("abs_vm.py run %s: exit %d, expected 2 with %r in: %s" %
+                 (" ".join(map(str, extra)), p.returncode, want, p.stderr.strip()))
+        if out.exists():
+            fail("abs_vm.py run %s created %s" % (" ".join(map(str, extra)), out))
+    print("%d bad option sets refused with exit 2, each naming its option or file, no VM booted" % len(cases))
 
 
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
