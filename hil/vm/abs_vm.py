@@ -531,7 +531,8 @@ def _cmd_vm(args, smoke):
     times = parse_times(out)
     host = {}
     for rel, line in events:
-        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end|python-can client|player start|player end)", line)
+        m = re.match(r"ABS-VM: (init|start mode=(\w+)|end mode=(\w+)|smoke start|smoke end|python-can client"
+                     r"|player start|player end)", line)
         if m:
             key = m.group(1).split(" ")[0] if not (m.group(2) or m.group(3)) else \
                 ("start_" + m.group(2) if m.group(2) else "end_" + m.group(3))
@@ -558,9 +559,9 @@ def _cmd_vm(args, smoke):
         except ValueError:
             pass
     (out / "vm.json").write_text(json.dumps(summary, indent=2) + "\n")
+    runs = ", ".join("%s %.1f s" % (k, v["wall_s"]) for k, v in summary["runs"].items())
     log("VM %s: boot to init %.1f s, %s, VM %.1f s, total %.1f s (%s)" % (
-        end, summary["boot_to_init_s"],
-        ", ".join("%s %.1f s" % (k, v["wall_s"]) for k, v in summary["runs"].items()) or ("smoke" if smoke else "no run finished"),
+        end, summary["boot_to_init_s"], runs or ("smoke" if smoke else "no run finished"),
         wall, summary["total_s"], out / "vm.json"))
     if end != "ok":
         for f in fails:
