@@ -131,18 +131,9 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   return p;
 }
 
-RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
-  Scenario sc = sc_in;
-  if (opt.substeps > 0) sc.simulation.substeps = opt.substeps;
-  const std::string alg = opt.algorithm.empty() ? sc.controller.algorithm : opt.algorithm;
-  const abs_bcu_params_t bp = bcu_params_from_scenario(sc, alg);
+LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress) {
   const double dt = sc.simulation.bcu_period_s;
   const int n = sc.aircraft.n_wheels;
-  const float g2 = float(sc.aircraft.cb * sc.aircraft.l0 / (2.0 * M_PI));
-
-  static_assert(sizeof(abs_bcu_t) < 8192, "BCU state should stay small");
-  abs_bcu_t bcu;
-  abs_bcu_init(&bcu, &bp);
   abs_plant::Plant plant(sc);
   PlantNodes nodes(n);
   FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // [[fault]] entries (docs/scenarios.md)
@@ -150,61 +141,59 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
                 sc.controller.lambda_auto ? nan : sc.controller.lambda_p);
 
-  if (opt.trace) write_trace_header(*opt.trace, n);
-
+  LoopResult res;
   const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));
   bool stopped = false;
   abs_plant::PlantState prev = plant.state();
   int last_progress = -1;
-  for (uint64_t k = 0; k < max_periods; ++k) {
+  std::vector<abs_can_frame_t> rx, tx;
+  rx.reserve(16);
+  tx.reserve(16);
+  uint64_t k = 0;
+  for (; k < max_periods; ++k) {
     const abs_plant::PlantState st = plant.state();
     if (st.V < sc.aircraft.stop_speed) { stopped = true; break; }
     if (faults.any()) {
       faults.begin_period(st.t);
       faults.plant(plant);
-      if (faults.restart_bcu()) abs_bcu_init(&bcu, &bp);
+      if (faults.restart_bcu()) link.restart_bcu();
     }
     abs_plant::SensorReadings r = plant.measure();
     unsigned bits = 0, cmd_frames = 0;
     if (faults.any()) faults.sensors(r);
-    std::vector<abs_can_frame_t> rx = nodes.sensor_frames(r, true);
+    rx = nodes.sensor_frames(r, true);
     if (faults.any()) rx = faults.to_bcu(rx);
-    for (const abs_can_frame_t& f : rx) {
-      bits += frame_bits(f);
-      abs_bcu_rx_frame(&bcu, &f);
+    for (const abs_can_frame_t& f : rx) bits += frame_bits(f);
+    tx.clear();
+    if (!link.exchange(k, st, rx, tx)) {
+      if (progress) end_progress();
+      res.failure = link.failure();
+      res.periods = k;
+      return res;
     }
-    abs_can_frame_t out[4];
-    uint16_t m = abs_bcu_step(&bcu, float(dt), out, 4);
-    std::vector<abs_can_frame_t> tx(out, out + m);
-    if (faults.any()) tx = faults.to_plant(tx);
-    for (const abs_can_frame_t& f : tx) {
+    auto deliver = [&](const abs_can_frame_t& f) {
       bits += frame_bits(f);
       if (f.id == ABS_ID_BCU_CMD_A || f.id == ABS_ID_BCU_CMD_B) ++cmd_frames;
       nodes.receive(f);
+    };
+    if (faults.any()) {
+      for (const abs_can_frame_t& f : faults.to_plant(tx)) deliver(f);
+    } else {
+      for (const abs_can_frame_t& f : tx) deliver(f);
     }
-    if (opt.on_period) opt.on_period(PeriodView{k, st, bcu, nodes, out, m, faults});
-    double held[4] = {0, 0, 0, 0};
+    double held[abs_plant::kMaxWheels] = {0, 0, 0, 0};
     for (int w = 0; w < n; ++w) {
       held[w] = nodes.held_command(w);
       plant.set_motor_command(w, held[w]);
     }
     scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, bits, cmd_frames,
                   nodes.status_seen() ? nodes.status().status_word : 0u);
-
-    if (opt.trace && (k % static_cast<uint64_t>(std::max(1, opt.trace_every)) == 0)) {
-      TraceBcuSignals sig[4];
-      for (int w = 0; w < n; ++w) {
-        const abs_bcu_channel_signals_t& g = bcu.ch[w].sig;
-        sig[w] = TraceBcuSignals{g.lambda_ref, g.x2d_pa, g.u_radps, g.d1_hat, g.d2_hat, g.f1, g.g1, g.triggered,
-                                 int(g.mode)};
-      }
-      write_trace_row(*opt.trace, st, n, held, sig, g2);
-    }
-    if (opt.progress) show_progress(last_progress, st, sc.v0);
+    link.period_done(PeriodDone{k, st, held, nodes, faults, tx});
+    if (progress) show_progress(last_progress, st, sc.v0);
     prev = st;
     plant.step(dt);
   }
-  if (opt.progress) end_progress();
+  if (progress) end_progress();
   abs_plant::PlantState end = plant.state();
   if (stopped && prev.V > end.V) {
     // interpolate to the instant V crossed the stop speed
@@ -212,7 +201,52 @@ RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
     end.s = prev.s + f * (end.s - prev.s);
     end.t = prev.t + f * (end.t - prev.t);
   }
-  return scorer.finish(end, stopped);
+  res.completed = true;
+  res.periods = k;
+  res.record = scorer.finish(end, stopped);
+  return res;
+}
+
+InProcessLink::InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt)
+    : params_(params),
+      opt_(opt),
+      n_(sc.aircraft.n_wheels),
+      dt_(float(sc.simulation.bcu_period_s)),
+      g2_(float(sc.aircraft.cb * sc.aircraft.l0 / (2.0 * M_PI))) {
+  static_assert(sizeof(abs_bcu_t) < 8192, "BCU state should stay small");
+  abs_bcu_init(&bcu_, &params_);
+  if (opt_.trace) write_trace_header(*opt_.trace, n_);
+}
+
+void InProcessLink::restart_bcu() { abs_bcu_init(&bcu_, &params_); }
+
+bool InProcessLink::exchange(uint64_t, const abs_plant::PlantState&, const std::vector<abs_can_frame_t>& to_bcu,
+                             std::vector<abs_can_frame_t>& from_bcu) {
+  for (const abs_can_frame_t& f : to_bcu) abs_bcu_rx_frame(&bcu_, &f);
+  n_out_ = abs_bcu_step(&bcu_, dt_, out_, 4);
+  from_bcu.assign(out_, out_ + n_out_);
+  return true;
+}
+
+void InProcessLink::period_done(const PeriodDone& d) {
+  if (opt_.on_period) opt_.on_period(PeriodView{d.k, d.st, bcu_, d.nodes, out_, n_out_, d.faults});
+  if (opt_.trace && (d.k % static_cast<uint64_t>(std::max(1, opt_.trace_every)) == 0)) {
+    TraceBcuSignals sig[4];
+    for (int w = 0; w < n_; ++w) {
+      const abs_bcu_channel_signals_t& g = bcu_.ch[w].sig;
+      sig[w] = TraceBcuSignals{g.lambda_ref, g.x2d_pa, g.u_radps, g.d1_hat, g.d2_hat, g.f1, g.g1, g.triggered,
+                               int(g.mode)};
+    }
+    write_trace_row(*opt_.trace, d.st, n_, d.held, sig, g2_);
+  }
+}
+
+RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
+  Scenario sc = sc_in;
+  if (opt.substeps > 0) sc.simulation.substeps = opt.substeps;
+  const std::string alg = opt.algorithm.empty() ? sc.controller.algorithm : opt.algorithm;
+  InProcessLink link(sc, bcu_params_from_scenario(sc, alg), opt);
+  return run_closed_loop(sc, alg, link, opt.progress).record;
 }
 
 }  // namespace abs_hil

@@ -1,11 +1,17 @@
-// In-process closed loop: the real firmware and the plant in one process, with
-// every signal going through the project's codec exactly as on the bus.
+// The closed loop, written once: the plant, its bus nodes (RDU, EMACs,
+// cockpit), the scenario's fault injector and the scorer on one side, the BCU
+// behind a link on the other. Two links exist: InProcessLink (the firmware
+// linked into this process, abs-sim and the tests) and the bus link of
+// abs-plant (hil/plant/plant_process.cpp: the frames over LCM, SocketCAN or
+// SLCAN to another process or a target). Every signal goes through the
+// project's codec exactly as on the bus, whichever link carries it.
 #pragma once
 
 #include <cstdint>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <functional>
 
@@ -27,6 +33,49 @@ namespace abs_hil {
 // abs_plant::ScenarioError naming the key when a value is refused.
 abs_bcu_params_t bcu_params_from_scenario(const abs_plant::Scenario& sc, const std::string& algorithm);
 
+// What a link sees once a period is over: the plant holds the EMACs'
+// commands and the scorer has its sample.
+struct PeriodDone {
+  uint64_t k;                                  // period index
+  const abs_plant::PlantState& st;             // plant state at the start of the period
+  const double* held;                          // command each EMAC applies, rad/s (n_wheels values)
+  const PlantNodes& nodes;
+  const FaultInjector& faults;
+  const std::vector<abs_can_frame_t>& from_bcu;  // the BCU's frames, before the fault injector
+};
+
+// The BCU side of the loop, one exchange per period.
+class BcuLink {
+ public:
+  virtual ~BcuLink() = default;
+  // The scenario's bcu_restart fault fires this period (before the exchange).
+  virtual void restart_bcu() = 0;
+  // Hands the period's plant frames (after the fault injector) to the BCU,
+  // lets it run its period and fills from_bcu (cleared by the driver) with
+  // the frames it answered. False ends the run; failure() says why.
+  virtual bool exchange(uint64_t k, const abs_plant::PlantState& st, const std::vector<abs_can_frame_t>& to_bcu,
+                        std::vector<abs_can_frame_t>& from_bcu) = 0;
+  // After the plant has the held commands and the scorer the period's sample.
+  virtual void period_done(const PeriodDone&) {}
+  virtual std::string failure() const { return "the BCU link failed"; }
+};
+
+struct LoopResult {
+  bool completed = false;   // false: the link failed (failure says why), no record
+  std::string failure;
+  uint64_t periods = 0;     // periods run (the index the loop ended at)
+  RunRecord record;
+};
+
+// Runs the scenario (substeps as given in sc.simulation) with the BCU behind
+// link: per period state -> stop check -> [faults: begin_period, plant,
+// bcu_restart] -> measure -> [faults: sensors] -> sensor frames -> [faults:
+// to_bcu] -> link.exchange -> [faults: to_plant] -> PlantNodes::receive ->
+// EMAC-held commands -> Scorer::sample -> link.period_done -> Plant::step.
+// The record's distance and time are interpolated to the stop-speed crossing.
+LoopResult run_closed_loop(const abs_plant::Scenario& sc, const std::string& algorithm, BcuLink& link,
+                           bool progress);
+
 // What RunOptions::on_period sees after each period's BCU step.
 struct PeriodView {
   uint64_t k;                        // period index
@@ -47,6 +96,30 @@ struct RunOptions {
   std::function<void(const PeriodView&)> on_period;  // called every period (tests)
 };
 
+// The firmware in this process: each period the plant's frames go to
+// abs_bcu_rx_frame, then abs_bcu_step answers. Writes the trace (BCU signals
+// read from the instance) and calls on_period.
+class InProcessLink : public BcuLink {
+ public:
+  InProcessLink(const abs_plant::Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
+  void restart_bcu() override;
+  bool exchange(uint64_t k, const abs_plant::PlantState& st, const std::vector<abs_can_frame_t>& to_bcu,
+                std::vector<abs_can_frame_t>& from_bcu) override;
+  void period_done(const PeriodDone& d) override;
+  const abs_bcu_t& bcu() const { return bcu_; }
+
+ private:
+  abs_bcu_params_t params_;
+  const RunOptions& opt_;
+  int n_;
+  float dt_;
+  float g2_;
+  abs_bcu_t bcu_;
+  abs_can_frame_t out_[4];
+  uint16_t n_out_ = 0;
+};
+
+// abs-sim's run: run_closed_loop with an InProcessLink.
 RunRecord run_in_process(const abs_plant::Scenario& sc, const RunOptions& opt);
 
 }  // namespace abs_hil
