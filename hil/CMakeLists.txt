@@ -1,4 +1,19 @@
 # Host tools: abs-sim (in-process closed loop), scoring, the comparison, HIL harness.
+
+# Scenario files (docs/scenarios.md) and what a BCU process takes from them: the
+# firmware's parameter set and the bcu_restart schedule. On the plant's
+# configuration alone (abs_plant_config), never the plant: abs-bcu links this,
+# and tests/hil/check_bcu_no_plant.sh keeps it so.
+find_package(tomlplusplus 3 REQUIRED)
+add_library(abs_scenario STATIC
+  src/scenario.cpp
+  src/bcu_params.cpp
+  src/bcu_restarts.cpp
+)
+target_include_directories(abs_scenario PUBLIC include)
+target_compile_options(abs_scenario PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_scenario PUBLIC abs_plant_config abs_firmware PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(abs_hil STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
@@ -11,7 +26,7 @@ add_library(abs_hil STATIC
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_hil PUBLIC abs_plant abs_firmware)
+target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware)
 
 add_executable(abs-sim src/abs_sim_main.cpp)
 target_link_libraries(abs-sim PRIVATE abs_hil)

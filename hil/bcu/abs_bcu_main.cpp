@@ -15,8 +15,8 @@
 // After every step it sends HIL_ACK carrying the tick's 16-bit sequence number,
 // so the plant knows the period was answered even when the ETM sent nothing,
 // and publishes its internal signals as abs_lcm.bcu_telemetry_t on ABS_BCU.
-// A scenario's bcu_restart fault: abs-bcu keeps its own abs_hil::FaultInjector
-// (same scenario, same seed as abs-plant's) and asks it, right after the step
+// A scenario's bcu_restart fault: abs-bcu keeps its own abs_hil::BcuRestartSchedule
+// (the schedule abs-plant's FaultInjector keeps, of the same scenario) and asks it, right after the step
 // of period s, whether period s + 1 (t = (s + 1) T) restarts the BCU; if so it
 // re-initialises the firmware before any of that period's frames are fed to
 // it, which is where run_in_process restarts it. All other faults are the
@@ -32,7 +32,8 @@
 
 #include <lcm/lcm.h>
 
-#include "abs_hil/closed_loop.hpp"
+#include "abs_hil/bcu_params.hpp"
+#include "abs_hil/bcu_restarts.hpp"
 #include "process_common.hpp"
 
 extern "C" {
@@ -85,7 +86,7 @@ struct Bcu {
   uint32_t ticks_gap = 0;
   uint32_t send_errors = 0;
   // bcu_restart faults (only begin_period/restart_bcu are used here)
-  abs_hil::FaultInjector* faults = nullptr;
+  abs_hil::BcuRestartSchedule* faults = nullptr;
   abs_bcu_params_t params{};
   uint32_t restarts = 0;
   int64_t prepared = -1;  // the last period prepare() was called for
@@ -333,10 +334,10 @@ int main(int argc, char** argv) {
   static Bcu b;  // static: the BCU state stays in locked, pre-faulted memory
   abs_bcu_params_t params;
   try {
-    abs_plant::Scenario sc = abs_plant::load_scenario(scenario);
+    abs_hil::Scenario sc = abs_hil::load_scenario(scenario);
     const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
     params = abs_hil::bcu_params_from_scenario(sc, alg);
-    static abs_hil::FaultInjector faults(sc.faults, sc.simulation.bcu_period_s, sc.sensors.seed);
+    static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
     if (faults.any()) b.faults = &faults;
     b.params = params;
     b.dt_s = sc.simulation.bcu_period_s;

@@ -15,7 +15,7 @@
 //
 // The loop is abs-bcu's run_loop without a clock: frames before a tick are fed
 // to the firmware, the tick steps it; the scenario's bcu_restart faults are
-// applied as abs-bcu applies them (abs_hil::FaultInjector, same seed).
+// applied as abs-bcu applies them (abs_hil::BcuRestartSchedule).
 // --set KEY=VALUE overrides one [controller] tuning number (docs/scenarios.md)
 // before the parameters are derived, e.g. to replay with a changed gain.
 #include <cctype>
@@ -25,7 +25,8 @@
 #include <cstring>
 #include <string>
 
-#include "abs_hil/closed_loop.hpp"
+#include "abs_hil/bcu_params.hpp"
+#include "abs_hil/bcu_restarts.hpp"
 
 extern "C" {
 #include "abs/bcu.h"
@@ -48,7 +49,7 @@ struct Replay {
   abs_bcu_params_t params{};
   float dt = 0.001f;
   double dt_s = 0.001;
-  abs_hil::FaultInjector* faults = nullptr;
+  abs_hil::BcuRestartSchedule* faults = nullptr;
   int64_t prepared = -1;
   uint32_t restarts = 0;
   uint32_t steps = 0;
@@ -162,11 +163,11 @@ int main(int argc, char** argv) {
 
   static Replay r;
   try {
-    abs_plant::Scenario sc = abs_plant::load_scenario(scenario);
+    abs_hil::Scenario sc = abs_hil::load_scenario(scenario);
     for (const auto& [k, v] : sets) sc.controller.numbers[k] = v;  // checked by bcu_params_from_scenario
     const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
     r.params = abs_hil::bcu_params_from_scenario(sc, alg);
-    static abs_hil::FaultInjector faults(sc.faults, sc.simulation.bcu_period_s, sc.sensors.seed);
+    static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
     if (faults.any()) r.faults = &faults;
     r.dt_s = sc.simulation.bcu_period_s;
     r.dt = static_cast<float>(sc.simulation.bcu_period_s);

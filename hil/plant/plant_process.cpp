@@ -119,7 +119,7 @@ class BusLink : public abs_hil::BcuLink {
   std::vector<double> status_gap_ms;
   int64_t last_status_ns = 0;
 
-  BusLink(const Options& opt, const abs_plant::Scenario& sc)
+  BusLink(const Options& opt, const abs_hil::Scenario& sc)
       : o(opt),
         lockstep(opt.bus.lockstep()),
         n(sc.aircraft.n_wheels),
@@ -497,12 +497,12 @@ bool write_file(const std::string& path, const std::string& body) {
 
 int run(const Options& o) {
   const abs_proc::BusOptions& bus = o.bus;
-  abs_plant::Scenario sc;
+  abs_hil::Scenario sc;
   std::string alg;
   uint32_t status_every = 10;
   abs_bcu_params_t bcu_params{};
   try {
-    sc = abs_plant::load_scenario(o.scenario);
+    sc = abs_hil::load_scenario(o.scenario);
     if (o.substeps > 0) sc.simulation.substeps = o.substeps;
     alg = o.algorithm.empty() ? sc.controller.algorithm : o.algorithm;
     bcu_params = abs_hil::bcu_params_from_scenario(sc, alg);  // same validation as abs-sim

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    abs_plant::Scenario sc = abs_plant::load_scenario(scenario);
+    abs_hil::Scenario sc = abs_hil::load_scenario(scenario);
     std::ofstream tf;
     if (!trace.empty()) {
       tf.open(trace);
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       jf << record_json;
     }
     return r.stopped ? 0 : 1;
-  } catch (const abs_plant::ScenarioError& e) {
+  } catch (const abs_hil::ScenarioError& e) {
     std::fprintf(stderr, "abs-sim: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -40,9 +40,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else scenario = argv[i];
   }
-  abs_plant::Scenario sc;
+  abs_hil::Scenario sc;
   try {
-    sc = abs_plant::load_scenario(scenario);
+    sc = abs_hil::load_scenario(scenario);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "abs-bench-bcu: %s\n", e.what());
     return 2;

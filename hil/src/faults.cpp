@@ -6,8 +6,6 @@
 
 namespace abs_hil {
 
-using abs_plant::FaultConfig;
-
 namespace {
 
 bool is_sensor(const std::string& k) { return k.rfind("sensor_", 0) == 0; }
@@ -33,10 +31,10 @@ FaultInjector::FaultInjector(const std::vector<FaultConfig>& faults, double dt_s
     : faults_(faults),
       active_(faults.size(), false),
       was_active_(faults.size(), false),
-      fired_(faults.size(), false),
       frozen_(faults.size()),
       dt_(dt_s),
-      rng_(seed * 0x9E3779B97F4A7C15ull + 0x5EEDull) {}
+      rng_(seed * 0x9E3779B97F4A7C15ull + 0x5EEDull),
+      restarts_(faults, dt_s) {}
 
 double FaultInjector::uniform01() {
   // splitmix64
@@ -64,19 +62,13 @@ void FaultInjector::begin_period(double t_s) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultConfig& f = faults_[i];
     was_active_[i] = active_[i];
-    // half a period of tolerance so that start = k * dt starts in period k
-    const double t = t_s + 0.5 * dt_;
-    active_[i] = t >= f.start_s && (f.duration_s <= 0.0 || t < f.start_s + f.duration_s);
-    if (f.kind == "bcu_restart" && active_[i] && !fired_[i]) {
-      fired_[i] = true;
-      restart_due_ = true;
-    }
+    active_[i] = fault_active(f, t_s, dt_);
   }
+  restarts_.begin_period(t_s);
 }
 
 bool FaultInjector::restart_bcu() {
-  const bool r = restart_due_;
-  restart_due_ = false;
+  const bool r = restarts_.restart_bcu();
   if (r) ++counts_.restarts;
   return r;
 }
@@ -191,7 +183,7 @@ void FaultInjector::plant(abs_plant::Plant& p) {
   }
   if (!changed) return;
   const int n = p.state().n_wheels;
-  const double w_max = p.scenario().aircraft.w_max;
+  const double w_max = p.config().aircraft.w_max;
   std::array<double, abs_plant::kMaxWheels> lim;
   std::array<bool, abs_plant::kMaxWheels> stuck{};
   lim.fill(w_max);

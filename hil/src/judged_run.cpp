@@ -8,12 +8,12 @@ bool needs_reference(const RunFacts& f, const PropertyBounds& b) {
   return p5 || p8;
 }
 
-JudgedRun run_judged(const abs_plant::Scenario& sc, const RunOptions& opt, std::optional<double> reference_m,
+JudgedRun run_judged(const abs_hil::Scenario& sc, const RunOptions& opt, std::optional<double> reference_m,
                      bool run_reference) {
   JudgedRun j;
   RunFacts facts = facts_from_scenario(sc);
   if (!reference_m && run_reference && needs_reference(facts)) {
-    abs_plant::Scenario clean = sc;
+    abs_hil::Scenario clean = sc;
     clean.faults.clear();
     RunOptions ro;
     ro.algorithm = opt.algorithm;

@@ -41,7 +41,7 @@ PropertyResult not_judged(const char* id, const char* name, const char* unit, st
   return result(id, name, Verdict::not_judged, kNan, kNan, unit, std::move(reason));
 }
 
-bool is_gap_fault(const abs_plant::FaultConfig& f) {
+bool is_gap_fault(const abs_hil::FaultConfig& f) {
   return (f.kind == "frame_loss" || f.kind == "sensor_dropout") && f.probability >= 1.0 && f.duration_s > 0.0;
 }
 
@@ -106,7 +106,7 @@ const char* runway_class_name(RunwayClass c) {
   return "?";
 }
 
-RunwayClass classify_runway(const abs_plant::Scenario& sc) {
+RunwayClass classify_runway(const abs_hil::Scenario& sc) {
   double mu = std::numeric_limits<double>::infinity();
   for (const auto& seg : sc.runway) mu = std::min(mu, seg.tyre.peak().mu_peak);
   return classify_peak_mu(mu);
@@ -118,7 +118,7 @@ RunwayClass classify_peak_mu(double mu) {
   return RunwayClass::dry;                 // Table 1 dry: 1.17
 }
 
-RunFacts facts_from_scenario(const abs_plant::Scenario& sc) {
+RunFacts facts_from_scenario(const abs_hil::Scenario& sc) {
   RunFacts f;
   f.runway = classify_runway(sc);
   bool only_gaps = !sc.faults.empty();

@@ -56,7 +56,7 @@ double ReleaseTracker::longest_s() const {
   return m;
 }
 
-Scorer::Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p)
+Scorer::Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p)
     : sc_(sc), dt_(sc.simulation.bcu_period_s), n_(sc.aircraft.n_wheels) {
   r_.scenario = sc.name;
   r_.algorithm = algorithm;

@@ -22,22 +22,24 @@ if(NOT ABS_FMI2_INCLUDE_DIR)
 endif()
 message(STATUS "abs-plant-fmu: FMI 2.0 headers in ${ABS_FMI2_INCLUDE_DIR}")
 
-# The plant's own sources, compiled again as position-independent code for the
-# shared object, with hidden symbols so that only the fmi2* entry points are
-# exported and the linker can drop what the FMU does not reach (the TOML
-# loader). toml++ is used header-only here, so that the FMU does not need
-# Debian's libtomlplusplus.so on the machine it is taken to.
-get_target_property(_plant_src abs_plant SOURCES)
+# The plant's own sources (the model and its configuration), compiled again as
+# position-independent code for the shared object, with hidden symbols so that
+# only the fmi2* entry points are exported. The plant reads no files: the FMU
+# needs no TOML library on the machine it is taken to.
+set(_plant_src "")
+foreach(_lib abs_plant_config abs_plant)
+  get_target_property(_src ${_lib} SOURCES)
+  get_target_property(_dir ${_lib} SOURCE_DIR)
+  list(TRANSFORM _src PREPEND "${_dir}/")
+  list(APPEND _plant_src ${_src})
+endforeach()
 get_target_property(_plant_dir abs_plant SOURCE_DIR)
-list(TRANSFORM _plant_src PREPEND "${_plant_dir}/")
 add_library(abs_plant_fmu_core OBJECT ${_plant_src} fmu_model.cpp)
 target_include_directories(abs_plant_fmu_core PUBLIC "${_plant_dir}/include" "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_features(abs_plant_fmu_core PUBLIC cxx_std_17)
 target_compile_options(abs_plant_fmu_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow -ffunction-sections -fdata-sections)
 target_link_libraries(abs_plant_fmu_core PUBLIC Eigen3::Eigen)
-target_include_directories(abs_plant_fmu_core PRIVATE
-                           $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-target_compile_definitions(abs_plant_fmu_core PRIVATE ABS_PLANT_REFERENCE_AIRCRAFT="" TOML_HEADER_ONLY=1)
+target_compile_definitions(abs_plant_fmu_core PRIVATE ABS_PLANT_REFERENCE_AIRCRAFT="")
 set_target_properties(abs_plant_fmu_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 

@@ -113,7 +113,7 @@ std::string wheel_name(const char* stem, int w) { return std::string(stem) + "_"
 std::vector<Variable> make_variables() {
   Builder b;
   const abs_plant::AircraftParams ref;  // field defaults = plant_host/params/reference_aircraft.toml
-  const abs_plant::Scenario sc0;
+  const abs_plant::PlantConfig sc0;
   const abs_plant::TyreModel tyre0;     // Burckhardt dry, Magic Formula B C D E defaults
 
   // ---- parameters: the reference aircraft (docs/parameters.md) ----
@@ -225,7 +225,7 @@ std::vector<Variable> make_variables() {
   b.v.back().feedthrough = true;
   // ---- outputs: status ----
   b.out("stopped", Type::boolean, "", "V below the aircraft's stop_speed",
-        [](const Snapshot& s) { return s.st.V < s.plant.scenario().aircraft.stop_speed ? 1.0 : 0.0; });
+        [](const Snapshot& s) { return s.st.V < s.plant.config().aircraft.stop_speed ? 1.0 : 0.0; });
   b.out("rejected_commands", Type::integer, "", "non-finite motor commands rejected by the EMACs so far",
         [](const Snapshot& s) { return static_cast<double>(s.plant.rejected_commands()); });
   b.out("substeps_last", Type::integer, "", "RK4 sub-steps used in the last step",
@@ -339,7 +339,7 @@ bool Model::get(unsigned vr, double& value, std::string& error) {
   abs_plant::Plant* p = plant_.get();
   abs_plant::SensorReadings r = readings_;
   if (!p) {
-    abs_plant::Scenario sc;
+    abs_plant::PlantConfig sc;
     if (!scenario(sc, error)) return false;
     try {
       temp = std::make_unique<abs_plant::Plant>(sc);
@@ -361,10 +361,10 @@ bool Model::get(unsigned vr, double& value, std::string& error) {
   return true;
 }
 
-bool Model::scenario(abs_plant::Scenario& sc, std::string& error) const {
+bool Model::scenario(abs_plant::PlantConfig& sc, std::string& error) const {
   auto val = [&](const char* name) { return values_[vr_of(name)]; };
   auto ival = [&](const char* name) { return static_cast<int>(values_[vr_of(name)]); };
-  sc = abs_plant::Scenario{};
+  sc = abs_plant::PlantConfig{};
   sc.name = "fmu";
   for (const auto& k : abs_plant::aircraft_keys()) sc.aircraft.*(k.field) = val(k.key);
   sc.aircraft.n_wheels = ival("n_wheels");
@@ -425,7 +425,7 @@ bool Model::scenario(abs_plant::Scenario& sc, std::string& error) const {
 }
 
 bool Model::initialize(std::string& error) {
-  abs_plant::Scenario sc;
+  abs_plant::PlantConfig sc;
   if (!scenario(sc, error)) return false;
   try {
     plant_ = std::make_unique<abs_plant::Plant>(sc);

@@ -80,8 +80,8 @@ class Model {
   /// Warnings raised by the last set() (a non-finite input is held, not taken).
   const std::string& warning() const { return warning_; }
 
-  /// The scenario the parameters describe; false + message if they do not make one.
-  bool scenario(abs_plant::Scenario& sc, std::string& error) const;
+  /// The plant configuration the parameters describe; false + message if they do not make one.
+  bool scenario(abs_plant::PlantConfig& sc, std::string& error) const;
 
  private:
   std::vector<double> values_;

@@ -10,7 +10,7 @@
 
 namespace abs_plant {
 
-OracleResult oracle_run(const Scenario& sc) {
+OracleResult oracle_run(const PlantConfig& sc) {
   const AircraftParams& p = sc.aircraft;
   std::vector<double> from, mu_peak;
   for (const auto& seg : sc.runway) {
@@ -68,6 +68,6 @@ OracleResult oracle_run(const Scenario& sc) {
   return r;
 }
 
-double oracle_distance(const Scenario& scenario) { return oracle_run(scenario).distance_m; }
+double oracle_distance(const PlantConfig& config) { return oracle_run(config).distance_m; }
 
 }  // namespace abs_plant

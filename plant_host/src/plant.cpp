@@ -59,16 +59,16 @@ struct Plant::Aux {
   std::array<double, kMaxWheels> slip{}, mu{}, F_f{}, dw{}, xdot{};
 };
 
-Plant::Plant(const Scenario& scenario) : scenario_(scenario), p_(scenario.aircraft), n_(scenario.aircraft.n_wheels) {
+Plant::Plant(const PlantConfig& config) : config_(config), p_(config.aircraft), n_(config.aircraft.n_wheels) {
   if (n_ < 1 || n_ > kMaxWheels) throw std::invalid_argument("abs_plant::Plant: n_wheels must be in [1, 4]");
-  if (scenario_.runway.empty()) throw std::invalid_argument("abs_plant::Plant: the scenario has no runway segment");
+  if (config_.runway.empty()) throw std::invalid_argument("abs_plant::Plant: the scenario has no runway segment");
   p_.x_max = p_.p_max / p_.cb;
   // Multiplications instead of divisions in the derivative (it runs 16+ times a period).
   inv_mass_ = 1.0 / p_.mass;
   inv_inertia_ = 1.0 / p_.wheel_inertia;
   inv_tau_m_ = 1.0 / p_.tau_m;
   screw_lead_ = p_.l0 / kTwoPi;
-  for (const auto& seg : scenario_.runway) {
+  for (const auto& seg : config_.runway) {
     seg.tyre.validate();
     segments_.push_back(Segment{seg.from_m, seg.tyre});
     max_slope_ = std::max(max_slope_, seg.tyre.max_slope());
@@ -79,8 +79,8 @@ Plant::Plant(const Scenario& scenario) : scenario_(scenario), p_(scenario.aircra
 void Plant::reset() {
   const int n = n_;
   y_.setZero(6 + 3 * n);
-  y_[0] = scenario_.v0;
-  for (int i = 0; i < n; ++i) y_[2 + i] = scenario_.v0 / p_.wheel_radius;  // free rolling
+  y_[0] = config_.v0;
+  for (int i = 0; i < n; ++i) y_[2 + i] = config_.v0 / p_.wheel_radius;  // free rolling
   cmd_.fill(0.0);
   w_lim_.fill(p_.w_max);
   stuck_.fill(false);
@@ -92,7 +92,7 @@ void Plant::reset() {
 
   // Sensors: a fresh RNG stream and a history as if the aircraft had been in
   // this state for ever.
-  std::uint64_t seed = scenario_.sensors.seed;
+  std::uint64_t seed = config_.sensors.seed;
   for (auto& word : rng_) word = splitmix64(seed);
   have_spare_ = false;
   spare_ = 0.0;
@@ -241,7 +241,7 @@ int Plant::substeps_for(double dt_s) const {
                        p_.wheel_damping / p_.wheel_inertia;
   const double stiffness = std::max(wheel, 1.0 / p_.tau_m);
   const double needed = std::ceil(dt_s * stiffness / 2.0);
-  int n = scenario_.simulation.substeps;
+  int n = config_.simulation.substeps;
   if (needed > n) n = needed >= kMaxSubsteps ? kMaxSubsteps : static_cast<int>(needed);
   return std::clamp(n, 1, kMaxSubsteps);
 }
@@ -285,7 +285,7 @@ void Plant::fill_state() {
   state_.drag = aux.loads.drag;
   state_.thrust = aux.loads.thrust;
   state_.segment = aux.segment;
-  state_.demand_pa = pilot_demand(scenario_.pilot, state_.t);
+  state_.demand_pa = pilot_demand(config_.pilot, state_.t);
   for (int i = 0; i < n; ++i) {
     WheelState& ws = state_.wheel[static_cast<std::size_t>(i)];
     ws.w = y_[2 + i];
@@ -348,7 +348,7 @@ double Plant::gaussian() {
 }
 
 SensorReadings Plant::measure() {
-  const SensorConfig& cfg = scenario_.sensors;
+  const SensorConfig& cfg = config_.sensors;
   auto delayed = [&](const SensorChannelConfig& c) -> const Sample& {
     const int d = std::clamp(c.delay_periods, 0, kRing - 1);
     return history_[static_cast<std::size_t>((head_ - d + kRing) % kRing)];

@@ -10,7 +10,7 @@ const std::string kDir = ABS_SCENARIO_DIR;
 
 abs_hil::RunRecord run(const std::string& file) {
   abs_hil::RunOptions o;
-  return abs_hil::run_in_process(abs_plant::load_scenario(kDir + "/" + file), o);
+  return abs_hil::run_in_process(abs_hil::load_scenario(kDir + "/" + file), o);
 }
 
 class TableOne : public ::testing::TestWithParam<std::string> {};
@@ -45,9 +45,9 @@ INSTANTIATE_TEST_SUITE_P(Runways, Switching,
 TEST(AutoScenario, LambdaPWithAutoIsRefusedByName) {
   // a scenario cannot give lambda_p when the BCU derives it
   try {
-    abs_plant::load_scenario(kDir + "/bad/auto_with_lambda_p.toml");
+    abs_hil::load_scenario(kDir + "/bad/auto_with_lambda_p.toml");
     FAIL() << "accepted lambda_p with lambda_d = \"auto\"";
-  } catch (const abs_plant::ScenarioError& e) {
+  } catch (const abs_hil::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.lambda_p"), std::string::npos) << e.what();
   }
 }

@@ -15,7 +15,7 @@ namespace {
 const std::string kDir = ABS_SCENARIO_DIR;
 
 abs_hil::RunRecord run(const std::string& runway, const std::string& alg, int substeps = 0) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + runway + ".toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + runway + ".toml");
   abs_hil::RunOptions o;
   o.algorithm = alg;
   o.substeps = substeps;
@@ -100,26 +100,26 @@ TEST(Record, CarriesEveryFieldOfTheContract) {
 }
 
 TEST(Config, UnknownAlgorithmAndRefusedGainsNameTheKey) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/dry.toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/dry.toml");
   try {
     abs_hil::bcu_params_from_scenario(sc, "nsmcx");
     FAIL() << "accepted an unknown algorithm";
-  } catch (const abs_plant::ScenarioError& e) {
+  } catch (const abs_hil::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.algorithm"), std::string::npos);
   }
   sc.controller.numbers["c1"] = -1.0;
   try {
     abs_hil::bcu_params_from_scenario(sc, "nsmcr");
     FAIL() << "accepted c1 < 0";
-  } catch (const abs_plant::ScenarioError& e) {
+  } catch (const abs_hil::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.c1"), std::string::npos);
   }
 }
 
 namespace {
 // Dry stop from 40 m/s: 10 MPa, released at 2 s (20 ms ramp), re-applied at 3 s.
-abs_plant::Scenario released_at_two() {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/dry.toml");
+abs_hil::Scenario released_at_two() {
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/dry.toml");
   sc.v0 = 40.0;
   sc.pilot.profile = {{0.0, 10e6}, {2.0, 10e6}, {2.02, 0.0}, {3.0, 0.0}, {3.02, 10e6}};
   return sc;
@@ -133,7 +133,7 @@ TEST(Record, ReleaseTimeIsNullWhenThePedalIsNeverReleased) {
 }
 
 TEST(Record, ReleaseTimeFromZeroDemandToEveryBrakeBelowHalfAMegapascal) {
-  const abs_plant::Scenario sc = released_at_two();
+  const abs_hil::Scenario sc = released_at_two();
   // what the plant does, seen period by period, independently of the scorer
   double t_zero = -1.0, t_off = -1.0, p_at_zero = 0.0;
   abs_hil::RunOptions opt;
@@ -159,7 +159,7 @@ TEST(Record, ReleaseTimeFromZeroDemandToEveryBrakeBelowHalfAMegapascal) {
 }
 
 TEST(Trace, CarriesThePedalDemandAfterTheAircraftColumns) {
-  const abs_plant::Scenario sc = released_at_two();
+  const abs_hil::Scenario sc = released_at_two();
   std::ostringstream trace;
   abs_hil::RunOptions opt;
   opt.trace = &trace;

@@ -14,7 +14,7 @@
 
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/properties.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 namespace {
 
@@ -66,7 +66,7 @@ class FaultMatrix : public ::testing::TestWithParam<Expect> {};
 
 TEST_P(FaultMatrix, FlaggedNoNanNoLockStops) {
   const Expect e = GetParam();
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + e.file + ".toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + e.file + ".toml");
   ASSERT_FALSE(sc.faults.empty());
   const double dt = sc.simulation.bcu_period_s;
   const auto start_period = static_cast<long long>(std::llround(sc.faults.front().start_s / dt));
@@ -121,10 +121,10 @@ INSTANTIATE_TEST_SUITE_P(EveryKind, FaultMatrix, ::testing::ValuesIn(kMatrix),
                          [](const ::testing::TestParamInfo<Expect>& i) { return std::string(i.param.file); });
 
 TEST(FaultScenarios, EveryKindHasAScenario) {
-  for (const std::string& k : abs_plant::fault_kinds()) {
+  for (const std::string& k : abs_hil::fault_kinds()) {
     bool found = false;
     for (const Expect& e : kMatrix) {
-      abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + e.file + ".toml");
+      abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + e.file + ".toml");
       for (const auto& f : sc.faults) found = found || f.kind == k;
     }
     EXPECT_TRUE(found) << k;
@@ -132,7 +132,7 @@ TEST(FaultScenarios, EveryKindHasAScenario) {
 }
 
 TEST(FaultScenarios, CorruptFramesAreAllRejectedAndCounted) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/frame_corrupt.toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/frame_corrupt.toml");
   sc.faults.front().frame = "rdu";  // only frames towards the BCU
   uint32_t crc = 0;
   uint64_t corrupted = 0;
@@ -147,7 +147,7 @@ TEST(FaultScenarios, CorruptFramesAreAllRejectedAndCounted) {
 }
 
 TEST(FaultScenarios, NoFaultMeansNoFlagAfterStart) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/bcu_restart.toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/bcu_restart.toml");
   sc.faults.clear();
   uint16_t seen = 0;
   abs_hil::RunOptions opt;
@@ -263,8 +263,8 @@ std::vector<Case80> cases80() {
   return v;
 }
 
-abs_plant::Scenario runway_scenario(const char* runway) {
-  return abs_plant::load_scenario(kDir + "/../" + runway + ".toml");
+abs_hil::Scenario runway_scenario(const char* runway) {
+  return abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
 }
 
 struct Judged80 {
@@ -272,7 +272,7 @@ struct Judged80 {
   std::vector<abs_hil::PropertyResult> results;
 };
 
-Judged80 run_judged(const abs_plant::Scenario& sc, std::optional<double> reference_m) {
+Judged80 run_judged(const abs_hil::Scenario& sc, std::optional<double> reference_m) {
   abs_hil::RunFacts facts = abs_hil::facts_from_scenario(sc);
   facts.reference_distance_m = reference_m;
   abs_hil::PropertyChecker checker(facts, sc.simulation.bcu_period_s);
@@ -298,9 +298,9 @@ class FaultMatrix80 : public ::testing::TestWithParam<Case80> {};
 
 TEST_P(FaultMatrix80, NoLockStopsWithinItsDistanceBound) {
   const Case80& c = GetParam();
-  const abs_plant::Scenario clean = runway_scenario(c.runway);
-  abs_plant::Scenario sc = clean;
-  sc.faults = abs_plant::load_scenario(kDir + "/" + c.bound.file + ".toml").faults;
+  const abs_hil::Scenario clean = runway_scenario(c.runway);
+  abs_hil::Scenario sc = clean;
+  sc.faults = abs_hil::load_scenario(kDir + "/" + c.bound.file + ".toml").faults;
   if (c.bound.duration_s > 0)
     for (auto& f : sc.faults) f.duration_s = c.bound.duration_s;
   sc.name = clean.name + "+" + c.bound.name;

@@ -9,7 +9,7 @@
 #include "abs/bcu.h"
 #include "abs/messages.h"
 #include "abs_hil/closed_loop.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 namespace {
 
@@ -23,7 +23,7 @@ struct Seen {
   bool finite = true;
 };
 
-abs_hil::RunRecord run(const abs_plant::Scenario& sc, Seen* seen) {
+abs_hil::RunRecord run(const abs_hil::Scenario& sc, Seen* seen) {
   abs_hil::RunOptions opt;
   const double dt = sc.simulation.bcu_period_s;
   opt.on_period = [&](const abs_hil::PeriodView& v) {
@@ -52,7 +52,7 @@ struct Pair {
 };
 
 Pair both(const std::string& file) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + file);
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
   EXPECT_FALSE(sc.faults.empty()) << file;
   Pair p;
   p.with = run(sc, &p.seen);
@@ -125,7 +125,7 @@ TEST(Hazards, TenMillisecondGapIsRiddenThrough) {
 // runway change. Bound: lambda_p + 0.02, and no lock, no release.
 TEST(Hazards, PedalStepDoesNotWindUpTheSlipLoop) {
   for (const char* r : {"dry", "wet"}) {
-    abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/../pilot/step_" + r + ".toml");
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../pilot/step_" + r + ".toml");
     Seen seen;
     const abs_hil::RunRecord rec = run(sc, &seen);
     std::printf("step_%s: max slip %.4f (lambda_p %.3f), lock %.3f s, distance %.1f m\n", r, rec.max_slip,

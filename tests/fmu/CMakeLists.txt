@@ -3,7 +3,7 @@
 # fmi2Error. Run through the venv's python (fmpy, cmake/install-deps.sh).
 if(TARGET abs-plant-fmu)
   add_executable(abs-plant-fmu-ref plant_reference_main.cpp)
-  target_link_libraries(abs-plant-fmu-ref PRIVATE abs_plant)
+  target_link_libraries(abs-plant-fmu-ref PRIVATE abs_plant abs_scenario)  # scenario files: the harness's loader
 
   set(_args "")
   if(ABS_SANITIZE)  # the binary then needs the sanitizer runtimes and libstdc++

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 namespace {
 
@@ -65,7 +65,7 @@ Row snapshot(const abs_plant::Plant& plant, const abs_plant::SensorReadings& r, 
   row.add("sensor_accel", r.accel_mps2);
   row.add("sensor_accel_valid", r.accel_valid ? 1.0 : 0.0);
   row.add("sensor_brake_demand", demand);
-  row.add("stopped", st.V < plant.scenario().aircraft.stop_speed ? 1.0 : 0.0);
+  row.add("stopped", st.V < plant.config().aircraft.stop_speed ? 1.0 : 0.0);
   row.add("rejected_commands", plant.rejected_commands());
   row.add("substeps_last", st.substeps_last);
   return row;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const abs_plant::Scenario sc = abs_plant::load_scenario(argv[1]);
+    const abs_hil::Scenario sc = abs_hil::load_scenario(argv[1]);
     std::ifstream in(argv[2]);
     if (!in) {
       std::cerr << "abs-plant-fmu-ref: cannot read " << argv[2] << "\n";
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       write_row(out, snapshot(plant, r, v.back()), false);
     }
     return 0;
-  } catch (const abs_plant::ScenarioError& e) {
+  } catch (const abs_hil::ScenarioError& e) {
     std::cerr << "abs-plant-fmu-ref: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

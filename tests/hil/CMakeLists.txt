@@ -22,3 +22,11 @@ endif()
 if(TARGET abs_hal_linux AND TARGET abs_hil)
   abs_add_gtest(test_slcan_free_running LABEL unit SOURCES test_slcan_free_running.cpp LIBS abs_hil abs_hal_linux)
 endif()
+
+# The BCU processes do not link the plant (label unit, well under a second).
+if(TARGET abs-bcu AND TARGET abs-plant)
+  add_test(NAME bcu_links_no_plant
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bcu_no_plant.sh ${CMAKE_NM} $<TARGET_FILE:abs-plant>
+                   $<TARGET_FILE:abs-bcu> $<TARGET_FILE:abs-replay-bcu>)
+  set_tests_properties(bcu_links_no_plant PROPERTIES LABELS unit TIMEOUT 60)
+endif()

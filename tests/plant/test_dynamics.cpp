@@ -6,9 +6,10 @@
 #include <functional>
 
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 using namespace abs_plant;
+using namespace abs_hil;  // the scenario loader (hil/include/abs_hil/scenario.hpp)
 
 namespace {
 
@@ -26,7 +27,7 @@ struct RunResult {
 RunResult run_open_loop(Plant& plant, const std::function<double(double)>& command, double t_end,
                         const std::function<void(const PlantState&)>& each = nullptr) {
   RunResult r;
-  const Scenario& sc = plant.scenario();
+  const PlantConfig& sc = plant.config();
   const double dt = sc.simulation.bcu_period_s;
   while (plant.state().t < t_end) {
     const double V0 = plant.state().V, s0 = plant.state().s, t0 = plant.state().t;

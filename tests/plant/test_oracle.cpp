@@ -6,9 +6,10 @@
 
 #include "abs_plant/oracle.hpp"
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 using namespace abs_plant;
+using namespace abs_hil;  // the scenario loader (hil/include/abs_hil/scenario.hpp)
 
 namespace {
 

@@ -6,9 +6,10 @@
 #include <fstream>
 #include <string>
 
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 using namespace abs_plant;
+using namespace abs_hil;  // the scenario loader (hil/include/abs_hil/scenario.hpp)
 
 namespace {
 const std::string kDir = ABS_SCENARIO_DIR;

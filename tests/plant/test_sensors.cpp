@@ -6,9 +6,10 @@
 #include <vector>
 
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 using namespace abs_plant;
+using namespace abs_hil;  // the scenario loader (hil/include/abs_hil/scenario.hpp)
 
 namespace {
 Scenario dry() { return load_scenario(std::string(ABS_SCENARIO_DIR) + "/dry.toml"); }
@@ -106,7 +107,7 @@ TEST(plant_sensors, NoiseStatisticsAndDeterminism) {
   c.step(0.001);
   a.reset();
   a.step(0.001);
-  Plant d(a.scenario());
+  Plant d(a.config());
   d.step(0.001);
   const double first_a = a.measure().ground_speed_mps;
   EXPECT_DOUBLE_EQ(first_a, d.measure().ground_speed_mps);

@@ -13,7 +13,7 @@
 
 #include "abs_hil/properties.hpp"
 #include "abs_hil/scoring.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_hil/scenario.hpp"
 
 using abs_hil::PropertyChecker;
 using abs_hil::PropertyResult;
@@ -278,7 +278,7 @@ TEST(PropertyP3, TheTimeTheScrewNeedsAtFullSpeedIsNotCounted) {
   v = stretch(87);
   EXPECT_EQ(verdict(v, "P3"), Verdict::violated) << get(v, "P3").reason;
   EXPECT_NE(get(v, "P3").reason.find("the screw needs at full speed"), std::string::npos) << get(v, "P3").reason;
-  EXPECT_NEAR(abs_hil::facts_from_scenario(abs_plant::load_scenario(kDir + "/dry.toml")).pressure_slew_pa_s,
+  EXPECT_NEAR(abs_hil::facts_from_scenario(abs_hil::load_scenario(kDir + "/dry.toml")).pressure_slew_pa_s,
               5.0e9 * 2.0e-4 * 1000.0 / (2.0 * 3.14159265358979), 1.0);
 }
 
@@ -442,7 +442,7 @@ TEST(PropertyP7, JudgedOnlyOnARunwaySlickerThanDeclared) {
 }
 
 TEST(PropertyP7, SurpriseFactsFromTheScenario) {
-  using abs_plant::load_scenario;
+  using abs_hil::load_scenario;
   using abs_hil::facts_from_scenario;
   EXPECT_TRUE(facts_from_scenario(load_scenario(kDir + "/surprise/dry_told_icy.toml")).runway_surprise);
   EXPECT_TRUE(facts_from_scenario(load_scenario(kDir + "/surprise/dry_told_wet.toml")).runway_surprise);
@@ -456,7 +456,7 @@ TEST(PropertyP7, SurpriseFactsFromTheScenario) {
 // ---- facts and JSON ------------------------------------------------------------------------
 
 TEST(Facts, FromTheScenario) {
-  using abs_plant::load_scenario;
+  using abs_hil::load_scenario;
   EXPECT_EQ(abs_hil::classify_runway(load_scenario(kDir + "/dry.toml")), RunwayClass::dry);
   EXPECT_EQ(abs_hil::classify_runway(load_scenario(kDir + "/wet.toml")), RunwayClass::wet);
   EXPECT_EQ(abs_hil::classify_runway(load_scenario(kDir + "/icy.toml")), RunwayClass::icy);

@@ -78,7 +78,7 @@ bool left_out(const Case& c, const std::string& id) {
 }
 
 // The pedal is released in the scenario: the demand reaches zero after it was above the minimum demand.
-bool releases_pedal(const abs_plant::Scenario& sc) {
+bool releases_pedal(const abs_hil::Scenario& sc) {
   bool armed = false;
   for (const auto& p : sc.pilot.profile) {
     if (p.demand_pa > abs_hil::ReleaseTracker::kMinDemandPa) armed = true;
@@ -94,7 +94,7 @@ struct Judged {
   std::vector<abs_hil::PropertyResult> results;
 };
 
-Judged judge(const abs_plant::Scenario& sc, const std::string& algorithm) {
+Judged judge(const abs_hil::Scenario& sc, const std::string& algorithm) {
   abs_hil::RunOptions opt;
   opt.algorithm = algorithm;
   abs_hil::JudgedRun r = abs_hil::run_judged(sc, opt);
@@ -106,7 +106,7 @@ class ScenarioProperties : public ::testing::TestWithParam<Case> {};
 TEST_P(ScenarioProperties, HoldOnTheScenario) {
   const Case& c = GetParam();
   const std::string path = kDir + "/" + c.dir + "/" + c.file + ".toml";
-  const abs_plant::Scenario sc = abs_plant::load_scenario(path);
+  const abs_hil::Scenario sc = abs_hil::load_scenario(path);
   const bool surprise = std::string(c.dir) == "surprise";
   if (surprise) {
     ASSERT_FALSE(sc.controller.lambda_auto) << path << ": a surprise needs a fixed reference";
@@ -181,7 +181,7 @@ TEST(ScenarioProperties, DefaultConfigurationIsTheF28335Image) {
   abs_bcu_params_t d;
   abs_bcu_default_params(&d, ABS_ALG_NSMCR);
   for (const char* f : {"surprise/dry_told_icy", "surprise/dry_told_wet", "dry"}) {
-    const abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/" + f + ".toml");
+    const abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + f + ".toml");
     const abs_bcu_params_t p = abs_hil::bcu_params_from_scenario(sc, sc.controller.algorithm);
     EXPECT_EQ(p.algorithm, d.algorithm) << f;
     EXPECT_EQ(p.n_wheels, d.n_wheels) << f;
@@ -207,7 +207,7 @@ namespace {
 // The escalation is what keeps P1: the same surprise with `escalate = 0` (the
 // paper's fixed reference throughout) locks the wheels and never reports it.
 TEST(ScenarioProperties, WithoutTheEscalationTheSurpriseLocks) {
-  abs_plant::Scenario sc = abs_plant::load_scenario(kDir + "/surprise/dry_told_wet.toml");
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/surprise/dry_told_wet.toml");
   sc.controller.numbers["escalate"] = 0.0;
   const Judged off = judge(sc, "");
   const abs_hil::PropertyResult* p7 = abs_hil::find_property(off.results, "P7");

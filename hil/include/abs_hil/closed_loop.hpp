@@ -15,8 +15,10 @@
 
 #include <functional>
 
+#include "abs_hil/bcu_params.hpp"
 #include "abs_hil/bus_nodes.hpp"
 #include "abs_hil/faults.hpp"
+#include "abs_hil/scenario.hpp"
 #include "abs_hil/scoring.hpp"
 #include "abs_plant/abs_plant.hpp"
 
@@ -25,13 +27,6 @@ extern "C" {
 }
 
 namespace abs_hil {
-
-// Maps a scenario onto the firmware's parameters: the nominal model is the
-// scenario's aircraft, the nominal runway its first segment (the runway
-// condition the crew declares, as the paper's Table 1 assumes), the gains the
-// firmware defaults overridden by [controller] numbers. Throws
-// abs_plant::ScenarioError naming the key when a value is refused.
-abs_bcu_params_t bcu_params_from_scenario(const abs_plant::Scenario& sc, const std::string& algorithm);
 
 // What a link sees once a period is over: the plant holds the EMACs'
 // commands and the scorer has its sample.
@@ -73,7 +68,7 @@ struct LoopResult {
 // to_bcu] -> link.exchange -> [faults: to_plant] -> PlantNodes::receive ->
 // EMAC-held commands -> Scorer::sample -> link.period_done -> Plant::step.
 // The record's distance and time are interpolated to the stop-speed crossing.
-LoopResult run_closed_loop(const abs_plant::Scenario& sc, const std::string& algorithm, BcuLink& link,
+LoopResult run_closed_loop(const Scenario& sc, const std::string& algorithm, BcuLink& link,
                            bool progress);
 
 // What RunOptions::on_period sees after each period's BCU step.
@@ -101,7 +96,7 @@ struct RunOptions {
 // read from the instance) and calls on_period.
 class InProcessLink : public BcuLink {
  public:
-  InProcessLink(const abs_plant::Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
+  InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
   void restart_bcu() override;
   bool exchange(uint64_t k, const abs_plant::PlantState& st, const std::vector<abs_can_frame_t>& to_bcu,
                 std::vector<abs_can_frame_t>& from_bcu) override;
@@ -120,6 +115,6 @@ class InProcessLink : public BcuLink {
 };
 
 // abs-sim's run: run_closed_loop with an InProcessLink.
-RunRecord run_in_process(const abs_plant::Scenario& sc, const RunOptions& opt);
+RunRecord run_in_process(const Scenario& sc, const RunOptions& opt);
 
 }  // namespace abs_hil

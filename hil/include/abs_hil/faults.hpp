@@ -18,8 +18,9 @@
 #include <deque>
 #include <vector>
 
+#include "abs_hil/bcu_restarts.hpp"
+#include "abs_hil/scenario.hpp"
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
 
 extern "C" {
 #include "abs/messages.h"
@@ -29,7 +30,7 @@ namespace abs_hil {
 
 class FaultInjector {
  public:
-  FaultInjector(const std::vector<abs_plant::FaultConfig>& faults, double dt_s, std::uint64_t seed = 1);
+  FaultInjector(const std::vector<FaultConfig>& faults, double dt_s, std::uint64_t seed = 1);
 
   // Marks which faults are active at time t (s since brake application).
   void begin_period(double t_s);
@@ -65,18 +66,18 @@ class FaultInjector {
     abs_can_frame_t frame;
   };
   std::vector<abs_can_frame_t> bus(const std::vector<abs_can_frame_t>& in, bool to_bcu, std::deque<Held>& q);
-  bool matches(const abs_plant::FaultConfig& f, const abs_can_frame_t& fr, bool to_bcu) const;
+  bool matches(const FaultConfig& f, const abs_can_frame_t& fr, bool to_bcu) const;
   double uniform01();
   double gaussian();
 
-  std::vector<abs_plant::FaultConfig> faults_;
-  std::vector<bool> active_, was_active_, fired_;
+  std::vector<FaultConfig> faults_;
+  std::vector<bool> active_, was_active_;
   std::vector<std::array<double, abs_plant::kMaxWheels>> frozen_;  // sensor_stuck without value: values at onset
   double dt_;
   std::uint64_t period_ = 0;
   std::uint64_t rng_;
   std::deque<Held> q_bcu_, q_plant_;
-  bool restart_due_ = false;
+  BcuRestartSchedule restarts_;
   Counts counts_;
 };
 

@@ -27,7 +27,7 @@ bool needs_reference(const RunFacts& f, const PropertyBounds& b = PropertyBounds
 // reference_m: the fault-free distance when the caller knows it; otherwise,
 // when run_reference is true and needs_reference(), the scenario is run again
 // without its [[fault]] entries (same algorithm and substeps, no trace).
-JudgedRun run_judged(const abs_plant::Scenario& sc, const RunOptions& opt,
+JudgedRun run_judged(const abs_hil::Scenario& sc, const RunOptions& opt,
                      std::optional<double> reference_m = std::nullopt, bool run_reference = false);
 
 }  // namespace abs_hil

@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "abs_hil/scoring.hpp"
+#include "abs_hil/scenario.hpp"
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
 
 namespace abs_hil {
 
@@ -49,7 +49,7 @@ struct PropertyResult {
 // (peak friction below 0.3: icy; below 0.95: wet; else dry).
 enum class RunwayClass { dry, wet, icy };
 const char* runway_class_name(RunwayClass c);
-RunwayClass classify_runway(const abs_plant::Scenario& sc);
+RunwayClass classify_runway(const abs_hil::Scenario& sc);
 RunwayClass classify_peak_mu(double mu_peak);
 
 // What the checker needs to know about the run besides its samples.
@@ -73,7 +73,7 @@ struct RunFacts {
 
 // Facts derivable from the scenario (runway class, fault kinds); the caller
 // adds reference_distance_m.
-RunFacts facts_from_scenario(const abs_plant::Scenario& sc);
+RunFacts facts_from_scenario(const abs_hil::Scenario& sc);
 
 // One BCU period as the checker sees it.
 struct PropertySample {

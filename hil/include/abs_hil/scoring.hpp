@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "abs_hil/rt_timing.hpp"
+#include "abs_hil/scenario.hpp"
 #include "abs_plant/plant.hpp"
 
 namespace abs_hil {
@@ -87,7 +88,7 @@ class Scorer {
  public:
   // lambda_d, lambda_p: NaN when the BCU runs lambda_d = "auto" (slip error
   // statistics are then not defined and reported as null)
-  Scorer(const abs_plant::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p);
+  Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p);
 
   // One BCU period: plant state at its start, the EMAC-held commands after the
   // period's frames, the wheel modes last reported by BCU_STATUS (2 bits per
@@ -99,7 +100,7 @@ class Scorer {
   RunRecord finish(const abs_plant::PlantState& st, bool stopped);
 
  private:
-  const abs_plant::Scenario& sc_;
+  const abs_hil::Scenario& sc_;
   std::vector<double> mu_peak_;  // per runway segment, derived once
   RunRecord r_;
   double dt_;

@@ -3,5 +3,5 @@
 
 #include "abs_plant/oracle.hpp"
 #include "abs_plant/plant.hpp"
-#include "abs_plant/scenario.hpp"
+#include "abs_plant/plant_config.hpp"
 #include "abs_plant/tyre.hpp"

@@ -2,7 +2,7 @@
 // peak friction of the runway segment under the aircraft, load transfer included.
 #pragma once
 
-#include "abs_plant/scenario.hpp"
+#include "abs_plant/plant_config.hpp"
 
 namespace abs_plant {
 
@@ -14,8 +14,8 @@ struct OracleResult {
 };
 
 /// Same RK4 step and sub-step count as the plant's minimum (bcu_period_s, substeps).
-OracleResult oracle_run(const Scenario& scenario);
+OracleResult oracle_run(const PlantConfig& config);
 
-double oracle_distance(const Scenario& scenario);
+double oracle_distance(const PlantConfig& config);
 
 }  // namespace abs_plant

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "abs_plant/scenario.hpp"
+#include "abs_plant/plant_config.hpp"
 #include "abs_plant/tyre.hpp"
 
 namespace abs_plant {
@@ -92,7 +92,7 @@ class Plant {
   static constexpr int kMaxStates = 2 + 3 * kMaxWheels + 4;
   using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxStates, 1>;
 
-  explicit Plant(const Scenario& scenario);
+  explicit Plant(const PlantConfig& config);
 
   /// Back to brake application: V = v0, wheels free rolling, brakes open, t = 0.
   void reset();
@@ -105,7 +105,7 @@ class Plant {
   void step(double dt_s);
 
   const PlantState& state() const { return state_; }
-  const Scenario& scenario() const { return scenario_; }
+  const PlantConfig& config() const { return config_; }
 
   /// Applies the sensor models to the recorded history.
   SensorReadings measure();
@@ -143,7 +143,7 @@ class Plant {
   double uniform01();
   double gaussian();
 
-  Scenario scenario_;
+  PlantConfig config_;
   AircraftParams p_;
   int n_ = 0;
   std::vector<Segment> segments_;

@@ -1,6 +1,8 @@
 // Scenario loader (SPEC section 8). Every refusal is one line naming the file,
-// the dotted key and what is allowed.
-#include "abs_plant/scenario.hpp"
+// the dotted key and what is allowed. The plant's tables fill the
+// abs_plant::PlantConfig base (ranges of [aircraft] from abs_plant::aircraft_keys),
+// [controller] and [[fault]] the harness's own fields.
+#include "abs_hil/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,13 +15,17 @@
 
 #include <toml++/toml.h>
 
-#ifndef ABS_PLANT_REFERENCE_AIRCRAFT
-#define ABS_PLANT_REFERENCE_AIRCRAFT "plant_host/params/reference_aircraft.toml"
-#endif
-
-namespace abs_plant {
+namespace abs_hil {
 
 namespace {
+
+using abs_plant::AircraftParams;
+using abs_plant::kMaxSensorDelay;
+using abs_plant::kMaxWheels;
+using abs_plant::PilotPoint;
+using abs_plant::RunwaySegment;
+using abs_plant::SensorChannelConfig;
+using abs_plant::TyreModel;
 
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
@@ -58,42 +64,6 @@ constexpr Range open_closed(double lo, double hi) { return Range{lo, hi, true, f
 constexpr Range closed(double lo, double hi) { return Range{lo, hi, false, false}; }
 
 // ---- the key tables (extend here) -------------------------------------------
-
-struct AircraftKey {
-  const char* key;
-  double AircraftParams::*field;
-  Range range;
-  const char* unit;
-};
-
-// Every reference-aircraft symbol of SPEC section 2 (n_wheels is an integer and
-// handled separately; x_max is derived from p_max / cb and cannot be set).
-const AircraftKey kAircraftKeys[] = {
-    {"mass", &AircraftParams::mass, open_closed(100.0, 1.0e6), "kg"},
-    {"g", &AircraftParams::g, open_closed(0.0, 30.0), "m/s^2"},
-    {"rho", &AircraftParams::rho, closed(0.0, 2.0), "kg/m^3"},
-    {"cy", &AircraftParams::cy, closed(0.0, 5.0), "-"},
-    {"sy", &AircraftParams::sy, closed(0.0, 2000.0), "m^2"},
-    {"cx", &AircraftParams::cx, closed(0.0, 5.0), "-"},
-    {"sx", &AircraftParams::sx, closed(0.0, 2000.0), "m^2"},
-    {"ti", &AircraftParams::ti, closed(-1.0e6, 1.0e6), "N"},
-    {"kt", &AircraftParams::kt, closed(-1.0e5, 1.0e5), "N s/m"},
-    {"mu_r", &AircraftParams::mu_r, closed(0.0, 0.5), "-"},
-    {"a", &AircraftParams::a, open_closed(0.0, 100.0), "m"},
-    {"b", &AircraftParams::b, open_closed(0.0, 100.0), "m"},
-    {"hc", &AircraftParams::hc, closed(0.0, 20.0), "m"},
-    {"ht", &AircraftParams::ht, closed(-20.0, 20.0), "m"},
-    {"wheel_radius", &AircraftParams::wheel_radius, open_closed(0.05, 3.0), "m"},
-    {"wheel_inertia", &AircraftParams::wheel_inertia, open_closed(0.01, 1000.0), "kg m^2"},
-    {"wheel_damping", &AircraftParams::wheel_damping, closed(0.0, 1000.0), "N m s"},
-    {"kb", &AircraftParams::kb, open_closed(0.0, 1.0), "N m/Pa"},
-    {"cb", &AircraftParams::cb, open_closed(0.0, 1.0e13), "Pa/m"},
-    {"l0", &AircraftParams::l0, open_closed(0.0, 0.1), "m/rev"},
-    {"w_max", &AircraftParams::w_max, open_closed(0.0, 1.0e5), "rad/s"},
-    {"p_max", &AircraftParams::p_max, open_closed(0.0, 1.0e9), "Pa"},
-    {"tau_m", &AircraftParams::tau_m, open_closed(0.0, 1.0), "s"},
-    {"stop_speed", &AircraftParams::stop_speed, open_closed(0.0, 10.0), "m/s"},
-};
 
 // Optional numeric controller keys, stored in ControllerConfig::numbers.
 // Any finite value is accepted here; the firmware validates them.
@@ -260,14 +230,15 @@ toml::table parse_toml_file(const std::string& path) {
 
 std::vector<std::string> aircraft_key_names() {
   std::vector<std::string> keys;
-  for (const auto& k : kAircraftKeys) keys.emplace_back(k.key);
+  for (const auto& k : abs_plant::aircraft_keys()) keys.emplace_back(k.key);
   keys.emplace_back("n_wheels");
   return keys;
 }
 
 void read_aircraft(const Reader& r, const toml::table& t, AircraftParams& p) {
   r.check_keys(t, "aircraft", aircraft_key_names(), "aircraft key");
-  for (const auto& k : kAircraftKeys) p.*(k.field) = r.number(t, k.key, "aircraft", k.range, p.*(k.field));
+  for (const auto& k : abs_plant::aircraft_keys())
+    p.*(k.field) = r.number(t, k.key, "aircraft", Range{k.lo, k.hi, k.lo_open, k.hi_open}, p.*(k.field));
   p.n_wheels = static_cast<int>(r.integer(t, "n_wheels", "aircraft", 1, kMaxWheels, p.n_wheels));
   p.x_max = p.p_max / p.cb;
 }
@@ -413,19 +384,6 @@ std::vector<PilotPoint> read_profile(const Reader& r, const toml::node& n, doubl
 
 }  // namespace
 
-double pilot_demand(const PilotConfig& pilot, double t_s) {
-  const std::vector<PilotPoint>& p = pilot.profile;
-  if (p.empty()) return t_s >= pilot.apply_time_s ? pilot.demand_pa : 0.0;
-  if (t_s < p.front().t_s) return 0.0;
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    if (t_s < p[i].t_s) {
-      const double f = (t_s - p[i - 1].t_s) / (p[i].t_s - p[i - 1].t_s);
-      return p[i - 1].demand_pa + f * (p[i].demand_pa - p[i - 1].demand_pa);
-    }
-  }
-  return p.back().demand_pa;
-}
-
 const std::vector<std::string>& fault_kinds() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
@@ -440,29 +398,17 @@ ScenarioError::ScenarioError(std::string file, std::string key, const std::strin
 
 const std::vector<std::string>& controller_number_keys() { return kControllerNumberKeys; }
 
-const std::vector<AircraftKeyInfo>& aircraft_keys() {
-  static const std::vector<AircraftKeyInfo> keys = [] {
-    std::vector<AircraftKeyInfo> v;
-    for (const auto& k : kAircraftKeys)
-      v.push_back(AircraftKeyInfo{k.key, k.field, k.range.lo, k.range.hi, k.range.lo_open, k.range.hi_open, k.unit});
-    return v;
-  }();
-  return keys;
-}
 const std::vector<std::string>& controller_algorithms() { return kAlgorithms; }
-std::string reference_aircraft_path() { return ABS_PLANT_REFERENCE_AIRCRAFT; }
+
+bool fault_active(const FaultConfig& f, double t_s, double dt_s) {
+  const double t = t_s + 0.5 * dt_s;
+  return t >= f.start_s && (f.duration_s <= 0.0 || t < f.start_s + f.duration_s);
+}
 
 Scenario reference_scenario() {
   Scenario s;
-  s.aircraft.x_max = s.aircraft.p_max / s.aircraft.cb;
-  s.pilot.demand_pa = s.aircraft.p_max;
+  static_cast<abs_plant::PlantConfig&>(s) = abs_plant::reference_plant_config();
   return s;
-}
-
-const RunwaySegment& segment_at(const Scenario& scenario, double s_m) {
-  std::size_t i = 0;
-  while (i + 1 < scenario.runway.size() && s_m >= scenario.runway[i + 1].from_m) ++i;
-  return scenario.runway[i];
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -483,7 +429,7 @@ Scenario load_scenario(const std::string& path) {
   sc.t_max = r.number(scen, "t_max", "scenario", open_closed(0.0, 86400.0), sc.t_max);
 
   // Reference aircraft file, then the scenario's overrides.
-  std::string aircraft_file = reference_aircraft_path();
+  std::string aircraft_file = abs_plant::reference_aircraft_path();
   if (scen.get("aircraft_file")) {
     const std::filesystem::path rel = r.string(scen, "aircraft_file", "scenario", "");
     aircraft_file = (rel.is_absolute() ? rel : std::filesystem::path(path).parent_path() / rel).string();
@@ -587,4 +533,4 @@ Scenario load_scenario(const std::string& path) {
   return sc;
 }
 
-}  // namespace abs_plant
+}  // namespace abs_hil

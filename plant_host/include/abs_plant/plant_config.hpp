@@ -1,8 +1,10 @@
-// Scenario files (SPEC section 8) and the reference aircraft (SPEC section 2).
+// The plant's configuration (SPEC section 2): the aircraft, the runway, the
+// sensors, the integration and the pilot's pedal. Physics only: the scenario
+// files that fill it, the controller settings and the injected faults belong
+// to the harness (hil/include/abs_hil/scenario.hpp).
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,15 +52,6 @@ struct RunwaySegment {
   std::string name;
 };
 
-struct ControllerConfig {
-  std::string algorithm = "nsmcr";  // pid qlf blf bsmc nsmc nsmcf nsmcr
-  bool lambda_auto = false;         // lambda_d = "auto": the BCU finds the peak (lambda_d, lambda_p unused)
-  std::string declared_runway;      // "" (the true first segment) | dry | wet | icy: the BCU's nominal tyre
-  double lambda_d = 0.12;
-  double lambda_p = 0.17;
-  std::map<std::string, double> numbers;  // optional tuning, validated by the firmware
-};
-
 struct SensorChannelConfig {
   double noise_std = 0.0;         // Gaussian noise, signal units
   double quant_step = 0.0;        // quantisation step, signal units (0 = none)
@@ -99,68 +92,29 @@ struct PilotConfig {
 /// The pedal demand (Pa) at time t_s after brake application.
 double pilot_demand(const PilotConfig& pilot, double t_s);
 
-/// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
-struct FaultConfig {
-  std::string kind;               // one of fault_kinds()
-  double start_s = 0.0;           // s after brake application
-  double duration_s = 0.0;        // s; 0 = until the end of the run
-  std::string signal = "wheel_speed";  // sensor_*: wheel_speed | ground_speed | pressure
-  int wheel = -1;                 // wheel index, -1 = every wheel
-  bool has_value = false;         // sensor_stuck: value given (else frozen at onset)
-  double value = 0.0;             // sensor_stuck value, signal units
-  double noise_std = 0.0;         // sensor_noise, signal units
-  int bit = 0;                    // sensor_bitflip / frame_corrupt: bit of the raw signal / frame
-  double probability = 1.0;       // sensor_dropout, frame_*: probability per reading / frame
-  std::string frame = "all";      // frame_*: rdu | emac_fb | demand | cmd | status | all
-  int delay_periods = 1;          // frame_delay
-  double fraction = 0.1;          // emac_saturation: motor-speed limit as a fraction of w_max
-  double patch_from_m = 0.0;      // runway_patch: [patch_from_m, patch_to_m)
-  double patch_to_m = 0.0;
-  TyreModel tyre;                 // runway_patch friction (Burckhardt c1 c2 c3)
-};
-
-/// Fault kinds accepted in [[fault]] (one table in scenario.cpp).
-const std::vector<std::string>& fault_kinds();
-
-struct Scenario {
+/// What the plant is built from (the plant's part of a scenario).
+struct PlantConfig {
   std::string name = "reference";
   double v0 = 80.0;               // m/s at brake application
   double t_max = 300.0;           // s
   AircraftParams aircraft;
   std::vector<RunwaySegment> runway{RunwaySegment{}};
-  ControllerConfig controller;
   SensorConfig sensors;
   SimulationConfig simulation;
   PilotConfig pilot;
-  std::vector<FaultConfig> faults;  // [[fault]] entries, empty = fault-free
-  std::string source_path;        // scenario file it came from ("" if built in code)
-  std::string aircraft_file;      // parameter file that supplied the defaults
+  std::string source_path;        // file it came from ("" if built in code)
+  std::string aircraft_file;      // parameter file that supplied the aircraft defaults
 };
 
-/// One-line error naming the file, the dotted key and what is allowed.
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(std::string file, std::string key, const std::string& message);
-  const std::string& file() const { return file_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  std::string key_;
-};
-
-/// Reads the reference aircraft file, then the scenario and its overrides.
-Scenario load_scenario(const std::string& path);
-
-/// Built-in reference scenario (dry runway, no file), equal to an empty file.
-Scenario reference_scenario();
+/// The reference configuration (dry runway, reference aircraft, full pedal).
+PlantConfig reference_plant_config();
 
 /// Path of the shipped reference aircraft parameter file (compile definition).
 std::string reference_aircraft_path();
 
 /// One numeric [aircraft] key of the parameter files: its field, the range the
 /// loader accepts (lo_open / hi_open: that end is excluded) and its unit. One
-/// table in scenario.cpp; the FMU (plant_host/fmu) checks its parameters with it.
+/// table in plant_config.cpp; the scenario loader (hil) and the FMU (plant_host/fmu) check values with it.
 struct AircraftKeyInfo {
   const char* key;
   double AircraftParams::*field;
@@ -173,13 +127,7 @@ struct AircraftKeyInfo {
 /// Every numeric [aircraft] key (n_wheels, an integer in [1, kMaxWheels], is not in it).
 const std::vector<AircraftKeyInfo>& aircraft_keys();
 
-/// Names of the optional numeric controller keys (one table in scenario.cpp).
-const std::vector<std::string>& controller_number_keys();
-
-/// Allowed controller algorithms.
-const std::vector<std::string>& controller_algorithms();
-
 /// Runway segment under position s_m (segments are sorted by from_m).
-const RunwaySegment& segment_at(const Scenario& scenario, double s_m);
+const RunwaySegment& segment_at(const PlantConfig& config, double s_m);
 
 }  // namespace abs_plant

@@ -1,0 +1,85 @@
+// Scenario files (SPEC section 8, docs/scenarios.md): the harness's view of a
+// run. A scenario is the plant's configuration (abs_plant::PlantConfig: the
+// aircraft, runway, sensors, integration, pilot) plus what only the harness
+// knows: the controller settings that become the firmware's parameters
+// (abs_hil::bcu_params_from_scenario) and the [[fault]] entries the fault
+// injector applies. The plant library never sees this type's extra fields.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "abs_plant/plant_config.hpp"
+
+namespace abs_hil {
+
+struct ControllerConfig {
+  std::string algorithm = "nsmcr";  // pid qlf blf bsmc nsmc nsmcf nsmcr
+  bool lambda_auto = false;         // lambda_d = "auto": the BCU finds the peak (lambda_d, lambda_p unused)
+  std::string declared_runway;      // "" (the true first segment) | dry | wet | icy: the BCU's nominal tyre
+  double lambda_d = 0.12;
+  double lambda_p = 0.17;
+  std::map<std::string, double> numbers;  // optional tuning, validated by the firmware
+};
+
+/// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
+struct FaultConfig {
+  std::string kind;               // one of fault_kinds()
+  double start_s = 0.0;           // s after brake application
+  double duration_s = 0.0;        // s; 0 = until the end of the run
+  std::string signal = "wheel_speed";  // sensor_*: wheel_speed | ground_speed | pressure
+  int wheel = -1;                 // wheel index, -1 = every wheel
+  bool has_value = false;         // sensor_stuck: value given (else frozen at onset)
+  double value = 0.0;             // sensor_stuck value, signal units
+  double noise_std = 0.0;         // sensor_noise, signal units
+  int bit = 0;                    // sensor_bitflip / frame_corrupt: bit of the raw signal / frame
+  double probability = 1.0;       // sensor_dropout, frame_*: probability per reading / frame
+  std::string frame = "all";      // frame_*: rdu | emac_fb | demand | cmd | status | all
+  int delay_periods = 1;          // frame_delay
+  double fraction = 0.1;          // emac_saturation: motor-speed limit as a fraction of w_max
+  double patch_from_m = 0.0;      // runway_patch: [patch_from_m, patch_to_m)
+  double patch_to_m = 0.0;
+  abs_plant::TyreModel tyre;      // runway_patch friction (Burckhardt c1 c2 c3)
+};
+
+/// Fault kinds accepted in [[fault]] (one table in scenario.cpp).
+const std::vector<std::string>& fault_kinds();
+
+/// Whether fault f is active in the period that starts at t_s (s after brake
+/// application; half a period of tolerance, so that start = k dt starts in period k).
+bool fault_active(const FaultConfig& f, double t_s, double dt_s);
+
+/// A scenario: the plant's configuration (the base) and the harness's own tables.
+struct Scenario : abs_plant::PlantConfig {
+  ControllerConfig controller;
+  std::vector<FaultConfig> faults;  // [[fault]] entries, empty = fault-free
+};
+
+/// One-line error naming the file, the dotted key and what is allowed.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  std::string key_;
+};
+
+/// Reads the reference aircraft file, then the scenario and its overrides.
+Scenario load_scenario(const std::string& path);
+
+/// Built-in reference scenario (dry runway, no file), equal to an empty file.
+Scenario reference_scenario();
+
+/// Names of the optional numeric controller keys (one table in scenario.cpp).
+const std::vector<std::string>& controller_number_keys();
+
+/// Allowed controller algorithms.
+const std::vector<std::string>& controller_algorithms();
+
+}  // namespace abs_hil
