@@ -8,6 +8,7 @@ find_package(tomlplusplus 3 REQUIRED)
 add_library(abs_scenario STATIC
   src/scenario.cpp
   src/bcu_params.cpp
+  src/controller_keys.cpp
   src/bcu_restarts.cpp
 )
 target_include_directories(abs_scenario PUBLIC include)

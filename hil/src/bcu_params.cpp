@@ -1,57 +1,15 @@
 // [controller] numbers -> abs_bcu_params_t (hil/include/abs_hil/bcu_params.hpp).
 #include "abs_hil/bcu_params.hpp"
 
+#include "abs_hil/controller_keys.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <map>
 
 namespace abs_hil {
 
 namespace {
-
-struct NumberKey {
-  double lo, hi;
-  std::function<void(abs_bcu_params_t&, double, bool qlf)> apply;
-};
-
-uint16_t periods_of(double seconds, double dt) {
-  double n = std::round(seconds / dt);
-  return static_cast<uint16_t>(std::min(std::max(n, 1.0), 65535.0));
-}
-
-// Every [controller] number the firmware takes, with its allowed range.
-std::map<std::string, NumberKey> number_keys(double dt) {
-  return {
-      {"c1", {1e-6, 1e4, [](abs_bcu_params_t& p, double v, bool q) { (q ? p.qlf.c1 : p.blf.c1) = float(v); }}},
-      {"r1", {0, 1e7, [](abs_bcu_params_t& p, double v, bool q) { (q ? p.qlf.r1 : p.blf.r1) = float(v); }}},
-      {"d1_min", {-1e4, 0, [](abs_bcu_params_t& p, double v, bool) { p.blf.d1_min = p.qlf.d1_min = float(v); }}},
-      {"d1_max", {0, 1e4, [](abs_bcu_params_t& p, double v, bool) { p.blf.d1_max = p.qlf.d1_max = float(v); }}},
-      {"csmc_c", {0, 1e3, [](abs_bcu_params_t& p, double v, bool) { p.csmc.c = float(v); }}},
-      {"eps1", {1e-3, 1e5, [](abs_bcu_params_t& p, double v, bool q) { (q ? p.bs.c2 : p.csmc.eps1) = float(v); }}},
-      {"eps2", {0, 1e9, [](abs_bcu_params_t& p, double v, bool) { p.csmc.eps2 = float(v); }}},
-      {"phi", {1, 1e8, [](abs_bcu_params_t& p, double v, bool) { p.csmc.phi = float(v); }}},
-      {"r2", {0, 1e6, [](abs_bcu_params_t& p, double v, bool q) { (q ? p.bs.r2 : p.csmc.r2) = float(v); }}},
-      {"d2_min", {-1e9, 0, [](abs_bcu_params_t& p, double v, bool) { p.csmc.d2_min = p.bs.d2_min = float(v); }}},
-      {"d2_max", {0, 1e9, [](abs_bcu_params_t& p, double v, bool) { p.csmc.d2_max = p.bs.d2_max = float(v); }}},
-      {"kp", {0, 1e10, [](abs_bcu_params_t& p, double v, bool) { p.pid.kp = float(v); }}},
-      {"ki", {0, 1e12, [](abs_bcu_params_t& p, double v, bool) { p.pid.ki = float(v); }}},
-      {"kd", {0, 1e9, [](abs_bcu_params_t& p, double v, bool) { p.pid.kd = float(v); }}},
-      {"pi_kp", {1e-3, 1e5, [](abs_bcu_params_t& p, double v, bool) { p.pi.kp = float(v); }}},
-      {"pi_ki", {0, 1e7, [](abs_bcu_params_t& p, double v, bool) { p.pi.ki = float(v); }}},
-      {"smc_k", {0, 1e9, [](abs_bcu_params_t& p, double v, bool) { p.smc.k = float(v); }}},
-      {"etm_zeta", {0, 2000, [](abs_bcu_params_t& p, double v, bool) { p.etm.zeta = float(v); }}},
-      {"etm_theta", {0, 10, [](abs_bcu_params_t& p, double v, bool) { p.etm.theta = float(v); }}},
-      {"etm_gamma", {0, 2000, [](abs_bcu_params_t& p, double v, bool) { p.etm.gamma = float(v); }}},
-      {"heartbeat_s", {dt, 60, [dt](abs_bcu_params_t& p, double v, bool) { p.etm.heartbeat_periods = periods_of(v, dt); }}},
-      {"min_interval_s", {dt, 1, [dt](abs_bcu_params_t& p, double v, bool) { p.etm.min_interval_periods = periods_of(v, dt); }}},
-      {"onset_time_s", {0, 5, [](abs_bcu_params_t& p, double v, bool) { p.onset_time_s = float(v); }}},
-      {"handover_speed_mps", {1, 30, [](abs_bcu_params_t& p, double v, bool) { p.handover_speed_mps = float(v); }}},
-      {"escalate", {0, 1, [](abs_bcu_params_t& p, double v, bool) { p.escalate_reference = v >= 0.5; }}},
-      {"escalate_d1_s", {1e-3, 10, [](abs_bcu_params_t& p, double v, bool) { p.escalate_d1_s = float(v); }}},
-  };
-}
 
 abs_tyre_params_t nominal_tyre(const abs_plant::TyreModel& t) {
   abs_tyre_params_t p{};
@@ -77,8 +35,11 @@ abs_tyre_params_t nominal_tyre(const abs_plant::TyreModel& t) {
 abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string& algorithm) {
   abs_algorithm_t alg;
   if (!abs_algorithm_from_name(algorithm.c_str(), &alg))
-    throw ScenarioError(sc.source_path, "controller.algorithm",
-                        "unknown algorithm '" + algorithm + "' (pid qlf blf bsmc nsmc nsmcf nsmcr)");
+  {
+    std::string names;
+    for (const std::string& a : controller_algorithms()) names += (names.empty() ? "" : " ") + a;
+    throw ScenarioError(sc.source_path, "controller.algorithm", "unknown algorithm '" + algorithm + "' (" + names + ")");
+  }
   abs_bcu_params_t p;
   abs_bcu_default_params(&p, alg);
   const auto& a = sc.aircraft;
@@ -110,17 +71,17 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   p.lambda_p = float(sc.controller.lambda_p);
   p.lambda_auto = sc.controller.lambda_auto;
   const bool qlf = alg == ABS_ALG_QLF;
-  const auto keys = number_keys(sc.simulation.bcu_period_s);
+  const double dt = sc.simulation.bcu_period_s;
   for (const auto& [k, v] : sc.controller.numbers) {
-    auto it = keys.find(k);
-    if (it == keys.end())
-      throw ScenarioError(sc.source_path, "controller." + k, "not a firmware parameter");
-    if (!(v >= it->second.lo && v <= it->second.hi)) {
+    const ControllerKey* key = find_controller_key(k);
+    if (!key) throw ScenarioError(sc.source_path, "controller." + k, "not a firmware parameter");
+    const double lo = key->lo_for(dt);
+    if (!(v >= lo && v <= key->hi)) {
       char buf[128];
-      std::snprintf(buf, sizeof buf, "must be in [%g, %g], got %g", it->second.lo, it->second.hi, v);
+      std::snprintf(buf, sizeof buf, "must be in [%g, %g], got %g", lo, key->hi, v);
       throw ScenarioError(sc.source_path, "controller." + k, buf);
     }
-    it->second.apply(p, v, qlf);
+    apply_controller_key(*key, p, v, qlf, dt);
   }
   abs_bcu_t probe;
   if (!abs_bcu_init(&probe, &p))

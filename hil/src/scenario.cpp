@@ -15,6 +15,8 @@
 
 #include <toml++/toml.h>
 
+#include "abs_hil/controller_keys.hpp"
+
 namespace abs_hil {
 
 namespace {
@@ -26,6 +28,7 @@ using abs_plant::PilotPoint;
 using abs_plant::RunwaySegment;
 using abs_plant::SensorChannelConfig;
 using abs_plant::TyreModel;
+
 
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
@@ -65,21 +68,22 @@ constexpr Range closed(double lo, double hi) { return Range{lo, hi, false, false
 
 // ---- the key tables (extend here) -------------------------------------------
 
-// Optional numeric controller keys, stored in ControllerConfig::numbers.
-// Any finite value is accepted here; the firmware validates them.
-const std::vector<std::string> kControllerNumberKeys = {
-    "c1",        "r1",     "d1_min",       "d1_max",           // slip loop, BLF (13)-(16)
-    "csmc_c",    "eps1",   "eps2",         "phi",              // pressure loop, CSMC (17)-(23)
-    "r2",        "d2_min", "d2_max",                           // pressure loop adaptation
-    "kp",        "ki",     "kd",                               // PID comparison law
-    "pi_kp",     "pi_ki",  "smc_k",                            // BLF+PI, BSMC comparison laws
-    "etm_zeta",  "etm_theta", "etm_gamma",                     // event trigger (24)-(28)
-    "heartbeat_s", "min_interval_s",                           // bus protection
-    "onset_time_s", "handover_speed_mps",                      // brake onset, low-speed hand-over
-    "escalate",  "escalate_d1_s",                              // runway surprise (P7)
-};
+// Optional numeric controller keys (stored in ControllerConfig::numbers) come
+// from the one table, abs_hil::controller_keys(); any finite value is accepted
+// here, bcu_params_from_scenario checks the range. The algorithm names are the
+// firmware's (abs_algorithm_name).
+std::vector<std::string> controller_key_names() {
+  std::vector<std::string> v;
+  for (const ControllerKey& k : controller_keys()) v.emplace_back(k.key);
+  return v;
+}
 
-const std::vector<std::string> kAlgorithms = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};
+std::vector<std::string> algorithm_names() {
+  std::vector<std::string> v;
+  for (int k = 0; k < static_cast<int>(ABS_ALG_COUNT); ++k) v.emplace_back(abs_algorithm_name(static_cast<abs_algorithm_t>(k)));
+  return v;
+}
+
 
 const std::vector<std::string> kTopLevel = {"scenario", "aircraft", "runway", "controller",
                                             "sensors",  "simulation", "pilot", "fault"};
@@ -396,9 +400,15 @@ const std::vector<std::string>& fault_kinds() {
 ScenarioError::ScenarioError(std::string file, std::string key, const std::string& message)
     : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
 
-const std::vector<std::string>& controller_number_keys() { return kControllerNumberKeys; }
+const std::vector<std::string>& controller_number_keys() {
+  static const std::vector<std::string> names = controller_key_names();
+  return names;
+}
 
-const std::vector<std::string>& controller_algorithms() { return kAlgorithms; }
+const std::vector<std::string>& controller_algorithms() {
+  static const std::vector<std::string> names = algorithm_names();
+  return names;
+}
 
 bool fault_active(const FaultConfig& f, double t_s, double dt_s) {
   const double t = t_s + 0.5 * dt_s;
@@ -464,9 +474,9 @@ Scenario load_scenario(const std::string& path) {
   // [controller]
   if (const toml::table* t = r.table(root, "controller", "")) {
     std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway"};
-    allowed.insert(allowed.end(), kControllerNumberKeys.begin(), kControllerNumberKeys.end());
+    allowed.insert(allowed.end(), controller_number_keys().begin(), controller_number_keys().end());
     r.check_keys(*t, "controller", allowed, "controller key");
-    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", kAlgorithms, sc.controller.algorithm);
+    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", controller_algorithms(), sc.controller.algorithm);
     if (t->get("declared_runway"))
       sc.controller.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
     const Range unit_open{0.0, 1.0, true, true};
@@ -481,7 +491,7 @@ Scenario load_scenario(const std::string& path) {
       sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
       sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
     }
-    for (const auto& key : kControllerNumberKeys)
+    for (const auto& key : controller_number_keys())
       if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
   }
   if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))

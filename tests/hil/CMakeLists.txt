@@ -30,3 +30,9 @@ if(TARGET abs-bcu AND TARGET abs-plant)
                    $<TARGET_FILE:abs-bcu> $<TARGET_FILE:abs-replay-bcu>)
   set_tests_properties(bcu_links_no_plant PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# The one table of [controller] keys against the firmware, the loader and the docs (label unit, < 1 s).
+if(TARGET abs_scenario)
+  abs_add_gtest(test_controller_keys LABEL unit SOURCES test_controller_keys.cpp LIBS abs_scenario)
+  target_compile_definitions(test_controller_keys PRIVATE ABS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
