@@ -26,6 +26,7 @@ set_target_properties(abs_lcm_types PROPERTIES C_STANDARD 99 POSITION_INDEPENDEN
 
 add_library(abs_hal_linux STATIC
   src/hal_linux.c
+  src/transport_base.c
   src/can_transport.c
   src/socketcan.c
   src/lcm_transport.c

@@ -1,4 +1,7 @@
-/* Run-time CAN transport dispatch (hal_linux/can_transport.h). */
+/* Run-time CAN transport dispatch (hal_linux/can_transport.h): open by kind,
+ * then every call through the transport's ops table. Knows no implementation
+ * beyond its open function; the helpers the implementations share are in
+ * transport_base.c. */
 #define _GNU_SOURCE
 #include "hal_linux/can_transport.h"
 
@@ -9,33 +12,6 @@
 #include <time.h>
 
 #include "can_transport_impl.h"
-
-int64_t abs_monotonic_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000000LL + (int64_t)ts.tv_nsec;
-}
-
-bool abs_can_transport_kind_from_name(const char *name, abs_can_transport_kind_t *out)
-{
-    if (name == NULL) {
-        return false;
-    }
-    if (strcmp(name, "socketcan") == 0) {
-        *out = ABS_CAN_TRANSPORT_SOCKETCAN;
-        return true;
-    }
-    if (strcmp(name, "lcm") == 0) {
-        *out = ABS_CAN_TRANSPORT_LCM;
-        return true;
-    }
-    if (strcmp(name, "slcan") == 0) {
-        *out = ABS_CAN_TRANSPORT_SLCAN;
-        return true;
-    }
-    return false;
-}
 
 bool abs_can_transport_open(abs_can_transport_t *t, const abs_can_transport_config_t *cfg,
                             char *err, size_t err_len)
@@ -107,7 +83,7 @@ bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns)
     struct pollfd p;
     int64_t left_ns = deadline_ns - abs_monotonic_ns();
     int rc;
-    if (abs_can_transport_pending(t) || abs_slcan_pending(t)) {
+    if (t != NULL && t->ops != NULL && t->ops->pending != NULL && t->ops->pending(t)) {
         return true;
     }
     p.fd = abs_can_transport_fd(t);
@@ -124,23 +100,4 @@ bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns)
         rc = ppoll(&p, 1u, &ts, NULL);
     }
     return rc > 0 && (p.revents & POLLIN) != 0;
-}
-
-bool abs_can_transport_accepts(const abs_can_transport_t *t, uint32_t id)
-{
-    uint16_t k;
-    for (k = 0u; k < t->cfg.n_rx_ids; ++k) {
-        if (t->cfg.rx_ids[k] == id) {
-            return true;
-        }
-    }
-    return false;
-}
-
-struct _lcm_t *abs_can_transport_lcm(abs_can_transport_t *t)
-{
-    if (t == NULL || t->ops == NULL || t->cfg.kind != ABS_CAN_TRANSPORT_LCM) {
-        return NULL;
-    }
-    return abs_lcm_transport_handle(t);
 }

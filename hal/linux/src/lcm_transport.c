@@ -112,6 +112,63 @@ static bool direct_publish(lcm_transport_t *l, const char *channel, const void *
     return sendto(l->fd, buf, n, 0, (const struct sockaddr *)&l->group, sizeof l->group) == (ssize_t)n;
 }
 
+/* --- the self-hearing probe, one loop for both paths ------------------ */
+/* A node that cannot hear itself cannot hear its peers (no multicast route,
+ * multicast off on lo): opening publishes a probe on a channel of this
+ * process, ABS_SELFTEST_<pid>, every 50 ms until it comes back, for at most
+ * 0.5 s. The direct socket and a liblcm instance differ only in how they
+ * publish and take what arrived; each says in its own words what failed. */
+typedef enum { PROBE_HEARD, PROBE_SEND_FAILED, PROBE_SILENT } probe_result_t;
+
+typedef struct {
+    bool (*publish)(void *ctx, const char *channel, const void *data, size_t len);
+    bool (*take)(void *ctx, const char *channel); /* fd readable: true once the probe is back */
+    int fd;
+    void *ctx;
+} probe_path_t;
+
+static void probe_channel(char *buf, size_t len)
+{
+    snprintf(buf, len, "ABS_SELFTEST_%ld", (long)getpid());
+}
+
+static probe_result_t hear_self(const probe_path_t *p, const char *channel)
+{
+    const unsigned char payload[4] = {0x41u, 0x42u, 0x53u, 0x00u};
+    const int64_t until = abs_monotonic_ns() + 500000000LL;
+    while (abs_monotonic_ns() < until) {
+        struct pollfd pf;
+        if (!p->publish(p->ctx, channel, payload, sizeof payload)) {
+            return PROBE_SEND_FAILED;
+        }
+        pf.fd = p->fd;
+        pf.events = POLLIN;
+        pf.revents = 0;
+        if (poll(&pf, 1u, 50) > 0 && p->take(p->ctx, channel)) {
+            return PROBE_HEARD;
+        }
+    }
+    return PROBE_SILENT;
+}
+
+static bool direct_probe_publish(void *ctx, const char *channel, const void *data, size_t len)
+{
+    return direct_publish((lcm_transport_t *)ctx, channel, data, len);
+}
+
+static bool direct_probe_take(void *ctx, const char *channel)
+{
+    lcm_transport_t *l = (lcm_transport_t *)ctx;
+    const size_t cl = strlen(channel);
+    ssize_t n;
+    while ((n = recv(l->fd, l->rx, sizeof l->rx, MSG_DONTWAIT)) >= 0) {
+        if ((size_t)n >= 8u + cl + 1u && memcmp(l->rx + 8, channel, cl + 1u) == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
 /* Reads datagrams until a frame for this node is queued or the socket is
  * empty. Other channels go to the registered handler (if any). */
 static void direct_pump(abs_can_transport_t *t)
@@ -200,7 +257,8 @@ static bool direct_open(lcm_transport_t *l, const char *url, char *err, size_t e
     struct sockaddr_in any;
     struct ip_mreq mr;
     char probe_ch[64];
-    int64_t until;
+    probe_path_t path;
+    probe_result_t heard;
     if (!parse_udpm(url, &l->group, &ttl)) {
         snprintf(err, err_len, "LCM: cannot parse udpm URL '%s' (udpm://A.B.C.D:PORT?ttl=N)", url);
         return false;
@@ -239,29 +297,20 @@ static bool direct_open(lcm_transport_t *l, const char *url, char *err, size_t e
     }
     (void)fcntl(l->fd, F_SETFL, fcntl(l->fd, F_GETFL) | O_NONBLOCK);
 
-    snprintf(probe_ch, sizeof probe_ch, "ABS_SELFTEST_%ld", (long)getpid());
-    until = abs_monotonic_ns() + 500000000LL;
-    while (abs_monotonic_ns() < until) {
-        const unsigned char payload[4] = {0x41u, 0x42u, 0x53u, 0x00u};
-        struct pollfd pf;
-        if (!direct_publish(l, probe_ch, payload, sizeof payload)) {
-            snprintf(err, err_len, "LCM: cannot send on '%s' (%s): no multicast route to %s; run inside a private "
-                     "network namespace with 'ip link set lo up; ip link set lo multicast on; ip route add "
-                     "224.0.0.0/4 dev lo' (abs-hil does this)", url, strerror(errno), inet_ntoa(l->group.sin_addr));
-            return false;
-        }
-        pf.fd = l->fd;
-        pf.events = POLLIN;
-        pf.revents = 0;
-        if (poll(&pf, 1u, 50) > 0) {
-            ssize_t n;
-            while ((n = recv(l->fd, l->rx, sizeof l->rx, MSG_DONTWAIT)) >= 0) {
-                size_t cl = strlen(probe_ch);
-                if ((size_t)n >= 8u + cl + 1u && memcmp(l->rx + 8, probe_ch, cl + 1u) == 0) {
-                    return true;
-                }
-            }
-        }
+    path.publish = direct_probe_publish;
+    path.take = direct_probe_take;
+    path.fd = l->fd;
+    path.ctx = l;
+    probe_channel(probe_ch, sizeof probe_ch);
+    heard = hear_self(&path, probe_ch);
+    if (heard == PROBE_HEARD) {
+        return true;
+    }
+    if (heard == PROBE_SEND_FAILED) {
+        snprintf(err, err_len, "LCM: cannot send on '%s' (%s): no multicast route to %s; run inside a private "
+                 "network namespace with 'ip link set lo up; ip link set lo multicast on; ip route add "
+                 "224.0.0.0/4 dev lo' (abs-hil does this)", url, strerror(errno), inet_ntoa(l->group.sin_addr));
+        return false;
     }
     snprintf(err, err_len, "LCM: '%s' does not hear itself within 0.5 s: no multicast route or multicast off on lo "
              "(ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo)", url);
@@ -340,13 +389,21 @@ static void lt_close(abs_can_transport_t *t)
     }
 }
 
+/* Frames decoded into the queue (by liblcm's handler or the direct pump) but not yet taken. */
+static bool lt_pending(abs_can_transport_t *t)
+{
+    const lcm_transport_t *l = (const lcm_transport_t *)t->impl;
+    return l->head != l->tail;
+}
+
 static const abs_can_transport_ops_t lcm_ops = {
-    "lcm", lt_send, lt_receive, lt_fd, lt_close
+    "lcm", lt_send, lt_receive, lt_fd, lt_close, lt_pending
 };
 
 /* --- self-checked LCM instance ---------------------------------------- */
 
 typedef struct {
+    lcm_t *lcm;
     int got;
 } probe_t;
 
@@ -357,14 +414,27 @@ static void on_probe(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     ((probe_t *)user)->got = 1;
 }
 
+static bool lcm_probe_publish(void *ctx, const char *channel, const void *data, size_t len)
+{
+    return lcm_publish(((probe_t *)ctx)->lcm, channel, data, (unsigned int)len) >= 0;
+}
+
+static bool lcm_probe_take(void *ctx, const char *channel)
+{
+    probe_t *p = (probe_t *)ctx;
+    (void)channel;
+    lcm_handle(p->lcm);
+    return p->got != 0;
+}
+
 lcm_t *abs_lcm_open_checked(const char *url, char *err, size_t err_len)
 {
     lcm_t *lcm;
     lcm_subscription_t *sub;
     probe_t probe = {0};
     char channel[64];
-    int64_t until;
-    const unsigned char payload[4] = {0x41u, 0x42u, 0x53u, 0x00u};
+    probe_path_t path;
+    probe_result_t heard;
     int fd;
     bool udpm;
 
@@ -381,7 +451,7 @@ lcm_t *abs_lcm_open_checked(const char *url, char *err, size_t err_len)
                       : "");
         return NULL;
     }
-    snprintf(channel, sizeof channel, "ABS_SELFTEST_%ld", (long)getpid());
+    probe_channel(channel, sizeof channel);
     sub = lcm_subscribe(lcm, channel, on_probe, &probe);
     fd = lcm_get_fileno(lcm);
     if (sub == NULL || fd < 0) {
@@ -392,25 +462,21 @@ lcm_t *abs_lcm_open_checked(const char *url, char *err, size_t err_len)
         lcm_destroy(lcm);
         return NULL;
     }
-    until = abs_monotonic_ns() + 500000000LL;
-    while (!probe.got && abs_monotonic_ns() < until) {
-        struct pollfd p;
-        if (lcm_publish(lcm, channel, payload, sizeof payload) < 0) {
-            snprintf(err, err_len, "LCM: cannot send on '%s' (%s)%s", url, strerror(errno),
-                     udpm ? ": no multicast route to 239.255.76.67; run inside a private network namespace "
-                            "with 'ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo' "
-                            "(abs-hil does this)"
-                          : "");
-            lcm_unsubscribe(lcm, sub);
-            lcm_destroy(lcm);
-            return NULL;
-        }
-        p.fd = fd;
-        p.events = POLLIN;
-        p.revents = 0;
-        if (poll(&p, 1u, 50) > 0) {
-            lcm_handle(lcm);
-        }
+    probe.lcm = lcm;
+    path.publish = lcm_probe_publish;
+    path.take = lcm_probe_take;
+    path.fd = fd;
+    path.ctx = &probe;
+    heard = hear_self(&path, channel);
+    if (heard == PROBE_SEND_FAILED) {
+        snprintf(err, err_len, "LCM: cannot send on '%s' (%s)%s", url, strerror(errno),
+                 udpm ? ": no multicast route to 239.255.76.67; run inside a private network namespace "
+                        "with 'ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo' "
+                        "(abs-hil does this)"
+                      : "");
+        lcm_unsubscribe(lcm, sub);
+        lcm_destroy(lcm);
+        return NULL;
     }
     lcm_unsubscribe(lcm, sub);
     if (!probe.got) {
@@ -470,8 +536,11 @@ bool abs_lcm_transport_open(abs_can_transport_t *t, char *err, size_t err_len)
     return true;
 }
 
-lcm_t *abs_lcm_transport_handle(abs_can_transport_t *t)
+lcm_t *abs_can_transport_lcm(abs_can_transport_t *t)
 {
+    if (t == NULL || t->ops != &lcm_ops) {
+        return NULL;
+    }
     return ((lcm_transport_t *)t->impl)->lcm;
 }
 
@@ -494,14 +563,4 @@ void abs_can_transport_lcm_set_handler(abs_can_transport_t *t, abs_lcm_raw_handl
         ((lcm_transport_t *)t->impl)->other = fn;
         ((lcm_transport_t *)t->impl)->other_user = user;
     }
-}
-
-bool abs_can_transport_pending(abs_can_transport_t *t)
-{
-    lcm_transport_t *l;
-    if (t == NULL || t->ops != &lcm_ops) {
-        return false;
-    }
-    l = (lcm_transport_t *)t->impl;
-    return l->head != l->tail;
 }

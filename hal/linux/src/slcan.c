@@ -211,19 +211,16 @@ static void sl_close(abs_can_transport_t *t)
     }
 }
 
-static const abs_can_transport_ops_t slcan_ops = {
-    "slcan", sl_send, sl_receive, sl_fd, sl_close
-};
-
-bool abs_slcan_pending(abs_can_transport_t *t)
+/* Frames parsed into the queue but not yet taken. */
+static bool sl_pending(abs_can_transport_t *t)
 {
-    slcan_t *s;
-    if (t == NULL || t->ops != &slcan_ops) {
-        return false;
-    }
-    s = (slcan_t *)t->impl;
+    const slcan_t *s = (const slcan_t *)t->impl;
     return s->head != s->tail;
 }
+
+static const abs_can_transport_ops_t slcan_ops = {
+    "slcan", sl_send, sl_receive, sl_fd, sl_close, sl_pending
+};
 
 /* A Unix stream socket, retried for up to 10 s (QEMU creates it when it starts). */
 static int open_unix(const char *path, char *err, size_t err_len)

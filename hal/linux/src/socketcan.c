@@ -127,7 +127,7 @@ static void sc_close(abs_can_transport_t *t)
 }
 
 static const abs_can_transport_ops_t socketcan_ops = {
-    "socketcan", sc_send, sc_receive, sc_fd, sc_close
+    "socketcan", sc_send, sc_receive, sc_fd, sc_close, NULL  /* the kernel queues: fd() tells */
 };
 
 bool abs_socketcan_open(abs_can_transport_t *t, char *err, size_t err_len)

@@ -58,6 +58,9 @@ typedef struct {
     hal_can_status_t (*receive)(abs_can_transport_t *t, abs_can_frame_t *f);
     int (*fd)(abs_can_transport_t *t);
     void (*close)(abs_can_transport_t *t);
+    /* frames already decoded into the transport's own queue, not yet taken
+     * (waiting on fd() would miss them); NULL: the transport keeps none */
+    bool (*pending)(abs_can_transport_t *t);
 } abs_can_transport_ops_t;
 
 struct abs_can_transport {
