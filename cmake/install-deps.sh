@@ -16,7 +16,8 @@ packages=(cmake ninja-build gcc g++ pkg-config libgtest-dev libeigen3-dev libtom
           liblcm-dev liblcm-bin libglib2.0-dev valgrind iproute2 util-linux
           cppcheck gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
           qemu-system-x86 busybox-static
-          clang libclang-rt-14-dev gcovr)   # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
+          clang libclang-rt-14-dev gcovr    # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
+          libcli11-dev)                     # the command lines of abs-bcu and abs-plant
 
 missing=()
 for p in "${packages[@]}"; do

@@ -38,7 +38,9 @@ target_link_libraries(abs-bench-bcu PRIVATE abs_hil)
 target_compile_definitions(abs-bench-bcu PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
 
 # HIL processes over a bus (docs/hil.md): abs-bcu, abs-plant and the harness abs-hil.
+# The two process mains parse their command lines with CLI11 (Debian libcli11-dev, header-only).
 if(TARGET abs_hal_linux)
+  find_package(CLI11 2 REQUIRED)
   add_subdirectory(bcu)
   add_subdirectory(plant)
   add_subdirectory(abs_hil)

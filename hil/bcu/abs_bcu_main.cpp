@@ -307,26 +307,19 @@ int main(int argc, char** argv) {
   int rt_priority = 80;
   long tick_timeout_ms = 20;
   int cpu = -1;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str()); std::exit(2); }
-      return argv[++i];
-    };
-    if (abs_proc::parse_bus_option(kProg, argc, argv, i, bus)) continue;
-    if (a == "--algorithm") algorithm = value();
-    else if (a == "--telemetry-url") telemetry_url = value();
-    else if (a == "--telemetry-channel") telemetry_channel = value();
-    else if (a == "--no-telemetry") telemetry_off = true;
-    else if (a == "--rt-priority") rt_priority = std::atoi(value().c_str());
-    else if (a == "--tick-timeout-ms") tick_timeout_ms = std::atol(value().c_str());
-    else if (a == "--cpu") cpu = std::atoi(value().c_str());
-    else if (a == "--no-harness") no_harness = true;
-    else if (a == "-h" || a == "--help") { usage(); return 0; }
-    else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
-    else if (scenario.empty()) scenario = a;
-    else return usage();
-  }
+  CLI::App app{"abs-bcu"};
+  abs_proc::keep_last_value(app);
+  abs_proc::add_bus_options(app, bus);
+  app.add_option("scenario", scenario);
+  app.add_option("--algorithm", algorithm);
+  app.add_option("--telemetry-url", telemetry_url);
+  app.add_option("--telemetry-channel", telemetry_channel);
+  app.add_flag("--no-telemetry", telemetry_off);
+  app.add_option("--rt-priority", rt_priority);
+  app.add_option("--tick-timeout-ms", tick_timeout_ms);
+  app.add_option("--cpu", cpu);
+  app.add_flag("--no-harness", no_harness);
+  if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
   if (scenario.empty()) return usage();
   if (!abs_proc::check_bus_options(kProg, bus)) return 2;
   abs_proc::install_signals();

@@ -1,5 +1,5 @@
-// Shared by abs-bcu and abs-plant: bus options, signal handling, opening the
-// transport with a clear message.
+// Shared by abs-bcu and abs-plant: the command line (CLI11) and its bus
+// options, signal handling, opening the transport with a clear message.
 #pragma once
 
 #include <csignal>
@@ -8,6 +8,8 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 extern "C" {
 #include "hal_linux/can_transport.h"
@@ -45,23 +47,40 @@ struct BusOptions {
   bool lockstep() const { return mode == "lockstep"; }
 };
 
-// Consumes one bus option at argv[i]; true if it was one.
-inline bool parse_bus_option(const char* prog, int argc, char** argv, int& i, BusOptions& o) {
-  std::string a = argv[i];
-  auto value = [&]() -> std::string {
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "%s: %s needs a value\n", prog, a.c_str());
-      std::exit(2);
-    }
-    return argv[++i];
-  };
-  if (a == "--transport") o.transport = value();
-  else if (a == "--iface") o.iface = value();
-  else if (a == "--lcm-url") o.lcm_url = value();
-  else if (a == "--channel") o.channel = value();
-  else if (a == "--mode") o.mode = value();
-  else return false;
-  return true;
+// A command line as the processes had it before CLI11: an option given twice
+// keeps its last value.
+inline void keep_last_value(CLI::App& app) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+}
+
+// The bus options both processes take (--transport --iface --lcm-url --channel --mode).
+inline void add_bus_options(CLI::App& app, BusOptions& o) {
+  app.add_option("--transport", o.transport);
+  app.add_option("--iface", o.iface);
+  app.add_option("--lcm-url", o.lcm_url);
+  app.add_option("--channel", o.channel);
+  app.add_option("--mode", o.mode);
+}
+
+// Parses a process's command line with CLI11: -1 to go on, else the exit
+// status. -h/--help prints the process's usage (exit 0); anything refused
+// (an unknown option, a missing or malformed value, an extra argument) prints
+// "prog: why" and the usage (exit 2).
+inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* prog, int (*usage)()) {
+  bool help = false;
+  app.set_help_flag();  // the process's own usage text, not CLI11's
+  app.add_flag("-h,--help", help);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: %s\n", prog, e.what());
+    return usage();
+  }
+  if (help) {
+    usage();
+    return 0;
+  }
+  return -1;
 }
 
 inline bool check_bus_options(const char* prog, const BusOptions& o) {

@@ -1,10 +1,9 @@
 // abs-plant: the plant on its own loop, playing the RDU, EMAC and cockpit
 // nodes, over SocketCAN, LCM or SLCAN (docs/hil.md). This file is its command
-// line; the run is abs_plant_proc::run (plant_process.cpp), the closed loop
+// line (CLI11); the run is abs_plant_proc::run (plant_process.cpp), the closed loop
 // of abs-sim (abs_hil::run_closed_loop) with a bus link.
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "plant_process.hpp"
 
@@ -36,39 +35,32 @@ int usage() {
 
 int main(int argc, char** argv) {
   abs_plant_proc::Options o;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str()); std::exit(2); }
-      return argv[++i];
-    };
-    if (abs_proc::parse_bus_option(kProg, argc, argv, i, o.bus)) continue;
-    if (a == "--algorithm") o.algorithm = value();
-    else if (a == "--json") o.json = value();
-    else if (a == "--trace") o.trace = value();
-    else if (a == "--trace-every") o.trace_every = std::atoi(value().c_str());
-    else if (a == "--summary") o.summary_file = value();
-    else if (a == "--timing") o.timing_file = value();
-    else if (a == "--substeps") o.substeps = std::atoi(value().c_str());
-    else if (a == "--timeout-ms") o.timeout_ms = std::atoi(value().c_str());
-    else if (a == "--ready-timeout-ms") o.ready_timeout_ms = std::atoi(value().c_str());
-    else if (a == "--telemetry-url") o.telemetry_url = value();
-    else if (a == "--state-channel") o.state_channel = value();
-    else if (a == "--bcu-channel") o.bcu_channel = value();
-    else if (a == "--no-state") o.publish_state = false;
-    else if (a == "--rt-priority") o.rt_priority = std::atoi(value().c_str());
-    else if (a == "--guard-us") o.guard_us = std::atol(value().c_str());
-    else if (a == "--spin-us") o.spin_us = std::atol(value().c_str());
-    else if (a == "--answer-spin-us") o.answer_spin_us = std::atol(value().c_str());
-    else if (a == "--cpu") o.cpu = std::atoi(value().c_str());
-    else if (a == "--progress") o.progress = true;
-    else if (a == "--free-running") o.free_running = true;
-    else if (a == "--pil-params") o.pil_params = true;
-    else if (a == "-h" || a == "--help") { usage(); return 0; }
-    else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
-    else if (o.scenario.empty()) o.scenario = a;
-    else return usage();
-  }
+  CLI::App app{"abs-plant"};
+  abs_proc::keep_last_value(app);
+  abs_proc::add_bus_options(app, o.bus);
+  app.add_option("scenario", o.scenario);
+  app.add_option("--algorithm", o.algorithm);
+  app.add_option("--json", o.json);
+  app.add_option("--trace", o.trace);
+  app.add_option("--trace-every", o.trace_every);
+  app.add_option("--summary", o.summary_file);
+  app.add_option("--timing", o.timing_file);
+  app.add_option("--substeps", o.substeps);
+  app.add_option("--timeout-ms", o.timeout_ms);
+  app.add_option("--ready-timeout-ms", o.ready_timeout_ms);
+  app.add_option("--telemetry-url", o.telemetry_url);
+  app.add_option("--state-channel", o.state_channel);
+  app.add_option("--bcu-channel", o.bcu_channel);
+  app.add_flag("--no-state", [&o](std::int64_t) { o.publish_state = false; });
+  app.add_option("--rt-priority", o.rt_priority);
+  app.add_option("--guard-us", o.guard_us);
+  app.add_option("--spin-us", o.spin_us);
+  app.add_option("--answer-spin-us", o.answer_spin_us);
+  app.add_option("--cpu", o.cpu);
+  app.add_flag("--progress", o.progress);
+  app.add_flag("--free-running", o.free_running);
+  app.add_flag("--pil-params", o.pil_params);
+  if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
   if (o.scenario.empty()) return usage();
   if (!abs_proc::check_bus_options(kProg, o.bus)) return 2;
   if (o.trace_every < 1 || o.substeps < 0 || o.timeout_ms < 1) {
