@@ -41,6 +41,10 @@ target_compile_definitions(abs-bench-bcu PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOU
 # The two process mains parse their command lines with CLI11 (Debian libcli11-dev, header-only).
 if(TARGET abs_hal_linux)
   find_package(CLI11 2 REQUIRED)
+  # The harness's LCM telemetry types (hil/lcm: bcu_telemetry_t, plant_state_t),
+  # generated here where they are owned (abs_lcm_generate: hal/linux/CMakeLists.txt;
+  # the bus frame type can_frame_t is the LCM transport's, in hal/linux/lcm).
+  abs_lcm_generate(abs_lcm_types ${CMAKE_CURRENT_SOURCE_DIR}/lcm bcu_telemetry_t plant_state_t)
   add_subdirectory(bcu)
   add_subdirectory(plant)
   add_subdirectory(abs_hil)

@@ -6,7 +6,7 @@
  *              filters for the identifiers the node consumes, non-blocking,
  *              error frames counted (bus-off, error passive).
  *   LCM        the same classic CAN frames carried one per LCM message of type
- *              abs_lcm.can_frame_t (hil/lcm/can_frame_t.lcm) on one channel
+ *              abs_lcm.can_frame_t (hal/linux/lcm/can_frame_t.lcm) on one channel
  *              (default "ABS_CAN"): the channel is the bus, every node sees
  *              every frame and filters by identifier in software.
  *   SLCAN      slcand's ASCII frame lines over a serial device or a Unix

@@ -1,7 +1,7 @@
 """python-can interface "abs-lcm": the HIL's LCM bus (docs/hil.md).
 
 Every classic CAN frame of the HIL travels as one abs_lcm.can_frame_t
-(hil/lcm/can_frame_t.lcm) on one LCM channel, ABS_CAN by default, which plays
+(hal/linux/lcm/can_frame_t.lcm) on one LCM channel, ABS_CAN by default, which plays
 the bus. This module speaks LCM's udpm wire format itself (Debian has no Python
 bindings for LCM 1.3): each frame is one UDP datagram to the multicast group,
 
