@@ -1,3 +1,4 @@
+// The closed loop, once (hil/include/abs_hil/closed_loop.hpp), and its in-process link.
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/trace.hpp"
 
@@ -5,7 +6,6 @@
 #include <cmath>
 
 namespace abs_hil {
-
 
 LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress) {
   const double dt = sc.simulation.bcu_period_s;

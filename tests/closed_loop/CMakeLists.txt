@@ -12,3 +12,7 @@ target_compile_definitions(test_auto_reference PRIVATE ABS_SCENARIO_DIR="${PROJE
 add_test(NAME abs_sim_properties
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_abs_sim_properties.sh $<TARGET_FILE:abs-sim> ${PROJECT_SOURCE_DIR}/hil/scenarios)
 set_tests_properties(abs_sim_properties PROPERTIES LABELS closed_loop)
+
+# The closed-loop driver behind its link interface (about 0.5 s).
+abs_add_gtest(test_loop_driver LABEL closed_loop SOURCES test_loop_driver.cpp LIBS abs_hil)
+target_compile_definitions(test_loop_driver PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
