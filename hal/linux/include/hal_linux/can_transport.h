@@ -6,7 +6,7 @@
  *              filters for the identifiers the node consumes, non-blocking,
  *              error frames counted (bus-off, error passive).
  *   LCM        the same classic CAN frames carried one per LCM message of type
- *              abs_lcm.can_frame_t (hil/lcm/can_frame_t.lcm) on one channel
+ *              abs_lcm.can_frame_t (hal/linux/lcm/can_frame_t.lcm) on one channel
  *              (default "ABS_CAN"): the channel is the bus, every node sees
  *              every frame and filters by identifier in software.
  *   SLCAN      slcand's ASCII frame lines over a serial device or a Unix
@@ -58,6 +58,9 @@ typedef struct {
     hal_can_status_t (*receive)(abs_can_transport_t *t, abs_can_frame_t *f);
     int (*fd)(abs_can_transport_t *t);
     void (*close)(abs_can_transport_t *t);
+    /* frames already decoded into the transport's own queue, not yet taken
+     * (waiting on fd() would miss them); NULL: the transport keeps none */
+    bool (*pending)(abs_can_transport_t *t);
 } abs_can_transport_ops_t;
 
 struct abs_can_transport {

@@ -1,6 +1,8 @@
 // Scenario loader (SPEC section 8). Every refusal is one line naming the file,
-// the dotted key and what is allowed.
-#include "abs_plant/scenario.hpp"
+// the dotted key and what is allowed. The plant's tables fill the
+// abs_plant::PlantConfig base (ranges of [aircraft] from abs_plant::aircraft_keys),
+// [controller] and [[fault]] the harness's own fields.
+#include "abs_hil/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,13 +15,20 @@
 
 #include <toml++/toml.h>
 
-#ifndef ABS_PLANT_REFERENCE_AIRCRAFT
-#define ABS_PLANT_REFERENCE_AIRCRAFT "plant_host/params/reference_aircraft.toml"
-#endif
+#include "abs_hil/controller_keys.hpp"
 
-namespace abs_plant {
+namespace abs_hil {
 
 namespace {
+
+using abs_plant::AircraftParams;
+using abs_plant::kMaxSensorDelay;
+using abs_plant::kMaxWheels;
+using abs_plant::PilotPoint;
+using abs_plant::RunwaySegment;
+using abs_plant::SensorChannelConfig;
+using abs_plant::TyreModel;
+
 
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
@@ -59,57 +68,22 @@ constexpr Range closed(double lo, double hi) { return Range{lo, hi, false, false
 
 // ---- the key tables (extend here) -------------------------------------------
 
-struct AircraftKey {
-  const char* key;
-  double AircraftParams::*field;
-  Range range;
-  const char* unit;
-};
+// Optional numeric controller keys (stored in ControllerConfig::numbers) come
+// from the one table, abs_hil::controller_keys(); any finite value is accepted
+// here, bcu_params_from_scenario checks the range. The algorithm names are the
+// firmware's (abs_algorithm_name).
+std::vector<std::string> controller_key_names() {
+  std::vector<std::string> v;
+  for (const ControllerKey& k : controller_keys()) v.emplace_back(k.key);
+  return v;
+}
 
-// Every reference-aircraft symbol of SPEC section 2 (n_wheels is an integer and
-// handled separately; x_max is derived from p_max / cb and cannot be set).
-const AircraftKey kAircraftKeys[] = {
-    {"mass", &AircraftParams::mass, open_closed(100.0, 1.0e6), "kg"},
-    {"g", &AircraftParams::g, open_closed(0.0, 30.0), "m/s^2"},
-    {"rho", &AircraftParams::rho, closed(0.0, 2.0), "kg/m^3"},
-    {"cy", &AircraftParams::cy, closed(0.0, 5.0), "-"},
-    {"sy", &AircraftParams::sy, closed(0.0, 2000.0), "m^2"},
-    {"cx", &AircraftParams::cx, closed(0.0, 5.0), "-"},
-    {"sx", &AircraftParams::sx, closed(0.0, 2000.0), "m^2"},
-    {"ti", &AircraftParams::ti, closed(-1.0e6, 1.0e6), "N"},
-    {"kt", &AircraftParams::kt, closed(-1.0e5, 1.0e5), "N s/m"},
-    {"mu_r", &AircraftParams::mu_r, closed(0.0, 0.5), "-"},
-    {"a", &AircraftParams::a, open_closed(0.0, 100.0), "m"},
-    {"b", &AircraftParams::b, open_closed(0.0, 100.0), "m"},
-    {"hc", &AircraftParams::hc, closed(0.0, 20.0), "m"},
-    {"ht", &AircraftParams::ht, closed(-20.0, 20.0), "m"},
-    {"wheel_radius", &AircraftParams::wheel_radius, open_closed(0.05, 3.0), "m"},
-    {"wheel_inertia", &AircraftParams::wheel_inertia, open_closed(0.01, 1000.0), "kg m^2"},
-    {"wheel_damping", &AircraftParams::wheel_damping, closed(0.0, 1000.0), "N m s"},
-    {"kb", &AircraftParams::kb, open_closed(0.0, 1.0), "N m/Pa"},
-    {"cb", &AircraftParams::cb, open_closed(0.0, 1.0e13), "Pa/m"},
-    {"l0", &AircraftParams::l0, open_closed(0.0, 0.1), "m/rev"},
-    {"w_max", &AircraftParams::w_max, open_closed(0.0, 1.0e5), "rad/s"},
-    {"p_max", &AircraftParams::p_max, open_closed(0.0, 1.0e9), "Pa"},
-    {"tau_m", &AircraftParams::tau_m, open_closed(0.0, 1.0), "s"},
-    {"stop_speed", &AircraftParams::stop_speed, open_closed(0.0, 10.0), "m/s"},
-};
+std::vector<std::string> algorithm_names() {
+  std::vector<std::string> v;
+  for (int k = 0; k < static_cast<int>(ABS_ALG_COUNT); ++k) v.emplace_back(abs_algorithm_name(static_cast<abs_algorithm_t>(k)));
+  return v;
+}
 
-// Optional numeric controller keys, stored in ControllerConfig::numbers.
-// Any finite value is accepted here; the firmware validates them.
-const std::vector<std::string> kControllerNumberKeys = {
-    "c1",        "r1",     "d1_min",       "d1_max",           // slip loop, BLF (13)-(16)
-    "csmc_c",    "eps1",   "eps2",         "phi",              // pressure loop, CSMC (17)-(23)
-    "r2",        "d2_min", "d2_max",                           // pressure loop adaptation
-    "kp",        "ki",     "kd",                               // PID comparison law
-    "pi_kp",     "pi_ki",  "smc_k",                            // BLF+PI, BSMC comparison laws
-    "etm_zeta",  "etm_theta", "etm_gamma",                     // event trigger (24)-(28)
-    "heartbeat_s", "min_interval_s",                           // bus protection
-    "onset_time_s", "handover_speed_mps",                      // brake onset, low-speed hand-over
-    "escalate",  "escalate_d1_s",                              // runway surprise (P7)
-};
-
-const std::vector<std::string> kAlgorithms = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};
 
 const std::vector<std::string> kTopLevel = {"scenario", "aircraft", "runway", "controller",
                                             "sensors",  "simulation", "pilot", "fault"};
@@ -260,14 +234,15 @@ toml::table parse_toml_file(const std::string& path) {
 
 std::vector<std::string> aircraft_key_names() {
   std::vector<std::string> keys;
-  for (const auto& k : kAircraftKeys) keys.emplace_back(k.key);
+  for (const auto& k : abs_plant::aircraft_keys()) keys.emplace_back(k.key);
   keys.emplace_back("n_wheels");
   return keys;
 }
 
 void read_aircraft(const Reader& r, const toml::table& t, AircraftParams& p) {
   r.check_keys(t, "aircraft", aircraft_key_names(), "aircraft key");
-  for (const auto& k : kAircraftKeys) p.*(k.field) = r.number(t, k.key, "aircraft", k.range, p.*(k.field));
+  for (const auto& k : abs_plant::aircraft_keys())
+    p.*(k.field) = r.number(t, k.key, "aircraft", Range{k.lo, k.hi, k.lo_open, k.hi_open}, p.*(k.field));
   p.n_wheels = static_cast<int>(r.integer(t, "n_wheels", "aircraft", 1, kMaxWheels, p.n_wheels));
   p.x_max = p.p_max / p.cb;
 }
@@ -413,19 +388,6 @@ std::vector<PilotPoint> read_profile(const Reader& r, const toml::node& n, doubl
 
 }  // namespace
 
-double pilot_demand(const PilotConfig& pilot, double t_s) {
-  const std::vector<PilotPoint>& p = pilot.profile;
-  if (p.empty()) return t_s >= pilot.apply_time_s ? pilot.demand_pa : 0.0;
-  if (t_s < p.front().t_s) return 0.0;
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    if (t_s < p[i].t_s) {
-      const double f = (t_s - p[i - 1].t_s) / (p[i].t_s - p[i - 1].t_s);
-      return p[i - 1].demand_pa + f * (p[i].demand_pa - p[i - 1].demand_pa);
-    }
-  }
-  return p.back().demand_pa;
-}
-
 const std::vector<std::string>& fault_kinds() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
@@ -438,31 +400,25 @@ const std::vector<std::string>& fault_kinds() {
 ScenarioError::ScenarioError(std::string file, std::string key, const std::string& message)
     : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
 
-const std::vector<std::string>& controller_number_keys() { return kControllerNumberKeys; }
-
-const std::vector<AircraftKeyInfo>& aircraft_keys() {
-  static const std::vector<AircraftKeyInfo> keys = [] {
-    std::vector<AircraftKeyInfo> v;
-    for (const auto& k : kAircraftKeys)
-      v.push_back(AircraftKeyInfo{k.key, k.field, k.range.lo, k.range.hi, k.range.lo_open, k.range.hi_open, k.unit});
-    return v;
-  }();
-  return keys;
+const std::vector<std::string>& controller_number_keys() {
+  static const std::vector<std::string> names = controller_key_names();
+  return names;
 }
-const std::vector<std::string>& controller_algorithms() { return kAlgorithms; }
-std::string reference_aircraft_path() { return ABS_PLANT_REFERENCE_AIRCRAFT; }
+
+const std::vector<std::string>& controller_algorithms() {
+  static const std::vector<std::string> names = algorithm_names();
+  return names;
+}
+
+bool fault_active(const FaultConfig& f, double t_s, double dt_s) {
+  const double t = t_s + 0.5 * dt_s;
+  return t >= f.start_s && (f.duration_s <= 0.0 || t < f.start_s + f.duration_s);
+}
 
 Scenario reference_scenario() {
   Scenario s;
-  s.aircraft.x_max = s.aircraft.p_max / s.aircraft.cb;
-  s.pilot.demand_pa = s.aircraft.p_max;
+  static_cast<abs_plant::PlantConfig&>(s) = abs_plant::reference_plant_config();
   return s;
-}
-
-const RunwaySegment& segment_at(const Scenario& scenario, double s_m) {
-  std::size_t i = 0;
-  while (i + 1 < scenario.runway.size() && s_m >= scenario.runway[i + 1].from_m) ++i;
-  return scenario.runway[i];
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -483,7 +439,7 @@ Scenario load_scenario(const std::string& path) {
   sc.t_max = r.number(scen, "t_max", "scenario", open_closed(0.0, 86400.0), sc.t_max);
 
   // Reference aircraft file, then the scenario's overrides.
-  std::string aircraft_file = reference_aircraft_path();
+  std::string aircraft_file = abs_plant::reference_aircraft_path();
   if (scen.get("aircraft_file")) {
     const std::filesystem::path rel = r.string(scen, "aircraft_file", "scenario", "");
     aircraft_file = (rel.is_absolute() ? rel : std::filesystem::path(path).parent_path() / rel).string();
@@ -518,9 +474,9 @@ Scenario load_scenario(const std::string& path) {
   // [controller]
   if (const toml::table* t = r.table(root, "controller", "")) {
     std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway"};
-    allowed.insert(allowed.end(), kControllerNumberKeys.begin(), kControllerNumberKeys.end());
+    allowed.insert(allowed.end(), controller_number_keys().begin(), controller_number_keys().end());
     r.check_keys(*t, "controller", allowed, "controller key");
-    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", kAlgorithms, sc.controller.algorithm);
+    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", controller_algorithms(), sc.controller.algorithm);
     if (t->get("declared_runway"))
       sc.controller.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
     const Range unit_open{0.0, 1.0, true, true};
@@ -535,7 +491,7 @@ Scenario load_scenario(const std::string& path) {
       sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
       sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
     }
-    for (const auto& key : kControllerNumberKeys)
+    for (const auto& key : controller_number_keys())
       if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
   }
   if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))
@@ -587,4 +543,4 @@ Scenario load_scenario(const std::string& path) {
   return sc;
 }
 
-}  // namespace abs_plant
+}  // namespace abs_hil
