@@ -16,6 +16,7 @@
 #define ABS_RESPONSE_MIN_PA     2.0e6f
 #define ABS_RESPONSE_RATIO      0.2f
 #define ABS_RESPONSE_AGREE_PA   0.5e6f
+#define ABS_RESPONSE_BLEED_S    1.0f
 /* Longest round trip (a BCU_CMD out, an EMAC_FB echoing it in) the slip loop
  * is closed through. In a healthy loop it is 1-2 periods; with every frame
  * late by 4 periods or more (8 of round trip) the slip loop on ice goes
@@ -392,6 +393,7 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->probe_left = 0u;
     b->probe_wheel = 0u;
     b->ref_escalated = false;
+    b->nonfinite_now = false;
     b->escalate_request = false;
     b->ax_mps2 = 0.0f;
     b->ax_primed = false;
@@ -839,8 +841,9 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
         x2d = 0.0f; /* touchdown or locked-wheel protection, or a re-anchoring probe: released */
     }
     if (!abs_is_finite(x2d)) {
+        channel_reset_laws(c); /* a NaN in a law's state would otherwise stay */
         x2d = 0.0f;
-        b->fault_latched |= ABS_FAULT_NONFINITE;
+        b->nonfinite_now = true;
     }
     x2d = abs_clampf(x2d, 0.0f, upper);
     c->x2d_prev_pa = x2d;
@@ -857,6 +860,10 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
          * late, does not). Untrusted until it meets the estimate again. */
         float meas = b->in.pressure_pa[w];
         if (c->resp_bad) {
+            /* an open-loop estimate drifts (the screw may not have moved: a
+             * command late or lost): it is drawn to the reading on
+             * ABS_RESPONSE_BLEED_S, so the distrust ends within a few of those */
+            c->p_est_pa += (meas - c->p_est_pa) * (dt_s / ABS_RESPONSE_BLEED_S);
             c->resp_bad = (meas > (c->p_est_pa + ABS_RESPONSE_AGREE_PA)) || (meas < (c->p_est_pa - ABS_RESPONSE_AGREE_PA));
         } else if ((c->etm.held > 0.0f) && !b->in.emac_saturated[w]) {
             c->resp_expect_pa += b->g2 * c->etm.held * dt_s;
@@ -916,7 +923,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const step_ctx_t *x, float d
     if (!abs_is_finite(pout.u)) {
         channel_reset_laws(c);
         pout.u = 0.0f;
-        b->fault_latched |= ABS_FAULT_NONFINITE;
+        b->nonfinite_now = true;
     }
     s->e2_pa = pout.e2;
     s->u_radps = abs_clampf(pout.u, -p->u_max_radps, p->u_max_radps);
@@ -1057,6 +1064,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
         status |= ABS_STATUS_REF_ESCALATED;
     }
 
+    b->nonfinite_now = false;
     for (k = 0u; k < p->n_wheels; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];
         float u = channel_step(b, k, &x, dt_s);
@@ -1084,6 +1092,9 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
         case ABS_WHEEL_DEGRADED: status |= ABS_STATUS_DEGRADED; break;
         default: break;
         }
+    }
+    if (b->nonfinite_now) {
+        fault |= ABS_FAULT_NONFINITE; /* stands while a law keeps producing NaN/Inf */
     }
     b->fault_word = fault;
     b->fault_latched |= fault; /* the status frame reports every fault of its interval */

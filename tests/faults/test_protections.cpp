@@ -335,6 +335,21 @@ TEST(BcuProtections, PressureThatDoesNotFollowTheScrewIsNotTrusted) {
     // while the reading stays stuck it is not trusted again
     for (int k = 0; k < 50; ++k) u.period(50.0f, 0.05f, 0.05f, 1e6f);
     EXPECT_TRUE(u.b.ch[0].resp_bad);
+    // the open-loop estimate is drawn to the reading (it drifts): the distrust
+    // of a reading that stays put is bounded (here within 3 s)
+    {
+        Bcu v;
+        bool bad = false;
+        for (int k = 0; k < 200 && !bad; ++k) {
+            v.period(50.0f, 0.05f, 0.05f, 1e6f);
+            bad = v.b.ch[0].resp_bad;
+        }
+        ASSERT_TRUE(bad);
+        int k = 0;
+        for (; k < 3000 && v.b.ch[0].resp_bad; ++k) v.period(50.0f, 0.05f, 0.05f, 1e6f);
+        EXPECT_LT(k, 3000);
+        EXPECT_GT(k, 100);  // not at once: a stuck reading is not believed for a while
+    }
     // a reading that meets the estimate is trusted again (once the rate check,
     // which saw it jump from the stuck value, lets it through)
     for (int k = 0; k < 60; ++k) u.period(50.0f, 0.05f, 0.05f, u.b.ch[0].p_est_pa);
@@ -376,11 +391,25 @@ TEST(BcuProtections, EchoThatNeverAnswersIsLateAndTheCommandIsResent) {
     Bcu u;
     for (int k = 0; k < 50; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
     u.stuck_stamp = static_cast<int>((u.b.cnt.periods - 1u) & 0xFFu);  // the EMAC hears no more commands
-    const uint32_t before = u.cmd_frames;
-    for (int k = 0; k < 30; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    // the next command the event trigger sends waits for an answer that never comes
+    int first = -1;
+    for (int k = 0; k < 200 && first < 0; ++k) {
+        u.period(50.0f, 0.1f, 0.1f, 3e6f);
+        if (u.b.rtt[0].waiting) first = k;
+    }
+    ASSERT_GE(first, 0);
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY);
+    // from 3 periods without an answer the command goes out every period ...
+    u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    u.period(50.0f, 0.1f, 0.1f, 3e6f);
+    for (int k = 0; k < 20; ++k) {
+        const uint32_t before = u.cmd_frames;
+        u.period(50.0f, 0.1f, 0.1f, 3e6f);
+        EXPECT_EQ(u.cmd_frames - before, 1u) << k;
+    }
+    // ... and beyond 8 periods it is late: the bank holds its pressure
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_LATENCY);
-    // from 3 periods without an answer the command goes out every period
-    EXPECT_GE(u.cmd_frames - before, 25u);
+    EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
 }
 
 TEST(BcuProtections, RestartIsReportedOnceInTheFirstStatusFrame) {

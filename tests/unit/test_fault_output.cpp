@@ -4,6 +4,7 @@
 // mask without this table (and the docs) following fails the test.
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 extern "C" {
 #include "abs/bcu.h"
@@ -176,6 +177,28 @@ TEST(FaultOutput, FollowsTheFirmwareThroughALanding)
         off_again = !abs_bcu_fault_output(&b.bcu);
     }
     EXPECT_TRUE(off_again);
+}
+
+// A law that keeps producing NaN: NONFINITE stands in the fault word (not only
+// latched for the status frame), so the caution stays on while it lasts, and
+// goes off once the law is finite again (the guard resets the law's state).
+TEST(FaultOutput, LawThatKeepsProducingNanHoldsTheCautionOn)
+{
+    Bench b;
+    ASSERT_TRUE(b.ok);
+    for (int k = 0; k < 100; ++k) b.period();
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    ASSERT_FALSE(abs_bcu_fault_output(&b.bcu));
+    for (int k = 0; k < 30; ++k) {
+        b.bcu.ch[0].blf.d1_hat = std::nanf("");  // the slip law's state corrupted every period
+        b.period();
+        EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_NONFINITE) << k;
+        EXPECT_TRUE(abs_bcu_fault_output(&b.bcu)) << k;
+        EXPECT_TRUE(std::isfinite(b.bcu.ch[0].sig.u_radps)) << k;
+    }
+    b.period();
+    EXPECT_FALSE(b.bcu.fault_word & ABS_FAULT_NONFINITE);
+    EXPECT_TRUE(std::isfinite(b.bcu.ch[0].blf.d1_hat));
 }
 
 TEST(FaultOutput, RefusedParameterSetStaysAssertedWhileBraking)

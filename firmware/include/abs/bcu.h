@@ -263,6 +263,7 @@ typedef struct {
     uint16_t status_countdown;
     uint16_t cmd_counter[2];
     abs_bcu_rtt_t rtt[2];      /* per bank */
+    bool  nonfinite_now;       /* a law's output was NaN/Inf this period (ABS_FAULT_NONFINITE stands) */
     uint16_t status_counter;
     uint16_t bus_errors_external; /* from the CAN driver (bus-off etc.), added to the status frame */
     abs_prot_t prot;           /* protections state */
