@@ -655,6 +655,41 @@ def replay(args) -> int:
     return 1 if r["violated"] else 0
 
 
+def table(args) -> int:
+    """Markdown tables of a campaign's summary.json: per law and reference the stops, the violating
+    stops and the violations per property; then distance / oracle per law and runway class."""
+    path = Path(args.out) / "summary.json"
+    try:
+        s = json.loads(path.read_text())
+        by = s["by_law_and_runway"]
+    except (OSError, ValueError, KeyError) as e:
+        raise CampaignError(f"{path}: not a campaign summary ({e})")
+    pids = sorted({pid for law in by.values() for g in law.values() for pid in g["properties"]})
+    print(f"{s['done']} stops of campaign {s['campaign']}, seed {s['seed']}: {s['violating_stops']} violating\n")
+    print("| law/reference | stops | violating | " + " | ".join(pids) + " |")
+    print("|---|---|---|" + "---|" * len(pids))
+    for law in sorted(by):
+        gs = by[law].values()
+        cells = []
+        for pid in pids:
+            v = sum(g["properties"].get(pid, {}).get("violated", 0) for g in gs)
+            j = sum(g["properties"].get(pid, {}).get("holds", 0) for g in gs) + v
+            cells.append(f"{v}" if j else "-")
+        print(f"| {law} | {sum(g['stops'] for g in gs)} | {sum(g['violating'] for g in gs)} | " +
+              " | ".join(cells) + " |")
+    classes = [c for c in ("dry", "wet", "icy") if any(c in law for law in by.values())]
+    print("\ndistance / oracle, p50 / p95 / p99 / max\n")
+    print("| law/reference | " + " | ".join(classes) + " |")
+    print("|---|" + "---|" * len(classes))
+    for law in sorted(by):
+        cells = []
+        for c in classes:
+            o = by[law].get(c, {}).get("scores", {}).get("oracle_ratio", {"n": 0})
+            cells.append(f"{o['p50']:.3f} / {o['p95']:.3f} / {o['p99']:.3f} / {o['max']:.2f}" if o["n"] else "-")
+        print(f"| {law} | " + " | ".join(cells) + " |")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="abs-campaign", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -674,8 +709,12 @@ def main(argv=None) -> int:
     b.add_argument("scenario")
     b.add_argument("--abs-sim")
     b.add_argument("--time-limit", type=float)
+    t = sub.add_parser("table", help="markdown tables of a campaign's summary.json (docs/campaign.md)")
+    t.add_argument("out", help="the campaign's output folder")
     args = ap.parse_args(argv)
     try:
+        if args.cmd == "table":
+            return table(args)
         return run_campaign(args) if args.cmd == "run" else replay(args)
     except CampaignError as e:
         print(f"abs-campaign: {e}", file=sys.stderr)

@@ -28,6 +28,18 @@ def campaign(cfg: Path, stops: int, workers: int, out: Path) -> float:
     return time.monotonic() - t0
 
 
+SPIN = "import time\nt = time.monotonic() + 3.0\nn = 0\nwhile time.monotonic() < t:\n    n += 1\nprint(n)"
+
+
+def host_ceiling() -> float:
+    """The host's own scaling from 1 to 2 busy processes (pure CPU, no I/O): the most any 2-worker
+    campaign can reach here. A 2-core host with both cores free gives 2.0."""
+    solo = int(subprocess.run([sys.executable, "-c", SPIN], capture_output=True, text=True).stdout)
+    ps = [subprocess.Popen([sys.executable, "-c", SPIN], stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    pair = sum(int(p.communicate()[0]) for p in ps)
+    return pair / solo
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--stops", type=int, default=60)
@@ -52,7 +64,8 @@ def main() -> None:
             bare.append(time.monotonic() - t0)
         b = statistics.median(bare)
     print(f"bare abs-sim, one after the other: {len(files)} stops in {b:.1f} s (median of {a.repeats})")
-    print(f"scaling 1 -> 2 workers: {res[1] / res[2]:.2f} x")
+    print(f"scaling 1 -> 2 workers: {res[1] / res[2]:.2f} x (this host's own ceiling, two busy processes "
+          f"against one: {host_ceiling():.2f} x)")
     print(f"campaign overhead per stop on 1 worker over bare abs-sim: {100 * (res[1] - b) / b:.1f} % "
           f"({(res[1] - b) / len(files) * 1000:.0f} ms per stop, Dask start and stop included)")
 

@@ -140,6 +140,21 @@ def t_shrink(tmp: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     check(summary["properties"]["P1"]["violated"] == len(recs) and summary["violating_stops"] == len(recs),
           "summary.json counts them")
+    # `table` (the markdown of docs/campaign.md) counts the same
+    tb = subprocess.run(tool() + ["table", str(out)], capture_output=True, text=True)
+    laws = {r["params"]["law"] for r in recs}
+    head = next((ln for ln in tb.stdout.splitlines() if ln.startswith("| law/reference | stops")), "")
+    cols = [c.strip() for c in head.strip("|").split("|")]
+    first = tb.stdout.split("distance / oracle")[0]  # the property table, not the distance one
+    rows = {c[0]: c for c in ([x.strip() for x in ln.strip("|").split("|")] for ln in first.splitlines()
+                              if ln.startswith("| ") and not ln.startswith("| law/"))}
+    ok = tb.returncode == 0 and "P1" in cols and all(
+        law in rows and int(rows[law][1]) == sum(r["params"]["law"] == law for r in recs)
+        and int(rows[law][2]) == int(rows[law][cols.index("P1")]) == sum(r["params"]["law"] == law for r in recs)
+        for law in laws)
+    check(ok, f"table: stops, violating and P1 per law as in records.jsonl (exit {tb.returncode})")
+    tb = subprocess.run(tool() + ["table", str(tmp / "nothing")], capture_output=True, text=True)
+    check(tb.returncode == 2 and "summary.json" in tb.stderr, f"table of a folder without a summary: exit {tb.returncode}")
     for r in recs:
         f = out / "failures" / f"stop-{r['stop']:05d}.toml"
         check(f.exists(), f"{f.name} written")
