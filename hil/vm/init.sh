@@ -32,6 +32,21 @@ fail() {
 }
 # show a process's messages on the console, prefixed
 show() { [ -s "$2" ] && sed "s/^/ABS-VM: [$1] /" "$2"; }
+# Ends the BCU ($bcu: brc = its exit status, or died:N if it ended first) and
+# candump ($dump: drc).
+stop_bcu_and_dump() {
+  if kill -0 "$bcu" 2>/dev/null; then
+    kill -TERM "$bcu"
+    wait "$bcu"
+    brc=$?
+  else
+    wait "$bcu"
+    brc="died:$?"
+  fi
+  kill -TERM "$dump"
+  wait "$dump"
+  drc=$?
+}
 
 set -a
 . /vm.conf
@@ -157,17 +172,7 @@ for mode in $MODES; do
     --json "$d/record.json" --trace "$d/trace.csv" --summary "$d/summary.txt" --timing "$d/timing.json" $PLANTARGS \
     --timeout-ms 2000 2>"$d/plant.err"
   prc=$?
-  if kill -0 "$bcu" 2>/dev/null; then
-    kill -TERM "$bcu"
-    wait "$bcu"
-    brc=$?
-  else
-    wait "$bcu"
-    brc="died:$?"
-  fi
-  kill -TERM "$dump"
-  wait "$dump"
-  drc=$?
+  stop_bcu_and_dump
   pycrc=0
   if [ -n "$pyc" ]; then
     # it drains what is still queued, then closes its files
@@ -211,17 +216,7 @@ if [ "$PYCAN" = 1 ] && [ "$PLAYER_PERIODS" -gt 0 ] && [ -s /out/lockstep/pycan-p
     "$HOSTOUT/lockstep/pycan-plant.asc" >"$p/player.out" 2>"$p/player.err"
   plrc=$?
   sleep 0.5  # guest time: the BCU answers what is still queued
-  if kill -0 "$bcu" 2>/dev/null; then
-    kill -TERM "$bcu"
-    wait "$bcu"
-    brc=$?
-  else
-    wait "$bcu"
-    brc="died:$?"
-  fi
-  kill -TERM "$dump"
-  wait "$dump"
-  drc=$?
+  stop_bcu_and_dump
   say "player end uptime=$(up) can.player=$plrc bcu=$brc candump=$drc"
   show can.player "$p/player.err"
   show abs-bcu "$p/bcu.err"

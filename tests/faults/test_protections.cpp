@@ -265,6 +265,15 @@ struct Bcu {
     }
     // A pressure reading that follows the screw: P += g2 * w_held * dt.
     float follow(float p, uint16_t w = 0) const { return p + b.g2 * b.ch[w].etm.held * 1e-3f; }
+    // n periods at slip s with that reading from p; returns the last reading.
+    float periods_following(int n, float s, float p) {
+        for (int k = 0; k < n; ++k) {
+            period(50.0f, s, s, p);
+            p = follow(p);
+            EXPECT_FALSE(b.ch[0].resp_bad) << k;
+        }
+        return p;
+    }
 };
 
 TEST(BcuProtections, NoPressureBeforeTouchdownSpinUp) {
@@ -303,11 +312,7 @@ TEST(BcuProtections, ImplausibleWheelSpeedDegradesThatChannelOnly) {
 
 TEST(BcuProtections, ImplausiblePressureClosesTheLoopOnTheEstimate) {
     Bcu u;
-    float p = 3e6f;
-    for (int k = 0; k < 20; ++k) {
-        u.period(50.0f, 0.1f, 0.1f, p);
-        p = u.follow(p);
-    }
+    u.periods_following(20, 0.1f, 3e6f);
     const float before = u.b.ch[0].p_est_pa;
     EXPECT_FLOAT_EQ(before, u.b.in.pressure_pa[0]);  // plausible feedback: the estimate is the measurement
     EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
@@ -359,12 +364,7 @@ TEST(BcuProtections, PressureThatDoesNotFollowTheScrewIsNotTrusted) {
 
 TEST(BcuProtections, PressureThatFollowsTheScrewStaysTrusted) {
     Bcu u;
-    float p = 1e6f;
-    for (int k = 0; k < 300; ++k) {
-        u.period(50.0f, 0.05f, 0.05f, p);
-        p = u.follow(p);
-        ASSERT_FALSE(u.b.ch[0].resp_bad) << k;
-    }
+    const float p = u.periods_following(300, 0.05f, 1e6f);  // never distrusted
     EXPECT_GT(p, 2e6f);  // the screw did drive more than one check window
 }
 
