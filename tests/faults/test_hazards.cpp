@@ -136,3 +136,40 @@ TEST(Hazards, PedalStepDoesNotWindUpTheSlipLoop) {
     EXPECT_FALSE(seen.released) << r;  // no locked-wheel release was needed
   }
 }
+
+// Frames late (docs/safety.md section 3, round trip): campaign stop 170 on ice
+// with the delay swept. A delay of the loop through the EMACs is seen from the
+// command stamp their pressure frames echo: beyond 8 periods of round trip the
+// bank holds its pressure (ABS_FAULT_LATENCY) and no wheel locks. Before the
+// check, every frame 8 periods late or more each way locked the wheels for
+// 0.13-0.33 s. A delay of the RDU's frames alone cannot be seen (no stamp in
+// RDU_SENSOR); the design bound is 16 periods, ridden through.
+TEST(Hazards, LateFramesAreSeenAndLockNoWheel) {
+  const abs_hil::Scenario base = abs_hil::load_scenario(kDir + "/delay_all_icy.toml");
+  ASSERT_EQ(base.faults.size(), 1u);
+  abs_hil::Scenario clean = base;
+  clean.faults.clear();
+  const abs_hil::RunRecord without = run(clean, nullptr);
+  struct Case { const char* frame; int delay; int round_trip; };
+  // round trip as the BCU counts it: the delay on each way it passes (the
+  // frames of one period are answered within that period)
+  const Case cases[] = {{"all", 4, 8},       {"all", 8, 16},      {"all", 11, 22},  {"all", 20, 40},
+                        {"emac_fb", 12, 12}, {"emac_fb", 20, 20}, {"cmd", 12, 12},  {"cmd", 20, 20},
+                        {"rdu", 8, 0},       {"rdu", 16, 0}};
+  for (const Case& c : cases) {
+    abs_hil::Scenario sc = base;
+    sc.faults[0].frame = c.frame;
+    sc.faults[0].delay_periods = c.delay;
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    const std::string what = std::string(c.frame) + " late by " + std::to_string(c.delay);
+    std::printf("%-18s lock %.3f s, distance x %.3f, faults 0x%04x\n", what.c_str(), seen.lock_s,
+                r.distance_m / without.distance_m, seen.faults);
+    ASSERT_TRUE(r.stopped) << what;
+    EXPECT_LE(seen.lock_s, 0.1) << what;
+    EXPECT_LE(r.distance_m, 1.15 * without.distance_m) << what;
+    // a round trip beyond 8 periods is reported; one the EMACs answer at once is not
+    EXPECT_EQ((seen.faults & ABS_FAULT_LATENCY) != 0u, c.round_trip > 8) << what;
+  }
+}
+
