@@ -327,6 +327,15 @@ def stop_header(cfg_path: Path, seed: int, i: int, note: str = "") -> str:
 # ---------------------------------------------------------------- engine
 
 
+def expected_cost(params: dict) -> float:
+    """A rough figure for how long stop's run takes, used only to order the work: v0 times the mean
+    of 1 / c1 over the runway's segments (correlation 0.83 with the stop time over the 10,000 stops of
+    docs/campaign.md). The longest stops go first, so that no long icy stop is left to run alone
+    at the end while the other workers idle (docs/performance.md)."""
+    inv = [1.0 / SURFACES[s][0] for s in params["surfaces"]]
+    return params["v0"] * sum(inv) / len(inv)
+
+
 def _task(abs_sim: str, toml_text: str, limit: float, i: int) -> dict:
     r = run_stop(abs_sim, toml_text, limit, i)
     r["stop"] = i
@@ -453,13 +462,18 @@ def run_campaign(args) -> int:
     prog = Progress(args.stops, len(done))
     violations = sum(1 for r in done.values() if r["violated"])
     t0 = time.monotonic()
+    timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "workers": 0}
     client = cluster = None
     try:
         if todo:
             client, cluster = _make_client(args)
             from dask.distributed import as_completed
+            t_ready = time.monotonic()
+            timing["startup_s"] = t_ready - t0
+            timing["workers"] = len(client.scheduler_info().get("workers", {}))
+            todo.sort(key=lambda it: -expected_cost(params_of[it[0]]))  # longest first (expected_cost)
             futures = {client.submit(_task, abs_sim, text, limit, i, key=f"stop-{args.seed}-{i}", pure=False,
-                                     retries=2): i for i, text in todo}
+                                     retries=2, priority=len(todo) - k): i for k, (i, text) in enumerate(todo)}
             with rec_path.open("a") as rf:
                 for fut in as_completed(list(futures)):
                     try:
@@ -471,7 +485,7 @@ def run_campaign(args) -> int:
                     i = r["stop"]
                     if i in done:  # a task run twice (worker lost after finishing): keep the first
                         continue
-                    r.pop("wall_s", None)
+                    timing["abs_sim_s"] += r.pop("wall_s", 0.0)  # not in the record: it differs run to run
                     r["params"] = params_of[i]
                     r["scenario_file"] = f"scenarios/stop-{i:05d}.toml"
                     done[i] = r
@@ -479,6 +493,7 @@ def run_campaign(args) -> int:
                     rf.flush()
                     violations += 1 if r["violated"] else 0
                     prog.show(len(done), violations)
+            timing["run_s"] = time.monotonic() - t_ready
         prog.show(len(done), violations, final=True)
         run_wall = time.monotonic() - t0
         # every stop once, in order
@@ -490,6 +505,7 @@ def run_campaign(args) -> int:
         if cluster is not None:
             cluster.close()
     summary = make_summary(meta, done, run_wall, failures)
+    summary["timing"] = {k: round(v, 3) for k, v in timing.items()}
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     if not args.no_plots:
         make_plots(out, done)

@@ -66,6 +66,12 @@ def t_determinism(tmp: Path) -> None:
     ra, rb = records(a), records(b)
     check([r["stop"] for r in ra] == list(range(n)), "records.jsonl: every stop once, in order")
     check(ra == rb, "records identical on 1 and 2 workers")
+    ta, tb = (json.loads((d / "summary.json").read_text())["timing"] for d in (a, b))
+    check(ta["workers"] == 1 and tb["workers"] == 2, f"summary.json timing: 1 and 2 workers ({ta}, {tb})")
+    check(all(t["startup_s"] > 0 and t["run_s"] > 0 and t["abs_sim_s"] > 0 for t in (ta, tb)),
+          "summary.json timing: start, run and abs-sim times measured")
+    # two workers ran stops side by side: their abs-sim times add up to more than the run's wall time
+    check(tb["abs_sim_s"] > tb["run_s"], f"2 workers overlapped: {tb['abs_sim_s']} s of abs-sim in {tb['run_s']} s")
     check(len({json.dumps(r["params"], sort_keys=True) for r in ra}) == n, "the stops differ from each other")
     check(all(r["status"] == "ok" for r in ra), "abs-sim accepted every generated scenario and ran it: "
           + str(sorted({r["status"] for r in ra})))
