@@ -392,6 +392,15 @@ def _make_client(args):
     if args.scheduler:
         return Client(args.scheduler, timeout=30), None
     n = args.workers or max(1, len(os.sched_getaffinity(0)))
+    # The local cluster's own upkeep runs beside the stops on the same cores: its worker profiler
+    # samples the worker's thread every 10 ms, and the event loops tick every 20 ms. None of it
+    # is needed for one-task-at-a-time workers, and it cost CPU on every stop (docs/performance.md).
+    import dask
+    dask.config.set({"distributed.worker.profile.enabled": False,
+                     "distributed.admin.tick.interval": "500ms",
+                     "distributed.admin.system-monitor.interval": "2s",
+                     "distributed.worker.memory.monitor-interval": "1s",
+                     "distributed.scheduler.work-stealing-interval": "1s"})
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                            silence_logs=40)
     return Client(cluster), cluster
@@ -462,7 +471,7 @@ def run_campaign(args) -> int:
     prog = Progress(args.stops, len(done))
     violations = sum(1 for r in done.values() if r["violated"])
     t0 = time.monotonic()
-    timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "workers": 0}
+    timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "abs_sim_cpu_s": 0.0, "workers": 0}
     client = cluster = None
     try:
         if todo:
@@ -485,7 +494,8 @@ def run_campaign(args) -> int:
                     i = r["stop"]
                     if i in done:  # a task run twice (worker lost after finishing): keep the first
                         continue
-                    timing["abs_sim_s"] += r.pop("wall_s", 0.0)  # not in the record: it differs run to run
+                    timing["abs_sim_s"] += r.pop("wall_s", 0.0)  # not in the record: they differ run to run
+                    timing["abs_sim_cpu_s"] += r.pop("cpu_s", 0.0)
                     r["params"] = params_of[i]
                     r["scenario_file"] = f"scenarios/stop-{i:05d}.toml"
                     done[i] = r

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import resource
 import subprocess
 import tempfile
 import time
@@ -70,6 +71,7 @@ def run_stop(abs_sim: str, toml_text: str, time_limit_s: float, stop: int | None
         rec, props = Path(tmp) / "record.json", Path(tmp) / "properties.json"
         cmd = [abs_sim, str(sc), "--quiet", "--json", str(rec), "--properties", str(props), "--reference-run"]
         t0 = time.monotonic()
+        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             p = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit_s,
                                env={**os.environ, "ABS_CAMPAIGN_STOP": str(stop if stop is not None else -1)})
@@ -81,6 +83,8 @@ def run_stop(abs_sim: str, toml_text: str, time_limit_s: float, stop: int | None
             return {"status": "crash", "exit": None, "record": None, "properties": None,
                     "violated": ["crash"], "message": f"abs-sim could not start: {e}"}
         wall = time.monotonic() - t0
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # one task at a time per worker: this run's
+        cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
         err = (p.stderr or "").strip().splitlines()
         msg = err[-1] if err else ""
         if p.returncode == 2:
@@ -97,7 +101,7 @@ def run_stop(abs_sim: str, toml_text: str, time_limit_s: float, stop: int | None
             return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
                     "violated": ["crash"], "message": f"abs-sim wrote an unreadable record: {e}"}
         return {"status": "ok", "exit": p.returncode, "record": record, "properties": verdicts["properties"],
-                "violated": list(verdicts["violated"]), "message": "", "wall_s": wall}
+                "violated": list(verdicts["violated"]), "message": "", "wall_s": wall, "cpu_s": cpu}
 
 
 # ---------------------------------------------------------------- shrinking
