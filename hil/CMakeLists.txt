@@ -15,6 +15,14 @@ target_include_directories(abs_scenario PUBLIC include)
 target_compile_options(abs_scenario PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 target_link_libraries(abs_scenario PUBLIC abs_plant_config abs_firmware PRIVATE tomlplusplus::tomlplusplus)
 
+# The one JSON writer of the harness's files (abs_hil/json.hpp; Debian
+# nlohmann-json3-dev, header-only): the record, the properties, timing.json, floor.json.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(abs_json STATIC src/json.cpp)
+target_include_directories(abs_json PUBLIC include)
+target_compile_options(abs_json PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_json PUBLIC nlohmann_json::nlohmann_json)
+
 add_library(abs_hil STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
@@ -27,7 +35,7 @@ add_library(abs_hil STATIC
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware)
+target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware abs_json)
 
 add_executable(abs-sim src/abs_sim_main.cpp)
 target_link_libraries(abs-sim PRIVATE abs_hil)

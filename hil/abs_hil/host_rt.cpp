@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "abs_hil/json.hpp"
+
 namespace abs_host_rt {
 
 namespace {
@@ -275,14 +277,17 @@ ProbeResult WakeProbe::stop() {
 }
 
 std::string probe_json(const ProbeResult& r, int cpu, bool keep_awake) {
-  char b[512];
-  std::snprintf(b, sizeof b,
-                "{\n  \"cpu\": %d,\n  \"keep_awake\": %s,\n  \"periods\": %" PRIu64 ",\n  \"late_over_50us\": %" PRIu64
-                ",\n  \"late_over_100us\": %" PRIu64 ",\n  \"late_over_half_period\": %" PRIu64
-                ",\n  \"miss_fraction\": %.6f,\n  \"wake_late_p99_us\": %.2f,\n  \"wake_late_max_us\": %.2f\n}\n",
-                cpu, keep_awake ? "true" : "false", r.periods, r.late_50us, r.late_100us, r.late_500us,
-                r.miss_fraction(), r.p99_late_us, r.max_late_us);
-  return b;
+  abs_hil::Json o;
+  o["cpu"] = cpu;
+  o["keep_awake"] = keep_awake;
+  o["periods"] = r.periods;
+  o["late_over_50us"] = r.late_50us;
+  o["late_over_100us"] = r.late_100us;
+  o["late_over_half_period"] = r.late_500us;
+  o["miss_fraction"] = abs_hil::json_fixed(r.miss_fraction(), 6);
+  o["wake_late_p99_us"] = abs_hil::json_fixed(r.p99_late_us, 2);
+  o["wake_late_max_us"] = abs_hil::json_fixed(r.max_late_us, 2);
+  return abs_hil::json_text(o);
 }
 
 }  // namespace abs_host_rt

@@ -610,23 +610,23 @@ int run(const Options& o) {
   const std::string text = abs_hil::summary(rec);
   bool ok = write_file(o.json, abs_hil::to_json(rec)) && write_file(o.summary_file, text);
   {
-    char buf[2048];
     const double sim_s = static_cast<double>(rec.periods) * dt;
-    std::snprintf(buf, sizeof buf,
-                  "{\n  \"mode\": \"%s\",\n  \"transport\": \"%s\",\n  \"period_us\": %.1f,\n  \"periods\": %" PRIu64
-                  ",\n  \"simulated_s\": %.4f,\n  \"wall_s\": %.4f,\n  \"speed_x_realtime\": %.3f",
-                  bus.mode.c_str(), bus.transport.c_str(), link.T / 1000.0, rec.periods, sim_s, wall_s,
-                  wall_s > 0 ? sim_s / wall_s : 0.0);
-    std::string body = buf;
+    abs_hil::Json tj;
+    tj["mode"] = bus.mode;
+    tj["transport"] = bus.transport;
+    tj["period_us"] = abs_hil::json_fixed(link.T / 1000.0, 1);
+    tj["periods"] = rec.periods;
+    tj["simulated_s"] = abs_hil::json_fixed(sim_s, 4);
+    tj["wall_s"] = abs_hil::json_fixed(wall_s, 4);
+    tj["speed_x_realtime"] = abs_hil::json_fixed(wall_s > 0 ? sim_s / wall_s : 0.0, 3);
     if (!lockstep) {
-      std::snprintf(buf, sizeof buf,
-                    ",\n  \"guard_us\": %ld,\n  \"acks_in_period\": %llu,\n  \"acks_after_guard\": %llu,"
-                    "\n  \"acks_stale\": %llu,\n  \"timing\": ",
-                    link.guard_us, (unsigned long long)link.acks_current, (unsigned long long)link.acks_other,
-                    (unsigned long long)link.acks_stale);
-      body += buf + abs_hil::timing_json(link.rt, "  ");
+      tj["guard_us"] = link.guard_us;
+      tj["acks_in_period"] = link.acks_current;
+      tj["acks_after_guard"] = link.acks_other;
+      tj["acks_stale"] = link.acks_stale;
+      tj["timing"] = abs_hil::timing_json(link.rt);
     }
-    body += "\n}\n";
+    const std::string body = abs_hil::json_text(tj);
     ok = write_file(o.timing_file, body) && ok;
     if (!lockstep)
       std::fprintf(stderr, "%s: %s", kProg, abs_hil::verdict_line(link.rt).c_str() + 2);

@@ -96,21 +96,26 @@ int main(int argc, char** argv) {
       if (!pf) { std::fprintf(stderr, "abs-sim: cannot write %s\n", props.c_str()); return 2; }
       const abs_hil::JudgedRun j = abs_hil::run_judged(sc, opt, reference_m, reference_run);
       r = j.record;
-      std::string violated;
+      abs_hil::Json violated = abs_hil::Json::array();
       for (const auto& p : j.properties)
-        if (p.verdict == abs_hil::Verdict::violated) violated += (violated.empty() ? "\"" : ", \"") + p.id + "\"";
-      char ref[64] = "null";
-      if (j.reference_distance_m) std::snprintf(ref, sizeof ref, "%.10g", *j.reference_distance_m);
-      const std::string body = abs_hil::properties_json(j.properties, "  ");
-      pf << "{\n  \"scenario\": " << abs_hil::json_string(r.scenario) << ",\n  \"algorithm\": " << abs_hil::json_string(r.algorithm)
-         << ",\n  \"reference_distance_m\": " << ref
-         << ",\n  \"reference_run\": " << (j.reference_was_run ? "true" : "false") << ",\n  \"violated\": ["
-         << violated << "],\n  \"properties\": " << body << "\n}\n";
+        if (p.verdict == abs_hil::Verdict::violated) violated.push_back(p.id);
+      const abs_hil::Json ref =
+          j.reference_distance_m ? abs_hil::json_number(*j.reference_distance_m) : abs_hil::Json(nullptr);
+      const abs_hil::Json body = abs_hil::properties_json(j.properties);
+      abs_hil::Json pj;
+      pj["scenario"] = r.scenario;
+      pj["algorithm"] = r.algorithm;
+      pj["reference_distance_m"] = ref;
+      pj["reference_run"] = j.reference_was_run;
+      pj["violated"] = violated;
+      pj["properties"] = body;
+      pf << abs_hil::json_text(pj);
       if (!pf) { std::fprintf(stderr, "abs-sim: cannot write %s\n", props.c_str()); return 2; }
       // the record's contract (SPEC section 8) is extended, never changed: two keys at its end
-      record_json = abs_hil::to_json(r);
-      record_json.resize(record_json.size() - 3);  // "\n}\n"
-      record_json += std::string(",\n  \"reference_distance_m\": ") + ref + ",\n  \"properties\": " + body + "\n}\n";
+      abs_hil::Json rec = abs_hil::record_json(r);
+      rec["reference_distance_m"] = ref;
+      rec["properties"] = body;
+      record_json = abs_hil::json_text(rec);
       if (!quiet)
         for (const auto& p : j.properties)
           std::printf("  %s %-34s %-10s %s\n", p.id.c_str(), p.name.c_str(), abs_hil::verdict_name(p.verdict),

@@ -5,7 +5,6 @@
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 
 namespace abs_hil {
 
@@ -76,15 +75,6 @@ std::vector<std::pair<const char*, double>> record_numbers(const RunRecord& r) {
   }
   return v;
 }
-
-std::string json_num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string json_str(const std::string& s) { return json_string(s); }
 
 }  // namespace
 
@@ -362,18 +352,19 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
   return out;
 }
 
-std::string properties_json(const std::vector<PropertyResult>& results, const std::string& indent) {
-  std::ostringstream o;
-  o << "{";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const PropertyResult& p = results[i];
-    o << (i ? "," : "") << "\n" << indent << "  " << json_str(p.id) << ": {\"name\": " << json_str(p.name)
-      << ", \"verdict\": " << json_str(verdict_name(p.verdict)) << ", \"measured\": " << json_num(p.measured)
-      << ", \"bound\": " << json_num(p.bound) << ", \"unit\": " << json_str(p.unit)
-      << ", \"reason\": " << json_str(p.reason) << "}";
+Json properties_json(const std::vector<PropertyResult>& results) {
+  Json o = Json::object();
+  for (const PropertyResult& p : results) {
+    Json e;
+    e["name"] = p.name;
+    e["verdict"] = verdict_name(p.verdict);
+    e["measured"] = json_number(p.measured);
+    e["bound"] = json_number(p.bound);
+    e["unit"] = p.unit;
+    e["reason"] = p.reason;
+    o[p.id] = e;
   }
-  o << "\n" << indent << "}";
-  return o.str();
+  return o;
 }
 
 const PropertyResult* find_property(const std::vector<PropertyResult>& results, const std::string& id) {

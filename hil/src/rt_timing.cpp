@@ -86,50 +86,53 @@ std::string verdict_line(const RtTiming& t) {
   return s;
 }
 
-std::string timing_json(const RtTiming& t, const std::string& in) {
-  char b[2048];
-  std::string reasons = "[";
-  for (size_t i = 0; i < t.reasons.size(); ++i) {
-    reasons += (i ? ", \"" : "\"") + t.reasons[i] + "\"";
-  }
-  reasons += "]";
+Json timing_json(const RtTiming& t) {
   const RtLimits& l = t.limits;
-  std::snprintf(
-      b, sizeof b,
-      "{\n%s  \"verdict\": \"%s\",\n%s  \"reasons\": %s,\n%s  \"periods\": %" PRIu64 ",\n"
-      "%s  \"deadline_misses\": %" PRIu64 ",\n%s  \"miss_fraction\": %.6f,\n"
-      "%s  \"plant_stalls\": %" PRIu64 ",\n%s  \"longest_stall_ms\": %.3f,\n%s  \"paused_ms\": %.3f,\n"
-      "%s  \"late_answers\": %" PRIu64 ",\n%s  \"longest_late_run\": %" PRIu64 ",\n"
-      "%s  \"bcu_timer_steps\": %" PRIu64 ",\n"
-      "%s  \"latency_p50_us\": %.2f,\n%s  \"latency_p99_us\": %.2f,\n%s  \"latency_max_us\": %.2f,\n"
-      "%s  \"wake_late_p50_us\": %.2f,\n%s  \"wake_late_p99_us\": %.2f,\n%s  \"wake_late_max_us\": %.2f,\n"
-      "%s  \"limits\": {\"max_miss_fraction\": %g, \"max_late_answer_fraction\": %g, \"max_late_run\": %" PRIu64
-      ", \"max_stall_ms\": %g, \"max_paused_fraction\": %g, \"max_latency_p99_us\": %g, "
-      "\"max_bcu_timer_steps\": %" PRIu64 "}\n%s}",
-      in.c_str(), t.valid ? "valid" : "degraded", in.c_str(), reasons.c_str(), in.c_str(), t.periods, in.c_str(),
-      t.deadline_misses, in.c_str(), t.miss_fraction, in.c_str(), t.plant_stalls, in.c_str(), t.longest_stall_ms,
-      in.c_str(), t.paused_ms, in.c_str(), t.late_answers, in.c_str(), t.longest_late_run, in.c_str(),
-      t.bcu_timer_steps, in.c_str(), t.latency_p50_us, in.c_str(), t.latency_p99_us, in.c_str(), t.latency_max_us,
-      in.c_str(), t.wake_late_p50_us, in.c_str(), t.wake_late_p99_us, in.c_str(), t.wake_late_max_us, in.c_str(),
-      l.max_miss_fraction, l.max_late_answer_fraction, l.max_late_run, l.max_stall_ms, l.max_paused_fraction,
-      l.max_latency_p99_us, l.max_bcu_timer_steps, in.c_str());
-  std::string out = b;
+  Json o;
+  o["verdict"] = t.valid ? "valid" : "degraded";
+  o["reasons"] = t.reasons;
+  o["periods"] = t.periods;
+  o["deadline_misses"] = t.deadline_misses;
+  o["miss_fraction"] = json_fixed(t.miss_fraction, 6);
+  o["plant_stalls"] = t.plant_stalls;
+  o["longest_stall_ms"] = json_fixed(t.longest_stall_ms, 3);
+  o["paused_ms"] = json_fixed(t.paused_ms, 3);
+  o["late_answers"] = t.late_answers;
+  o["longest_late_run"] = t.longest_late_run;
+  o["bcu_timer_steps"] = t.bcu_timer_steps;
+  o["latency_p50_us"] = json_fixed(t.latency_p50_us, 2);
+  o["latency_p99_us"] = json_fixed(t.latency_p99_us, 2);
+  o["latency_max_us"] = json_fixed(t.latency_max_us, 2);
+  o["wake_late_p50_us"] = json_fixed(t.wake_late_p50_us, 2);
+  o["wake_late_p99_us"] = json_fixed(t.wake_late_p99_us, 2);
+  o["wake_late_max_us"] = json_fixed(t.wake_late_max_us, 2);
+  Json lim;  // the old "%g": six significant digits
+  lim["max_miss_fraction"] = json_number(l.max_miss_fraction, 6);
+  lim["max_late_answer_fraction"] = json_number(l.max_late_answer_fraction, 6);
+  lim["max_late_run"] = l.max_late_run;
+  lim["max_stall_ms"] = json_number(l.max_stall_ms, 6);
+  lim["max_paused_fraction"] = json_number(l.max_paused_fraction, 6);
+  lim["max_latency_p99_us"] = json_number(l.max_latency_p99_us, 6);
+  lim["max_bcu_timer_steps"] = l.max_bcu_timer_steps;
+  o["limits"] = lim;
   if (t.free_running) {
-    char f[1024];
-    std::snprintf(f, sizeof f,
-                  ",\n%s  \"free_running\": {\"cmd_samples\": %" PRIu64 ", \"cmd_unmatched\": %" PRIu64
-                  ", \"cmd_age_p50_periods\": %.1f, \"cmd_age_p99_periods\": %.1f, \"cmd_age_max_periods\": %.1f"
-                  ", \"stale_commands\": %" PRIu64 ", \"status_frames\": %" PRIu64
-                  ", \"status_interval_p50_ms\": %.3f, \"status_interval_p99_ms\": %.3f"
-                  ", \"status_interval_max_ms\": %.3f, \"bcu_period_est_us\": %.2f, \"bcu_silences\": %" PRIu64
-                  ", \"max_latency_p99_periods\": %g}\n%s}",
-                  in.c_str(), t.cmd_samples, t.cmd_unmatched, t.cmd_age_p50, t.cmd_age_p99, t.cmd_age_max,
-                  t.stale_commands, t.status_frames, t.status_interval_p50_ms, t.status_interval_p99_ms,
-                  t.status_interval_max_ms, t.bcu_period_est_us, t.bcu_silences, l.max_free_latency_p99_periods,
-                  in.c_str());
-    out = out.substr(0, out.size() - (in.size() + 2)) + f;  // before the closing "\n<in>}"
+    Json f;
+    f["cmd_samples"] = t.cmd_samples;
+    f["cmd_unmatched"] = t.cmd_unmatched;
+    f["cmd_age_p50_periods"] = json_fixed(t.cmd_age_p50, 1);
+    f["cmd_age_p99_periods"] = json_fixed(t.cmd_age_p99, 1);
+    f["cmd_age_max_periods"] = json_fixed(t.cmd_age_max, 1);
+    f["stale_commands"] = t.stale_commands;
+    f["status_frames"] = t.status_frames;
+    f["status_interval_p50_ms"] = json_fixed(t.status_interval_p50_ms, 3);
+    f["status_interval_p99_ms"] = json_fixed(t.status_interval_p99_ms, 3);
+    f["status_interval_max_ms"] = json_fixed(t.status_interval_max_ms, 3);
+    f["bcu_period_est_us"] = json_fixed(t.bcu_period_est_us, 2);
+    f["bcu_silences"] = t.bcu_silences;
+    f["max_latency_p99_periods"] = json_number(l.max_free_latency_p99_periods, 6);
+    o["free_running"] = f;
   }
-  return out;
+  return o;
 }
 
 }  // namespace abs_hil

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "abs/bcu.h"
 #include "abs_plant/oracle.hpp"
@@ -134,66 +133,46 @@ RunRecord Scorer::finish(const abs_plant::PlantState& st, bool stopped) {
   return r_;
 }
 
-namespace {
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-std::string str(const std::string& s) { return json_string(s); }
-}  // namespace
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-    else o += c;
-  }
-  return o + "\"";
-}
-
-std::string to_json(const RunRecord& r) {
-  std::ostringstream o;
-  o << "{\n"
-    << "  \"scenario\": " << str(r.scenario) << ",\n"
-    << "  \"algorithm\": " << str(r.algorithm) << ",\n"
-    << "  \"stopped\": " << (r.stopped ? "true" : "false") << ",\n"
-    << "  \"distance_m\": " << num(r.distance_m) << ",\n"
-    << "  \"stop_time_s\": " << num(r.stop_time_s) << ",\n"
-    << "  \"oracle_distance_m\": " << num(r.oracle_distance_m) << ",\n"
-    << "  \"oracle_ratio\": " << num(r.oracle_ratio) << ",\n"
-    << "  \"lambda_mode\": " << str(r.lambda_mode) << ",\n"
-    << "  \"lambda_d\": " << num(r.lambda_d) << ",\n"
-    << "  \"lambda_p\": " << num(r.lambda_p) << ",\n"
-    << "  \"max_slip\": " << num(r.max_slip) << ",\n"
-    << "  \"max_slip_after_onset\": " << num(r.max_slip_after_onset) << ",\n"
-    << "  \"max_overshoot\": " << num(r.max_overshoot) << ",\n"
-    << "  \"slip_rms_error\": " << num(r.slip_rms_error) << ",\n"
-    << "  \"slip_efficiency\": " << num(r.slip_efficiency) << ",\n"
-    << "  \"trigger_ratio\": " << num(r.trigger_ratio) << ",\n"
-    << "  \"chattering\": " << num(r.chattering) << ",\n"
-    << "  \"bus_load\": " << num(r.bus_load) << ",\n"
-    << "  \"locked_wheel_s\": " << num(r.locked_wheel_s) << ",\n"
-    << "  \"max_time_over_peak_s\": " << num(r.max_time_over_peak_s) << ",\n"
-    << "  \"antiskid_time_s\": " << num(r.antiskid_time_s) << ",\n"
-    << "  \"release_time_s\": " << num(r.release_time_s) << ",\n"
-    << "  \"reference_escalated_s\": " << num(r.reference_escalated_s) << ",\n"
-    << "  \"periods\": " << r.periods << ",\n"
-    << "  \"command_frames\": " << r.command_frames << ",\n"
-    << "  \"transport\": " << str(r.transport) << ",\n"
-    << "  \"mode\": " << str(r.mode);
+Json record_json(const RunRecord& r) {
+  Json o;
+  o["scenario"] = r.scenario;
+  o["algorithm"] = r.algorithm;
+  o["stopped"] = r.stopped;
+  o["distance_m"] = json_number(r.distance_m);
+  o["stop_time_s"] = json_number(r.stop_time_s);
+  o["oracle_distance_m"] = json_number(r.oracle_distance_m);
+  o["oracle_ratio"] = json_number(r.oracle_ratio);
+  o["lambda_mode"] = r.lambda_mode;
+  o["lambda_d"] = json_number(r.lambda_d);
+  o["lambda_p"] = json_number(r.lambda_p);
+  o["max_slip"] = json_number(r.max_slip);
+  o["max_slip_after_onset"] = json_number(r.max_slip_after_onset);
+  o["max_overshoot"] = json_number(r.max_overshoot);
+  o["slip_rms_error"] = json_number(r.slip_rms_error);
+  o["slip_efficiency"] = json_number(r.slip_efficiency);
+  o["trigger_ratio"] = json_number(r.trigger_ratio);
+  o["chattering"] = json_number(r.chattering);
+  o["bus_load"] = json_number(r.bus_load);
+  o["locked_wheel_s"] = json_number(r.locked_wheel_s);
+  o["max_time_over_peak_s"] = json_number(r.max_time_over_peak_s);
+  o["antiskid_time_s"] = json_number(r.antiskid_time_s);
+  o["release_time_s"] = json_number(r.release_time_s);
+  o["reference_escalated_s"] = json_number(r.reference_escalated_s);
+  o["periods"] = r.periods;
+  o["command_frames"] = r.command_frames;
+  o["transport"] = r.transport;
+  o["mode"] = r.mode;
   if (r.deadline_misses >= 0) {
-    o << ",\n  \"deadline_misses\": " << r.deadline_misses
-      << ",\n  \"latency_p50_us\": " << num(r.latency_p50_us)
-      << ",\n  \"latency_p99_us\": " << num(r.latency_p99_us)
-      << ",\n  \"latency_max_us\": " << num(r.latency_max_us);
+    o["deadline_misses"] = r.deadline_misses;
+    o["latency_p50_us"] = json_number(r.latency_p50_us);
+    o["latency_p99_us"] = json_number(r.latency_p99_us);
+    o["latency_max_us"] = json_number(r.latency_max_us);
   }
-  if (r.has_timing) o << ",\n  \"timing\": " << timing_json(r.timing, "  ");
-  o << "\n}\n";
-  return o.str();
+  if (r.has_timing) o["timing"] = timing_json(r.timing);
+  return o;
 }
+
+std::string to_json(const RunRecord& r) { return json_text(record_json(r)); }
 
 std::string summary(const RunRecord& r) {
   char buf[1024];

@@ -167,9 +167,10 @@ TEST(FreeRunningVerdict, ValidWithinLimits) {
   abs_hil::RtTiming t = free_run();
   abs_hil::judge(t);
   EXPECT_TRUE(t.valid) << (t.reasons.empty() ? "" : t.reasons[0]);
-  const std::string j = abs_hil::timing_json(t, "  ");
-  EXPECT_NE(j.find("\"free_running\": {\"cmd_samples\": 2000"), std::string::npos) << j;
-  EXPECT_EQ(j.back(), '}');
+  const abs_hil::Json j = abs_hil::timing_json(t);
+  ASSERT_TRUE(j.contains("free_running")) << j.dump(2);
+  EXPECT_EQ(j.at("free_running").at("cmd_samples"), 2000) << j.dump(2);
+  EXPECT_EQ(j.at("verdict"), "valid");
   EXPECT_NE(abs_hil::verdict_line(t).find("free-running: 2000 commands"), std::string::npos);
 }
 

@@ -484,13 +484,27 @@ TEST(Json, EveryPropertyWithVerdictFigureAndReason) {
   f.reference_distance_m = 400.0;
   const auto v = judge(100, nullptr, f);
   ASSERT_EQ(v.size(), 8u);
-  const std::string j = abs_hil::properties_json(v);
-  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8"})
-    EXPECT_NE(j.find(std::string("\"") + id + "\": {\"name\": "), std::string::npos) << id << "\n" << j;
-  EXPECT_NE(j.find("\"verdict\": \"holds\""), std::string::npos);
-  EXPECT_NE(j.find("\"verdict\": \"violated\""), std::string::npos);  // P5: 480 m = 1.2 x 400 m
-  EXPECT_NE(j.find("\"verdict\": \"not_judged\", \"measured\": null"), std::string::npos);  // P2, P7, P8
+  const abs_hil::Json o = abs_hil::properties_json(v);
+  const std::string j = abs_hil::json_text(o);
+  ASSERT_TRUE(o.is_object());
+  ASSERT_EQ(o.size(), 8u);
+  int holds = 0, violated = 0, not_judged_null = 0;
+  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8"}) {
+    ASSERT_TRUE(o.contains(id)) << id << "\n" << j;
+    const abs_hil::Json& e = o.at(id);
+    std::vector<std::string> keys;
+    for (auto it = e.begin(); it != e.end(); ++it) keys.push_back(it.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"name", "verdict", "measured", "bound", "unit", "reason"})) << id;
+    const std::string verdict = e.at("verdict").get<std::string>();
+    holds += verdict == "holds";
+    violated += verdict == "violated";  // P5: 480 m = 1.2 x 400 m
+    not_judged_null += verdict == "not_judged" && e.at("measured").is_null();  // P2, P7, P8
+  }
+  EXPECT_GT(holds, 0);
+  EXPECT_GT(violated, 0);
+  EXPECT_GT(not_judged_null, 0);
+  // the text parses back to the same object, and carries no "nan"
+  EXPECT_EQ(abs_hil::Json::parse(j), o);
   EXPECT_EQ(j.find("nan"), std::string::npos);
-  EXPECT_EQ(std::count(j.begin(), j.end(), '{'), std::count(j.begin(), j.end(), '}'));
   for (const PropertyResult& p : v) EXPECT_EQ(p.reason.find('\n'), std::string::npos) << p.id;
 }

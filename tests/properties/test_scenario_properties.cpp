@@ -115,7 +115,7 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
     ASSERT_FALSE(sc.pilot.profile.empty()) << path << ": a pilot scenario without a profile";
   }
   const Judged j = judge(sc, c.algorithm);
-  std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::properties_json(j.results).c_str());
+  std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::json_text(abs_hil::properties_json(j.results)).c_str());
   const bool released = releases_pedal(sc);
   std::vector<std::string> asserted = {"P1", "P3", "P6"};
   if (released) asserted.emplace_back("P2");

@@ -138,8 +138,9 @@ class PropertyChecker {
   bool finished_ = false;
 };
 
-// Property results as a JSON object {"P1": {...}, ...} (indent: prefix of inner lines).
-std::string properties_json(const std::vector<PropertyResult>& results, const std::string& indent = "");
+// Property results as a JSON object {"P1": {"name", "verdict", "measured",
+// "bound", "unit", "reason"}, ...}, in the order of `results`.
+Json properties_json(const std::vector<PropertyResult>& results);
 
 // The result with this id (nullptr when absent).
 const PropertyResult* find_property(const std::vector<PropertyResult>& results, const std::string& id);

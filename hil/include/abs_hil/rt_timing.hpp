@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "abs_hil/json.hpp"
+
 namespace abs_hil {
 
 // The limits a real-time run must keep for its physics to equal a rig's.
@@ -68,8 +70,8 @@ void judge(RtTiming& t);
 // One line: "timing: valid (...)" or "timing: DEGRADED: reason; reason".
 std::string verdict_line(const RtTiming& t);
 
-// The "timing" object of the record and of timing.json (without braces' indent).
-std::string timing_json(const RtTiming& t, const std::string& indent);
+// The "timing" object of the record and of timing.json.
+Json timing_json(const RtTiming& t);
 
 // Percentile p (0..1) of v, linear between ranks; -1 for an empty vector.
 double percentile(std::vector<double> v, double p);

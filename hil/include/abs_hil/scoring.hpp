@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "abs_hil/json.hpp"
 #include "abs_hil/rt_timing.hpp"
 #include "abs_hil/scenario.hpp"
 #include "abs_plant/plant.hpp"
@@ -116,10 +117,10 @@ class Scorer {
   ReleaseTracker releases_;
 };
 
+// The JSON result record (SPEC section 8; numbers as abs_hil/json.hpp says).
+Json record_json(const RunRecord& r);
+// Its text, as abs-sim --json and abs-plant --json write it.
 std::string to_json(const RunRecord& r);
-
-// s as a JSON string literal (quotes, backslashes and control characters escaped).
-std::string json_string(const std::string& s);
 // The human-readable summary abs-sim and abs-hil print.
 std::string summary(const RunRecord& r);
 
