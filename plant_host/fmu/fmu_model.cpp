@@ -67,15 +67,6 @@ const AircraftText& aircraft_text(const std::string& key) {
   throw std::logic_error("abs_fmu: aircraft key " + key + " has no description in fmu_model.cpp");
 }
 
-std::string num(double v) {
-  char buf[40];
-  for (int digits = 15; digits <= 17; ++digits) {  // the shortest form that reads back the same double
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 struct Builder {
   std::vector<Variable> v;
 
@@ -235,6 +226,15 @@ std::vector<Variable> make_variables() {
 
 }  // namespace
 
+std::string real_text(double v) {
+  char buf[40];
+  for (int digits = 15; digits <= 17; ++digits) {  // the shortest of these forms that reads back the same double
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 const std::vector<Variable>& variables() {
   static const std::vector<Variable> v = make_variables();
   return v;
@@ -260,7 +260,7 @@ std::string guid() {
   for (const Variable& x : variables()) {
     feed(x.name);
     feed(std::to_string(static_cast<int>(x.type)) + std::to_string(static_cast<int>(x.causality)) + x.unit);
-    feed(num(x.start));
+    feed(real_text(x.start));
   }
   char buf[48];
   std::snprintf(buf, sizeof buf, "{%08x-%04x-%04x-%04x-%012llx}", static_cast<unsigned>(h1 >> 32),
@@ -303,8 +303,8 @@ bool Model::set(unsigned vr, double value, std::string& error) {
     const bool ok = std::isfinite(value) && (x.lo_open ? value > x.lo : value >= x.lo) &&
                     (x.hi_open ? value < x.hi : value <= x.hi);
     if (!ok) {
-      error = "parameter " + x.name + " = " + num(value) + " rejected: allowed " + (x.lo_open ? "(" : "[") +
-              num(x.lo) + ", " + num(x.hi) + (x.hi_open ? ")" : "]") + "; it keeps " + num(values_[vr]);
+      error = "parameter " + x.name + " = " + real_text(value) + " rejected: allowed " + (x.lo_open ? "(" : "[") +
+              real_text(x.lo) + ", " + real_text(x.hi) + (x.hi_open ? ")" : "]") + "; it keeps " + real_text(values_[vr]);
       return false;
     }
     values_[vr] = value;
@@ -312,11 +312,11 @@ bool Model::set(unsigned vr, double value, std::string& error) {
   }
   // inputs
   if (x.name == "pedal_demand" && !std::isfinite(value)) {
-    warning_ = "input pedal_demand = " + num(value) + " is not finite: ignored, it keeps " + num(values_[vr]);
+    warning_ = "input pedal_demand = " + real_text(value) + " is not finite: ignored, it keeps " + real_text(values_[vr]);
     return true;
   }
   if (!std::isfinite(value))
-    warning_ = "input " + x.name + " = " + num(value) +
+    warning_ = "input " + x.name + " = " + real_text(value) +
                " is not finite: the EMAC rejects it and holds its last command (counted in rejected_commands)";
   values_[vr] = value;
   return true;
@@ -444,12 +444,12 @@ bool Model::do_step(double t, double h, std::string& error) {
     return false;
   }
   if (!std::isfinite(h) || !(h > 0.0)) {
-    error = "communication step size " + num(h) + " rejected: it must be finite and > 0";
+    error = "communication step size " + real_text(h) + " rejected: it must be finite and > 0";
     return false;
   }
   const double now = plant_->state().t;
   if (!std::isfinite(t) || std::fabs(t - now) > 1e-9 * std::max(1.0, std::fabs(now))) {
-    error = "currentCommunicationPoint " + num(t) + " is not the FMU's time " + num(now) +
+    error = "currentCommunicationPoint " + real_text(t) + " is not the FMU's time " + real_text(now) +
             " (the FMU cannot go back or skip: canGetAndSetFMUstate is false)";
     return false;
   }

@@ -48,6 +48,10 @@ const std::vector<Variable>& variables();
 /// Value reference of a variable by name; throws std::out_of_range.
 unsigned vr_of(const std::string& name);
 
+/// A Real as modelDescription.xml and the GUID write it: "%.15g", or more
+/// digits (up to 17) where 15 do not read back the same double.
+std::string real_text(double v);
+
 /// Deterministic GUID from the variable table (names, types, causality, start
 /// values): the .so and modelDescription.xml agree by construction.
 std::string guid();

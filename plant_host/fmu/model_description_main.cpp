@@ -26,15 +26,6 @@ std::string xml_escape(const std::string& s) {
   return o;
 }
 
-std::string num(double v) {
-  char buf[40];
-  for (int digits = 15; digits <= 17; ++digits) {  // the shortest form that reads back the same double
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 // Unit name -> BaseUnit attributes (SI exponents; factor for non-coherent units).
 const std::map<std::string, std::string>& unit_table() {
   static const std::map<std::string, std::string> t = {
@@ -129,8 +120,8 @@ int main(int argc, char** argv) {
     switch (v.type) {
       case Type::real:
         o << "      <Real unit=\"" << xml_escape(v.unit) << "\"";
-        if (v.has_range) o << " min=\"" << num(v.lo) << "\" max=\"" << num(v.hi) << "\"";
-        if (has_start) o << " start=\"" << num(v.start) << "\"";
+        if (v.has_range) o << " min=\"" << abs_fmu::real_text(v.lo) << "\" max=\"" << abs_fmu::real_text(v.hi) << "\"";
+        if (has_start) o << " start=\"" << abs_fmu::real_text(v.start) << "\"";
         o << "/>\n";
         break;
       case Type::integer:
@@ -149,9 +140,7 @@ int main(int argc, char** argv) {
   }
   o << "  </ModelVariables>\n";
   // ModelStructure: indices are 1-based positions in ModelVariables.
-  std::string demand_index;
-  for (const auto& v : vars)
-    if (v.name == "pedal_demand") demand_index = std::to_string(v.vr + 1);
+  const std::string demand_index = std::to_string(abs_fmu::vr_of("pedal_demand") + 1);
   o << "  <ModelStructure>\n    <Outputs>\n";
   for (const auto& v : vars)
     if (v.causality == Causality::output)
