@@ -2,7 +2,7 @@
 # "python-can" and "abs-replay"). Lockstep runs only, each in a private network
 # namespace of its own (parallel-safe); a few seconds each.
 if(TARGET abs-hil AND TARGET abs-replay-bcu)
-  foreach(case fingerprint lockstep_logs player_into_bcu replay_exact replay_changed_gain replay_bad_input)
+  foreach(case fingerprint recorder_plant_side lockstep_logs player_into_bcu replay_exact replay_changed_gain replay_bad_input)
     add_test(NAME bus_tools.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_tests.py ${case}
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+import netns  # noqa: E402  (tests/netns.py)
+
 SKIP = 77
 NETNS_MARK = "ABS_BUS_TOOLS_NETNS"
 LCM_PORT = 7667
@@ -65,28 +68,6 @@ def need_python_can():
     except ImportError as e:
         skip("python-can / cantools / abs_can not in this Python (%s): run cmake/install-deps.sh (%s)"
              % (sys.executable, e))
-
-
-def enter_netns():
-    """Re-executes this script in a private network namespace with multicast on lo."""
-    if os.environ.get(NETNS_MARK) == "1":
-        for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
-                    ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]):
-            p = subprocess.run(cmd, capture_output=True, text=True)
-            if p.returncode != 0:
-                skip("cannot set up the namespace's loopback (%s): %s" % (" ".join(cmd), p.stderr.strip()))
-        return
-    unshare = shutil.which("unshare")
-    if unshare is None:
-        skip("no unshare(1): cannot make a private network namespace")
-    flags = ["-n"] if os.geteuid() == 0 else ["-rn"]
-    probe = subprocess.run([unshare] + flags + ["true"], capture_output=True, text=True)
-    if probe.returncode != 0:
-        skip("unshare %s fails here (%s): no private network namespace" % (" ".join(flags), probe.stderr.strip()))
-    env = dict(os.environ, **{NETNS_MARK: "1"})
-    sys.stdout.flush()
-    p = subprocess.run([unshare] + flags + [sys.executable] + sys.argv, env=env)
-    sys.exit(p.returncode)
 
 
 def udp_queues(port=LCM_PORT):
@@ -141,28 +122,11 @@ def run(cmd, timeout=120, env=None):
     return p
 
 
-CLIENT = r"""
-import signal, sys, can
-stop = []
-signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
-bus = can.Bus(interface="abs-lcm", channel="ABS_CAN")
-writers = [can.BLFWriter(sys.argv[1]), can.ASCWriter(sys.argv[2])]
-open(sys.argv[3], "w").close()
-n = 0
-while True:
-    m = bus.recv(0.2)
-    if m is None:
-        if stop:
-            break
-        continue
-    n += 1
-    for w in writers:
-        w.on_message_received(m)
-for w in writers:
-    w.stop()
-bus.shutdown()
-print("client: %d frames" % n)
-"""
+def start_recorder(env, blf, asc, ready):
+    """The project's python-can logger (abs_can.recorder, also the VM's) on the LCM bus, BLF and ASC."""
+    return subprocess.Popen([env.py, "-m", "abs_can.recorder", "--interface", "abs-lcm", "--channel", "ABS_CAN",
+                             str(blf), str(asc), str(ready)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
 
 
 class Recording:
@@ -175,9 +139,7 @@ class Recording:
         self.lcmlog = env.tmp / "run.lcmlog"
         self.out = env.tmp / "out"
         ready = env.tmp / "client.ready"
-        (env.tmp / "client.py").write_text(CLIENT)
-        client = subprocess.Popen([env.py, str(env.tmp / "client.py"), str(self.blf), str(self.asc), str(ready)],
-                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        client = start_recorder(env, self.blf, self.asc, ready)
         # python-can's own logger, candump format (SIGINT ends it and closes the file)
         logger = None
         if extra_logger:
@@ -327,7 +289,7 @@ def case_player_into_bcu(env):
     r = Recording(env, extra_logger=False)
     frames = list(can.LogReader(str(r.asc)))
     inputs = env.tmp / "plant_side.asc"
-    ids_in = {0x100, 0x101, 0x110, 0x111, 0x112, 0x113, 0x180, 0x7F0}
+    from abs_can.recorder import PLANT_SIDE as ids_in  # what abs-bcu consumes
     ids_out = {0x0A0, 0x0A1, 0x200}
     with can.ASCWriter(str(inputs)) as w:
         for m in frames:
@@ -337,8 +299,7 @@ def case_player_into_bcu(env):
     answers = [(m.arbitration_id, bytes(m.data)) for m in frames if m.arbitration_id in ids_out]
     # a python-can client logs the live bus; then abs-bcu alone, fed by can.player
     live_blf, live_asc, ready = env.tmp / "live.blf", env.tmp / "live.asc", env.tmp / "live.ready"
-    client = subprocess.Popen([env.py, str(env.tmp / "client.py"), str(live_blf), str(live_asc), str(ready)],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    client = start_recorder(env, live_blf, live_asc, ready)
     bcu = None
     try:
         end = time.time() + 20
@@ -548,8 +509,55 @@ def case_replay_bad_input(env):
     print("--set c1=-5: exit 2 naming controller.c1; the same log without it replays (exit %d)" % p.returncode)
 
 
+def case_recorder_plant_side(env):
+    """abs_can.recorder on python-can's in-process virtual bus: every frame into BLF and ASC,
+    the plant-side frames of the first N periods into the plant ASC, what was sent before
+    SIGTERM still logged after it."""
+    import threading
+    import can
+    from abs_can import recorder
+    chan = "abs-recorder-%d" % os.getpid()
+    rx = can.Bus(interface="virtual", channel=chan, receive_own_messages=False)
+    tx = can.Bus(interface="virtual", channel=chan)
+    blf, asc, plant, ready = (env.tmp / n for n in ("v.blf", "v.asc", "v-plant.asc", "v.ready"))
+    period = [0x100, 0x110, 0x0A0, 0x200, 0x7F0]  # sensor, feedback, command, status, tick
+    sent = []
+
+    def sender():
+        end = time.time() + 10
+        while not ready.exists() and time.time() < end:
+            time.sleep(0.01)
+        for k in range(5):
+            for i in period:
+                m = can.Message(arbitration_id=i, data=bytes([k, i & 0xFF]), is_extended_id=False)
+                tx.send(m)
+                sent.append((i, bytes(m.data)))
+        os.kill(os.getpid(), signal.SIGTERM)  # record() drains, then stops
+
+    th = threading.Thread(target=sender)
+    th.start()
+    res = recorder.record(rx, str(blf), str(asc), str(ready), str(plant), periods=2, recv_timeout=0.2)
+    th.join()
+    rx.shutdown()
+    tx.shutdown()
+    if res["frames"] != len(sent):
+        fail("recorder counted %d frames, %d were sent" % (res["frames"], len(sent)))
+    for path in (blf, asc):
+        got = [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(path))]
+        if got != sent:
+            fail("%s: %d frames, not the %d sent in order" % (path.name, len(got), len(sent)))
+    want = [f for f in sent[:2 * len(period)] if f[0] in recorder.PLANT_SIDE]
+    got = [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(plant))]
+    if got != want:
+        fail("plant ASC: %r, expected the plant-side frames of 2 periods %r" % (got, want))
+    if "python-can" not in ready.read_text():
+        fail("READY does not name python-can: %r" % ready.read_text())
+    print("recorder: %d frames in BLF and ASC, %d plant-side frames of 2 periods" % (len(sent), len(want)))
+
+
 CASES = {
     "fingerprint": (case_fingerprint, False),
+    "recorder_plant_side": (case_recorder_plant_side, False),
     "lockstep_logs": (case_lockstep_logs, True),
     "player_into_bcu": (case_player_into_bcu, True),
     "replay_exact": (case_replay_exact, True),
@@ -567,7 +575,7 @@ def main():
     need_python_can()
     fn, bus = CASES[a.case]
     if bus:
-        enter_netns()
+        netns.reexec_inside(NETNS_MARK)
     env = Env(a.build, a.src)
     try:
         fn(env)

@@ -21,6 +21,9 @@ import tempfile
 import threading
 import time
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+import netns  # noqa: E402  (tests/netns.py)
+
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
 # real-time tests: all attempts together, whatever happens (a retry does not get a new budget)
@@ -506,10 +509,10 @@ def case_interrupt(env):
 
 def case_missing_route(env):
     # a private namespace with lo up but no multicast route
-    unshare = ["unshare", "-n"] if os.geteuid() == 0 else ["unshare", "-rn"]
     for prog in (env.bcu, env.plant):
-        p = run(unshare + ["sh", "-c", 'ip link set lo up && exec "$0" "$1" --transport lcm --mode lockstep',
-                           str(prog), str(env.dry)], 20)
+        p = run(netns.unshare_prefix() + ["sh", "-c", netns.loopback_shell(multicast_route=False) +
+                                          ' && exec "$0" "$1" --transport lcm --mode lockstep',
+                                          str(prog), str(env.dry)], 20)
         if p.returncode == 0:
             fail("%s ran without a multicast route" % prog.name)
         if "no multicast route" not in p.stderr or "ip route add 224.0.0.0/4 dev lo" not in p.stderr:

@@ -1,0 +1,63 @@
+"""A private network namespace for the harness's Python tests (tests/hil, tests/bus_tools).
+
+LCM's multicast must not leave a test: each test that puts frames on a bus
+runs in a network namespace of its own, `unshare -n` as root and `unshare -rn`
+(a user namespace too) otherwise, with the loopback up, multicast on and
+224.0.0.0/4 routed to it. abs-hil does the same in C++ for its own runs
+(hil/abs_hil/abs_hil_main.cpp); this is the one Python copy of those steps.
+"""
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+
+SKIP = 77
+
+
+def unshare_prefix():
+    """The command prefix that runs a program in a new network namespace."""
+    return ["unshare", "-n"] if os.geteuid() == 0 else ["unshare", "-rn"]
+
+
+def loopback_commands(multicast_route=True):
+    """The ip(8) commands that make a new namespace's loopback carry LCM: lo up, and
+    (multicast_route) multicast on with 224.0.0.0/4 routed to lo."""
+    cmds = [["ip", "link", "set", "lo", "up"]]
+    if multicast_route:
+        cmds += [["ip", "link", "set", "lo", "multicast", "on"], ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]]
+    return cmds
+
+
+def loopback_shell(multicast_route=True):
+    """loopback_commands as one sh -c line (commands joined with &&)."""
+    return " && ".join(shlex.join(c) for c in loopback_commands(multicast_route))
+
+
+def _skip(msg):
+    print("SKIP: " + msg, flush=True)
+    sys.exit(SKIP)
+
+
+def reexec_inside(mark):
+    """Runs this Python program again in a private network namespace with LCM on lo, and
+    exits with its status; inside (environment variable `mark` = "1") it sets the loopback
+    up and returns. Exits 77 (skip) when no namespace can be made or its loopback cannot
+    be set up."""
+    if os.environ.get(mark) == "1":
+        for cmd in loopback_commands():
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            if p.returncode != 0:
+                _skip("cannot set up the namespace's loopback (%s): %s" % (" ".join(cmd), p.stderr.strip()))
+        return
+    if shutil.which("unshare") is None:
+        _skip("no unshare(1): cannot make a private network namespace")
+    prefix = unshare_prefix()
+    probe = subprocess.run(prefix + ["true"], capture_output=True, text=True)
+    if probe.returncode != 0:
+        _skip("%s fails here (%s): no private network namespace" % (" ".join(prefix), probe.stderr.strip()))
+    env = dict(os.environ, **{mark: "1"})
+    sys.stdout.flush()
+    p = subprocess.run(prefix + [sys.executable] + sys.argv, env=env)
+    sys.exit(p.returncode)
