@@ -22,24 +22,13 @@ import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-import netns  # noqa: E402  (tests/netns.py)
+from harness_support import fail, reexec_inside, run, skip  # noqa: E402  (tests/harness_support.py)
 
-SKIP = 77
 NETNS_MARK = "ABS_BUS_TOOLS_NETNS"
 LCM_PORT = 7667
 # the harness's default URL; recv_buf_size for liblcm's lcm-logger (the harness's own log), which
 # otherwise loses frames of a lockstep run on a loaded machine (its socket's queue overflows)
 LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
-
-
-def fail(msg):
-    print("FAIL: " + msg, flush=True)
-    sys.exit(1)
-
-
-def skip(msg):
-    print("SKIP: " + msg, flush=True)
-    sys.exit(SKIP)
 
 
 class Env:
@@ -112,14 +101,6 @@ def read_lcm_log(path):
 def read_can_log(path):
     import can
     return [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(path))]
-
-
-def run(cmd, timeout=120, env=None):
-    print("$ " + " ".join(str(c) for c in cmd), flush=True)
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout, env=env)
-    sys.stdout.write(p.stdout)
-    sys.stdout.write(p.stderr)
-    return p
 
 
 def start_recorder(env, blf, asc, ready):
@@ -575,7 +556,7 @@ def main():
     need_python_can()
     fn, bus = CASES[a.case]
     if bus:
-        netns.reexec_inside(NETNS_MARK)
+        reexec_inside(NETNS_MARK)
     env = Env(a.build, a.src)
     try:
         fn(env)

@@ -22,7 +22,7 @@ import threading
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-import netns  # noqa: E402  (tests/netns.py)
+from harness_support import fail, loopback_shell, run, unshare_prefix  # noqa: E402  (tests/harness_support.py)
 
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
@@ -40,19 +40,6 @@ class Env:
         self.sim = self.build / "hil" / "abs-sim"
         self.dry = self.src / "hil" / "scenarios" / "dry.toml"
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-hil-test-"))
-
-
-def fail(msg):
-    print("FAIL: " + msg)
-    sys.exit(1)
-
-
-def run(cmd, timeout):
-    print("$ " + " ".join(str(c) for c in cmd), flush=True)
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout)
-    sys.stdout.write(p.stdout)
-    sys.stdout.write(p.stderr)
-    return p
 
 
 class Harness:
@@ -510,9 +497,8 @@ def case_interrupt(env):
 def case_missing_route(env):
     # a private namespace with lo up but no multicast route
     for prog in (env.bcu, env.plant):
-        p = run(netns.unshare_prefix() + ["sh", "-c", netns.loopback_shell(multicast_route=False) +
-                                          ' && exec "$0" "$1" --transport lcm --mode lockstep',
-                                          str(prog), str(env.dry)], 20)
+        p = run(unshare_prefix() + ["sh", "-c", loopback_shell(multicast_route=False) +
+                                    ' && exec "$0" "$1" --transport lcm --mode lockstep', str(prog), str(env.dry)], 20)
         if p.returncode == 0:
             fail("%s ran without a multicast route" % prog.name)
         if "no multicast route" not in p.stderr or "ip route add 224.0.0.0/4 dev lo" not in p.stderr:

@@ -1,4 +1,6 @@
-"""A private network namespace for the harness's Python tests (tests/hil, tests/bus_tools).
+"""What the harness's Python tests share (tests/hil/hil_tests.py, tests/bus_tools/bus_tools_tests.py):
+failing and skipping a case, running a command with its output shown, and a
+private network namespace.
 
 LCM's multicast must not leave a test: each test that puts frames on a bus
 runs in a network namespace of its own, `unshare -n` as root and `unshare -rn`
@@ -35,9 +37,26 @@ def loopback_shell(multicast_route=True):
     return " && ".join(shlex.join(c) for c in loopback_commands(multicast_route))
 
 
-def _skip(msg):
+def fail(msg):
+    """Ends the case as failed (exit 1)."""
+    print("FAIL: " + msg, flush=True)
+    sys.exit(1)
+
+
+def skip(msg):
+    """Ends the case as skipped (exit 77: ctest's SKIP_RETURN_CODE), never as passed."""
     print("SKIP: " + msg, flush=True)
     sys.exit(SKIP)
+
+
+def run(cmd, timeout=120, env=None):
+    """Runs cmd (printed first), prints its stdout and stderr, returns the CompletedProcess."""
+    print("$ " + " ".join(str(c) for c in cmd), flush=True)
+    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout, env=env)
+    sys.stdout.write(p.stdout)
+    sys.stdout.write(p.stderr)
+    sys.stdout.flush()
+    return p
 
 
 def reexec_inside(mark):
@@ -49,14 +68,14 @@ def reexec_inside(mark):
         for cmd in loopback_commands():
             p = subprocess.run(cmd, capture_output=True, text=True)
             if p.returncode != 0:
-                _skip("cannot set up the namespace's loopback (%s): %s" % (" ".join(cmd), p.stderr.strip()))
+                skip("cannot set up the namespace's loopback (%s): %s" % (" ".join(cmd), p.stderr.strip()))
         return
     if shutil.which("unshare") is None:
-        _skip("no unshare(1): cannot make a private network namespace")
+        skip("no unshare(1): cannot make a private network namespace")
     prefix = unshare_prefix()
     probe = subprocess.run(prefix + ["true"], capture_output=True, text=True)
     if probe.returncode != 0:
-        _skip("%s fails here (%s): no private network namespace" % (" ".join(prefix), probe.stderr.strip()))
+        skip("%s fails here (%s): no private network namespace" % (" ".join(prefix), probe.stderr.strip()))
     env = dict(os.environ, **{mark: "1"})
     sys.stdout.flush()
     p = subprocess.run(prefix + [sys.executable] + sys.argv, env=env)
