@@ -1,6 +1,6 @@
 """What the harness's Python tests share (tests/hil/hil_tests.py, tests/bus_tools/bus_tools_tests.py):
-failing and skipping a case, running a command with its output shown, and a
-private network namespace.
+failing and skipping a case, running a command with its output shown, the
+command line of a case script, and a private network namespace.
 
 LCM's multicast must not leave a test: each test that puts frames on a bus
 runs in a network namespace of its own, `unshare -n` as root and `unshare -rn`
@@ -9,6 +9,7 @@ runs in a network namespace of its own, `unshare -n` as root and `unshare -rn`
 (hil/abs_hil/abs_hil_main.cpp); this is the one Python copy of those steps.
 """
 
+import argparse
 import os
 import shlex
 import shutil
@@ -80,3 +81,24 @@ def reexec_inside(mark):
     sys.stdout.flush()
     p = subprocess.run(prefix + [sys.executable] + sys.argv, env=env)
     sys.exit(p.returncode)
+
+
+def case_main(cases, make_env, prepare=None):
+    """The command line of a case script: CASE --build BUILD_DIR --src SOURCE_DIR. Calls
+    prepare(case) first (it may re-run the script elsewhere, or skip), then the case on
+    make_env(build, src), whose temporary directory env.tmp is removed afterwards. A case
+    ends by returning (PASS, exit 0) or through fail/skip."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case", choices=sorted(cases))
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--src", required=True)
+    a = ap.parse_args()
+    if prepare is not None:
+        prepare(a.case)
+    env = make_env(a.build, a.src)
+    try:
+        cases[a.case](env)
+    finally:
+        shutil.rmtree(env.tmp, ignore_errors=True)
+    print("PASS: " + a.case, flush=True)
+    return 0

@@ -9,11 +9,9 @@ run; parallel cases cannot hear each other. Every run is a lockstep run of a
 short stop (dry.toml from 25 m/s, about 3400 periods, half a second).
 """
 
-import argparse
 import os
 import pathlib
 import re
-import shutil
 import signal
 import struct
 import subprocess
@@ -22,7 +20,7 @@ import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-from harness_support import fail, reexec_inside, run, skip  # noqa: E402  (tests/harness_support.py)
+from harness_support import case_main, fail, reexec_inside, run, skip  # noqa: E402  (tests/harness_support.py)
 
 NETNS_MARK = "ABS_BUS_TOOLS_NETNS"
 LCM_PORT = 7667
@@ -547,23 +545,11 @@ CASES = {
 }
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=sorted(CASES))
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--src", required=True)
-    a = ap.parse_args()
+def prepare(case):
     need_python_can()
-    fn, bus = CASES[a.case]
-    if bus:
+    if CASES[case][1]:  # a case with a bus: in a network namespace of its own
         reexec_inside(NETNS_MARK)
-    env = Env(a.build, a.src)
-    try:
-        fn(env)
-    finally:
-        shutil.rmtree(env.tmp, ignore_errors=True)
-    print("PASS")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(case_main({name: fn for name, (fn, _) in CASES.items()}, Env, prepare))

@@ -6,13 +6,11 @@ Every LCM run happens inside its own private network namespace (abs-hil makes
 one per run), so the cases can run in parallel.
 """
 
-import argparse
 import json
 import math
 import os
 import pathlib
 import re
-import shutil
 import signal
 import struct
 import subprocess
@@ -22,7 +20,7 @@ import threading
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-from harness_support import fail, loopback_shell, run, unshare_prefix  # noqa: E402  (tests/harness_support.py)
+from harness_support import case_main, fail, loopback_shell, run, unshare_prefix  # noqa: E402  (tests/harness_support.py)
 
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
@@ -532,20 +530,5 @@ def case_socketcan_unavailable(env):
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=sorted(CASES))
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--src", required=True)
-    args = ap.parse_args()
-    env = Env(args.build, args.src)
-    try:
-        CASES[args.case](env)
-    finally:
-        shutil.rmtree(env.tmp, ignore_errors=True)
-    print("PASS: " + args.case)
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(case_main(CASES, Env))
