@@ -122,7 +122,10 @@ TEST(RecordJson, ContractKeysInOrderNaNAsNull) {
   r.deadline_misses = 2;
   r.latency_p99_us = 123.456;
   r.has_timing = true;
-  const Json rt = Json::parse(abs_hil::to_json(r));
+  const std::string rt_text = abs_hil::to_json(r);
+  const Json rt = Json::parse(rt_text);
+  // hil/run_main.sh tells a degraded run by this text in record.json
+  EXPECT_NE(rt_text.find("\"verdict\": \"degraded\""), std::string::npos) << rt_text;
   EXPECT_EQ(rt.at("deadline_misses"), 2);
   EXPECT_TRUE(rt.at("timing").is_object());
   EXPECT_EQ(rt.at("timing").at("verdict"), "degraded");
