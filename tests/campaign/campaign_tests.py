@@ -46,6 +46,15 @@ def records(out: Path) -> list[dict]:
     return [json.loads(line) for line in (out / "records.jsonl").read_text().splitlines()]
 
 
+def wait_for_records(rec: Path, proc: subprocess.Popen, n: int, timeout: float = 120.0) -> None:
+    """Waits until records.jsonl `rec` has n lines, `proc` has ended, or `timeout` s have passed."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout and proc.poll() is None:
+        if rec.exists() and len(rec.read_text().splitlines()) >= n:
+            return
+        time.sleep(0.05)
+
+
 def scenario_files(out: Path) -> dict[str, str]:
     return {f.name: f.read_text() for f in sorted((out / "scenarios").glob("stop-*.toml"))}
 
@@ -182,11 +191,7 @@ def t_resume(tmp: Path) -> None:
                     str(cut), "--abs-sim", str(ARGS.sim), "--no-plots", "--no-shrink", "--workers", "2"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     rec = cut / "records.jsonl"
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 120 and proc.poll() is None:
-        if rec.exists() and len(rec.read_text().splitlines()) >= 6:
-            break
-        time.sleep(0.05)
+    wait_for_records(rec, proc, 6)
     killed = proc.poll() is None
     if killed:
         os.killpg(proc.pid, signal.SIGKILL)
@@ -278,11 +283,7 @@ def t_cluster(tmp: Path) -> None:
                         "--scheduler", address]
         run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         rec = out / "records.jsonl"
-        t0 = time.monotonic()
-        while time.monotonic() - t0 < 120 and run.poll() is None:
-            if rec.exists() and len(rec.read_text().splitlines()) >= 6:
-                break
-            time.sleep(0.05)
+        wait_for_records(rec, run, 6)
         victim = procs[2]
         killed = run.poll() is None
         at_kill = len(rec.read_text().splitlines()) if rec.exists() else 0
