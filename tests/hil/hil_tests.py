@@ -6,13 +6,11 @@ Every LCM run happens inside its own private network namespace (abs-hil makes
 one per run), so the cases can run in parallel.
 """
 
-import argparse
 import json
 import math
 import os
 import pathlib
 import re
-import shutil
 import signal
 import struct
 import subprocess
@@ -20,6 +18,9 @@ import sys
 import tempfile
 import threading
 import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+from harness_support import case_main, fail, loopback_shell, run, unshare_prefix  # noqa: E402  (tests/harness_support.py)
 
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
@@ -37,19 +38,6 @@ class Env:
         self.sim = self.build / "hil" / "abs-sim"
         self.dry = self.src / "hil" / "scenarios" / "dry.toml"
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-hil-test-"))
-
-
-def fail(msg):
-    print("FAIL: " + msg)
-    sys.exit(1)
-
-
-def run(cmd, timeout):
-    print("$ " + " ".join(str(c) for c in cmd), flush=True)
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout)
-    sys.stdout.write(p.stdout)
-    sys.stdout.write(p.stderr)
-    return p
 
 
 class Harness:
@@ -506,10 +494,9 @@ def case_interrupt(env):
 
 def case_missing_route(env):
     # a private namespace with lo up but no multicast route
-    unshare = ["unshare", "-n"] if os.geteuid() == 0 else ["unshare", "-rn"]
     for prog in (env.bcu, env.plant):
-        p = run(unshare + ["sh", "-c", 'ip link set lo up && exec "$0" "$1" --transport lcm --mode lockstep',
-                           str(prog), str(env.dry)], 20)
+        p = run(unshare_prefix() + ["sh", "-c", loopback_shell(multicast_route=False) +
+                                    ' && exec "$0" "$1" --transport lcm --mode lockstep', str(prog), str(env.dry)], 20)
         if p.returncode == 0:
             fail("%s ran without a multicast route" % prog.name)
         if "no multicast route" not in p.stderr or "ip route add 224.0.0.0/4 dev lo" not in p.stderr:
@@ -543,20 +530,5 @@ def case_socketcan_unavailable(env):
 CASES = {n[len("case_"):]: f for n, f in globals().items() if n.startswith("case_")}
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=sorted(CASES))
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--src", required=True)
-    args = ap.parse_args()
-    env = Env(args.build, args.src)
-    try:
-        CASES[args.case](env)
-    finally:
-        shutil.rmtree(env.tmp, ignore_errors=True)
-    print("PASS: " + args.case)
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(case_main(CASES, Env))
