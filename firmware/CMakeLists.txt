@@ -6,6 +6,7 @@ add_library(abs_firmware STATIC
   src/pressure_csmc.c
   src/comparison_laws.c
   src/etm.c
+  src/can_frame.c
   src/e2e.c
   src/messages.c
   src/protections.c

@@ -1,19 +1,20 @@
 /*
  * E2E protection primitives of the BCU message set (AUTOSAR profile 11 style):
- * CRC-8 SAE J1850, receiver-side alive-counter supervision, and the worst-case
- * frame length used for the bus-load budget (docs/messages.md).
+ * CRC-8 SAE J1850, the E2E CRC of a frame, and receiver-side alive-counter
+ * supervision (abs/e2e.h, docs/messages.md).
  *
  * No state outside the caller's abs_e2e_rx_t. Octets arrive in uint_least8_t,
  * which is 16 bits wide on the C28x, so every byte is masked with 0xFF.
  */
-#include "abs/messages.h"
+#include "abs/e2e.h"
 
 #define ABS_CRC8_J1850_INIT   0xFFu
 #define ABS_CRC8_J1850_XOROUT 0xFFu
 
 #define ABS_E2E_COUNTER_MASK  0x0Fu
 
-uint16_t abs_crc8_j1850(const uint_least8_t *bytes, uint16_t n)
+/* One byte into the CRC: the table row of (crc XOR byte). */
+static uint16_t crc8_update(uint16_t crc, uint16_t octet)
 {
     /* CRC-8 SAE J1850 (poly 0x1D, MSB first) of each byte value, precomputed.
      * Read-only: on the DSP it lives in flash, 256 words. The bitwise form it
@@ -53,11 +54,31 @@ uint16_t abs_crc8_j1850(const uint_least8_t *bytes, uint16_t n)
         0x7Fu, 0x62u, 0x45u, 0x58u, 0x0Bu, 0x16u, 0x31u, 0x2Cu,
         0x97u, 0x8Au, 0xADu, 0xB0u, 0xE3u, 0xFEu, 0xD9u, 0xC4u
     };
+    return crc8_j1850_table[(crc ^ octet) & 0xFFu];
+}
+
+uint16_t abs_crc8_j1850(const uint_least8_t *bytes, uint16_t n)
+{
     uint16_t crc = ABS_CRC8_J1850_INIT;
     uint16_t i;
 
     for (i = 0u; i < n; ++i) {
-        crc = crc8_j1850_table[(crc ^ ((uint16_t)bytes[i] & 0xFFu)) & 0xFFu];
+        crc = crc8_update(crc, (uint16_t)bytes[i] & 0xFFu);
+    }
+    return (uint16_t)((crc ^ ABS_CRC8_J1850_XOROUT) & 0xFFu);
+}
+
+/* CRC over CAN ID low byte, CAN ID high byte, then data bytes 1..dlc-1
+ * (the same as abs_crc8_j1850 over those bytes, without copying them). */
+uint16_t abs_frame_crc(const abs_can_frame_t *f)
+{
+    uint16_t k;
+    uint16_t dlc = (f->dlc > 8u) ? 8u : f->dlc;
+    uint16_t crc = crc8_update(ABS_CRC8_J1850_INIT, (uint16_t)(f->id & ABS_CAN_OCTET_MASK));
+
+    crc = crc8_update(crc, (uint16_t)((f->id >> 8) & ABS_CAN_OCTET_MASK));
+    for (k = 1u; k < dlc; ++k) {
+        crc = crc8_update(crc, abs_frame_octet(f, k));
     }
     return (uint16_t)((crc ^ ABS_CRC8_J1850_XOROUT) & 0xFFu);
 }
@@ -106,18 +127,4 @@ abs_msg_status_t abs_e2e_rx_check(abs_e2e_rx_t *rx, uint16_t counter)
         return ABS_MSG_ERR_COUNTER;
     }
     return ABS_MSG_OK;
-}
-
-uint16_t abs_can_frame_bits_worst(uint16_t dlc)
-{
-    /* Classic base frame: 47 fixed bits (SOF, 11-bit ID, RTR, IDE, r0, DLC,
-     * 15-bit CRC, delimiters, ACK, EOF, 3-bit IFS). Of these, the 34 bits from
-     * SOF to the end of the CRC plus the data are stuffed: at worst one stuff
-     * bit after the first 5 and then after every 4 more. DLC 9..15 still
-     * carry 8 data bytes. */
-    uint16_t bytes = (dlc > 8u) ? 8u : dlc;
-    uint32_t data_bits = 8u * (uint32_t)bytes;
-    uint32_t stuffed = 34u + data_bits;
-
-    return (uint16_t)(data_bits + 47u + ((stuffed - 1u) / 4u));
 }

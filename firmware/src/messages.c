@@ -1,9 +1,8 @@
 /*
  * Codec of the BCU message set; the schema is docs/abs.dbc, the layout table
- * docs/messages.md. Packing is done by shifts and masks on octets held in
- * uint_least8_t (16 bits wide on the C28x, hence the 0xFF masks on every
- * read and write). Arithmetic that shifts by 8 is done in uint32_t so it
- * never touches a 16-bit signed int.
+ * docs/messages.md. Packing is done by the helpers of can_frame.h (shifts and
+ * masks on octets held in uint_least8_t, 16 bits wide on the C28x), sealing
+ * and checking by those of e2e.h.
  *
  * Encoders validate every signal before writing anything, so a refused
  * message leaves *f untouched. Decoders work on locals and fill *m and
@@ -33,80 +32,6 @@
 #define MOTOR_SPEED_RAW_MAX  30000
 
 #define COUNTER_MASK         0x0Fu
-#define OCTET_MASK           0xFFu
-
-/* ---------------------------------------------------------------- octets */
-
-static uint16_t octet(const abs_can_frame_t *f, uint16_t k)
-{
-    return (uint16_t)((uint16_t)f->data[k] & OCTET_MASK);
-}
-
-static uint16_t get_u16le(const abs_can_frame_t *f, uint16_t k)
-{
-    uint32_t lo = (uint32_t)octet(f, k);
-    uint32_t hi = (uint32_t)octet(f, (uint16_t)(k + 1u));
-    return (uint16_t)(lo | (hi << 8));
-}
-
-static void put_octet(abs_can_frame_t *f, uint16_t k, uint32_t v)
-{
-    f->data[k] = (uint_least8_t)(v & OCTET_MASK);
-}
-
-static void put_u16le(abs_can_frame_t *f, uint16_t k, uint16_t v)
-{
-    put_octet(f, k, (uint32_t)v);
-    put_octet(f, (uint16_t)(k + 1u), (uint32_t)v >> 8);
-}
-
-/* CRC over CAN ID low byte, CAN ID high byte, then data bytes 1..dlc-1. */
-uint16_t abs_frame_crc(const abs_can_frame_t *f)
-{
-    uint_least8_t buf[10];
-    uint16_t n = 2u;
-    uint16_t k;
-    uint16_t dlc = (f->dlc > 8u) ? 8u : f->dlc;
-
-    buf[0] = (uint_least8_t)(f->id & OCTET_MASK);
-    buf[1] = (uint_least8_t)((f->id >> 8) & OCTET_MASK);
-    for (k = 1u; k < dlc; ++k) {
-        buf[n] = (uint_least8_t)octet(f, k);
-        ++n;
-    }
-    return abs_crc8_j1850(buf, n);
-}
-
-/* Start a frame: ID, DLC, all data zero (unused bytes and reserved bits). */
-static void frame_begin(abs_can_frame_t *f, uint32_t id, uint16_t dlc)
-{
-    uint16_t k;
-    f->id = id;
-    f->dlc = dlc;
-    for (k = 0u; k < 8u; ++k) {
-        f->data[k] = 0u;
-    }
-}
-
-static void frame_seal(abs_can_frame_t *f)
-{
-    put_octet(f, 0u, (uint32_t)abs_frame_crc(f));
-}
-
-/* ID, DLC and CRC checks shared by every decoder, in the documented order. */
-static abs_msg_status_t frame_check(const abs_can_frame_t *f, uint32_t id, uint16_t dlc)
-{
-    if (f->id != id) {
-        return ABS_MSG_ERR_ID;
-    }
-    if (f->dlc != dlc) {
-        return ABS_MSG_ERR_DLC;
-    }
-    if (abs_frame_crc(f) != octet(f, 0u)) {
-        return ABS_MSG_ERR_CRC;
-    }
-    return ABS_MSG_OK;
-}
 
 /* --------------------------------------------------------------- scaling */
 
@@ -176,12 +101,12 @@ abs_msg_status_t abs_encode_rdu_sensor(const abs_rdu_sensor_t *m, uint16_t bank,
         return ABS_MSG_ERR_RANGE;
     }
 
-    frame_begin(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
-    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u));
-    put_u16le(f, 2u, w0);
-    put_u16le(f, 4u, w1);
-    put_u16le(f, 6u, vg);
-    frame_seal(f);
+    abs_frame_begin(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u));
+    abs_frame_put_u16le(f, 2u, w0);
+    abs_frame_put_u16le(f, 4u, w1);
+    abs_frame_put_u16le(f, 6u, vg);
+    abs_frame_seal(f);
     return ABS_MSG_OK;
 }
 
@@ -196,14 +121,14 @@ abs_msg_status_t abs_decode_rdu_sensor(const abs_can_frame_t *f, uint16_t bank, 
     if (bank > 1u) {
         return ABS_MSG_ERR_ID;
     }
-    st = frame_check(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
+    st = abs_frame_check(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
     if (st != ABS_MSG_OK) {
         return st;
     }
-    b1 = octet(f, 1u);
-    w0 = get_u16le(f, 2u);
-    w1 = get_u16le(f, 4u);
-    vg = get_u16le(f, 6u);
+    b1 = abs_frame_octet(f, 1u);
+    w0 = abs_frame_get_u16le(f, 2u);
+    w1 = abs_frame_get_u16le(f, 4u);
+    vg = abs_frame_get_u16le(f, 6u);
     if (((b1 & 0xE0u) != 0u) || (w0 > WHEEL_SPEED_RAW_MAX) || (w1 > WHEEL_SPEED_RAW_MAX) ||
         (vg > GROUND_SPEED_RAW_MAX)) {
         return ABS_MSG_ERR_RANGE;
@@ -230,12 +155,12 @@ abs_msg_status_t abs_encode_emac_fb(const abs_emac_fb_t *m, uint16_t index, uint
         return ABS_MSG_ERR_RANGE;
     }
 
-    frame_begin(f, ABS_ID_EMAC_FB_BASE + (uint32_t)index, ABS_DLC_EMAC_FB);
-    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->emac_fault ? 0x10u : 0u) |
+    abs_frame_begin(f, ABS_ID_EMAC_FB_BASE + (uint32_t)index, ABS_DLC_EMAC_FB);
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->emac_fault ? 0x10u : 0u) |
                          (m->emac_saturated ? 0x20u : 0u));
-    put_u16le(f, 2u, p);
-    put_octet(f, 4u, (uint32_t)(m->cmd_stamp & 0xFFu));
-    frame_seal(f);
+    abs_frame_put_u16le(f, 2u, p);
+    abs_frame_put_octet(f, 4u, (uint32_t)(m->cmd_stamp & 0xFFu));
+    abs_frame_seal(f);
     return ABS_MSG_OK;
 }
 
@@ -249,13 +174,13 @@ abs_msg_status_t abs_decode_emac_fb(const abs_can_frame_t *f, uint16_t index, ab
     if (index >= ABS_MAX_WHEELS) {
         return ABS_MSG_ERR_ID;
     }
-    st = frame_check(f, ABS_ID_EMAC_FB_BASE + (uint32_t)index, ABS_DLC_EMAC_FB);
+    st = abs_frame_check(f, ABS_ID_EMAC_FB_BASE + (uint32_t)index, ABS_DLC_EMAC_FB);
     if (st != ABS_MSG_OK) {
         return st;
     }
-    b1 = octet(f, 1u);
-    p = get_u16le(f, 2u);
-    b4 = octet(f, 4u);
+    b1 = abs_frame_octet(f, 1u);
+    p = abs_frame_get_u16le(f, 2u);
+    b4 = abs_frame_octet(f, 4u);
     if (((b1 & 0xC0u) != 0u) || (p > PRESSURE_RAW_MAX)) {
         return ABS_MSG_ERR_RANGE;
     }
@@ -278,10 +203,10 @@ abs_msg_status_t abs_encode_pilot_demand(const abs_pilot_demand_t *m, uint16_t c
         return ABS_MSG_ERR_RANGE;
     }
 
-    frame_begin(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
-    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u));
-    put_u16le(f, 2u, p);
-    frame_seal(f);
+    abs_frame_begin(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u));
+    abs_frame_put_u16le(f, 2u, p);
+    abs_frame_seal(f);
     return ABS_MSG_OK;
 }
 
@@ -291,12 +216,12 @@ abs_msg_status_t abs_decode_pilot_demand(const abs_can_frame_t *f, abs_pilot_dem
     uint16_t b1;
     uint16_t p;
 
-    st = frame_check(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
+    st = abs_frame_check(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
     if (st != ABS_MSG_OK) {
         return st;
     }
-    b1 = octet(f, 1u);
-    p = get_u16le(f, 2u);
+    b1 = abs_frame_octet(f, 1u);
+    p = abs_frame_get_u16le(f, 2u);
     if (((b1 & 0xE0u) != 0u) || (p > PRESSURE_RAW_MAX)) {
         return ABS_MSG_ERR_RANGE;
     }
@@ -327,13 +252,13 @@ abs_msg_status_t abs_encode_bcu_cmd(const abs_bcu_cmd_t *m, uint16_t bank, uint1
         return ABS_MSG_ERR_RANGE;
     }
 
-    frame_begin(f, bcu_cmd_id(bank), ABS_DLC_BCU_CMD);
+    abs_frame_begin(f, bcu_cmd_id(bank), ABS_DLC_BCU_CMD);
     /* echo is an alive counter too: taken mod 16 like counter. */
-    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (((uint32_t)m->echo & COUNTER_MASK) << 4));
-    put_u16le(f, 2u, s0);
-    put_u16le(f, 4u, s1);
-    put_octet(f, 6u, (uint32_t)(m->stamp & 0xFFu));
-    frame_seal(f);
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (((uint32_t)m->echo & COUNTER_MASK) << 4));
+    abs_frame_put_u16le(f, 2u, s0);
+    abs_frame_put_u16le(f, 4u, s1);
+    abs_frame_put_octet(f, 6u, (uint32_t)(m->stamp & 0xFFu));
+    abs_frame_seal(f);
     return ABS_MSG_OK;
 }
 
@@ -347,13 +272,13 @@ abs_msg_status_t abs_decode_bcu_cmd(const abs_can_frame_t *f, uint16_t bank, abs
     if (bank > 1u) {
         return ABS_MSG_ERR_ID;
     }
-    st = frame_check(f, bcu_cmd_id(bank), ABS_DLC_BCU_CMD);
+    st = abs_frame_check(f, bcu_cmd_id(bank), ABS_DLC_BCU_CMD);
     if (st != ABS_MSG_OK) {
         return st;
     }
-    b1 = octet(f, 1u);
-    s0 = int16_from_raw(get_u16le(f, 2u));
-    s1 = int16_from_raw(get_u16le(f, 4u));
+    b1 = abs_frame_octet(f, 1u);
+    s0 = int16_from_raw(abs_frame_get_u16le(f, 2u));
+    s1 = int16_from_raw(abs_frame_get_u16le(f, 4u));
     if ((s0 < -MOTOR_SPEED_RAW_MAX) || (s0 > MOTOR_SPEED_RAW_MAX) ||
         (s1 < -MOTOR_SPEED_RAW_MAX) || (s1 > MOTOR_SPEED_RAW_MAX)) {
         return ABS_MSG_ERR_RANGE;
@@ -362,7 +287,7 @@ abs_msg_status_t abs_decode_bcu_cmd(const abs_can_frame_t *f, uint16_t bank, abs
     m->motor_speed_radps[0] = (float)s0 * MOTOR_SPEED_FACTOR;
     m->motor_speed_radps[1] = (float)s1 * MOTOR_SPEED_FACTOR;
     m->echo = (uint16_t)((b1 >> 4) & COUNTER_MASK);
-    m->stamp = octet(f, 6u);
+    m->stamp = abs_frame_octet(f, 6u);
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }
@@ -375,14 +300,14 @@ abs_msg_status_t abs_encode_bcu_status(const abs_bcu_status_t *m, uint16_t count
         return ABS_MSG_ERR_RANGE;
     }
 
-    frame_begin(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
-    put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK));
-    put_u16le(f, 2u, m->status_word);
-    put_u16le(f, 4u, m->fault_word);
-    put_octet(f, 6u, (uint32_t)m->wheel_modes);
+    abs_frame_begin(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK));
+    abs_frame_put_u16le(f, 2u, m->status_word);
+    abs_frame_put_u16le(f, 4u, m->fault_word);
+    abs_frame_put_octet(f, 6u, (uint32_t)m->wheel_modes);
     /* A saturating counter: 255 means "255 or more". */
-    put_octet(f, 7u, (m->bus_errors > 0xFFu) ? 0xFFu : (uint32_t)m->bus_errors);
-    frame_seal(f);
+    abs_frame_put_octet(f, 7u, (m->bus_errors > 0xFFu) ? 0xFFu : (uint32_t)m->bus_errors);
+    abs_frame_seal(f);
     return ABS_MSG_OK;
 }
 
@@ -391,19 +316,19 @@ abs_msg_status_t abs_decode_bcu_status(const abs_can_frame_t *f, abs_bcu_status_
     abs_msg_status_t st;
     uint16_t b1;
 
-    st = frame_check(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
+    st = abs_frame_check(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
     if (st != ABS_MSG_OK) {
         return st;
     }
-    b1 = octet(f, 1u);
+    b1 = abs_frame_octet(f, 1u);
     if ((b1 & 0xF0u) != 0u) {
         return ABS_MSG_ERR_RANGE;
     }
 
-    m->status_word = get_u16le(f, 2u);
-    m->fault_word = get_u16le(f, 4u);
-    m->wheel_modes = octet(f, 6u);
-    m->bus_errors = octet(f, 7u);
+    m->status_word = abs_frame_get_u16le(f, 2u);
+    m->fault_word = abs_frame_get_u16le(f, 4u);
+    m->wheel_modes = abs_frame_octet(f, 6u);
+    m->bus_errors = abs_frame_octet(f, 7u);
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }

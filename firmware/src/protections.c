@@ -4,7 +4,7 @@
  * machine and the figures are in docs/safety.md).
  */
 #include "abs/protections.h"
-#include "abs/bcu.h"
+#include "abs/bcu_status.h"
 #include "abs/abs_math.h"
 #include <math.h>
 

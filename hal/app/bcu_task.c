@@ -3,7 +3,7 @@
  * docs/hal.md "The BCU task").
  */
 #include "hal/bcu_task.h"
-#include "abs/abs_math.h"   /* ABS_RAMFUNC: the DSP runs the task from RAM */
+#include "hal/hal_ramfunc.h"   /* HAL_RAMFUNC: the DSP runs the task from RAM */
 
 void abs_bcu_task_init(abs_bcu_task_t *t, abs_bcu_t *bcu, abs_can_frame_t *tx, uint16_t tx_cap,
                        uint16_t rx_max)
@@ -32,7 +32,7 @@ void abs_bcu_task_set_end_id(abs_bcu_task_t *t, uint32_t end_id)
     t->end_id = end_id;
 }
 
-ABS_RAMFUNC abs_bcu_task_drain_t abs_bcu_task_drain(abs_bcu_task_t *t)
+HAL_RAMFUNC abs_bcu_task_drain_t abs_bcu_task_drain(abs_bcu_task_t *t)
 {
     abs_can_frame_t f;
     uint16_t k;
@@ -52,7 +52,7 @@ ABS_RAMFUNC abs_bcu_task_drain_t abs_bcu_task_drain(abs_bcu_task_t *t)
     return ABS_BCU_TASK_DRAIN_LIMIT;
 }
 
-ABS_RAMFUNC void abs_bcu_task_step(abs_bcu_task_t *t, float dt_s)
+HAL_RAMFUNC void abs_bcu_task_step(abs_bcu_task_t *t, float dt_s)
 {
     uint16_t events;
     uint16_t k;
@@ -74,7 +74,7 @@ ABS_RAMFUNC void abs_bcu_task_step(abs_bcu_task_t *t, float dt_s)
     t->steps++;
 }
 
-ABS_RAMFUNC void abs_bcu_task_period(abs_bcu_task_t *t, float dt_s)
+HAL_RAMFUNC void abs_bcu_task_period(abs_bcu_task_t *t, float dt_s)
 {
     (void)abs_bcu_task_drain(t);
     abs_bcu_task_step(t, dt_s);

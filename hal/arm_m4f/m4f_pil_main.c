@@ -232,11 +232,6 @@ static void period(uint16_t seq)
     c28x_background_once();
 }
 
-static uint16_t get_u16(const abs_can_frame_t *f, uint16_t k)
-{
-    return (uint16_t)(((uint16_t)f->data[k] & 0xFFu) | (uint16_t)(((uint16_t)f->data[k + 1u] & 0xFFu) << 8));
-}
-
 static void refuse_params(const char *why)
 {
     m4f_puts("PIL parameter set refused: ");
@@ -252,9 +247,9 @@ static void on_param_frame(const abs_can_frame_t *f)
         refuse_params("PIL_PARAM frame with DLC other than 8");
     }
     if (f->id == ABS_ID_PIL_PARAM_BEGIN) {
-        uint32_t layout = (uint32_t)get_u16(f, 2u) | ((uint32_t)get_u16(f, 4u) << 16);
-        pil.param_size = get_u16(f, 0u);
-        pil.param_sum = get_u16(f, 6u);
+        uint32_t layout = (uint32_t)abs_frame_get_u16le(f, 2u) | ((uint32_t)abs_frame_get_u16le(f, 4u) << 16);
+        pil.param_size = abs_frame_get_u16le(f, 0u);
+        pil.param_sum = abs_frame_get_u16le(f, 6u);
         pil.param_got = 0u;
         if (pil.param_size != (uint16_t)sizeof pil_params) {
             refuse_params("size differs from this image's abs_bcu_params_t");
@@ -265,7 +260,7 @@ static void on_param_frame(const abs_can_frame_t *f)
         return;
     }
     {
-        uint16_t off = get_u16(f, 0u);
+        uint16_t off = abs_frame_get_u16le(f, 0u);
         uint_least8_t *dst = (uint_least8_t *)&pil_params;
         if (pil.param_size == 0u || off != pil.param_got || off >= pil.param_size) {
             refuse_params("PIL_PARAM_DATA out of order or without BEGIN");

@@ -219,7 +219,7 @@ hal_can_status_t hal_can_init(uint32_t bitrate_bps)
 }
 
 /* -------------------------------------------------------------------- send */
-ABS_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
+HAL_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
 {
     c28x_device_t *d = &c28x_dev;
     const c28x_mbox_map_t *m;
@@ -269,7 +269,7 @@ ABS_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
 }
 
 /* ----------------------------------------------------------------- receive */
-ABS_RAMFUNC hal_can_status_t hal_can_receive(abs_can_frame_t *f)
+HAL_RAMFUNC hal_can_status_t hal_can_receive(abs_can_frame_t *f)
 {
     c28x_device_t *d = &c28x_dev;
     uint32_t rmp;
@@ -324,7 +324,7 @@ static uint16_t sat_add16(uint16_t a, uint16_t b)
     return (uint16_t)((s > 0xFFFFu) ? 0xFFFFu : s);
 }
 
-ABS_RAMFUNC void hal_can_poll_status(void)
+HAL_RAMFUNC void hal_can_poll_status(void)
 {
     c28x_device_t *d = &c28x_dev;
     uint32_t es = C28X_RD32(C28X_ECANA->CANES);
@@ -352,7 +352,7 @@ void hal_can_get_stats(hal_can_stats_t *s)
     }
 }
 
-ABS_RAMFUNC uint16_t hal_can_take_error_events(void)
+HAL_RAMFUNC uint16_t hal_can_take_error_events(void)
 {
     uint16_t n = c28x_dev.can_error_events;
     c28x_dev.can_error_events = 0u;

@@ -118,7 +118,7 @@ void hal_fault_init(void)
     c28x_dev.fault_out[HAL_FAULT_BCU] = true;
 }
 
-ABS_RAMFUNC void hal_fault_set(hal_fault_output_t out, bool asserted)
+HAL_RAMFUNC void hal_fault_set(hal_fault_output_t out, bool asserted)
 {
     if (out != HAL_FAULT_BCU) {
         return;
@@ -137,7 +137,7 @@ bool hal_fault_get(hal_fault_output_t out)
 }
 
 /* -------------------------------------------------------------- the task */
-ABS_RAMFUNC void c28x_bcu_period(void)
+HAL_RAMFUNC void c28x_bcu_period(void)
 {
     c28x_device_t *d = &c28x_dev;
     const float dt_s = (float)d->period_us * 1.0e-6f;
@@ -150,7 +150,7 @@ ABS_RAMFUNC void c28x_bcu_period(void)
     abs_bcu_task_period(&d->task, dt_s);
 }
 
-ABS_RAMFUNC C28X_INTERRUPT void c28x_timer0_isr(void)
+HAL_RAMFUNC C28X_INTERRUPT void c28x_timer0_isr(void)
 {
     c28x_bcu_period();
 }

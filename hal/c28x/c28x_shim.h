@@ -20,7 +20,7 @@
 
 #include <stdint.h>
 #include <stdbool.h>
-#include "abs/abs_math.h"
+#include "hal/hal_ramfunc.h"
 #include "abs/bcu.h"
 #include "hal/hal.h"
 #include "hal/bcu_task.h"

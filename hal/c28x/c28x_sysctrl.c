@@ -49,7 +49,7 @@ void hal_watchdog_service_background(void)
     }
 }
 
-ABS_RAMFUNC void hal_watchdog_service_period(void)
+HAL_RAMFUNC void hal_watchdog_service_period(void)
 {
     if (c28x_dev.wd_started) {
         C28X_WR16(C28X_SYSCTRL->WDKEY, C28X_WDKEY_CONFIRM);

@@ -20,20 +20,6 @@ static void check(int ok)
     }
 }
 
-static void seal(abs_can_frame_t *f)
-{
-    uint_least8_t buf[10];
-    uint16_t n = 2u;
-    uint16_t k;
-    uint16_t dlc = (f->dlc > 8u) ? 8u : f->dlc;
-    buf[0] = (uint_least8_t)(f->id & 0xFFu);
-    buf[1] = (uint_least8_t)((f->id >> 8) & 0xFFu);
-    for (k = 1u; k < dlc; ++k) {
-        buf[n++] = f->data[k];
-    }
-    f->data[0] = (uint_least8_t)abs_crc8_j1850(buf, n);
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);
 int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
 {
@@ -57,7 +43,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
             f.data[k] = r[3u + k];
         }
         if (r[0] & 2u) {
-            seal(&f);
+            abs_frame_seal(&f);
         }
         (void)abs_bcu_rx_frame(&b, &f);
         if (r[0] & 1u) {

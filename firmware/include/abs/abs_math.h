@@ -12,13 +12,6 @@
 extern "C" {
 #endif
 
-/* Code placed in RAM on the DSP (C2000 .TI.ramfunc); empty on every other target. */
-#if defined(__TMS320C2000__) || defined(__TI_COMPILER_VERSION__)
-#define ABS_RAMFUNC __attribute__((ramfunc))
-#else
-#define ABS_RAMFUNC
-#endif
-
 #define ABS_PI_F 3.14159265358979f
 
 /*

@@ -21,6 +21,7 @@
 #include <stdint.h>
 #include <stdbool.h>
 #include "abs/messages.h"
+#include "abs/bcu_status.h"
 #include "abs/tyre_nominal.h"
 #include "abs/slip_blf.h"
 #include "abs/pressure_csmc.h"
@@ -44,46 +45,6 @@ typedef enum {
     ABS_ALG_NSMCR,     /* NSMC + relative-threshold ETM */
     ABS_ALG_COUNT
 } abs_algorithm_t;
-
-/* Status word bits (BCU_STATUS.status_word). */
-#define ABS_STATUS_CONFIG_OK   0x0001u /* parameters accepted by abs_bcu_init */
-#define ABS_STATUS_BRAKING     0x0002u /* brake demand present */
-#define ABS_STATUS_ANTISKID    0x0004u /* at least one channel in slip control */
-#define ABS_STATUS_LOWSPEED    0x0008u /* at least one channel handed over to pressure control */
-#define ABS_STATUS_DEGRADED    0x0010u /* at least one channel in a degraded mode */
-#define ABS_STATUS_TOUCHDOWN   0x0020u /* touchdown protection holds a wheel released (not spun up) */
-#define ABS_STATUS_LOCK_RELEASE 0x0040u /* locked-wheel protection holds a wheel released */
-#define ABS_STATUS_REF_ESCALATED 0x0080u /* the fixed slip reference was abandoned for the automatic
-                                          * one: the runway is slicker than declared (P7) */
-
-/* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
- * the next status frame has reported them. */
-#define ABS_FAULT_RDU_TIMEOUT    0x0001u /* no valid wheel/ground speed frame for sensor_timeout periods */
-#define ABS_FAULT_FB_TIMEOUT     0x0002u /* no valid pressure feedback for fb_timeout periods (any EMAC) */
-#define ABS_FAULT_DEMAND_TIMEOUT 0x0004u /* no valid pilot demand frame: last demand held */
-#define ABS_FAULT_BAD_FRAME      0x0008u /* latched: a frame failed ID/DLC/CRC/range checks */
-#define ABS_FAULT_COUNTER        0x0010u /* latched: an alive counter repeated or jumped */
-#define ABS_FAULT_NONFINITE      0x0020u /* latched: a law produced NaN/Inf; channel reset, command held */
-#define ABS_FAULT_CONFIG         0x0040u /* parameters refused: the built-in set brakes (abs_bcu_init) */
-#define ABS_FAULT_EMAC           0x0080u /* an EMAC reports a fault */
-/* protections.h, docs/safety.md */
-#define ABS_FAULT_WHEEL_SENSOR   0x0100u /* a wheel speed failed a range, rate or cross check: channel DEGRADED */
-#define ABS_FAULT_GROUND_SENSOR  0x0200u /* the ground speed failed a range, rate or cross check: all DEGRADED */
-#define ABS_FAULT_PRESSURE_SENSOR 0x0400u /* a pressure failed a range or rate check: pressure loop open */
-#define ABS_FAULT_LOCKED_WHEEL   0x0800u /* latched: locked-wheel protection released a wheel */
-#define ABS_FAULT_ACTUATOR       0x1000u /* an EMAC does not follow x_2d (|x_2d - P| too large too long) */
-#define ABS_FAULT_RESTART        0x2000u /* latched: the BCU (re)started since the last status frame */
-#define ABS_FAULT_INPUT_GAP      0x4000u /* a wheel/ground speed or pressure stream paused for more than
-                                          * gap_hold_periods, short of its time-out: pressure held (P8) */
-#define ABS_FAULT_LATENCY        0x8000u /* a bank's round trip (a BCU_CMD out, an EMAC_FB echoing its
-                                          * stamp in) took longer than 8 periods: its channels DEGRADED */
-
-typedef enum {
-    ABS_WHEEL_OFF = 0,
-    ABS_WHEEL_ANTISKID = 1,
-    ABS_WHEEL_LOWSPEED = 2,
-    ABS_WHEEL_DEGRADED = 3
-} abs_wheel_mode_t;
 
 /* The BCU's own nominal model of the aircraft (it never sees the plant's). */
 typedef struct {
@@ -302,11 +263,7 @@ bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out);
  * configuration or any of ABS_FAULT_CAUTION_MASK in this period's fault word,
  * or a channel in DEGRADED. The latched one-off events (bad frame, counter,
  * locked-wheel release, restart) and a short input gap do not light it.
- * NULL (no BCU) reads as asserted. */
-#define ABS_FAULT_CAUTION_MASK (ABS_FAULT_CONFIG | ABS_FAULT_RDU_TIMEOUT | ABS_FAULT_FB_TIMEOUT | \
-                                ABS_FAULT_DEMAND_TIMEOUT | ABS_FAULT_NONFINITE | ABS_FAULT_EMAC | \
-                                ABS_FAULT_WHEEL_SENSOR | ABS_FAULT_GROUND_SENSOR | \
-                                ABS_FAULT_PRESSURE_SENSOR | ABS_FAULT_ACTUATOR | ABS_FAULT_LATENCY)
+ * NULL (no BCU) reads as asserted. ABS_FAULT_CAUTION_MASK is in bcu_status.h. */
 bool abs_bcu_fault_output(const abs_bcu_t *b);
 
 #ifdef __cplusplus

@@ -4,15 +4,16 @@
  *   QLF   backstepping with quadratic Lyapunov functions in both loops
  *   PI    pressure loop of the "BLF" composition (BLF slip loop + PI)
  *   SMC   conventional sliding mode with sign switching (the "BSMC" composition)
- * They share the slip and pressure input/output types of slip_blf.h and
- * pressure_csmc.h so the BCU task can swap them through one enum.
+ * They share the slip and pressure input/output types of slip_law.h and
+ * pressure_law.h with the BLF and the CSMC, so the BCU task picks them from
+ * one table (firmware/src/bcu_law.c).
  */
 #ifndef ABS_COMPARISON_LAWS_H
 #define ABS_COMPARISON_LAWS_H
 
 #include <stdbool.h>
-#include "abs/slip_blf.h"
-#include "abs/pressure_csmc.h"
+#include "abs/slip_law.h"
+#include "abs/pressure_law.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -20,6 +20,8 @@
 
 #include <stdint.h>
 #include <stdbool.h>
+#include "abs/can_frame.h"   /* abs_can_frame_t, abs_msg_status_t, the pack helpers */
+#include "abs/e2e.h"         /* CRC-8, frame seal/check, alive-counter supervision */
 
 #ifdef __cplusplus
 extern "C" {
@@ -41,23 +43,6 @@ extern "C" {
 #define ABS_DLC_EMAC_FB      5u
 #define ABS_DLC_PILOT_DEMAND 4u
 #define ABS_DLC_BCU_STATUS   8u
-
-/* One classic CAN frame. data[k] holds one octet (0..255) whatever CHAR_BIT is. */
-typedef struct {
-    uint32_t id;             /* 11-bit identifier */
-    uint16_t dlc;            /* 0..8 */
-    uint_least8_t data[8];
-} abs_can_frame_t;
-
-typedef enum {
-    ABS_MSG_OK = 0,
-    ABS_MSG_ERR_ID,          /* frame ID is not the message asked for */
-    ABS_MSG_ERR_DLC,         /* wrong data length code */
-    ABS_MSG_ERR_CRC,         /* CRC-8 mismatch */
-    ABS_MSG_ERR_COUNTER,     /* alive counter jumped (a frame was lost) */
-    ABS_MSG_ERR_REPEAT,      /* alive counter did not advance (stale frame) */
-    ABS_MSG_ERR_RANGE        /* a signal is outside its valid range, or NaN/Inf on encode */
-} abs_msg_status_t;
 
 /* RDU_SENSOR_A/B: two wheel speeds and the ground speed. */
 typedef struct {
@@ -90,19 +75,11 @@ typedef struct {
 
 /* BCU_STATUS. */
 typedef struct {
-    uint16_t status_word;    /* ABS_STATUS_* bits, see bcu.h */
-    uint16_t fault_word;     /* ABS_FAULT_* bits, see bcu.h */
+    uint16_t status_word;    /* ABS_STATUS_* bits, see bcu_status.h */
+    uint16_t fault_word;     /* ABS_FAULT_* bits, see bcu_status.h */
     uint16_t wheel_modes;    /* 2 bits per wheel (wheel 0 in bits 1:0) */
     uint16_t bus_errors;     /* saturating count 0..255 of rejected frames and bus-off events */
 } abs_bcu_status_t;
-
-/* CRC-8 SAE J1850: poly 0x1D, init 0xFF, final XOR 0xFF ("123456789" -> 0x4B). */
-uint16_t abs_crc8_j1850(const uint_least8_t *bytes, uint16_t n);
-
-/* The E2E CRC of a frame: CRC-8 SAE J1850 over (ID low byte, ID high byte,
- * data bytes 1..dlc-1); byte 0 carries it. For frames outside this message
- * set that follow the same scheme (the harness-only HIL frames). */
-uint16_t abs_frame_crc(const abs_can_frame_t *f);
 
 /*
  * Encoders fill *f completely (id, dlc, data, counter and CRC). counter is
@@ -126,24 +103,6 @@ abs_msg_status_t abs_decode_emac_fb(const abs_can_frame_t *f, uint16_t index, ab
 abs_msg_status_t abs_decode_pilot_demand(const abs_can_frame_t *f, abs_pilot_demand_t *m, uint16_t *counter);
 abs_msg_status_t abs_decode_bcu_cmd(const abs_can_frame_t *f, uint16_t bank, abs_bcu_cmd_t *m, uint16_t *counter);
 abs_msg_status_t abs_decode_bcu_status(const abs_can_frame_t *f, abs_bcu_status_t *m, uint16_t *counter);
-
-/* Receiver-side alive-counter supervision of one message stream. */
-typedef struct {
-    uint16_t last;           /* last accepted counter */
-    bool     valid;          /* a counter has been accepted since reset */
-    uint16_t max_delta;      /* largest accepted advance (1 = no loss tolerated) */
-} abs_e2e_rx_t;
-
-void abs_e2e_rx_init(abs_e2e_rx_t *rx, uint16_t max_delta);
-void abs_e2e_rx_reset(abs_e2e_rx_t *rx);
-/* OK (and accept), ERR_REPEAT (delta 0) or ERR_COUNTER (delta > max_delta; the
- * counter is re-synchronised to the new value so one loss gives one error). */
-abs_msg_status_t abs_e2e_rx_check(abs_e2e_rx_t *rx, uint16_t counter);
-
-/* Worst-case length in bits of a classic base-format frame with this DLC,
- * stuff bits counted worst case and the 3-bit interframe space included:
- * 8*dlc + 47 + floor((34 + 8*dlc - 1) / 4). */
-uint16_t abs_can_frame_bits_worst(uint16_t dlc);
 
 #ifdef __cplusplus
 }

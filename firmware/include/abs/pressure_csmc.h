@@ -16,6 +16,7 @@
 #define ABS_PRESSURE_CSMC_H
 
 #include <stdbool.h>
+#include "abs/pressure_law.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -43,31 +44,9 @@ typedef struct {
     bool  primed;         /* x2d_prev holds a sample */
 } abs_csmc_t;
 
-/* Shared by every pressure law. */
-typedef struct {
-    float x2d;            /* desired pressure, already clamped (Pa) */
-    float pressure;       /* measured pressure (Pa) */
-    float g1;             /* slip-loop input gain (for the coupling term) */
-    float z;              /* slip-loop coupling term (0 when slip control is off) */
-} abs_pressure_input_t;
-
-typedef struct {
-    float u;              /* motor-speed command, clipped to +-u_max (rad/s) */
-    float e2;             /* x_2d - P (Pa) */
-    float dx2d;           /* the derivative estimate used (Pa/s) */
-    bool  saturated;      /* u was clipped */
-} abs_pressure_output_t;
-
 bool abs_csmc_init(abs_csmc_t *s, const abs_csmc_params_t *p);
 void abs_csmc_reset(abs_csmc_t *s);
 abs_pressure_output_t abs_csmc_step(abs_csmc_t *s, const abs_pressure_input_t *in, float dt_s);
-
-/* Filtered difference of x_2d shared by the pressure laws; updates prev/dx2d. */
-float abs_dx2d_update(float *x2d_prev, float *dx2d, bool *primed, float x2d, float tau_s, float dt_s);
-
-/* Conditional integration for anti-windup: returns the increment to apply to an
- * integral whose effect on u has the sign of +e when the output is saturated. */
-float abs_antiwindup_increment(float e, float u_unclipped, float u_max, float dt_s);
 
 #ifdef __cplusplus
 }

@@ -18,6 +18,7 @@
 #define ABS_SLIP_BLF_H
 
 #include <stdbool.h>
+#include "abs/slip_law.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -35,22 +36,6 @@ typedef struct {
     abs_slip_blf_params_t p;
     float d1_hat;
 } abs_slip_blf_t;
-
-/* Inputs common to the slip-loop laws (BLF and QLF). */
-typedef struct {
-    float lambda;        /* measured slip */
-    float lambda_ref;    /* reference (ramped to lambda_d at onset) */
-    float dlambda_ref;   /* its time derivative, fed forward (1/s) */
-    float k_b;           /* constant barrier lambda_p - lambda_d (> 0) */
-    float f1;            /* nominal drift of eq. (12) (1/s) */
-    float g1;            /* nominal input gain of eq. (12) (1/(Pa s), > 0) */
-} abs_slip_input_t;
-
-typedef struct {
-    float x2d;           /* desired pressure before clamping (Pa) */
-    float e1;            /* slip error lambda_ref - lambda */
-    float z;             /* barrier gradient (BLF) or e_1 (QLF): the coupling term for the pressure loop */
-} abs_slip_output_t;
 
 bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p);
 void abs_slip_blf_reset(abs_slip_blf_t *s);
