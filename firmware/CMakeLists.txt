@@ -10,6 +10,11 @@ add_library(abs_firmware STATIC
   src/e2e.c
   src/messages.c
   src/protections.c
+  src/bcu_params.c
+  src/bcu_rx.c
+  src/bcu_protect.c
+  src/bcu_law.c
+  src/bcu_channel.c
   src/bcu.c
 )
 target_include_directories(abs_firmware PUBLIC include)

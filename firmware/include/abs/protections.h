@@ -20,7 +20,8 @@
  *   actuator     |x_2d - P| above track_error_pa for track_timeout_s while a
  *                channel brakes: the EMAC does not follow (flag only).
  *
- * The module only decides; bcu.c applies its outputs. No globals, no statics:
+ * The module only decides; the BCU task applies its outputs (bcu_protect.c,
+ * bcu_channel.c). No globals, no statics:
  * everything lives in abs_prot_t, inside abs_bcu_t.
  */
 #ifndef ABS_PROTECTIONS_H

@@ -1,0 +1,341 @@
+/*
+ * The wheel channels of the BCU, every period (bcu_internal.h): each one's
+ * mode (OFF, ANTISKID, LOWSPEED, DEGRADED), the desired pressure x_2d of that
+ * mode (in ANTISKID the reference, the nominal model of SPEC section 3 and the
+ * slip law), the protections' releases, the pressure law and the motor-speed
+ * command, and the event trigger that decides whether it goes out. The laws
+ * are those of the algorithm's row of bcu_laws (bcu_law.c), looked up once a
+ * period; everything a channel runs per period is in this file, so that the
+ * compiler keeps it inline (docs/performance.md).
+ */
+#include "bcu_internal.h"
+
+static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c,
+                                  const bcu_step_ctx_t *x, uint16_t w)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_wheel_mode_t prev = c->sig.mode;
+    if (x->demand < p->min_demand_pa) {
+        return ABS_WHEEL_OFF;
+    }
+    if (!x->rdu_ok[BANK_OF(w)] || !x->wheel_ok[w] || b->rtt[BANK_OF(w)].late) {
+        return ABS_WHEEL_DEGRADED;
+    }
+    if (prev == ABS_WHEEL_LOWSPEED) {
+        return (x->v > (p->handover_speed_mps + p->handover_hyst_mps)) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
+    }
+    return (x->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
+}
+
+/* Slip control of channel w (ANTISKID, no gap): the reference (onset ramp or
+ * the automatic one), the nominal model, the slip law of x->law, the pedal
+ * anti-windup and the escalation request (P7). Returns x_2d before clamping;
+ * fills the channel's slip signals and pin's coupling terms (g1, z). */
+static float slip_control(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float lambda, float upper,
+                          float dt_s, abs_pressure_input_t *pin)
+{
+    const abs_bcu_params_t *p = &b->p;
+    const abs_bcu_model_t *m = &p->model;
+    const bcu_law_t *law = x->law;
+    abs_bcu_channel_t *c = &b->ch[w];
+    abs_bcu_channel_signals_t *s = &c->sig;
+    float wheel = b->in.wheel_speed_radps[w];
+    float kb = p->lambda_p - p->lambda_d;
+    abs_slip_input_t sin;
+    abs_slip_output_t sout;
+    float r = m->wheel_radius_m;
+    float sph;
+    float mu_nom;
+
+    float target = p->lambda_d;     /* where the reference goes */
+    float dtarget = 0.0f;
+    float mu_measured = 0.0f;
+    if (x->auto_ref) {
+        /* runway-agnostic reference (slip_reference.h) */
+        abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, b->in.pressure_pa[w],
+                                                   x->n_m, dt_s);
+        target = ro.lambda_ref;
+        dtarget = ro.dlambda_ref;
+        kb = ro.k_b;
+        mu_measured = ro.mu_hat;
+    }
+    /* onset ramp (smoothstep) from the measured slip to the target, its
+     * derivative fed forward */
+    if ((p->onset_time_s > 0.0f) && (c->onset_elapsed_s < p->onset_time_s)) {
+        float sm;
+        sph = c->onset_elapsed_s / p->onset_time_s;
+        sm = abs_smoothstep(sph);
+        sin.lambda_ref = c->lambda_start + (target - c->lambda_start) * sm;
+        sin.dlambda_ref = (dtarget * sm) + ((target - c->lambda_start) * abs_smoothstep_deriv(sph) / p->onset_time_s);
+    } else {
+        sin.lambda_ref = target;
+        sin.dlambda_ref = dtarget;
+    }
+    c->onset_elapsed_s = abs_minf(c->onset_elapsed_s + dt_s, p->onset_time_s + 1.0f);
+
+    /* nominal model, SPEC section 3 */
+    /* With the friction term at the reference, the plant's own friction slope
+     * f_1(lambda) - f_1(lambda_ref) stays in the loop as damping instead of being
+     * cancelled through the lagging actuator (docs/control-law.md). */
+    if (x->auto_ref) {
+        mu_nom = mu_measured;  /* no runway is declared: the measured friction */
+    } else {
+        float at = p->f1_at_reference ? sin.lambda_ref : lambda;
+        if (!(at == c->mu_nom_at)) { /* the reference mostly stands still: evaluate once */
+            c->mu_nom_at = at;
+            c->mu_nom = abs_tyre_mu(&b->tyre, at);
+        }
+        mu_nom = c->mu_nom;
+    }
+    sin.lambda = lambda;
+    sin.k_b = kb;
+    sin.g1 = m->kb * r / (m->wheel_inertia * x->v_eff);
+    sin.f1 = (((1.0f - lambda) * x->ax) -
+              ((r / m->wheel_inertia) * ((r * mu_nom * x->n_m) - (m->wheel_damping * wheel)))) / x->v_eff;
+    if (law->slip == BCU_SLIP_PID) {
+        float e1 = sin.lambda_ref - lambda;
+        sout.x2d = abs_pid_step(&c->pid, e1, upper, dt_s);
+        sout.e1 = e1;
+        sout.z = 0.0f;
+    } else if (law->slip == BCU_SLIP_QLF) {
+        float d1_before = c->qlf.d1_hat;
+        sout = abs_slip_qlf_step(&c->qlf, &sin, dt_s);
+        if (!(sout.x2d < upper) && (upper < p->p_max_pa)) {
+            c->qlf.d1_hat = d1_before; /* clamped by the pedal: no wind-up */
+        }
+    } else {
+        float d1_before = c->blf.d1_hat;
+        sout = abs_slip_blf_step(&c->blf, &sin, dt_s);
+        /* Clamped by the pedal (issue 12, finding 3): d1_hat would integrate
+         * a slip error the pedal, not the runway, causes, and release it
+         * as an overshoot when the pedal rises. At p_max it adapts on:
+         * there the estimate is what follows a runway change. */
+        if (!(sout.x2d < upper) && (upper < p->p_max_pa)) {
+            c->blf.d1_hat = d1_before;
+        }
+    }
+    if (p->escalate_reference && !x->auto_ref) {
+        /* P7: the BLF's disturbance estimate pinned at its bound (the
+         * projection holds it there exactly): the declared runway is not
+         * the one under the wheel */
+        float d1 = c->blf.d1_hat;
+        c->d1_pinned_s = ((d1 >= p->blf.d1_max) || (d1 <= p->blf.d1_min)) ? (c->d1_pinned_s + dt_s) : 0.0f;
+        b->escalate_request = b->escalate_request || (c->d1_pinned_s >= p->escalate_d1_s);
+    }
+    s->lambda_ref = sin.lambda_ref;
+    s->e1 = sout.e1;
+    s->z = sout.z;
+    s->f1 = sin.f1;
+    s->g1 = sin.g1;
+    pin->g1 = sin.g1;
+    pin->z = sout.z;
+    return sout.x2d;
+}
+
+/* The pressure law of law on pin. */
+static abs_pressure_output_t pressure_law(abs_bcu_channel_t *c, const bcu_law_t *law,
+                                          const abs_pressure_input_t *pin, float dt_s)
+{
+    switch (law->pressure) {
+    case BCU_PRESSURE_SERVO: return abs_pressure_pi_step(&c->servo, pin, dt_s);
+    case BCU_PRESSURE_BS:    return abs_pressure_bs_step(&c->bs, pin, dt_s);
+    case BCU_PRESSURE_PI:    return abs_pressure_pi_step(&c->pi, pin, dt_s);
+    case BCU_PRESSURE_SMC:   return abs_pressure_smc_step(&c->smc, pin, dt_s);
+    default:                 return abs_csmc_step(&c->csmc, pin, dt_s);
+    }
+}
+
+/* The channel's d1_hat and d2_hat signals from law's estimates. */
+static void law_estimates(abs_bcu_channel_t *c, const bcu_law_t *law)
+{
+    abs_bcu_channel_signals_t *s = &c->sig;
+
+    s->d1_hat = (law->slip == BCU_SLIP_QLF) ? c->qlf.d1_hat : c->blf.d1_hat;
+    if (law->pressure == BCU_PRESSURE_BS) {
+        s->d2_hat = c->bs.d2_hat;
+    } else if (law->pressure == BCU_PRESSURE_CSMC) {
+        s->d2_hat = c->csmc.d2_hat;
+    } else {
+        s->d2_hat = 0.0f;
+    }
+}
+
+/* Runs channel w; returns the computed command u(t) (finite). */
+static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    const abs_bcu_model_t *m = &p->model;
+    abs_bcu_channel_t *c = &b->ch[w];
+    abs_bcu_channel_signals_t *s = &c->sig;
+    abs_wheel_mode_t mode = next_mode(b, c, x, w);
+    abs_pressure_input_t pin;
+    abs_pressure_output_t pout;
+    float wheel = b->in.wheel_speed_radps[w];
+    float lambda = abs_clampf((x->v - (m->wheel_radius_m * wheel)) / x->v_eff, -1.0f, 1.0f);
+    float upper = abs_minf(p->p_max_pa, x->demand);
+    float x2d;
+
+    /* a locked-wheel release ended, or the reference escalated: onset again */
+    bool rearm = b->prot_out.rearm[w] || x->ref_switched;
+    uint16_t age_rdu = b->in.age_rdu[BANK_OF(w)];
+    uint16_t age_fb = b->in.age_fb[w];
+    /* a short gap (P8): this wheel's speed or pressure frames missed for more
+     * than gap_hold_periods but not yet timed out: ride it through */
+    bool gap = (mode != ABS_WHEEL_OFF) &&
+               (((age_rdu > p->gap_hold_periods) && (age_rdu <= p->sensor_timeout_periods)) ||
+                ((age_fb > p->gap_hold_periods) && (age_fb <= p->fb_timeout_periods)));
+
+    if ((mode == ABS_WHEEL_ANTISKID) && ((s->mode != ABS_WHEEL_ANTISKID) || rearm)) {
+        /* brake onset (or return from hand-over): start the reference at the
+         * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
+        c->lambda_start = abs_clampf(lambda, 0.0f, x->auto_ref ? p->slipref.lambda_init : p->lambda_d);
+        c->onset_elapsed_s = 0.0f;
+        if ((s->mode == ABS_WHEEL_OFF) || rearm) {
+            bcu_laws_reset(c);
+        }
+    }
+    if ((mode == ABS_WHEEL_OFF) && (s->mode != ABS_WHEEL_OFF)) {
+        bcu_laws_reset(c);
+    }
+    c->slip_controlled = (mode == ABS_WHEEL_ANTISKID) || (c->slip_controlled && (mode != ABS_WHEEL_OFF));
+
+    s->lambda = lambda;
+    s->f1 = 0.0f;
+    s->g1 = 0.0f;
+    s->e1 = 0.0f;
+    s->z = 0.0f;
+    pin.g1 = 0.0f;
+    pin.z = 0.0f;
+
+    if ((mode == ABS_WHEEL_ANTISKID) && gap) {
+        x2d = c->x2d_prev_pa; /* laws frozen through the gap, reference kept */
+    } else if (mode == ABS_WHEEL_ANTISKID) {
+        x2d = slip_control(b, w, x, lambda, upper, dt_s, &pin);
+    } else if (mode == ABS_WHEEL_LOWSPEED) {
+        /* hand-over: pressure control toward the demand, rate limited */
+        /* rate limited on the way up only: a lower demand is followed at once */
+        x2d = abs_minf(upper, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
+        s->lambda_ref = 0.0f;
+    } else if (mode == ABS_WHEEL_DEGRADED) {
+        uint16_t q = (uint16_t)(w ^ 1u);
+        if ((q < p->n_wheels) && x->rdu_ok[BANK_OF(w)] && x->wheel_ok[q] &&
+            (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID)) {
+            /* this wheel's speed lost, its partner's good and in slip
+             * control: brake as the partner does but never above the
+             * degraded limit (pair control: a fixed 3 MPa locks a wheel on
+             * ice; the partner's full pressure can hold a wheel that is past
+             * the peak locked on wet) */
+            x2d = abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[q].x2d_prev_pa);
+        } else {
+            /* no wheel-speed data: anti-skid off, pressure limited; after slip
+             * control the last slip-controlled pressure is held (ramping to
+             * 3 MPa locked both wheels on ice in 0.15 s of lost RDU frames) */
+            float lim = abs_minf(upper, p->degraded_pressure_pa);
+            x2d = c->slip_controlled ? abs_minf(lim, c->x2d_prev_pa)
+                                     : abs_minf(lim, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
+        }
+        s->lambda_ref = 0.0f;
+    } else {
+        x2d = 0.0f;
+        s->lambda_ref = 0.0f;
+    }
+
+    if (b->prot_out.inhibit[w] || b->prot_out.release[w] || (x->probe == (int16_t)w)) {
+        x2d = 0.0f; /* touchdown or locked-wheel protection, or a re-anchoring probe: released */
+    }
+    if (!abs_is_finite(x2d)) {
+        bcu_laws_reset(c); /* a NaN in a law's state would otherwise stay */
+        x2d = 0.0f;
+        b->nonfinite_now = true;
+    }
+    x2d = abs_clampf(x2d, 0.0f, upper);
+    c->x2d_prev_pa = x2d;
+    s->x2d_pa = x2d;
+
+    bool fb_trusted = bcu_pressure_estimate(b, w, dt_s);
+    pin.x2d = x2d;
+    pin.pressure = c->p_est_pa;
+    if (gap) {
+        /* a short gap in the inputs (P8): hold the pressure, laws frozen */
+        pout.u = 0.0f;
+        pout.e2 = x2d - pin.pressure;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if ((mode != ABS_WHEEL_OFF) && b->prot_out.release[w]) {
+        /* locked-wheel release: retract at full speed whatever the pressure
+         * reading says (a reading stuck at 0 held 10 MPa on a locked wheel) */
+        pout.e2 = -pin.pressure;
+        pout.u = -p->u_max_radps;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if (mode == ABS_WHEEL_OFF) {
+        /* release: drive the screw back with the pressure falling on a 10 ms
+         * time constant (at most full speed) until P ~ 0: all brakes below
+         * 0.5 MPa within 0.25 s of a pedal release (P2), the pressure never
+         * long above a falling pedal (P3). A tenth of full speed, as before,
+         * took 0.29 s from 5 MPa. */
+        pout.e2 = -pin.pressure;
+        if (!fb_trusted && b->in.seen_fb[w]) {
+            /* blind (feedback lost or implausible): the estimate runs ahead of
+             * the lagging screw, so retract at full speed to the end stop */
+            pout.u = -p->u_max_radps;
+        } else {
+            pout.u = (pin.pressure > p->min_demand_pa)
+                         ? -abs_minf(p->u_max_radps, pin.pressure / (b->g2 * ABS_RELEASE_TAU_S))
+                         : 0.0f;
+        }
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else {
+        pout = pressure_law(c, x->law, &pin, dt_s);
+    }
+    if (!abs_is_finite(pout.u)) {
+        bcu_laws_reset(c);
+        pout.u = 0.0f;
+        b->nonfinite_now = true;
+    }
+    s->e2_pa = pout.e2;
+    s->u_radps = abs_clampf(pout.u, -p->u_max_radps, p->u_max_radps);
+    law_estimates(c, x->law);
+    s->mode = mode;
+    return s->u_radps;
+}
+
+void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool send_bank[2],
+                       uint16_t *fault, uint16_t *status)
+{
+    uint16_t k;
+    uint16_t f = 0u;
+    uint16_t st = 0u;
+
+    for (k = 0u; k < b->p.n_wheels; ++k) {
+        abs_bcu_channel_t *c = &b->ch[k];
+        float u = channel_step(b, k, x, dt_s);
+        abs_etm_decision_t d;
+        const abs_bcu_rtt_t *r = &b->rtt[BANK_OF(k)];
+        if (b->prot_out.release[k] || (r->waiting && (b->in.age_fb[k] == 1u) &&
+                                       (STAMP_AGE(b, r->wait_since) >= ABS_RESEND_PERIODS))) {
+            /* a locked-wheel release goes out every period (a lost frame costs
+             * 1 ms); a command not echoed in time goes out again (it was lost,
+             * and the event trigger might not fire for long) */
+            abs_etm_force(&c->etm);
+        }
+        d = abs_etm_step(&c->etm, u);
+        c->sig.triggered = (d != ABS_ETM_HOLD);
+        c->sig.u_sent_radps = c->etm.held;
+        if (c->sig.triggered) {
+            send_bank[BANK_OF(k)] = true;
+        }
+        if (c->resp_bad) {
+            f |= ABS_FAULT_PRESSURE_SENSOR; /* the reading does not follow the screw */
+        }
+        switch (c->sig.mode) {
+        case ABS_WHEEL_ANTISKID: st |= ABS_STATUS_ANTISKID; break;
+        case ABS_WHEEL_LOWSPEED: st |= ABS_STATUS_LOWSPEED; break;
+        case ABS_WHEEL_DEGRADED: st |= ABS_STATUS_DEGRADED; break;
+        default: break;
+        }
+    }
+    *fault |= f;
+    *status |= st;
+}

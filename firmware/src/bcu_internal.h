@@ -1,0 +1,174 @@
+/*
+ * Private to the BCU task (firmware/src/bcu*.c): the constants, the period's
+ * shared context, the table that maps an algorithm to its laws, and the calls
+ * between the task's files. Not installed, not for the HAL or the harness:
+ * their interface is abs/bcu.h.
+ *
+ *   bcu_params.c   defaults, validation, derived constants, init
+ *   bcu_law.c      the algorithms' table (names, laws, ETM mode, reference
+ *                  policy), name look-up, the reset of a channel's laws
+ *   bcu_rx.c       frame intake, E2E accounting, input ageing and time-outs,
+ *                  round-trip supervision, bus errors
+ *   bcu_protect.c  the protections on this period's inputs, the speed
+ *                  estimate without a ground speed (P5), the pressure the laws
+ *                  close on and its response check
+ *   bcu_channel.c  the wheel channels: mode, reference, nominal model, slip
+ *                  and pressure laws, command, event trigger
+ *   bcu.c          reset, the period step, command and status frames, fault output
+ *
+ * Every object lives in abs_bcu_t (the caller's); the table is const.
+ */
+#ifndef ABS_BCU_INTERNAL_H
+#define ABS_BCU_INTERNAL_H
+
+#include <stdint.h>
+#include <stdbool.h>
+#include "abs/bcu.h"
+#include "abs/abs_math.h"
+
+/* ------------------------------------------------------------------------- */
+/* Constants of the task                                                      */
+
+/* Without a ground speed (P5) the speed estimate falls at the deceleration
+ * measured before the loss; every ABS_PROBE_EVERY_PERIODS one wheel in turn is
+ * released for ABS_PROBE_PERIODS so that it spins up to the aircraft's speed
+ * and re-anchors the estimate (a slicker runway than at the loss would
+ * otherwise let the estimate drift below the true speed). */
+#define ABS_PROBE_EVERY_PERIODS 1000u
+#define ABS_PROBE_PERIODS       100u
+/* Time constant of the pressure's fall in a release (OFF). */
+#define ABS_RELEASE_TAU_S       0.010f
+/* Pressure response check: after the screw has driven this much rise (at full
+ * speed about 13 ms), the reading must have risen by this fraction of it;
+ * a reading that is not trusted again when it is this close to the estimate. */
+#define ABS_RESPONSE_MIN_PA     2.0e6f
+#define ABS_RESPONSE_RATIO      0.2f
+#define ABS_RESPONSE_AGREE_PA   0.5e6f
+#define ABS_RESPONSE_BLEED_S    1.0f
+/* Longest round trip (a BCU_CMD out, an EMAC_FB echoing it in) the slip loop
+ * is closed through. In a healthy loop it is 1-2 periods; with every frame
+ * late by 4 periods or more (8 of round trip) the slip loop on ice goes
+ * unstable (docs/safety.md), and the bank's channels hold their pressure. */
+#define ABS_LATENCY_MAX_PERIODS 8u
+/* A command not answered after this many periods, while pressure frames come
+ * in, is sent again every period until one is (it was lost, and the event
+ * trigger might not fire again for long). */
+#define ABS_RESEND_PERIODS      3u
+/* Stamps are compared mod 256: a wait this long is given up (still late). */
+#define ABS_STAMP_SPAN_PERIODS  100u
+#define STAMP_NOW(b)            ((uint16_t)((b)->cnt.periods & 0xFFu))
+#define STAMP_AGE(b, s)         ((uint16_t)((STAMP_NOW(b) + 256u - (s)) & 0xFFu))
+
+#define BANK_OF(w) ((uint16_t)((w) / 2u))
+
+/* ------------------------------------------------------------------------- */
+/* The laws of each algorithm (bcu_law.c): the one place an algorithm is      */
+/* turned into a slip law, a pressure law, an ETM mode and a reference.       */
+
+typedef enum {
+    BCU_SLIP_PID = 0,      /* PID on the slip error (abs_pid_t) */
+    BCU_SLIP_QLF,          /* QLF backstepping (abs_slip_qlf_t) */
+    BCU_SLIP_BLF           /* BLF backstepping (abs_slip_blf_t) */
+} bcu_slip_law_t;
+
+typedef enum {
+    BCU_PRESSURE_SERVO = 0, /* P servo of the PID composition (abs_pressure_pi_t servo) */
+    BCU_PRESSURE_BS,        /* QLF backstepping (abs_pressure_bs_t) */
+    BCU_PRESSURE_PI,        /* PI (abs_pressure_pi_t pi) */
+    BCU_PRESSURE_SMC,       /* conventional SMC (abs_pressure_smc_t) */
+    BCU_PRESSURE_CSMC       /* CSMC (abs_csmc_t) */
+} bcu_pressure_law_t;
+
+typedef struct {
+    const char *name;              /* as in scenario files ("nsmcr") */
+    bcu_slip_law_t slip;
+    bcu_pressure_law_t pressure;
+    abs_etm_mode_t etm;            /* the event trigger of the command frames */
+    bool escalates;                /* default of escalate_reference (P7) */
+} bcu_law_t;
+
+/* Indexed by abs_algorithm_t. */
+extern const bcu_law_t bcu_laws[ABS_ALG_COUNT];
+
+static inline bool bcu_algorithm_valid(abs_algorithm_t a)
+{
+    return (uint16_t)a < (uint16_t)ABS_ALG_COUNT;
+}
+
+/* The laws of algorithm a; an algorithm out of range (abs_bcu_init never
+ * leaves one) runs NSMC's BLF and CSMC. */
+static inline const bcu_law_t *bcu_law_of(abs_algorithm_t a)
+{
+    return bcu_algorithm_valid(a) ? &bcu_laws[a] : &bcu_laws[ABS_ALG_NSMC];
+}
+
+/* What one period's channels share (filled by abs_bcu_step, bcu_rx_supervise
+ * and bcu_protections). */
+typedef struct {
+    float v;          /* ground speed (m/s) */
+    float v_eff;      /* max(V, v_min) */
+    float ax;         /* filtered dV/dt */
+    float n_m;        /* nominal load per main wheel (N) */
+    float demand;     /* pressure upper bound (Pa) */
+    bool  rdu_ok[2];
+    bool  wheel_ok[ABS_MAX_WHEELS]; /* wheel speed plausible (protections.h) */
+    bool  demand_stale;
+    bool  auto_ref;   /* the automatic reference: configured, or escalated to (P7) */
+    bool  ref_switched; /* escalated this period: every slip loop starts again */
+    int16_t probe;    /* the wheel released to re-anchor the speed estimate, or -1 */
+    const bcu_law_t *law; /* the algorithm's laws (bcu_law_of, once a period) */
+} bcu_step_ctx_t;
+
+/* Every law state of the channel reset (brake onset, release, a NaN). */
+void bcu_laws_reset(abs_bcu_channel_t *c);
+
+/* ------------------------------------------------------------------------- */
+/* bcu_rx.c                                                                   */
+
+/* Inputs, their supervision, the frame counters and the round trips reset. */
+void bcu_rx_reset(abs_bcu_t *b);
+
+/* The period's input supervision: every input one period older, x->rdu_ok and
+ * x->demand_stale, the round trips' lateness. Returns the fault bits. */
+uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x);
+
+/* ------------------------------------------------------------------------- */
+/* bcu_protect.c, bcu_channel.c                                               */
+
+/* Protections (protections.h) on this period's inputs; their verdicts go to
+ * b->prot_out and into x (plausibility, the speed estimate), the channels
+ * apply the rest. */
+void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s);
+
+/* The pressure channel w's laws close on this period (c->p_est_pa): the
+ * reading, or, while feedback is lost, implausible or does not follow the
+ * screw (c->resp_bad), the last one advanced by the command the EMAC holds.
+ * Returns whether the reading is trusted. */
+bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s);
+
+/* Every configured channel this period: its mode, x_2d and command, its
+ * event trigger (forced for a locked-wheel release and for a command not
+ * echoed in time), send_bank[k] set when bank k's frame goes out; ORs the
+ * channels' fault and status bits into *fault and *status. */
+void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool send_bank[2],
+                       uint16_t *fault, uint16_t *status);
+
+/* ------------------------------------------------------------------------- */
+/* Small helpers of the hot path                                              */
+
+static inline uint16_t bcu_age_inc(uint16_t a)
+{
+    return (a < 0xFFFFu) ? (uint16_t)(a + 1u) : a;
+}
+
+/* Nominal main-wheel load from the vertical and pitch balance of eq. (1) with the
+ * measured deceleration (load transfer to the nose under braking), per wheel. */
+static inline float bcu_nominal_wheel_load(const abs_bcu_t *b, float v, float ax)
+{
+    const abs_bcu_model_t *m = &b->p.model;
+    float lift = 0.5f * m->cy * m->rho * m->sy_m2 * v * v;
+    float total = ((((m->mass_kg * m->g_mps2) - lift) * m->b_m) + (m->mass_kg * ax * m->hc_m)) / (m->a_m + m->b_m);
+    return abs_maxf(total, 0.0f) / (float)b->p.n_wheels;
+}
+
+#endif /* ABS_BCU_INTERNAL_H */

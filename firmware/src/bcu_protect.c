@@ -1,0 +1,127 @@
+/*
+ * The protections around the anti-skid law, as the BCU task applies them
+ * (bcu_internal.h): this period's inputs handed to abs_prot_step
+ * (protections.h decides), its verdicts kept for the channels, and without a
+ * usable ground speed (P5) the aircraft's speed estimated from the wheels,
+ * re-anchored by releasing one wheel in turn; per channel, the pressure the
+ * laws close on, with the check that the reading follows the screw.
+ */
+#include "bcu_internal.h"
+
+void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    const abs_bcu_inputs_t *in = &b->in;
+    abs_prot_input_t pi;
+    uint16_t k;
+
+    pi.n_wheels = p->n_wheels;
+    pi.wheel_radius_m = p->model.wheel_radius_m;
+    pi.dt_s = dt_s;
+    pi.wow = in->weight_on_wheels;
+    pi.braking = x->demand >= p->min_demand_pa;
+    for (k = 0u; k < 2u; ++k) {
+        pi.rdu_fresh[k] = in->seen_rdu[k] && (in->age_rdu[k] == 1u);
+        pi.rdu_ok[k] = x->rdu_ok[k];
+    }
+    pi.ground_speed_mps = in->ground_speed_mps;
+    for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
+        pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
+        pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
+        pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
+        pi.pressure_pa[k] = in->pressure_pa[k];
+        pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
+        pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
+    }
+    b->prot_out = abs_prot_step(&b->prot, &p->prot, &pi);
+    b->fault_latched |= b->prot_out.latch;
+    x->probe = -1;
+    if (b->prot_out.ground_ok) {
+        b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
+        b->probe_left = 0u;
+        b->v_est_mps = x->v;
+        if ((x->ax < 0.0f) && (x->ax > -15.0f)) {
+            b->decel_hold_mps2 = -x->ax;
+        }
+    } else {
+        /* No usable ground speed (P5): V from the fastest plausible wheel,
+         * falling no faster than the deceleration measured before the loss,
+         * so that slip control and the locked-wheel checks go on. Without a
+         * plausible wheel either, every channel is DEGRADED. */
+        float vmax = -1.0f;
+        for (k = 0u; k < p->n_wheels; ++k) {
+            if (x->rdu_ok[BANK_OF(k)] && b->prot_out.wheel_ok[k]) {
+                vmax = abs_maxf(vmax, p->model.wheel_radius_m * in->wheel_speed_radps[k]);
+            }
+        }
+        if (vmax >= 0.0f) {
+            if (b->probe_left > 0u) {
+                b->probe_left--;
+                if (b->probe_left == 0u) {
+                    b->probe_wheel = (uint16_t)((b->probe_wheel + 1u) % p->n_wheels);
+                }
+            } else {
+                b->probe_countdown--;
+                if (b->probe_countdown == 0u) {
+                    b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
+                    b->probe_left = ABS_PROBE_PERIODS;
+                }
+            }
+            x->probe = (b->probe_left > 0u) ? (int16_t)b->probe_wheel : (int16_t)-1;
+            b->v_est_mps = abs_maxf(vmax, b->v_est_mps - abs_maxf(b->decel_hold_mps2, 0.5f) * dt_s);
+            x->v = b->v_est_mps;
+            x->v_eff = abs_maxf(x->v, p->v_min_mps);
+            x->ax = -b->decel_hold_mps2;
+            x->n_m = bcu_nominal_wheel_load(b, x->v, x->ax);
+        } else {
+            x->rdu_ok[0] = false;
+            x->rdu_ok[1] = false;
+        }
+    }
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        x->wheel_ok[k] = b->prot_out.wheel_ok[k];
+    }
+}
+
+/* The pressure the laws close on: the measured one, or, while feedback is
+ * lost or implausible, the last one advanced by the motor speed the EMAC
+ * holds (dP/dt = g2 w_m, docs/safety.md). Release and braking keep their
+ * authority without feedback (P2, P4). Returns whether the reading is
+ * trusted this period. */
+bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_bcu_channel_t *c = &b->ch[w];
+    bool fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
+    if (fb_trusted) {
+        /* Pressure response: while the EMAC holds an apply speed the reading
+         * must rise with the screw (a reading stuck low, or one that arrives
+         * late, does not). Untrusted until it meets the estimate again. */
+        float meas = b->in.pressure_pa[w];
+        if (c->resp_bad) {
+            /* an open-loop estimate drifts (the screw may not have moved: a
+             * command late or lost): it is drawn to the reading on
+             * ABS_RESPONSE_BLEED_S, so the distrust ends within a few of those */
+            c->p_est_pa += (meas - c->p_est_pa) * (dt_s / ABS_RESPONSE_BLEED_S);
+            c->resp_bad = (meas > (c->p_est_pa + ABS_RESPONSE_AGREE_PA)) || (meas < (c->p_est_pa - ABS_RESPONSE_AGREE_PA));
+        } else if ((c->etm.held > 0.0f) && !b->in.emac_saturated[w]) {
+            c->resp_expect_pa += b->g2 * c->etm.held * dt_s;
+            if (c->resp_expect_pa >= ABS_RESPONSE_MIN_PA) {
+                c->resp_bad = (meas - c->resp_anchor_pa) < (ABS_RESPONSE_RATIO * c->resp_expect_pa);
+                c->p_est_pa = c->resp_anchor_pa + c->resp_expect_pa;
+                c->resp_anchor_pa = meas;
+                c->resp_expect_pa = 0.0f;
+            }
+        } else {
+            c->resp_anchor_pa = meas;
+            c->resp_expect_pa = 0.0f;
+        }
+        fb_trusted = !c->resp_bad;
+    }
+    if (fb_trusted) {
+        c->p_est_pa = b->in.pressure_pa[w];
+    } else {
+        c->p_est_pa = abs_clampf(c->p_est_pa + (b->g2 * c->etm.held * dt_s), 0.0f, p->p_max_pa);
+    }
+    return fb_trusted;
+}

@@ -1,0 +1,205 @@
+/*
+ * Frame intake and input supervision of the BCU (bcu_internal.h): every
+ * received frame decoded, its alive counter supervised (E2E) and counted; each
+ * period the inputs aged, their time-outs and short gaps found, and the round
+ * trip of each bank's commands timed from the stamps the EMACs echo.
+ */
+#include "bcu_internal.h"
+
+void bcu_rx_reset(abs_bcu_t *b)
+{
+    uint16_t k;
+    abs_bcu_inputs_t *in = &b->in;
+
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        in->wheel_speed_radps[k] = 0.0f;
+        in->pressure_pa[k] = 0.0f;
+        in->emac_fault[k] = false;
+        in->emac_saturated[k] = false;
+        in->age_fb[k] = 0xFFFFu;
+        in->seen_fb[k] = false;
+        abs_e2e_rx_init(&in->e2e_fb[k], b->p.counter_max_delta);
+    }
+    for (k = 0u; k < 2u; ++k) {
+        in->age_rdu[k] = 0xFFFFu;
+        in->seen_rdu[k] = false;
+        abs_e2e_rx_init(&in->e2e_rdu[k], b->p.counter_max_delta);
+    }
+    in->ground_speed_mps = 0.0f;
+    in->weight_on_wheels = false;
+    in->demand_pa = 0.0f;
+    in->age_demand = 0xFFFFu;
+    in->seen_demand = false;
+    in->rdu_counter_a = 0u;
+    abs_e2e_rx_init(&in->e2e_demand, b->p.counter_max_delta);
+
+    b->cnt.frames_ok = 0u;
+    b->cnt.rejected_id = 0u;
+    b->cnt.rejected_dlc = 0u;
+    b->cnt.rejected_crc = 0u;
+    b->cnt.rejected_range = 0u;
+    b->cnt.counter_repeat = 0u;
+    b->cnt.counter_jump = 0u;
+    for (k = 0u; k < 2u; ++k) {
+        b->rtt[k].wait_since = 0u;
+        b->rtt[k].waiting = false;
+        b->rtt[k].late = false;
+    }
+    b->bus_errors_external = 0u;
+}
+
+static abs_msg_status_t account(abs_bcu_t *b, abs_msg_status_t st)
+{
+    switch (st) {
+    case ABS_MSG_OK:          b->cnt.frames_ok++; break;
+    case ABS_MSG_ERR_ID:      b->cnt.rejected_id++; break;
+    case ABS_MSG_ERR_DLC:     b->cnt.rejected_dlc++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_CRC:     b->cnt.rejected_crc++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_RANGE:   b->cnt.rejected_range++; b->fault_latched |= ABS_FAULT_BAD_FRAME; break;
+    case ABS_MSG_ERR_REPEAT:  b->cnt.counter_repeat++; b->fault_latched |= ABS_FAULT_COUNTER; break;
+    case ABS_MSG_ERR_COUNTER: b->cnt.counter_jump++; b->fault_latched |= ABS_FAULT_COUNTER; break;
+    default:                  break;
+    }
+    return st;
+}
+
+/* Counter supervision (AUTOSAR E2E style): a repeat is stale and rejected; an
+ * advance of up to counter_max_jump means frames were lost, the data itself is
+ * fresh and is used (the jump is counted); a larger advance is an old or
+ * foreign frame and is rejected, the counter re-synchronised on it so that the
+ * next frame in sequence is accepted. */
+static inline bool counter_accepts(abs_bcu_t *b, abs_e2e_rx_t *rx, uint16_t counter, abs_msg_status_t *st)
+{
+    uint16_t before = rx->last;
+    bool had = rx->valid;
+    *st = abs_e2e_rx_check(rx, counter);
+    if (*st == ABS_MSG_ERR_REPEAT) {
+        return false;
+    }
+    if (*st == ABS_MSG_ERR_COUNTER) {
+        uint16_t delta = (uint16_t)((uint16_t)((counter & 0xFu) + 16u - before) & 0xFu);
+        (void)account(b, *st);
+        if (had && (delta > b->p.counter_max_jump)) {
+            return false;
+        }
+        *st = ABS_MSG_OK;
+    }
+    return true;
+}
+
+abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
+{
+    abs_msg_status_t st = ABS_MSG_ERR_ID;
+    uint16_t counter = 0u;
+    abs_bcu_inputs_t *in = &b->in;
+    uint32_t id = f->id;
+
+    if ((id == ABS_ID_RDU_SENSOR_A) || (id == ABS_ID_RDU_SENSOR_B)) {
+        abs_rdu_sensor_t m;
+        uint16_t bank = (uint16_t)((id == ABS_ID_RDU_SENSOR_A) ? 0u : 1u);
+        st = abs_decode_rdu_sensor(f, bank, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
+            in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
+            in->wheel_speed_radps[(2u * bank) + 1u] = m.wheel_speed_radps[1];
+            in->ground_speed_mps = m.ground_speed_mps;
+            in->weight_on_wheels = m.weight_on_wheels;
+            in->age_rdu[bank] = 0u;
+            in->seen_rdu[bank] = true;
+            if (bank == 0u) {
+                in->rdu_counter_a = counter;
+            }
+        }
+    } else if ((id >= ABS_ID_EMAC_FB_BASE) && (id < (ABS_ID_EMAC_FB_BASE + ABS_MAX_WHEELS))) {
+        abs_emac_fb_t m;
+        uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
+        st = abs_decode_emac_fb(f, i, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_fb[i], counter, &st)) {
+            abs_bcu_rtt_t *r = &b->rtt[BANK_OF(i)];
+            in->pressure_pa[i] = m.pressure_pa;
+            in->emac_fault[i] = m.emac_fault;
+            in->emac_saturated[i] = m.emac_saturated;
+            /* the EMAC applied a command sent at or after the oldest one
+             * waiting (a lost one is passed by a later one): its round trip */
+            if (r->waiting) {
+                uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
+                if (rtt <= STAMP_AGE(b, r->wait_since)) {
+                    r->late = rtt > ABS_LATENCY_MAX_PERIODS;
+                    r->waiting = false;
+                }
+            }
+            in->age_fb[i] = 0u;
+            in->seen_fb[i] = true;
+        }
+    } else if (id == ABS_ID_PILOT_DEMAND) {
+        abs_pilot_demand_t m;
+        st = abs_decode_pilot_demand(f, &m, &counter);
+        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_demand, counter, &st)) {
+            in->demand_pa = m.parking ? 0.0f : m.demand_pa;
+            in->age_demand = 0u;
+            in->seen_demand = true;
+        }
+    } else {
+        st = ABS_MSG_ERR_ID;
+    }
+    return account(b, st);
+}
+
+void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
+{
+    uint32_t sum = (uint32_t)b->bus_errors_external + (uint32_t)count;
+    b->bus_errors_external = (uint16_t)((sum > 0xFFFFu) ? 0xFFFFu : sum);
+}
+
+uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_bcu_inputs_t *in = &b->in;
+    uint16_t k;
+    uint16_t banks = (uint16_t)((p->n_wheels + 1u) / 2u);
+    uint16_t fault = 0u;
+
+    /* input supervision */
+    for (k = 0u; k < 2u; ++k) {
+        in->age_rdu[k] = bcu_age_inc(in->age_rdu[k]);
+        x->rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
+        if ((k < banks) && !x->rdu_ok[k]) {
+            fault |= ABS_FAULT_RDU_TIMEOUT;
+        } else if ((k < banks) && in->seen_rdu[k] && (in->age_rdu[k] > p->gap_hold_periods)) {
+            fault |= ABS_FAULT_INPUT_GAP;
+        } else {
+            /* fresh, or a bank this unit does not have */
+        }
+    }
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        in->age_fb[k] = bcu_age_inc(in->age_fb[k]);
+        if ((k < p->n_wheels) && (in->age_fb[k] > p->fb_timeout_periods)) {
+            fault |= ABS_FAULT_FB_TIMEOUT;
+        } else if ((k < p->n_wheels) && in->seen_fb[k] && (in->age_fb[k] > p->gap_hold_periods)) {
+            fault |= ABS_FAULT_INPUT_GAP;
+        } else {
+            /* fresh, or a wheel this unit does not have */
+        }
+        if ((k < p->n_wheels) && in->emac_fault[k]) {
+            fault |= ABS_FAULT_EMAC;
+        }
+    }
+    for (k = 0u; k < banks; ++k) {
+        abs_bcu_rtt_t *r = &b->rtt[k];
+        if (r->waiting) {
+            /* pressure frames come in, none answers: late too (with no frames
+             * at all it is the feedback time-out's, not this) */
+            uint16_t age = STAMP_AGE(b, r->wait_since);
+            r->late = r->late || ((age > ABS_LATENCY_MAX_PERIODS) && (in->age_fb[2u * k] == 1u));
+            r->waiting = age < ABS_STAMP_SPAN_PERIODS;
+        }
+        if (r->late) {
+            fault |= ABS_FAULT_LATENCY;
+        }
+    }
+    in->age_demand = bcu_age_inc(in->age_demand);
+    x->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
+    if (x->demand_stale) {
+        fault |= ABS_FAULT_DEMAND_TIMEOUT; /* last valid demand is held (0 if none yet) */
+    }
+    return fault;
+}
