@@ -412,20 +412,20 @@ void send_pil_params(BusLink& link, const abs_bcu_params_t& bcu_params) {
   const uint16_t size = static_cast<uint16_t>(sizeof bcu_params);
   const uint32_t layout = abs_pil_params_layout();
   const uint16_t sum = abs_pil_fletcher16(bytes, size);
-  abs_can_frame_t f{};
-  f.id = ABS_ID_PIL_PARAM_BEGIN;
-  f.dlc = 8;
-  const uint8_t hdr[8] = {uint8_t(size & 0xFF), uint8_t(size >> 8), uint8_t(layout & 0xFF), uint8_t(layout >> 8 & 0xFF),
-                          uint8_t(layout >> 16 & 0xFF), uint8_t(layout >> 24), uint8_t(sum & 0xFF), uint8_t(sum >> 8)};
-  for (int i = 0; i < 8; ++i) f.data[i] = hdr[i];
+  abs_can_frame_t f;
+  abs_frame_begin(&f, ABS_ID_PIL_PARAM_BEGIN, 8u);
+  abs_frame_put_u16le(&f, 0u, size);
+  abs_frame_put_u16le(&f, 2u, static_cast<uint16_t>(layout & 0xFFFFu));
+  abs_frame_put_u16le(&f, 4u, static_cast<uint16_t>(layout >> 16));
+  abs_frame_put_u16le(&f, 6u, sum);
   link.send(f);
   for (uint16_t off = 0; off < size; off = static_cast<uint16_t>(off + ABS_PIL_PARAM_CHUNK)) {
-    abs_can_frame_t d{};
-    d.id = ABS_ID_PIL_PARAM_DATA;
-    d.dlc = 8;
-    d.data[0] = static_cast<uint_least8_t>(off & 0xFF);
-    d.data[1] = static_cast<uint_least8_t>(off >> 8);
-    for (uint16_t j = 0; j < ABS_PIL_PARAM_CHUNK && off + j < size; ++j) d.data[2 + j] = bytes[off + j];
+    abs_can_frame_t d;
+    abs_frame_begin(&d, ABS_ID_PIL_PARAM_DATA, 8u);
+    abs_frame_put_u16le(&d, 0u, off);
+    for (uint16_t j = 0; j < ABS_PIL_PARAM_CHUNK && off + j < size; ++j) {
+      abs_frame_put_octet(&d, static_cast<uint16_t>(2u + j), bytes[off + j]);
+    }
     link.send(d);
   }
   std::fprintf(stderr, "%s: parameter set sent (%u bytes, layout %08x)\n", kProg, static_cast<unsigned>(size),
