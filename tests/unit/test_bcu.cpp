@@ -75,6 +75,42 @@ TEST(BcuTask, EveryAlgorithmInitialisesWithDefaults) {
     EXPECT_FALSE(abs_algorithm_from_name(nullptr, &x));
 }
 
+// The law table (firmware/src/bcu_law.c) is the one place an algorithm is
+// decided: its name, the slip and pressure laws that run, the ETM mode and the
+// default of escalate_reference. Each algorithm in slip control must move the
+// state of its own laws only and report their estimates.
+TEST(BcuTask, EachAlgorithmRunsTheLawsOfItsRow) {
+    const char *names[ABS_ALG_COUNT] = {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"};
+    for (int a = 0; a < ABS_ALG_COUNT; ++a) {
+        const abs_algorithm_t alg = (abs_algorithm_t)a;
+        EXPECT_STREQ(abs_algorithm_name(alg), names[a]);
+        abs_bcu_params_t p;
+        abs_bcu_default_params(&p, alg);
+        const bool paper = (alg == ABS_ALG_NSMC) || (alg == ABS_ALG_NSMCF) || (alg == ABS_ALG_NSMCR);
+        EXPECT_EQ(p.escalate_reference, paper) << names[a];
+        Bench b(alg);
+        const abs_etm_mode_t etm = (alg == ABS_ALG_NSMCF) ? ABS_ETM_FIXED
+                                   : (alg == ABS_ALG_NSMCR) ? ABS_ETM_RELATIVE : ABS_ETM_NONE;
+        EXPECT_EQ(b.bcu.p.etm.mode, etm) << names[a];
+        // past the onset ramp (0.25 s), slip above the reference on wheel 0
+        for (int k = 0; k < 400; ++k) b.period(60.0f, 0.16f, 0.10f, 2.0e6f, 2.0e6f);
+        const abs_bcu_channel_t &c = b.bcu.ch[0];
+        ASSERT_EQ(c.sig.mode, ABS_WHEEL_ANTISKID) << names[a];
+        EXPECT_EQ(c.pid.primed, alg == ABS_ALG_PID) << names[a];
+        EXPECT_EQ(c.qlf.d1_hat != 0.0f, alg == ABS_ALG_QLF) << names[a];
+        EXPECT_EQ(c.blf.d1_hat != 0.0f, alg != ABS_ALG_PID && alg != ABS_ALG_QLF) << names[a];
+        EXPECT_EQ(c.bs.primed, alg == ABS_ALG_QLF) << names[a];
+        EXPECT_EQ(c.smc.primed, alg == ABS_ALG_BSMC) << names[a];
+        EXPECT_EQ(c.csmc.primed, paper) << names[a];
+        EXPECT_EQ(c.sig.d1_hat, alg == ABS_ALG_QLF ? c.qlf.d1_hat : c.blf.d1_hat) << names[a];
+        EXPECT_EQ(c.sig.d2_hat, alg == ABS_ALG_QLF ? c.bs.d2_hat : paper ? c.csmc.d2_hat : 0.0f) << names[a];
+    }
+    EXPECT_STREQ(abs_algorithm_name(ABS_ALG_COUNT), "unknown");
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_COUNT);
+    EXPECT_FALSE(p.escalate_reference);
+}
+
 TEST(BcuTask, FirstPeriodSendsCommandAndStatusWithEcho) {
     Bench b;
     b.period(60.0f, 0.02f, 0.02f, 0.0f, 0.0f);
