@@ -15,7 +15,8 @@
  * (hal/c28x/c28x_regs.h).
  *
  * RAM functions: the timer ISR, the CAN, watchdog and fault paths of the shim
- * and the whole firmware (compiled with --ramfunc=on) are in .TI.ramfunc,
+ * and the BCU task (marked HAL_RAMFUNC, hal/include/hal/hal_ramfunc.h) and the
+ * whole firmware (compiled with --ramfunc=on) are in .TI.ramfunc,
  * loaded into flash and run from L0-L3. c28x_main.c copies them with the
  * three symbols defined below before anything else runs.
  */
