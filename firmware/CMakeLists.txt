@@ -6,9 +6,15 @@ add_library(abs_firmware STATIC
   src/pressure_csmc.c
   src/comparison_laws.c
   src/etm.c
+  src/can_frame.c
   src/e2e.c
   src/messages.c
   src/protections.c
+  src/bcu_params.c
+  src/bcu_rx.c
+  src/bcu_protect.c
+  src/bcu_law.c
+  src/bcu_channel.c
   src/bcu.c
 )
 target_include_directories(abs_firmware PUBLIC include)
