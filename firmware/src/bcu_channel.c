@@ -288,6 +288,9 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
         pout.saturated = false;
     } else {
         pout = pressure_law(c, x->law, &pin, dt_s);
+        if ((pout.u > 0.0f) && (pin.pressure > (upper + ABS_PEDAL_MARGIN_PA))) {
+            pout.u = 0.0f; /* above the pedal: never apply (P3) */
+        }
     }
     if (!abs_is_finite(pout.u)) {
         bcu_laws_reset(c);

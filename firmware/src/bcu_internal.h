@@ -36,6 +36,11 @@
  * otherwise let the estimate drift below the true speed). */
 #define ABS_PROBE_EVERY_PERIODS 1000u
 #define ABS_PROBE_PERIODS       100u
+/* The pedal is an upper bound (P3): with the pressure this far above
+ * min(demand, p_max), no channel applies, whatever its law asks (a pressure
+ * law chattering at full speed both ways on a noisy slip let the pressure
+ * creep 0.7 MPa above a partial pedal for 0.1 s, campaign stop 7393). */
+#define ABS_PEDAL_MARGIN_PA     1.0e5f
 /* Time constant of the pressure's fall in a release (OFF). */
 #define ABS_RELEASE_TAU_S       0.010f
 /* Pressure response check: after the screw has driven this much rise (at full
