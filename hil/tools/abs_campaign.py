@@ -347,20 +347,26 @@ def _shrink_task(abs_sim: str, sc: dict, violated: list, limit: float, header: s
 
 
 class Progress:
-    def __init__(self, total: int, already: int, stream=sys.stderr):
+    """Stops done, violations so far and an ETA. The longest stops run first, so the ETA
+    counts work by expected_cost, not by stops: the first stops done are the slowest."""
+
+    def __init__(self, total: int, already: int, todo_cost: float, stream=sys.stderr):
         self.total, self.already, self.t0, self.stream = total, already, time.monotonic(), stream
+        self.todo_cost, self.cost_done = todo_cost, 0.0
         self.last = 0.0
         self.tty = stream.isatty()
 
-    def show(self, done: int, violations: int, final: bool = False):
+    def show(self, done: int, violations: int, final: bool = False, cost: float = 0.0):
+        self.cost_done += cost
         now = time.monotonic()
         if not final and now - self.last < (0.5 if self.tty else 10.0):
             return
         self.last = now
         run = done - self.already
         rate = run / (now - self.t0) if now > self.t0 else 0.0
-        left = self.total - done
-        eta = f"{left / rate:.0f} s" if rate > 0 else "?"
+        cost_rate = self.cost_done / (now - self.t0) if now > self.t0 else 0.0
+        left = self.todo_cost - self.cost_done
+        eta = f"{max(0.0, left) / cost_rate:.0f} s" if cost_rate > 0 else "?"
         line = (f"abs-campaign: {done}/{self.total} stops done, {violations} violating, "
                 f"{rate:.2f} stops/s, ETA {eta}")
         if self.tty:
@@ -468,7 +474,7 @@ def run_campaign(args) -> int:
         if i not in done:
             todo.append((i, text))
 
-    prog = Progress(args.stops, len(done))
+    prog = Progress(args.stops, len(done), sum(expected_cost(params_of[i]) for i, _ in todo))
     violations = sum(1 for r in done.values() if r["violated"])
     t0 = time.monotonic()
     timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "abs_sim_cpu_s": 0.0, "workers": 0}
@@ -502,7 +508,7 @@ def run_campaign(args) -> int:
                     rf.write(json.dumps(r, sort_keys=True) + "\n")
                     rf.flush()
                     violations += 1 if r["violated"] else 0
-                    prog.show(len(done), violations)
+                    prog.show(len(done), violations, cost=expected_cost(params_of[i]))
             timing["run_s"] = time.monotonic() - t_ready
         prog.show(len(done), violations, final=True)
         run_wall = time.monotonic() - t0
