@@ -199,13 +199,13 @@ def case_lockstep_matches_sim(env):
 
 def bcu_header_bits(env):
     """The ABS_FAULT_*/ABS_STATUS_* values and the bit names of ABS_FAULT_CAUTION_MASK, read
-    from firmware/include/abs/bcu.h (so that this check follows the header, not a copy)."""
-    text = (env.src / "firmware" / "include" / "abs" / "bcu.h").read_text()
+    from firmware/include/abs/bcu_status.h (so that this check follows the header, not a copy)."""
+    text = (env.src / "firmware" / "include" / "abs" / "bcu_status.h").read_text()
     values = {m.group(1): int(m.group(2), 16)
               for m in re.finditer(r"#define\s+(ABS_(?:FAULT|STATUS)_\w+)\s+0x([0-9A-Fa-f]+)u", text)}
     m = re.search(r"#define\s+ABS_FAULT_CAUTION_MASK\s+\(([^()]*)\)", text)
     if not m:
-        fail("ABS_FAULT_CAUTION_MASK not found in bcu.h")
+        fail("ABS_FAULT_CAUTION_MASK not found in bcu_status.h")
     names = re.findall(r"ABS_FAULT_\w+", m.group(1))
     if not names or any(n not in values for n in names):
         fail("ABS_FAULT_CAUTION_MASK names unknown bits: %s" % names)
