@@ -342,6 +342,19 @@ def _task(abs_sim: str, toml_text: str, limit: float, i: int) -> dict:
     return r
 
 
+def _chunk_task(abs_sim: str, items: list, limit: float) -> list:
+    """A few stops in one Dask task, one after the other: Dask's own cost is per task (about
+    6 ms of client and scheduler CPU and as much on the worker), which on 100 ms stops took
+    CPU from the other worker (docs/performance.md)."""
+    return [_task(abs_sim, text, limit, i) for i, text in items]
+
+
+def chunk_size(n_todo: int, workers: int) -> int:
+    """Stops per task: up to 8, and at least 16 tasks per worker so that the longest-first
+    order and a lost worker still cost little."""
+    return max(1, min(8, n_todo // (16 * max(1, workers))))
+
+
 def _shrink_task(abs_sim: str, sc: dict, violated: list, limit: float, header: str) -> dict:
     return shrink_stop(abs_sim, sc, violated, limit, header)
 
@@ -477,7 +490,7 @@ def run_campaign(args) -> int:
     prog = Progress(args.stops, len(done), sum(expected_cost(params_of[i]) for i, _ in todo))
     violations = sum(1 for r in done.values() if r["violated"])
     t0 = time.monotonic()
-    timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "abs_sim_cpu_s": 0.0, "workers": 0}
+    timing = {"startup_s": 0.0, "run_s": 0.0, "abs_sim_s": 0.0, "abs_sim_cpu_s": 0.0, "workers": 0, "stops_per_task": 0}
     client = cluster = None
     try:
         if todo:
@@ -487,28 +500,33 @@ def run_campaign(args) -> int:
             timing["startup_s"] = t_ready - t0
             timing["workers"] = len(client.scheduler_info().get("workers", {}))
             todo.sort(key=lambda it: -expected_cost(params_of[it[0]]))  # longest first (expected_cost)
-            futures = {client.submit(_task, abs_sim, text, limit, i, key=f"stop-{args.seed}-{i}", pure=False,
-                                     retries=2, priority=len(todo) - k): i for k, (i, text) in enumerate(todo)}
+            per = chunk_size(len(todo), max(1, timing["workers"]))
+            chunks = [todo[k:k + per] for k in range(0, len(todo), per)]
+            timing["stops_per_task"] = per
+            futures = {client.submit(_chunk_task, abs_sim, ch, limit, pure=False, retries=2,
+                                     key=f"stops-{args.seed}-" + "-".join(str(i) for i, _ in ch),
+                                     priority=len(chunks) - k): [i for i, _ in ch] for k, ch in enumerate(chunks)}
             with rec_path.open("a") as rf:
                 for fut in as_completed(list(futures)):
                     try:
-                        r = fut.result()
-                    except Exception as e:  # the task itself failed on three workers: a failed stop, not a crash
-                        r = {"stop": futures[fut], "status": "crash", "exit": None, "record": None,
-                             "properties": None, "violated": ["crash"],
-                             "message": f"the stop's task failed: {type(e).__name__}: {e}"}
-                    i = r["stop"]
-                    if i in done:  # a task run twice (worker lost after finishing): keep the first
-                        continue
-                    timing["abs_sim_s"] += r.pop("wall_s", 0.0)  # not in the record: they differ run to run
-                    timing["abs_sim_cpu_s"] += r.pop("cpu_s", 0.0)
-                    r["params"] = params_of[i]
-                    r["scenario_file"] = f"scenarios/stop-{i:05d}.toml"
-                    done[i] = r
-                    rf.write(json.dumps(r, sort_keys=True) + "\n")
+                        rs = fut.result()
+                    except Exception as e:  # the task itself failed on three workers: failed stops, not a crash
+                        rs = [{"stop": i, "status": "crash", "exit": None, "record": None,
+                               "properties": None, "violated": ["crash"],
+                               "message": f"the stop's task failed: {type(e).__name__}: {e}"} for i in futures[fut]]
+                    for r in rs:
+                        i = r["stop"]
+                        if i in done:  # a task run twice (worker lost after finishing): keep the first
+                            continue
+                        timing["abs_sim_s"] += r.pop("wall_s", 0.0)  # not in the record: they differ run to run
+                        timing["abs_sim_cpu_s"] += r.pop("cpu_s", 0.0)
+                        r["params"] = params_of[i]
+                        r["scenario_file"] = f"scenarios/stop-{i:05d}.toml"
+                        done[i] = r
+                        rf.write(json.dumps(r, sort_keys=True) + "\n")
+                        violations += 1 if r["violated"] else 0
+                        prog.show(len(done), violations, cost=expected_cost(params_of[i]))
                     rf.flush()
-                    violations += 1 if r["violated"] else 0
-                    prog.show(len(done), violations, cost=expected_cost(params_of[i]))
             timing["run_s"] = time.monotonic() - t_ready
         prog.show(len(done), violations, final=True)
         run_wall = time.monotonic() - t0
