@@ -385,7 +385,10 @@ int main(int argc, char** argv) {
   const bool probing = mode == "realtime" && probe_on;
   if (probing) {
     std::string msg;
-    if (!probe.start(keeper.cpu(), 70, 1000u, &msg)) std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
+    // priority 90, above the plant (81) and the BCU (80): the run can never
+    // delay it, so its lateness is the platform's alone, and a run that loses
+    // more periods than it did lost them itself (docs/hil.md "Timing verdict")
+    if (!probe.start(keeper.cpu(), 90, 1000u, &msg)) std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
   }
 
   int rc = 0;
@@ -453,7 +456,7 @@ int main(int argc, char** argv) {
   if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return 3; }
   std::fputs(ss.str().c_str(), stdout);
   if (probing && floor.periods > 0) {
-    std::printf("  platform floor: a bare SCHED_FIFO thread beside the run on CPU %d woke more than 500 us late in "
+    std::printf("  platform floor: a bare SCHED_FIFO thread above the run on CPU %d woke more than 500 us late in "
                 "%" PRIu64 " of %" PRIu64 " periods (%.2f %%), p99 %.0f us, max %.1f ms%s\n",
                 keeper.cpu(), floor.late_500us, floor.periods, 100.0 * floor.miss_fraction(), floor.p99_late_us,
                 floor.max_late_us / 1000.0, "");

@@ -42,6 +42,7 @@
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/rt_timing.hpp"
 #include "abs_hil/trace.hpp"
+#include "abs_plant/oracle.hpp"
 
 extern "C" {
 #include "abs_lcm_bcu_telemetry_t.h"
@@ -273,6 +274,10 @@ class BusLink : public abs_hil::BcuLink {
       started = true;
       t0 = abs_monotonic_ns() + 5000000LL;
       wall_start = abs_monotonic_ns();
+      // BCU_STATUS cadence is judged from the plant's first period: before
+      // it the plant was not reading the bus in time, so a gap there is not
+      // the BCU's
+      last_status_ns = 0;
     }
     frames_rx = 0; answered = false; expected_frames = 0;
     rx.clear();  // frames drained outside a period (before the first) are not this period's
@@ -513,6 +518,11 @@ int run(const Options& o) {
   }
   const double dt = sc.simulation.bcu_period_s;
   const bool lockstep = bus.lockstep();
+  // before real time: the oracle is a whole simulated stop, and run between
+  // "BCU ready" and the first period at SCHED_FIFO it held the CPU a
+  // free-running BCU shares with the plant (a 25-45 ms BCU_STATUS silence
+  // under the sanitizers, docs/hil.md)
+  const double oracle_m = abs_plant::oracle_distance(sc);
   static BusLink link(o, sc);  // static: large, and reached by the LCM callbacks
   g_link = &link;
 
@@ -579,7 +589,7 @@ int run(const Options& o) {
   }
 
   // --- the loop ---
-  const abs_hil::LoopResult res = abs_hil::run_closed_loop(sc, alg, link, o.progress);
+  const abs_hil::LoopResult res = abs_hil::run_closed_loop(sc, alg, link, o.progress, oracle_m);
   const double wall_s = link.started ? static_cast<double>(abs_monotonic_ns() - link.wall_start) / 1e9 : 0.0;
   if (!res.completed) {
     std::fprintf(stderr, "%s: run failed: %s\n", kProg, res.failure.c_str());

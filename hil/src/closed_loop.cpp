@@ -7,7 +7,8 @@
 
 namespace abs_hil {
 
-LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress) {
+LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress,
+                           double oracle_m) {
   const double dt = sc.simulation.bcu_period_s;
   const int n = sc.aircraft.n_wheels;
   abs_plant::Plant plant(sc);
@@ -15,7 +16,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
   FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // [[fault]] entries (docs/scenarios.md)
   const double nan = std::nan("");
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
-                sc.controller.lambda_auto ? nan : sc.controller.lambda_p);
+                sc.controller.lambda_auto ? nan : sc.controller.lambda_p, oracle_m);
 
   LoopResult res;
   const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));

@@ -55,13 +55,14 @@ double ReleaseTracker::longest_s() const {
   return m;
 }
 
-Scorer::Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p)
+Scorer::Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p,
+               double oracle_m)
     : sc_(sc), dt_(sc.simulation.bcu_period_s), n_(sc.aircraft.n_wheels) {
   r_.scenario = sc.name;
   r_.algorithm = algorithm;
   r_.lambda_d = lambda_d;
   r_.lambda_p = lambda_p;
-  r_.oracle_distance_m = abs_plant::oracle_distance(sc);
+  r_.oracle_distance_m = std::isnan(oracle_m) ? abs_plant::oracle_distance(sc) : oracle_m;
   for (const auto& seg : sc.runway) {
     const abs_plant::TyrePeak pk = seg.tyre.peak();
     mu_peak_.push_back(pk.mu_peak);

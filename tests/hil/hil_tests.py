@@ -26,6 +26,16 @@ TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "l
                     "timing"}
 # real-time tests: all attempts together, whatever happens (a retry does not get a new budget)
 REALTIME_BUDGET_S = 150.0
+# A host that cannot keep real time itself: abs-hil's wake-up probe (SCHED_FIFO
+# 90, above the run, so nothing of the run can delay it) missed more periods
+# than a valid run may (floor.json miss_fraction over the verdict's limit). A
+# degraded attempt on such a host counts for the HIL when the run lost at most
+# PLATFORM_RATIO times what the probe lost and stopped within 1 % of abs-sim;
+# PLATFORM_ATTEMPTS of them in a row pass the test "relative to the platform"
+# (docs/hil.md "Timing verdict"). A run that loses more than that, or any
+# degraded run on a host whose probe kept time, never counts.
+PLATFORM_RATIO = 1.5
+PLATFORM_ATTEMPTS = 3
 
 
 class Env:
@@ -348,6 +358,7 @@ def realtime_stop(env, label, extra=(), check=None):
     a = json.loads(sim_json.read_text())
     t_start = time.monotonic()
     seen = []
+    host_bound = []  # degraded attempts the platform explains, in a row
     attempt = 0
     while True:
         attempt += 1
@@ -386,6 +397,22 @@ def realtime_stop(env, label, extra=(), check=None):
         print(line, flush=True)
         seen.append(line + ("" if t["verdict"] == "valid" else " [" + "; ".join(t["reasons"]) + "]"))
         if t["verdict"] != "valid":
+            fl = floor["miss_fraction"]
+            if (fl > t["limits"]["max_miss_fraction"] and t["miss_fraction"] <= PLATFORM_RATIO * fl
+                    and rel <= 0.01):
+                host_bound.append(attempt)
+                print("attempt %d: the platform itself missed %.2f %% of periods (a valid run may miss %.2f %%); "
+                      "the run lost %.2f x that" % (attempt, 100 * fl, 100 * t["limits"]["max_miss_fraction"],
+                                                     t["miss_fraction"] / fl), flush=True)
+                if len(host_bound) >= PLATFORM_ATTEMPTS:
+                    print("%s: PASS relative to the platform on attempts %s: the host could not keep real time "
+                          "(its probe missed over %.2f %% of periods), and in each the run lost at most %.1f x what "
+                          "the probe did and stopped within 1 %% of abs-sim. No attempt was valid, so each record "
+                          "says DEGRADED." % (label, ", ".join(str(a) for a in host_bound),
+                                              100 * t["limits"]["max_miss_fraction"], PLATFORM_RATIO))
+                    return
+            else:
+                host_bound = []
             continue
         if t["miss_fraction"] > t["limits"]["max_miss_fraction"]:
             fail("a valid verdict with %.3f %% misses (limit %.3f %%)" %

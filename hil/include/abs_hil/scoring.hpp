@@ -3,6 +3,7 @@
 // in-process run, lockstep and real time over any transport score alike.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -88,8 +89,10 @@ class ReleaseTracker {
 class Scorer {
  public:
   // lambda_d, lambda_p: NaN when the BCU runs lambda_d = "auto" (slip error
-  // statistics are then not defined and reported as null)
-  Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p);
+  // statistics are then not defined and reported as null); oracle_m: the
+  // scenario's oracle distance if known, NaN to compute it here
+  Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p,
+         double oracle_m = std::nan(""));
 
   // One BCU period: plant state at its start, the EMAC-held commands after the
   // period's frames, the wheel modes last reported by BCU_STATUS (2 bits per
