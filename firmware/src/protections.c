@@ -40,6 +40,16 @@ void abs_prot_default_params(abs_prot_params_t *p)
     p->overspeed_margin_mps = 2.0f;
     p->overspeed_confirm_periods = 10u;
     p->release_timeout_s = 1.0f;
+    /* a rolling wheel's speed follows the aircraft's: while the aircraft
+     * slows by 0.3 m/s it changes by about 0.3 (1 - slip) / R = 0.77 rad/s,
+     * 15 steps of a coarse 0.05 rad/s quantiser (the frame's is 0.01), at any
+     * deceleration. A reading that repeats bit for bit meanwhile, for at
+     * least 30 fresh samples (more than the ground speed's 0.1 m/s rms noise
+     * can fake in one reading), is stuck */
+    p->frozen_confirm_periods = 30u;
+    p->frozen_dv_mps = 0.3f;
+    /* a locked wheel spins up within about 0.1 s on dry, 0.2 s on ice */
+    p->sensor_release_s = 0.3f;
 
     p->track_error_pa = 1.0e6f;
     p->track_timeout_s = 0.3f;
@@ -60,7 +70,10 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
            (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
            (p->overspeed_margin_mps >= 0.0f) && (p->overspeed_confirm_periods >= 1u) &&
-           (p->release_timeout_s > 0.0f) && (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f);
+           (p->release_timeout_s > 0.0f) && (p->frozen_confirm_periods >= 1u) &&
+           (p->frozen_dv_mps >= 0.0f) &&
+           (p->sensor_release_s >= 0.0f) && (p->sensor_release_s <= 2.0f) &&
+           (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f);
 }
 
 static void signal_reset(abs_prot_signal_t *g)
@@ -83,6 +96,10 @@ void abs_prot_reset(abs_prot_t *s)
         s->release_time_s[k] = 0.0f;
         s->over_count[k] = 0u;
         s->wheel_bad[k] = false;
+        s->frozen_last[k] = -1.0f;
+        s->frozen_v[k] = 0.0f;
+        s->frozen_count[k] = 0u;
+        s->fault_release[k] = 0u;
         s->track_time_s[k] = 0.0f;
     }
     s->v_wheels_mps = 0.0f;
@@ -134,6 +151,18 @@ static float time_add(float t, float dt_s)
     return abs_minf(t + dt_s, PROT_TIME_CAP_S);
 }
 
+/* Wheel k's speed sensor condemned by a cross check for the landing; if it
+ * was trusted until now, the wheel is first released for sensor_release_s
+ * (its reading was wrong for an unknown time: the wheel may be locked). */
+static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k, float dt_s)
+{
+    if (!s->wheel_bad[k]) {
+        s->wheel_bad[k] = true;
+        s->frozen_count[k] = 0u;
+        s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
+    }
+}
+
 /* true when every braking wheel other than w is in the given condition */
 static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
 {
@@ -151,7 +180,7 @@ static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
 
 abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
 {
-    abs_prot_output_t o;
+    abs_prot_output_t o = {0}; /* every flag false, every word 0, channels beyond n_wheels too */
     uint16_t n = (in->n_wheels > ABS_MAX_WHEELS) ? ABS_MAX_WHEELS : in->n_wheels;
     uint16_t k;
     float dt = in->dt_s;
@@ -160,10 +189,6 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
-
-    o.fault = 0u;
-    o.latch = 0u;
-    o.status = 0u;
 
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
@@ -177,26 +202,41 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                            p->recover_periods);
     }
     o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+    for (k = 0u; k < n; ++k) {
         o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
         o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
-        o.inhibit[k] = false;
-        o.release[k] = false;
-        o.rearm[k] = false;
     }
 
-    /* ---- cross check: a wheel faster than the aircraft */
+    /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
     for (k = 0u; k < n; ++k) {
+        float w = in->wheel_speed_radps[k];
         bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
-        over[k] = usable && ((r * in->wheel_speed_radps[k]) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
+        over[k] = usable && ((r * w) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
         s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
+        /* stuck: rolling (not a lock, which the locked-wheel check owns) and
+         * braked. A period without a fresh sample repeats the last one too,
+         * but at most sensor_timeout_periods (20, fewer than the 30 repeats
+         * needed) before the bank times out and the count restarts. */
+        if (usable && (w == s->frozen_last[k]) && (v > p->lock_min_speed_mps) &&
+            ((r * w) >= (p->lock_ratio * v))) {
+            if (s->frozen_count[k] == 0u) {
+                s->frozen_v[k] = v; /* the aircraft's speed at the first repeat */
+            }
+            s->frozen_count[k] = (uint16_t)(s->frozen_count[k] + 1u);
+            if ((s->frozen_count[k] >= p->frozen_confirm_periods) && ((s->frozen_v[k] - v) >= p->frozen_dv_mps)) {
+                condemn_wheel(s, p, k, dt);
+            }
+        } else {
+            s->frozen_count[k] = 0u;
+            s->frozen_last[k] = w;
+        }
     }
     for (k = 0u; k < n; ++k) {
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
             if (all_others(over, in, k)) {
                 s->ground_bad = true;   /* every wheel faster than the aircraft: it is the ground speed */
             } else {
-                s->wheel_bad[k] = true;
+                condemn_wheel(s, p, k, dt);
             }
             s->over_count[k] = 0u;
         }
@@ -300,6 +340,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             s->release_time_s[k] = 0.0f;
         }
         o.release[k] = s->released[k];
+        if (s->fault_release[k] > 0u) {
+            s->fault_release[k]--; /* a condemned sensor's release (sensor_release_s) */
+            o.release[k] = true;
+        }
         if (o.release[k]) {
             o.status |= ABS_STATUS_LOCK_RELEASE;
         }

@@ -102,6 +102,24 @@ TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
   }
 }
 
+// P1 with a wheel's speed reading stuck at a plausible value (campaign
+// stops 6244 on wet and 9647 on dry, seed 7 of laws.toml): the stuck check
+// condemns the sensor within 30-80 ms and releases that wheel for 0.3 s
+// before pair control. Before, the slip loop applied on the frozen reading
+// until the wheel locked, the overspeed check condemned it 1.2 s later, and
+// 3 MPa held it locked: 2.86 s above slip 0.9 on wet, 0.26 s on dry.
+TEST(Hazards, AStuckWheelReadingLocksNoWheel) {
+  for (const char* r : {"wet", "dry"}) {
+    Pair p = both(std::string("wheel_stuck_") + r + ".toml");
+    ASSERT_TRUE(p.with.stopped) << r;
+    EXPECT_TRUE(p.seen.faults & ABS_FAULT_WHEEL_SENSOR) << r;
+    EXPECT_TRUE(p.seen.degraded) << r;
+    EXPECT_LE(p.seen.lock_s, 0.1) << r;
+    EXPECT_LE(p.with.distance_m, 1.05 * p.without.distance_m) << r;
+    EXPECT_TRUE(p.seen.finite) << r;
+  }
+}
+
 // P8: a 10 ms gap in every input stream is ridden through: reported, no
 // DEGRADED, no release, at most 0.3 % distance.
 TEST(Hazards, TenMillisecondGapIsRiddenThrough) {

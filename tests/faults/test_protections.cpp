@@ -2,6 +2,7 @@
 // frames: every frame with a bad CRC, alive counter or DLC is rejected and counted.
 #include <gtest/gtest.h>
 #include <cmath>
+#include <utility>
 extern "C" {
 #include "abs/bcu.h"
 #include "abs/protections.h"
@@ -170,6 +171,73 @@ TEST(Protections, OverspeedMarksTheWheelOrTheGroundSpeed) {
     for (int k = 0; k < 15; ++k) o = all.step(30.0f, Prot::w(40.0f, 0.0f), Prot::w(40.0f, 0.0f));
     EXPECT_FALSE(o.ground_ok);
     EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+}
+
+TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
+    // campaign stop 6244: wheel 1's reading froze at 48.7 rad/s while the
+    // aircraft decelerated; the slip loop, seeing its slip fall, applied
+    // until the wheel locked, and the overspeed check condemned the sensor
+    // only 1.2 s later, when 3 MPa could no longer unlock the wheel.
+    // Condemned at the later of 30 repeats and 0.3 m/s of lost speed:
+    // 75 periods at 4 m/s^2, 30 at 12 m/s^2.
+    for (const auto& c : {std::pair<float, int>{4.0f, 75}, {12.0f, 30}}) {
+        const float dv = c.first * 1e-3f;
+        Prot t;
+        float v = 40.0f;
+        abs_prot_output_t o{};
+        for (int k = 0; k < 50; ++k, v -= dv) o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+        const float stuck = Prot::w(v, 0.1f);
+        int condemned = -1;
+        for (int k = 0; k < 200 && condemned < 0; ++k, v -= dv) {
+            o = t.step(v, Prot::w(v, 0.1f), stuck);
+            if (!o.wheel_ok[1]) condemned = k;
+        }
+        EXPECT_NEAR(condemned, c.second, 1) << c.first << " m/s^2";
+        EXPECT_TRUE(o.wheel_ok[0]);
+        EXPECT_TRUE(o.fault & ABS_FAULT_WHEEL_SENSOR);
+        // released for sensor_release_s (0.3 s), whatever its reading says, then not
+        int released = 0;
+        for (int k = 0; k < 600; ++k, v = std::fmax(6.0f, v - dv)) {
+            if (o.release[1]) ++released;
+            EXPECT_FALSE(o.release[0]);
+            o = t.step(v, Prot::w(v, 0.1f), k < 300 ? stuck : Prot::w(v, 0.1f));
+        }
+        EXPECT_NEAR(released, 300, 1);
+        EXPECT_FALSE(o.wheel_ok[1]) << "latched for the landing";
+    }
+}
+
+TEST(Protections, ReadingsThatRepeatLegitimatelyAreNotStuck) {
+    // braked wheels decelerating at 0.5 and 3 m/s^2 behind a 0.05 rad/s
+    // quantiser, a wheel at constant speed (a rig's constant V), a locked
+    // wheel reading 0 (the locked-wheel check owns it), a coasting wheel
+    // without brake demand and a wheel below lock_min_speed
+    for (float decel : {0.5f, 3.0f}) {
+        Prot t;
+        abs_prot_output_t o{};
+        float v = 30.0f;
+        for (int k = 0; k < 3000; ++k, v -= decel * 1e-3f) {
+            const float q = 0.05f * std::round(Prot::w(v, 0.05f) / 0.05f);
+            o = t.step(v, q, q);
+            ASSERT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]) << decel << " m/s^2, period " << k;
+        }
+    }
+    Prot t;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 1000; ++k) o = t.step(30.0f, Prot::w(30.0f, 0.1f), Prot::w(30.0f, 0.1f));
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+    EXPECT_GE(t.s.frozen_count[0], 999u) << "counted, but the aircraft did not slow";
+    Prot coast;
+    coast.in.braking = false;
+    for (int k = 0; k < 500; ++k) o = coast.step(30.0f, Prot::w(30.0f, 0.0f), Prot::w(30.0f, 0.0f));
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+    Prot slow;
+    for (int k = 0; k < 500; ++k) o = slow.step(4.0f, Prot::w(4.0f, 0.1f), Prot::w(4.0f, 0.1f));
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+    EXPECT_EQ(slow.s.frozen_count[0], 0u);
+    Prot locked;
+    for (int k = 0; k < 500; ++k) o = locked.step(30.0f, 0.0f, Prot::w(30.0f, 0.1f));
+    EXPECT_EQ(locked.s.frozen_count[0], 0u) << "a lock is the locked-wheel check's";
 }
 
 TEST(Protections, RangeAndRateViolationsInvalidateForRecoverPeriods) {
