@@ -38,6 +38,10 @@ static void channel_reset(abs_bcu_channel_t *c)
     c->resp_anchor_pa = 0.0f;
     c->resp_expect_pa = 0.0f;
     c->resp_bad = false;
+    c->frz_last_pa = -1.0f;
+    c->frz_drive_pa = 0.0f;
+    c->frz_change_pa = 0.0f;
+    c->frz_stuck = false;
     c->mu_nom_at = -1.0f; /* no slip evaluated yet (a slip is never below -1) */
     c->mu_nom = 0.0f;
     signals_clear(&c->sig);

@@ -329,7 +329,7 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
         if (c->sig.triggered) {
             send_bank[BANK_OF(k)] = true;
         }
-        if (c->resp_bad) {
+        if (c->resp_bad || c->frz_stuck) {
             f |= ABS_FAULT_PRESSURE_SENSOR; /* the reading does not follow the screw */
         }
         switch (c->sig.mode) {

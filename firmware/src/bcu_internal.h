@@ -50,6 +50,16 @@
 #define ABS_RESPONSE_RATIO      0.2f
 #define ABS_RESPONSE_AGREE_PA   0.5e6f
 #define ABS_RESPONSE_BLEED_S    1.0f
+/* Stuck pressure reading: the reading repeats bit for bit while the screw has
+ * driven this much change, either way (a release counted only while the
+ * estimate is above ABS_RESPONSE_AGREE_PA: at the end stop a true reading
+ * stays at 0), and at least this many periods' worth of its present speed.
+ * A healthy reading changes by 500 steps of the frame's 200 Pa, 10 of a
+ * coarse 10 kPa quantiser, over 0.1 MPa; the periods cover a reading that
+ * lags the command by up to 3 periods (one is the loop's own: at full speed
+ * 0.16 MPa a period, so 0.64 MPa). */
+#define ABS_FROZEN_DRIVE_PA     0.1e6f
+#define ABS_FROZEN_LAG_PERIODS  4.0f
 /* Longest round trip (a BCU_CMD out, an EMAC_FB echoing it in) the slip loop
  * is closed through. In a healthy loop it is 1-2 periods; with every frame
  * late by 4 periods or more (8 of round trip) the slip loop on ice goes

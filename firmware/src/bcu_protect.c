@@ -94,6 +94,34 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
     abs_bcu_channel_t *c = &b->ch[w];
     bool fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
     if (fb_trusted) {
+        /* Stuck reading: bit for bit the same while the screw moves. The
+         * pressure then is the reading when it froze plus what the screw
+         * drove since; the reading is not believed, nor the estimate drawn to
+         * it, until it changes (a stuck reading drew the estimate to itself
+         * and was trusted again, campaign stops 4454 and 9947). */
+        float meas_now = b->in.pressure_pa[w];
+        if (meas_now == c->frz_last_pa) {
+            float drive = b->g2 * c->etm.held * dt_s;
+            float step = abs_maxf(drive, -drive);
+            if (!b->in.emac_saturated[w] && ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {
+                c->frz_drive_pa += step;
+                c->frz_change_pa += drive;
+                if (!c->frz_stuck &&
+                    (c->frz_drive_pa >= abs_maxf(ABS_FROZEN_DRIVE_PA, ABS_FROZEN_LAG_PERIODS * step))) {
+                    c->frz_stuck = true;
+                    /* this period's drive is added below, with the estimate's */
+                    c->p_est_pa = abs_clampf(meas_now + c->frz_change_pa - drive, 0.0f, p->p_max_pa);
+                }
+            }
+        } else {
+            c->frz_last_pa = meas_now;
+            c->frz_drive_pa = 0.0f;
+            c->frz_change_pa = 0.0f;
+            c->frz_stuck = false;
+        }
+        fb_trusted = !c->frz_stuck;
+    }
+    if (fb_trusted) {
         /* Pressure response: while the EMAC holds an apply speed the reading
          * must rise with the screw (a reading stuck low, or one that arrives
          * late, does not). Untrusted until it meets the estimate again. */

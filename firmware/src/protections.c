@@ -119,7 +119,7 @@ void abs_prot_init(abs_prot_t *s)
 /* Range and rate check of one new sample; returns true on a violation. The
  * change from the last good sample may be rate_max times the time since it,
  * plus margin (the sensor's noise). */
-static bool signal_check(abs_prot_t *s, abs_prot_signal_t *g, float x, bool fresh, float max,
+static inline bool signal_check(abs_prot_t *s, abs_prot_signal_t *g, float x, bool fresh, float max,
                          float rate_max, float margin, float dt_s, uint16_t reseed, uint16_t recover)
 {
     bool bad = false;

@@ -396,38 +396,100 @@ TEST(BcuProtections, ImplausiblePressureClosesTheLoopOnTheEstimate) {
 // drives the screw in is not trusted; the loop closes on the estimate, which
 // carries the rise the screw drove, until the reading meets it again.
 TEST(BcuProtections, PressureThatDoesNotFollowTheScrewIsNotTrusted) {
+    // a reading stuck low but alive (it moves by a bit or two: the stuck rule
+    // below does not see it): the response check after 2 MPa of driven rise
+    auto alive = [](int k) { return 1e6f + ((k % 2) ? 400.0f : 0.0f); };
     Bcu u;
     bool tripped = false;
-    for (int k = 0; k < 200 && !tripped; ++k) {
-        u.period(50.0f, 0.05f, 0.05f, 1e6f);  // slip below the reference: the BCU applies
+    int t = 0;
+    for (; t < 200 && !tripped; ++t) {
+        u.period(50.0f, 0.05f, 0.05f, alive(t));  // slip below the reference: the BCU applies
         tripped = u.b.ch[0].resp_bad;
     }
     ASSERT_TRUE(tripped);
+    EXPECT_FALSE(u.b.ch[0].frz_stuck);
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
     EXPECT_GT(u.b.ch[0].p_est_pa, 1e6f + 1.5e6f);  // the screw's 2 MPa of rise, not the stuck 1 MPa
-    // while the reading stays stuck it is not trusted again
-    for (int k = 0; k < 50; ++k) u.period(50.0f, 0.05f, 0.05f, 1e6f);
+    // while the reading stays low it is not trusted again
+    for (int k = 0; k < 50; ++k, ++t) u.period(50.0f, 0.05f, 0.05f, alive(t));
     EXPECT_TRUE(u.b.ch[0].resp_bad);
     // the open-loop estimate is drawn to the reading (it drifts): the distrust
     // of a reading that stays put is bounded (here within 3 s)
     {
         Bcu v;
         bool bad = false;
-        for (int k = 0; k < 200 && !bad; ++k) {
-            v.period(50.0f, 0.05f, 0.05f, 1e6f);
+        int j = 0;
+        for (; j < 200 && !bad; ++j) {
+            v.period(50.0f, 0.05f, 0.05f, alive(j));
             bad = v.b.ch[0].resp_bad;
         }
         ASSERT_TRUE(bad);
         int k = 0;
-        for (; k < 3000 && v.b.ch[0].resp_bad; ++k) v.period(50.0f, 0.05f, 0.05f, 1e6f);
+        for (; k < 3000 && v.b.ch[0].resp_bad; ++k, ++j) v.period(50.0f, 0.05f, 0.05f, alive(j));
         EXPECT_LT(k, 3000);
         EXPECT_GT(k, 100);  // not at once: a stuck reading is not believed for a while
     }
-    // a reading that meets the estimate is trusted again (once the rate check,
-    // which saw it jump from the stuck value, lets it through)
-    for (int k = 0; k < 60; ++k) u.period(50.0f, 0.05f, 0.05f, u.b.ch[0].p_est_pa);
+    // a reading that meets the estimate and follows the screw is trusted again
+    // (once the rate check, which saw it jump from the stuck value, lets it through)
+    float p = u.b.ch[0].p_est_pa;
+    for (int k = 0; k < 60; ++k) {
+        u.period(50.0f, 0.05f, 0.05f, p);
+        p = u.follow(p);
+    }
     EXPECT_FALSE(u.b.ch[0].resp_bad);
     EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+}
+
+TEST(BcuProtections, AStuckPressureReadingIsNotTrustedUntilItChanges) {
+    // campaign stops 4454 and 9947: a reading frozen bit for bit. Before, the
+    // response check distrusted it after 2 MPa of rise, drew the estimate to
+    // it on a 1 s time constant and then trusted it again, and the pressure
+    // stood up to 2.2 MPa above a partial pedal for 0.94 s (P3)
+    Bcu u;
+    int k = 0;
+    for (; k < 200 && !u.b.ch[0].frz_stuck; ++k) u.period(50.0f, 0.05f, 0.05f, 1e6f);
+    ASSERT_TRUE(u.b.ch[0].frz_stuck);
+    EXPECT_FALSE(u.b.ch[0].resp_bad) << "found before the 2 MPa of the response check";
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+    // the reading when it froze plus the screw's drive since: four periods
+    // at full speed (0.16 MPa each), the most a healthy reading may lag
+    EXPECT_NEAR(u.b.ch[0].p_est_pa, 1e6f + 4.0f * 0.16e6f, 0.05e6f) << "after " << k << " periods";
+    // never drawn to the stuck reading, never trusted while it repeats
+    for (int j = 0; j < 3000; ++j) {
+        u.period(50.0f, 0.05f, 0.05f, 1e6f);
+        ASSERT_TRUE(u.b.ch[0].frz_stuck) << j;
+        ASSERT_GT(u.b.ch[0].p_est_pa, 1.2e6f) << j;
+    }
+    // a reading that changes, meets the estimate and follows the screw is trusted again
+    float p = u.b.ch[0].p_est_pa;
+    for (int j = 0; j < 60; ++j) {
+        u.period(50.0f, 0.05f, 0.05f, p);
+        p = u.follow(p);
+    }
+    EXPECT_FALSE(u.b.ch[0].frz_stuck);
+    EXPECT_FALSE(u.b.ch[0].resp_bad);
+    EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+}
+
+TEST(BcuProtections, AHealthyReadingAtRestOrLaggingOnePeriodIsNotStuck) {
+    // a noise-free reading behind a coarse 10 kPa quantiser repeats while the
+    // screw creeps, and a full-speed apply reaches the reading one period
+    // after the command
+    Bcu u;
+    float q = 3e6f;
+    for (int k = 0; k < 1000; ++k) {
+        u.period(50.0f, 0.12f, 0.12f, 1e4f * std::round(q / 1e4f));  // near the reference
+        q = u.follow(q);
+        ASSERT_FALSE(u.b.ch[0].frz_stuck) << k;
+    }
+    Bcu v;
+    float p = 1e6f;
+    for (int k = 0; k < 300 && p < 9e6f; ++k) {
+        v.period(50.0f, 0.05f, 0.05f, p);
+        p = v.follow(p);  // the screw, one period behind
+        ASSERT_FALSE(v.b.ch[0].frz_stuck) << k;
+        ASSERT_FALSE(v.b.ch[0].resp_bad) << k;
+    }
 }
 
 TEST(BcuProtections, PressureThatFollowsTheScrewStaysTrusted) {

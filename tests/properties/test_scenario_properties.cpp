@@ -39,6 +39,10 @@ const Case kCases[] = {
     // P3 with no fault (campaign stop 7393): the pressure 0.72 MPa above a
     // partial pedal for 0.107 s, before the BCU stopped applying above it
     {"pilot", "partial_noisy_wet", "", ""},
+    // P3 with every pressure reading frozen (campaign stop 4454): 2.2 MPa above
+    // the pedal for 0.94 s, before a reading that repeats bit for bit while the
+    // screw moves was distrusted until it changes
+    {"pilot", "partial_pressure_stuck_wet", "", ""},
     // P2 and P3 held once the release got its 10 ms time constant (a tenth of
     // full speed before: P3 0.194 s above the pedal on pumping_wet, P2 0.286 s
     // and P3 0.309 s on release_reapply_dry)

@@ -154,6 +154,11 @@ typedef struct {
     float resp_expect_pa;   /* the rise g2 * w_held * dt the screw has driven since then */
     bool  resp_bad;         /* the reading did not follow the screw: not trusted until it meets
                              * the estimate again (docs/safety.md) */
+    float frz_last_pa;      /* stuck pressure check: the last reading, */
+    float frz_drive_pa;     /* the change |g2 w_held dt| the screw has driven while it repeated */
+    float frz_change_pa;    /* and the same signed (what the pressure did meanwhile) */
+    bool  frz_stuck;        /* the reading repeats bit for bit while the screw moves: not
+                             * trusted, and not drawn to, until it changes (docs/safety.md) */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
