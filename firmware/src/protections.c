@@ -151,15 +151,21 @@ static float time_add(float t, float dt_s)
     return abs_minf(t + dt_s, PROT_TIME_CAP_S);
 }
 
-/* Wheel k's speed sensor condemned by a cross check for the landing; if it
- * was trusted until now, the wheel is first released for sensor_release_s
- * (its reading was wrong for an unknown time: the wheel may be locked). */
-static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k, float dt_s)
+/* Wheel k's speed sensor condemned by a cross check for the landing. If it
+ * was trusted until now and its partner is, the wheel is first released for
+ * sensor_release_s (its reading was wrong for an unknown time: the wheel may
+ * be locked), and pair control brakes it afterwards. Without a partner to
+ * follow, the channel's DEGRADED braking holds its last slip-controlled
+ * pressure, which a release would have set to 0. */
+static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k, uint16_t n, float dt_s)
 {
+    uint16_t q = (uint16_t)(k ^ 1u);
     if (!s->wheel_bad[k]) {
         s->wheel_bad[k] = true;
         s->frozen_count[k] = 0u;
-        s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
+        if ((q < n) && !s->wheel_bad[q]) {
+            s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
+        }
     }
 }
 
@@ -189,6 +195,8 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool repeating[ABS_MAX_WHEELS] = {false, false, false, false};
 
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
@@ -223,20 +231,26 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                 s->frozen_v[k] = v; /* the aircraft's speed at the first repeat */
             }
             s->frozen_count[k] = (uint16_t)(s->frozen_count[k] + 1u);
-            if ((s->frozen_count[k] >= p->frozen_confirm_periods) && ((s->frozen_v[k] - v) >= p->frozen_dv_mps)) {
-                condemn_wheel(s, p, k, dt);
-            }
+            repeating[k] = true;
+            stuck[k] = (s->frozen_count[k] >= p->frozen_confirm_periods) && ((s->frozen_v[k] - v) >= p->frozen_dv_mps);
         } else {
             s->frozen_count[k] = 0u;
             s->frozen_last[k] = w;
         }
     }
     for (k = 0u; k < n; ++k) {
+        if (stuck[k] && !all_others(repeating, in, k)) {
+            /* one reading stuck while another is alive; every reading
+             * repeating at once is the RDU's data, not one sensor: left to the
+             * other checks (condemning every wheel for the landing left no
+             * wheel to follow, and a stop went 90 x the oracle) */
+            condemn_wheel(s, p, k, n, dt);
+        }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
             if (all_others(over, in, k)) {
                 s->ground_bad = true;   /* every wheel faster than the aircraft: it is the ground speed */
             } else {
-                condemn_wheel(s, p, k, dt);
+                condemn_wheel(s, p, k, n, dt);
             }
             s->over_count[k] = 0u;
         }

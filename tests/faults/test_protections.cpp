@@ -207,6 +207,51 @@ TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
     }
 }
 
+TEST(Protections, EveryReadingStuckAtOnceCondemnsNoWheel) {
+    // the RDU's data frozen, not one sensor (campaign laws.toml seed 7: 16
+    // stops with every wheel's reading stuck; condemning both wheels for the
+    // landing left no partner to follow, and stop 375 went 90 x the oracle)
+    Prot t;
+    float v = 40.0f;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 50; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.12f));
+    const float s0 = Prot::w(v, 0.1f), s1 = Prot::w(v, 0.12f);
+    for (int k = 0; k < 400; ++k, v -= 0.004f) {
+        o = t.step(v, s0, s1);
+        ASSERT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]) << k;
+        ASSERT_FALSE(o.release[0] || o.release[1]) << k;
+    }
+    // one comes alive again: the other, still stuck, is condemned now, and
+    // released first, since its partner can be followed
+    int condemned = -1;
+    for (int k = 0; k < 10 && condemned < 0; ++k, v -= 0.004f) {
+        o = t.step(v, Prot::w(v, 0.1f), s1);
+        if (!o.wheel_ok[1]) condemned = k;
+    }
+    EXPECT_GE(condemned, 0);
+    EXPECT_TRUE(o.wheel_ok[0]);
+    EXPECT_TRUE(o.release[1]);
+}
+
+TEST(Protections, ACondemnedWheelWithoutAPartnerToFollowIsNotReleased) {
+    // the partner's sensor already condemned: a release would leave the
+    // channel's DEGRADED braking at 0 (it holds its last slip-controlled
+    // pressure), so the second wheel is condemned without one
+    Prot t;
+    t.s.wheel_bad[0] = true;
+    float v = 40.0f;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 50; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+    const float stuck = Prot::w(v, 0.1f);
+    bool released = false;
+    for (int k = 0; k < 200; ++k, v -= 0.004f) {
+        o = t.step(v, Prot::w(v, 0.1f), stuck);
+        released = released || o.release[1];
+    }
+    EXPECT_FALSE(o.wheel_ok[1]);
+    EXPECT_FALSE(released);
+}
+
 TEST(Protections, ReadingsThatRepeatLegitimatelyAreNotStuck) {
     // braked wheels decelerating at 0.5 and 3 m/s^2 behind a 0.05 rad/s
     // quantiser, a wheel at constant speed (a rig's constant V), a locked
