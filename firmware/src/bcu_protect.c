@@ -100,7 +100,10 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
          * it, until it changes (a stuck reading drew the estimate to itself
          * and was trusted again, campaign stops 4454 and 9947). */
         float meas_now = b->in.pressure_pa[w];
-        if (meas_now == c->frz_last_pa) {
+        if (b->in.age_fb[w] != 1u) {
+            /* no fresh sample this period: the value held is not a repeat of
+             * the sensor's (a frame gap is the gap rules', P8) */
+        } else if (meas_now == c->frz_last_pa) {
             float drive = b->g2 * c->etm.held * dt_s;
             float step = abs_maxf(drive, -drive);
             if (!b->in.emac_saturated[w] && ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {
