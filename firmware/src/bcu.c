@@ -38,7 +38,7 @@ static void channel_reset(abs_bcu_channel_t *c)
     c->resp_anchor_pa = 0.0f;
     c->resp_expect_pa = 0.0f;
     c->resp_bad = false;
-    c->frz_last_pa = -1.0f;
+    c->frz_last_pa = 0.0f; /* = p_est: the first reading starts a run from itself */
     c->frz_drive_pa = 0.0f;
     c->frz_change_pa = 0.0f;
     c->frz_stuck = false;

@@ -100,26 +100,33 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
          * it, until it changes (a stuck reading drew the estimate to itself
          * and was trusted again, campaign stops 4454 and 9947). */
         float meas_now = b->in.pressure_pa[w];
-        if (b->in.age_fb[w] != 1u) {
-            /* no fresh sample this period: the value held is not a repeat of
-             * the sensor's (a frame gap is the gap rules', P8) */
-        } else if (meas_now == c->frz_last_pa) {
+        if (meas_now == c->frz_last_pa) {
+            /* a repeat; only a fresh sample counts: a value held through a
+             * frame gap is the gap rules' (P8), not a sensor's repeat */
             float drive = b->g2 * c->etm.held * dt_s;
             float step = abs_maxf(drive, -drive);
-            if (!b->in.emac_saturated[w] && ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {
+            if ((b->in.age_fb[w] == 1u) && !b->in.emac_saturated[w] &&
+                ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {
                 c->frz_drive_pa += step;
                 c->frz_change_pa += drive;
                 if (!c->frz_stuck &&
                     (c->frz_drive_pa >= abs_maxf(ABS_FROZEN_DRIVE_PA, ABS_FROZEN_LAG_PERIODS * step))) {
                     c->frz_stuck = true;
-                    /* this period's drive is added below, with the estimate's */
+                    /* the pressure when the run began plus the drive since;
+                     * this period's drive is added below, with the estimate's */
                     c->p_est_pa = abs_clampf(meas_now + c->frz_change_pa - drive, 0.0f, p->p_max_pa);
                 }
             }
         } else {
+            /* a new value: a run of repeats may start here. It starts from
+             * the new value, or from the pressure the loop closed on until now
+             * if that is higher: a reading that jumped from 6.45 MPa to 0, was
+             * refused by the rate check and froze there is not the pressure
+             * (envelope stop 290), and a reading stuck low must not make the
+             * BCU apply (P3). The excess starts the signed sum. */
+            c->frz_change_pa = abs_maxf(c->p_est_pa - meas_now, 0.0f);
             c->frz_last_pa = meas_now;
             c->frz_drive_pa = 0.0f;
-            c->frz_change_pa = 0.0f;
             c->frz_stuck = false;
         }
         fb_trusted = !c->frz_stuck;

@@ -156,7 +156,8 @@ typedef struct {
                              * the estimate again (docs/safety.md) */
     float frz_last_pa;      /* stuck pressure check: the last reading, */
     float frz_drive_pa;     /* the change |g2 w_held dt| the screw has driven while it repeated */
-    float frz_change_pa;    /* and the same signed (what the pressure did meanwhile) */
+    float frz_change_pa;    /* and the same signed (what the pressure did meanwhile), from
+                             * the pressure the loop closed on when the run began */
     bool  frz_stuck;        /* the reading repeats bit for bit while the screw moves: not
                              * trusted, and not drawn to, until it changes (docs/safety.md) */
     abs_bcu_channel_signals_t sig;
