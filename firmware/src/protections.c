@@ -44,8 +44,9 @@ void abs_prot_default_params(abs_prot_params_t *p)
      * slows by 0.3 m/s it changes by about 0.3 (1 - slip) / R = 0.77 rad/s,
      * 15 steps of a coarse 0.05 rad/s quantiser (the frame's is 0.01), at any
      * deceleration. A reading that repeats bit for bit meanwhile, for at
-     * least 30 fresh samples (more than the ground speed's 0.1 m/s rms noise
-     * can fake in one reading), is stuck */
+     * least 30 periods (so that the ground speed's 0.1 m/s rms noise in one
+     * reading cannot fake the 0.3 m/s, and more than the 20 periods a held
+     * value lasts before its bank times out), is stuck */
     p->frozen_confirm_periods = 30u;
     p->frozen_dv_mps = 0.3f;
     /* a locked wheel spins up within about 0.1 s on dry, 0.2 s on ice */
@@ -223,8 +224,8 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
         /* stuck: rolling (not a lock, which the locked-wheel check owns) and
          * braked. A period without a fresh sample repeats the last one too,
-         * but at most sensor_timeout_periods (20, fewer than the 30 repeats
-         * needed) before the bank times out and the count restarts. */
+         * but only until the bank times out (sensor_timeout_periods, 20 by
+         * default, fewer than the 30 repeats needed) and the count restarts. */
         if (usable && (w == s->frozen_last[k]) && (v > p->lock_min_speed_mps) &&
             ((r * w) >= (p->lock_ratio * v))) {
             if (s->frozen_count[k] == 0u) {

@@ -38,6 +38,14 @@ PLATFORM_RATIO = 1.5
 PLATFORM_ATTEMPTS = 3
 
 
+def platform_bound(timing, floor_miss, rel):
+    """True when a degraded attempt is the platform's (see PLATFORM_RATIO):
+    the probe itself missed more than a valid run may, the run lost at most
+    PLATFORM_RATIO times that, and it stopped within 1 % of abs-sim."""
+    return (timing["verdict"] != "valid" and floor_miss > timing["limits"]["max_miss_fraction"]
+            and timing["miss_fraction"] <= PLATFORM_RATIO * floor_miss and rel <= 0.01)
+
+
 class Env:
     def __init__(self, build, src):
         self.build = pathlib.Path(build)
@@ -344,13 +352,14 @@ def case_lockstep_pilot_step_wet(env):
 def realtime_stop(env, label, extra=(), check=None):
     """The dry stop in real time over LCM, judged by its timing verdict.
 
-    A run counts only when it kept time (verdict "valid": deadline misses,
-    late answers, stalls and latency within the limits of docs/hil.md, which
-    bound the misses to 1 %); a valid run must stop within 1 % of abs-sim. A
-    run the host could not keep in time (verdict "degraded") is run again while
-    the budget lasts: all attempts share REALTIME_BUDGET_S, so a retry never
-    buys more time. A valid run outside the 1 % band fails at once: that is
-    the HIL's fault, not the host's."""
+    A run counts when it kept time (verdict "valid": deadline misses, late
+    answers, stalls and latency within the limits of docs/hil.md, which bound
+    the misses to 1 %); a valid run must stop within 1 % of abs-sim. A
+    degraded run is run again while the budget lasts: all attempts share
+    REALTIME_BUDGET_S, so a retry never buys more time. PLATFORM_ATTEMPTS
+    degraded runs in a row that platform_bound() blames on the host pass the
+    test relative to the platform. A valid run outside the 1 % band fails at
+    once: that is the HIL's fault, not the host's."""
     sim_json = env.tmp / "sim.json"
     p = run([env.sim, env.dry, "--json", sim_json, "--quiet"], 120)
     if p.returncode != 0:
@@ -398,8 +407,7 @@ def realtime_stop(env, label, extra=(), check=None):
         seen.append(line + ("" if t["verdict"] == "valid" else " [" + "; ".join(t["reasons"]) + "]"))
         if t["verdict"] != "valid":
             fl = floor["miss_fraction"]
-            if (fl > t["limits"]["max_miss_fraction"] and t["miss_fraction"] <= PLATFORM_RATIO * fl
-                    and rel <= 0.01):
+            if platform_bound(t, fl, rel):
                 host_bound.append(attempt)
                 print("attempt %d: the platform itself missed %.2f %% of periods (a valid run may miss %.2f %%); "
                       "the run lost %.2f x that" % (attempt, 100 * fl, 100 * t["limits"]["max_miss_fraction"],
@@ -465,6 +473,31 @@ def case_realtime_free_running(env):
             fail("the BCU's period seen from BCU_STATUS is %.1f us (1000 +- 20)" % fr["bcu_period_est_us"])
 
     realtime_stop(env, "free-running BCU", ["--bcu-opt", "--no-harness", "--plant-opt", "--free-running"], check)
+
+
+def case_platform_rule(env):
+    """platform_bound() on the attempts it must tell apart, without a host in a
+    bad phase to wait for: the 2026-12-21 busy-core attempts (probe 4.4-7.7 %,
+    run 4.2-8.1 %) are the platform's; a run that loses more than 1.5 x the
+    probe, one beside a probe that kept time, one that stopped away from
+    abs-sim, and a valid one are not."""
+    def t(verdict, miss):
+        return {"verdict": verdict, "miss_fraction": miss, "limits": {"max_miss_fraction": 0.01}}
+    cases = [
+        (t("degraded", 0.0662), 0.0571, 0.0, True),
+        (t("degraded", 0.0812), 0.0774, 0.0, True),
+        (t("degraded", 0.0421), 0.0443, 0.0, True),
+        (t("degraded", 0.0900), 0.0500, 0.0, False),   # the run lost 1.8 x the probe
+        (t("degraded", 0.0200), 0.0030, 0.0, False),   # the probe kept time: the HIL's own
+        (t("degraded", 0.0001), 0.0003, 0.0, False),   # degraded for another reason, probe clean
+        (t("degraded", 0.0600), 0.0570, 0.02, False),  # stopped 2 % away from abs-sim
+        (t("valid", 0.0050), 0.0200, 0.0, False),      # a valid run needs no excuse
+    ]
+    for timing, floor_miss, rel, want in cases:
+        got = platform_bound(timing, floor_miss, rel)
+        if got != want:
+            fail("platform_bound(%r, floor %.4f, rel %.3f) = %s, expected %s" % (timing, floor_miss, rel, got, want))
+    print("platform rule: %d attempts classified as expected" % len(cases))
 
 
 def killed_peer(env, victim):

@@ -18,13 +18,14 @@
  *                the same on every wheel at once marks the ground speed bad
  *                (both latched for the landing: cleared when airborne again);
  *                a rolling, braked wheel whose reading repeats bit for bit
- *                for frozen_confirm_periods fresh samples while the ground
- *                speed falls by frozen_dv_mps is stuck (a real reading of a
- *                braked wheel changes every few milliseconds).
- *                A wheel whose sensor the cross checks condemn while it
- *                brakes is released for sensor_release_s first: its reading
- *                was wrong for an unknown time, so the wheel may be locked,
- *                and the degraded pressure that follows cannot unlock it.
+ *                for frozen_confirm_periods periods while the ground speed
+ *                falls by frozen_dv_mps is stuck (a real reading of a braked
+ *                wheel changes every few milliseconds), unless every wheel's
+ *                reading repeats at once (the RDU's data, not one sensor).
+ *                A wheel whose sensor the cross checks condemn while its
+ *                partner is trusted is released for sensor_release_s first:
+ *                its reading was wrong for an unknown time, so the wheel may
+ *                be locked, and the pair control that follows cannot unlock it.
  *   actuator     |x_2d - P| above track_error_pa for track_timeout_s while a
  *                channel brakes: the EMAC does not follow (flag only).
  *
@@ -73,7 +74,7 @@ typedef struct {
     float overspeed_margin_mps;
     uint16_t overspeed_confirm_periods;
     float release_timeout_s;       /* a released wheel must spin up within this */
-    uint16_t frozen_confirm_periods; /* stuck: the same reading this many fresh samples ... */
+    uint16_t frozen_confirm_periods; /* stuck: the same reading this many periods ... */
     float frozen_dv_mps;           /* ... while the ground speed fell by this much */
     float sensor_release_s;        /* release of a wheel whose sensor was just condemned */
     /* actuator supervision */
@@ -131,9 +132,9 @@ typedef struct {
     float    release_time_s[ABS_MAX_WHEELS];
     uint16_t over_count[ABS_MAX_WHEELS];
     bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
-    float    frozen_last[ABS_MAX_WHEELS];   /* the last fresh reading */
-    float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed when it was first read */
-    uint16_t frozen_count[ABS_MAX_WHEELS];  /* fresh samples equal to it, rolling and braked */
+    float    frozen_last[ABS_MAX_WHEELS];   /* the last reading that differed from the one before */
+    float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */
+    uint16_t frozen_count[ABS_MAX_WHEELS];  /* periods equal to it since, rolling and braked */
     uint16_t fault_release[ABS_MAX_WHEELS]; /* periods of release left (sensor_release_s) */
     bool     ground_bad;
     float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
