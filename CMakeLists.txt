@@ -16,6 +16,29 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when installed (cmake/install-deps.sh installs it): the trees of the
+# presets share one cache, so what another tree compiled with the same flags is
+# not compiled again (CI: the coverage tree's C++, compiled as in the host tree).
+# The cache is keyed on paths relative to the source tree (CCACHE_BASEDIR) and
+# not on the build directory (CCACHE_NOHASHDIR): an object taken from another
+# tree keeps that tree's directory in its debug information. Not for the C of a
+# --coverage tree (its .gcno files name their build directory) nor for cross
+# compilers (cl2000 is not a compiler ccache knows). -DABS_CCACHE=OFF turns it off.
+option(ABS_CCACHE "Compile through ccache when it is installed" ON)
+if(ABS_CCACHE AND NOT CMAKE_CROSSCOMPILING)
+  find_program(ABS_CCACHE_PROGRAM ccache)
+  if(ABS_CCACHE_PROGRAM)
+    set(_abs_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=true
+        ${ABS_CCACHE_PROGRAM})
+    if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
+      set(CMAKE_CXX_COMPILER_LAUNCHER ${_abs_launcher})
+    endif()
+    if(NOT CMAKE_C_COMPILER_LAUNCHER AND NOT CMAKE_C_FLAGS MATCHES "coverage")
+      set(CMAKE_C_COMPILER_LAUNCHER ${_abs_launcher})
+    endif()
+  endif()
+endif()
+
 if(ABS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -18,7 +18,8 @@ packages=(cmake ninja-build gcc g++ pkg-config libgtest-dev libeigen3-dev libtom
           qemu-system-x86 busybox-static
           clang libclang-rt-14-dev gcovr    # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
           libcli11-dev                      # the command lines of abs-bcu and abs-plant
-          nlohmann-json3-dev)               # the harness's JSON files (hil/include/abs_hil/json.hpp)
+          nlohmann-json3-dev                # the harness's JSON files (hil/include/abs_hil/json.hpp)
+          ccache)                           # one compiler cache for the presets' trees (CMakeLists.txt)
 
 missing=()
 for p in "${packages[@]}"; do

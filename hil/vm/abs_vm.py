@@ -131,6 +131,55 @@ def fetch_kernel(cache, refresh=False):
     return root / "boot" / ("vmlinuz-" + release), root / "lib" / "modules" / release, release
 
 
+def boot_image(vmlinuz):
+    """The kernel QEMU boots: the ELF vmlinux inside vmlinuz (xz in Debian's), extracted once
+    beside it, when it has a PVH entry (XEN_ELFNOTE_PHYS32_ENTRY: QEMU then jumps straight into
+    it); vmlinuz itself otherwise. Under TCG with the instruction clock the kernel's own
+    decompressor took 5-7 s of wall time at every boot (measured 2026-12-21: a boot to a
+    trivial init took 14.7 s from vmlinuz, 9.2 s from vmlinux)."""
+    vmlinux = vmlinuz.with_name("vmlinux-pvh" + vmlinuz.name[len("vmlinuz"):])
+    if vmlinux.exists():
+        return vmlinux
+    data = vmlinuz.read_bytes()
+    at = data.find(b"\xfd7zXZ\x00")
+    if at < 0:
+        return vmlinuz
+    import lzma
+    try:
+        elf = lzma.LZMADecompressor().decompress(data[at:])
+    except lzma.LZMAError:
+        return vmlinuz
+    # an x86-64 ELF whose notes hold type 18 (PHYS32_ENTRY) of owner "Xen"
+    if elf[:4] != b"\x7fELF" or not _has_pvh_note(elf):
+        return vmlinuz
+    tmp = vmlinux.with_name(vmlinux.name + ".tmp")
+    tmp.write_bytes(elf)
+    tmp.rename(vmlinux)
+    log("kernel: %s extracted from %s for a PVH boot" % (vmlinux.name, vmlinuz.name))
+    return vmlinux
+
+
+def _has_pvh_note(elf):
+    """True when the ELF64 image has a PT_NOTE with owner "Xen" and type 18."""
+    import struct
+    if len(elf) < 64 or elf[4] != 2:
+        return False
+    phoff, = struct.unpack_from("<Q", elf, 0x20)
+    phentsize, phnum = struct.unpack_from("<HH", elf, 0x36)
+    for k in range(phnum):
+        p_type, _, p_offset, _, _, p_filesz = struct.unpack_from("<IIQQQQ", elf, phoff + k * phentsize)
+        if p_type != 4:  # PT_NOTE
+            continue
+        off, end = p_offset, p_offset + p_filesz
+        while off + 12 <= end:
+            namesz, descsz, ntype = struct.unpack_from("<III", elf, off)
+            name = elf[off + 12:off + 12 + namesz].rstrip(b"\x00")
+            if name == b"Xen" and ntype == 18:
+                return True
+            off += 12 + ((namesz + 3) & ~3) + ((descsz + 3) & ~3)
+    return False
+
+
 def _modinfo(path):
     """The .modinfo strings of a .ko as a dict (depends, vermagic, ...)."""
     data = path.read_bytes()
@@ -338,6 +387,12 @@ def scenario_files(scenario, build):
 # --- QEMU ------------------------------------------------------------------------------
 
 
+# With the instruction clock, the calibration of the local APIC timer at boot took 4 s of wall
+# time (a boot to a trivial init: 9.2 s with it, 4.6 s without, 2026-12-21); the guest's clock
+# events then come from the HPET, in one-shot mode as before (high-resolution timers).
+GUEST_CLOCK_ARGS = "noapictimer "
+
+
 def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=None, hostroot=False):
     qemu = shutil.which("qemu-system-x86_64")
     if not qemu:
@@ -355,7 +410,7 @@ def qemu_command(vmlinuz, initrd, disk, memory, smp, cpu, extra_args, icount=Non
             "-kernel", str(vmlinuz), "-initrd", str(initrd),
             "-drive", "file=%s,format=raw,if=virtio,cache=unsafe" % disk,
             "-append", ("console=ttyS0 panic=-1 oops=panic quiet loglevel=4 mitigations=off " +
-                        ("" if icount is not None else "idle=poll ") + extra_args).strip()]
+                        (GUEST_CLOCK_ARGS if icount is not None else "idle=poll ") + extra_args).strip()]
 
 
 def run_vm(cmd, console_path, timeout, echo):
@@ -520,7 +575,8 @@ def _cmd_vm(args, smoke):
     disk = work / "results.img"
     with open(disk, "wb") as f:
         f.truncate(256 << 20)
-    events, end, wall = run_vm(qemu_command(kernel[0], initrd, disk, args.memory, args.smp, args.cpu, args.kernel_args,
+    image = boot_image(kernel[0])
+    events, end, wall = run_vm(qemu_command(image, initrd, disk, args.memory, args.smp, args.cpu, args.kernel_args,
                                             args.icount_shift if args.clock == "icount" else None,
                                             conf["HOSTROOT"] == "1"),
                                out / "console.log", args.timeout, args.verbose)
@@ -538,7 +594,7 @@ def _cmd_vm(args, smoke):
                 ("start_" + m.group(2) if m.group(2) else "end_" + m.group(3))
             host.setdefault(key.replace(" ", "_"), rel)
     fails = [line for _, line in events if line.startswith("ABS-VM-FAIL")]
-    summary = {"status": end, "kernel": kernel[2], "failures": fails, "prepare_s": round(t_prep, 3),
+    summary = {"status": end, "kernel": kernel[2], "kernel_image": image.name, "failures": fails, "prepare_s": round(t_prep, 3),
                "guest_clock": ("icount shift=%d (%.3g GIPS guest, idle skipped)" %
                                (args.icount_shift, 1.0 / 2 ** args.icount_shift)) if args.clock == "icount"
                else "host",

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (-fsanitize=fuzzer,address,undefined)
-# and runs each for N seconds (default 60) on its corpus in tests/fuzz/corpus/.
+# and runs them side by side (one per core), each for N seconds (default 60) on
+# its corpus in tests/fuzz/corpus/.
 # Fails on any crash, leak or sanitizer report. usage: tests/fuzz/run_fuzz.sh [seconds]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -13,15 +14,25 @@ fw=("$root"/firmware/src/*.c)
 flags=(-std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
        -fno-omit-frame-pointer -I"$root/firmware/include")
 status=0
-for t in decode bcu; do
+targets=(decode bcu)
+for t in "${targets[@]}"; do
   "$cc" "${flags[@]}" "$root/tests/fuzz/fuzz_$t.c" "${fw[@]}" -lm -o "$out/fuzz_$t"
+done
+# the targets run side by side, one per core (the machines have two), each for secs
+pids=()
+for t in "${targets[@]}"; do
   work="$out/corpus_$t"          # grows during the run; the seeds in the tree stay as they are
   mkdir -p "$work"
-  log="$out/fuzz_$t.log"
   echo "run_fuzz: fuzz_$t for $secs s"
-  if ! UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-       "$out/fuzz_$t" -max_total_time="$secs" -detect_leaks=1 -print_final_stats=1 \
-       -artifact_prefix="$out/crash_${t}_" "$work" "$root/tests/fuzz/corpus/$t" >"$log" 2>&1; then
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    "$out/fuzz_$t" -max_total_time="$secs" -detect_leaks=1 -print_final_stats=1 \
+    -artifact_prefix="$out/crash_${t}_" "$work" "$root/tests/fuzz/corpus/$t" >"$out/fuzz_$t.log" 2>&1 &
+  pids+=($!)
+done
+for k in "${!targets[@]}"; do
+  t=${targets[$k]}
+  log="$out/fuzz_$t.log"
+  if ! wait "${pids[$k]}"; then
     echo "run_fuzz: fuzz_$t FAILED (log $log)" >&2
     tail -40 "$log" >&2
     status=1

@@ -2,11 +2,10 @@
 # the build machines have no CAN, so abs-bcu and abs-plant run over vcan0 inside
 # QEMU (TCG) with Debian's stock kernel, booted by hil/vm/abs_vm.py.
 #
-# Under TCG the guest runs the code some 30 times slower than the host: the
-# Debug binaries of this tree need ~2.7 ms per 1 ms period, so the VM runs an
-# optimised (RelWithDebInfo) build of abs-bcu, abs-plant and abs-sim, made by the
-# first test (vm.build) in a private tree beside this directory. The lockstep
-# record is compared with abs-sim of that same tree.
+# The VM runs this tree's abs-bcu, abs-plant and abs-sim (the host preset is
+# optimised at -O2: one 1 ms period costs the guest about 0.16 ms of its
+# instruction clock, docs/hil.md "Guest time"), and the lockstep record is
+# compared with this tree's abs-sim.
 if(ABS_SANITIZE OR NOT TARGET abs-bcu OR NOT TARGET abs-plant)
   return()
 endif()
@@ -15,39 +14,35 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/hil/vm ${CMAKE_BINARY_DIR}/hil/vm)
 
 set(vm_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vm_tests.py
     --src ${PROJECT_SOURCE_DIR}
-    --release ${CMAKE_CURRENT_BINARY_DIR}/release
+    --build ${CMAKE_BINARY_DIR}
     --out ${CMAKE_CURRENT_BINARY_DIR}/out
     --cache ${PROJECT_SOURCE_DIR}/build/vm-cache
     --tool $<TARGET_FILE:abs-vm-tool>)
 
-add_test(NAME vm.build COMMAND ${vm_cmd} build)
-set_tests_properties(vm.build PROPERTIES LABELS vm TIMEOUT 1200 FIXTURES_SETUP vm_build)
-
 add_test(NAME vm.smoke COMMAND ${vm_cmd} smoke)
-set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON)
 
 # boot + lockstep + real time: must finish in 180 s (checked inside, a second
 # boot included); alone on the machine. The guest's clock is its instruction
 # count (docs/hil.md "Guest time"), so host load slows it but cannot make it late.
 add_test(NAME vm.run COMMAND ${vm_cmd} run)
-set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON
-                     FIXTURES_REQUIRED vm_build FIXTURES_SETUP vm_run)
+set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_SETUP vm_run)
 
 # the same real-time run with one host core kept busy by another process
 add_test(NAME vm.realtime_busy_core COMMAND ${vm_cmd} realtime_busy_core)
-set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON)
 
 # issue 15: abs-bcu --no-harness against abs-plant --free-running over vcan0, a boot of its own;
 # only a valid run counts, one more boot within the same 180 s budget otherwise (as vm.run)
 add_test(NAME vm.free_running COMMAND ${vm_cmd} free_running)
-set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON)
 
 # issue 16: python-can's stock socketcan interface in the VM (the host's root over virtio-9p, the
 # venv's python in a chroot of it) logs a lockstep run to BLF and ASC, then can.player plays 1000
 # periods into a fresh abs-bcu; the Python logger under TCG sets the pace: 38-135 s on this machine
 # (135 s beside a busy core), within the 240 s budget checked inside
 add_test(NAME vm.python_can COMMAND ${vm_cmd} python_can)
-set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED vm_build)
+set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON)
 
 # abs_vm.py refuses bad options with exit 2 before it boots anything (about 2 s)
 add_test(NAME vm.bad_options COMMAND ${vm_cmd} bad_options)
@@ -56,5 +51,5 @@ set_tests_properties(vm.bad_options PROPERTIES LABELS vm TIMEOUT 120)
 # replay_candump: abs-replay (docs/hil.md) of the lockstep candump log into a fresh firmware
 foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump)
   add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})
-  set_tests_properties(vm.${case} PROPERTIES LABELS vm TIMEOUT 120 FIXTURES_REQUIRED "vm_build;vm_run")
+  set_tests_properties(vm.${case} PROPERTIES LABELS vm TIMEOUT 120 FIXTURES_REQUIRED vm_run)
 endforeach()

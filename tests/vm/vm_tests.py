@@ -2,10 +2,11 @@
 """SocketCAN-in-a-VM tests (label vm): abs-bcu and abs-plant over vcan0 inside
 QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
 
-  vm_tests.py CASE --src SRC --release DIR --out DIR --cache DIR [--tool abs-vm-tool]
+  vm_tests.py CASE --src SRC --build DIR --out DIR --cache DIR [--tool abs-vm-tool]
 
-  build                 configure + build the optimised tree DIR (abs-bcu, abs-plant, abs-sim)
-  smoke                 boot, vcan0, a 2000-frame CAN_RAW ping-pong at 1 kHz
+  DIR is the build tree whose abs-bcu, abs-plant, abs-sim and abs-replay-bcu the VM runs and the
+  tests compare with (ctest passes its own: the host preset's, optimised at -O2).
+  smoke                 boot (the extracted PVH vmlinux), vcan0, a 2000-frame CAN_RAW ping-pong at 1 kHz
   run                   boot, lockstep and real time over vcan0: must all finish within 180 s, a second
                         boot included (one is allowed when the first real-time run is not valid)
   lockstep_matches_sim  the lockstep record equals abs-sim's in-process record (all but transport fields)
@@ -63,17 +64,17 @@ def run(cmd, timeout):
 class Env:
     def __init__(self, a):
         self.src = pathlib.Path(a.src)
-        self.release = pathlib.Path(a.release)
+        self.tree = pathlib.Path(a.build)
         self.out = pathlib.Path(a.out)
         self.cache = pathlib.Path(a.cache)
         self.tool = a.tool
         self.runner = self.src / "hil" / "vm" / "abs_vm.py"
         self.dry = self.src / "hil" / "scenarios" / "dry.toml"
-        self.sim = self.release / "hil" / "abs-sim"
+        self.sim = self.tree / "hil" / "abs-sim"
         self.run_dir = self.out / "run"
 
     def vm(self, sub, out, extra, timeout):
-        cmd = [sys.executable, self.runner, sub, "--build", self.release, "--cache", self.cache, "--out", out]
+        cmd = [sys.executable, self.runner, sub, "--build", self.tree, "--cache", self.cache, "--out", out]
         if self.tool:
             cmd += ["--tool", self.tool]
         return run(cmd + extra, timeout)
@@ -93,24 +94,15 @@ class Env:
         return json.loads(out.read_text())
 
 
-def case_build(env):
-    t0 = time.monotonic()
-    p = run(["cmake", "-S", env.src, "-B", env.release, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=RelWithDebInfo",
-             "-DABS_BUILD_TESTS=OFF"], 600)
-    if p.returncode != 0:
-        fail("configuring the optimised tree %s failed" % env.release)
-    p = run(["cmake", "--build", env.release, "--target", "abs-bcu", "abs-plant", "abs-sim", "abs-replay-bcu"], 1200)
-    if p.returncode != 0:
-        fail("building abs-bcu, abs-plant, abs-sim, abs-replay-bcu in %s failed" % env.release)
-    print("optimised abs-bcu, abs-plant, abs-sim, abs-replay-bcu ready in %.1f s" % (time.monotonic() - t0))
-
-
 def case_smoke(env):
     out = env.out / "smoke"
     p = env.vm("smoke", out, ["--count", "2000", "--timeout", "150"], 170)
     if p.returncode != 0:
         fail("the VM smoke test failed (exit %d)" % p.returncode)
     s = json.loads((out / "vm.json").read_text())
+    # Debian's amd64 kernel has a PVH note: the VM boots its extracted vmlinux (docs/hil.md)
+    if not str(s.get("kernel_image", "")).startswith("vmlinux-pvh-"):
+        fail("the VM booted %r, not the extracted PVH vmlinux" % s.get("kernel_image"))
     ping = s.get("ping", {})
     if ping.get("received") != 2000 or ping.get("lost") != 0:
         fail("CAN_RAW ping over vcan0: %r" % ping)
@@ -305,7 +297,7 @@ def case_replay_candump(env):
     """The VM's candump logs (vcan0, kernel timestamps) replay exactly into a fresh host firmware: the
     lockstep one always, the real-time one when every answer came within its period (no late answers, no
     BCU timer steps: then each period's answer lies between its tick and the next in the log)."""
-    stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
+    stepper = env.tree / "hil" / "bcu" / "abs-replay-bcu"
     for mode in ("lockstep", "realtime"):
         path = env.run_dir / mode / "bus.log"
         if not path.exists():
@@ -496,7 +488,7 @@ def case_python_can(env):
               "log's and the record's: %s" % (label, path.name, len(frames),
                                               ", ".join("%03X:%d" % kv for kv in sorted(c.items()))))
     check_player(label, run_dir, dump, s)
-    stepper = env.release / "hil" / "bcu" / "abs-replay-bcu"
+    stepper = env.tree / "hil" / "bcu" / "abs-replay-bcu"
     for path in (d / "pycan.blf", d / "pycan.asc"):
         p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", scenario, "--stepper", stepper], 300)
         if p.returncode != 0:
@@ -535,7 +527,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case", choices=sorted(CASES))
     ap.add_argument("--src", required=True)
-    ap.add_argument("--release", required=True, help="the optimised build tree the VM runs")
+    ap.add_argument("--build", required=True, help="the build tree the VM runs (abs-bcu, abs-plant, abs-sim)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--cache", required=True, help="kernel cache")
     ap.add_argument("--tool", default="", help="abs-vm-tool (static)")
