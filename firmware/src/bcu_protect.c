@@ -40,7 +40,10 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
         b->probe_left = 0u;
         b->v_est_mps = x->v;
-        if ((x->ax < 0.0f) && (x->ax > -15.0f)) {
+        /* the deceleration is measured on readings that change: a ground
+         * speed that froze (and is condemned later) leaves the one measured
+         * before it, not the 0 it drew the filtered derivative to */
+        if ((x->ax < 0.0f) && (x->ax > -15.0f) && !b->prot.ground_same) {
             b->decel_hold_mps2 = -x->ax;
         }
     } else {

@@ -9,6 +9,12 @@
 #include <math.h>
 
 #define PROT_TIME_CAP_S 1000.0f
+/* A brake below this pressure holds a rolling wheel's slip to a few tenths of
+ * a percent (K_b P = mu R_g N: 750 N m at 0.3 MPa, mu 0.04 of a main wheel's
+ * load; 0.6 % on ice), so a wheel reading a slip of 1 % or more with it is not
+ * free only because the ground speed says so. */
+#define ABS_FREE_PRESSURE_PA 0.3e6f
+#define ABS_FREE_RIM_RATIO   0.99f
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -108,6 +114,9 @@ void abs_prot_reset(abs_prot_t *s)
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
     s->ground_bad = false;
+    s->ground_last = -1.0f;
+    s->ground_same = false;
+    s->ground_repeat = 0u;
 }
 
 void abs_prot_init(abs_prot_t *s)
@@ -194,6 +203,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     float r = in->wheel_radius_m;
     float v = in->ground_speed_mps;
     bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
+    float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
     bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
@@ -209,12 +219,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
-    }
-    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
-    for (k = 0u; k < n; ++k) {
         o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
         o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
     }
+    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
 
     /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
     for (k = 0u; k < n; ++k) {
@@ -257,6 +265,29 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
 
+    /* ---- a ground speed stuck high (campaign stop 5375: frozen 0.5 m/s above
+     * the aircraft, 2.8 % of slip on every wheel; the slip loop released both
+     * brakes, and the free wheels went on reading that slip, for the 2.4 s of
+     * the fault). A live reading with noise does not repeat bit for bit; a
+     * noiseless, quantised one can, but then free wheels read no slip. The
+     * repeat is tested first: the wheel loop runs only on repeats. */
+    if (ground_fresh) {
+        bool free_slip;
+        s->ground_same = v == s->ground_last;
+        free_slip = s->ground_same && o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
+        for (k = 0u; (k < n) && free_slip; ++k) {
+            free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
+                        (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
+                        ((r * in->wheel_speed_radps[k]) < (ABS_FREE_RIM_RATIO * v));
+        }
+        s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
+        if (s->ground_repeat >= p->frozen_confirm_periods) {
+            s->ground_bad = true; /* latched for the landing, as the other cross checks */
+            s->ground_repeat = 0u;
+        }
+        s->ground_last = v;
+    }
+
     /* ---- touchdown / spin-up */
     if (in->wow) {
         s->wow_time_s = time_add(s->wow_time_s, dt);
@@ -281,8 +312,12 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (o.ground_ok && in->rdu_ok[k / 2u]) {
             need = abs_minf(need, p->spinup_ratio * v);
         }
-        if (in->rdu_ok[k / 2u] && o.wheel_ok[k] && ((r * in->wheel_speed_radps[k]) >= need)) {
-            s->spun[k] = true;
+        if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
+            float rim = r * in->wheel_speed_radps[k];
+            vmax = abs_maxf(vmax, rim);
+            if (rim >= need) {
+                s->spun[k] = true;
+            }
         }
         /* only while the RDU reports: without wheel-speed frames there is no
          * spin-up to wait for, and the channel brakes DEGRADED (P4) */
@@ -294,15 +329,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
 
     /* ---- locked wheel: against the ground speed, or, when that is lost or
      * implausible, against the wheel-based estimate (P5) */
-    {
-        float vmax = 0.0f;
-        for (k = 0u; k < n; ++k) {
-            if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
-                vmax = abs_maxf(vmax, r * in->wheel_speed_radps[k]);
-            }
-        }
-        s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * dt));
-    }
+    s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * dt));
     if (!o.ground_ok) {
         v = s->v_wheels_mps;
     }
@@ -364,7 +391,11 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
 
-    /* ---- actuator supervision */
+    /* ---- verdicts after the cross checks, and the actuator supervision */
+    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
+    if (!o.ground_ok) {
+        o.fault |= ABS_FAULT_GROUND_SENSOR;
+    }
     for (k = 0u; k < n; ++k) {
         bool watch = in->active[k] && in->fb_ok[k] && o.pressure_ok[k];
         if (watch && (fabsf(in->x2d_prev_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
@@ -375,14 +406,6 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (s->track_time_s[k] >= p->track_timeout_s) {
             o.fault |= ABS_FAULT_ACTUATOR;
         }
-    }
-
-    /* ---- verdicts after the cross checks */
-    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
-    if (!o.ground_ok) {
-        o.fault |= ABS_FAULT_GROUND_SENSOR;
-    }
-    for (k = 0u; k < n; ++k) {
         o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
         if (!o.wheel_ok[k]) {
             o.fault |= ABS_FAULT_WHEEL_SENSOR;

@@ -120,6 +120,25 @@ TEST(Hazards, AStuckWheelReadingLocksNoWheel) {
   }
 }
 
+// P4 and P5 with the ground speed stuck above the aircraft (campaign stop
+// 5375, partial pedal on dry; and wet at full pedal from 60 m/s): the slip
+// loop released both brakes on the slip the frozen reading gave the wheels,
+// and the free wheels kept reading it for the whole fault (dry: 1.39 x the
+// stop without the fault, 2.81 x the oracle). The free-slip check condemns
+// the ground speed, and the wheel-based estimate falls at the deceleration
+// measured before the reading froze (measured on readings that change).
+TEST(Hazards, AGroundSpeedStuckAboveTheAircraftIsCondemned) {
+  for (const char* r : {"dry", "wet"}) {
+    Pair p = both(std::string("ground_stuck_") + r + ".toml");
+    ASSERT_TRUE(p.with.stopped) << r;
+    EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR) << r;
+    EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m) << r;
+    EXPECT_LE(p.with.distance_m, 2.5 * p.with.oracle_distance_m) << r;
+    EXPECT_LE(p.seen.lock_s, 0.1) << r;
+    EXPECT_TRUE(p.seen.finite) << r;
+  }
+}
+
 // P8: a 10 ms gap in every input stream is ridden through: reported, no
 // DEGRADED, no release, at most 0.3 % distance.
 TEST(Hazards, TenMillisecondGapIsRiddenThrough) {

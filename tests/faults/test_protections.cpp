@@ -285,6 +285,54 @@ TEST(Protections, ReadingsThatRepeatLegitimatelyAreNotStuck) {
     EXPECT_EQ(locked.s.frozen_count[0], 0u) << "a lock is the locked-wheel check's";
 }
 
+TEST(Protections, AGroundSpeedStuckAboveTheAircraftIsCondemnedOnceTheFreeWheelsReadItsSlip) {
+    // campaign stop 5375: the reading froze 0.5 m/s above the aircraft, the
+    // slip loop saw 2.8 % of slip and released both brakes, and the free
+    // wheels went on reading that slip. Condemned at the 30th repeat.
+    Prot t;
+    abs_prot_output_t o{};
+    float v = 18.0f;
+    // the brakes already released (a step of 3.4 MPa in one sample would fail the rate check)
+    for (int k = 0; k < 50; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+    ASSERT_TRUE(o.ground_ok);
+    const float frozen = v + 0.5f;
+    int condemned = -1;
+    for (int k = 0; k < 200 && condemned < 0; ++k) {
+        o = t.step(frozen, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+        if (!o.ground_ok) condemned = k;
+    }
+    EXPECT_NEAR(condemned, 30, 1);
+    EXPECT_TRUE(o.fault & ABS_FAULT_GROUND_SENSOR);
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]) << "the wheels agree with each other: it is the ground speed";
+    for (int k = 0; k < 100; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+    EXPECT_FALSE(o.ground_ok) << "latched for the landing, as the other cross checks";
+}
+
+TEST(Protections, AGroundReadingThatRepeatsWithABrakeOnOrWheelsWithoutSlipIsNotStuck) {
+    // a noiseless, quantised reading while the aircraft coasts on free wheels;
+    // a rig's constant V with both brakes on; one wheel free and slipping
+    // while the other brakes; no brake demand
+    struct Case {
+        const char* what;
+        float slip0, slip1, p0, p1;
+        bool braking;
+    };
+    for (const Case& c : {Case{"coasting, free wheels", 0.002f, 0.002f, 0.0f, 0.0f, true},
+                          Case{"constant V, brakes on", 0.03f, 0.03f, 3e6f, 3e6f, true},
+                          Case{"one wheel free and slipping", 0.03f, 0.03f, 0.0f, 3e6f, true},
+                          Case{"no demand", 0.03f, 0.03f, 0.0f, 0.0f, false}}) {
+        Prot t;
+        t.in.braking = c.braking;
+        abs_prot_output_t o{};
+        for (int k = 0; k < 2000; ++k) {
+            const float v = 0.01f * std::round((30.0f - 1e-4f * static_cast<float>(k)) / 0.01f);
+            o = t.step(v, Prot::w(v, c.slip0), Prot::w(v, c.slip1), c.p0, c.p1);
+            ASSERT_TRUE(o.ground_ok) << c.what << ", period " << k;
+        }
+        EXPECT_TRUE(t.s.ground_same) << c.what << ": the reading did repeat";
+    }
+}
+
 TEST(Protections, RangeAndRateViolationsInvalidateForRecoverPeriods) {
     Prot t;
     abs_prot_output_t o = t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f));

@@ -22,6 +22,11 @@
  *                falls by frozen_dv_mps is stuck (a real reading of a braked
  *                wheel changes every few milliseconds), unless every wheel's
  *                reading repeats at once (the RDU's data, not one sensor).
+ *                A ground-speed reading that repeats bit for bit for
+ *                frozen_confirm_periods fresh samples while every braked
+ *                wheel, its brake released, reads a slip no free wheel has
+ *                is stuck (above the aircraft's speed: it made the slip loop
+ *                release, and the free wheels read the slip it gives them).
  *                A wheel whose sensor the cross checks condemn while its
  *                partner is trusted is released for sensor_release_s first:
  *                its reading was wrong for an unknown time, so the wheel may
@@ -137,6 +142,9 @@ typedef struct {
     uint16_t frozen_count[ABS_MAX_WHEELS];  /* periods equal to it since, rolling and braked */
     uint16_t fault_release[ABS_MAX_WHEELS]; /* periods of release left (sensor_release_s) */
     bool     ground_bad;
+    float    ground_last;                   /* the last fresh ground-speed reading */
+    bool     ground_same;                   /* the last fresh reading repeated the one before */
+    uint16_t ground_repeat;                 /* fresh repeats of it with every braked wheel free and slipping */
     float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
     float    track_time_s[ABS_MAX_WHEELS];
     uint32_t implausible_samples;           /* range/rate violations seen */
