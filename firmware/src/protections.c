@@ -113,7 +113,7 @@ void abs_prot_reset(abs_prot_t *s)
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
-    s->ground_bad = false;
+    s->ground_bad = 0u;
     s->ground_last = -1.0f;
     s->ground_same = false;
     s->ground_repeat = 0u;
@@ -222,7 +222,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
         o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
     }
-    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
+    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u);
 
     /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
     for (k = 0u; k < n; ++k) {
@@ -257,7 +257,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
             if (all_others(over, in, k)) {
-                s->ground_bad = true;   /* every wheel faster than the aircraft: it is the ground speed */
+                s->ground_bad |= ABS_PROT_GROUND_CROSS; /* every wheel faster than the aircraft: it is the ground speed */
             } else {
                 condemn_wheel(s, p, k, n, dt);
             }
@@ -272,18 +272,27 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
      * noiseless, quantised one can, but then free wheels read no slip. The
      * repeat is tested first: the wheel loop runs only on repeats. */
     if (ground_fresh) {
-        bool free_slip;
         s->ground_same = v == s->ground_last;
-        free_slip = s->ground_same && o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
-        for (k = 0u; (k < n) && free_slip; ++k) {
-            free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
-                        (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
-                        ((r * in->wheel_speed_radps[k]) < (ABS_FREE_RIM_RATIO * v));
-        }
-        s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
-        if (s->ground_repeat >= p->frozen_confirm_periods) {
-            s->ground_bad = true; /* latched for the landing, as the other cross checks */
+        if (!s->ground_same) {
+            /* a reading that changes is believed again (not latched: the wheel-based
+             * estimate for the rest of a landing cost more than a short freeze, 1.6 x
+             * the stop without the fault in campaign stop 8164) */
             s->ground_repeat = 0u;
+            s->ground_bad = (uint16_t)(s->ground_bad & ~ABS_PROT_GROUND_FROZEN);
+        } else if ((s->ground_bad & ABS_PROT_GROUND_FROZEN) == 0u) {
+            bool free_slip = o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
+            for (k = 0u; (k < n) && free_slip; ++k) {
+                free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
+                            (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
+                            ((r * in->wheel_speed_radps[k]) < (ABS_FREE_RIM_RATIO * v));
+            }
+            s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
+            if (s->ground_repeat >= p->frozen_confirm_periods) {
+                s->ground_bad |= ABS_PROT_GROUND_FROZEN; /* in the verdicts at the end now, in the
+                                                          * spin-up and lock checks next period */
+            }
+        } else {
+            /* frozen: not believed until it changes */
         }
         s->ground_last = v;
     }
@@ -300,7 +309,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
              * stuck sensor does not heal when the pilot lifts the pedal),
              * cleared */
             s->wow_time_s = 0.0f;
-            s->ground_bad = false;
+            s->ground_bad = 0u;
             for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
                 s->spun[k] = false;
                 s->wheel_bad[k] = false;
@@ -374,7 +383,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             /* released but not spinning up: the sensor, or the ground speed if
              * every wheel is in the same state */
             if (all_others(released_now, in, k)) {
-                s->ground_bad = true;
+                s->ground_bad |= ABS_PROT_GROUND_CROSS;
             } else {
                 s->wheel_bad[k] = true;
             }
@@ -392,7 +401,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 
     /* ---- verdicts after the cross checks, and the actuator supervision */
-    o.ground_ok = (s->ground.bad_countdown == 0u) && !s->ground_bad;
+    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u);
     if (!o.ground_ok) {
         o.fault |= ABS_FAULT_GROUND_SENSOR;
     }

@@ -20,7 +20,7 @@ nonzero exit.
                  [--modes lockstep,realtime,free_running] [--algorithm NAME]
                  [--python-can [--python build/pyvenv/bin/python]] --out DIR
   abs_vm.py smoke [--count 2000] --out DIR     CAN_RAW ping over vcan0 only
-  abs_vm.py kernel                              fetch (or show) the cached kernel
+  abs_vm.py kernel                              fetch (or show) the cached kernel and its PVH vmlinux
 
 free_running is abs-bcu --no-harness against abs-plant --free-running (real time,
 no HIL_TICK/HIL_ACK, issue 15). --python-can shares the host's / read-only into
@@ -673,14 +673,15 @@ def main():
     s = sub.add_parser("smoke", help="CAN_RAW ping-pong over vcan0 in the VM")
     common(s)
     s.add_argument("--count", type=int, default=2000)
-    k = sub.add_parser("kernel", help="fetch the kernel into the cache and print it")
+    k = sub.add_parser("kernel", help="fetch the kernel into the cache and print it (release, vmlinuz, "
+                                      "modules, the image QEMU boots)")
     k.add_argument("--cache", default=str(REPO / "build" / "vm-cache"))
     k.add_argument("--refresh-kernel", action="store_true")
     args = ap.parse_args()
     try:
         if args.cmd == "kernel":
             vmlinuz, moddir, release = fetch_kernel(pathlib.Path(args.cache).resolve(), args.refresh_kernel)
-            print("%s\n%s\n%s" % (release, vmlinuz, moddir))
+            print("%s\n%s\n%s\n%s" % (release, vmlinuz, moddir, boot_image(vmlinuz)))
             return 0
         return cmd_vm(args, smoke=args.cmd == "smoke")
     except UsageError as e:

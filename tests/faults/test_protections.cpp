@@ -304,8 +304,16 @@ TEST(Protections, AGroundSpeedStuckAboveTheAircraftIsCondemnedOnceTheFreeWheelsR
     EXPECT_NEAR(condemned, 30, 1);
     EXPECT_TRUE(o.fault & ABS_FAULT_GROUND_SENSOR);
     EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]) << "the wheels agree with each other: it is the ground speed";
-    for (int k = 0; k < 100; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
-    EXPECT_FALSE(o.ground_ok) << "latched for the landing, as the other cross checks";
+    // not believed while it stays frozen, whatever the brakes do now
+    for (int k = 0; k < 100; ++k, v -= 0.004f) {
+        o = t.step(frozen, Prot::w(v, 0.02f), Prot::w(v, 0.02f), 3.4e6f, 3.4e6f);
+        ASSERT_FALSE(o.ground_ok) << k;
+    }
+    // believed again once it changes (not latched: campaign stop 8164 went 1.6 x the stop
+    // without the fault on the wheel-based estimate for the rest of the landing)
+    o = t.step(v, Prot::w(v, 0.02f), Prot::w(v, 0.02f), 3.4e6f, 3.4e6f);
+    EXPECT_TRUE(o.ground_ok);
+    EXPECT_FALSE(o.fault & ABS_FAULT_GROUND_SENSOR);
 }
 
 TEST(Protections, AGroundReadingThatRepeatsWithABrakeOnOrWheelsWithoutSlipIsNotStuck) {

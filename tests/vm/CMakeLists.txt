@@ -19,30 +19,35 @@ set(vm_cmd ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vm_tests.py
     --cache ${PROJECT_SOURCE_DIR}/build/vm-cache
     --tool $<TARGET_FILE:abs-vm-tool>)
 
+# the kernel fetched (apt-get download) and its vmlinux extracted first, beside other tests:
+# network and disk, about 20 s on a fresh machine, otherwise inside the first serial VM test
+add_test(NAME vm.kernel COMMAND ${vm_cmd} kernel)
+set_tests_properties(vm.kernel PROPERTIES LABELS vm TIMEOUT 600 FIXTURES_SETUP vm_kernel)
+
 add_test(NAME vm.smoke COMMAND ${vm_cmd} smoke)
-set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON)
+set_tests_properties(vm.smoke PROPERTIES LABELS vm TIMEOUT 180 RUN_SERIAL ON FIXTURES_REQUIRED vm_kernel)
 
 # boot + lockstep + real time: must finish in 180 s (checked inside, a second
 # boot included); alone on the machine. The guest's clock is its instruction
 # count (docs/hil.md "Guest time"), so host load slows it but cannot make it late.
 add_test(NAME vm.run COMMAND ${vm_cmd} run)
-set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_SETUP vm_run)
+set_tests_properties(vm.run PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_SETUP vm_run FIXTURES_REQUIRED vm_kernel)
 
 # the same real-time run with one host core kept busy by another process
 add_test(NAME vm.realtime_busy_core COMMAND ${vm_cmd} realtime_busy_core)
-set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON)
+set_tests_properties(vm.realtime_busy_core PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_kernel)
 
 # issue 15: abs-bcu --no-harness against abs-plant --free-running over vcan0, a boot of its own;
 # only a valid run counts, one more boot within the same 180 s budget otherwise (as vm.run)
 add_test(NAME vm.free_running COMMAND ${vm_cmd} free_running)
-set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON)
+set_tests_properties(vm.free_running PROPERTIES LABELS vm TIMEOUT 240 RUN_SERIAL ON FIXTURES_REQUIRED vm_kernel)
 
 # issue 16: python-can's stock socketcan interface in the VM (the host's root over virtio-9p, the
 # venv's python in a chroot of it) logs a lockstep run to BLF and ASC, then can.player plays 1000
 # periods into a fresh abs-bcu; the Python logger under TCG sets the pace: 38-135 s on this machine
 # (135 s beside a busy core), within the 240 s budget checked inside
 add_test(NAME vm.python_can COMMAND ${vm_cmd} python_can)
-set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON)
+set_tests_properties(vm.python_can PROPERTIES LABELS vm TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED vm_kernel)
 
 # abs_vm.py refuses bad options with exit 2 before it boots anything (about 2 s)
 add_test(NAME vm.bad_options COMMAND ${vm_cmd} bad_options)

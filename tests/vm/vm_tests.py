@@ -6,6 +6,7 @@ QEMU with Debian's stock kernel (hil/vm/abs_vm.py, docs/hil.md).
 
   DIR is the build tree whose abs-bcu, abs-plant, abs-sim and abs-replay-bcu the VM runs and the
   tests compare with (ctest passes its own: the host preset's, optimised at -O2).
+  kernel                fetch the kernel into the cache and extract its PVH vmlinux (no VM)
   smoke                 boot (the extracted PVH vmlinux), vcan0, a 2000-frame CAN_RAW ping-pong at 1 kHz
   run                   boot, lockstep and real time over vcan0: must all finish within 180 s, a second
                         boot included (one is allowed when the first real-time run is not valid)
@@ -92,6 +93,18 @@ class Env:
         if p.returncode != 0:
             fail("abs-sim failed (exit %d)" % p.returncode)
         return json.loads(out.read_text())
+
+
+def case_kernel(env):
+    """Fetches Debian's kernel into the cache and extracts its PVH vmlinux: network and disk, no
+    VM, so ctest runs it beside other tests instead of inside the first serial VM test."""
+    p = run([sys.executable, env.runner, "kernel", "--cache", env.cache], 600)
+    lines = p.stdout.split()
+    if p.returncode != 0 or len(lines) != 4:
+        fail("abs_vm.py kernel failed (exit %d)" % p.returncode)
+    if not pathlib.Path(lines[3]).name.startswith("vmlinux-pvh-"):
+        fail("the kernel %s has no PVH vmlinux: %s" % (lines[0], lines[3]))
+    print("kernel %s ready: %s" % (lines[0], lines[3]))
 
 
 def case_smoke(env):

@@ -25,8 +25,9 @@
  *                A ground-speed reading that repeats bit for bit for
  *                frozen_confirm_periods fresh samples while every braked
  *                wheel, its brake released, reads a slip no free wheel has
- *                is stuck (above the aircraft's speed: it made the slip loop
- *                release, and the free wheels read the slip it gives them).
+ *                is frozen above the aircraft's speed (it made the slip loop
+ *                release, and the free wheels read the slip it gives them):
+ *                not believed until it changes (not latched).
  *                A wheel whose sensor the cross checks condemn while its
  *                partner is trusted is released for sensor_release_s first:
  *                its reading was wrong for an unknown time, so the wheel may
@@ -117,6 +118,10 @@ typedef struct {
     uint16_t status;                        /* ABS_STATUS_* bits */
 } abs_prot_output_t;
 
+/* Why the ground speed is not believed (abs_prot_t.ground_bad). */
+#define ABS_PROT_GROUND_CROSS  0x0001u /* a cross check blamed it: latched for the landing */
+#define ABS_PROT_GROUND_FROZEN 0x0002u /* frozen above the aircraft: until the reading changes */
+
 /* One plausibility-checked signal. */
 typedef struct {
     float    last_good;
@@ -141,10 +146,12 @@ typedef struct {
     float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */
     uint16_t frozen_count[ABS_MAX_WHEELS];  /* periods equal to it since, rolling and braked */
     uint16_t fault_release[ABS_MAX_WHEELS]; /* periods of release left (sensor_release_s) */
-    bool     ground_bad;
+    uint16_t ground_bad;                    /* ABS_PROT_GROUND_* bits; 0: the ground speed is not blamed */
     float    ground_last;                   /* the last fresh ground-speed reading */
     bool     ground_same;                   /* the last fresh reading repeated the one before */
-    uint16_t ground_repeat;                 /* fresh repeats of it with every braked wheel free and slipping */
+    uint16_t ground_repeat;                 /* fresh repeats of it with every braked wheel free and
+                                             * slipping; at frozen_confirm_periods the reading is frozen
+                                             * (ABS_PROT_GROUND_FROZEN) until it changes */
     float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
     float    track_time_s[ABS_MAX_WHEELS];
     uint32_t implausible_samples;           /* range/rate violations seen */
