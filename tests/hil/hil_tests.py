@@ -39,8 +39,8 @@ REALTIME_BUDGET_S = 150.0
 # stalls that each hit one wake-up with probability p make the probe miss p and
 # the run up to 1 - (1 - p)^2, about 2 p. (It was 1.5, the benchmarks' floor-ratio
 # goal on a host that keeps time; on 2026-12-21 a clean clone's
-# hil.realtime_busy_core lost 1.52-1.75 x a 5-9 % probe floor in three of five
-# attempts and failed.)
+# hil.realtime_busy_core failed after 8 attempts that lost 0.99-1.75 x probe
+# floors of 5-12 %, five of them over 1.5 x.)
 PLATFORM_RATIO = 2.0
 PLATFORM_ATTEMPTS = 3
 
@@ -485,8 +485,8 @@ def case_realtime_free_running(env):
 def case_platform_rule(env):
     """platform_bound() on the attempts it must tell apart, without a host in a
     bad phase to wait for: the 2026-12-21 busy-core attempts (probe 4.4-7.7 %,
-    run 4.2-8.1 %) and the clean clone's of the same afternoon (probe 5.1-8.6 %,
-    run 1.52-1.75 x that) are the platform's; a run that loses more than 2 x the
+    run 4.2-8.1 %) and the clean clone's of the same afternoon (probe 5-12 %,
+    run 0.99-1.75 x that) are the platform's; a run that loses more than 2 x the
     probe, one beside a probe that kept time, one that stopped away from
     abs-sim, and a valid one are not."""
     def t(verdict, miss):
