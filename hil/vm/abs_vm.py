@@ -135,8 +135,10 @@ def boot_image(vmlinuz):
     """The kernel QEMU boots: the ELF vmlinux inside vmlinuz (xz in Debian's), extracted once
     beside it, when it has a PVH entry (XEN_ELFNOTE_PHYS32_ENTRY: QEMU then jumps straight into
     it); vmlinuz itself otherwise. Under TCG with the instruction clock the kernel's own
-    decompressor took 5-7 s of wall time at every boot (measured 2026-12-21: a boot to a
-    trivial init took 14.7 s from vmlinuz, 9.2 s from vmlinux)."""
+    decompressor took 5-7 s of wall time at every boot (2026-12-21, by hand with this module's
+    qemu command line and a busybox init that powers off, not by a command of the project: 14.7 s
+    from vmlinuz, 9.2 s from vmlinux; the vm tests' own boot-to-init figure, vm.json
+    boot_to_init_s, went from 15-18 s to 5-6 s)."""
     vmlinux = vmlinuz.with_name("vmlinux-pvh" + vmlinuz.name[len("vmlinuz"):])
     if vmlinux.exists():
         return vmlinux
@@ -388,7 +390,8 @@ def scenario_files(scenario, build):
 
 
 # With the instruction clock, the calibration of the local APIC timer at boot took 4 s of wall
-# time (a boot to a trivial init: 9.2 s with it, 4.6 s without, 2026-12-21); the guest's clock
+# time (a boot to a trivial init: 9.2 s with it, 4.6 s without, 2026-12-21, timed by hand as in
+# boot_image); the guest's clock
 # events then come from the HPET, in one-shot mode as before (high-resolution timers).
 GUEST_CLOCK_ARGS = "noapictimer "
 
