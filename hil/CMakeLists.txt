@@ -23,19 +23,26 @@ target_include_directories(abs_json PUBLIC include)
 target_compile_options(abs_json PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 target_link_libraries(abs_json PUBLIC nlohmann_json::nlohmann_json)
 
+# The timing verdicts of a real-time run (abs_hil/rt_timing.hpp: the host's, judged from what
+# abs-plant measured; abs_hil/bcu_own_timing.hpp: the BCU's own, measured inside abs-bcu).
+# JSON only, no plant: abs-bcu links it.
+add_library(abs_rt_timing STATIC src/rt_timing.cpp src/bcu_own_timing.cpp)
+target_include_directories(abs_rt_timing PUBLIC include)
+target_compile_options(abs_rt_timing PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_rt_timing PUBLIC abs_json)
+
 add_library(abs_hil STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
   src/closed_loop.cpp
   src/trace.cpp
   src/faults.cpp
-  src/rt_timing.cpp
   src/properties.cpp
   src/judged_run.cpp
 )
 target_include_directories(abs_hil PUBLIC include)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware abs_json)
+target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware abs_json abs_rt_timing)
 
 add_executable(abs-sim src/abs_sim_main.cpp)
 target_link_libraries(abs-sim PRIVATE abs_hil)

@@ -5,7 +5,9 @@
 # (abs-bcu and abs-plant as two processes, in a private network namespace),
 # printing the score table with its timing verdict and writing the report to
 # out/main/. Exit 0: a valid run; 4: the run completed but the host did not keep
-# real time (verdict degraded: not a clean result); other: the run failed.
+# real time (verdict degraded: not a clean result); 6: the BCU's own figures (its
+# CPU time and answer time per period, its unanswered periods) missed their
+# limits; other: the run failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
@@ -27,6 +29,9 @@ if [ "$rc" -eq 0 ] && grep -q '"verdict": "degraded"' "$out/record.json"; then
   exit 4
 elif [ "$rc" -eq 0 ]; then
   echo "run_main: the host kept real time (timing verdict 'valid'); report in $out (record.json, summary.txt, trace.csv, timing.json, floor.json and plots)"
+elif [ "$rc" -eq 6 ]; then
+  echo "run_main: THE BCU MISSED ITS OWN LIMITS: its CPU time or answer time per period, or an unanswered" >&2
+  echo "run_main: period (the 'BCU's own figures' line above; $out/bcu_own.json; docs/hil.md)." >&2
 else
   echo "run_main: the HIL run failed (exit $rc); see the messages above; partial output in $out" >&2
 fi

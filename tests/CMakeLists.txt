@@ -19,6 +19,7 @@ function(abs_add_gtest name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(ci)
 add_subdirectory(dsp)
 if(ABS_BUILD_HOST)
   add_subdirectory(plant)

@@ -45,8 +45,16 @@ def fail(msg):
 
 
 def skip(msg):
-    """Ends the case as skipped (exit 77: ctest's SKIP_RETURN_CODE), never as passed."""
+    """Ends the case as skipped (exit 77: ctest's SKIP_RETURN_CODE), never as passed. CI's skip
+    gate (tests/check_skips.py) fails the run on it: a skip without a condition is never allowed."""
     print("SKIP: " + msg, flush=True)
+    sys.exit(SKIP)
+
+
+def skip_when(condition, msg):
+    """Ends the case as skipped under a named condition: "SKIP(condition): msg". CI allows it only
+    when tests/skip_allowlist.txt lists this test with this condition."""
+    print("SKIP(%s): %s" % (condition, msg), flush=True)
     sys.exit(SKIP)
 
 

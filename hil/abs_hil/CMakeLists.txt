@@ -1,7 +1,7 @@
 # abs-hil: the harness that runs abs-bcu and abs-plant (docs/hil.md).
 add_executable(abs-hil abs_hil_main.cpp host_rt.cpp)
 find_package(Threads REQUIRED)
-target_link_libraries(abs-hil PRIVATE Threads::Threads abs_json)
+target_link_libraries(abs-hil PRIVATE Threads::Threads abs_json abs_rt_timing)
 target_compile_options(abs-hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 target_compile_definitions(abs-hil PRIVATE
   ABS_BCU_PATH="$<TARGET_FILE:abs-bcu>"

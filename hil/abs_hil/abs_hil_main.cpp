@@ -7,6 +7,11 @@
 // (CLONE_NEWNET as root, CLONE_NEWUSER|CLONE_NEWNET otherwise: what `unshare -n`
 // and `unshare -rn` do) with lo up, multicast on and 224.0.0.0/4 routed to lo,
 // so no traffic reaches a real interface and parallel runs cannot hear each other.
+//
+// Exit status: 0 the aircraft stopped, 1 it did not, 2 bad options, 3 the run
+// failed (a process died, no record), 6 (real time) the BCU's own figures
+// failed their limits (DIR/bcu_own.json, docs/hil.md "The BCU's own figures"),
+// 130 interrupted.
 #include <sched.h>
 #include <signal.h>
 #include <fcntl.h>
@@ -24,10 +29,13 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "abs_hil/bcu_own_timing.hpp"
+#include "abs_hil/json.hpp"
 #include "host_rt.hpp"
 
 #ifndef ABS_BCU_PATH
@@ -195,6 +203,41 @@ void stop_group(pid_t pgid, const std::vector<Child*>& kids) {
   }
 }
 
+// The BCU's own figures (abs-bcu --self-timing) judged, printed, and put in the record's and
+// timing.json's "timing" as "bcu_own". Returns 0 when they hold, 6 when they do not, 3 when
+// abs-bcu wrote none or the record cannot be rewritten.
+int judge_bcu_own_figures(const std::string& out) {
+  const std::string path = out + "/bcu_own.json";
+  abs_hil::BcuOwnTiming t;
+  std::string err;
+  try {
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error("missing");
+    const abs_hil::Json j = abs_hil::Json::parse(f);
+    if (!abs_hil::bcu_own_from_json(j, &t, &err)) throw std::runtime_error(err);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: abs-bcu left no figures of its own in %s (%s)\n", kProg, path.c_str(), e.what());
+    return 3;
+  }
+  abs_hil::judge_bcu_own(t);
+  std::fputs(abs_hil::bcu_own_line(t).c_str(), stdout);
+  const abs_hil::Json own = abs_hil::bcu_own_json(t);
+  for (const char* name : {"/record.json", "/timing.json"}) {
+    const std::string file = out + name;
+    try {
+      std::ifstream f(file);
+      abs_hil::Json j = abs_hil::Json::parse(f);
+      j["timing"]["bcu_own"] = own;
+      f.close();
+      if (!write_file(file.c_str(), abs_hil::json_text(j))) throw std::runtime_error("cannot write");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: error: cannot add the BCU's own figures to %s (%s)\n", kProg, file.c_str(), e.what());
+      return 3;
+    }
+  }
+  return t.valid ? 0 : 6;
+}
+
 bool file_exists(const std::string& p) {
   struct stat sb;
   return stat(p.c_str(), &sb) == 0;
@@ -312,6 +355,8 @@ int main(int argc, char** argv) {
   if (transport == "socketcan") { common.push_back("--iface"); common.push_back(iface); }
   else { common.push_back("--lcm-url"); common.push_back(lcm_url); }
   if (!algorithm.empty()) { common.push_back("--algorithm"); common.push_back(algorithm); }
+  const std::string own_file = out + "/bcu_own.json";
+  std::remove(own_file.c_str());
 
   sigset_t set, oldmask;
   sigemptyset(&set);
@@ -333,6 +378,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> bcu_args = {ABS_BCU_PATH};
   bcu_args.insert(bcu_args.end(), common.begin(), common.end());
+  if (mode == "realtime") { bcu_args.push_back("--self-timing"); bcu_args.push_back(own_file); }
   bcu_args.insert(bcu_args.end(), bcu_extra.begin(), bcu_extra.end());
   std::vector<std::string> plant_args = {ABS_PLANT_PATH};
   plant_args.insert(plant_args.end(), common.begin(), common.end());
@@ -456,12 +502,18 @@ int main(int argc, char** argv) {
   if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return 3; }
   std::fputs(ss.str().c_str(), stdout);
   if (probing && floor.periods > 0) {
-    std::printf("  platform floor: a bare SCHED_FIFO thread above the run on CPU %d woke more than 500 us late in "
+    std::printf("  platform floor: a bare %s thread %s on CPU %d woke more than 500 us late in "
                 "%" PRIu64 " of %" PRIu64 " periods (%.2f %%), p99 %.0f us, max %.1f ms%s\n",
+                floor.sched_fifo ? "SCHED_FIFO" : "SCHED_OTHER", floor.sched_fifo ? "above the run" : "below the run",
                 keeper.cpu(), floor.late_500us, floor.periods, 100.0 * floor.miss_fraction(), floor.p99_late_us,
-                floor.max_late_us / 1000.0, "");
+                floor.max_late_us / 1000.0, floor.sched_fifo ? "" : " (NOT COMPARABLE: no SCHED_FIFO; it excuses nothing)");
     if (keeper.moves() > 0)
       std::printf("  placement: the real-time processes followed another process's load %d times\n", keeper.moves());
+  }
+  if (mode == "realtime") {
+    const int own_rc = judge_bcu_own_figures(out);
+    if (own_rc == 3) return 3;
+    if (own_rc != 0) rc = own_rc;
   }
   std::fflush(stdout);
 

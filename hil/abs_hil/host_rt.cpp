@@ -219,6 +219,7 @@ bool WakeProbe::start(int cpu, int prio, uint32_t period_us, std::string* msg) {
   cpu_ = cpu;
   prio_ = prio;
   period_us_ = period_us;
+  res_.period_us = period_us;
   want_cpu_ = cpu;
   late_us_.reserve(1200000);  // 20 min of 1 ms periods: no allocation while it runs
   quit_ = false;
@@ -227,10 +228,12 @@ bool WakeProbe::start(int cpu, int prio, uint32_t period_us, std::string* msg) {
   std::memset(&sp, 0, sizeof sp);
   sp.sched_priority = prio;
   started_ = true;
+  res_.sched_fifo = false;
   if (pthread_setschedparam(th_.native_handle(), SCHED_FIFO, &sp) != 0) {
     *msg = "the wake-up probe could not get SCHED_FIFO (not root?): its floor is not comparable";
     return false;
   }
+  res_.sched_fifo = true;
   return true;
 }
 
@@ -254,7 +257,10 @@ void WakeProbe::run() {
     ++res_.periods;
     if (us > 50.0) ++res_.late_50us;
     if (us > 100.0) ++res_.late_100us;
-    if (late > T / 2) ++res_.late_500us;
+    if (late > T / 2) {
+      ++res_.late_500us;
+      res_.paused_ms += us / 1000.0;
+    }
     res_.max_late_us = std::max(res_.max_late_us, us);
     if (late_us_.size() < late_us_.capacity()) late_us_.push_back(us);
     next += T;
@@ -280,6 +286,7 @@ std::string probe_json(const ProbeResult& r, int cpu, bool keep_awake) {
   abs_hil::Json o;
   o["cpu"] = cpu;
   o["keep_awake"] = keep_awake;
+  o["sched_fifo"] = r.sched_fifo;
   o["periods"] = r.periods;
   o["late_over_50us"] = r.late_50us;
   o["late_over_100us"] = r.late_100us;
@@ -287,6 +294,9 @@ std::string probe_json(const ProbeResult& r, int cpu, bool keep_awake) {
   o["miss_fraction"] = abs_hil::json_fixed(r.miss_fraction(), 6);
   o["wake_late_p99_us"] = abs_hil::json_fixed(r.p99_late_us, 2);
   o["wake_late_max_us"] = abs_hil::json_fixed(r.max_late_us, 2);
+  o["paused_ms"] = abs_hil::json_fixed(r.paused_ms, 3);
+  o["paused_fraction"] = abs_hil::json_fixed(
+      r.periods ? r.paused_ms / (static_cast<double>(r.periods) * static_cast<double>(r.period_us) / 1000.0) : 0.0, 6);
   return abs_hil::json_text(o);
 }
 

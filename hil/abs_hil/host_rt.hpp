@@ -73,6 +73,11 @@ struct ProbeResult {
   uint64_t late_50us = 0, late_100us = 0, late_500us = 0;  // wake-ups later than
   double max_late_us = 0.0;
   double p99_late_us = 0.0;
+  double paused_ms = 0.0;  // the lateness of the wake-ups later than T/2, summed (a stall counts whole)
+  // the probe ran at SCHED_FIFO: without it, its floor is not comparable with the run's
+  // (the run outranks it) and excuses nothing (docs/hil.md "Timing verdict")
+  bool sched_fifo = false;
+  uint32_t period_us = 1000;
   double miss_fraction() const { return periods ? static_cast<double>(late_500us) / static_cast<double>(periods) : 0.0; }
 };
 

@@ -3,7 +3,7 @@
 # plant: a BCU must not see the truth (tests/hil/check_bcu_no_plant.sh).
 # abs-bcu: firmware + Linux shim (docs/hil.md).
 add_executable(abs-bcu abs_bcu_main.cpp)
-target_link_libraries(abs-bcu PRIVATE abs_scenario abs_hal_linux abs_lcm_types CLI11::CLI11)
+target_link_libraries(abs-bcu PRIVATE abs_scenario abs_hal_linux abs_lcm_types abs_rt_timing CLI11::CLI11)
 target_compile_options(abs-bcu PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
 # abs-replay-bcu: the firmware stepped by recorded frames on stdin (abs-replay, docs/hil.md).

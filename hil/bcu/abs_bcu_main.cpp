@@ -21,6 +21,14 @@
 // re-initialises the firmware before any of that period's frames are fed to
 // it, which is where run_in_process restarts it. All other faults are the
 // plant's (abs-plant applies them to what it sends and receives).
+// --self-timing FILE: the BCU's own figures (abs_hil/bcu_own_timing.hpp: its
+// CPU time per period, its answer time, the periods it left unanswered),
+// written when it stops; abs-hil judges them on every real-time run. The test
+// hooks --test-burn-us N (N us of thread CPU time burnt before each step) and
+// --test-drop-every N (the answer of every Nth period never reaches the
+// transport) make a BCU that must fail them (tests/hil, docs/hil.md).
+#include <time.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <algorithm>
@@ -32,6 +40,7 @@
 
 #include <lcm/lcm.h>
 
+#include "abs_hil/bcu_own_timing.hpp"
 #include "abs_hil/bcu_params.hpp"
 #include "abs_hil/bcu_restarts.hpp"
 #include "process_common.hpp"
@@ -47,6 +56,13 @@ namespace {
 
 const char* kProg = "abs-bcu";
 
+// The calling thread's CPU time: what the BCU spent, however late the host ran it.
+int64_t thread_cpu_ns() {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
 int usage() {
   std::fprintf(stderr,
                "usage: abs-bcu SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
@@ -55,8 +71,12 @@ int usage() {
                "               [--rt-priority N] [--tick-timeout-ms N] [--cpu N] [--no-harness]\n"
                "  one period per HIL_TICK; real time: without a tick for tick-timeout-ms (20) it steps on its\n"
                "  own timer until ticks return; --cpu N pins it to CPU N (default -1: not pinned)\n"
+               "               [--self-timing FILE] [--test-burn-us N] [--test-drop-every N]\n"
                "  --no-harness (real time): as a DSP would, no HIL_ACK, HIL_TICK ignored, one step per period of its\n"
-               "  own 1 ms timer (for abs-plant --free-running)\n");
+               "  own 1 ms timer (for abs-plant --free-running)\n"
+               "  --self-timing FILE: the BCU's own cost and answer time per period, written when it stops\n"
+               "  --test-burn-us N, --test-drop-every N: test hooks, a BCU that burns N us of CPU per period or\n"
+               "  leaves every Nth period unanswered (docs/hil.md \"The BCU's own figures\")\n");
   return 2;
 }
 
@@ -92,6 +112,25 @@ struct Bcu {
   int64_t prepared = -1;  // the last period prepare() was called for
   double dt_s = 0.001;    // the scenario's period, double (dt is the firmware's float)
   bool harness = true;    // false (--no-harness): no HIL_ACK, ticks ignored
+  // the BCU's own figures (--self-timing) and the test hooks
+  abs_hil::BcuOwnSamples* own = nullptr;
+  int64_t work_start_ns = 0;  // when this period's work began (wake-up, or the previous period's end)
+  int64_t cpu_mark_ns = 0;    // thread CPU time at the end of the previous period
+  int64_t burn_ns = 0;        // --test-burn-us
+  uint64_t drop_every = 0;    // --test-drop-every
+  uint64_t judged_steps = 0;
+
+  // The process woke with work to do; first: also the start of the first period's CPU count.
+  void woke(bool first) {
+    work_start_ns = abs_monotonic_ns();
+    if (first) cpu_mark_ns = thread_cpu_ns();
+  }
+
+  void burn() const {
+    const int64_t until = thread_cpu_ns() + burn_ns;
+    while (thread_cpu_ns() < until) {
+    }
+  }
 
   // Before period s's frames reach the firmware: the restart fault of period s.
   // s is the plant's period number (unwrapped); the fault's time is s T.
@@ -144,14 +183,28 @@ struct Bcu {
     return false;
   }
 
-  void step(uint16_t seq, uint16_t flags) {
+  // One period: the step, its answer, telemetry. judged: a period the BCU's own
+  // figures count (stepped on a tick, or on its timer without the harness; not
+  // the timer steps of a lost plant).
+  void step(uint16_t seq, uint16_t flags, bool judged) {
+    const bool drop = judged && drop_every > 0 && (++judged_steps % drop_every) == 0;
+    const uint32_t refused0 = task.tx_refused, errors0 = send_errors;
+    if (drop) hal_linux_can_attach(nullptr);  // test hook: this period's frames never reach the transport
+    if (burn_ns > 0) burn();
     abs_bcu_task_step(&task, dt);
     for (uint16_t i = 0; i < task.tx_n; ++i) cache[i] = task.tx[i];
     cache_n = task.tx_n;
     send_ack(seq, flags, task.tx_n);
+    if (drop) hal_linux_can_attach(can);
+    const int64_t answered_ns = abs_monotonic_ns();
+    const bool answered = task.tx_refused == refused0 && send_errors == errors0;
     last_seq = harness ? seq : -1;  // no harness: telemetry carries no plant period
     hal_linux_time_tick();
     publish_telemetry();
+    const int64_t cpu = thread_cpu_ns();
+    if (judged && own) own->add(cpu - cpu_mark_ns, answered_ns - work_start_ns, answered);
+    cpu_mark_ns = cpu;
+    work_start_ns = abs_monotonic_ns();  // a tick queued behind this one starts now
   }
 
   void resend_cached() {
@@ -210,6 +263,7 @@ int32_t wait_first_tick(Bcu& b) {
       next_ready = now + 20000000LL;
     }
     abs_can_transport_wait(b.can, next_ready);
+    b.woke(true);
     if (b.drain_to_tick()) return b.tick_seq;
   }
   return -1;
@@ -229,7 +283,7 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
   if (first < 0) return;
   const int64_t T = static_cast<int64_t>(b.period_us) * 1000LL;
   int64_t s_last = first;  // unwrapped
-  b.step(static_cast<uint16_t>(first), 0);
+  b.step(static_cast<uint16_t>(first), 0, true);
   b.prepare(s_last + 1);
   int64_t last_step_ns = abs_monotonic_ns();
   bool lost = false;
@@ -238,6 +292,7 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
     // then every period on the timer while the plant stays silent
     const int64_t wake = realtime ? last_step_ns + (lost ? T : tick_timeout_ns) : abs_monotonic_ns() + 200000000LL;
     abs_can_transport_wait(b.can, wake);
+    b.woke(false);
     bool ticked = false;
     while (!abs_proc::g_stop && b.drain_to_tick()) {
       const uint16_t seq = b.tick_seq;
@@ -249,7 +304,7 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
       if (s <= s_last) continue;  // older than a period already answered
       if (s != s_last + 1) ++b.ticks_gap;
       s_last = s;
-      b.step(seq, 0);
+      b.step(seq, 0, true);
       b.prepare(s_last + 1);
       ticked = true;
     }
@@ -265,7 +320,7 @@ void run_loop(Bcu& b, bool realtime, int64_t tick_timeout_ns) {
       }
       lost = true;
       ++b.deadline_misses;
-      b.step(static_cast<uint16_t>(b.last_seq), ABS_HIL_ACK_STALE);
+      b.step(static_cast<uint16_t>(b.last_seq), ABS_HIL_ACK_STALE, false);
       last_step_ns = now;
     }
   }
@@ -279,6 +334,7 @@ void run_free(Bcu& b) {
   int64_t next = abs_monotonic_ns() + T;
   int64_t s = 0;
   b.prepare(0);
+  b.woke(true);
   while (!abs_proc::g_stop) {
     for (;;) {
       (void)b.drain_to_tick();  // without the harness drain_to_tick drops every HIL_TICK
@@ -291,7 +347,8 @@ void run_free(Bcu& b) {
       ++b.deadline_misses;
       next += late;
     }
-    b.step(static_cast<uint16_t>(s & 0xFFFF), 0);
+    b.woke(false);
+    b.step(static_cast<uint16_t>(s & 0xFFFF), 0, true);
     ++s;
     b.prepare(s);
     next += T;
@@ -307,6 +364,8 @@ int main(int argc, char** argv) {
   int rt_priority = 80;
   long tick_timeout_ms = 20;
   int cpu = -1;
+  std::string self_timing;
+  long burn_us = 0, drop_every = 0;
   CLI::App app{"abs-bcu"};
   abs_proc::keep_last_value(app);
   abs_proc::add_bus_options(app, bus);
@@ -319,6 +378,9 @@ int main(int argc, char** argv) {
   app.add_option("--tick-timeout-ms", tick_timeout_ms);
   app.add_option("--cpu", cpu);
   app.add_flag("--no-harness", no_harness);
+  app.add_option("--self-timing", self_timing);
+  app.add_option("--test-burn-us", burn_us);
+  app.add_option("--test-drop-every", drop_every);
   if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
   if (scenario.empty()) return usage();
   if (!abs_proc::check_bus_options(kProg, bus)) return 2;
@@ -346,6 +408,14 @@ int main(int argc, char** argv) {
   }
   b.harness = !no_harness;
   b.bind();
+  if (burn_us < 0 || burn_us > 100000 || drop_every < 0) {
+    std::fprintf(stderr, "%s: --test-burn-us takes 0..100000, --test-drop-every 0 (off) or more\n", kProg);
+    return 2;
+  }
+  b.burn_ns = burn_us * 1000L;
+  b.drop_every = static_cast<uint64_t>(drop_every);
+  static abs_hil::BcuOwnSamples own(600000);  // 10 min of 1 ms periods, reserved before the run
+  if (!self_timing.empty()) b.own = &own;
   if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
 
   if (!bus.lockstep()) {
@@ -398,6 +468,19 @@ int main(int argc, char** argv) {
                "%" PRIu32 " tick gaps, %" PRIu32 " send errors, %" PRIu32 " restarts (bcu_restart faults)\n",
                kProg, hal_time_periods(), b.bcu.cnt.frames_ok, b.task.rx_refused, b.bcu.cnt.cmd_frames_sent,
                b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors + b.task.tx_refused, b.restarts);
+  if (b.own) {
+    abs_hil::BcuOwnTiming t = own.summary();
+    t.burn_us = static_cast<double>(burn_us);
+    t.drop_every = b.drop_every;
+    abs_hil::judge_bcu_own(t);
+    std::fputs(abs_hil::bcu_own_line(t).c_str(), stderr);
+    FILE* f = std::fopen(self_timing.c_str(), "w");
+    const std::string text = abs_hil::json_text(abs_hil::bcu_own_json(t));
+    if (!f || std::fputs(text.c_str(), f) < 0 || std::fclose(f) != 0) {
+      std::fprintf(stderr, "%s: cannot write %s: %s\n", kProg, self_timing.c_str(), std::strerror(errno));
+      return 3;
+    }
+  }
   if (b.telemetry && b.telemetry != abs_can_transport_lcm(&can)) lcm_destroy(b.telemetry);
   abs_can_transport_close(&can);
   return 0;

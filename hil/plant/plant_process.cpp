@@ -34,6 +34,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,7 +84,7 @@ class BusLink : public abs_hil::BcuLink {
   lcm_t* lcm_pub = nullptr;  // state + telemetry
   bool direct = false;       // state published on the bus's own udpm socket
   bool separate_lcm = false; // telemetry on an LCM instance of its own (pumped every period)
-  std::ofstream* tf = nullptr;
+  std::ostream* tf = nullptr;  // the trace: the file in lockstep, memory in real time
   std::vector<abs_can_frame_t> rx;  // this period's BCU frames as they came off the bus
 
   // this period's accumulators
@@ -583,9 +584,14 @@ int run(const Options& o) {
   std::fprintf(stderr, "%s: %s on %s, %s%s over %s, BCU ready\n", kProg, alg.c_str(), sc.name.c_str(),
                bus.mode.c_str(), o.free_running ? " (free-running)" : "", bus.transport.c_str());
 
+  // In real time the rows go to memory and reach the file after the run: a write() of the
+  // file inside the loop can block for 100 ms when another process fills the page cache
+  // (the kernel throttles writers of dirty pages), and the world would pause for it.
+  std::ostringstream trace_mem;
+  std::ostream& trace_out = lockstep ? static_cast<std::ostream&>(tf) : static_cast<std::ostream&>(trace_mem);
   if (tf.is_open()) {
-    abs_hil::write_trace_header(tf, link.n);
-    link.tf = &tf;
+    abs_hil::write_trace_header(trace_out, link.n);
+    link.tf = &trace_out;
   }
 
   // --- the loop ---
@@ -614,7 +620,9 @@ int run(const Options& o) {
         break;  // 100 ms without this row's telemetry: give up, leave its BCU columns empty
     }
     link.flush_rows(res.periods, true);
+    if (!lockstep) tf << trace_mem.str();
     tf.close();
+    if (!tf) { std::fprintf(stderr, "%s: cannot write %s\n", kProg, o.trace.c_str()); return 2; }
   }
 
   const std::string text = abs_hil::summary(rec);

@@ -80,7 +80,7 @@ std::string verdict_line(const RtTiming& t) {
     body += b;
   }
   std::string s = t.valid ? "  timing: valid (" + body + ")\n"
-                          : "  timing: DEGRADED - the host did not keep real time; do not use these numbers as a "
+                          : "  timing: DEGRADED - the run did not keep real time; do not use these numbers as a "
                             "clean result (" + body + ")\n";
   for (const std::string& r : t.reasons) s += "    - " + r + "\n";
   return s;

@@ -6,7 +6,7 @@ if(TARGET abs-hil AND TARGET abs-replay-bcu)
     add_test(NAME bus_tools.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bus_tools_tests.py ${case}
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})
-    # 77: python-can missing (install-deps.sh not run) or no private network namespace
+    # 77: no private network namespace (the skip gate of CI fails on it: it lists no condition for it)
     set_tests_properties(bus_tools.${case} PROPERTIES LABELS bus_tools TIMEOUT 120 SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -20,7 +20,7 @@ import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-from harness_support import case_main, fail, reexec_inside, run, skip  # noqa: E402  (tests/harness_support.py)
+from harness_support import case_main, fail, reexec_inside, run  # noqa: E402  (tests/harness_support.py)
 
 NETNS_MARK = "ABS_BUS_TOOLS_NETNS"
 LCM_PORT = 7667
@@ -53,7 +53,8 @@ def need_python_can():
         import cantools  # noqa: F401
         import abs_can  # noqa: F401
     except ImportError as e:
-        skip("python-can / cantools / abs_can not in this Python (%s): run cmake/install-deps.sh (%s)"
+        # a missing dependency is a defect of the machine's setup, never a skip
+        fail("python-can / cantools / abs_can not in this Python (%s): run cmake/install-deps.sh (%s)"
              % (sys.executable, e))
 
 

@@ -6,7 +6,7 @@ foreach(case determinism bad_files shrink resume hang cluster)
   add_test(NAME campaign.${case}
            COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py ${case}
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
-  set_tests_properties(campaign.${case} PROPERTIES LABELS campaign TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(campaign.${case} PROPERTIES LABELS campaign TIMEOUT 300)
 endforeach()
 # each starts two worker processes: one at a time
 set_tests_properties(campaign.determinism campaign.resume campaign.cluster campaign.shrink campaign.hang
@@ -23,5 +23,5 @@ if(CMAKE_BUILD_TYPE MATCHES "Rel" OR "${CMAKE_C_FLAGS_${_abs_bt}}" MATCHES "-O[2
            COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py envelope
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
   set_tests_properties(campaign.envelope_300 PROPERTIES LABELS "campaign;campaign_envelope" TIMEOUT 900
-                       SKIP_RETURN_CODE 77 RUN_SERIAL ON)
+                       RUN_SERIAL ON)
 endif()

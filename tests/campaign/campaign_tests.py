@@ -2,7 +2,7 @@
 
 usage: campaign_tests.py CASE --sim ABS_SIM --src SOURCE_DIR
 CASE: determinism bad_files shrink resume hang cluster envelope
-Exit 0 pass, 1 fail, 77 cannot run (registered with SKIP_RETURN_CODE 77).
+Exit 0 pass, 1 fail (a missing dependency too: cmake/install-deps.sh installs every one).
 """
 from __future__ import annotations
 
@@ -253,8 +253,9 @@ def t_cluster(tmp: Path) -> None:
     worker killed part-way still gives every stop, once."""
     dask = Path(sys.executable).parent / "dask"
     if not dask.exists():
-        print("SKIP: no dask command in the venv (cmake/install-deps.sh)")
-        sys.exit(77)
+        # a missing dependency is a defect of the machine's setup, never a skip
+        print("FAIL: no dask command in the venv %s (cmake/install-deps.sh installs it)" % dask.parent)
+        sys.exit(1)
     n = 30
     local = tmp / "local"
     campaign(local, n, 21, extra=["--workers", "2", "--no-shrink"], check_rc=(0, 1))
@@ -351,8 +352,8 @@ def main() -> int:
     try:
         import dask.distributed  # noqa: F401
     except ImportError:
-        print("SKIP: dask.distributed not in this Python (cmake/install-deps.sh)")
-        return 77
+        print("FAIL: dask.distributed not in this Python %s (cmake/install-deps.sh installs it)" % sys.executable)
+        return 1
     fn = globals().get(f"t_{ARGS.case}")
     if fn is None:
         print(f"unknown case {ARGS.case}")

@@ -22,9 +22,16 @@ PYEOF
 gap=$dir/hazards/gap_10ms_dry.toml        # one 10 ms gap in every frame: P8 needs the fault-free distance
 ground=$dir/hazards/ground_lost_dry.toml  # ground speed lost: P5 needs it
 "$sim" "$gap" --quiet --json "$tmp/plain.json" || { echo "FAIL plain run"; exit 1; }
+# runsim WHAT ARGS...: abs-sim with ARGS; it must exit 0 (the aircraft stopped; a violated
+# property is in the files, not in the status), else the check fails
+runsim() {
+  local what=$1; shift
+  rm -f "$tmp/r.json" "$tmp/p.json"
+  "$sim" "$@"; local rc=$?
+  if [ "$rc" -ne 0 ]; then echo "FAIL $what: abs-sim exit $rc, want 0"; fail=1; fi
+}
 
-"$sim" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run; rc=$?
-[ "$rc" -eq 0 ] || { echo "FAIL --reference-run: exit $rc"; fail=1; }
+runsim "--reference-run" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run
 check "eight ids P1-P8 with verdict, measured, bound, reason" \
   'sorted(p["properties"]) == ["P1","P2","P3","P4","P5","P6","P7","P8"] and all(set(v) >= {"verdict","measured","bound","reason","unit","name"} for v in p["properties"].values())'
 check "the record carries the same verdicts" 'r["properties"] == p["properties"]'
@@ -35,19 +42,21 @@ check "reference run: P8 judged and held, reference = the fault-free distance" \
 check "P1, P3, P4, P6 hold on the gap run; P2, P5 not judged" \
   'all(p["properties"][k]["verdict"] == "holds" for k in ("P1","P3","P4","P6")) and all(p["properties"][k]["verdict"] == "not_judged" for k in ("P2","P5")) and p["violated"] == []'
 
-"$sim" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json"; rc=$?
+runsim "no reference" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json"
 check "no reference: P8 not judged, reference null" \
   'p["properties"]["P8"]["verdict"] == "not_judged" and "not given" in p["properties"]["P8"]["reason"] and p["reference_distance_m"] is None and not p["reference_run"]'
 
-"$sim" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-distance 400; rc=$?
+runsim "--reference-distance 400" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-distance 400
 check "a given reference 400 m: P8 violated and listed" \
   'p["properties"]["P8"]["verdict"] == "violated" and p["violated"] == ["P8"] and p["reference_distance_m"] == 400 and not p["reference_run"] and p["properties"]["P8"]["measured"] > 1.2'
 
-"$sim" "$ground" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run; rc=$?
-check "ground speed lost on dry: P5 judged against the reference run" \
-  'p["reference_run"] and p["properties"]["P5"]["verdict"] in ("holds", "violated") and abs(p["properties"]["P5"]["measured"] - r["distance_m"] / p["reference_distance_m"]) < 1e-6'
+runsim "ground speed lost" "$ground" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run
+# P5 measured as distance / reference, and holding: the wheel-based estimate stops within the
+# bound (1.097 x the fault-free stop against 1.15 on 2026-12-21)
+check "ground speed lost on dry: P5 judged against the reference run, and holds" \
+  'p["reference_run"] and p["properties"]["P5"]["verdict"] == "holds" and abs(p["properties"]["P5"]["measured"] - r["distance_m"] / p["reference_distance_m"]) < 1e-6 and 1.0 < p["properties"]["P5"]["measured"] <= p["properties"]["P5"]["bound"]'
 
-"$sim" "$dir/dry.toml" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run; rc=$?
+runsim "no fault" "$dir/dry.toml" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run
 check "no fault: no reference run is needed nor made" 'not p["reference_run"] and p["reference_distance_m"] is None'
 
 for bad in "--reference-run" "--reference-distance 400" \

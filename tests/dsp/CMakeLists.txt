@@ -85,7 +85,7 @@ if(TARGET abs-plant AND TARGET abs-sim)
                      --scenario ${PROJECT_SOURCE_DIR}/hil/scenarios/${scn}.toml
                      --out ${CMAKE_BINARY_DIR}/arm-m4f/pil)
     set_tests_properties(m4f_pil_${scn} PROPERTIES LABELS "dsp;pil" TIMEOUT 600
-                         FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
+                         FIXTURES_REQUIRED arm_m4f_image)
   endforeach()
 endif()
 # The image refuses a parameter set of another size (about 1 s).
@@ -93,4 +93,4 @@ add_test(NAME m4f_pil_refuses_foreign_params
          COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.py --refusal-check
                  --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
 set_tests_properties(m4f_pil_refuses_foreign_params PROPERTIES LABELS dsp TIMEOUT 60
-                     FIXTURES_REQUIRED arm_m4f_image SKIP_RETURN_CODE 77)
+                     FIXTURES_REQUIRED arm_m4f_image)

@@ -19,7 +19,7 @@ cycles per 1 ms period; a maximum above it fails.
 With --refusal-check instead: starts the image, sends it a parameter set
 announced with a size other than its own and checks that it refuses it
 with the reason and exit status 1 (nothing runs on a foreign layout).
-Exit 0 pass, 1 fail, 2 bad input, 77 QEMU missing.
+Exit 0 pass, 1 fail (QEMU missing too), 2 bad input.
 """
 import argparse
 import json
@@ -92,8 +92,8 @@ def main():
     if a.refusal_check:
         qemu = shutil.which(a.qemu)
         if not qemu:
-            print(f"run_pil: {a.qemu} not found (apt-get install qemu-system-arm): skipped", file=sys.stderr)
-            return 77
+            print(f"run_pil: FAIL: {a.qemu} not found (cmake/install-deps.sh installs qemu-system-arm)", file=sys.stderr)
+            return 1
         if not pathlib.Path(a.elf).exists():
             print(f"run_pil: {a.elf}: not found", file=sys.stderr)
             return 2
@@ -110,8 +110,8 @@ def main():
             return 2
     qemu = shutil.which(a.qemu)
     if not qemu:
-        print(f"run_pil: {a.qemu} not found (apt-get install qemu-system-arm): skipped", file=sys.stderr)
-        return 77
+        print(f"run_pil: FAIL: {a.qemu} not found (cmake/install-deps.sh installs qemu-system-arm)", file=sys.stderr)
+        return 1
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-pil-"))
     out = pathlib.Path(a.out) if a.out else tmp
     out.mkdir(parents=True, exist_ok=True)

@@ -36,8 +36,9 @@ if(TARGET abs-plant-fmu)
     set_tests_properties(${_cases} PROPERTIES ENVIRONMENT "LD_PRELOAD=${_libasan};ASAN_OPTIONS=detect_leaks=0")
   endif()
 else()
-  # No FMI headers (no fmpy in the venv): shown as skipped, never as passed.
+  # No FMI headers (no fmpy in the venv): a failure, as any missing dependency is
+  # (cmake/install-deps.sh installs fmpy), never a skip or a pass.
   add_test(NAME fmu.not_built
-           COMMAND sh -c "echo 'abs-plant-fmu not built: no fmpy in ${ABS_PYTHON} (run cmake/install-deps.sh, reconfigure)'; exit 77")
-  set_tests_properties(fmu.not_built PROPERTIES LABELS fmu SKIP_RETURN_CODE 77)
+           COMMAND sh -c "echo 'FAIL: abs-plant-fmu not built: no fmpy in ${ABS_PYTHON} (run cmake/install-deps.sh, reconfigure)'; exit 1")
+  set_tests_properties(fmu.not_built PROPERTIES LABELS fmu)
 endif()

@@ -2,7 +2,9 @@
 # Builds the libFuzzer targets with clang (-fsanitize=fuzzer,address,undefined)
 # and runs them side by side (one per core), each for N seconds (default 60) on
 # its corpus in tests/fuzz/corpus/.
-# Fails on any crash, leak or sanitizer report. usage: tests/fuzz/run_fuzz.sh [seconds]
+# Fails on any crash, leak, sanitizer report or input that runs longer than 10 s
+# (-timeout: one BCU period or decode takes microseconds, so a slow input is a
+# hang). usage: tests/fuzz/run_fuzz.sh [seconds]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 secs=${1:-60}
@@ -25,7 +27,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work"
   echo "run_fuzz: fuzz_$t for $secs s"
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    "$out/fuzz_$t" -max_total_time="$secs" -detect_leaks=1 -print_final_stats=1 \
+    "$out/fuzz_$t" -max_total_time="$secs" -timeout=10 -detect_leaks=1 -print_final_stats=1 \
     -artifact_prefix="$out/crash_${t}_" "$work" "$root/tests/fuzz/corpus/$t" >"$out/fuzz_$t.log" 2>&1 &
   pids+=($!)
 done
@@ -37,7 +39,7 @@ for k in "${!targets[@]}"; do
     tail -40 "$log" >&2
     status=1
   fi
-  if grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$log"; then
+  if grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|ALARM: working on the last Unit' "$log"; then
     echo "run_fuzz: fuzz_$t sanitizer report (log $log)" >&2
     status=1
   fi

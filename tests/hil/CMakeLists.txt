@@ -4,7 +4,7 @@ if(TARGET abs-hil)
   foreach(case lockstep_matches_sim realtime_dry realtime_busy_core realtime_free_running killed_bcu killed_plant interrupt missing_route socketcan_unavailable
                lockstep_fault_sensor_noise lockstep_fault_frame_loss_random lockstep_fault_bcu_restart
                lockstep_pilot_release_fb_lost lockstep_surprise_dry_told_wet lockstep_hazard_gap_10ms_wet
-               lockstep_pilot_step_wet platform_rule)
+               lockstep_pilot_step_wet timing_rule bcu_slow bcu_drops_answers)
     add_test(NAME hil.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_tests.py ${case}
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})
@@ -13,6 +13,12 @@ if(TARGET abs-hil)
   # real time measures timing: alone on the machine, not beside a compile job;
   # realtime_busy_core brings its own one-core load (a shell loop)
   set_tests_properties(hil.realtime_dry hil.realtime_busy_core hil.realtime_free_running PROPERTIES RUN_SERIAL ON TIMEOUT 200)
+  # the end-to-end timing cannot be judged on a host whose own wake-up probe missed periods: skipped
+  # (allowed by tests/skip_allowlist.txt under host-could-not-keep-time), never passed
+  set_tests_properties(hil.realtime_dry hil.realtime_busy_core hil.realtime_free_running PROPERTIES SKIP_RETURN_CODE 77)
+  # a BCU with a test hook must fail its own figures, idle and beside a busy core (two short runs each):
+  # alone on the machine, like the other real-time runs
+  set_tests_properties(hil.bcu_slow hil.bcu_drops_answers PROPERTIES RUN_SERIAL ON)
   # on a kernel with CAN the error path cannot be shown: skipped, not passed
   set_tests_properties(hil.socketcan_unavailable PROPERTIES SKIP_RETURN_CODE 77)
 endif()
@@ -21,6 +27,11 @@ endif()
 # serves, and the free-running timing verdict.
 if(TARGET abs_hal_linux AND TARGET abs_hil)
   abs_add_gtest(test_slcan_free_running LABEL unit SOURCES test_slcan_free_running.cpp LIBS abs_hil abs_hal_linux)
+endif()
+
+# The timing judges limit by limit: the host's verdict in harness mode, the BCU's own figures (label unit).
+if(TARGET abs_rt_timing)
+  abs_add_gtest(test_rt_judge LABEL unit SOURCES test_rt_judge.cpp LIBS abs_rt_timing)
 endif()
 
 # The BCU processes do not link the plant (label unit, well under a second).

@@ -20,37 +20,76 @@ import threading
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
-from harness_support import case_main, fail, loopback_shell, run, unshare_prefix  # noqa: E402  (tests/harness_support.py)
+from harness_support import case_main, fail, loopback_shell, run, skip_when, unshare_prefix  # noqa: E402  (tests/harness_support.py)
 
 TRANSPORT_FIELDS = {"transport", "mode", "deadline_misses", "latency_p50_us", "latency_p99_us", "latency_max_us",
                     "timing"}
 # real-time tests: all attempts together, whatever happens (a retry does not get a new budget)
 REALTIME_BUDGET_S = 150.0
-# A host that cannot keep real time itself: abs-hil's wake-up probe (SCHED_FIFO
-# 90, above the run, so nothing of the run can delay it) missed more periods
-# than a valid run may (floor.json miss_fraction over the verdict's limit). A
-# degraded attempt on such a host counts for the HIL when the run lost at most
-# PLATFORM_RATIO times what the probe lost and stopped within 1 % of abs-sim;
-# PLATFORM_ATTEMPTS of them in a row pass the test "relative to the platform"
-# (docs/hil.md "Timing verdict"). A run that loses more than that, or any
-# degraded run on a host whose probe kept time, never counts. The ratio is 2:
-# the probe is one thread waking once a period, a period of the HIL needs two
-# wake-ups on the same CPU (the plant's deadline and the BCU's answer), so
-# stalls that each hit one wake-up with probability p make the probe miss p and
-# the run up to 1 - (1 - p)^2, about 2 p. (It was 1.5, the benchmarks' floor-ratio
-# goal on a host that keeps time; on 2026-12-21 a clean clone's
-# hil.realtime_busy_core failed after 8 attempts that lost 0.99-1.75 x probe
-# floors of 5-12 %, five of them over 1.5 x.)
-PLATFORM_RATIO = 2.0
-PLATFORM_ATTEMPTS = 3
+# The end-to-end timing of a real-time run is judged only on a host that could keep
+# real time itself (docs/hil.md "Timing verdict"): its wake-up probe (SCHED_FIFO 90,
+# above the run, on the run's CPU, over the same seconds) missed at most HOST_ABLE_SHARE
+# of the verdict's 1 % limit. A HIL period needs two wake-ups on that CPU (the plant's
+# deadline and the BCU's answer), so a host whose probe misses p makes the run miss up
+# to about 2 p: only with 2 p within the limit is a degraded run the HIL's own doing.
+HOST_ABLE_SHARE = 0.5
+# On a host judged able, at most this many degraded attempts per test (the rate is
+# printed); one more fails the test. A probe without SCHED_FIFO (or none) excuses nothing:
+# its degraded attempts count here too.
+MAX_DEGRADED_ON_ABLE_HOST = 1
+# this many inconclusive attempts (the host could not keep time) end the test as skipped, before
+# the budget is spent: three runs of 12 s beside a probe in a bad phase are enough to say so
+MAX_INCONCLUSIVE = 3
+# a valid run stops this close to abs-sim (valid runs land within 0.004 %)
+VALID_DISTANCE_BAND = 0.001
 
 
-def platform_bound(timing, floor_miss, rel):
-    """True when a degraded attempt is the platform's (see PLATFORM_RATIO):
-    the probe itself missed more than a valid run may, the run lost at most
-    PLATFORM_RATIO times that, and it stopped within 1 % of abs-sim."""
-    return (timing["verdict"] != "valid" and floor_miss > timing["limits"]["max_miss_fraction"]
-            and timing["miss_fraction"] <= PLATFORM_RATIO * floor_miss and rel <= 0.01)
+def host_used(floor, limits):
+    """The limits of the verdict the probe itself used more than HOST_ABLE_SHARE of: its
+    missed wake-ups, its longest stall, the time it lost (a list of phrases, empty when the
+    host kept time). The probe counts a stall as one late wake-up, so a host that stalls
+    100 ms now and then shows in the stall and the paused time, not in the misses."""
+    used = []
+    if floor["miss_fraction"] > HOST_ABLE_SHARE * limits["max_miss_fraction"]:
+        used.append("probe missed %.2f %% of periods" % (100 * floor["miss_fraction"]))
+    if floor["wake_late_max_us"] / 1000.0 > HOST_ABLE_SHARE * limits["max_stall_ms"]:
+        used.append("probe stalled %.1f ms" % (floor["wake_late_max_us"] / 1000.0))
+    if floor.get("paused_fraction", 0.0) > HOST_ABLE_SHARE * limits["max_paused_fraction"]:
+        used.append("probe lost %.2f %% of the time" % (100 * floor["paused_fraction"]))
+    return used
+
+
+def classify_attempt(timing, floor):
+    """What one real-time attempt says: "valid"; "host-unable" (degraded, and the probe,
+    at SCHED_FIFO, used over HOST_ABLE_SHARE of a limit it can measure: inconclusive); or
+    "degraded" (degraded on a host that kept time, or beside a probe that is not
+    comparable: the run's own failure). floor: floor.json's object, or None."""
+    if timing["verdict"] == "valid":
+        return "valid"
+    if not floor or not floor.get("sched_fifo", False):
+        return "degraded"
+    return "host-unable" if host_used(floor, timing["limits"]) else "degraded"
+
+
+def realtime_outcome(classes, budget_spent):
+    """The test's decision after the attempts so far (their classify_attempt values):
+    ("pass", why) on a valid attempt with at most MAX_DEGRADED_ON_ABLE_HOST degraded
+    ones; ("fail", why) when more were degraded on an able host; after MAX_INCONCLUSIVE
+    inconclusive attempts, or with the budget spent, ("skip", why) when an attempt was the
+    host's, else ("fail", why); otherwise ("again", "")."""
+    degraded = classes.count("degraded")
+    if degraded > MAX_DEGRADED_ON_ABLE_HOST:
+        return "fail", ("%d of %d attempts degraded on a host that kept time (at most %d may be)" %
+                        (degraded, len(classes), MAX_DEGRADED_ON_ABLE_HOST))
+    if classes and classes[-1] == "valid":
+        return "pass", "valid on attempt %d; %d of %d degraded on a host that kept time" % (
+            len(classes), degraded, len(classes))
+    if not budget_spent and classes.count("host-unable") < MAX_INCONCLUSIVE:
+        return "again", ""
+    if classes and "host-unable" in classes:
+        return "skip", ("the host could not keep real time in %d of %d attempts; %d degraded beside a probe that "
+                        "kept time" % (classes.count("host-unable"), len(classes), degraded))
+    return "fail", "no attempt was valid within the budget (%d attempts: %s)" % (len(classes), ", ".join(classes))
 
 
 class Env:
@@ -356,38 +395,50 @@ def case_lockstep_pilot_step_wet(env):
     lockstep_fault(env, "step_wet", env.src / "hil/scenarios/pilot/step_wet.toml")
 
 
-def realtime_stop(env, label, extra=(), check=None):
-    """The dry stop in real time over LCM, judged by its timing verdict.
+def bcu_own_of(b, label, attempt):
+    """The BCU's own figures of a real-time record (abs-bcu --self-timing, judged by abs-hil):
+    asserted on every attempt, whatever the host did."""
+    own = (b.get("timing") or {}).get("bcu_own")
+    if not own:
+        fail("%s: attempt %d: the record has no timing.bcu_own" % (label, attempt))
+    if own["verdict"] != "valid":
+        fail("%s: attempt %d: the BCU's own figures failed: %s" % (label, attempt, "; ".join(own["reasons"])))
+    return own
 
-    A run counts when it kept time (verdict "valid": deadline misses, late
-    answers, stalls and latency within the limits of docs/hil.md, which bound
-    the misses to 1 %); a valid run must stop within 1 % of abs-sim. A
-    degraded run is run again while the budget lasts: all attempts share
-    REALTIME_BUDGET_S, so a retry never buys more time. PLATFORM_ATTEMPTS
-    degraded runs in a row that platform_bound() blames on the host pass the
-    test relative to the platform. A valid run outside the 1 % band fails at
-    once: that is the HIL's fault, not the host's."""
+
+def realtime_stop(env, label, extra=(), check=None):
+    """The dry stop in real time over LCM, judged by its timing verdict and the BCU's own figures.
+
+    Every attempt: the BCU's own figures (its CPU time per period, its answer time, no period
+    unanswered) must hold, or the test fails at once: they do not depend on the host. The
+    end-to-end verdict: a valid attempt must stop within VALID_DISTANCE_BAND of abs-sim and pass
+    check(); a degraded attempt is classified by classify_attempt() and the attempts so far by
+    realtime_outcome(): more than MAX_DEGRADED_ON_ABLE_HOST degraded on a host that kept time
+    fails; attempts whose probe says the host could not keep time are retried within the one
+    REALTIME_BUDGET_S; MAX_INCONCLUSIVE of them, or a budget spent on them, end the test as
+    skipped (exit 77, with the condition tests/skip_allowlist.txt allows), never as passed."""
     sim_json = env.tmp / "sim.json"
     p = run([env.sim, env.dry, "--json", sim_json, "--quiet"], 120)
     if p.returncode != 0:
         fail("abs-sim failed")
     a = json.loads(sim_json.read_text())
     t_start = time.monotonic()
-    seen = []
-    host_bound = []  # degraded attempts the platform explains, in a row
+    seen, classes, owns = [], [], []
     attempt = 0
     while True:
-        attempt += 1
         left = REALTIME_BUDGET_S - (time.monotonic() - t_start)
-        if left < 30:
-            fail("%s: no real-time run kept time within the %.0f s budget (%d attempts):\n  %s" %
-                 (label, REALTIME_BUDGET_S, attempt - 1, "\n  ".join(seen)))
+        decision, why = realtime_outcome(classes, left < 30)
+        if decision != "again":
+            break
+        attempt += 1
         out = env.tmp / ("realtime-%d" % attempt)
         try:
             p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
                      "--quiet"] + list(extra), left)
         except subprocess.TimeoutExpired:
             fail("%s: attempt %d ran past the %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
+        if p.returncode == 6:
+            fail("%s: attempt %d: abs-hil exit 6: the BCU's own figures failed their limits" % (label, attempt))
         if p.returncode != 0:
             fail("abs-hil realtime run failed (exit %d)" % p.returncode)
         b = json.loads((out / "record.json").read_text())
@@ -403,41 +454,41 @@ def realtime_stop(env, label, extra=(), check=None):
             fail("abs-hil's output does not state the verdict of the record")
         if not b["stopped"]:
             fail("real-time run did not stop")
+        own = bcu_own_of(b, label, attempt)
+        owns.append(own)
         rel = abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
-        floor = json.loads((out / "floor.json").read_text())
-        line = ("attempt %d: %s; distance %.2f m against %.2f m in-process (%.3f %%); misses %d of %d (%.3f %%), "
-                "latency p99 %.0f us, longest stall %.1f ms; probe floor %.3f %%" %
-                (attempt, t["verdict"], b["distance_m"], a["distance_m"], 100 * rel, t["deadline_misses"],
+        floor_path = out / "floor.json"
+        floor = json.loads(floor_path.read_text()) if floor_path.exists() else None
+        cls = classify_attempt(t, floor)
+        classes.append(cls)
+        line = ("attempt %d: %s (%s); distance %.2f m against %.2f m in-process (%.4f %%); misses %d of %d (%.3f %%), "
+                "latency p99 %.0f us, longest stall %.1f ms; probe %s; BCU's own: cost p99 %.0f us, answer p50 "
+                "%.0f us (p99 %.0f), %d unanswered" %
+                (attempt, t["verdict"], cls, b["distance_m"], a["distance_m"], 100 * rel, t["deadline_misses"],
                  t["periods"], 100 * t["miss_fraction"], t["latency_p99_us"], t["longest_stall_ms"],
-                 100 * floor["miss_fraction"]))
+                 "missing" if floor is None else "%s%.3f %% late, p99 %.0f us, max %.1f ms" % (
+                     "" if floor.get("sched_fifo") else "NOT COMPARABLE (no SCHED_FIFO) ", 100 * floor["miss_fraction"],
+                     floor["wake_late_p99_us"], floor["wake_late_max_us"] / 1000.0),
+                 own["cost_p99_us"], own["answer_p50_us"], own["answer_p99_us"], own["unanswered"]))
         print(line, flush=True)
         seen.append(line + ("" if t["verdict"] == "valid" else " [" + "; ".join(t["reasons"]) + "]"))
-        if t["verdict"] != "valid":
-            fl = floor["miss_fraction"]
-            if platform_bound(t, fl, rel):
-                host_bound.append(attempt)
-                print("attempt %d: the platform itself missed %.2f %% of periods (a valid run may miss %.2f %%); "
-                      "the run lost %.2f x that" % (attempt, 100 * fl, 100 * t["limits"]["max_miss_fraction"],
-                                                     t["miss_fraction"] / fl), flush=True)
-                if len(host_bound) >= PLATFORM_ATTEMPTS:
-                    print("%s: PASS relative to the platform on attempts %s: the host could not keep real time "
-                          "(its probe missed over %.2f %% of periods), and in each the run lost at most %.1f x what "
-                          "the probe did and stopped within 1 %% of abs-sim. No attempt was valid, so each record "
-                          "says DEGRADED." % (label, ", ".join(str(a) for a in host_bound),
-                                              100 * t["limits"]["max_miss_fraction"], PLATFORM_RATIO))
-                    return
-            else:
-                host_bound = []
-            continue
-        if t["miss_fraction"] > t["limits"]["max_miss_fraction"]:
-            fail("a valid verdict with %.3f %% misses (limit %.3f %%)" %
-                 (100 * t["miss_fraction"], 100 * t["limits"]["max_miss_fraction"]))
-        if rel > 0.01:
-            fail("a run that kept time stopped %.2f %% away from abs-sim (> 1 %%)" % (100 * rel))
-        if check:
-            check(b, t)
-        print("%s: PASS on attempt %d of a %.0f s budget" % (label, attempt, REALTIME_BUDGET_S))
+        if cls == "valid":
+            if rel > VALID_DISTANCE_BAND:
+                fail("%s: a run that kept time stopped %.4f %% away from abs-sim (> %.1f %%)" %
+                     (label, 100 * rel, 100 * VALID_DISTANCE_BAND))
+            if check:
+                check(b, t)
+    summary = "\n  ".join(seen)
+    if decision == "pass":
+        print("%s: PASS, the host judged able (%s); the BCU's own figures held in every attempt:\n  %s" %
+              (label, why, summary))
         return
+    if decision == "skip":
+        skip_when("host-could-not-keep-time", "%s: %s: the end-to-end timing could not be judged; the BCU's own "
+                  "figures held in all %d attempts (cost p99 up to %.0f us, answer p50 up to %.0f us):\n  %s" %
+                  (label, why, len(owns), max(o["cost_p99_us"] for o in owns),
+                   max(o["answer_p50_us"] for o in owns), summary))
+    fail("%s: %s:\n  %s" % (label, why, summary))
 
 
 def case_realtime_dry(env):
@@ -482,32 +533,129 @@ def case_realtime_free_running(env):
     realtime_stop(env, "free-running BCU", ["--bcu-opt", "--no-harness", "--plant-opt", "--free-running"], check)
 
 
-def case_platform_rule(env):
-    """platform_bound() on the attempts it must tell apart, without a host in a
-    bad phase to wait for: the 2026-12-21 busy-core attempts (probe 4.4-7.7 %,
-    run 4.2-8.1 %) and the clean clone's of the same afternoon (probe 5-12 %,
-    run 0.99-1.75 x that) are the platform's; a run that loses more than 2 x the
-    probe, one beside a probe that kept time, one that stopped away from
-    abs-sim, and a valid one are not."""
+def case_timing_rule(env):
+    """classify_attempt() and realtime_outcome() on the attempts they must tell apart, without
+    waiting for a host in a bad phase: the 2026-12-21 attempts beside probes of 4-12 % are
+    inconclusive; a degraded run beside a probe that kept time, or beside one without
+    SCHED_FIFO, is the run's own; one such attempt is tolerated, two fail; a budget spent on
+    a host that could not keep time skips, never passes."""
     def t(verdict, miss):
-        return {"verdict": verdict, "miss_fraction": miss, "limits": {"max_miss_fraction": 0.01}}
+        return {"verdict": verdict, "miss_fraction": miss,
+                "limits": {"max_miss_fraction": 0.01, "max_stall_ms": 50.0, "max_paused_fraction": 0.01}}
+
+    def fl(miss, fifo=True, stall_ms=2.0, paused=0.0):
+        return {"miss_fraction": miss, "sched_fifo": fifo, "wake_late_p99_us": 40.0,
+                "wake_late_max_us": 1000.0 * stall_ms, "paused_fraction": paused}
     cases = [
-        (t("degraded", 0.0662), 0.0571, 0.0, True),
-        (t("degraded", 0.0812), 0.0774, 0.0, True),
-        (t("degraded", 0.0421), 0.0443, 0.0, True),
-        (t("degraded", 0.1426), 0.0865, 0.0, True),    # 1.65 x, the clean clone of 13:07
-        (t("degraded", 0.0899), 0.0513, 0.0, True),    # 1.75 x
-        (t("degraded", 0.1100), 0.0500, 0.0, False),   # the run lost 2.2 x the probe
-        (t("degraded", 0.0200), 0.0030, 0.0, False),   # the probe kept time: the HIL's own
-        (t("degraded", 0.0001), 0.0003, 0.0, False),   # degraded for another reason, probe clean
-        (t("degraded", 0.0600), 0.0570, 0.02, False),  # stopped 2 % away from abs-sim
-        (t("valid", 0.0050), 0.0200, 0.0, False),      # a valid run needs no excuse
+        (t("valid", 0.0005), fl(0.0002), "valid"),
+        (t("valid", 0.0050), fl(0.0200), "valid"),            # a valid run needs no excuse
+        (t("degraded", 0.0662), fl(0.0571), "host-unable"),
+        (t("degraded", 0.1426), fl(0.0865), "host-unable"),   # the clean clone of 2026-12-21, 1.65 x
+        (t("degraded", 0.0246), fl(0.0126), "host-unable"),   # beside a busy core, this session
+        (t("degraded", 0.0200), fl(0.0030), "degraded"),      # the probe kept time: the HIL's own
+        (t("degraded", 0.0120), fl(0.0050), "degraded"),      # at the able share exactly
+        (t("degraded", 0.0120), fl(0.0051), "host-unable"),   # just over it
+        (t("degraded", 0.0001), fl(0.0003), "degraded"),      # degraded for another reason
+        (t("degraded", 0.0900), fl(0.0900, fifo=False), "degraded"),  # no SCHED_FIFO: excuses nothing
+        (t("degraded", 0.0900), None, "degraded"),            # no probe at all
+        (t("degraded", 0.0025), fl(0.0019, stall_ms=100.5), "host-unable"),  # this session, beside a compile
+        (t("degraded", 0.0025), fl(0.0019, stall_ms=25.0), "degraded"),        # a stall at the able share
+        (t("degraded", 0.0025), fl(0.0019, paused=0.0051), "host-unable"),     # lost over half the paused limit
     ]
-    for timing, floor_miss, rel, want in cases:
-        got = platform_bound(timing, floor_miss, rel)
+    for timing, floor, want in cases:
+        got = classify_attempt(timing, floor)
         if got != want:
-            fail("platform_bound(%r, floor %.4f, rel %.3f) = %s, expected %s" % (timing, floor_miss, rel, got, want))
-    print("platform rule: %d attempts classified as expected" % len(cases))
+            fail("classify_attempt(%r, %r) = %s, expected %s" % (timing, floor, got, want))
+    outcomes = [
+        ([], False, "again"),
+        (["valid"], False, "pass"),
+        (["degraded", "valid"], False, "pass"),
+        (["host-unable", "host-unable", "valid"], False, "pass"),
+        (["degraded", "degraded"], False, "fail"),
+        (["degraded", "host-unable", "degraded", "valid"], False, "fail"),
+        (["degraded"], False, "again"),
+        (["host-unable"] * 9, True, "skip"),
+        (["host-unable"] * 2, False, "again"),
+        (["host-unable", "degraded", "host-unable"], False, "again"),
+        (["host-unable"] * 3, False, "skip"),                 # MAX_INCONCLUSIVE: no need to spend the budget
+        (["degraded", "host-unable", "host-unable"], True, "skip"),
+        (["degraded"], True, "fail"),
+        ([], True, "fail"),
+    ]
+    for classes, spent, want in outcomes:
+        got, why = realtime_outcome(classes, spent)
+        if got != want:
+            fail("realtime_outcome(%r, spent=%s) = %s (%s), expected %s" % (classes, spent, got, why, want))
+    print("timing rule: %d attempts classified and %d sequences decided as expected" % (len(cases), len(outcomes)))
+
+
+def short_dry(env):
+    """dry.toml from 25 m/s (about 3,400 periods): a real-time run of a few seconds."""
+    text = env.dry.read_text()
+    text, n = re.subn(r"(?m)^v0\s*=\s*80\.0", "v0    = 25.0", text)
+    if n != 1:
+        fail("cannot make the short scenario: no 'v0 = 80.0' line in %s" % env.dry)
+    f = env.tmp / "short_dry.toml"
+    f.write_text(text)
+    return f
+
+
+def broken_bcu(env, name, hook, want_reasons):
+    """A BCU with a test hook (abs-bcu --test-burn-us / --test-drop-every) must fail its own
+    figures on an idle host and beside a busy core alike: abs-hil exits 6, bcu_own.json and the
+    record's timing.bcu_own say "failed" with the reasons want_reasons."""
+    sc = short_dry(env)
+    for where in ("idle host", "one busy core"):
+        load = subprocess.Popen(["sh", "-c", "while :; do :; done"]) if where == "one busy core" else None
+        try:
+            if load:
+                time.sleep(0.5)
+            out = env.tmp / ("%s-%s" % (name, where.replace(" ", "_")))
+            bcu_opts = []
+            for h in hook:
+                bcu_opts += ["--bcu-opt", h]
+            p = run([env.hil, "run", sc, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+                     "--quiet"] + bcu_opts, 90)
+        finally:
+            if load:
+                load.kill()
+                load.wait()
+        if p.returncode != 6:
+            fail("%s, %s: abs-hil exit %d, expected 6 (the BCU's own figures failed)" % (name, where, p.returncode))
+        own = json.loads((out / "bcu_own.json").read_text())
+        rec = json.loads((out / "record.json").read_text())
+        if own["verdict"] != "failed" or rec["timing"]["bcu_own"]["verdict"] != "failed":
+            fail("%s, %s: verdicts %r / %r, expected failed" % (name, where, own["verdict"],
+                                                                 rec["timing"]["bcu_own"]["verdict"]))
+        for want in want_reasons:
+            if not any(want in r for r in own["reasons"]):
+                fail("%s, %s: no reason '%s' in %r" % (name, where, want, own["reasons"]))
+        if "FAILED - the BCU itself missed its limits" not in p.stdout:
+            fail("%s, %s: abs-hil's output does not say the BCU failed its own figures" % (name, where))
+        yield where, own, rec
+
+
+def case_bcu_slow(env):
+    """A BCU that burns 600 us of CPU per period fails its cost and answer-time limits, idle or not."""
+    for where, own, _ in broken_bcu(env, "slow BCU", ["--test-burn-us", "600"],
+                                    ["BCU cost per period p99", "BCU answer time p50"]):
+        if own["cost_p50_us"] < 600:
+            fail("slow BCU, %s: cost p50 %.0f us, under the 600 us it burns" % (where, own["cost_p50_us"]))
+        print("slow BCU, %s: FAILED as it must: cost p99 %.0f us, answer p50 %.0f us" %
+              (where, own["cost_p99_us"], own["answer_p50_us"]))
+
+
+def case_bcu_drops_answers(env):
+    """A BCU that leaves one period in 50 unanswered fails, idle or not; the count is exact."""
+    for where, own, rec in broken_bcu(env, "dropping BCU", ["--test-drop-every", "50"],
+                                      ["periods stepped without their answer sent"]):
+        if own["unanswered"] != own["periods"] // 50:
+            fail("dropping BCU, %s: %d unanswered of %d periods, expected %d" %
+                 (where, own["unanswered"], own["periods"], own["periods"] // 50))
+        if own["periods"] < rec["periods"] - 1:
+            fail("dropping BCU, %s: %d periods judged, the plant ran %d" % (where, own["periods"], rec["periods"]))
+        print("dropping BCU, %s: FAILED as it must: %d of %d periods unanswered" %
+              (where, own["unanswered"], own["periods"]))
 
 
 def killed_peer(env, victim):
@@ -582,10 +730,9 @@ def case_socketcan_unavailable(env):
     except (OSError, AttributeError):
         have_can = False
     if have_can:
-        # not a pass: ctest reports exit 77 as skipped (SKIP_RETURN_CODE)
-        print("SKIP: this kernel has AF_CAN, so its error path cannot be shown here; the SocketCAN run is "
-              "tested in the VM (tests/vm)")
-        sys.exit(77)
+        # not a pass: ctest reports exit 77 as skipped (SKIP_RETURN_CODE), allowed under this condition
+        skip_when("kernel-has-af-can", "this kernel has AF_CAN, so its error path cannot be shown here; the "
+                  "SocketCAN run is tested in the VM (tests/vm)")
     p = run([env.bcu, env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep"], 20)
     if p.returncode == 0 or "no AF_CAN support" not in p.stderr or "--transport lcm" not in p.stderr:
         fail("abs-bcu: no clear AF_CAN error")

@@ -154,6 +154,7 @@ def main():
     db = cantools.database.load_file(args.dbc, strict=True)
     layout = dict(LAYOUT)
     harness = pathlib.Path(args.harness_header)
+    check(harness.exists(), "%s: no such harness header (its messages would go unchecked)" % harness)
     if harness.exists():
         hmacros = parse_macros(harness.read_text())
         clash = sorted(set(hmacros) & set(macros))
@@ -165,7 +166,7 @@ def main():
                 check("HARNESS ONLY" in (db.get_message_by_name(name).comment or ""),
                       "%s: DBC comment must mark it HARNESS ONLY" % name)
             except KeyError:
-                pass
+                errors.append("%s: a harness message missing from the DBC" % name)
     resolutions = parse_resolutions(header)
     for q in ("wheel speed", "ground speed", "pressure", "motor speed"):
         check(q in resolutions, "messages.h: no resolution line for %r" % q)
@@ -194,7 +195,7 @@ def main():
             try:
                 s = msg.get_signal_by_name(sig_name)
             except KeyError:
-                continue
+                continue  # already reported: the signal sets of the message differ (checked above)
             where = "%s.%s" % (name, sig_name)
             check(s.byte_order == "little_endian", where + ": not Intel byte order")
             check((s.start, s.length) == (start, length),
@@ -230,8 +231,8 @@ def main():
         back = msg.decode(bytes(data))
         check(back["CRC"] == 0x83 and back["CmdStamp"] == 42 and back["Counter"] == 5 and close(back["Pressure"], 3.2e6),
               "EMAC_FB_1 golden frame does not decode back: %r" % (back,))
-    except KeyError:
-        pass
+    except KeyError as e:
+        errors.append("EMAC_FB_1 golden frame: %s missing from the DBC" % e)
 
     if errors:
         for e in errors:

@@ -54,7 +54,10 @@ add_test(NAME vm.bad_options COMMAND ${vm_cmd} bad_options)
 set_tests_properties(vm.bad_options PROPERTIES LABELS vm TIMEOUT 120)
 
 # replay_candump: abs-replay (docs/hil.md) of the lockstep candump log into a fresh firmware
-foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump)
+foreach(case lockstep_matches_sim realtime_distance candump_decodes replay_candump_lockstep replay_candump_realtime)
   add_test(NAME vm.${case} COMMAND ${vm_cmd} ${case})
   set_tests_properties(vm.${case} PROPERTIES LABELS vm TIMEOUT 120 FIXTURES_REQUIRED vm_run)
 endforeach()
+# the real-time log cannot be replayed when an answer came outside its period: skipped with the counts
+# (allowed by tests/skip_allowlist.txt under answers-outside-period), never passed
+set_tests_properties(vm.replay_candump_realtime PROPERTIES SKIP_RETURN_CODE 77)

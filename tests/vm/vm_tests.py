@@ -53,6 +53,12 @@ def fail(msg):
     sys.exit(1)
 
 
+def skip_when(condition, msg):
+    """Skipped under a named condition (exit 77; CI allows it only as tests/skip_allowlist.txt says)."""
+    print("SKIP(%s): %s" % (condition, msg), flush=True)
+    sys.exit(77)
+
+
 def run(cmd, timeout):
     print("$ " + " ".join(str(c) for c in cmd), flush=True)
     p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout)
@@ -207,8 +213,6 @@ def check_realtime(env, b, label):
            100 * t.get("limits", {}).get("max_miss_fraction", 0), b["latency_p50_us"], b["latency_p99_us"]))
     if t.get("verdict") != "valid":
         fail("%s: the real-time run did not keep time: %s" % (label, "; ".join(t.get("reasons", ["no verdict"]))))
-    if t["miss_fraction"] > t["limits"]["max_miss_fraction"]:
-        fail("%s: %.3f %% deadline misses" % (label, 100 * t["miss_fraction"]))
     if rel > 0.01:
         fail("%s: real-time distance differs by %.2f %% (> 1 %%)" % (label, 100 * rel))
 
@@ -306,28 +310,37 @@ def case_candump_decodes(env):
               (path.relative_to(env.out), n, ", ".join("%s %d" % kv for kv in sorted(counts.items()))))
 
 
-def case_replay_candump(env):
-    """The VM's candump logs (vcan0, kernel timestamps) replay exactly into a fresh host firmware: the
-    lockstep one always, the real-time one when every answer came within its period (no late answers, no
-    BCU timer steps: then each period's answer lies between its tick and the next in the log)."""
+def replay_candump(env, mode):
+    """The VM's candump log of one run (vcan0, kernel timestamps) replayed into a fresh host firmware
+    (abs-replay): every period's recorded BCU frames must come out exactly."""
     stepper = env.tree / "hil" / "bcu" / "abs-replay-bcu"
-    for mode in ("lockstep", "realtime"):
-        path = env.run_dir / mode / "bus.log"
-        if not path.exists():
-            fail("%s is missing: did vm.run pass?" % path)
-        rec = env.record(mode)
-        timing = rec.get("timing") or {}
-        if mode == "realtime" and (timing.get("late_answers", 1) or timing.get("bcu_timer_steps", 1)):
-            print("%s: not replayed: %s late answers, %s BCU timer steps (answers outside their period)" % (
-                path.relative_to(env.out), timing.get("late_answers"), timing.get("bcu_timer_steps")))
-            continue
-        p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", env.dry, "--stepper", stepper], 300)
-        if p.returncode != 0:
-            fail("abs-replay of %s: exit %d, expected 0 (exact)" % (path, p.returncode))
-        m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
-        if not m or int(m.group(1)) != rec["periods"] or int(m.group(2)) == 0:
-            fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", rec["periods"]))
-        print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
+    path = env.run_dir / mode / "bus.log"
+    if not path.exists():
+        fail("%s is missing: did vm.run pass?" % path)
+    rec = env.record(mode)
+    timing = rec.get("timing") or {}
+    if mode == "realtime" and (timing.get("late_answers", 1) or timing.get("bcu_timer_steps", 1)):
+        # an answer outside its period has no boundary in the log to be replayed against
+        skip_when("answers-outside-period", "%s: not replayed: %s late answers, %s BCU timer steps (answers "
+                  "outside their period); the lockstep log is replayed by vm.replay_candump_lockstep" % (
+                      path.relative_to(env.out), timing.get("late_answers"), timing.get("bcu_timer_steps")))
+    p = run([sys.executable, "-m", "abs_can.replay", path, "--scenario", env.dry, "--stepper", stepper], 300)
+    if p.returncode != 0:
+        fail("abs-replay of %s: exit %d, expected 0 (exact)" % (path, p.returncode))
+    m = re.search(r"(\d+) periods \(HIL_TICK\), (\d+) recorded BCU frames compared", p.stdout)
+    if not m or int(m.group(1)) != rec["periods"] or int(m.group(2)) == 0:
+        fail("abs-replay compared %s periods, the VM's record has %d" % (m.group(1) if m else "?", rec["periods"]))
+    print("%s: %s periods, %s BCU frames replayed exactly" % (path.relative_to(env.out), m.group(1), m.group(2)))
+
+
+def case_replay_candump_lockstep(env):
+    replay_candump(env, "lockstep")
+
+
+def case_replay_candump_realtime(env):
+    """The real-time log replays when every answer came within its period (no late answers, no BCU
+    timer steps); otherwise the test says SKIP(answers-outside-period) with the counts."""
+    replay_candump(env, "realtime")
 
 
 def check_free_running(fr, label):
