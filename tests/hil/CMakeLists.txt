@@ -19,6 +19,11 @@ if(TARGET abs-hil)
   # a BCU with a test hook must fail its own figures, idle and beside a busy core (two short runs each):
   # alone on the machine, like the other real-time runs
   set_tests_properties(hil.bcu_slow hil.bcu_drops_answers PROPERTIES RUN_SERIAL ON)
+  if(ABS_SANITIZE)
+    # under the sanitizers the real-time runs are judged on what instrumentation does not change
+    # (no sanitizer report, the record, the stop); their timing is the host tree's to judge
+    set_tests_properties(hil.realtime_dry hil.realtime_free_running PROPERTIES ENVIRONMENT ABS_INSTRUMENTED=1)
+  endif()
   # on a kernel with CAN the error path cannot be shown: skipped, not passed
   set_tests_properties(hil.socketcan_unavailable PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -422,6 +422,8 @@ def realtime_stop(env, label, extra=(), check=None):
     if p.returncode != 0:
         fail("abs-sim failed")
     a = json.loads(sim_json.read_text())
+    if os.environ.get("ABS_INSTRUMENTED") == "1":
+        return instrumented_stop(env, label, extra, a)
     t_start = time.monotonic()
     seen, classes, owns = [], [], []
     attempt = 0
@@ -489,6 +491,34 @@ def realtime_stop(env, label, extra=(), check=None):
                   (label, why, len(owns), max(o["cost_p99_us"] for o in owns),
                    max(o["answer_p50_us"] for o in owns), summary))
     fail("%s: %s:\n  %s" % (label, why, summary))
+
+
+def instrumented_stop(env, label, extra, a):
+    """The sanitizer tree's run (ABS_INSTRUMENTED=1, set by tests/hil/CMakeLists.txt under
+    ABS_SANITIZE): one real-time attempt through the same code paths, judged on what the
+    instrumentation does not change: it completes with no sanitizer report (ASan and UBSan
+    abort the process, and abs-hil reports a dead peer), its record has the timing verdict and
+    the BCU's own figures, the aircraft stops within 1 % of abs-sim. Its timing and the BCU's
+    own figures measure the 2-3 x slower instrumented code and are printed, not judged: the
+    host tree's hil.realtime_* judge them."""
+    out = env.tmp / "instrumented"
+    p = run([env.hil, "run", env.dry, "--transport", "lcm", "--mode", "realtime", "--out", out, "--no-plots",
+             "--quiet"] + list(extra), REALTIME_BUDGET_S)
+    if p.returncode not in (0, 6):
+        fail("%s (instrumented): abs-hil exit %d" % (label, p.returncode))
+    b = json.loads((out / "record.json").read_text())
+    t, own = b.get("timing") or {}, (b.get("timing") or {}).get("bcu_own")
+    if t.get("verdict") not in ("valid", "degraded") or not own or own.get("verdict") not in ("valid", "failed"):
+        fail("%s (instrumented): the record lacks the timing verdict or the BCU's own figures" % label)
+    if not b["stopped"]:
+        fail("%s (instrumented): the real-time run did not stop" % label)
+    rel = abs(b["distance_m"] - a["distance_m"]) / a["distance_m"]
+    if rel > 0.01:
+        fail("%s (instrumented): stopped %.3f %% away from abs-sim (> 1 %%)" % (label, 100 * rel))
+    print("%s: PASS (instrumented build): the run completed with no sanitizer report and stopped %.4f %% from "
+          "abs-sim; timing %s, BCU's own figures %s (cost p99 %.0f us, answer p50 %.0f us): printed, not judged "
+          "here, as the instrumentation sets them; the host tree's run judges them" %
+          (label, 100 * rel, t["verdict"], own["verdict"], own["cost_p99_us"], own["answer_p50_us"]))
 
 
 def case_realtime_dry(env):
@@ -590,11 +620,14 @@ def case_timing_rule(env):
 
 
 def short_dry(env):
-    """dry.toml from 25 m/s (about 3,400 periods): a real-time run of a few seconds."""
+    """dry.toml from 25 m/s (about 3,400 periods), ending by t = 8 s stopped or not: a real-time
+    run of a few seconds whatever a broken BCU does to the stop (one that answers late can leave
+    the aircraft rolling on released brakes)."""
     text = env.dry.read_text()
     text, n = re.subn(r"(?m)^v0\s*=\s*80\.0", "v0    = 25.0", text)
-    if n != 1:
-        fail("cannot make the short scenario: no 'v0 = 80.0' line in %s" % env.dry)
+    text, m = re.subn(r"(?m)^t_max\s*=\s*300\.0", "t_max = 8.0", text)
+    if n != 1 or m != 1:
+        fail("cannot make the short scenario: no 'v0 = 80.0' or 't_max = 300.0' line in %s" % env.dry)
     f = env.tmp / "short_dry.toml"
     f.write_text(text)
     return f
