@@ -255,17 +255,19 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     bool fb_trusted = bcu_pressure_estimate(b, w, dt_s);
     pin.x2d = x2d;
     pin.pressure = c->p_est_pa;
-    if (gap) {
+    if ((mode != ABS_WHEEL_OFF) && b->prot_out.release[w]) {
+        /* locked-wheel release: retract at full speed whatever the pressure
+         * reading says (a reading stuck at 0 held 10 MPa on a locked wheel),
+         * through a short gap too: the gap's hold would keep a locked wheel's
+         * pressure until the time-out */
+        pout.e2 = -pin.pressure;
+        pout.u = -p->u_max_radps;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if (gap) {
         /* a short gap in the inputs (P8): hold the pressure, laws frozen */
         pout.u = 0.0f;
         pout.e2 = x2d - pin.pressure;
-        pout.dx2d = 0.0f;
-        pout.saturated = false;
-    } else if ((mode != ABS_WHEEL_OFF) && b->prot_out.release[w]) {
-        /* locked-wheel release: retract at full speed whatever the pressure
-         * reading says (a reading stuck at 0 held 10 MPa on a locked wheel) */
-        pout.e2 = -pin.pressure;
-        pout.u = -p->u_max_radps;
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else if (mode == ABS_WHEEL_OFF) {

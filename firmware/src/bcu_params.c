@@ -181,6 +181,9 @@ static bool configure(abs_bcu_t *b)
     q->slipref.wheel_radius_m = q->model.wheel_radius_m;
     q->slipref.kb = q->model.kb;
     q->etm.mode = bcu_law_of(q->algorithm)->etm;
+    /* no speed band with anti-skid on and the locked-wheel, stuck-wheel and
+     * frozen-ground checks off: they run down to the hand-over speed at least */
+    q->prot.lock_min_speed_mps = abs_minf(q->prot.lock_min_speed_mps, q->handover_speed_mps);
 
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];

@@ -23,7 +23,7 @@ void abs_prot_default_params(abs_prot_params_t *p)
     p->wow_delay_s = 3.0f;
     p->airborne_rearm_s = 0.5f;
 
-    p->lock_min_speed_mps = 5.0f;
+    p->lock_min_speed_mps = 4.0f; /* the BCU's hand-over speed (abs_bcu_init lowers it to a lower one) */
     p->lock_ratio = 0.3f;
     p->lock_partner_ratio = 0.3f;
     p->lock_release_ratio = 0.8f;

@@ -59,6 +59,15 @@ TEST(Protections, DefaultsAreValidAndBadOnesRefused) {
     bp.prot.release_timeout_s = -1.0f;
     abs_bcu_t b;
     EXPECT_FALSE(abs_bcu_init(&b, &bp));
+    // the checks run wherever anti-skid is on: down to the hand-over speed, no band without them
+    abs_bcu_default_params(&bp, ABS_ALG_NSMCR);
+    EXPECT_LE(bp.prot.lock_min_speed_mps, bp.handover_speed_mps);
+    bp.handover_speed_mps = 2.0f;  // a lower hand-over takes the checks' floor down with it
+    ASSERT_TRUE(abs_bcu_init(&b, &bp));
+    EXPECT_EQ(b.p.prot.lock_min_speed_mps, 2.0f);
+    bp.handover_speed_mps = 12.0f;  // a higher one leaves the checks on below it (pressure control there)
+    ASSERT_TRUE(abs_bcu_init(&b, &bp));
+    EXPECT_EQ(b.p.prot.lock_min_speed_mps, 4.0f);
 }
 
 TEST(Protections, TouchdownHoldsUntilSpinUpOrWowDelay) {
@@ -415,9 +424,10 @@ struct Bcu {
         EXPECT_EQ(abs_encode_rdu_sensor(&m, 0, ctr++, &f), ABS_MSG_OK);
         return f;
     }
-    void period(float v, float slip0, float slip1, float p0, bool wow = true) {
+    // rdu_on false: this period's RDU frame is lost (a gap in the wheel-speed data)
+    void period(float v, float slip0, float slip1, float p0, bool wow = true, bool rdu_on = true) {
         abs_can_frame_t f = rdu(v, Prot::w(v, slip0), Prot::w(v, slip1), wow);
-        abs_bcu_rx_frame(&b, &f);
+        if (rdu_on) abs_bcu_rx_frame(&b, &f);
         for (uint16_t i = 0; i < 2; ++i) {
             const uint16_t stamp = stuck_stamp >= 0 ? static_cast<uint16_t>(stuck_stamp)
                                                     : static_cast<uint16_t>((b.cnt.periods - echo_lag) & 0xFFu);
@@ -468,6 +478,47 @@ TEST(BcuProtections, LockedWheelGetsZeroDesiredPressureAndOnsetAgain) {
     }
     EXPECT_FALSE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
     EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+}
+
+// Between the hand-over speed and the old 5 m/s floor the channel is in anti-skid:
+// a wheel locking there (4.5 m/s) is released.
+TEST(BcuProtections, AWheelLockingJustAboveTheHandOverIsReleased) {
+    Bcu u;
+    ASSERT_LT(u.b.p.handover_speed_mps, 4.5f);  // braking from above: anti-skid down to the hand-over
+    for (int k = 0; k < 100; ++k) u.period(4.5f, 0.1f, 0.1f, 3e6f);
+    ASSERT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    bool released = false;
+    float s = 0.1f;
+    for (int k = 0; k < 30 && !released; ++k) {
+        s = std::fmin(0.99f, s + 0.1f);
+        u.period(4.5f, s, 0.1f, 3e6f);
+        released = (u.b.status_word & ABS_STATUS_LOCK_RELEASE) != 0;
+    }
+    EXPECT_TRUE(released);
+}
+
+// A short gap in the wheel-speed frames (ridden through, P8) during a locked-wheel
+// release: the release goes on retracting at full speed; the gap's hold (laws
+// frozen, pressure held) would keep the locked wheel's pressure for up to the
+// 20-period time-out.
+TEST(BcuProtections, ALockedWheelReleaseWinsOverTheGapHold) {
+    Bcu u;
+    for (int k = 0; k < 100; ++k) u.period(50.0f, 0.1f, 0.1f, 5e6f);
+    float s = 0.1f;
+    for (int k = 0; k < 15; ++k) {
+        s = std::fmin(0.95f, s + 0.05f);
+        u.period(50.0f, s, 0.1f, 5e6f);
+    }
+    ASSERT_TRUE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
+    const float umax = u.b.p.u_max_radps;
+    ASSERT_EQ(u.b.ch[0].sig.u_radps, -umax);
+    const uint16_t gap = static_cast<uint16_t>(u.b.p.gap_hold_periods + 4u);
+    ASSERT_LT(gap, u.b.p.sensor_timeout_periods);
+    for (uint16_t k = 0; k < gap; ++k) {
+        u.period(50.0f, s, 0.1f, 4e6f, true, false);  // the RDU frame lost: a gap, not a time-out
+        EXPECT_NE(u.b.ch[0].sig.mode, ABS_WHEEL_DEGRADED) << k;
+        EXPECT_EQ(u.b.ch[0].sig.u_radps, -umax) << "gap period " << k;
+    }
 }
 
 TEST(BcuProtections, ImplausibleWheelSpeedDegradesThatChannelOnly) {
