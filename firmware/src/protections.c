@@ -179,6 +179,19 @@ static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k,
     }
 }
 
+/* true when wheel k's trusted reading rolls at the spin-up criterion: a rim
+ * speed of at least min(spinup_speed, spinup_ratio V) (spinup_speed alone
+ * without a usable ground speed) */
+static inline bool rolls(const abs_prot_params_t *p, const abs_prot_input_t *in, const abs_prot_output_t *o,
+                         uint16_t k, float v)
+{
+    float need = p->spinup_speed_mps;
+    if (o->ground_ok && in->rdu_ok[k / 2u]) {
+        need = abs_minf(need, p->spinup_ratio * v);
+    }
+    return in->rdu_ok[k / 2u] && o->wheel_ok[k] && ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= need);
+}
+
 /* true when every braking wheel other than w is in the given condition */
 static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
 {
@@ -203,6 +216,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     float r = in->wheel_radius_m;
     float v = in->ground_speed_mps;
     bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
+    bool rolling;
     float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
@@ -298,8 +312,19 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 
     /* ---- touchdown / spin-up */
+    rolling = false;
+    for (k = 0u; k < n; ++k) {
+        rolling = rolling || rolls(p, in, &o, k, v);
+    }
     if (in->wow) {
         s->wow_time_s = time_add(s->wow_time_s, dt);
+        s->airborne_time_s = 0.0f;
+    } else if (rolling) {
+        /* weight off the wheels while a wheel rolls at the aircraft's speed
+         * is not believed as airborne: a glitch of the switch clears nothing
+         * (the landing's verdicts, the escalation). In the air the braked
+         * wheels stop within a second, the free ones spin down, and until
+         * they have there is no locked wheel to protect at touchdown. */
         s->airborne_time_s = 0.0f;
     } else {
         s->airborne_time_s = time_add(s->airborne_time_s, dt);
@@ -317,14 +342,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
     for (k = 0u; k < n; ++k) {
-        float need = p->spinup_speed_mps;
-        if (o.ground_ok && in->rdu_ok[k / 2u]) {
-            need = abs_minf(need, p->spinup_ratio * v);
-        }
         if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
-            float rim = r * in->wheel_speed_radps[k];
-            vmax = abs_maxf(vmax, rim);
-            if (rim >= need) {
+            vmax = abs_maxf(vmax, r * in->wheel_speed_radps[k]);
+            if (rolls(p, in, &o, k, v)) {
                 s->spun[k] = true;
             }
         }

@@ -154,9 +154,12 @@ TEST(Protections, ReleasedWheelThatNeverSpinsUpMarksItsSensor) {
     o = t.step(50.0f, Prot::w(50.0f, 0.0f), Prot::w(50.0f, 0.0f));
     EXPECT_TRUE(t.s.wheel_bad[0]);
     EXPECT_FALSE(o.wheel_ok[0]);
-    // ... and cleared for the next landing, once airborne (0.5 s without weight on wheels)
+    // ... and cleared for the next landing, once airborne (0.5 s without weight on wheels,
+    // the wheels spun down: while one rolls at the aircraft's speed it is a glitch)
     t.in.wow = false;
     for (int k = 0; k < 600; ++k) o = t.step(50.0f, Prot::w(50.0f, 0.0f), Prot::w(50.0f, 0.0f));
+    EXPECT_TRUE(t.s.wheel_bad[0]) << "weight off with the wheels rolling: not airborne";
+    for (int k = 0; k < 600; ++k) o = t.step(50.0f, 0.0f, 0.0f);
     EXPECT_FALSE(t.s.wheel_bad[0]);
     EXPECT_TRUE(o.wheel_ok[0]);
 }
@@ -213,6 +216,40 @@ TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
         }
         EXPECT_NEAR(released, 300, 1);
         EXPECT_FALSE(o.wheel_ok[1]) << "latched for the landing";
+    }
+}
+
+// Weight on wheels off for a second while the wheels roll at the aircraft's speed
+// is a glitch, not a new landing: a condemned wheel stays condemned, braking or
+// not. Off as long with the wheels stopped or spun down (in the air) is a new
+// landing, and clears the landing's verdicts.
+TEST(Protections, AWeightOnWheelsGlitchWhileTheWheelsRollClearsNothing) {
+    for (const bool airborne : {false, true}) {
+        for (const bool braking : {true, false}) {
+            Prot t;
+            float v = 40.0f;
+            abs_prot_output_t o{};
+            for (int k = 0; k < 50; ++k, v -= 0.012f) o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            const float stuck = Prot::w(v, 0.1f);
+            for (int k = 0; k < 200 && o.wheel_ok[1]; ++k, v -= 0.012f) o = t.step(v, Prot::w(v, 0.1f), stuck);
+            ASSERT_FALSE(o.wheel_ok[1]);
+            t.in.wow = false;  // 1 s, twice the airborne re-arm time
+            t.in.braking = braking;
+            // on the runway the wheels roll at slip 0.1; in the air they read 0 (stopped by the brake or spun down)
+            const float w = airborne ? 0.0f : Prot::w(v, 0.1f);
+            for (int k = 0; k < 1000; ++k) o = t.step(v, w, w);
+            t.in.wow = true;
+            t.in.braking = true;
+            o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            if (!airborne) {
+                EXPECT_TRUE(t.s.wheel_bad[1]) << "a WOW glitch with the wheels rolling cleared the condemned wheel"
+                                              << (braking ? " (braking)" : " (not braking)");
+                EXPECT_EQ(t.s.airborne_time_s, 0.0f);
+            } else {
+                EXPECT_FALSE(t.s.wheel_bad[1]) << "a new landing keeps the last one's verdict"
+                                               << (braking ? " (braking)" : " (not braking)");
+            }
+        }
     }
 }
 
