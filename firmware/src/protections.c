@@ -113,6 +113,7 @@ void abs_prot_reset(abs_prot_t *s)
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
+    s->rolling = false;
     s->ground_bad = 0u;
     s->ground_last = -1.0f;
     s->ground_same = false;
@@ -177,19 +178,6 @@ static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k,
             s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
         }
     }
-}
-
-/* true when wheel k's trusted reading rolls at the spin-up criterion: a rim
- * speed of at least min(spinup_speed, spinup_ratio V) (spinup_speed alone
- * without a usable ground speed) */
-static inline bool rolls(const abs_prot_params_t *p, const abs_prot_input_t *in, const abs_prot_output_t *o,
-                         uint16_t k, float v)
-{
-    float need = p->spinup_speed_mps;
-    if (o->ground_ok && in->rdu_ok[k / 2u]) {
-        need = abs_minf(need, p->spinup_ratio * v);
-    }
-    return in->rdu_ok[k / 2u] && o->wheel_ok[k] && ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= need);
 }
 
 /* true when every braking wheel other than w is in the given condition */
@@ -312,19 +300,16 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 
     /* ---- touchdown / spin-up */
-    rolling = false;
-    for (k = 0u; k < n; ++k) {
-        rolling = rolling || rolls(p, in, &o, k, v);
-    }
     if (in->wow) {
         s->wow_time_s = time_add(s->wow_time_s, dt);
         s->airborne_time_s = 0.0f;
-    } else if (rolling) {
-        /* weight off the wheels while a wheel rolls at the aircraft's speed
-         * is not believed as airborne: a glitch of the switch clears nothing
-         * (the landing's verdicts, the escalation). In the air the braked
-         * wheels stop within a second, the free ones spin down, and until
-         * they have there is no locked wheel to protect at touchdown. */
+    } else if (s->rolling) {
+        /* weight off the wheels while a wheel rolled at the spin-up criterion
+         * last period is not believed as airborne: a glitch of the switch
+         * clears nothing (the landing's verdicts, the escalation). In the air
+         * the braked wheels stop within a second, the free ones spin down,
+         * and until they have there is no locked wheel to protect at
+         * touchdown. */
         s->airborne_time_s = 0.0f;
     } else {
         s->airborne_time_s = time_add(s->airborne_time_s, dt);
@@ -341,11 +326,18 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             }
         }
     }
+    rolling = false;
     for (k = 0u; k < n; ++k) {
+        float need = p->spinup_speed_mps;
+        if (o.ground_ok && in->rdu_ok[k / 2u]) {
+            need = abs_minf(need, p->spinup_ratio * v);
+        }
         if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
-            vmax = abs_maxf(vmax, r * in->wheel_speed_radps[k]);
-            if (rolls(p, in, &o, k, v)) {
+            float rim = r * in->wheel_speed_radps[k];
+            vmax = abs_maxf(vmax, rim);
+            if (rim >= need) {
                 s->spun[k] = true;
+                rolling = true;
             }
         }
         /* only while the RDU reports: without wheel-speed frames there is no
@@ -355,6 +347,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             o.status |= ABS_STATUS_TOUCHDOWN;
         }
     }
+    s->rolling = rolling;
 
     /* ---- locked wheel: against the ground speed, or, when that is lost or
      * implausible, against the wheel-based estimate (P5) */

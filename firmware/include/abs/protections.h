@@ -137,6 +137,7 @@ typedef struct {
     bool     spun[ABS_MAX_WHEELS];
     float    wow_time_s;
     float    airborne_time_s;
+    bool     rolling;       /* a wheel rolled at the spin-up criterion last period (a WOW-off then is a glitch) */
     uint16_t lock_count[ABS_MAX_WHEELS];
     bool     released[ABS_MAX_WHEELS];
     float    release_time_s[ABS_MAX_WHEELS];
