@@ -199,7 +199,7 @@ hal_can_status_t hal_can_init(uint32_t bitrate_bps)
     /* Identifiers (only writable while the mailbox is disabled), directions. */
     for (k = 0u; k < C28X_MBOX_COUNT; k++) {
         const c28x_mbox_map_t *m = &c28x_mbox_map[k];
-        uint32_t bit = 1UL << m->mbox;
+        uint32_t bit = (uint32_t)1u << m->mbox; /* 32-bit on every target: 1u is 16-bit on the C28x, 1UL 64-bit on LP64 */
         C28X_WR32(C28X_ECANA_MB->mbox[m->mbox].MSGID, (m->id & C28X_MSGID_STD_MASK) << C28X_MSGID_STD_SHIFT);
         C28X_WR32(C28X_ECANA_MB->mbox[m->mbox].MSGCTRL,
                   ((uint32_t)m->tpl << C28X_MSGCTRL_TPL_SHIFT) | ((uint32_t)m->dlc & C28X_MSGCTRL_DLC_MASK));
@@ -241,7 +241,7 @@ HAL_RAMFUNC hal_can_status_t hal_can_send(const abs_can_frame_t *f)
         d->can_stats.tx_dropped++;
         return HAL_CAN_ERR_BUS_OFF;
     }
-    bit = 1UL << m->mbox;
+    bit = (uint32_t)1u << m->mbox;
     if ((C28X_RD32(C28X_ECANA->CANTRS) & bit) != 0u) {
         d->can_stats.tx_dropped++;
         return HAL_CAN_BUSY;
@@ -286,7 +286,7 @@ HAL_RAMFUNC hal_can_status_t hal_can_receive(abs_can_frame_t *f)
     for (i = 0u; i < C28X_MBOX_COUNT; i++) {
         uint16_t k = (uint16_t)((d->rx_next + i) % C28X_MBOX_COUNT);
         const c28x_mbox_map_t *m = &c28x_mbox_map[k];
-        uint32_t bit = 1UL << m->mbox;
+        uint32_t bit = (uint32_t)1u << m->mbox;
         if (m->receive && (rmp & bit) != 0u) {
             volatile c28x_ecan_mbox_t *mb = &C28X_ECANA_MB->mbox[m->mbox];
             uint32_t lo = C28X_RD32(mb->MDL);

@@ -10,6 +10,14 @@ add_test(NAME cppcheck_c28x
                  -P ${CMAKE_SOURCE_DIR}/cmake/run-cppcheck.cmake)
 set_tests_properties(cppcheck_c28x PROPERTIES LABELS dsp)
 
+# The target C under clang with the project's warnings as errors and -Wshorten-64-to-32
+# (tests/dsp/check_clang_warnings.sh; clang is installed for the fuzzers).
+find_program(ABS_CLANG NAMES clang clang-14)
+add_test(NAME clang_warnings_target
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_clang_warnings.sh ${ABS_CLANG} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/clang-warnings)
+set_tests_properties(clang_warnings_target PROPERTIES LABELS dsp TIMEOUT 120)
+
 # MISRA C:2012 (docs/misra.md): cppcheck's misra addon over firmware/, hal/c28x/
 # and hal/app/ in the F28335 image view and the register-model view; fails on
 # any finding not covered by tests/dsp/misra/deviations.txt, on an entry there
