@@ -479,6 +479,17 @@ struct Bcu {
         const uint16_t n = abs_bcu_step(&b, 1e-3f, out, 4);
         for (uint16_t k = 0; k < n; ++k) cmd_frames += out[k].id == ABS_ID_BCU_CMD_A ? 1u : 0u;
     }
+    // 100 periods braking at slip 0.1 on both wheels at 50 m/s, then wheel 0's slip rising
+    // by 0.05 a period to 0.95 (a lock); returns wheel 0's last slip
+    float lock_wheel0() {
+        for (int k = 0; k < 100; ++k) period(50.0f, 0.1f, 0.1f, 5e6f);
+        float s = 0.1f;
+        for (int k = 0; k < 15; ++k) {
+            s = std::fmin(0.95f, s + 0.05f);
+            period(50.0f, s, 0.1f, 5e6f);
+        }
+        return s;
+    }
     // A pressure reading that follows the screw: P += g2 * w_held * dt.
     float follow(float p, uint16_t w = 0) const { return p + b.g2 * b.ch[w].etm.held * 1e-3f; }
     // n periods at slip s with that reading from p; returns the last reading.
@@ -501,12 +512,7 @@ TEST(BcuProtections, NoPressureBeforeTouchdownSpinUp) {
 
 TEST(BcuProtections, LockedWheelGetsZeroDesiredPressureAndOnsetAgain) {
     Bcu u;
-    for (int k = 0; k < 100; ++k) u.period(50.0f, 0.1f, 0.1f, 5e6f);
-    float s = 0.1f;
-    for (int k = 0; k < 15; ++k) {
-        s = std::fmin(0.95f, s + 0.05f);
-        u.period(50.0f, s, 0.1f, 5e6f);
-    }
+    float s = u.lock_wheel0();
     EXPECT_EQ(u.b.ch[0].sig.x2d_pa, 0.0f);
     EXPECT_TRUE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
     for (int k = 0; k < 30; ++k) {
@@ -540,12 +546,7 @@ TEST(BcuProtections, AWheelLockingJustAboveTheHandOverIsReleased) {
 // 20-period time-out.
 TEST(BcuProtections, ALockedWheelReleaseWinsOverTheGapHold) {
     Bcu u;
-    for (int k = 0; k < 100; ++k) u.period(50.0f, 0.1f, 0.1f, 5e6f);
-    float s = 0.1f;
-    for (int k = 0; k < 15; ++k) {
-        s = std::fmin(0.95f, s + 0.05f);
-        u.period(50.0f, s, 0.1f, 5e6f);
-    }
+    float s = u.lock_wheel0();
     ASSERT_TRUE(u.b.status_word & ABS_STATUS_LOCK_RELEASE);
     const float umax = u.b.p.u_max_radps;
     ASSERT_EQ(u.b.ch[0].sig.u_radps, -umax);
