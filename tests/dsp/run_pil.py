@@ -14,8 +14,10 @@ lockstep reproduces exactly, hil.lockstep_matches_sim):
   * every plant period stepped once on the target, no malformed line, the
     parameter set taken from the plant;
 and reports the instructions per period (SysTick ticks / ticks per
-instruction of a calibration loop) beside the F28335 budget of 150 000
-cycles per 1 ms period; a maximum above it fails.
+instruction of a calibration loop) against the BCU's budget: at most
+15 000 Cortex-M4F instructions in any period, 10 % of the F28335's 150 000
+cycles per 1 ms period (the rest is the target's: four wheels, the other
+tasks); a maximum above it fails.
 With --refusal-check instead: starts the image, sends it a parameter set
 announced with a size other than its own and checks that it refuses it
 with the reason and exit status 1 (nothing runs on a foreign layout).
@@ -32,7 +34,8 @@ import sys
 import tempfile
 import time
 
-BUDGET_CYCLES = 150000
+BUDGET_CYCLES = 150000  # the F28335's cycles per 1 ms period at 150 MHz
+BUDGET_INSNS = 15000    # the BCU's share: 10 % of them, in M4F instructions (docs/performance.md)
 CALIB_INSNS = 2 * 4096  # subs + bne per pass of m4f_pil_main.c's calibrate()
 
 
@@ -167,6 +170,7 @@ def main():
             "ticks_per_instruction": tpi,
             "instructions_per_period": {k: round(x) for k, x in insn.items()},
             "budget_cycles_per_period_f28335": BUDGET_CYCLES,
+            "budget_instructions_per_period": BUDGET_INSNS,
             "target": v,
         }
         (out / f"{name}-pil-summary.json").write_text(json.dumps(summary, indent=1) + "\n")
@@ -175,8 +179,9 @@ def main():
               f"(diff {dslip:.5f}), stop {rec['stop_time_s']:.4f} s against {ref['stop_time_s']:.4f} s")
         print(f"run_pil: {name}: {v['periods']} target periods for {rec['periods']} plant periods; "
               f"instructions per period max {insn['max']:.0f}, p99 {insn['p99']:.0f}, p50 {insn['p50']:.0f}, "
-              f"mean {insn['mean']:.0f} (SysTick {tpi:.4f} ticks per instruction) against the F28335's "
-              f"{BUDGET_CYCLES} cycles per period ({100 * insn['max'] / BUDGET_CYCLES:.1f} % at the maximum); "
+              f"mean {insn['mean']:.0f} (SysTick {tpi:.4f} ticks per instruction) against the budget of "
+              f"{BUDGET_INSNS} ({100 * insn['max'] / BUDGET_INSNS:.1f} % at the maximum; the F28335's "
+              f"{BUDGET_CYCLES} cycles per period: {100 * insn['max'] / BUDGET_CYCLES:.1f} %); "
               f"wall {wall:.1f} s")
         bad = []
         if not rec["stopped"]:
@@ -193,8 +198,8 @@ def main():
                        f"tx refused {v['tx_refused']}")
         if v.get("params_from_plant") != 1 or v.get("bcu_ok") != 1:
             bad.append("the target did not run the plant's parameter set")
-        if v["ticks_over_hist"] != 0 or insn["max"] > BUDGET_CYCLES:
-            bad.append(f"a period took {insn['max']:.0f} instructions, over {BUDGET_CYCLES}")
+        if v["ticks_over_hist"] != 0 or insn["max"] > BUDGET_INSNS:
+            bad.append(f"a period took {insn['max']:.0f} instructions, over the budget of {BUDGET_INSNS}")
         if not 1.5 < tpi < 1.7:
             bad.append(f"SysTick calibration {tpi:.4f} ticks per instruction, expected 1.6 "
                        f"(25 MHz at 64 ns per instruction)")
