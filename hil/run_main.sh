@@ -23,7 +23,7 @@ rc=0
 build/release/hil/abs_hil/abs-hil run hil/scenarios/dry.toml --algorithm nsmcr \
   --transport lcm --mode realtime --out "$out" || rc=$?
 if [ "$rc" -eq 0 ] && grep -q '"verdict": "degraded"' "$out/record.json"; then
-  echo "run_main: THIS HOST DID NOT HOLD REAL TIME: the run's timing verdict is 'degraded' (reasons under the" >&2
+  echo "run_main: THE RUN DID NOT HOLD REAL TIME: its timing verdict is 'degraded' (reasons under the" >&2
   echo "run_main: score table, details in $out/timing.json and floor.json). Its numbers are not a clean result;" >&2
   echo "run_main: run it again on a quieter machine (docs/performance.md, 'Real time on a shared host')." >&2
   exit 4

@@ -122,6 +122,7 @@ struct Bcu {
 
   // The process woke with work to do; first: also the start of the first period's CPU count.
   void woke(bool first) {
+    if (!own) return;
     work_start_ns = abs_monotonic_ns();
     if (first) cpu_mark_ns = thread_cpu_ns();
   }
@@ -196,13 +197,14 @@ struct Bcu {
     cache_n = task.tx_n;
     send_ack(seq, flags, task.tx_n);
     if (drop) hal_linux_can_attach(can);
-    const int64_t answered_ns = abs_monotonic_ns();
+    const int64_t answered_ns = own ? abs_monotonic_ns() : 0;
     const bool answered = task.tx_refused == refused0 && send_errors == errors0;
     last_seq = harness ? seq : -1;  // no harness: telemetry carries no plant period
     hal_linux_time_tick();
     publish_telemetry();
+    if (!own) return;  // without --self-timing the period reads no clock of its own
     const int64_t cpu = thread_cpu_ns();
-    if (judged && own) own->add(cpu - cpu_mark_ns, answered_ns - work_start_ns, answered);
+    if (judged) own->add(cpu - cpu_mark_ns, answered_ns - work_start_ns, answered);
     cpu_mark_ns = cpu;
     work_start_ns = abs_monotonic_ns();  // a tick queued behind this one starts now
   }
@@ -414,7 +416,8 @@ int main(int argc, char** argv) {
   }
   b.burn_ns = burn_us * 1000L;
   b.drop_every = static_cast<uint64_t>(drop_every);
-  static abs_hil::BcuOwnSamples own(600000);  // 10 min of 1 ms periods, reserved before the run
+  // 10 min of 1 ms periods, reserved before the run (nothing without --self-timing)
+  static abs_hil::BcuOwnSamples own(self_timing.empty() ? 0u : 600000u);
   if (!self_timing.empty()) b.own = &own;
   if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
 
