@@ -34,7 +34,10 @@ static void channel_reset(abs_bcu_channel_t *c)
     c->onset_elapsed_s = 0.0f;
     c->x2d_prev_pa = 0.0f;
     c->p_est_pa = 0.0f;
-    c->slip_controlled = false;
+    c->follow_pedal = false;
+    c->follow_sent = false;
+    c->holding = false;
+    c->hold_left = 0u;
     c->resp_anchor_pa = 0.0f;
     c->resp_expect_pa = 0.0f;
     c->resp_bad = false;
@@ -71,6 +74,10 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->status_word = 0u;
     b->fault_word = 0u;
     b->fault_latched = ABS_FAULT_RESTART; /* reported once, in the first status frame */
+    b->caution_word = 0u;
+    b->caution_confirm = 0u;
+    b->gap_level = 0u;
+    b->caution = false;
     abs_prot_init(&b->prot);
     b->status_countdown = 1u; /* first status frame in the first period */
     b->cmd_counter[0] = 0u;
@@ -88,10 +95,17 @@ static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint
         return n;
     }
     st.status_word = b->status_word;
-    st.fault_word = (uint16_t)(b->fault_word | b->fault_latched);
+    st.fault_word = (uint16_t)(b->fault_word | b->fault_latched | b->caution_word);
     st.wheel_modes = 0u;
+    st.follow_pedal = 0u;
     for (k = 0u; k < b->p.n_wheels; ++k) {
-        st.wheel_modes = (uint16_t)(st.wheel_modes | (((uint16_t)b->ch[k].sig.mode & 3u) << (2u * k)));
+        if (b->ch[k].follow_pedal) {
+            st.follow_pedal = (uint16_t)(st.follow_pedal | (1u << k));
+        }
+        b->ch[k].follow_sent = b->ch[k].follow_pedal;
+        uint16_t m = (b->ch[k].sig.mode == ABS_WHEEL_MANUAL) ? (uint16_t)ABS_WHEEL_DEGRADED
+                                                              : (uint16_t)b->ch[k].sig.mode;
+        st.wheel_modes = (uint16_t)(st.wheel_modes | ((m & 3u) << (2u * k)));
     }
     errs = b->cnt.rejected_dlc + b->cnt.rejected_crc + b->cnt.rejected_range +
            b->cnt.counter_repeat + b->cnt.counter_jump + (uint32_t)b->bus_errors_external;
@@ -102,6 +116,51 @@ static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint
         return (uint16_t)(n + 1u);
     }
     return n;
+}
+
+/* The cockpit caution (docs/safety.md "The caution"): a condition of
+ * ABS_FAULT_CAUTION_MASK, or inputs that pause (INPUT_GAP) in more periods than
+ * a healthy stream does, standing for ABS_CAUTION_CONFIRM_PERIODS lights it,
+ * latched with its conditions until the aircraft is airborne again. Until every
+ * input has been seen once or the pilot brakes (power-up) it shows the
+ * conditions without latching them. Returns ABS_STATUS_CAUTION while it is lit. */
+static uint16_t caution_step(abs_bcu_t *b, uint16_t fault)
+{
+    const abs_bcu_inputs_t *in = &b->in;
+    uint16_t cond = (uint16_t)(fault & ABS_FAULT_CAUTION_MASK);
+    /* armed once every input has been seen, or once the pilot brakes: a
+     * condition that stands at brake application is no power-up transient */
+    bool armed = in->seen_demand && in->seen_rdu[0] && in->seen_rdu[(b->p.n_wheels - 1u) / 2u];
+    uint16_t k;
+
+    for (k = 0u; k < b->p.n_wheels; ++k) {
+        armed = armed && in->seen_fb[k];
+    }
+    armed = armed || ((b->status_word & ABS_STATUS_BRAKING) != 0u);
+    if ((fault & ABS_FAULT_INPUT_GAP) != 0u) {
+        b->gap_level = (b->gap_level < (ABS_GAP_LEVEL_MAX - ABS_GAP_LEVEL_UP))
+                           ? (uint16_t)(b->gap_level + ABS_GAP_LEVEL_UP)
+                           : (uint16_t)ABS_GAP_LEVEL_MAX;
+    } else {
+        b->gap_level = (b->gap_level > 0u) ? (uint16_t)(b->gap_level - 1u) : 0u;
+    }
+    if (b->gap_level >= ABS_GAP_LEVEL_LIT) {
+        cond |= ABS_FAULT_INPUT_GAP; /* intermittent inputs */
+    }
+    b->caution_confirm = (cond != 0u) ? bcu_age_inc(b->caution_confirm) : 0u;
+    /* confirmed, or shown already (power-up) and still standing: latch */
+    if (armed && (cond != 0u) &&
+        ((b->caution_confirm >= ABS_CAUTION_CONFIRM_PERIODS) || ((b->status_word & ABS_STATUS_CAUTION) != 0u))) {
+        b->caution = true;
+        b->caution_word |= cond;
+    }
+    /* airborne only on live RDU frames: without them the weight-on-wheels bit is not known */
+    if ((b->prot.airborne_time_s >= b->p.prot.airborne_rearm_s) && in->seen_rdu[0] &&
+        (in->age_rdu[0] <= b->p.sensor_timeout_periods)) {
+        b->caution = false; /* a new landing */
+        b->caution_word = 0u;
+    }
+    return (b->caution || !b->config_ok || (!armed && (cond != 0u))) ? ABS_STATUS_CAUTION : 0u;
 }
 
 uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16_t cap)
@@ -175,7 +234,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
     }
     b->fault_word = fault;
     b->fault_latched |= fault; /* the status frame reports every fault of its interval */
-    b->status_word = status;
+    b->status_word = (uint16_t)(status | caution_step(b, fault));
 
     /* command frames: a bank goes out when any of its channels fires; the other
      * channel repeats the value its EMAC already holds */
@@ -204,6 +263,11 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
     }
 
     b->status_countdown = (uint16_t)(b->status_countdown - 1u);
+    for (k = 0u; k < p->n_wheels; ++k) {
+        if (b->ch[k].follow_pedal != b->ch[k].follow_sent) {
+            b->status_countdown = 0u; /* the EMACs learn a MANUAL change at once */
+        }
+    }
     if (b->status_countdown == 0u) {
         b->status_countdown = p->status_every_periods;
         n = emit_status(b, out, n, cap);
@@ -219,6 +283,5 @@ bool abs_bcu_fault_output(const abs_bcu_t *b)
     if (b == NULL) {
         return true;
     }
-    return !b->config_ok || ((b->fault_word & ABS_FAULT_CAUTION_MASK) != 0u) ||
-           ((b->status_word & ABS_STATUS_DEGRADED) != 0u);
+    return !b->config_ok || ((b->status_word & ABS_STATUS_CAUTION) != 0u);
 }

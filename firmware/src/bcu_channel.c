@@ -1,6 +1,6 @@
 /*
  * The wheel channels of the BCU, every period (bcu_internal.h): each one's
- * mode (OFF, ANTISKID, LOWSPEED, DEGRADED), the desired pressure x_2d of that
+ * mode (OFF, ANTISKID, LOWSPEED, DEGRADED, MANUAL), the desired pressure x_2d of that
  * mode (in ANTISKID the reference, the nominal model of SPEC section 3 and the
  * slip law), the protections' releases, the pressure law and the motor-speed
  * command, and the event trigger that decides whether it goes out. The laws
@@ -15,11 +15,21 @@ static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c
 {
     const abs_bcu_params_t *p = &b->p;
     abs_wheel_mode_t prev = c->sig.mode;
+    uint16_t q = (uint16_t)(w ^ 1u);
+    if (x->demand_stale) {
+        return ABS_WHEEL_MANUAL; /* the BCU does not know the pedal: the EMACs, who hear it, follow it */
+    }
     if (x->demand < p->min_demand_pa) {
         return ABS_WHEEL_OFF;
     }
-    if (!x->rdu_ok[BANK_OF(w)] || !x->wheel_ok[w] || b->rtt[BANK_OF(w)].late) {
-        return ABS_WHEEL_DEGRADED;
+    if (!x->rdu_ok[BANK_OF(w)] || b->rtt[BANK_OF(w)].late) {
+        return ABS_WHEEL_MANUAL; /* no wheel speeds, or a slip loop through a late link */
+    }
+    if (!x->wheel_ok[w]) {
+        /* pair control while the partner's speed is good and in slip control */
+        return ((q < p->n_wheels) && x->wheel_ok[q] && (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID))
+                   ? ABS_WHEEL_DEGRADED
+                   : ABS_WHEEL_MANUAL;
     }
     if (prev == ABS_WHEEL_LOWSPEED) {
         return (x->v > (p->handover_speed_mps + p->handover_hyst_mps)) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
@@ -175,6 +185,25 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     float upper = abs_minf(p->p_max_pa, x->demand);
     float x2d;
 
+    /* Into MANUAL from slip control (wheel speeds or the round trip lost):
+     * first hold the last slip-controlled pressure, following a lower pedal at
+     * once, for ABS_MANUAL_HOLD_PERIODS (DEGRADED): a short loss is ridden
+     * through without a lock or a loss of braking; then the pedal. */
+    bool was_holding = c->holding;
+    c->holding = false;
+    if ((mode == ABS_WHEEL_MANUAL) && !x->demand_stale) {
+        if ((s->mode == ABS_WHEEL_ANTISKID) || ((s->mode == ABS_WHEEL_DEGRADED) && !was_holding)) {
+            c->hold_left = ABS_MANUAL_HOLD_PERIODS;
+        }
+        if (c->hold_left > 0u) {
+            c->hold_left--;
+            c->holding = true;
+            mode = ABS_WHEEL_DEGRADED;
+        }
+    } else {
+        c->hold_left = 0u;
+    }
+
     /* a locked-wheel release ended, or the reference escalated: onset again */
     bool rearm = b->prot_out.rearm[w] || x->ref_switched;
     uint16_t age_rdu = b->in.age_rdu[BANK_OF(w)];
@@ -190,14 +219,13 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
          * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
         c->lambda_start = abs_clampf(lambda, 0.0f, x->auto_ref ? p->slipref.lambda_init : p->lambda_d);
         c->onset_elapsed_s = 0.0f;
-        if ((s->mode == ABS_WHEEL_OFF) || rearm) {
+        if ((s->mode == ABS_WHEEL_OFF) || (s->mode == ABS_WHEEL_MANUAL) || rearm) {
             bcu_laws_reset(c);
         }
     }
     if ((mode == ABS_WHEEL_OFF) && (s->mode != ABS_WHEEL_OFF)) {
         bcu_laws_reset(c);
     }
-    c->slip_controlled = (mode == ABS_WHEEL_ANTISKID) || (c->slip_controlled && (mode != ABS_WHEEL_OFF));
 
     s->lambda = lambda;
     s->f1 = 0.0f;
@@ -217,23 +245,16 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
         x2d = abs_minf(upper, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
         s->lambda_ref = 0.0f;
     } else if (mode == ABS_WHEEL_DEGRADED) {
-        uint16_t q = (uint16_t)(w ^ 1u);
-        if ((q < p->n_wheels) && x->rdu_ok[BANK_OF(w)] && x->wheel_ok[q] &&
-            (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID)) {
-            /* this wheel's speed lost, its partner's good and in slip
-             * control: brake as the partner does but never above the
-             * degraded limit (pair control: a fixed 3 MPa locks a wheel on
-             * ice; the partner's full pressure can hold a wheel that is past
-             * the peak locked on wet) */
-            x2d = abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[q].x2d_prev_pa);
-        } else {
-            /* no wheel-speed data: anti-skid off, pressure limited; after slip
-             * control the last slip-controlled pressure is held (ramping to
-             * 3 MPa locked both wheels on ice in 0.15 s of lost RDU frames) */
-            float lim = abs_minf(upper, p->degraded_pressure_pa);
-            x2d = c->slip_controlled ? abs_minf(lim, c->x2d_prev_pa)
-                                     : abs_minf(lim, c->x2d_prev_pa + (p->handover_rate_pa_s * dt_s));
-        }
+        /* holding on the way to MANUAL (above); or this wheel's speed lost,
+         * its partner's good and in slip control (next_mode, pair control):
+         * brake as the partner does but never above the degraded
+         * limit (a fixed 3 MPa locks a wheel on ice; the partner's full
+         * pressure can hold a wheel that is past the peak locked on wet) */
+        x2d = c->holding ? abs_minf(upper, c->x2d_prev_pa)
+                         : abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[w ^ 1u].x2d_prev_pa);
+        s->lambda_ref = 0.0f;
+    } else if (mode == ABS_WHEEL_MANUAL) {
+        x2d = upper; /* the pedal: the EMAC follows it (BCU_CMD follow_pedal) */
         s->lambda_ref = 0.0f;
     } else {
         x2d = 0.0f;
@@ -255,13 +276,20 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     bool fb_trusted = bcu_pressure_estimate(b, w, dt_s);
     pin.x2d = x2d;
     pin.pressure = c->p_est_pa;
-    if ((mode != ABS_WHEEL_OFF) && b->prot_out.release[w]) {
+    c->follow_pedal = (mode == ABS_WHEEL_MANUAL) && !b->prot_out.release[w] && !b->prot_out.inhibit[w];
+    if ((mode != ABS_WHEEL_OFF) && (b->prot_out.release[w] || ((mode == ABS_WHEEL_MANUAL) && !c->follow_pedal))) {
         /* locked-wheel release: retract at full speed whatever the pressure
          * reading says (a reading stuck at 0 held 10 MPa on a locked wheel),
          * through a short gap too: the gap's hold would keep a locked wheel's
          * pressure until the time-out */
         pout.e2 = -pin.pressure;
         pout.u = -p->u_max_radps;
+        pout.dx2d = 0.0f;
+        pout.saturated = false;
+    } else if (c->follow_pedal) {
+        /* MANUAL: the EMAC drives its pressure toward the pedal and ignores u */
+        pout.u = 0.0f;
+        pout.e2 = x2d - pin.pressure;
         pout.dx2d = 0.0f;
         pout.saturated = false;
     } else if (gap) {
@@ -337,7 +365,10 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
         switch (c->sig.mode) {
         case ABS_WHEEL_ANTISKID: st |= ABS_STATUS_ANTISKID; break;
         case ABS_WHEEL_LOWSPEED: st |= ABS_STATUS_LOWSPEED; break;
-        case ABS_WHEEL_DEGRADED: st |= ABS_STATUS_DEGRADED; break;
+        case ABS_WHEEL_DEGRADED: /* the hold on the way to MANUAL is anti-skid inoperative already */
+            st |= c->holding ? (ABS_STATUS_DEGRADED | ABS_STATUS_MANUAL) : ABS_STATUS_DEGRADED;
+            break;
+        case ABS_WHEEL_MANUAL:   st |= ABS_STATUS_DEGRADED | ABS_STATUS_MANUAL; break;
         default: break;
         }
     }

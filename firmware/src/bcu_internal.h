@@ -74,6 +74,21 @@
 #define STAMP_NOW(b)            ((uint16_t)((b)->cnt.periods & 0xFFu))
 #define STAMP_AGE(b, s)         ((uint16_t)((STAMP_NOW(b) + 256u - (s)) & 0xFFu))
 
+/* The caution (bcu.c caution_step): a condition lights it after standing this
+ * many periods; inputs that pause raise a level by ABS_GAP_LEVEL_UP a period
+ * (one down a period without), intermittent at ABS_GAP_LEVEL_LIT: a stream
+ * that loses 70 % of its frames at random gets there in about 0.1 s, a single
+ * 20 ms gap (P8) and a 30 % loss never do. */
+#define ABS_CAUTION_CONFIRM_PERIODS 10u
+#define ABS_GAP_LEVEL_UP            8u
+#define ABS_GAP_LEVEL_MAX           400u
+#define ABS_GAP_LEVEL_LIT           200u
+
+/* Into MANUAL from slip control: the last slip-controlled pressure is held
+ * this long first (bcu_channel.c; a 0.2-0.3 s loss of the wheel speeds or of
+ * the command link then locks no wheel, docs/safety.md "Modes"). */
+#define ABS_MANUAL_HOLD_PERIODS 300u
+
 #define BANK_OF(w) ((uint16_t)((w) / 2u))
 
 /* ------------------------------------------------------------------------- */

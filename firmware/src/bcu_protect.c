@@ -110,10 +110,14 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
             float step = abs_maxf(drive, -drive);
             if ((b->in.age_fb[w] == 1u) && !b->in.emac_saturated[w] &&
                 ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {
-                c->frz_drive_pa += step;
+                /* the net drive: a screw that chatters both ways about a
+                 * steady pressure leaves a coarse reading where it is (a
+                 * 9.5 kPa quantiser repeated for 10 periods under a steady
+                 * wet stop, with the sum of |drive| past 0.1 MPa) */
+                c->frz_drive_pa += drive;
                 c->frz_change_pa += drive;
                 if (!c->frz_stuck &&
-                    (c->frz_drive_pa >= abs_maxf(ABS_FROZEN_DRIVE_PA, ABS_FROZEN_LAG_PERIODS * step))) {
+                    (abs_maxf(c->frz_drive_pa, -c->frz_drive_pa) >= abs_maxf(ABS_FROZEN_DRIVE_PA, ABS_FROZEN_LAG_PERIODS * step))) {
                     c->frz_stuck = true;
                     /* the pressure when the run began plus the drive since;
                      * this period's drive is added below, with the estimate's */

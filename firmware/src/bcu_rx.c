@@ -44,6 +44,7 @@ void bcu_rx_reset(abs_bcu_t *b)
         b->rtt[k].wait_since = 0u;
         b->rtt[k].waiting = false;
         b->rtt[k].late = false;
+        b->rtt[k].echo_prev = 0xFFFFu; /* no stamp echoed yet (stamps are 0..255) */
     }
     b->bus_errors_external = 0u;
 }
@@ -120,13 +121,17 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
             in->emac_saturated[i] = m.emac_saturated;
             /* the EMAC applied a command sent at or after the oldest one
              * waiting (a lost one is passed by a later one): its round trip */
-            if (r->waiting) {
+            /* ... and only a stamp it did not echo before: an EMAC that
+             * applies nothing new keeps echoing an old one, which every 256
+             * periods looks recent mod 256 */
+            if (r->waiting && (m.cmd_stamp != r->echo_prev)) {
                 uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
                 if (rtt <= STAMP_AGE(b, r->wait_since)) {
                     r->late = rtt > ABS_LATENCY_MAX_PERIODS;
                     r->waiting = false;
                 }
             }
+            r->echo_prev = m.cmd_stamp;
             in->age_fb[i] = 0u;
             in->seen_fb[i] = true;
         }

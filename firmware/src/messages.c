@@ -296,12 +296,12 @@ abs_msg_status_t abs_decode_bcu_cmd(const abs_can_frame_t *f, uint16_t bank, abs
 
 abs_msg_status_t abs_encode_bcu_status(const abs_bcu_status_t *m, uint16_t counter, abs_can_frame_t *f)
 {
-    if (m->wheel_modes > 0xFFu) {
+    if ((m->wheel_modes > 0xFFu) || (m->follow_pedal > 0xFu)) {
         return ABS_MSG_ERR_RANGE;
     }
 
     abs_frame_begin(f, ABS_ID_BCU_STATUS, ABS_DLC_BCU_STATUS);
-    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK));
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | ((uint32_t)m->follow_pedal << 4));
     abs_frame_put_u16le(f, 2u, m->status_word);
     abs_frame_put_u16le(f, 4u, m->fault_word);
     abs_frame_put_octet(f, 6u, (uint32_t)m->wheel_modes);
@@ -321,10 +321,8 @@ abs_msg_status_t abs_decode_bcu_status(const abs_can_frame_t *f, abs_bcu_status_
         return st;
     }
     b1 = abs_frame_octet(f, 1u);
-    if ((b1 & 0xF0u) != 0u) {
-        return ABS_MSG_ERR_RANGE;
-    }
 
+    m->follow_pedal = (uint16_t)((b1 >> 4) & 0xFu);
     m->status_word = abs_frame_get_u16le(f, 2u);
     m->fault_word = abs_frame_get_u16le(f, 4u);
     m->wheel_modes = abs_frame_octet(f, 6u);

@@ -419,7 +419,8 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         o.fault |= ABS_FAULT_GROUND_SENSOR;
     }
     for (k = 0u; k < n; ++k) {
-        bool watch = in->active[k] && in->fb_ok[k] && o.pressure_ok[k];
+        /* in OFF too: a brake that does not release (x_2d = 0) is a fault */
+        bool watch = in->fb_ok[k] && o.pressure_ok[k];
         if (watch && (fabsf(in->x2d_prev_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
             s->track_time_s[k] = time_add(s->track_time_s[k], dt);
         } else {

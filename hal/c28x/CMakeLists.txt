@@ -15,6 +15,11 @@ if(CMAKE_C_COMPILER_ID STREQUAL "TI")
   target_compile_options(abs_bcu_f28335 PRIVATE "$<$<COMPILE_LANGUAGE:C>:${ABS_FIRMWARE_C_FLAGS}>")
   # The control core runs from RAM too: every firmware function into .TI.ramfunc.
   target_compile_options(abs_firmware PRIVATE --ramfunc=on)
+  # ... except the boot-time initialisation (defaults, validation, derived
+  # constants: abs_bcu_default_params, abs_bcu_init), which runs once before the
+  # timer starts and stays in flash (docs/dsp.md, "Code and data size").
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/src/bcu_params.c TARGET_DIRECTORY abs_firmware
+                              PROPERTIES COMPILE_OPTIONS "--ramfunc=off")
   target_link_options(abs_bcu_f28335 PRIVATE
     --rom_model --reread_libs --warn_sections
     --stack_size=0x400 --heap_size=0

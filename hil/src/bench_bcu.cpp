@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   abs_bcu_init(&bcu, &bp);
   abs_plant::Plant plant(sc);
   abs_hil::PlantNodes nodes(sc.aircraft.n_wheels);
+  nodes.set_fallback(abs_hil::emac_fallback_of(sc));
   std::vector<Period> periods;
   const double dt = sc.simulation.bcu_period_s;
   while (plant.state().V > sc.aircraft.stop_speed && plant.state().t < sc.t_max) {

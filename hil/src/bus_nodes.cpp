@@ -37,6 +37,7 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
     }
   }
   for (int w = 0; w < n_; ++w) {
+    emac_p_[static_cast<std::size_t>(w)] = r.pressure_valid[w] ? r.pressure_pa[w] : std::nan("");
     if (!r.pressure_valid[w] || !std::isfinite(r.pressure_pa[w])) continue;
     // the stamp of the last BCU_CMD of this wheel's bank the EMAC applied (the BCU's round trip)
     abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), in_fallback(), r.motor_limited[w],
@@ -49,6 +50,7 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
   }
   if (period_ % static_cast<uint32_t>(demand_every_) == 0u && std::isfinite(r.brake_demand_pa)) {
     abs_pilot_demand_t m{static_cast<float>(clip(r.brake_demand_pa, 0.0, 12.0e6)), false};
+    pedal_pa_ = m.demand_pa;  // the EMACs hear the cockpit's frame too
     abs_can_frame_t f;
     if (abs_encode_pilot_demand(&m, ctr_demand_, &f) == ABS_MSG_OK) {
       ctr_demand_ = static_cast<uint16_t>((ctr_demand_ + 1u) & 0xFu);
@@ -57,17 +59,43 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
   }
   ++period_;
   if (since_cmd_ < 0xFFFFFFFFu) ++since_cmd_;
+  if (since_status_ < 0xFFFFFFFFu) ++since_status_;
+  if (since_cmd_ == static_cast<uint32_t>(fallback_.hold_periods) + 1u) entry_p_ = emac_p_;
   return out;
 }
 
+void PlantNodes::hear(const std::vector<abs_can_frame_t>& frames) {
+  for (auto& a : rdu_age_) a = a < 1000u ? a + 1u : a;
+  for (const abs_can_frame_t& f : frames) {
+    if (f.id != ABS_ID_RDU_SENSOR_A && f.id != ABS_ID_RDU_SENSOR_B) continue;
+    const uint16_t bank = f.id == ABS_ID_RDU_SENSOR_A ? 0u : 1u;
+    abs_rdu_sensor_t m;
+    uint16_t ctr;
+    if (abs_decode_rdu_sensor(&f, bank, &m, &ctr) != ABS_MSG_OK) continue;
+    rdu_age_[bank] = 0u;
+    const double v = m.ground_speed_mps;
+    for (int k = 0; k < 2; ++k) {
+      const int w = 2 * bank + k;
+      if (w >= n_) continue;
+      const double rim = fallback_.wheel_radius_m * m.wheel_speed_radps[k];
+      bool& rel = lock_release_[static_cast<std::size_t>(w)];
+      rel = fallback_.wheel_radius_m > 0.0 && (rel ? rim < 0.8 * v : (v > 5.0 && rim < 0.3 * v));
+    }
+  }
+  for (int w = 0; w < n_; ++w)
+    if (rdu_age_[static_cast<std::size_t>(w / 2)] > 20u) lock_release_[static_cast<std::size_t>(w)] = false;
+}
+
 double PlantNodes::held_command(int wheel) const {
-  const double h = held_[static_cast<std::size_t>(wheel)];
-  if (!seen_ || since_cmd_ <= static_cast<uint32_t>(fallback_.hold_periods)) return h;
-  const double f = fallback_.ramp_periods > 0
-                       ? std::min(1.0, double(since_cmd_ - static_cast<uint32_t>(fallback_.hold_periods)) /
-                                           double(fallback_.ramp_periods))
-                       : 1.0;
-  return h + (fallback_.safe_radps - h) * f;
+  const auto k = static_cast<std::size_t>(wheel);
+  const bool delayed = in_fallback() && !on_pedal_path(wheel);  // commands lost, the pedal not yet taken up
+  if (!on_pedal_path(wheel) && !delayed) return held_[k];
+  const double p = emac_p_[k];
+  const EmacFallback& f = fallback_;
+  if (!(f.g2_pa_per_rad > 0.0) || !(f.tau_s > 0.0) || !std::isfinite(p)) return 0.0;  // screw stopped
+  double target = delayed && std::isfinite(entry_p_[k]) ? std::min(pedal_pa_, entry_p_[k]) : pedal_pa_;
+  if (lock_release_[k]) target = 0.0;  // the RDU shows this wheel locked
+  return clip((target - p) / (f.g2_pa_per_rad * f.tau_s), -f.w_max_radps, f.w_max_radps);
 }
 
 abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
@@ -99,6 +127,8 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
     if (cs == ABS_MSG_ERR_COUNTER) ++counter_errors_;
     status_ = s;
     status_seen_ = true;
+    since_status_ = 0;
+    for (int w = 0; w < n_ && w < 4; ++w) follow_[static_cast<std::size_t>(w)] = (s.follow_pedal & (1u << w)) != 0u;
     return ABS_MSG_OK;
   }
   return ABS_MSG_ERR_ID;

@@ -1,5 +1,6 @@
 // The closed loop, once (hil/include/abs_hil/closed_loop.hpp), and its in-process link.
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/properties.hpp"
 #include "abs_hil/trace.hpp"
 
 #include <algorithm>
@@ -7,17 +8,55 @@
 
 namespace abs_hil {
 
+double technique_demand_pa(const Scenario& sc) {
+  if (sc.pilot.caution_max_demand_pa >= 0.0) return sc.pilot.caution_max_demand_pa;
+  const std::string& d = sc.controller.declared_runway;
+  const RunwayClass c = d == "dry"   ? RunwayClass::dry
+                        : d == "wet" ? RunwayClass::wet
+                        : d == "icy" ? RunwayClass::icy
+                        : sc.runway.empty() ? RunwayClass::dry
+                                            : classify_peak_mu(sc.runway.front().tyre.peak().mu_peak);
+  switch (c) {
+    case RunwayClass::dry: return 3.0e6;
+    case RunwayClass::wet: return 2.0e6;
+    case RunwayClass::icy: return 0.2e6;
+  }
+  return 0.2e6;
+}
+
+void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32_t status_age_periods,
+                        abs_plant::Plant& plant) {
+  if (!status_seen) return;
+  // the caution with anti-skid inoperative, or the BCU silent for 100 ms (the
+  // cockpit's own annunciation of a lost BCU_STATUS)
+  const bool inop = ((status_word & ABS_STATUS_MANUAL) != 0u && (status_word & ABS_STATUS_CAUTION) != 0u) ||
+                    status_age_periods > 100u;
+  if (inop != limiting_) {
+    if (std::isnan(since_)) since_ = t;  // the state the pilot has not acted on yet, since
+  } else {
+    since_ = std::nan("");  // gone before the pilot acted
+    return;
+  }
+  if (t - since_ < reaction_s_ - 1e-9) return;
+  limiting_ = inop;
+  since_ = std::nan("");
+  plant.set_demand_limit(limiting_ ? limit_pa_ : 1e300);
+  if (limiting_ && std::isnan(reacted_s_)) reacted_s_ = t;
+}
+
 LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress,
                            double oracle_m) {
   const double dt = sc.simulation.bcu_period_s;
   const int n = sc.aircraft.n_wheels;
   abs_plant::Plant plant(sc);
   PlantNodes nodes(n);
+  nodes.set_fallback(emac_fallback_of(sc));
   FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // [[fault]] entries (docs/scenarios.md)
   const double nan = std::nan("");
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
                 sc.controller.lambda_auto ? nan : sc.controller.lambda_p, oracle_m);
 
+  ReactingPilot pilot(sc.pilot.caution_reaction_s, technique_demand_pa(sc));
   LoopResult res;
   const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));
   bool stopped = false;
@@ -41,6 +80,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
     rx = nodes.sensor_frames(r, true);
     if (faults.any()) rx = faults.to_bcu(rx);
     for (const abs_can_frame_t& f : rx) bits += frame_bits(f);
+    nodes.hear(rx);
     tx.clear();
     if (!link.exchange(k, st, rx, tx)) {
       if (progress) end_progress();
@@ -63,6 +103,8 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
       held[w] = nodes.held_command(w);
       plant.set_motor_command(w, held[w]);
     }
+    pilot.see(st.t, nodes.status_seen(), nodes.status_seen() ? nodes.status().status_word : 0u, nodes.status_age(),
+              plant);
     scorer.sample(st, held, nodes.status_seen() ? nodes.status().wheel_modes : 0u, bits, cmd_frames,
                   nodes.status_seen() ? nodes.status().status_word : 0u);
     link.period_done(PeriodDone{k, st, held, nodes, faults, tx});
@@ -81,6 +123,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
   res.completed = true;
   res.periods = k;
   res.record = scorer.finish(end, stopped);
+  res.record.pilot_reacted_s = pilot.reacted_s();
   return res;
 }
 

@@ -38,7 +38,12 @@ JudgedRun run_judged(const abs_hil::Scenario& sc, const RunOptions& opt, std::op
         signals.push_back(static_cast<double>(x));
       signals.push_back(v.nodes.held_command(w));
     }
-    checker.sample(v.st, signals.data(), signals.size());
+    PropertySample ps = sample_of(v.st, signals.data(), signals.size());
+    ps.status_seen = v.nodes.status_seen();
+    ps.status_word = v.nodes.status_seen() ? v.nodes.status().status_word : 0u;
+    for (int w = 0; w < n && w < abs_plant::kMaxWheels; ++w)
+      ps.follows_pedal[static_cast<std::size_t>(w)] = v.nodes.follows_pedal(w);
+    checker.sample(ps);
   };
   j.record = run_in_process(sc, o);
   j.properties = checker.finish(j.record);

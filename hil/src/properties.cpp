@@ -6,6 +6,10 @@
 #include <cstdio>
 #include <limits>
 
+extern "C" {
+#include "abs/bcu_status.h"
+}
+
 namespace abs_hil {
 
 namespace {
@@ -119,6 +123,9 @@ RunFacts facts_from_scenario(const abs_hil::Scenario& sc) {
     else only_gaps = false;
   }
   f.gap_s = only_gaps ? gap : -1.0;
+  f.any_fault = !sc.faults.empty();
+  for (const auto& fc : sc.faults) f.bcu_restarts += fc.kind == "bcu_restart" ? 1 : 0;
+  f.caution_reaction_s = sc.pilot.caution_reaction_s;
   f.pressure_slew_pa_s = sc.aircraft.cb * sc.aircraft.l0 * sc.aircraft.w_max / (2.0 * 3.14159265358979323846);
   if (!sc.controller.lambda_auto && !sc.runway.empty()) {
     const std::string& d = sc.controller.declared_runway;
@@ -163,10 +170,39 @@ void PropertyChecker::sample(const PropertySample& s) {
   if (bad && non_finite_ == 0) first_non_finite_t_s_ = s.t_s;
   non_finite_ += bad;
 
-  // P1: total time with any wheel locked above the lock speed
+  // P1: total time with any wheel locked above the lock speed; in manual,
+  // before the pilot could act, apart
+  bool following = false;
+  for (int w = 0; w < n; ++w) following = following || s.follows_pedal[static_cast<std::size_t>(w)];
+  const uint16_t sw = s.status_seen ? s.status_word : 0u;
+  const bool manual = following || (sw & ABS_STATUS_MANUAL) != 0u;
+  if (manual) {
+    if (manual_since_ < 0.0) manual_since_ = s.t_s;
+    manual_last_ = s.t_s;
+  } else {
+    manual_since_ = -1.0;
+  }
+  const bool excused = manual ? (s.t_s - manual_since_ < facts_.caution_reaction_s + b_.manual_spinup_s)
+                              : (s.t_s - manual_last_ < b_.manual_spinup_s);
   bool locked = false;
   for (int w = 0; w < n; ++w) locked = locked || s.slip[static_cast<std::size_t>(w)] > b_.lock_slip;
-  if (locked && s.V_mps > b_.lock_speed_mps) lock_total_s_ += dt_;
+  if (locked && s.V_mps > b_.lock_speed_mps) (excused ? lock_excused_s_ : lock_total_s_) += dt_;
+
+  // P9: the caution against what the BCU reports and what the EMACs do
+  const bool caution = (sw & ABS_STATUS_CAUTION) != 0u;
+  if (caution && !caution_prev_) {
+    ++caution_rises_;
+    if (caution_first_s_ < 0.0) caution_first_s_ = s.t_s;
+  }
+  if (!caution && caution_prev_) ++caution_drops_;
+  caution_prev_ = caution;
+  const bool degraded = manual || (sw & ABS_STATUS_DEGRADED) != 0u;
+  degraded_seen_ = degraded_seen_ || degraded;
+  degraded_wait_s_ = (degraded && !caution) ? degraded_wait_s_ + dt_ : 0.0;
+  if (degraded_wait_s_ > degraded_worst_s_) {
+    degraded_worst_s_ = degraded_wait_s_;
+    degraded_worst_at_s_ = s.t_s - degraded_wait_s_ + dt_;
+  }
 
   // P3: longest stretch of one wheel above demand + margin
   double max_p = 0.0;
@@ -192,6 +228,30 @@ void PropertyChecker::sample(const PropertySample& s) {
     }
   }
 
+  // P10: an EMAC that follows the pedal, within 0.3 MPa of it
+  for (int w = 0; w < n; ++w) {
+    const auto k = static_cast<std::size_t>(w);
+    if (!s.follows_pedal[k]) {
+      man_run_s_[k] = 0.0;
+      man_excess_pa_[k] = 0.0;
+      continue;
+    }
+    ++man_periods_;
+    const double err = std::fabs(s.pressure_pa[k] - s.demand_pa);
+    const bool off = err > b_.manual_error_pa;
+    man_run_s_[k] = off ? man_run_s_[k] + dt_ : 0.0;
+    man_excess_pa_[k] = off ? std::max(man_excess_pa_[k], err) : 0.0;
+    const double need_s = facts_.pressure_slew_pa_s > 0.0
+                              ? std::max(0.0, man_excess_pa_[k] - b_.manual_error_pa) / facts_.pressure_slew_pa_s
+                              : 0.0;
+    const double late = man_run_s_[k] - need_s;
+    if (off && late > man_late_s_) {
+      man_late_s_ = late;
+      man_longest_s_ = man_run_s_[k];
+      man_longest_at_s_ = s.t_s - man_run_s_[k] + dt_;
+    }
+  }
+
   // P2: pedal releases
   releases_.sample(s.t_s, s.demand_pa, max_p);
   last_demand_pa_ = s.demand_pa;
@@ -206,8 +266,10 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
   {
     const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
     out.push_back(result("P1", "no lock", ok ? Verdict::holds : Verdict::violated, lock_total_s_, b_.lock_total_s, "s",
-                         fmt("a wheel above slip %.2f while V > %.0f m/s for %.3f s in total, bound %.3f s",
-                             b_.lock_slip, b_.lock_speed_mps, lock_total_s_, b_.lock_total_s)));
+                         fmt("a wheel above slip %.2f while V > %.0f m/s for %.3f s in total, bound %.3f s"
+                             "; %.3f s more in manual before the pilot could act (reaction %.1f s)",
+                             b_.lock_slip, b_.lock_speed_mps, lock_total_s_, b_.lock_total_s, lock_excused_s_,
+                             facts_.caution_reaction_s)));
   }
 
   // P2
@@ -349,6 +411,43 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
                              "reference distance (the run without the gap) not given"));
   else
     out.push_back(against_reference("P8", "short gaps are ridden through", b_.gap_factor));
+
+  // P9
+  {
+    const uint64_t allowed = 1u + static_cast<uint64_t>(std::max(0, facts_.bcu_restarts));
+    std::string line = fmt("caution rose %llu time(s)", static_cast<unsigned long long>(caution_rises_));
+    if (caution_first_s_ >= 0.0) line += fmt(", first at t = %.3f s", caution_first_s_);
+    line += fmt(", went off %llu time(s); longest degraded stretch without it %.3f s",
+                static_cast<unsigned long long>(caution_drops_), degraded_worst_s_);
+    if (degraded_worst_s_ > 0.0) line += fmt(" from t = %.3f s", degraded_worst_at_s_);
+    line += fmt(", bound %.3f s", b_.caution_s);
+    Verdict v = Verdict::holds;
+    if (!facts_.any_fault && caution_rises_ > 0) {
+      v = Verdict::violated;
+      line = "lit in a run without a fault: " + line;
+    } else if (degraded_worst_s_ > b_.caution_s + kEps) {
+      v = Verdict::violated;
+    } else if (caution_rises_ > allowed || (caution_drops_ > 0 && facts_.bcu_restarts == 0)) {
+      v = Verdict::violated;
+      line = "not latched: " + line;
+    }
+    if (!degraded_seen_ && facts_.any_fault && caution_rises_ == 0) line += " (no degraded mode in the run)";
+    out.push_back(result("P9", "a caution that means something", v, degraded_worst_s_, b_.caution_s, "s", line));
+  }
+
+  // P10
+  if (man_periods_ == 0) {
+    out.push_back(not_judged("P10", "manual authority", "s", "no EMAC followed the pedal"));
+  } else {
+    const bool ok = man_late_s_ <= b_.manual_error_s + kEps;
+    std::string line = fmt("%.3f s of EMAC pedal following; worst stretch off the pedal by more than %.1f MPa: "
+                           "%.3f s late beyond the screw's full-speed time",
+                           static_cast<double>(man_periods_) * dt_, b_.manual_error_pa / 1e6, man_late_s_);
+    if (man_longest_s_ > 0.0) line += fmt(" (%.3f s from t = %.3f s)", man_longest_s_, man_longest_at_s_);
+    line += fmt(", bound %.3f s", b_.manual_error_s);
+    out.push_back(result("P10", "manual authority", ok ? Verdict::holds : Verdict::violated, man_late_s_,
+                         b_.manual_error_s, "s", line));
+  }
   return out;
 }
 

@@ -518,7 +518,13 @@ Scenario load_scenario(const std::string& path) {
 
   // [pilot]
   if (const toml::table* t = r.table(root, "pilot", "")) {
-    r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s", "profile"}, "pilot key");
+    r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s", "profile", "caution_response"}, "pilot key");
+    if (const toml::table* c = r.table(*t, "caution_response", "pilot")) {
+      r.check_keys(*c, "pilot.caution_response", {"reaction_s", "max_demand_pa"}, "pilot.caution_response key");
+      sc.pilot.caution_reaction_s = r.number(*c, "reaction_s", "pilot.caution_response", closed(0.0, 10.0), 1.0);
+      sc.pilot.caution_max_demand_pa =
+          r.number(*c, "max_demand_pa", "pilot.caution_response", closed(0.0, sc.aircraft.p_max), -1.0);
+    }
     sc.pilot.demand_pa = r.number(*t, "demand_pa", "pilot", closed(0.0, sc.aircraft.p_max), sc.aircraft.p_max);
     sc.pilot.apply_time_s = r.number(*t, "apply_time_s", "pilot", closed(0.0, sc.t_max), 0.0);
     if (t->get("profile")) {

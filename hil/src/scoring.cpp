@@ -76,6 +76,13 @@ void Scorer::sample(const abs_plant::PlantState& st, const double* held, uint16_
   r_.periods++;
   if ((status_word & ABS_STATUS_REF_ESCALATED) != 0u && std::isnan(r_.reference_escalated_s))
     r_.reference_escalated_s = st.t;
+  const bool caution = (status_word & ABS_STATUS_CAUTION) != 0u;
+  if (caution && !caution_prev_) {
+    ++r_.caution_rises;
+    if (std::isnan(r_.caution_first_s)) r_.caution_first_s = st.t;
+  }
+  caution_prev_ = caution;
+  if ((status_word & ABS_STATUS_MANUAL) != 0u && std::isnan(r_.manual_first_s)) r_.manual_first_s = st.t;
   r_.command_frames += cmd_frames;
   bits_ += bus_bits;
   const int seg = std::min(std::max(st.segment, 0), static_cast<int>(mu_peak_.size()) - 1);
@@ -159,6 +166,10 @@ Json record_json(const RunRecord& r) {
   o["antiskid_time_s"] = json_number(r.antiskid_time_s);
   o["release_time_s"] = json_number(r.release_time_s);
   o["reference_escalated_s"] = json_number(r.reference_escalated_s);
+  o["caution_first_s"] = json_number(r.caution_first_s);
+  o["caution_rises"] = r.caution_rises;
+  o["manual_first_s"] = json_number(r.manual_first_s);
+  o["pilot_reacted_s"] = json_number(r.pilot_reacted_s);
   o["periods"] = r.periods;
   o["command_frames"] = r.command_frames;
   o["transport"] = r.transport;

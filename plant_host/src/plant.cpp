@@ -78,6 +78,7 @@ Plant::Plant(const PlantConfig& config) : config_(config), p_(config.aircraft), 
 
 void Plant::reset() {
   const int n = n_;
+  demand_limit_pa_ = 1e300;
   y_.setZero(6 + 3 * n);
   y_[0] = config_.v0;
   for (int i = 0; i < n; ++i) y_[2 + i] = config_.v0 / p_.wheel_radius;  // free rolling
@@ -134,6 +135,11 @@ void Plant::set_runway_patch(double from_m, double to_m, const TyreModel& tyre) 
 }
 
 void Plant::clear_runway_patch() { patch_on_ = false; }
+
+void Plant::set_demand_limit(double pa) {
+  demand_limit_pa_ = pa;
+  state_.demand_pa = std::min(pilot_demand(config_.pilot, state_.t), demand_limit_pa_);
+}
 
 int Plant::segment_index(double s) const {
   int i = 0;
@@ -285,7 +291,7 @@ void Plant::fill_state() {
   state_.drag = aux.loads.drag;
   state_.thrust = aux.loads.thrust;
   state_.segment = aux.segment;
-  state_.demand_pa = pilot_demand(config_.pilot, state_.t);
+  state_.demand_pa = std::min(pilot_demand(config_.pilot, state_.t), demand_limit_pa_);
   for (int i = 0; i < n; ++i) {
     WheelState& ws = state_.wheel[static_cast<std::size_t>(i)];
     ws.w = y_[2 + i];

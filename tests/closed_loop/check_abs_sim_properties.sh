@@ -32,8 +32,8 @@ runsim() {
 }
 
 runsim "--reference-run" "$gap" --quiet --json "$tmp/r.json" --properties "$tmp/p.json" --reference-run
-check "eight ids P1-P8 with verdict, measured, bound, reason" \
-  'sorted(p["properties"]) == ["P1","P2","P3","P4","P5","P6","P7","P8"] and all(set(v) >= {"verdict","measured","bound","reason","unit","name"} for v in p["properties"].values())'
+check "ten ids P1-P10 with verdict, measured, bound, reason" \
+  'sorted(p["properties"], key=lambda k: int(k[1:])) == ["P%d" % i for i in range(1, 11)] and all(set(v) >= {"verdict","measured","bound","reason","unit","name"} for v in p["properties"].values())'
 check "the record carries the same verdicts" 'r["properties"] == p["properties"]'
 check "the record's other keys are those of a plain run, same values" \
   '{k: v for k, v in r.items() if k not in ("properties", "reference_distance_m")} == plain'

@@ -108,8 +108,8 @@ TEST(RecordJson, ContractKeysInOrderNaNAsNull) {
       "scenario", "algorithm", "stopped", "distance_m", "stop_time_s", "oracle_distance_m", "oracle_ratio",
       "lambda_mode", "lambda_d", "lambda_p", "max_slip", "max_slip_after_onset", "max_overshoot",
       "slip_rms_error", "slip_efficiency", "trigger_ratio", "chattering", "bus_load", "locked_wheel_s",
-      "max_time_over_peak_s", "antiskid_time_s", "release_time_s", "reference_escalated_s", "periods",
-      "command_frames", "transport", "mode"};
+      "max_time_over_peak_s", "antiskid_time_s", "release_time_s", "reference_escalated_s", "caution_first_s",
+      "caution_rises", "manual_first_s", "pilot_reacted_s", "periods", "command_frames", "transport", "mode"};
   EXPECT_EQ(keys, want);
   EXPECT_EQ(j.at("scenario"), r.scenario);
   EXPECT_TRUE(j.at("lambda_d").is_null());

@@ -42,6 +42,9 @@ def main():
     ap.add_argument("--map", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--size", default="arm-none-eabi-size")
+    ap.add_argument("--flash-objects", default="bcu_params.c.obj",
+                    help="firmware objects the C28x build keeps in flash (boot-time initialisation, "
+                         "hal/c28x/CMakeLists.txt): not counted in the RAM code budget")
     ap.add_argument("--parts", default="libabs_firmware.a(,libabs_c28x_shim_m4f.a(c28x_",
                     help="prefixes of the archive members that make .TI.ramfunc / .ebss on the F28335 "
                          "(the firmware and the shim, not the register model)")
@@ -95,7 +98,11 @@ def main():
     for o, v in sorted(sums.items(), key=lambda kv: -kv[1]["code"]):
         print(f"    {o:<44} code {v['code']:>6} B  data {v['data']:>6} B")
     parts = [p for p in a.parts.split(",") if p]
-    members = [o for o in sums if any(o.startswith(p) for p in parts) and "regmodel" not in o]
+    flash = [f for f in a.flash_objects.split(",") if f]
+    members = [o for o in sums if any(o.startswith(p) for p in parts) and "regmodel" not in o
+               and not any(f in o for f in flash)]
+    boot = sum(v["code"] for o, v in sums.items() if any(f in o for f in flash))
+    print(f"  boot code from flash on the C28x (--ramfunc=off: {', '.join(flash)}): {boot} B, not in the RAM budget")
     missing = [p for p in parts if not any(o.startswith(p) for o in members)]
     if missing:
         print(f"size_budget: {', '.join(missing)} not in {a.map}", file=sys.stderr)

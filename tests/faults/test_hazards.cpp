@@ -9,6 +9,8 @@
 #include "abs/bcu.h"
 #include "abs/messages.h"
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/judged_run.hpp"
+#include "abs_hil/properties.hpp"
 #include "abs_hil/scenario.hpp"
 
 namespace {
@@ -16,9 +18,11 @@ namespace {
 const std::string kDir = ABS_HAZARD_SCENARIO_DIR;
 
 struct Seen {
-  double lock_s = 0.0;       // total time any wheel had slip > 0.9 above 5 m/s (P1)
+  double lock_s = 0.0;       // P1 as the property checker judges it: time any wheel had slip > 0.9 above
+                             // 5 m/s, in manual only once the reacting pilot could have acted
   uint16_t faults = 0;       // OR of every fault word the BCU reported
-  bool degraded = false;     // any channel DEGRADED
+  bool degraded = false;     // any channel DEGRADED or MANUAL
+  bool manual = false;       // any channel MANUAL
   bool released = false;     // a locked-wheel release
   bool finite = true;
 };
@@ -29,8 +33,9 @@ abs_hil::RunRecord run(const abs_hil::Scenario& sc, Seen* seen) {
   opt.on_period = [&](const abs_hil::PeriodView& v) {
     if (!seen) return;
     for (int w = 0; w < sc.aircraft.n_wheels; ++w) {
-      if (v.st.wheel[w].slip > 0.9 && v.st.V > 5.0) seen->lock_s += dt;
-      if (v.bcu.ch[w].sig.mode == ABS_WHEEL_DEGRADED) seen->degraded = true;
+      if (v.bcu.ch[w].sig.mode == ABS_WHEEL_DEGRADED || v.bcu.ch[w].sig.mode == ABS_WHEEL_MANUAL)
+        seen->degraded = true;
+      if (v.bcu.ch[w].sig.mode == ABS_WHEEL_MANUAL) seen->manual = true;
       if (!std::isfinite(v.bcu.ch[w].sig.u_radps) || !std::isfinite(v.nodes.held_command(w))) seen->finite = false;
     }
     for (uint16_t i = 0; i < v.n_out; ++i) {
@@ -43,7 +48,10 @@ abs_hil::RunRecord run(const abs_hil::Scenario& sc, Seen* seen) {
       }
     }
   };
-  return abs_hil::run_in_process(sc, opt);
+  abs_hil::JudgedRun j = abs_hil::run_judged(sc, opt, std::nullopt, false);
+  if (seen) seen->lock_s = abs_hil::find_property(j.properties, "P1")->measured;
+  (void)dt;
+  return j.record;
 }
 
 struct Pair {
@@ -88,15 +96,21 @@ TEST(Hazards, GroundSpeedLostOnIceDoesNotLock) {
   EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
 }
 
-// P4: without any wheel-speed frame the BCU still brakes (DEGRADED, 3 MPa)
-// and stops within 2.5 x the oracle; before, touchdown protection held the
-// brakes off for the whole roll.
+// P4: without any wheel-speed frame the BCU still brakes: anti-skid
+// inoperative (MANUAL), the EMACs follow the pedal, the caution lights and the
+// reacting pilot eases the pedal to the technique's limit ([pilot]
+// caution_response); the stop is within 2.5 x the oracle and no wheel stays
+// locked once the pilot could act (P1 in manual). Before manual reversion the
+// BCU braked at 3 MPa whatever the pedal; before that, touchdown protection
+// held the brakes off for the whole roll.
 TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
   for (const char* r : {"dry", "wet"}) {
     Pair p = both(std::string("no_rdu_") + r + ".toml");
     ASSERT_TRUE(p.with.stopped) << r;
     EXPECT_TRUE(p.seen.faults & ABS_FAULT_RDU_TIMEOUT) << r;
-    EXPECT_TRUE(p.seen.degraded) << r;
+    EXPECT_TRUE(p.seen.manual) << r;
+    EXPECT_TRUE(std::isfinite(p.with.pilot_reacted_s)) << r;
+    EXPECT_LE(p.with.caution_first_s, 0.1) << r;
     EXPECT_LE(p.with.distance_m, 2.5 * p.with.oracle_distance_m) << r;
     EXPECT_LE(p.seen.lock_s, 0.1) << r;
   }

@@ -281,24 +281,32 @@ def bcu_header_bits(env):
 
 def check_fault_output(env, telemetry, expect_seen):
     """Every bcu_telemetry_t of abs-bcu: the fault output it drove is the firmware's rule
-    (abs_bcu_fault_output: parameters refused, a caution bit of the fault word, or a channel
-    DEGRADED) for that step's status and fault words, the rule the F28335 shim's test checks
-    on GPIO34 (C28xShim.FaultOutputIsTheFirmwareRuleEveryPeriod). expect_seen: the set of
-    values the run must show ({False, True}: it lights and clears)."""
+    (abs_bcu_fault_output: parameters refused, or the caution the step decided, ABS_STATUS_CAUTION
+    of the status word) for that step's status word, the rule the F28335 shim's test checks on
+    GPIO34 (C28xShim.FaultOutputIsTheFirmwareRuleEveryPeriod); once lit it stays lit (latched
+    for the landing), and it is lit only while a caution bit of the fault word stood or has stood
+    (ABS_FAULT_CAUTION_MASK, the conditions). expect_seen: the set of values the run must show
+    ({False, True}: clear, then lit)."""
     values, mask = bcu_header_bits(env)
     if not telemetry:
         fail("no ABS_BCU telemetry in the LCM log")
-    seen = set()
+    seen, lit, cond_seen = set(), False, False
     for k, (_, payload) in enumerate(telemetry):
         # abs_lcm.bcu_telemetry_t: fingerprint(8) utime(8) period(4) seq(4) status(2) fault(2) fault_output(1)
         _fp, _ut, period, _seq, status, fault, out = struct.unpack(">qqiihhb", payload[:29])
         status &= 0xFFFF
         fault &= 0xFFFF
-        rule = (not (status & values["ABS_STATUS_CONFIG_OK"])) or bool(fault & mask) or \
-            bool(status & values["ABS_STATUS_DEGRADED"])
+        cond_seen = cond_seen or bool(fault & (mask | values["ABS_FAULT_INPUT_GAP"]))
+        rule = (not (status & values["ABS_STATUS_CONFIG_OK"])) or bool(status & values["ABS_STATUS_CAUTION"])
         if bool(out) != rule:
-            fail("telemetry %d (period %d): fault output %d, but status 0x%04X fault 0x%04X give %d"
-                 % (k, period, out, status, fault, rule))
+            fail("telemetry %d (period %d): fault output %d, but status 0x%04X gives %d"
+                 % (k, period, out, status, rule))
+        if out and not cond_seen:
+            fail("telemetry %d (period %d): the caution is lit but no caution condition has stood (fault 0x%04X)"
+                 % (k, period, fault))
+        if lit and not out:
+            fail("telemetry %d (period %d): the caution went off (it is latched for the landing)" % (k, period))
+        lit = lit or bool(out)
         seen.add(bool(out))
     if seen != expect_seen:
         fail("fault output values seen %s, expected %s" % (sorted(seen), sorted(expect_seen)))

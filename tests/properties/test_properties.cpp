@@ -14,6 +14,9 @@
 #include "abs_hil/properties.hpp"
 #include "abs_hil/scoring.hpp"
 #include "abs_hil/scenario.hpp"
+extern "C" {
+#include "abs/bcu_status.h"
+}
 
 using abs_hil::PropertyChecker;
 using abs_hil::PropertyResult;
@@ -483,13 +486,13 @@ TEST(Json, EveryPropertyWithVerdictFigureAndReason) {
   f.ground_speed_fault = true;
   f.reference_distance_m = 400.0;
   const auto v = judge(100, nullptr, f);
-  ASSERT_EQ(v.size(), 8u);
+  ASSERT_EQ(v.size(), 10u);
   const abs_hil::Json o = abs_hil::properties_json(v);
   const std::string j = abs_hil::json_text(o);
   ASSERT_TRUE(o.is_object());
-  ASSERT_EQ(o.size(), 8u);
+  ASSERT_EQ(o.size(), 10u);
   int holds = 0, violated = 0, not_judged_null = 0;
-  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8"}) {
+  for (const char* id : {"P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8", "P9", "P10"}) {
     ASSERT_TRUE(o.contains(id)) << id << "\n" << j;
     const abs_hil::Json& e = o.at(id);
     std::vector<std::string> keys;
@@ -507,4 +510,77 @@ TEST(Json, EveryPropertyWithVerdictFigureAndReason) {
   EXPECT_EQ(abs_hil::Json::parse(j), o);
   EXPECT_EQ(j.find("nan"), std::string::npos);
   for (const PropertyResult& p : v) EXPECT_EQ(p.reason.find('\n'), std::string::npos) << p.id;
+}
+
+// ---------------------------------------------------------------- manual, P9, P10
+
+namespace {
+constexpr uint16_t kManual = ABS_STATUS_MANUAL | ABS_STATUS_DEGRADED | ABS_STATUS_CAUTION;
+}
+
+// P1 in manual (SPEC section 9): a lock while anti-skid is inoperative counts
+// only after the pilot's reaction (1 s) and the wheel's spin-up (0.5 s).
+TEST(P1, InManualALockCountsOnlyOnceThePilotCouldAct) {
+  RunFacts f;
+  f.any_fault = true;
+  auto locked_manual = [](double lock_until_s) {
+    return [lock_until_s](PropertySample& s) {
+      s.status_seen = true;
+      s.status_word = s.t_s >= 1.0 ? kManual : 0u;
+      if (s.t_s >= 1.0 && s.t_s < lock_until_s) s.slip[0] = 0.95;
+    };
+  };
+  const auto ok = judge(4000, locked_manual(2.4), f);  // 1.4 s of lock, all inside the 1.5 s
+  EXPECT_EQ(get(ok, "P1").verdict, Verdict::holds) << get(ok, "P1").reason;
+  EXPECT_NE(get(ok, "P1").reason.find("1.400 s more in manual"), std::string::npos) << get(ok, "P1").reason;
+  const auto late = judge(4000, locked_manual(2.7), f);  // 0.2 s after the pilot could act
+  EXPECT_EQ(get(late, "P1").verdict, Verdict::violated);
+  EXPECT_NEAR(get(late, "P1").measured, 0.2, 2e-3);
+  // the same lock outside manual counts at once
+  const auto full = judge(4000, [](PropertySample& s) { if (s.t_s >= 1.0 && s.t_s < 1.3) s.slip[0] = 0.95; }, f);
+  EXPECT_EQ(get(full, "P1").verdict, Verdict::violated);
+}
+
+TEST(P9, LitInTimeLatchedAndNeverWithoutAFault) {
+  RunFacts f;
+  f.any_fault = true;
+  auto caution_after = [](double degraded_s, double lit_s, double off_s) {
+    return [=](PropertySample& s) {
+      s.status_seen = true;
+      s.status_word = 0u;
+      if (s.t_s >= degraded_s) s.status_word |= ABS_STATUS_DEGRADED;
+      if (s.t_s >= lit_s && s.t_s < off_s) s.status_word |= ABS_STATUS_CAUTION;
+    };
+  };
+  const auto ok = judge(2000, caution_after(0.5, 0.55, 9.0), f);
+  EXPECT_EQ(get(ok, "P9").verdict, Verdict::holds) << get(ok, "P9").reason;
+  EXPECT_NEAR(get(ok, "P9").measured, 0.05, 2e-3);
+  const auto slow = judge(2000, caution_after(0.5, 0.65, 9.0), f);
+  EXPECT_EQ(get(slow, "P9").verdict, Verdict::violated) << get(slow, "P9").reason;
+  const auto toggles = judge(2000, caution_after(0.5, 0.55, 1.0), f);  // went off while degraded
+  EXPECT_EQ(get(toggles, "P9").verdict, Verdict::violated) << get(toggles, "P9").reason;
+  RunFacts clean;
+  const auto lit_clean = judge(2000, caution_after(5.0, 1.0, 9.0), clean);
+  EXPECT_EQ(get(lit_clean, "P9").verdict, Verdict::violated);
+  EXPECT_NE(get(lit_clean, "P9").reason.find("without a fault"), std::string::npos);
+  const auto dark_clean = judge(2000, nullptr, clean);
+  EXPECT_EQ(get(dark_clean, "P9").verdict, Verdict::holds);
+}
+
+TEST(P10, AnEmacThatFollowsThePedalStaysWithinItBeyondTheScrewsTime) {
+  RunFacts f;
+  f.pressure_slew_pa_s = 1.6e8;
+  auto following = [](double lag_s) {
+    return [lag_s](PropertySample& s) {
+      s.follows_pedal[0] = s.t_s >= 1.0;
+      // the pressure reaches the 10 MPa pedal lag_s after the EMAC takes it up
+      s.pressure_pa[0] = (s.t_s >= 1.0 + lag_s) ? 10e6 : 4e6;
+    };
+  };
+  EXPECT_EQ(get(judge(2000, nullptr, f), "P10").verdict, Verdict::not_judged);
+  const auto ok = judge(2000, following(0.07), f);  // 37 ms the screw needs + 33 ms
+  EXPECT_EQ(get(ok, "P10").verdict, Verdict::holds) << get(ok, "P10").reason;
+  const auto slow = judge(2000, following(0.2), f);
+  EXPECT_EQ(get(slow, "P10").verdict, Verdict::violated) << get(slow, "P10").reason;
+  EXPECT_NEAR(get(slow, "P10").measured, 0.2 - 5.7e6 / 1.6e8, 2e-3);
 }

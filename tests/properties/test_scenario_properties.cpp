@@ -73,6 +73,19 @@ const Case kCases[] = {
     {"surprise", "dry_to_ice", "nsmcr", ""},
     {"surprise", "dry_to_ice", "nsmcf", ""},
     {"surprise", "wet_to_ice", "nsmcr", ""},
+    // Degraded modes (issue 24): the wheel speeds lost at brake onset and
+    // after a pedal dip, the command link lost and the demand lost to the BCU
+    // at a release, a late demand, 70 % of the wheel-speed frames lost. Before
+    // manual reversion the BCU braked at min(3 MPa, the last slip-controlled
+    // pressure): after the dip the brakes stayed at 2 MPa; with the commands
+    // lost the release was lost; with the demand lost the last demand was held
+    // against the released pedal; the 70 % loss never lit the caution.
+    {"degraded", "rdu_lost_at_onset_wet", "", ""},
+    {"degraded", "rdu_lost_after_dip_dry", "", ""},
+    {"degraded", "cmd_lost_at_release_dry", "", ""},
+    {"degraded", "demand_lost_at_release_wet", "", ""},
+    {"degraded", "demand_delayed_dry", "", ""},
+    {"degraded", "rdu_intermittent_wet", "", ""},
 };
 
 std::string case_name(const Case& c) {
@@ -118,13 +131,22 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
   if (surprise) {
     ASSERT_FALSE(sc.controller.lambda_auto) << path << ": a surprise needs a fixed reference";
     ASSERT_TRUE(abs_hil::facts_from_scenario(sc).runway_surprise) << path;
-  } else {
+  } else if (std::string(c.dir) == "pilot") {
     ASSERT_FALSE(sc.pilot.profile.empty()) << path << ": a pilot scenario without a profile";
   }
   const Judged j = judge(sc, c.algorithm);
   std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::json_text(abs_hil::properties_json(j.results)).c_str());
   const bool released = releases_pedal(sc);
-  std::vector<std::string> asserted = {"P1", "P3", "P6"};
+  std::vector<std::string> asserted = {"P1", "P3", "P6", "P9"};
+  if (std::string(c.dir) == "degraded") {
+    // every degraded scenario lights the caution but the late demand (a
+    // slower pedal), and P10 holds wherever an EMAC followed the pedal
+    const abs_hil::PropertyResult* p10 = abs_hil::find_property(j.results, "P10");
+    ASSERT_NE(p10, nullptr);
+    EXPECT_NE(p10->verdict, abs_hil::Verdict::violated) << c.file << " P10: " << p10->reason;
+    EXPECT_EQ(std::isfinite(j.record.caution_first_s), std::string(c.file) != "demand_delayed_dry") << c.file;
+    EXPECT_LE(j.record.caution_rises, 1u) << c.file;
+  }
   if (released) asserted.emplace_back("P2");
   // P4 where the pedal still demands braking at the end; a run that ends
   // with the pedal released is not judged on it
@@ -164,7 +186,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, ScenarioProperties, ::testing::ValuesIn(kCas
                          [](const ::testing::TestParamInfo<Case>& i) { return case_name(i.param); });
 
 TEST(ScenarioProperties, EveryFileIsACase) {
-  for (const char* dir : {"pilot", "surprise"}) {
+  for (const char* dir : {"pilot", "surprise", "degraded"}) {
     std::vector<std::string> listed;
     for (const Case& c : kCases)
       if (std::string(c.dir) == dir && std::find(listed.begin(), listed.end(), c.file) == listed.end())

@@ -73,6 +73,10 @@ LAYOUT = {
         ("Demand", 16, 16, False, "pressure"),
     ]),
     "BCU_STATUS": ("ABS_ID_BCU_STATUS", 0, "ABS_DLC_BCU_STATUS", E2E + [
+        ("FollowPedal0", 12, 1, False, None),
+        ("FollowPedal1", 13, 1, False, None),
+        ("FollowPedal2", 14, 1, False, None),
+        ("FollowPedal3", 15, 1, False, None),
         ("StatusWord", 16, 16, False, None),
         ("FaultWord", 32, 16, False, None),
         ("WheelModes", 48, 8, False, None),

@@ -221,8 +221,33 @@ TEST(BcuTask, StaleWheelSpeedsDegradeAndFlag) {
     }
     ASSERT_GE(flagged_at, 0);
     EXPECT_LE(flagged_at, (int)b.bcu.p.sensor_timeout_periods);
+    // the last slip-controlled pressure held on the way to MANUAL, a lower
+    // pedal followed at once
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
-    EXPECT_LE(b.bcu.ch[0].sig.x2d_pa, b.bcu.p.degraded_pressure_pa);
+    EXPECT_TRUE(b.bcu.ch[0].holding);
+    const float held = b.bcu.ch[0].sig.x2d_pa;
+    b.feed_fb(0, 5e6f);
+    b.feed_fb(1, 5e6f);
+    b.feed_demand(10e6f);
+    b.step();
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, held);
+    b.feed_fb(0, 5e6f);
+    b.feed_fb(1, 5e6f);
+    b.feed_demand(0.5f * held);
+    b.step();
+    EXPECT_NEAR(b.bcu.ch[0].sig.x2d_pa, 0.5f * held, 200.0f);  // the demand frame's 200 Pa step
+    // then MANUAL: the EMACs follow the pedal (BCU_STATUS follow_pedal)
+    for (int k = 0; k < 300; ++k) {
+        b.feed_fb(0, 5e6f);
+        b.feed_fb(1, 5e6f);
+        b.feed_demand(8e6f);
+        b.step();
+    }
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_MANUAL);
+    EXPECT_TRUE(b.bcu.ch[0].follow_pedal);
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_MANUAL);
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_CAUTION);
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, 8e6f);
 }
 
 TEST(BcuTask, LostPressureFeedbackKeepsReleaseAuthority) {

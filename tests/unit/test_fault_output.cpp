@@ -1,7 +1,8 @@
-// The BCU fault output (cockpit caution), decided once by abs_bcu_fault_output
-// for every target (docs/safety.md "Fault output"). The expected table below is
-// written independently of ABS_FAULT_CAUTION_MASK: a bit moved in or out of the
-// mask without this table (and the docs) following fails the test.
+// The BCU fault output (cockpit caution), decided once by the period step and
+// read by abs_bcu_fault_output for every target (docs/safety.md "The caution").
+// The expected table below is written independently of ABS_FAULT_CAUTION_MASK:
+// a bit moved in or out of the mask without this table (and the docs)
+// following fails the test.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -115,26 +116,22 @@ TEST(FaultOutput, EachFaultBitAloneFollowsTheTable)
 {
     uint16_t covered = 0u;
     for (const Rule &r : kRules) {
-        abs_bcu_t b = healthy_bcu();
-        b.fault_word = r.bit;
-        EXPECT_EQ(abs_bcu_fault_output(&b), r.caution) << r.name;
+        EXPECT_EQ((ABS_FAULT_CAUTION_MASK & r.bit) != 0u, r.caution) << r.name;
         covered = static_cast<uint16_t>(covered | r.bit);
     }
     // every bit the mask names is in the table (a new caution bit needs a row)
     EXPECT_EQ(static_cast<uint16_t>(ABS_FAULT_CAUTION_MASK & ~covered), 0u);
 }
 
-TEST(FaultOutput, NonCautionBitsTogetherStayOff)
+TEST(FaultOutput, TheOutputIsTheStatusWordsCautionBit)
 {
     abs_bcu_t b = healthy_bcu();
-    for (const Rule &r : kRules) {
-        if (!r.caution) b.fault_word = static_cast<uint16_t>(b.fault_word | r.bit);
-    }
+    b.fault_word = ABS_FAULT_CAUTION_MASK;  // the step decides, not this period's word
     b.status_word = static_cast<uint16_t>(ABS_STATUS_CONFIG_OK | ABS_STATUS_BRAKING | ABS_STATUS_ANTISKID |
                                           ABS_STATUS_LOWSPEED | ABS_STATUS_TOUCHDOWN | ABS_STATUS_LOCK_RELEASE |
-                                          ABS_STATUS_REF_ESCALATED);
+                                          ABS_STATUS_REF_ESCALATED | ABS_STATUS_DEGRADED | ABS_STATUS_MANUAL);
     EXPECT_FALSE(abs_bcu_fault_output(&b));
-    b.status_word = static_cast<uint16_t>(b.status_word | ABS_STATUS_DEGRADED);
+    b.status_word = static_cast<uint16_t>(b.status_word | ABS_STATUS_CAUTION);
     EXPECT_TRUE(abs_bcu_fault_output(&b));
 }
 
@@ -150,7 +147,8 @@ TEST(FaultOutput, FollowsTheFirmwareThroughALanding)
 {
     Bench b;
     ASSERT_TRUE(b.ok);
-    // before any input: every time-out stands, the caution is on (power-up)
+    // before any input: every time-out stands, the caution shows it (power-up),
+    // unlatched: the inputs' first frames put it out
     for (int k = 0; k < 60; ++k) b.step();
     EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
     // full anti-skid braking: off
@@ -166,39 +164,84 @@ TEST(FaultOutput, FollowsTheFirmwareThroughALanding)
         EXPECT_FALSE(abs_bcu_fault_output(&b.bcu)) << k;
     }
     EXPECT_TRUE(gap_seen);
-    // the gap becomes a time-out: DEGRADED and RDU_TIMEOUT, on
-    for (int k = 0; k < 15; ++k) b.period(false);
-    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
-    EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
-    // wheel speeds back: off again once the channels left DEGRADED
-    bool off_again = false;
-    for (int k = 0; k < 200 && !off_again; ++k) {
-        b.period();
-        off_again = !abs_bcu_fault_output(&b.bcu);
+    // the gap becomes a time-out (at 21 periods): the last slip-controlled
+    // pressure held (DEGRADED), and after 10 periods of RDU_TIMEOUT the caution
+    int lit_at = -1;
+    for (int k = 0; k < 30; ++k) {
+        b.period(false);
+        if (lit_at < 0 && abs_bcu_fault_output(&b.bcu)) lit_at = k;
     }
-    EXPECT_TRUE(off_again);
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
+    EXPECT_TRUE(b.bcu.ch[0].holding);
+    EXPECT_GE(lit_at, 10 + 10 - 3);  // time-out after 21 periods without a frame, 10 to confirm
+    EXPECT_LE(lit_at, 10 + 10 + 1);
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_CAUTION);
+    // wheel speeds back: anti-skid again, the caution latched for the landing
+    // with its condition kept for the status frame
+    for (int k = 0; k < 200; ++k) {
+        b.period();
+        EXPECT_TRUE(abs_bcu_fault_output(&b.bcu)) << k;
+    }
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT, 0u);
+    EXPECT_TRUE(b.bcu.caution_word & ABS_FAULT_RDU_TIMEOUT);
 }
 
-// A law that keeps producing NaN: NONFINITE stands in the fault word (not only
-// latched for the status frame), so the caution stays on while it lasts, and
-// goes off once the law is finite again (the guard resets the law's state).
-TEST(FaultOutput, LawThatKeepsProducingNanHoldsTheCautionOn)
+// One period of a caution condition (a law's NaN, reset at once) does not
+// light it; a law that keeps producing NaN does, after 10 periods, and the
+// caution stays for the landing once the law is finite again.
+TEST(FaultOutput, LawThatKeepsProducingNanLightsTheCautionOnce)
 {
     Bench b;
     ASSERT_TRUE(b.ok);
     for (int k = 0; k < 100; ++k) b.period();
     ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
     ASSERT_FALSE(abs_bcu_fault_output(&b.bcu));
+    b.bcu.ch[0].blf.d1_hat = std::nanf("");
+    b.period();
+    EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_NONFINITE);
+    for (int k = 0; k < 20; ++k) {
+        b.period();
+        EXPECT_FALSE(abs_bcu_fault_output(&b.bcu)) << k;
+    }
     for (int k = 0; k < 30; ++k) {
         b.bcu.ch[0].blf.d1_hat = std::nanf("");  // the slip law's state corrupted every period
         b.period();
         EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_NONFINITE) << k;
-        EXPECT_TRUE(abs_bcu_fault_output(&b.bcu)) << k;
+        EXPECT_EQ(abs_bcu_fault_output(&b.bcu), k >= 9) << k;
         EXPECT_TRUE(std::isfinite(b.bcu.ch[0].sig.u_radps)) << k;
     }
     b.period();
     EXPECT_FALSE(b.bcu.fault_word & ABS_FAULT_NONFINITE);
     EXPECT_TRUE(std::isfinite(b.bcu.ch[0].blf.d1_hat));
+    EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
+    EXPECT_TRUE(b.bcu.caution_word & ABS_FAULT_NONFINITE);
+}
+
+// Frames that pause in more periods than a healthy stream (70 % of the RDU
+// frames lost at random) light the caution as intermittent inputs, though no
+// single gap times out; a 20 ms gap alone does not.
+TEST(FaultOutput, IntermittentFramesLightItAShortGapDoesNot)
+{
+    Bench b;
+    ASSERT_TRUE(b.ok);
+    for (int k = 0; k < 100; ++k) b.period();
+    for (int k = 0; k < 19; ++k) b.period(false);
+    for (int k = 0; k < 300; ++k) {
+        b.period();
+        EXPECT_FALSE(abs_bcu_fault_output(&b.bcu)) << k;
+    }
+    uint32_t x = 12345u;
+    int lit_at = -1;
+    for (int k = 0; k < 400 && lit_at < 0; ++k) {
+        x = x * 1103515245u + 12345u;
+        const bool arrives = ((x >> 16) % 100u) < 30u;
+        b.period(arrives);
+        if (abs_bcu_fault_output(&b.bcu)) lit_at = k;
+    }
+    EXPECT_GE(lit_at, 0);
+    EXPECT_LE(lit_at, 200);
+    EXPECT_TRUE(b.bcu.caution_word & ABS_FAULT_INPUT_GAP);
 }
 
 TEST(FaultOutput, RefusedParameterSetStaysAssertedWhileBraking)

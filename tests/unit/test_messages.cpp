@@ -603,14 +603,18 @@ TEST(Messages, ReservedBitsMustBeZero)
         reseal(f);
         EXPECT_EQ(abs_decode_pilot_demand(&f, &po, &ctr), ABS_MSG_ERR_RANGE) << bit;
     }
-    abs_bcu_status_t s{0u, 0u, 0u, 0u};
+    // BCU_STATUS byte 1 bits 7:4 are the EMACs' follow-pedal bits, no reserved bit
+    abs_bcu_status_t s{0u, 0u, 0u, 0u, 0u};
     abs_bcu_status_t so;
     for (unsigned bit : {4u, 5u, 6u, 7u}) {
         ASSERT_EQ(abs_encode_bcu_status(&s, 0u, &f), ABS_MSG_OK);
         f.data[1] = static_cast<uint_least8_t>(f.data[1] | (1u << bit));
         reseal(f);
-        EXPECT_EQ(abs_decode_bcu_status(&f, &so, &ctr), ABS_MSG_ERR_RANGE) << bit;
+        EXPECT_EQ(abs_decode_bcu_status(&f, &so, &ctr), ABS_MSG_OK) << bit;
+        EXPECT_EQ(so.follow_pedal, 1u << (bit - 4u)) << bit;
     }
+    s.follow_pedal = 0x10u;  // five wheels' bits do not fit
+    EXPECT_EQ(abs_encode_bcu_status(&s, 0u, &f), ABS_MSG_ERR_RANGE);
 }
 
 // ------------------------------------------------------ range on encode

@@ -146,8 +146,10 @@ typedef struct {
     float p_est_pa;         /* the measured pressure, or, while feedback is lost, the last
                              * one advanced by g2 times the command the EMAC holds */
     float d1_pinned_s;      /* how long the BLF's d1_hat has sat at its bound (fixed reference, P7) */
-    bool  slip_controlled;  /* in slip control since the brakes were applied: DEGRADED then holds
-                             * that pressure (at most degraded_pressure_pa) instead of ramping */
+    bool  follow_pedal;     /* MANUAL and no release: BCU_STATUS tells the EMAC to follow the pedal */
+    bool  follow_sent;      /* the follow_pedal bit of the last BCU_STATUS (a change sends one at once) */
+    bool  holding;          /* on the way to MANUAL, the last slip-controlled pressure held (DEGRADED) */
+    uint16_t hold_left;     /* periods of that hold left */
     float mu_nom_at;        /* the slip the nominal friction was last evaluated at, and its value */
     float mu_nom;
     float resp_anchor_pa;   /* pressure response check: the reading when the apply stretch began */
@@ -155,7 +157,7 @@ typedef struct {
     bool  resp_bad;         /* the reading did not follow the screw: not trusted until it meets
                              * the estimate again (docs/safety.md) */
     float frz_last_pa;      /* stuck pressure check: the last reading, */
-    float frz_drive_pa;     /* the change |g2 w_held dt| the screw has driven while it repeated */
+    float frz_drive_pa;     /* the net change g2 w_held dt the screw has driven while it repeated */
     float frz_change_pa;    /* and the same signed (what the pressure did meanwhile), from
                              * the pressure the loop closed on when the run began */
     bool  frz_stuck;        /* the reading repeats bit for bit while the screw moves: not
@@ -202,6 +204,7 @@ typedef struct {
 typedef struct {
     uint16_t wait_since;       /* stamp of the oldest command not yet answered */
     bool     waiting;          /* a command is out and no echo at or after it came back */
+    uint16_t echo_prev;        /* the stamp the bank's EMAC_FB last echoed (0xFFFF: none yet) */
     bool     late;             /* the last round trip took longer than ABS_LATENCY_MAX_PERIODS,
                                 * or pressure frames come in without answering in that time */
 } abs_bcu_rtt_t;
@@ -227,6 +230,10 @@ typedef struct {
     uint16_t status_word;
     uint16_t fault_word;
     uint16_t fault_latched;
+    uint16_t caution_word;     /* the conditions that lit the caution, latched for the landing */
+    uint16_t caution_confirm;  /* periods a caution condition has stood */
+    uint16_t gap_level;        /* intermittent inputs (bcu.c caution_step) */
+    bool  caution;             /* the caution is lit, latched until the aircraft is airborne again */
     uint16_t status_countdown;
     uint16_t cmd_counter[2];
     abs_bcu_rtt_t rtt[2];      /* per bank */
@@ -264,12 +271,13 @@ const char *abs_algorithm_name(abs_algorithm_t a);
 bool abs_algorithm_from_name(const char *name, abs_algorithm_t *out);
 
 /* The BCU fault output (HAL_FAULT_BCU, the cockpit caution), decided once for
- * every target (docs/safety.md "Fault output"): asserted whenever the BCU does
- * not give full anti-skid braking that follows the pedal, i.e. a refused
- * configuration or any of ABS_FAULT_CAUTION_MASK in this period's fault word,
- * or a channel in DEGRADED. The latched one-off events (bad frame, counter,
- * locked-wheel release, restart) and a short input gap do not light it.
- * NULL (no BCU) reads as asserted. ABS_FAULT_CAUTION_MASK is in bcu_status.h. */
+ * every target (docs/safety.md "The caution"): ABS_STATUS_CAUTION of the last
+ * period's status word, or a refused configuration. The caution lights when a
+ * condition of ABS_FAULT_CAUTION_MASK (or intermittent inputs) has stood for
+ * 10 periods and stays lit for the landing; before every input has been seen
+ * once (power-up) it shows the conditions standing, unlatched. The one-off
+ * events (bad frame, counter, locked-wheel release, restart) and a short input
+ * gap do not light it. NULL (no BCU) reads as asserted. */
 bool abs_bcu_fault_output(const abs_bcu_t *b);
 
 #ifdef __cplusplus

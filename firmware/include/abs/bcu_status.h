@@ -21,6 +21,10 @@ extern "C" {
 #define ABS_STATUS_LOCK_RELEASE 0x0040u /* locked-wheel protection holds a wheel released */
 #define ABS_STATUS_REF_ESCALATED 0x0080u /* the fixed slip reference was abandoned for the automatic
                                           * one: the runway is slicker than declared (P7) */
+#define ABS_STATUS_MANUAL      0x0100u /* at least one channel in MANUAL: anti-skid inoperative, the
+                                        * EMAC follows the pedal (reported as DEGRADED in wheel_modes) */
+#define ABS_STATUS_CAUTION     0x0200u /* the cockpit caution is lit (latched for the landing; its
+                                        * conditions stay in the frame's fault word) */
 
 /* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
  * the next status frame has reported them. */
@@ -48,7 +52,10 @@ typedef enum {
     ABS_WHEEL_OFF = 0,
     ABS_WHEEL_ANTISKID = 1,
     ABS_WHEEL_LOWSPEED = 2,
-    ABS_WHEEL_DEGRADED = 3
+    ABS_WHEEL_DEGRADED = 3,  /* degraded anti-skid: pair control on the partner wheel */
+    ABS_WHEEL_MANUAL = 4     /* anti-skid inoperative: the EMAC follows the pedal itself (BCU_CMD's
+                              * follow-pedal bit), the BCU only releases a locked wheel it still
+                              * sees; 3 (DEGRADED) in BCU_STATUS.wheel_modes, with ABS_STATUS_MANUAL */
 } abs_wheel_mode_t;
 
 /* The faults that assert the BCU fault output (abs_bcu_fault_output in bcu.h,

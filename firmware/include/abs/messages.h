@@ -79,6 +79,9 @@ typedef struct {
     uint16_t fault_word;     /* ABS_FAULT_* bits, see bcu_status.h */
     uint16_t wheel_modes;    /* 2 bits per wheel (wheel 0 in bits 1:0) */
     uint16_t bus_errors;     /* saturating count 0..255 of rejected frames and bus-off events */
+    uint16_t follow_pedal;   /* bit k: EMAC k drives its pressure toward the pedal demand it hears
+                              * itself, never above it, and ignores its BCU_CMD motor speed
+                              * (the channel is MANUAL, docs/safety.md "Modes") */
 } abs_bcu_status_t;
 
 /*

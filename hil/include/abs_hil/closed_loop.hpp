@@ -40,6 +40,42 @@ struct PeriodDone {
   const std::vector<abs_can_frame_t>& from_bcu;  // the BCU's frames, before the fault injector
 };
 
+// The EMACs' own pedal path for this aircraft (its motor: c_b, L_0, w_max).
+inline EmacFallback emac_fallback_of(const Scenario& sc) {
+  EmacFallback f;
+  f.g2_pa_per_rad = sc.aircraft.cb * sc.aircraft.l0 / (2.0 * M_PI);
+  f.w_max_radps = sc.aircraft.w_max;
+  f.wheel_radius_m = sc.aircraft.wheel_radius;
+  return f;
+}
+
+// The pedal limit of the crew's anti-skid-inoperative technique
+// ([pilot.caution_response] max_demand_pa, or by the runway condition reported
+// to the crew: the declared runway, else the first segment's class): dry 4 MPa,
+// wet 2 MPa, icy 0.2 MPa, the highest constant pedal of each class that locks
+// no wheel of the reference aircraft from 80 m/s (docs/scenarios.md).
+double technique_demand_pa(const Scenario& sc);
+
+// The pilot of [pilot.caution_response], fed every period with the last
+// BCU_STATUS the cockpit received: once the caution and MANUAL have stood
+// together (or BCU_STATUS has been silent for 100 ms) for reaction_s, the
+// pedal is limited to the technique's demand; once anti-skid has been back
+// (no MANUAL) for reaction_s, the pedal is the profile's again. A change that
+// goes before the pilot acts is not acted on.
+class ReactingPilot {
+ public:
+  ReactingPilot(double reaction_s, double limit_pa) : reaction_s_(reaction_s), limit_pa_(limit_pa) {}
+  void see(double t, bool status_seen, uint16_t status_word, uint32_t status_age_periods, abs_plant::Plant& plant);
+  double reacted_s() const { return reacted_s_; }
+
+ private:
+  double reaction_s_;
+  double limit_pa_;
+  double since_ = std::nan("");
+  bool limiting_ = false;
+  double reacted_s_ = std::nan("");
+};
+
 // The BCU side of the loop, one exchange per period.
 class BcuLink {
  public:

@@ -13,6 +13,20 @@
 //   P7 runway surprise      a fixed reference on a runway slicker than declared
 //                           (or than its first segment): P1 still holds
 //   P8 short gaps           a gap fault of at most 10 ms: distance <= 1.003 x the run without it
+//   P9 the caution          lit (BCU_STATUS ABS_STATUS_CAUTION) within 0.1 s of any period in which
+//                           the BCU reports a channel DEGRADED or MANUAL or an EMAC follows the
+//                           pedal; never goes off once lit (a BCU restart may relight it); never
+//                           lit in a run without a fault
+//   P10 manual authority    while an EMAC follows the pedal (the BCU's MANUAL or its own fallback),
+//                           |pressure - demand| > 0.3 MPa for at most 50 ms in one stretch beyond
+//                           the time the screw needs at full speed
+//
+// In manual braking P1 is judged with the reacting pilot (SPEC section 9): a
+// lock while anti-skid is inoperative counts only once the pilot could have
+// acted, i.e. after the first reaction_s + 0.5 s of a manual stretch (the
+// pilot's reaction to the caution, then the wheel's spin-up once the pedal is
+// eased) and not in the first 0.5 s after the stretch ends; those seconds are
+// reported apart. P4 keeps its 2.5 x bound in manual (docs/scenarios.md).
 //
 // A property that needs an input the caller did not give, or that does not
 // apply to the run (no release, no ground-speed fault, no short gap), is
@@ -69,6 +83,12 @@ struct RunFacts {
   // Distance of the same scenario without its fault (P5, P8); not given: those
   // properties are not judged.
   std::optional<double> reference_distance_m;
+  // P9: the scenario injects a fault (else the caution must never light), and
+  // how many of them restart the BCU (each may relight it).
+  bool any_fault = false;
+  int bcu_restarts = 0;
+  // P1 in manual: the pilot's reaction to the caution ([pilot.caution_response]).
+  double caution_reaction_s = 1.0;
 };
 
 // Facts derivable from the scenario (runway class, fault kinds); the caller
@@ -87,6 +107,11 @@ struct PropertySample {
   // held commands, ...); may be null when n_signals is 0.
   const double* signals = nullptr;
   std::size_t n_signals = 0;
+  // The last BCU_STATUS the cockpit received (P1 in manual, P9) and which EMACs
+  // follow the pedal this period (P9, P10).
+  bool status_seen = false;
+  uint16_t status_word = 0;
+  std::array<bool, abs_plant::kMaxWheels> follows_pedal{};
 };
 
 // The true state of the plant at the start of a period (demand from st.demand_pa).
@@ -104,6 +129,10 @@ struct PropertyBounds {
   double ground_speed_factor = 1.15;    // P5
   double gap_max_s = 0.010;             // P8: gaps judged
   double gap_factor = 1.003;            // P8
+  double manual_spinup_s = 0.5;         // P1 in manual: the wheel's spin-up after the pedal eases
+  double caution_s = 0.1;               // P9
+  double manual_error_pa = 0.3e6;       // P10
+  double manual_error_s = 0.050;        // P10
 };
 
 class PropertyChecker {
@@ -133,6 +162,23 @@ class PropertyChecker {
   double over_worst_pa_ = 0.0;   // largest pressure - demand seen, Pa
   ReleaseTracker releases_;
   double last_demand_pa_ = 0.0;
+  double lock_excused_s_ = 0.0;  // P1: locked in manual before the pilot could act
+  double manual_since_ = -1.0;   // start of the current manual stretch (-1: none)
+  double manual_last_ = -1e9;    // last period in manual
+  bool caution_prev_ = false;    // P9
+  uint64_t caution_rises_ = 0;
+  uint64_t caution_drops_ = 0;
+  double caution_first_s_ = -1.0;
+  double degraded_wait_s_ = 0.0;  // degraded without the caution, current stretch
+  double degraded_worst_s_ = 0.0;
+  double degraded_worst_at_s_ = 0.0;
+  bool degraded_seen_ = false;
+  std::array<double, abs_plant::kMaxWheels> man_run_s_{};  // P10
+  std::array<double, abs_plant::kMaxWheels> man_excess_pa_{};
+  double man_late_s_ = 0.0;
+  double man_longest_s_ = 0.0;
+  double man_longest_at_s_ = 0.0;
+  uint64_t man_periods_ = 0;
   uint64_t non_finite_ = 0;
   double first_non_finite_t_s_ = -1.0;
   bool finished_ = false;

@@ -44,6 +44,14 @@ struct RunRecord {
   // First time a BCU_STATUS frame reported ABS_STATUS_REF_ESCALATED (a fixed
   // reference abandoned for the automatic one, P7); NaN (null) when never.
   double reference_escalated_s = std::numeric_limits<double>::quiet_NaN();
+  // The cockpit caution as BCU_STATUS frames showed it (ABS_STATUS_CAUTION):
+  // the first time it was lit (NaN, null: never) and how many times it rose;
+  // the first time a channel was MANUAL (ABS_STATUS_MANUAL) and the time the
+  // reacting pilot took up the anti-skid-inoperative technique (NaN: never).
+  double caution_first_s = std::numeric_limits<double>::quiet_NaN();
+  uint64_t caution_rises = 0;
+  double manual_first_s = std::numeric_limits<double>::quiet_NaN();
+  double pilot_reacted_s = std::numeric_limits<double>::quiet_NaN();
   uint64_t periods = 0;
   uint64_t command_frames = 0;
   std::string transport = "inprocess";
@@ -110,6 +118,7 @@ class Scorer {
   double dt_;
   int n_;
   double prev_cmd_[4] = {0, 0, 0, 0};
+  bool caution_prev_ = false;
   bool have_prev_ = false;
   double tv_ = 0.0;
   double sq_ = 0.0, sq_time_ = 0.0;

@@ -128,6 +128,9 @@ class Plant {
   /// precedence over the segments while set; clear with clear_runway_patch().
   void set_runway_patch(double from_m, double to_m, const TyreModel& tyre);
   void clear_runway_patch();
+  /// The pilot keeps the pedal at or below this from now on (the reacting pilot
+  /// of [pilot.caution_response]); infinity: the profile as written.
+  void set_demand_limit(double pa);
 
  private:
   struct Segment {
@@ -160,6 +163,7 @@ class Plant {
   std::array<double, kMaxWheels> w_lim_{};
   std::array<bool, kMaxWheels> stuck_{};
   bool patch_on_ = false;
+  double demand_limit_pa_ = 1e300;  // set_demand_limit
   double patch_from_ = 0.0, patch_to_ = 0.0;
   TyreModel patch_tyre_;
 

@@ -87,6 +87,14 @@ struct PilotConfig {
   // after the last; times strictly increase. When not empty it replaces
   // demand_pa and apply_time_s.
   std::vector<PilotPoint> profile;
+  // [pilot.caution_response]: the crew's anti-skid-inoperative technique. When
+  // the BCU reports a channel MANUAL with the caution lit and still does
+  // reaction_s later, the pilot keeps the pedal at or below max_demand_pa for
+  // the rest of the landing (docs/scenarios.md). max_demand_pa < 0: the
+  // technique of the runway condition reported to the crew (the harness's
+  // table, abs_hil::technique_demand_pa).
+  double caution_reaction_s = 1.0;
+  double caution_max_demand_pa = -1.0;
 };
 
 /// The pedal demand (Pa) at time t_s after brake application.
