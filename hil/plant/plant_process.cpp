@@ -61,6 +61,7 @@ struct TraceRow {
   uint64_t k;
   abs_plant::PlantState st;
   double held[4];
+  bool caution;  // the cockpit caution of the last BCU_STATUS (trace column caution)
 };
 
 struct Telemetry {
@@ -252,7 +253,7 @@ class BusLink : public abs_hil::BcuLink {
         sig[w] = abs_hil::TraceBcuSignals{m.lambda_ref[w], m.x2d_pa[w], m.u_radps[w], m.d1_hat[w], m.d2_hat[w],
                                           m.f1[w], m.g1[w], m.triggered[w] != 0, int(m.mode[w])};
     }
-    abs_hil::write_trace_row(*tf, row.st, n, row.held, have ? sig : nullptr, g2);
+    abs_hil::write_trace_row(*tf, row.st, n, row.held, have ? sig : nullptr, g2, row.caution);
   }
 
   void flush_rows(uint64_t k_now, bool all) {
@@ -366,7 +367,8 @@ class BusLink : public abs_hil::BcuLink {
 
   void period_done(const abs_hil::PeriodDone& d) override {
     if (tf && (d.k % static_cast<uint64_t>(o.trace_every) == 0)) {
-      TraceRow row{d.k, d.st, {d.held[0], d.held[1], d.held[2], d.held[3]}};
+      TraceRow row{d.k, d.st, {d.held[0], d.held[1], d.held[2], d.held[3]},
+                   d.nodes.status_seen() && (d.nodes.status().status_word & ABS_STATUS_CAUTION) != 0u};
       pending.push_back(row);
     }
     if (tf) flush_rows(d.k, false);

@@ -77,7 +77,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
     abs_plant::SensorReadings r = plant.measure();
     unsigned bits = 0, cmd_frames = 0;
     if (faults.any()) faults.sensors(r);
-    rx = nodes.sensor_frames(r, true);
+    rx = nodes.sensor_frames(r, r.weight_on_wheels_valid && r.weight_on_wheels > 0.5);
     if (faults.any()) rx = faults.to_bcu(rx);
     for (const abs_can_frame_t& f : rx) bits += frame_bits(f);
     nodes.hear(rx);
@@ -157,7 +157,8 @@ void InProcessLink::period_done(const PeriodDone& d) {
       sig[w] = TraceBcuSignals{g.lambda_ref, g.x2d_pa, g.u_radps, g.d1_hat, g.d2_hat, g.f1, g.g1, g.triggered,
                                int(g.mode)};
     }
-    write_trace_row(*opt_.trace, d.st, n_, d.held, sig, g2_);
+    write_trace_row(*opt_.trace, d.st, n_, d.held, sig, g2_,
+                    d.nodes.status_seen() && (d.nodes.status().status_word & ABS_STATUS_CAUTION) != 0u);
   }
 }
 

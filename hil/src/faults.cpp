@@ -79,15 +79,18 @@ void FaultInjector::sensors(abs_plant::SensorReadings& r) {
     if (!active_[i] || !is_sensor(f.kind)) continue;
     const bool onset = !was_active_[i];
     const int n = r.n_wheels;
-    const bool ground = f.signal == "ground_speed";
+    const bool wow = f.signal == "weight_on_wheels";
+    const bool ground = f.signal == "ground_speed" || wow;  // one signal, not per wheel
     const int lo = ground ? 0 : (f.wheel < 0 ? 0 : f.wheel);
     const int hi = ground ? 1 : (f.wheel < 0 ? n : f.wheel + 1);
     for (int w = lo; w < hi && w < abs_plant::kMaxWheels; ++w) {
       const auto k = static_cast<std::size_t>(w);
-      double* v = ground ? &r.ground_speed_mps
-                         : (f.signal == "pressure" ? &r.pressure_pa[k] : &r.wheel_speed_radps[k]);
-      bool* valid = ground ? &r.ground_speed_valid
-                           : (f.signal == "pressure" ? &r.pressure_valid[k] : &r.wheel_speed_valid[k]);
+      double* v = wow ? &r.weight_on_wheels
+                      : ground ? &r.ground_speed_mps
+                               : (f.signal == "pressure" ? &r.pressure_pa[k] : &r.wheel_speed_radps[k]);
+      bool* valid = wow ? &r.weight_on_wheels_valid
+                        : ground ? &r.ground_speed_valid
+                                 : (f.signal == "pressure" ? &r.pressure_valid[k] : &r.wheel_speed_valid[k]);
       if (onset) frozen_[i][k] = *v;
       if (f.kind == "sensor_dropout") {
         if (uniform01() < f.probability) *valid = false;

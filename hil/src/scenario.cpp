@@ -108,7 +108,7 @@ const std::vector<FaultKindKeys> kFaultKinds = {
     {"bcu_restart", {}},
     {"runway_patch", {"patch_from", "patch_to", "c1", "c2", "c3"}},
 };
-const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure"};
+const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure", "weight_on_wheels"};
 const std::vector<std::string> kFaultFrames = {"rdu", "emac_fb", "demand", "cmd", "status", "all"};
 
 // ---- reading helpers ----------------------------------------------------------
@@ -324,6 +324,10 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
   f.wheel = static_cast<int>(r.integer(t, "wheel", prefix, -1, sc.aircraft.n_wheels - 1, -1));
   if (f.signal == "ground_speed" && t.get("wheel"))
     r.fail(prefix + ".wheel", "not used with signal = \"ground_speed\" (one ground speed)");
+  if (f.signal == "weight_on_wheels" && t.get("wheel"))
+    r.fail(prefix + ".wheel", "not used with signal = \"weight_on_wheels\" (one switch)");
+  if (f.signal == "weight_on_wheels" && f.kind != "sensor_stuck" && f.kind != "sensor_dropout")
+    r.fail(prefix + ".signal", "weight_on_wheels is a switch: only sensor_stuck (value 0 or 1) and sensor_dropout");
   f.has_value = t.get("value") != nullptr;
   f.value = r.number(t, "value", prefix, closed(0.0, 1.0e9), 0.0);
   f.noise_std = r.number(t, "noise_std", prefix, closed(0.0, 1.0e9), 0.0);

@@ -7,7 +7,7 @@
 namespace abs_hil {
 
 void write_trace_header(std::ostream& o, int n) {
-  o << "t,V,s,ax,demand";
+  o << "t,V,s,ax,demand,caution";
   for (int w = 0; w < n; ++w)
     for (const char* c : {"w", "slip", "mu", "P", "cmd", "lambda_ref", "x2d", "u", "trig", "d1_hat", "d2_hat",
                           "d1_true", "d2_true", "mode"})
@@ -16,9 +16,10 @@ void write_trace_header(std::ostream& o, int n) {
 }
 
 void write_trace_row(std::ostream& o, const abs_plant::PlantState& st, int n, const double* held,
-                     const TraceBcuSignals* sig, double g2) {
+                     const TraceBcuSignals* sig, double g2, bool caution) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.4f,%.4f,%.1f", st.t, st.V, st.s, st.ax, st.demand_pa);
+  std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.4f,%.4f,%.1f,%d", st.t, st.V, st.s, st.ax, st.demand_pa,
+                caution ? 1 : 0);
   o << buf;
   for (int w = 0; w < n; ++w) {
     const auto& ws = st.wheel[w];

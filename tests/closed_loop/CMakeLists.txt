@@ -15,6 +15,8 @@ set_tests_properties(abs_sim_properties PROPERTIES LABELS closed_loop)
 
 # The closed-loop driver behind its link interface (about 0.5 s).
 abs_add_gtest(test_loop_driver LABEL closed_loop SOURCES test_loop_driver.cpp LIBS abs_hil)
+abs_add_gtest(test_emac_pedal_path LABEL closed_loop SOURCES test_emac_pedal_path.cpp LIBS abs_hil)
+target_compile_definitions(test_emac_pedal_path PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
 target_compile_definitions(test_loop_driver PRIVATE ABS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/hil/scenarios")
 
 # The JSON writer of the record, properties and timing files (label unit, well under a second).

@@ -167,11 +167,13 @@ TEST(Trace, CarriesThePedalDemandAfterTheAircraftColumns) {
   std::istringstream in(trace.str());
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
-  EXPECT_EQ(line.rfind("t,V,s,ax,demand,w0,", 0), 0u) << line.substr(0, 40);
+  EXPECT_EQ(line.rfind("t,V,s,ax,demand,caution,w0,", 0), 0u) << line.substr(0, 40);
   int rows = 0, zero_rows = 0;
   while (std::getline(in, line)) {
     double t = 0, V = 0, s = 0, ax = 0, demand = -1;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,", &t, &V, &s, &ax, &demand), 5) << line;
+    int caution = -1;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,", &t, &V, &s, &ax, &demand, &caution), 6) << line;
+    EXPECT_EQ(caution, 0) << "t = " << t << ": the caution in a stop without a fault";
     // t is printed to 0.1 ms, the demand ramps at most 5e8 Pa/s: 3e4 Pa of rounding
     EXPECT_NEAR(demand, abs_plant::pilot_demand(sc.pilot, t), 3e4) << "t = " << t;
     zero_rows += demand == 0.0;

@@ -224,3 +224,22 @@ TEST(Hazards, LateFramesAreSeenAndLockNoWheel) {
   }
 }
 
+
+// Weight on wheels is an input with its own plausibility (docs/safety.md
+// section 1): the switch reading open for 1 s while the wheels roll at the
+// aircraft's speed reaches the BCU and clears nothing: the stop is the
+// fault-free one to the millimetre, no caution.
+TEST(Hazards, AWeightOnWheelsGlitchClearsNothing) {
+  abs_hil::Scenario sc = abs_hil::load_scenario(std::string(ABS_HAZARD_SCENARIO_DIR) + "/../degraded/wow_glitch_dry.toml");
+  ASSERT_EQ(sc.faults.size(), 1u);
+  abs_hil::RunOptions opt;
+  int open_periods = 0;
+  opt.on_period = [&](const abs_hil::PeriodView& v) { open_periods += v.bcu.in.weight_on_wheels ? 0 : 1; };
+  const abs_hil::RunRecord with = abs_hil::run_in_process(sc, opt);
+  sc.faults.clear();
+  const abs_hil::RunRecord without = abs_hil::run_in_process(sc, abs_hil::RunOptions{});
+  EXPECT_GE(open_periods, 990);  // the glitch reached the BCU
+  EXPECT_LE(open_periods, 1010);
+  EXPECT_DOUBLE_EQ(with.distance_m, without.distance_m);
+  EXPECT_TRUE(std::isnan(with.caution_first_s));
+}

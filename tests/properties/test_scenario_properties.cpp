@@ -86,6 +86,7 @@ const Case kCases[] = {
     {"degraded", "demand_lost_at_release_wet", "", ""},
     {"degraded", "demand_delayed_dry", "", ""},
     {"degraded", "rdu_intermittent_wet", "", ""},
+    {"degraded", "wow_glitch_dry", "", ""},
 };
 
 std::string case_name(const Case& c) {
@@ -140,11 +141,13 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
   std::vector<std::string> asserted = {"P1", "P3", "P6", "P9"};
   if (std::string(c.dir) == "degraded") {
     // every degraded scenario lights the caution but the late demand (a
-    // slower pedal), and P10 holds wherever an EMAC followed the pedal
+    // slower pedal) and the weight-on-wheels glitch (nothing degrades), and
+    // P10 holds wherever an EMAC followed the pedal
     const abs_hil::PropertyResult* p10 = abs_hil::find_property(j.results, "P10");
     ASSERT_NE(p10, nullptr);
     EXPECT_NE(p10->verdict, abs_hil::Verdict::violated) << c.file << " P10: " << p10->reason;
-    EXPECT_EQ(std::isfinite(j.record.caution_first_s), std::string(c.file) != "demand_delayed_dry") << c.file;
+    const bool dark = std::string(c.file) == "demand_delayed_dry" || std::string(c.file) == "wow_glitch_dry";
+    EXPECT_EQ(std::isfinite(j.record.caution_first_s), !dark) << c.file;
     EXPECT_LE(j.record.caution_rises, 1u) << c.file;
   }
   if (released) asserted.emplace_back("P2");

@@ -16,7 +16,7 @@ struct TraceBcuSignals {
   int mode = 0;
 };
 
-// Header: t,V,s,ax,demand (the pilot's pedal demand, Pa) then per wheel w: w,slip,mu,P,cmd,lambda_ref,x2d,u,trig,d1_hat,d2_hat,d1_true,d2_true,mode.
+// Header: t,V,s,ax,demand (the pilot's pedal demand, Pa),caution (the cockpit caution of the last BCU_STATUS, 0/1) then per wheel w: w,slip,mu,P,cmd,lambda_ref,x2d,u,trig,d1_hat,d2_hat,d1_true,d2_true,mode.
 void write_trace_header(std::ostream& o, int n_wheels);
 
 // One row. held: the motor-speed commands the EMACs hold; sig: one entry per
@@ -25,7 +25,7 @@ void write_trace_header(std::ostream& o, int n_wheels);
 // d1_true, d2_true are the lumped disturbances of eq. (12) as the BCU's nominal
 // model sees them: d1 = dlambda/dt - (f1 + g1 P), d2 = dP/dt - g2 w_m.
 void write_trace_row(std::ostream& o, const abs_plant::PlantState& st, int n_wheels, const double* held,
-                     const TraceBcuSignals* sig, double g2);
+                     const TraceBcuSignals* sig, double g2, bool caution);
 
 // The progress of a stop on stderr, every 10 % of the speed lost: one updating
 // line on a terminal, else one line "progress t=... V=... s=..." each time

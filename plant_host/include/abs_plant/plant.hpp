@@ -85,6 +85,10 @@ struct SensorReadings {
   double accel_mps2 = 0.0;
   bool accel_valid = true;
   double brake_demand_pa = 0.0;   // pilot pedal demand (exact)
+  // The weight-on-wheels switch (1 closed, 0 open; the plant has no airborne
+  // phase, so 1): a signal the harness's faults can stick or drop.
+  double weight_on_wheels = 1.0;
+  bool weight_on_wheels_valid = true;
   // The EMAC's motor held short of its command by a speed limit or an end stop
   // (the EMAC_FB saturated flag; not a sensor, so never delayed or noisy).
   std::array<bool, kMaxWheels> motor_limited{};
