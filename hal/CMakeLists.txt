@@ -26,6 +26,16 @@ if(ABS_TARGET_ARM_M4F)
   add_subdirectory(arm_m4f)
 endif()
 
+# The loop HAL (hal/loop, docs/hal.md "The loop HAL"): the HAL as an in-memory
+# bus, with the BCU task, for the harness's in-process run (abs-sim, the tests).
+if(ABS_BUILD_HOST)
+  add_library(abs_loop_hal STATIC loop/loop_hal.c ${ABS_BCU_TASK_SOURCE})
+  target_include_directories(abs_loop_hal PUBLIC loop)
+  target_link_libraries(abs_loop_hal PUBLIC abs_hal_headers abs_firmware)
+  target_compile_options(abs_loop_hal PRIVATE
+    -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror)
+endif()
+
 # Linux shim + run-time CAN transport (SocketCAN / LCM) for the HIL processes.
 if(ABS_BUILD_HOST AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_subdirectory(linux)

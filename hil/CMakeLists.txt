@@ -31,18 +31,23 @@ target_include_directories(abs_rt_timing PUBLIC include)
 target_compile_options(abs_rt_timing PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 target_link_libraries(abs_rt_timing PUBLIC abs_json)
 
-add_library(abs_hil STATIC
+# The closed loop and what judges it, whatever carries the BCU (abs-plant links this).
+add_library(abs_hil_core STATIC
   src/bus_nodes.cpp
   src/scoring.cpp
   src/closed_loop.cpp
   src/trace.cpp
   src/faults.cpp
   src/properties.cpp
-  src/judged_run.cpp
 )
-target_include_directories(abs_hil PUBLIC include)
+target_include_directories(abs_hil_core PUBLIC include)
+target_compile_options(abs_hil_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_hil_core PUBLIC abs_scenario abs_plant abs_firmware abs_hal_headers abs_json abs_rt_timing)
+
+# ... and the in-process run: the BCU task on the loop HAL (abs-sim, the tests).
+add_library(abs_hil STATIC src/inprocess.cpp src/judged_run.cpp)
 target_compile_options(abs_hil PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_hil PUBLIC abs_scenario abs_plant abs_firmware abs_json abs_rt_timing)
+target_link_libraries(abs_hil PUBLIC abs_hil_core abs_loop_hal)
 
 add_executable(abs-sim src/abs_sim_main.cpp)
 target_link_libraries(abs-sim PRIVATE abs_hil)

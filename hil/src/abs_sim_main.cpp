@@ -19,7 +19,7 @@ int usage() {
                "               [--trace-every N] [--substeps N] [--quiet]\n"
                "               [--properties FILE.json [--reference-run | --reference-distance M]]\n"
                "  NAME: pid qlf blf bsmc nsmc nsmcf nsmcr (default: the scenario's)\n"
-               "  --properties: judge the run against P1-P8 (docs/scenarios.md), write the verdicts to\n"
+               "  --properties: judge the run against P1-P10 (docs/scenarios.md), write the verdicts to\n"
                "    FILE.json and add them to the --json record under \"properties\"\n"
                "  --reference-run: run the scenario once more without its faults when P5/P8 need\n"
                "    that distance; --reference-distance M: that distance is M metres\n");

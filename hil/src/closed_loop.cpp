@@ -127,47 +127,4 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
   return res;
 }
 
-InProcessLink::InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt)
-    : params_(params),
-      opt_(opt),
-      n_(sc.aircraft.n_wheels),
-      dt_(float(sc.simulation.bcu_period_s)),
-      g2_(float(sc.aircraft.cb * sc.aircraft.l0 / (2.0 * M_PI))) {
-  static_assert(sizeof(abs_bcu_t) < 8192, "BCU state should stay small");
-  abs_bcu_init(&bcu_, &params_);
-  if (opt_.trace) write_trace_header(*opt_.trace, n_);
-}
-
-void InProcessLink::restart_bcu() { abs_bcu_init(&bcu_, &params_); }
-
-bool InProcessLink::exchange(uint64_t, const abs_plant::PlantState&, const std::vector<abs_can_frame_t>& to_bcu,
-                             std::vector<abs_can_frame_t>& from_bcu) {
-  for (const abs_can_frame_t& f : to_bcu) abs_bcu_rx_frame(&bcu_, &f);
-  n_out_ = abs_bcu_step(&bcu_, dt_, out_, 4);
-  from_bcu.assign(out_, out_ + n_out_);
-  return true;
-}
-
-void InProcessLink::period_done(const PeriodDone& d) {
-  if (opt_.on_period) opt_.on_period(PeriodView{d.k, d.st, bcu_, d.nodes, out_, n_out_, d.faults});
-  if (opt_.trace && (d.k % static_cast<uint64_t>(std::max(1, opt_.trace_every)) == 0)) {
-    TraceBcuSignals sig[4];
-    for (int w = 0; w < n_; ++w) {
-      const abs_bcu_channel_signals_t& g = bcu_.ch[w].sig;
-      sig[w] = TraceBcuSignals{g.lambda_ref, g.x2d_pa, g.u_radps, g.d1_hat, g.d2_hat, g.f1, g.g1, g.triggered,
-                               int(g.mode)};
-    }
-    write_trace_row(*opt_.trace, d.st, n_, d.held, sig, g2_,
-                    d.nodes.status_seen() && (d.nodes.status().status_word & ABS_STATUS_CAUTION) != 0u);
-  }
-}
-
-RunRecord run_in_process(const Scenario& sc_in, const RunOptions& opt) {
-  Scenario sc = sc_in;
-  if (opt.substeps > 0) sc.simulation.substeps = opt.substeps;
-  const std::string alg = opt.algorithm.empty() ? sc.controller.algorithm : opt.algorithm;
-  InProcessLink link(sc, bcu_params_from_scenario(sc, alg), opt);
-  return run_closed_loop(sc, alg, link, opt.progress).record;
-}
-
 }  // namespace abs_hil

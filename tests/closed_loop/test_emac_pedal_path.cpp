@@ -164,3 +164,28 @@ TEST(ReactingPilot, TakesUpTheTechniqueAfterItsReactionAndLeavesItWhenAntiskidIs
   pilot.see(6.0, true, 0u, 1101u, plant);
   EXPECT_DOUBLE_EQ(plant.state().demand_pa, 1.5e6);
 }
+
+// The in-process run steps the one BCU task on the loop HAL (hal/loop): the
+// fault output the task drives is the caution of the status word in every
+// period, and it is lit from the wheel speeds' loss to the end of the stop.
+TEST(InProcessLink, StepsTheBcuTaskWhoseFaultOutputIsTheCaution) {
+  const abs_hil::Scenario sc = abs_hil::load_scenario(ABS_SCENARIO_DIR "/degraded/rdu_lost_after_dip_dry.toml");
+  abs_hil::RunOptions opt;
+  abs_hil::InProcessLink* link_ptr = nullptr;
+  int periods = 0, lit = 0, mismatches = 0;
+  opt.on_period = [&](const abs_hil::PeriodView& v) {
+    const bool caution = (v.bcu.status_word & ABS_STATUS_CAUTION) != 0u;
+    mismatches += link_ptr->fault_output() != caution ? 1 : 0;
+    lit += caution ? 1 : 0;
+    ++periods;
+  };
+  abs_hil::InProcessLink link(sc, abs_hil::bcu_params_from_scenario(sc, "nsmcr"), opt);
+  link_ptr = &link;
+  const abs_hil::LoopResult r = abs_hil::run_closed_loop(sc, "nsmcr", link, false);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(lit, 0);
+  EXPECT_LT(lit, periods);
+  EXPECT_TRUE(link.fault_output());  // latched to the end
+  EXPECT_NEAR(r.record.caution_first_s, 2.33, 0.02);
+}

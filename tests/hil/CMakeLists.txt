@@ -31,7 +31,7 @@ endif()
 # In-process (label unit): the SLCAN transport against a Unix socket the test
 # serves, and the free-running timing verdict.
 if(TARGET abs_hal_linux AND TARGET abs_hil)
-  abs_add_gtest(test_slcan_free_running LABEL unit SOURCES test_slcan_free_running.cpp LIBS abs_hil abs_hal_linux)
+  abs_add_gtest(test_slcan_free_running LABEL unit SOURCES test_slcan_free_running.cpp LIBS abs_hil_core abs_hal_linux)
 endif()
 
 # The timing judges limit by limit: the host's verdict in harness mode, the BCU's own figures (label unit).

@@ -25,6 +25,7 @@
 
 extern "C" {
 #include "abs/bcu.h"
+#include "hal/bcu_task.h"
 }
 
 namespace abs_hil {
@@ -133,9 +134,13 @@ struct RunOptions {
   std::function<void(const PeriodView&)> on_period;  // called every period (tests)
 };
 
-// The firmware in this process: each period the plant's frames go to
-// abs_bcu_rx_frame, then abs_bcu_step answers. Writes the trace (BCU signals
-// read from the instance) and calls on_period.
+// The firmware in this process, through the one BCU task of every target
+// (hal/app/bcu_task.c) on the loop HAL (hal/loop/loop_hal.h): each period the
+// plant's frames go into the loop HAL's queue, abs_bcu_task_period drains them
+// into the BCU, steps it, sends its frames and drives the fault output, and
+// the frames sent come back out. Writes the trace (BCU signals read from the
+// instance) and calls on_period. One in-process link at a time per process
+// (the loop HAL is the process's HAL).
 class InProcessLink : public BcuLink {
  public:
   InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
@@ -144,6 +149,9 @@ class InProcessLink : public BcuLink {
                 std::vector<abs_can_frame_t>& from_bcu) override;
   void period_done(const PeriodDone& d) override;
   const abs_bcu_t& bcu() const { return bcu_; }
+  std::string failure() const override { return failure_; }
+  // The fault output the task drove after the last period (HAL_FAULT_BCU).
+  bool fault_output() const { return task_.fault_output; }
 
  private:
   abs_bcu_params_t params_;
@@ -151,9 +159,14 @@ class InProcessLink : public BcuLink {
   int n_;
   float dt_;
   float g2_;
+  static constexpr uint16_t kTxCap = 4;
+  static constexpr uint16_t kOutCap = 8;
   abs_bcu_t bcu_;
-  abs_can_frame_t out_[4];
+  abs_bcu_task_t task_;
+  abs_can_frame_t tx_[kTxCap];
+  abs_can_frame_t out_[kOutCap];
   uint16_t n_out_ = 0;
+  std::string failure_ = "the BCU link failed";
 };
 
 // abs-sim's run: run_closed_loop with an InProcessLink.
