@@ -254,7 +254,7 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
                          : abs_minf(abs_minf(upper, p->degraded_pressure_pa), b->ch[w ^ 1u].x2d_prev_pa);
         s->lambda_ref = 0.0f;
     } else if (mode == ABS_WHEEL_MANUAL) {
-        x2d = upper; /* the pedal: the EMAC follows it (BCU_CMD follow_pedal) */
+        x2d = upper; /* the pedal: the EMAC follows it (BCU_STATUS FollowPedal) */
         s->lambda_ref = 0.0f;
     } else {
         x2d = 0.0f;
