@@ -25,6 +25,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.rdu_ok[k] = x->rdu_ok[k];
     }
     pi.ground_speed_mps = in->ground_speed_mps;
+    pi.slew_pa_s = b->g2 * p->u_max_radps;
     for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
@@ -32,6 +33,11 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.pressure_pa[k] = in->pressure_pa[k];
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
+        /* held short of a command of at most u_max, the screw away from its
+         * end stops (0 and p_max): no healthy motor is (docs/safety.md section 3) */
+        pi.limited[k] = in->emac_saturated[k] && (in->age_fb[k] == 1u) &&
+                        (in->pressure_pa[k] > ABS_LIMITED_STROKE_END_PA) &&
+                        (in->pressure_pa[k] < (p->p_max_pa - ABS_LIMITED_STROKE_END_PA));
     }
     b->prot_out = abs_prot_step(&b->prot, &p->prot, &pi);
     b->fault_latched |= b->prot_out.latch;

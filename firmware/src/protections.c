@@ -108,6 +108,8 @@ void abs_prot_reset(abs_prot_t *s)
         s->frozen_count[k] = 0u;
         s->fault_release[k] = 0u;
         s->track_time_s[k] = 0.0f;
+        s->track_ref_pa[k] = 0.0f;
+        s->limited_s[k] = 0.0f;
     }
     s->v_wheels_mps = 0.0f;
     signal_reset(&s->ground);
@@ -419,14 +421,30 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         o.fault |= ABS_FAULT_GROUND_SENSOR;
     }
     for (k = 0u; k < n; ++k) {
-        /* in OFF too: a brake that does not release (x_2d = 0) is a fault */
+        /* in OFF too: a brake that does not release (x_2d = 0) is a fault.
+         * The reference is x_2d at the screw's full speed from the pressure
+         * the watch last started on, so a demand swung faster than any screw
+         * (a slip loop's limit cycle on ice) is no fault. */
         bool watch = in->fb_ok[k] && o.pressure_ok[k];
-        if (watch && (fabsf(in->x2d_prev_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
+        if (watch) {
+            float ref = s->track_ref_pa[k];
+            float step = in->slew_pa_s * dt;
+            ref = (step > 0.0f) ? (ref + abs_clampf(in->x2d_prev_pa[k] - ref, -step, step)) : in->x2d_prev_pa[k];
+            s->track_ref_pa[k] = ref;
+        } else {
+            s->track_ref_pa[k] = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : 0.0f;
+        }
+        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
             s->track_time_s[k] = time_add(s->track_time_s[k], dt);
         } else {
             s->track_time_s[k] = 0.0f;
         }
-        if (s->track_time_s[k] >= p->track_timeout_s) {
+        if (in->limited[k]) {
+            s->limited_s[k] = time_add(s->limited_s[k], dt);
+        } else {
+            s->limited_s[k] = abs_maxf(s->limited_s[k] - (0.25f * dt), 0.0f);
+        }
+        if ((s->track_time_s[k] >= p->track_timeout_s) || (s->limited_s[k] >= p->track_timeout_s)) {
             o.fault |= ABS_FAULT_ACTUATOR;
         }
         o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];

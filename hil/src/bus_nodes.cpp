@@ -89,7 +89,7 @@ void PlantNodes::hear(const std::vector<abs_can_frame_t>& frames) {
 double PlantNodes::held_command(int wheel) const {
   const auto k = static_cast<std::size_t>(wheel);
   const bool delayed = in_fallback() && !on_pedal_path(wheel);  // commands lost, the pedal not yet taken up
-  if (!on_pedal_path(wheel) && !delayed) return held_[k];
+  if (!on_pedal_path(wheel) && !delayed) return command_expired() ? 0.0 : held_[k];
   const double p = emac_p_[k];
   const EmacFallback& f = fallback_;
   if (!(f.g2_pa_per_rad > 0.0) || !(f.tau_s > 0.0) || !std::isfinite(p)) return 0.0;  // screw stopped

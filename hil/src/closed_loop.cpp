@@ -30,7 +30,7 @@ void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32
   // the caution with anti-skid inoperative, or the BCU silent for 100 ms (the
   // cockpit's own annunciation of a lost BCU_STATUS)
   const bool inop = ((status_word & ABS_STATUS_MANUAL) != 0u && (status_word & ABS_STATUS_CAUTION) != 0u) ||
-                    status_age_periods > 100u;
+                    status_age_periods > kStatusSilentPeriods;
   if (inop != limiting_) {
     if (std::isnan(since_)) since_ = t;  // the state the pilot has not acted on yet, since
   } else {

@@ -41,6 +41,8 @@ JudgedRun run_judged(const abs_hil::Scenario& sc, const RunOptions& opt, std::op
     PropertySample ps = sample_of(v.st, signals.data(), signals.size());
     ps.status_seen = v.nodes.status_seen();
     ps.status_word = v.nodes.status_seen() ? v.nodes.status().status_word : 0u;
+    ps.status_age_periods = v.nodes.status_age();
+    ps.command_lost = v.nodes.command_seen() && v.nodes.command_expired();
     for (int w = 0; w < n && w < abs_plant::kMaxWheels; ++w)
       ps.follows_pedal[static_cast<std::size_t>(w)] = v.nodes.follows_pedal(w);
     checker.sample(ps);

@@ -175,7 +175,7 @@ void PropertyChecker::sample(const PropertySample& s) {
   bool following = false;
   for (int w = 0; w < n; ++w) following = following || s.follows_pedal[static_cast<std::size_t>(w)];
   const uint16_t sw = s.status_seen ? s.status_word : 0u;
-  const bool manual = following || (sw & ABS_STATUS_MANUAL) != 0u;
+  const bool manual = following || s.command_lost || (sw & ABS_STATUS_MANUAL) != 0u;
   if (manual) {
     if (manual_since_ < 0.0) manual_since_ = s.t_s;
     manual_last_ = s.t_s;
@@ -188,8 +188,10 @@ void PropertyChecker::sample(const PropertySample& s) {
   for (int w = 0; w < n; ++w) locked = locked || s.slip[static_cast<std::size_t>(w)] > b_.lock_slip;
   if (locked && s.V_mps > b_.lock_speed_mps) (excused ? lock_excused_s_ : lock_total_s_) += dt_;
 
-  // P9: the caution against what the BCU reports and what the EMACs do
-  const bool caution = (sw & ABS_STATUS_CAUTION) != 0u;
+  // P9: the caution the cockpit shows (the BCU's bit, or the BCU silent) against
+  // what the BCU reports and what the EMACs do
+  silent_lit_ = silent_lit_ || (s.status_seen && s.status_age_periods > kStatusSilentPeriods);
+  const bool caution = (sw & ABS_STATUS_CAUTION) != 0u || silent_lit_;
   if (caution && !caution_prev_) {
     ++caution_rises_;
     if (caution_first_s_ < 0.0) caution_first_s_ = s.t_s;

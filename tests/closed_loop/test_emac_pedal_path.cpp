@@ -93,7 +93,7 @@ TEST(EmacPedalPath, ALostCommandLinkFollowsALowerPedalAtOnceAndTheFullPedalAfter
   for (int k = 0; k < hold; ++k) {
     n.sensor_frames(readings(10e6, 5e6, 5e6), true);
     EXPECT_FALSE(n.in_fallback()) << k;
-    EXPECT_DOUBLE_EQ(n.held_command(0), 0.0) << k;  // the last command held
+    EXPECT_DOUBLE_EQ(n.held_command(0), 0.0) << k;  // the last command held, then the screw stopped
   }
   n.sensor_frames(readings(10e6, 5e6, 5e6), true);
   ASSERT_TRUE(n.in_fallback());
@@ -109,6 +109,34 @@ TEST(EmacPedalPath, ALostCommandLinkFollowsALowerPedalAtOnceAndTheFullPedalAfter
   ASSERT_EQ(n.receive(cmd(7.0, 7.0, 1)), ABS_MSG_OK);
   EXPECT_FALSE(n.in_fallback());
   EXPECT_NEAR(n.held_command(0), 7.0, 0.05);
+}
+
+TEST(EmacPedalPath, AHeldCommandOlderThanTheHeartbeatStopsTheScrew) {
+  // a motor speed is applied until the ETM's heartbeat (and a margin) has
+  // passed without a valid BCU_CMD; after that the screw holds the pressure
+  // rather than drive on blind, until the fallback takes the pedal path
+  abs_hil::PlantNodes n = nodes_with_model();
+  n.sensor_frames(readings(10e6, 5e6, 5e6), true);
+  ASSERT_EQ(n.receive(cmd(300.0, -200.0, 0)), ABS_MSG_OK);
+  const int valid = n.fallback().cmd_valid_periods, hold = n.fallback().hold_periods;
+  ASSERT_LT(valid, hold);
+  for (int k = 0; k < valid; ++k) {
+    n.sensor_frames(readings(10e6, 5e6, 5e6), true);
+    EXPECT_FALSE(n.command_expired()) << k;
+    EXPECT_NEAR(n.held_command(0), 300.0, 0.05) << k;
+    EXPECT_NEAR(n.held_command(1), -200.0, 0.05) << k;
+  }
+  for (int k = valid; k < hold; ++k) {
+    n.sensor_frames(readings(10e6, 5e6, 5e6), true);
+    EXPECT_TRUE(n.command_expired()) << k;
+    EXPECT_FALSE(n.in_fallback()) << k;
+    EXPECT_DOUBLE_EQ(n.held_command(0), 0.0) << k;
+    EXPECT_DOUBLE_EQ(n.held_command(1), 0.0) << k;
+  }
+  // a command again within the hold: applied at once
+  ASSERT_EQ(n.receive(cmd(50.0, 50.0, 1)), ABS_MSG_OK);
+  EXPECT_FALSE(n.command_expired());
+  EXPECT_NEAR(n.held_command(0), 50.0, 0.05);
 }
 
 TEST(EmacPedalPath, ReleasesAWheelTheRduShowsLockedAndNotWithoutRduFrames) {

@@ -44,10 +44,10 @@ const Expect kMatrix[] = {
     {"frame_duplicate", ABS_FAULT_COUNTER, 11},
     {"frame_reorder", ABS_FAULT_COUNTER, 15},
     {"frame_corrupt", ABS_FAULT_BAD_FRAME, 25},
-    // 15 % of the motor speed: the loop still tracks (|x_2d - P| < 1 MPa), so
-    // nothing is flagged; 10-12 % is flagged after 350-360 periods but locks a
-    // wheel for 0.19-0.25 s, which the BCU cannot prevent (docs/safety.md).
-    {"emac_saturation", 0, 0},
+    // 15 % of the motor speed: the loop still tracks, but the EMAC reports its
+    // motor held short of commands in mid-stroke, which no healthy motor is:
+    // flagged after 0.3 s of it (the caution lights, docs/safety.md)
+    {"emac_saturation", ABS_FAULT_ACTUATOR, 400},
     {"actuator_stuck", ABS_FAULT_ACTUATOR, 360},
     {"bcu_restart", ABS_FAULT_RESTART, 1},
     {"runway_patch", 0, 0},

@@ -431,6 +431,64 @@ TEST(Protections, ActuatorThatDoesNotFollowIsFlagged) {
     EXPECT_NEAR(flagged, 299, 2);
 }
 
+namespace {
+// Wheel 0 behind x_2d = 5 MPa for 100 periods and then a square wave (10 / 0
+// MPa, 20 periods each: a slip loop's limit cycle on ice, faster than any screw
+// follows) with its pressure moving toward it at `rate` Pa/s three periods
+// late; the period the actuator check first flags, or -1.
+int first_actuator_flag(float slew_pa_s, float rate_pa_s, int periods) {
+    Prot t;
+    t.in.slew_pa_s = slew_pa_s;
+    float p = 0.0f;
+    float hist[3] = {0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < periods; ++k) {
+        const float x2d = (k < 100) ? 5e6f : ((((k - 100) / 20) % 2 == 0) ? 10e6f : 0.0f);
+        const float target = hist[k % 3];  // x_2d three periods ago
+        hist[k % 3] = x2d;
+        const float step = rate_pa_s * 1e-3f;
+        p += std::fmax(-step, std::fmin(step, target - p));
+        t.in.rdu_fresh[0] = true;
+        t.in.rdu_ok[0] = true;
+        t.in.ground_speed_mps = 50.0f;
+        t.in.wheel_speed_radps[0] = t.in.wheel_speed_radps[1] = Prot::w(50.0f, 0.1f);
+        t.in.fb_fresh[0] = t.in.fb_fresh[1] = true;
+        t.in.pressure_pa[0] = p;
+        t.in.x2d_prev_pa[0] = x2d;
+        t.in.pressure_pa[1] = t.in.x2d_prev_pa[1] = 5e6f;
+        if (abs_prot_step(&t.s, &t.p, &t.in).fault & ABS_FAULT_ACTUATOR) return k;
+    }
+    return -1;
+}
+}  // namespace
+
+TEST(Protections, ADemandSwungFasterThanAnyScrewIsNoActuatorFault) {
+    constexpr float kSlew = 1.59e8f;  // g_2 u_max of the reference aircraft
+    // a healthy screw at its full speed, three periods late: never flagged ...
+    EXPECT_EQ(first_actuator_flag(kSlew, kSlew, 3000), -1);
+    // ... where |x_2d - P| alone (no slew known) flags it (campaign stop 234 of seed 7)
+    EXPECT_GE(first_actuator_flag(0.0f, kSlew, 3000), 0);
+    // a screw at a fifth of its speed is flagged
+    const int k = first_actuator_flag(kSlew, 0.2f * kSlew, 3000);
+    EXPECT_GE(k, 299);  // the time-out at least
+    EXPECT_LT(k, 1000);
+}
+
+TEST(Protections, AMotorHeldShortOfItsCommandIsFlaggedWhenSustained) {
+    for (int duty : {10, 1}) {  // limited in every period, in one of ten
+        Prot t;
+        int flagged = -1;
+        for (int k = 0; k < 5000 && flagged < 0; ++k) {
+            t.in.limited[0] = (k % duty) == 0;
+            if (t.step(50.0f, Prot::w(50.0f, 0.1f), Prot::w(50.0f, 0.1f)).fault & ABS_FAULT_ACTUATOR) flagged = k;
+        }
+        if (duty == 1) {
+            EXPECT_NEAR(flagged, 299, 2);  // track_timeout_s of net limited time
+        } else {
+            EXPECT_EQ(flagged, -1);  // 0.1 s in 1 s limited, the leaky sum falls faster than it rises
+        }
+    }
+}
+
 TEST(Protections, SingleWheelAircraft) {
     Prot t;
     t.in.n_wheels = 1;

@@ -567,6 +567,44 @@ TEST(P9, LitInTimeLatchedAndNeverWithoutAFault) {
   EXPECT_EQ(get(dark_clean, "P9").verdict, Verdict::holds);
 }
 
+// A dead bus: the cockpit hears no BCU_STATUS, the EMACs no command. The
+// cockpit's own annunciation of a silent BCU (kStatusSilentPeriods) is the
+// caution the crew sees, latched; anti-skid is lost from the moment the EMACs
+// have no valid command (command_lost), so P1 counts a lock only once the
+// pilot could act, as in manual.
+TEST(P9, ABcuSilentOnTheBusIsAnnunciatedByTheCockpitAndLatched) {
+  RunFacts f;
+  f.any_fault = true;
+  auto dead_bus = [](double from_s, double until_s, bool caution_after) {
+    return [=](PropertySample& s) {
+      s.status_seen = true;
+      const bool dead = s.t_s >= from_s && s.t_s < until_s;
+      s.status_age_periods = dead ? static_cast<uint32_t>(std::lround((s.t_s - from_s) * 1000.0)) : 0u;
+      s.command_lost = dead && s.t_s >= from_s + 0.025;
+      s.status_word = (s.t_s >= until_s && caution_after) ? ABS_STATUS_CAUTION : 0u;
+      if (s.t_s >= from_s + 0.03 && s.t_s < from_s + 0.5) s.slip[0] = 0.95;  // a wheel locks, nothing can release it
+    };
+  };
+  const auto v = judge(3000, dead_bus(1.0, 1.6, true), f);
+  EXPECT_EQ(get(v, "P9").verdict, Verdict::holds) << get(v, "P9").reason;
+  EXPECT_NEAR(get(v, "P9").measured, 0.076, 2e-3);  // command lost at 1.025, silent annunciated after 100 periods
+  EXPECT_EQ(get(v, "P1").verdict, Verdict::holds) << get(v, "P1").reason;
+  // the BCU back without the caution: the cockpit's annunciation stays (latched), no drop
+  const auto back = judge(3000, dead_bus(1.0, 1.6, false), f);
+  EXPECT_EQ(get(back, "P9").verdict, Verdict::holds) << get(back, "P9").reason;
+  EXPECT_NE(get(back, "P9").reason.find("went off 0 time"), std::string::npos) << get(back, "P9").reason;
+  // a silence shorter than the annunciation's 100 periods with the commands still valid: nothing to show
+  const auto brief = judge(3000, [](PropertySample& s) {
+    s.status_seen = true;
+    s.status_age_periods = (s.t_s >= 1.0 && s.t_s < 1.05) ? 50u : 0u;
+  }, f);
+  EXPECT_EQ(get(brief, "P9").verdict, Verdict::holds);
+  EXPECT_NE(get(brief, "P9").reason.find("rose 0 time"), std::string::npos) << get(brief, "P9").reason;
+  // the lock outside manual and without a lost command counts at once
+  auto lock_only = [](PropertySample& s) { if (s.t_s >= 1.03 && s.t_s < 1.5) s.slip[0] = 0.95; };
+  EXPECT_EQ(get(judge(3000, lock_only, f), "P1").verdict, Verdict::violated);
+}
+
 TEST(P10, AnEmacThatFollowsThePedalStaysWithinItBeyondTheScrewsTime) {
   RunFacts f;
   f.pressure_slew_pa_s = 1.6e8;

@@ -41,7 +41,7 @@ extern "C" {
 #define ABS_FAULT_GROUND_SENSOR  0x0200u /* the ground speed failed a range, rate or cross check: all DEGRADED */
 #define ABS_FAULT_PRESSURE_SENSOR 0x0400u /* a pressure failed a range or rate check: pressure loop open */
 #define ABS_FAULT_LOCKED_WHEEL   0x0800u /* latched: locked-wheel protection released a wheel */
-#define ABS_FAULT_ACTUATOR       0x1000u /* an EMAC does not follow x_2d (|x_2d - P| too large too long) */
+#define ABS_FAULT_ACTUATOR       0x1000u /* an EMAC does not follow x_2d at its screw's speed, or its motor is held short */
 #define ABS_FAULT_RESTART        0x2000u /* latched: the BCU (re)started since the last status frame */
 #define ABS_FAULT_INPUT_GAP      0x4000u /* a wheel/ground speed or pressure stream paused for more than
                                           * gap_hold_periods, short of its time-out: pressure held (P8) */

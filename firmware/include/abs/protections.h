@@ -32,8 +32,20 @@
  *                partner is trusted is released for sensor_release_s first:
  *                its reading was wrong for an unknown time, so the wheel may
  *                be locked, and the pair control that follows cannot unlock it.
- *   actuator     |x_2d - P| above track_error_pa for track_timeout_s while a
- *                channel brakes: the EMAC does not follow (flag only).
+ *   actuator     the pressure more than track_error_pa from where a healthy
+ *                EMAC would have it, for track_timeout_s (in OFF too: a
+ *                brake that does not release): the EMAC does not follow
+ *                (flag only). Where a healthy EMAC would have it is x_2d
+ *                followed at most at the screw's full speed (slew_pa_s,
+ *                g_2 u_max): a slip loop that swings x_2d faster than any
+ *                screw can follow is not an actuator fault, a screw that
+ *                moves at a fraction of its speed is. An EMAC that reports
+ *                its motor held short of its command in mid-stroke
+ *                (limited[]: the BCU commands at most u_max, the rated
+ *                speed, so a healthy motor is never limited there) is degraded as well once that has stood for
+ *                track_timeout_s net (a leaky sum: it rises while limited and
+ *                falls at a quarter of that rate otherwise): a sustained
+ *                saturation, a slow release.
  *
  * The module only decides; the BCU task applies its outputs (bcu_protect.c,
  * bcu_channel.c). No globals, no statics:
@@ -104,6 +116,10 @@ typedef struct {
     float pressure_pa[ABS_MAX_WHEELS];
     bool  active[ABS_MAX_WHEELS];           /* the channel brakes (mode != OFF) */
     float x2d_prev_pa[ABS_MAX_WHEELS];      /* last period's desired pressure */
+    bool  limited[ABS_MAX_WHEELS];          /* the EMAC's motor held short of its command (at most
+                                             * the rated speed), mid-stroke (bcu_protect.c) */
+    float slew_pa_s;                        /* the screw's pressure rate at full motor speed
+                                             * (g_2 u_max); <= 0: x_2d itself is the reference */
 } abs_prot_input_t;
 
 typedef struct {
@@ -155,6 +171,8 @@ typedef struct {
                                              * (ABS_PROT_GROUND_FROZEN) until it changes */
     float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
     float    track_time_s[ABS_MAX_WHEELS];
+    float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
+    float    limited_s[ABS_MAX_WHEELS];     /* leaky sum of the time limited[] stood */
     uint32_t implausible_samples;           /* range/rate violations seen */
     uint32_t lock_releases;                 /* locked-wheel releases */
 } abs_prot_t;

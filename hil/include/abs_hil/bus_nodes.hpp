@@ -33,8 +33,14 @@ namespace abs_hil {
 // 0.3 V above 5 m/s, until R w is back to 0.8 V: the BCU's locked-wheel rule,
 // kept where the BCU cannot act (its command link lost). Without RDU frames
 // for 20 periods it cannot, and the pedal alone decides.
+// Before that, a motor-speed command older than cmd_valid_periods (the ETM's
+// heartbeat of 20 periods and a margin) is not applied any more: the screw
+// stops and holds the pressure, so a lost link does not go on driving the
+// screw blind (a wheel braked at its friction peak locked within 35 ms when
+// the last command, an apply, was held for the 50 periods).
 // Without a motor model (g2_pa_per_rad = 0) or a finite reading the screw stops.
 struct EmacFallback {
+  int cmd_valid_periods = 25;
   int hold_periods = 50;
   int pedal_delay_periods = 250;
   double tau_s = 0.010;
@@ -68,6 +74,8 @@ class PlantNodes {
   const EmacFallback& fallback() const { return fallback_; }
   // Periods since the last valid command frame (0 in the period of one).
   uint32_t periods_since_command() const { return since_cmd_; }
+  // No valid command for more than cmd_valid_periods: the held one is not applied.
+  bool command_expired() const { return since_cmd_ > static_cast<uint32_t>(fallback_.cmd_valid_periods); }
   // No valid command for more than hold_periods (the BCU or its link lost).
   bool in_fallback() const { return since_cmd_ > static_cast<uint32_t>(fallback_.hold_periods); }
   // The EMAC of this wheel follows the pedal this period (in_fallback, or the

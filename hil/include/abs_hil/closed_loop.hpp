@@ -52,7 +52,7 @@ inline EmacFallback emac_fallback_of(const Scenario& sc) {
 
 // The pedal limit of the crew's anti-skid-inoperative technique
 // ([pilot.caution_response] max_demand_pa, or by the runway condition reported
-// to the crew: the declared runway, else the first segment's class): dry 4 MPa,
+// to the crew: the declared runway, else the first segment's class): dry 3 MPa,
 // wet 2 MPa, icy 0.2 MPa, the highest constant pedal of each class that locks
 // no wheel of the reference aircraft from 80 m/s (docs/scenarios.md).
 double technique_demand_pa(const Scenario& sc);

@@ -111,8 +111,18 @@ struct PropertySample {
   // follow the pedal this period (P9, P10).
   bool status_seen = false;
   uint16_t status_word = 0;
+  uint32_t status_age_periods = 0;  // periods since that frame
   std::array<bool, abs_plant::kMaxWheels> follows_pedal{};
+  // No EMAC has a valid command of the BCU to apply (the command link lost:
+  // the screws hold, then take the pedal path): anti-skid is lost (P1 in manual, P9).
+  bool command_lost = false;
 };
+
+// The cockpit annunciates a BCU whose BCU_STATUS frames have stopped for this
+// many periods (ten status intervals) as anti-skid inoperative, latched for the
+// landing: what the crew sees when the bus, not the BCU, carries the failure.
+// The reacting pilot and P9 read the caution so.
+constexpr uint32_t kStatusSilentPeriods = 100;
 
 // The true state of the plant at the start of a period (demand from st.demand_pa).
 PropertySample sample_of(const abs_plant::PlantState& st, const double* signals = nullptr,
@@ -166,6 +176,7 @@ class PropertyChecker {
   double manual_since_ = -1.0;   // start of the current manual stretch (-1: none)
   double manual_last_ = -1e9;    // last period in manual
   bool caution_prev_ = false;    // P9
+  bool silent_lit_ = false;      // P9: the cockpit's own annunciation of a silent BCU (latched)
   uint64_t caution_rises_ = 0;
   uint64_t caution_drops_ = 0;
   double caution_first_s_ = -1.0;
