@@ -205,6 +205,9 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
     if (x.demand >= p->min_demand_pa) {
         status |= ABS_STATUS_BRAKING;
     }
+    if (x.demand_late) {
+        status |= ABS_STATUS_DEMAND_LATE;
+    }
     bcu_protections(b, &x, dt_s);
     fault |= b->prot_out.fault;
     status |= b->prot_out.status;

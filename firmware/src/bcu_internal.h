@@ -76,6 +76,10 @@
 #define ABS_RESEND_PERIODS      3u
 /* Stamps are compared mod 256: a wait this long is given up (still late). */
 #define ABS_STAMP_SPAN_PERIODS  100u
+/* A pilot demand whose echoed BCU_CMD stamp is older than the ETM's heartbeat
+ * and this margin is late (ABS_STATUS_DEMAND_LATE, DEMAND_TIMEOUT's caution):
+ * a healthy one is at most a heartbeat and a period old. */
+#define ABS_DEMAND_LATE_MARGIN_PERIODS 20u
 #define STAMP_NOW(b)            ((uint16_t)((b)->cnt.periods & 0xFFu))
 #define STAMP_AGE(b, s)         ((uint16_t)((STAMP_NOW(b) + 256u - (s)) & 0xFFu))
 
@@ -148,6 +152,7 @@ typedef struct {
     bool  rdu_ok[2];
     bool  wheel_ok[ABS_MAX_WHEELS]; /* wheel speed plausible (protections.h) */
     bool  demand_stale;
+    bool  demand_late;  /* the demand frames come, but late by their echoed stamp */
     bool  auto_ref;   /* the automatic reference: configured, or escalated to (P7) */
     bool  ref_switched; /* escalated this period: every slip loop starts again */
     int16_t probe;    /* the wheel released to re-anchor the speed estimate, or -1 */

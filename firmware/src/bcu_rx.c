@@ -29,6 +29,7 @@ void bcu_rx_reset(abs_bcu_t *b)
     in->weight_on_wheels = false;
     in->demand_pa = 0.0f;
     in->age_demand = 0xFFFFu;
+    in->demand_age_stamp = 0xFFFFu;
     in->seen_demand = false;
     in->rdu_counter_a = 0u;
     abs_e2e_rx_init(&in->e2e_demand, b->p.counter_max_delta);
@@ -142,6 +143,9 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
             in->demand_pa = m.parking ? 0.0f : m.demand_pa;
             in->age_demand = 0u;
             in->seen_demand = true;
+            /* its age: the cockpit echoes the stamp of the last BCU_CMD it
+             * heard, at most a heartbeat old when the frame left */
+            in->demand_age_stamp = m.echo_valid ? STAMP_AGE(b, m.cmd_echo) : 0xFFFFu;
         }
     } else {
         st = ABS_MSG_ERR_ID;
@@ -157,6 +161,7 @@ void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
 
 uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
 {
+    uint16_t late_limit;
     const abs_bcu_params_t *p = &b->p;
     abs_bcu_inputs_t *in = &b->in;
     uint16_t k;
@@ -203,8 +208,13 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
     }
     in->age_demand = bcu_age_inc(in->age_demand);
     x->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
-    if (x->demand_stale) {
-        fault |= ABS_FAULT_DEMAND_TIMEOUT; /* last valid demand is held (0 if none yet) */
+    /* late: frames still come, but what they say is older than a heartbeat
+     * and a margin (beyond the 8-bit stamp's reach, the check is off) */
+    late_limit = (uint16_t)(p->etm.heartbeat_periods + ABS_DEMAND_LATE_MARGIN_PERIODS);
+    x->demand_late = !x->demand_stale && (in->demand_age_stamp != 0xFFFFu) &&
+                     (late_limit < ABS_STAMP_SPAN_PERIODS) && (in->demand_age_stamp > late_limit);
+    if (x->demand_stale || x->demand_late) {
+        fault |= ABS_FAULT_DEMAND_TIMEOUT; /* stale: last valid demand is held (0 if none yet); late: used */
     }
     return fault;
 }

@@ -203,9 +203,15 @@ abs_msg_status_t abs_encode_pilot_demand(const abs_pilot_demand_t *m, uint16_t c
         return ABS_MSG_ERR_RANGE;
     }
 
+    if (m->cmd_echo > 0xFFu) {
+        return ABS_MSG_ERR_RANGE;
+    }
+
     abs_frame_begin(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
-    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u));
+    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->parking ? 0x10u : 0u) |
+                                   (m->echo_valid ? 0x20u : 0u));
     abs_frame_put_u16le(f, 2u, p);
+    abs_frame_put_octet(f, 4u, m->echo_valid ? (uint32_t)m->cmd_echo : 0u);
     abs_frame_seal(f);
     return ABS_MSG_OK;
 }
@@ -215,6 +221,7 @@ abs_msg_status_t abs_decode_pilot_demand(const abs_can_frame_t *f, abs_pilot_dem
     abs_msg_status_t st;
     uint16_t b1;
     uint16_t p;
+    uint16_t b4;
 
     st = abs_frame_check(f, ABS_ID_PILOT_DEMAND, ABS_DLC_PILOT_DEMAND);
     if (st != ABS_MSG_OK) {
@@ -222,12 +229,16 @@ abs_msg_status_t abs_decode_pilot_demand(const abs_can_frame_t *f, abs_pilot_dem
     }
     b1 = abs_frame_octet(f, 1u);
     p = abs_frame_get_u16le(f, 2u);
-    if (((b1 & 0xE0u) != 0u) || (p > PRESSURE_RAW_MAX)) {
+    b4 = abs_frame_octet(f, 4u);
+    /* reserved bits 0; without an echo its byte is 0 too */
+    if (((b1 & 0xC0u) != 0u) || (p > PRESSURE_RAW_MAX) || (((b1 & 0x20u) == 0u) && (b4 != 0u))) {
         return ABS_MSG_ERR_RANGE;
     }
 
     m->demand_pa = (float)p * PRESSURE_FACTOR;
     m->parking = (b1 & 0x10u) != 0u;
+    m->echo_valid = (b1 & 0x20u) != 0u;
+    m->cmd_echo = b4;
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }

@@ -133,6 +133,8 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
             abs_pilot_demand_t d;
             d.demand_pa = ST_DEMAND_PA;
             d.parking = false;
+            d.echo_valid = true; /* the cockpit heard the BCU's commands: their last stamp */
+            d.cmd_echo = stamp;
             if (abs_encode_pilot_demand(&d, (uint16_t)((k / 10u) & 0xFu), &f) == ABS_MSG_OK) {
                 (void)m4f_loop_put(&f);
             }

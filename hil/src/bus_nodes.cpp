@@ -49,7 +49,8 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
     }
   }
   if (period_ % static_cast<uint32_t>(demand_every_) == 0u && std::isfinite(r.brake_demand_pa)) {
-    abs_pilot_demand_t m{static_cast<float>(clip(r.brake_demand_pa, 0.0, 12.0e6)), false};
+    // the cockpit echoes the stamp of the last BCU_CMD it heard (the BCU's measure of the demand's age)
+    abs_pilot_demand_t m{static_cast<float>(clip(r.brake_demand_pa, 0.0, 12.0e6)), false, seen_, cockpit_echo_};
     pedal_pa_ = m.demand_pa;  // the EMACs hear the cockpit's frame too
     abs_can_frame_t f;
     if (abs_encode_pilot_demand(&m, ctr_demand_, &f) == ABS_MSG_OK) {
@@ -114,6 +115,7 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
     }
     last_echo_ = c.echo;
     cmd_stamp_[bank] = c.stamp;
+    cockpit_echo_ = c.stamp;
     seen_ = true;
     since_cmd_ = 0;
     return ABS_MSG_OK;

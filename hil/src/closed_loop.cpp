@@ -11,11 +11,12 @@ namespace abs_hil {
 double technique_demand_pa(const Scenario& sc) {
   if (sc.pilot.caution_max_demand_pa >= 0.0) return sc.pilot.caution_max_demand_pa;
   const std::string& d = sc.controller.declared_runway;
+  // without a declared condition, the slickest segment's: the crew plans on
+  // the worst third of the runway reported to it
   const RunwayClass c = d == "dry"   ? RunwayClass::dry
                         : d == "wet" ? RunwayClass::wet
                         : d == "icy" ? RunwayClass::icy
-                        : sc.runway.empty() ? RunwayClass::dry
-                                            : classify_peak_mu(sc.runway.front().tyre.peak().mu_peak);
+                                     : classify_runway(sc);
   switch (c) {
     case RunwayClass::dry: return 3.0e6;
     case RunwayClass::wet: return 2.0e6;
@@ -27,6 +28,10 @@ double technique_demand_pa(const Scenario& sc) {
 void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32_t status_age_periods,
                         abs_plant::Plant& plant) {
   if (!status_seen) return;
+  if (limiting_ && !std::isnan(release_until_) && t >= release_until_ - 1e-9) {
+    release_until_ = std::nan("");
+    plant.set_demand_limit(limit_pa_);  // the drill's release done: the technique's pedal
+  }
   // the caution with anti-skid inoperative, or the BCU silent for 100 ms (the
   // cockpit's own annunciation of a lost BCU_STATUS)
   const bool inop = ((status_word & ABS_STATUS_MANUAL) != 0u && (status_word & ABS_STATUS_CAUTION) != 0u) ||
@@ -40,7 +45,9 @@ void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32
   if (t - since_ < reaction_s_ - 1e-9) return;
   limiting_ = inop;
   since_ = std::nan("");
-  plant.set_demand_limit(limiting_ ? limit_pa_ : 1e300);
+  const bool release = limiting_ && release_s_ > 0.0;
+  release_until_ = release ? t + release_s_ : std::nan("");
+  plant.set_demand_limit(!limiting_ ? 1e300 : release ? 0.0 : limit_pa_);
   if (limiting_ && std::isnan(reacted_s_)) reacted_s_ = t;
 }
 
@@ -56,7 +63,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
                 sc.controller.lambda_auto ? nan : sc.controller.lambda_p, oracle_m);
 
-  ReactingPilot pilot(sc.pilot.caution_reaction_s, technique_demand_pa(sc));
+  ReactingPilot pilot(sc.pilot.caution_reaction_s, technique_demand_pa(sc), sc.pilot.caution_release_s);
   LoopResult res;
   const uint64_t max_periods = static_cast<uint64_t>(std::ceil(sc.t_max / dt));
   bool stopped = false;

@@ -524,8 +524,10 @@ Scenario load_scenario(const std::string& path) {
   if (const toml::table* t = r.table(root, "pilot", "")) {
     r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s", "profile", "caution_response"}, "pilot key");
     if (const toml::table* c = r.table(*t, "caution_response", "pilot")) {
-      r.check_keys(*c, "pilot.caution_response", {"reaction_s", "max_demand_pa"}, "pilot.caution_response key");
+      r.check_keys(*c, "pilot.caution_response", {"reaction_s", "release_s", "max_demand_pa"},
+                   "pilot.caution_response key");
       sc.pilot.caution_reaction_s = r.number(*c, "reaction_s", "pilot.caution_response", closed(0.0, 10.0), 1.0);
+      sc.pilot.caution_release_s = r.number(*c, "release_s", "pilot.caution_response", closed(0.0, 10.0), 0.5);
       sc.pilot.caution_max_demand_pa =
           r.number(*c, "max_demand_pa", "pilot.caution_response", closed(0.0, sc.aircraft.p_max), -1.0);
     }

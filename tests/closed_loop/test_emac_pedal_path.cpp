@@ -193,6 +193,29 @@ TEST(ReactingPilot, TakesUpTheTechniqueAfterItsReactionAndLeavesItWhenAntiskidIs
   EXPECT_DOUBLE_EQ(plant.state().demand_pa, 1.5e6);
 }
 
+TEST(ReactingPilot, FliesTheDrillReleaseFirstThenTheTechniqueOfTheSlickestSegment) {
+  // without a declared condition the crew plans on the slickest segment's
+  abs_hil::Scenario mixed = abs_hil::load_scenario(ABS_SCENARIO_DIR "/auto/wet_to_ice.toml");
+  ASSERT_GE(mixed.runway.size(), 2u);
+  EXPECT_DOUBLE_EQ(abs_hil::technique_demand_pa(mixed), 0.2e6);
+  abs_hil::Scenario sc = abs_hil::load_scenario(ABS_SCENARIO_DIR "/wet.toml");
+  EXPECT_DOUBLE_EQ(sc.pilot.caution_release_s, 0.5);  // the default
+  abs_plant::Plant plant(sc);
+  abs_hil::ReactingPilot pilot(1.0, 1.5e6, 0.5);
+  const uint16_t inop = ABS_STATUS_MANUAL | ABS_STATUS_CAUTION;
+  pilot.see(1.0, true, inop, 0u, plant);
+  pilot.see(2.0, true, inop, 0u, plant);
+  EXPECT_DOUBLE_EQ(pilot.reacted_s(), 2.0);
+  EXPECT_DOUBLE_EQ(plant.state().demand_pa, 0.0);  // brake pedals: release
+  pilot.see(2.4, true, inop, 0u, plant);
+  EXPECT_DOUBLE_EQ(plant.state().demand_pa, 0.0);
+  pilot.see(2.5, true, inop, 0u, plant);
+  EXPECT_DOUBLE_EQ(plant.state().demand_pa, 1.5e6);  // then press, to the technique's limit
+  pilot.see(3.0, true, ABS_STATUS_CAUTION, 0u, plant);
+  pilot.see(4.0, true, ABS_STATUS_CAUTION, 0u, plant);
+  EXPECT_DOUBLE_EQ(plant.state().demand_pa, sc.pilot.demand_pa);  // anti-skid back
+}
+
 // The in-process run steps the one BCU task on the loop HAL (hal/loop): the
 // fault output the task drives is the caution of the status word in every
 // period, and it is lit from the wheel speeds' loss to the end of the stop.

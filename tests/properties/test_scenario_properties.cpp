@@ -85,6 +85,7 @@ const Case kCases[] = {
     {"degraded", "cmd_lost_at_release_dry", "", ""},
     {"degraded", "demand_lost_at_release_wet", "", ""},
     {"degraded", "demand_delayed_dry", "", ""},
+    {"degraded", "demand_late_wet", "", ""},
     {"degraded", "rdu_intermittent_wet", "", ""},
     {"degraded", "wow_glitch_dry", "", ""},
 };
@@ -137,15 +138,24 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
   }
   const Judged j = judge(sc, c.algorithm);
   std::printf("%s\n%s\n", case_name(c).c_str(), abs_hil::json_text(abs_hil::properties_json(j.results)).c_str());
-  const bool released = releases_pedal(sc);
+  // the pedal released by the profile, or by the reacting pilot's drill
+  // (release_s before the technique's pedal)
+  const bool released =
+      releases_pedal(sc) || (std::isfinite(j.record.pilot_reacted_s) && sc.pilot.caution_release_s > 0.0);
   std::vector<std::string> asserted = {"P1", "P3", "P6", "P9"};
   if (std::string(c.dir) == "degraded") {
     // every degraded scenario lights the caution but the late demand (a
-    // slower pedal) and the weight-on-wheels glitch (nothing degrades), and
-    // P10 holds wherever an EMAC followed the pedal
+    // slower pedal) and the weight-on-wheels glitch (nothing degrades); P10
+    // is judged and holds in every one whose loss puts an EMAC on the pedal
+    // (the wheel speeds, the command link or the demand lost), and is never
+    // violated in the others
     const abs_hil::PropertyResult* p10 = abs_hil::find_property(j.results, "P10");
     ASSERT_NE(p10, nullptr);
-    EXPECT_NE(p10->verdict, abs_hil::Verdict::violated) << c.file << " P10: " << p10->reason;
+    const std::string file = c.file;
+    const bool pedal_path = file.rfind("rdu_lost", 0) == 0 || file.rfind("cmd_lost", 0) == 0 ||
+                            file.rfind("demand_lost", 0) == 0;
+    if (pedal_path) EXPECT_EQ(p10->verdict, abs_hil::Verdict::holds) << c.file << " P10: " << p10->reason;
+    else EXPECT_NE(p10->verdict, abs_hil::Verdict::violated) << c.file << " P10: " << p10->reason;
     const bool dark = std::string(c.file) == "demand_delayed_dry" || std::string(c.file) == "wow_glitch_dry";
     EXPECT_EQ(std::isfinite(j.record.caution_first_s), !dark) << c.file;
     EXPECT_LE(j.record.caution_rises, 1u) << c.file;

@@ -70,7 +70,9 @@ LAYOUT = {
     "EMAC_FB_3": ("ABS_ID_EMAC_FB_BASE", 3, "ABS_DLC_EMAC_FB", EMAC_FB),
     "PILOT_DEMAND": ("ABS_ID_PILOT_DEMAND", 0, "ABS_DLC_PILOT_DEMAND", E2E + [
         ("Parking", 12, 1, False, None),
+        ("EchoValid", 13, 1, False, None),
         ("Demand", 16, 16, False, "pressure"),
+        ("CmdEcho", 32, 8, False, None),
     ]),
     "BCU_STATUS": ("ABS_ID_BCU_STATUS", 0, "ABS_DLC_BCU_STATUS", E2E + [
         ("FollowPedal0", 12, 1, False, None),

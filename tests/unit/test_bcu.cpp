@@ -32,8 +32,13 @@ struct Bench {
         ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
     }
-    void feed_demand(float d) {
-        abs_pilot_demand_t m{d, false};
+    // the demand echoes the stamp of the BCU_CMD `late` periods before the last
+    // step (-1: the cockpit has heard none)
+    void feed_demand(float d, int late = -1) {
+        const bool valid = late >= 0;
+        abs_pilot_demand_t m{d, false, valid,
+                             valid ? static_cast<uint16_t>((bcu.cnt.periods + 256u - static_cast<uint32_t>(late)) & 0xFFu)
+                                   : static_cast<uint16_t>(0u)};
         abs_can_frame_t f;
         ASSERT_EQ(abs_encode_pilot_demand(&m, ctr_dem++, &f), ABS_MSG_OK);
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
@@ -282,6 +287,34 @@ TEST(BcuTask, LostPressureFeedbackKeepsReleaseAuthority) {
     // 10 ms * ln(P0 / 0.1 MPa) (plus the periods at full speed and of ETM lag)
     EXPECT_LE(releasing * 1e-3f, 0.010f * std::log(est_braking / 0.1e6f) + 0.02f) << releasing;
     EXPECT_LT(releasing * 1e-3f, 0.25f);  // P2's bound
+}
+
+// The demand's age by the BCU_CMD stamp it echoes: a heartbeat and a period
+// old is healthy; a stream of frames that all carry an older stamp is late:
+// flagged (DEMAND_LATE, DEMAND_TIMEOUT in the fault word, the caution after
+// its 10 periods), and still used; anti-skid goes on.
+TEST(BcuTask, ADemandLateByItsEchoedStampIsFlaggedAndStillUsed) {
+    for (int late : {-1, 0, 21, 40, 41, 90}) {
+        Bench b;
+        uint16_t status = 0, fault = 0;
+        for (int k = 0; k < 300; ++k) {
+            b.feed_rdu(50.0f, Bench::wheel(50.0f, 0.05f), Bench::wheel(50.0f, 0.05f));
+            b.feed_fb(0, 2e6f);
+            b.feed_fb(1, 2e6f);
+            if (k % 10 == 0) b.feed_demand(k < 100 ? 3e6f : 6e6f, late);
+            b.step();
+            status = b.bcu.status_word;
+            fault = b.bcu.fault_word;
+        }
+        const bool expect_late = late > 40;
+        EXPECT_EQ((status & ABS_STATUS_DEMAND_LATE) != 0u, expect_late) << late;
+        EXPECT_EQ((fault & ABS_FAULT_DEMAND_TIMEOUT) != 0u, expect_late) << late;
+        // among the caution's conditions (the bench's fixed pressures light it for the actuator too)
+        EXPECT_EQ((b.bcu.caution_word & ABS_FAULT_DEMAND_TIMEOUT) != 0u, expect_late) << late;
+        if (expect_late) EXPECT_TRUE(abs_bcu_fault_output(&b.bcu)) << late;
+        EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID) << late;  // anti-skid goes on
+        EXPECT_FLOAT_EQ(b.bcu.in.demand_pa, 6e6f) << late;           // with the demand as it came
+    }
 }
 
 TEST(BcuTask, OldFrameBeyondTheCounterWindowIsRejected) {

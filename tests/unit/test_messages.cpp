@@ -282,28 +282,50 @@ TEST(Messages, PilotDemandRoundTripLimitsAndStep)
         float p;
         bool parking;
         uint16_t raw;
+        bool echo_valid;
+        uint16_t echo;
     };
     const Case cases[] = {
-        {0.0f, false, 0u},
-        {12.0e6f, true, 60000u},
-        {200.0f, false, 1u},
-        {400.0f, true, 2u},
+        {0.0f, false, 0u, false, 0u},
+        {12.0e6f, true, 60000u, true, 255u},
+        {200.0f, false, 1u, true, 0u},
+        {400.0f, true, 2u, true, 77u},
     };
     for (const auto& c : cases) {
-        abs_pilot_demand_t in{c.p, c.parking};
+        abs_pilot_demand_t in{c.p, c.parking, c.echo_valid, c.echo};
         abs_can_frame_t f;
         ASSERT_EQ(abs_encode_pilot_demand(&in, 14u, &f), ABS_MSG_OK);
         EXPECT_EQ(f.id, ABS_ID_PILOT_DEMAND);
         EXPECT_EQ(f.dlc, ABS_DLC_PILOT_DEMAND);
-        EXPECT_EQ(f.data[1], 14u | (c.parking ? 0x10u : 0u));
+        EXPECT_EQ(f.dlc, 5u);
+        EXPECT_EQ(f.data[1], 14u | (c.parking ? 0x10u : 0u) | (c.echo_valid ? 0x20u : 0u));
         EXPECT_EQ(u16le(f, 2), c.raw);
+        EXPECT_EQ(f.data[4], c.echo);
         abs_pilot_demand_t out{};
         uint16_t ctr = 0u;
         ASSERT_EQ(abs_decode_pilot_demand(&f, &out, &ctr), ABS_MSG_OK);
         EXPECT_EQ(ctr, 14u);
         EXPECT_FLOAT_EQ(out.demand_pa, c.p);
         EXPECT_EQ(out.parking, c.parking);
+        EXPECT_EQ(out.echo_valid, c.echo_valid);
+        EXPECT_EQ(out.cmd_echo, c.echo);
     }
+    // an echo byte without EchoValid, a reserved bit, an echo beyond 8 bits: refused
+    abs_pilot_demand_t in{1.0e6f, false, false, 0u};
+    abs_can_frame_t f;
+    ASSERT_EQ(abs_encode_pilot_demand(&in, 3u, &f), ABS_MSG_OK);
+    abs_can_frame_t g = f;
+    g.data[4] = 9u;
+    abs_frame_seal(&g);
+    abs_pilot_demand_t out{};
+    uint16_t ctr = 0u;
+    EXPECT_EQ(abs_decode_pilot_demand(&g, &out, &ctr), ABS_MSG_ERR_RANGE);
+    g = f;
+    g.data[1] = static_cast<uint8_t>(g.data[1] | 0x40u);
+    abs_frame_seal(&g);
+    EXPECT_EQ(abs_decode_pilot_demand(&g, &out, &ctr), ABS_MSG_ERR_RANGE);
+    abs_pilot_demand_t wide{1.0e6f, false, true, 256u};
+    EXPECT_EQ(abs_encode_pilot_demand(&wide, 3u, &f), ABS_MSG_ERR_RANGE);
 }
 
 TEST(Messages, BcuCmdRoundTripLimitsAndStepTwosComplement)
@@ -597,7 +619,8 @@ TEST(Messages, ReservedBitsMustBeZero)
     }
     abs_pilot_demand_t p{0.0f, false};
     abs_pilot_demand_t po;
-    for (unsigned bit : {5u, 6u, 7u}) {
+    // byte 1 bit 5 is EchoValid (an echo of 0 with it is valid), bits 7:6 reserved
+    for (unsigned bit : {6u, 7u}) {
         ASSERT_EQ(abs_encode_pilot_demand(&p, 0u, &f), ABS_MSG_OK);
         f.data[1] = static_cast<uint_least8_t>(f.data[1] | (1u << bit));
         reseal(f);
@@ -775,9 +798,9 @@ TEST(BusLoad, NominalTrafficFitsHalfOfOneMegabit)
         abs_can_frame_bits_worst(ABS_DLC_PILOT_DEMAND) + abs_can_frame_bits_worst(ABS_DLC_BCU_STATUS);
     const double bits_per_ms = per_ms_x10 / 10.0;
     const double load = bits_per_ms / 1000.0;  // 1 Mbit/s = 1000 bits per ms
-    // 135 + 2*105 + 125 + (95 + 135)/10 = 493 bits per ms (docs/messages.md).
-    EXPECT_EQ(per_ms_x10, 4930u);
-    EXPECT_NEAR(load, 0.493, 1e-9);
+    // 135 + 2*105 + 125 + (105 + 135)/10 = 494 bits per ms (docs/messages.md).
+    EXPECT_EQ(per_ms_x10, 4940u);
+    EXPECT_NEAR(load, 0.494, 1e-9);
     EXPECT_LE(load, 0.50);
 }
 

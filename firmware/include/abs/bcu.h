@@ -177,6 +177,8 @@ typedef struct {
     uint16_t age_rdu[2];             /* periods since last valid frame, per bank */
     uint16_t age_fb[ABS_MAX_WHEELS];
     uint16_t age_demand;
+    uint16_t demand_age_stamp;       /* the last demand's age by its echoed command stamp
+                                      * (periods; 0xFFFF: the cockpit echoed none) */
     bool  seen_rdu[2];
     bool  seen_fb[ABS_MAX_WHEELS];
     bool  seen_demand;

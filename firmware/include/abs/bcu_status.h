@@ -25,12 +25,17 @@ extern "C" {
                                         * EMAC follows the pedal (reported as DEGRADED in wheel_modes) */
 #define ABS_STATUS_CAUTION     0x0200u /* the cockpit caution is lit (latched for the landing; its
                                         * conditions stay in the frame's fault word) */
+#define ABS_STATUS_DEMAND_LATE 0x0400u /* the pilot demand frames come, but late: the BCU_CMD stamp
+                                        * they echo is older than a heartbeat and 20 periods
+                                        * (DEMAND_TIMEOUT in the fault word; anti-skid goes on) */
 
 /* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
  * the next status frame has reported them. */
 #define ABS_FAULT_RDU_TIMEOUT    0x0001u /* no valid wheel/ground speed frame for sensor_timeout periods */
 #define ABS_FAULT_FB_TIMEOUT     0x0002u /* no valid pressure feedback for fb_timeout periods (any EMAC) */
-#define ABS_FAULT_DEMAND_TIMEOUT 0x0004u /* no valid pilot demand frame: last demand held */
+#define ABS_FAULT_DEMAND_TIMEOUT 0x0004u /* no fresh pilot demand: none for demand_timeout periods
+                                          * (every channel MANUAL), or the frames are late
+                                          * (ABS_STATUS_DEMAND_LATE) */
 #define ABS_FAULT_BAD_FRAME      0x0008u /* latched: a frame failed ID/DLC/CRC/range checks */
 #define ABS_FAULT_COUNTER        0x0010u /* latched: an alive counter repeated or jumped */
 #define ABS_FAULT_NONFINITE      0x0020u /* latched: a law produced NaN/Inf; channel reset, command held */

@@ -41,7 +41,7 @@ extern "C" {
 #define ABS_DLC_BCU_CMD      7u
 #define ABS_DLC_RDU_SENSOR   8u
 #define ABS_DLC_EMAC_FB      5u
-#define ABS_DLC_PILOT_DEMAND 4u
+#define ABS_DLC_PILOT_DEMAND 5u
 #define ABS_DLC_BCU_STATUS   8u
 
 /* RDU_SENSOR_A/B: two wheel speeds and the ground speed. */
@@ -60,10 +60,13 @@ typedef struct {
                               * bank that it applied: the BCU measures the round trip with it */
 } abs_emac_fb_t;
 
-/* PILOT_DEMAND: pedal brake demand expressed as a pressure. */
+/* PILOT_DEMAND: pedal brake demand expressed as a pressure, with the stamp of
+ * the last BCU_CMD the cockpit heard: the BCU measures the demand's age by it. */
 typedef struct {
     float demand_pa;
     bool  parking;           /* parking brake set (no anti-skid) */
+    bool  echo_valid;        /* the cockpit has heard a BCU_CMD (cmd_echo holds its stamp) */
+    uint16_t cmd_echo;       /* the Stamp of the last BCU_CMD_A/B the cockpit heard (0..255) */
 } abs_pilot_demand_t;
 
 /* BCU_CMD_A/B: motor-speed commands for two EMACs. */

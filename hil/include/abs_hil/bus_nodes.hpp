@@ -117,6 +117,7 @@ class PlantNodes {
   bool seen_ = false;
   abs_e2e_rx_t rx_cmd_[2];
   std::array<uint16_t, 2> cmd_stamp_{};  // stamp of the last BCU_CMD applied, per bank (echoed in EMAC_FB)
+  uint16_t cockpit_echo_ = 0;  // stamp of the last BCU_CMD the cockpit heard (echoed in PILOT_DEMAND)
   abs_e2e_rx_t rx_status_;
   abs_bcu_status_t status_{};
   bool status_seen_ = false;

@@ -52,26 +52,33 @@ inline EmacFallback emac_fallback_of(const Scenario& sc) {
 
 // The pedal limit of the crew's anti-skid-inoperative technique
 // ([pilot.caution_response] max_demand_pa, or by the runway condition reported
-// to the crew: the declared runway, else the first segment's class): dry 3 MPa,
+// to the crew: the declared runway, else the slickest segment's class): dry 3 MPa,
 // wet 2 MPa, icy 0.2 MPa, the highest constant pedal of each class that locks
 // no wheel of the reference aircraft from 80 m/s (docs/scenarios.md).
 double technique_demand_pa(const Scenario& sc);
 
 // The pilot of [pilot.caution_response], fed every period with the last
 // BCU_STATUS the cockpit received: once the caution and MANUAL have stood
-// together (or BCU_STATUS has been silent for 100 ms) for reaction_s, the
-// pedal is limited to the technique's demand; once anti-skid has been back
-// (no MANUAL) for reaction_s, the pedal is the profile's again. A change that
-// goes before the pilot acts is not acted on.
+// together (or BCU_STATUS has been silent for kStatusSilentPeriods) for
+// reaction_s, the pilot releases the pedal for release_s and then keeps it at
+// most at the technique's demand (a loss of braking drill: brake pedals
+// release, anti-skid off, brake pedals press with a pressure limit; the
+// release frees a wheel the full pedal locked before the pilot knew, which
+// the light technique pedal alone spins up only slowly on ice). Once
+// anti-skid has been back (no MANUAL) for reaction_s, the pedal is the
+// profile's again. A change that goes before the pilot acts is not acted on.
 class ReactingPilot {
  public:
-  ReactingPilot(double reaction_s, double limit_pa) : reaction_s_(reaction_s), limit_pa_(limit_pa) {}
+  ReactingPilot(double reaction_s, double limit_pa, double release_s = 0.0)
+      : reaction_s_(reaction_s), limit_pa_(limit_pa), release_s_(release_s) {}
   void see(double t, bool status_seen, uint16_t status_word, uint32_t status_age_periods, abs_plant::Plant& plant);
   double reacted_s() const { return reacted_s_; }
 
  private:
   double reaction_s_;
   double limit_pa_;
+  double release_s_;
+  double release_until_ = std::nan("");  // the pedal held released until then
   double since_ = std::nan("");
   bool limiting_ = false;
   double reacted_s_ = std::nan("");

@@ -95,6 +95,7 @@ struct PilotConfig {
   // table, abs_hil::technique_demand_pa).
   double caution_reaction_s = 1.0;
   double caution_max_demand_pa = -1.0;
+  double caution_release_s = 0.5;  // the pedal released this long before the technique's pedal
 };
 
 /// The pedal demand (Pa) at time t_s after brake application.
