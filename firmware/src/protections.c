@@ -60,6 +60,8 @@ void abs_prot_default_params(abs_prot_params_t *p)
 
     p->track_error_pa = 1.0e6f;
     p->track_timeout_s = 0.3f;
+    /* the EMAC's motor: its speed follows a command on 5 ms (SPEC section 2, tau_m) */
+    p->track_lag_s = 0.005f;
 }
 
 bool abs_prot_params_valid(const abs_prot_params_t *p)
@@ -80,7 +82,8 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->release_timeout_s > 0.0f) && (p->frozen_confirm_periods >= 1u) &&
            (p->frozen_dv_mps >= 0.0f) &&
            (p->sensor_release_s >= 0.0f) && (p->sensor_release_s <= 2.0f) &&
-           (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f);
+           (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f) &&
+           (p->track_lag_s >= 0.0f) && (p->track_lag_s <= 0.1f);
 }
 
 static void signal_reset(abs_prot_signal_t *g)
@@ -422,9 +425,12 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     }
     for (k = 0u; k < n; ++k) {
         /* in OFF too: a brake that does not release (x_2d = 0) is a fault.
-         * The reference is x_2d at the screw's full speed from the pressure
-         * the watch last started on, so a demand swung faster than any screw
-         * (a slip loop's limit cycle on ice) is no fault. */
+         * The reference is x_2d followed at the screw's full speed from the
+         * pressure the watch last started on, and a healthy screw lags it by
+         * up to its motor's time constant at full speed (a reversal), so the
+         * allowance grows by that: a demand swung faster than any screw
+         * follows (a slip loop's limit cycle on ice, the motor reversing at
+         * every swing) is no fault. */
         bool watch = in->fb_ok[k] && o.pressure_ok[k];
         if (watch) {
             float ref = s->track_ref_pa[k];
@@ -434,7 +440,8 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         } else {
             s->track_ref_pa[k] = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : 0.0f;
         }
-        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) > p->track_error_pa)) {
+        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) >
+                      (p->track_error_pa + (abs_maxf(in->slew_pa_s, 0.0f) * p->track_lag_s)))) {
             s->track_time_s[k] = time_add(s->track_time_s[k], dt);
         } else {
             s->track_time_s[k] = 0.0f;

@@ -463,14 +463,15 @@ int first_actuator_flag(float slew_pa_s, float rate_pa_s, int periods) {
 
 TEST(Protections, ADemandSwungFasterThanAnyScrewIsNoActuatorFault) {
     constexpr float kSlew = 1.59e8f;  // g_2 u_max of the reference aircraft
-    // a healthy screw at its full speed, three periods late: never flagged ...
+    // a healthy screw at its full speed, three periods late (within the
+    // allowance of 1 MPa and the motor's 5 ms at full speed): never flagged ...
     EXPECT_EQ(first_actuator_flag(kSlew, kSlew, 3000), -1);
     // ... where |x_2d - P| alone (no slew known) flags it (campaign stop 234 of seed 7)
     EXPECT_GE(first_actuator_flag(0.0f, kSlew, 3000), 0);
-    // a screw at a fifth of its speed is flagged
-    const int k = first_actuator_flag(kSlew, 0.2f * kSlew, 3000);
-    EXPECT_GE(k, 299);  // the time-out at least
-    EXPECT_LT(k, 1000);
+    // a screw that does not move is flagged after the time-out (a slow one is
+    // the saturation rule's: AMotorHeldShortOfItsCommandIsFlaggedWhenSustained)
+    // (the reference passes the 1.8 MPa allowance 12 periods in)
+    EXPECT_NEAR(first_actuator_flag(kSlew, 0.0f, 3000), 311, 2);
 }
 
 TEST(Protections, AMotorHeldShortOfItsCommandIsFlaggedWhenSustained) {

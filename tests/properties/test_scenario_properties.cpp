@@ -28,9 +28,10 @@ struct Case {
   const char* left_out;   // properties not asserted (space-separated ids), see below
 };
 
-// Every scenario of the two directories (EveryFileIsACase). A property that
-// fails on the current firmware is left out of the assertions for that
-// scenario, with the figure measured when it was left out, instead of being
+// Every scenario of the directories (EveryFileIsACase). A property that fails
+// on the current firmware, or that the physics of a fault forbids (an actuator
+// too slow to release), is left out of the assertions for that scenario, with
+// the figure measured when it was left out and the reason, instead of being
 // weakened; the scenario's other properties are still asserted.
 const Case kCases[] = {
     {"pilot", "step_dry", "", ""},
@@ -87,6 +88,12 @@ const Case kCases[] = {
     {"degraded", "demand_delayed_dry", "", ""},
     {"degraded", "demand_late_wet", "", ""},
     {"degraded", "rdu_intermittent_wet", "", ""},
+    // EMAC 0 at 5 % of its motor speed from the pilot's release: its brake
+    // sheds 5 MPa in 0.38 s (P2 0.381 s, P3 0.393 s late, 2026-12-23) though
+    // the BCU retracts at full command at once; the actuator's physics, not a
+    // decision of the BCU. What is asserted: the caution (P9, lit 0.31 s
+    // after the release by the actuator check in OFF) and every other property.
+    {"degraded", "slow_release_wet", "", "P2 P3"},
     {"degraded", "wow_glitch_dry", "", ""},
 };
 
@@ -177,7 +184,7 @@ TEST_P(ScenarioProperties, HoldOnTheScenario) {
     const abs_hil::PropertyResult* p = abs_hil::find_property(j.results, id);
     ASSERT_NE(p, nullptr) << id;
     if (left_out(c, id)) {
-      std::printf("%s %s left out (firmware): %s %s\n", c.file, id.c_str(), abs_hil::verdict_name(p->verdict),
+      std::printf("%s %s left out (kCases says why): %s %s\n", c.file, id.c_str(), abs_hil::verdict_name(p->verdict),
                   p->reason.c_str());
       continue;
     }

@@ -50,7 +50,7 @@ std::vector<Case> cases() {
         NANF(prot.ground_accel_max_mps2), NANF(prot.ground_noise_mps), SET(prot.ground_noise_mps, -1.0f), NANF(prot.pressure_max_pa), NANF(prot.pressure_rate_max_pa_s),
         SET(prot.reseed_periods, 0), NANF(prot.overspeed_ratio), NANF(prot.overspeed_margin_mps),
         SET(prot.overspeed_confirm_periods, 0), NANF(prot.release_timeout_s), NANF(prot.track_error_pa),
-        NANF(prot.track_timeout_s), SET(prot.frozen_confirm_periods, 0), NANF(prot.sensor_release_s), NANF(prot.frozen_dv_mps),
+        NANF(prot.track_timeout_s), NANF(prot.track_lag_s), SET(prot.track_lag_s, -1.0f), SET(prot.frozen_confirm_periods, 0), NANF(prot.sensor_release_s), NANF(prot.frozen_dv_mps),
         SET(prot.sensor_release_s, -0.1f), SET(prot.sensor_release_s, 2.5f),
     };
 }

@@ -37,8 +37,11 @@
  *                brake that does not release): the EMAC does not follow
  *                (flag only). Where a healthy EMAC would have it is x_2d
  *                followed at most at the screw's full speed (slew_pa_s,
- *                g_2 u_max): a slip loop that swings x_2d faster than any
- *                screw can follow is not an actuator fault, a screw that
+ *                g_2 u_max), less what its motor loses in track_lag_s at
+ *                full speed (a reversal), so the allowance is track_error_pa
+ *                + slew_pa_s track_lag_s: a slip loop that swings x_2d
+ *                faster than any screw can follow is not an actuator fault,
+ *                a screw that
  *                moves at a fraction of its speed is. An EMAC that reports
  *                its motor held short of its command in mid-stroke
  *                (limited[]: the BCU commands at most u_max, the rated
@@ -98,6 +101,8 @@ typedef struct {
     /* actuator supervision */
     float track_error_pa;
     float track_timeout_s;
+    float track_lag_s;             /* the EMAC motor's time constant (0..0.1 s): a healthy screw
+                                    * lags a full-speed reference by up to this at full speed */
 } abs_prot_params_t;
 
 /* What the BCU knows this period (after its own input supervision). */
