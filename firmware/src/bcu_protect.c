@@ -34,7 +34,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
         /* held short of a command of at most u_max, the screw away from its
-         * end stops (0 and p_max): no healthy motor is (docs/safety.md section 3) */
+         * end stops (0 and p_max): no healthy motor is (docs/safety.md section 2) */
         pi.limited[k] = in->emac_saturated[k] && (in->age_fb[k] == 1u) &&
                         (in->pressure_pa[k] > ABS_LIMITED_STROKE_END_PA) &&
                         (in->pressure_pa[k] < (p->p_max_pa - ABS_LIMITED_STROKE_END_PA));

@@ -162,6 +162,7 @@ void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
 uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
 {
     uint16_t late_limit;
+    bool late_judged;
     const abs_bcu_params_t *p = &b->p;
     abs_bcu_inputs_t *in = &b->in;
     uint16_t k;
@@ -210,9 +211,10 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
     x->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
     /* late: frames still come, but what they say is older than a heartbeat
      * and a margin (beyond the 8-bit stamp's reach, the check is off) */
-    late_limit = (uint16_t)(p->etm.heartbeat_periods + ABS_DEMAND_LATE_MARGIN_PERIODS);
-    x->demand_late = !x->demand_stale && (in->demand_age_stamp != 0xFFFFu) &&
-                     (late_limit < ABS_STAMP_SPAN_PERIODS) && (in->demand_age_stamp > late_limit);
+    late_judged = p->etm.heartbeat_periods < (ABS_STAMP_SPAN_PERIODS - ABS_DEMAND_LATE_MARGIN_PERIODS);
+    late_limit = late_judged ? (uint16_t)(p->etm.heartbeat_periods + ABS_DEMAND_LATE_MARGIN_PERIODS) : 0u;
+    x->demand_late = late_judged && !x->demand_stale && (in->demand_age_stamp != 0xFFFFu) &&
+                     (in->demand_age_stamp > late_limit);
     if (x->demand_stale || x->demand_late) {
         fault |= ABS_FAULT_DEMAND_TIMEOUT; /* stale: last valid demand is held (0 if none yet); late: used */
     }

@@ -315,6 +315,19 @@ TEST(BcuTask, ADemandLateByItsEchoedStampIsFlaggedAndStillUsed) {
         EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID) << late;  // anti-skid goes on
         EXPECT_FLOAT_EQ(b.bcu.in.demand_pa, 6e6f) << late;           // with the demand as it came
     }
+    // a heartbeat the 8-bit stamp cannot judge (80 periods and the margin
+    // reach past its span): the check is off, never a false late
+    Bench slow;
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.etm.heartbeat_periods = 80u;
+    ASSERT_TRUE(abs_bcu_init(&slow.bcu, &p));
+    for (int k = 0; k < 200; ++k) {
+        slow.feed_rdu(50.0f, Bench::wheel(50.0f, 0.05f), Bench::wheel(50.0f, 0.05f));
+        if (k % 10 == 0) slow.feed_demand(3e6f, 120);  // past 80 + 20: late, were the check on
+        slow.step();
+        EXPECT_EQ(slow.bcu.status_word & ABS_STATUS_DEMAND_LATE, 0u) << k;
+    }
 }
 
 TEST(BcuTask, OldFrameBeyondTheCounterWindowIsRejected) {
