@@ -87,11 +87,12 @@ struct PilotConfig {
   // after the last; times strictly increase. When not empty it replaces
   // demand_pa and apply_time_s.
   std::vector<PilotPoint> profile;
-  // [pilot.caution_response]: the crew's anti-skid-inoperative technique. When
-  // the BCU reports a channel MANUAL with the caution lit and still does
-  // reaction_s later, the pilot keeps the pedal at or below max_demand_pa for
-  // the rest of the landing (docs/scenarios.md). max_demand_pa < 0: the
-  // technique of the runway condition reported to the crew (the harness's
+  // [pilot.caution_response]: the crew's loss-of-braking drill. When the BCU
+  // reports a channel MANUAL with the caution lit (or has gone silent) and
+  // still does reaction_s later, the pilot releases the pedal for release_s and
+  // then keeps it at or below max_demand_pa until anti-skid has been back for
+  // reaction_s (docs/scenarios.md, abs_hil::ReactingPilot). max_demand_pa < 0:
+  // the technique of the runway condition reported to the crew (the harness's
   // table, abs_hil::technique_demand_pa).
   double caution_reaction_s = 1.0;
   double caution_max_demand_pa = -1.0;
