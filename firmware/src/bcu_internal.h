@@ -58,13 +58,13 @@
  * coarse 10 kPa quantiser, over 0.1 MPa; the periods cover a reading that
  * lags the command by up to 3 periods (one is the loop's own: at full speed
  * 0.16 MPa a period, so 0.64 MPa). */
+#define ABS_FROZEN_DRIVE_PA     0.1e6f
+#define ABS_FROZEN_LAG_PERIODS  4.0f
 /* Sustained saturation (the actuator check): the BCU never commands more
  * than u_max, the EMAC's rated speed, which a healthy motor reaches; so an
  * EMAC that reports its motor held short of the command while its pressure
  * is this far from both end stops (0 and p_max) is limited below it. */
 #define ABS_LIMITED_STROKE_END_PA  0.2e6f
-#define ABS_FROZEN_DRIVE_PA     0.1e6f
-#define ABS_FROZEN_LAG_PERIODS  4.0f
 /* Longest round trip (a BCU_CMD out, an EMAC_FB echoing it in) the slip loop
  * is closed through. In a healthy loop it is 1-2 periods; with every frame
  * late by 4 periods or more (8 of round trip) the slip loop on ice goes

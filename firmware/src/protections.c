@@ -211,6 +211,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
     bool rolling;
     float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
+    float track_allow; /* the actuator check's allowance: its error and the motor's lag at full speed */
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
     bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
@@ -423,6 +424,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     if (!o.ground_ok) {
         o.fault |= ABS_FAULT_GROUND_SENSOR;
     }
+    track_allow = p->track_error_pa + (abs_maxf(in->slew_pa_s, 0.0f) * p->track_lag_s);
     for (k = 0u; k < n; ++k) {
         /* in OFF too: a brake that does not release (x_2d = 0) is a fault.
          * The reference is x_2d followed at the screw's full speed from the
@@ -440,8 +442,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         } else {
             s->track_ref_pa[k] = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : 0.0f;
         }
-        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) >
-                      (p->track_error_pa + (abs_maxf(in->slew_pa_s, 0.0f) * p->track_lag_s)))) {
+        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) > track_allow)) {
             s->track_time_s[k] = time_add(s->track_time_s[k], dt);
         } else {
             s->track_time_s[k] = 0.0f;

@@ -32,23 +32,22 @@
  *                partner is trusted is released for sensor_release_s first:
  *                its reading was wrong for an unknown time, so the wheel may
  *                be locked, and the pair control that follows cannot unlock it.
- *   actuator     the pressure more than track_error_pa from where a healthy
- *                EMAC would have it, for track_timeout_s (in OFF too: a
- *                brake that does not release): the EMAC does not follow
- *                (flag only). Where a healthy EMAC would have it is x_2d
- *                followed at most at the screw's full speed (slew_pa_s,
- *                g_2 u_max), less what its motor loses in track_lag_s at
- *                full speed (a reversal), so the allowance is track_error_pa
- *                + slew_pa_s track_lag_s: a slip loop that swings x_2d
- *                faster than any screw can follow is not an actuator fault,
- *                a screw that
- *                moves at a fraction of its speed is. An EMAC that reports
- *                its motor held short of its command in mid-stroke
+ *   actuator     the pressure farther from where a healthy EMAC would have
+ *                it than track_error_pa + slew_pa_s track_lag_s, for
+ *                track_timeout_s (in OFF too: a brake that does not
+ *                release): the EMAC does not follow (flag only). Where a
+ *                healthy EMAC would have it is x_2d followed at the screw's
+ *                full speed (slew_pa_s, g_2 u_max); its motor lags that by
+ *                up to track_lag_s at full speed (a reversal). A slip loop
+ *                that swings x_2d faster than any screw follows is then no
+ *                actuator fault; a screw that does not move is. An EMAC that
+ *                reports its motor held short of its command in mid-stroke
  *                (limited[]: the BCU commands at most u_max, the rated
- *                speed, so a healthy motor is never limited there) is degraded as well once that has stood for
- *                track_timeout_s net (a leaky sum: it rises while limited and
- *                falls at a quarter of that rate otherwise): a sustained
- *                saturation, a slow release.
+ *                speed, so a healthy motor is never limited there) is
+ *                degraded too once that has stood for track_timeout_s net
+ *                (a leaky sum: it rises while limited and falls at a quarter
+ *                of that rate otherwise): a sustained saturation, a slow
+ *                release.
  *
  * The module only decides; the BCU task applies its outputs (bcu_protect.c,
  * bcu_channel.c). No globals, no statics:
