@@ -63,6 +63,8 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->v_prev_mps = 0.0f;
     b->v_est_mps = 0.0f;
     b->decel_hold_mps2 = 0.0f;
+    b->decel_gap_mps2 = 0.0f;
+    b->free_periods = 0u;
     b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
     b->probe_left = 0u;
     b->probe_wheel = 0u;

@@ -30,12 +30,26 @@
 /* Constants of the task                                                      */
 
 /* Without a ground speed (P5) the speed estimate falls at the deceleration
- * measured before the loss; every ABS_PROBE_EVERY_PERIODS one wheel in turn is
+ * the trusted brake pressures imply (bcu_protect.c), with the part they did
+ * not explain while the ground speed was good (learnt on ABS_DECEL_GAP_S, at
+ * most ABS_DECEL_GAP_MAX either way), or without trusted pressures at the
+ * deceleration measured before the loss; never slower than
+ * ABS_DECEL_FLOOR_MPS2. Every ABS_PROBE_EVERY_PERIODS one wheel in turn is
  * released for ABS_PROBE_PERIODS so that it spins up to the aircraft's speed
- * and re-anchors the estimate (a slicker runway than at the loss would
- * otherwise let the estimate drift below the true speed). */
+ * and re-anchors the estimate, up or down (down by at most ABS_PROBE_DOWN of
+ * it). A wheel rolls when its rim is at ABS_ROLLING_RATIO of the speed or
+ * more: below, its brake is held static, and its torque is not the ground's. */
 #define ABS_PROBE_EVERY_PERIODS 1000u
 #define ABS_PROBE_PERIODS       100u
+#define ABS_PROBE_DOWN          0.05f
+#define ABS_DECEL_GAP_S         1.0f
+#define ABS_DECEL_GAP_MAX       3.0f
+#define ABS_DECEL_FLOOR_MPS2    0.5f
+#define ABS_ROLLING_RATIO       0.7f
+/* Every brake below ABS_FREE_BRAKE_PA for ABS_FREE_ANCHOR_PERIODS (the
+ * wheels have spun up): the estimate is the fastest wheel, down too. */
+#define ABS_FREE_BRAKE_PA       0.05e6f
+#define ABS_FREE_ANCHOR_PERIODS 50u
 /* The pedal is an upper bound (P3): with the pressure this far above
  * min(demand, p_max), no channel applies, whatever its law asks (a pressure
  * law chattering at full speed both ways on a noisy slip let the pressure

@@ -8,6 +8,38 @@
  */
 #include "bcu_internal.h"
 
+/* The aircraft's deceleration the trusted brake pressures imply, K_b P /
+ * (R_g m) summed over the wheels that roll (a wheel in deep slip holds its
+ * brake static: its torque is then a bound, not the ground's, and it is left
+ * out); < 0 when a pressure is not trusted. */
+static float brakes_decel(const abs_bcu_t *b, float v)
+{
+    const abs_bcu_params_t *p = &b->p;
+    float sum = 0.0f;
+    bool trusted = true;
+    uint16_t k;
+    for (k = 0u; k < p->n_wheels; ++k) {
+        trusted = trusted && (b->in.age_fb[k] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[k] &&
+                  !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
+        if ((p->model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * v)) {
+            sum += b->in.pressure_pa[k];
+        }
+    }
+    return trusted ? (sum * p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg)) : -1.0f;
+}
+
+/* Every configured brake released (its trusted pressure below
+ * ABS_FREE_BRAKE_PA) and every wheel's speed plausible. */
+static bool all_free(const abs_bcu_t *b)
+{
+    uint16_t k;
+    bool free = true;
+    for (k = 0u; k < b->p.n_wheels; ++k) {
+        free = free && b->prot_out.wheel_ok[k] && (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA);
+    }
+    return free;
+}
+
 void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
@@ -26,11 +58,14 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     }
     pi.ground_speed_mps = in->ground_speed_mps;
     pi.slew_pa_s = b->g2 * p->u_max_radps;
+    pi.decel_per_pa = p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg);
+    pi.spin_per_radps = p->model.wheel_inertia / (p->model.wheel_radius_m * p->model.mass_kg);
     for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
         pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
         pi.pressure_pa[k] = in->pressure_pa[k];
+        pi.pressure_trusted[k] = !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
         /* held short of a command of at most u_max, the screw away from its
@@ -50,7 +85,14 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
          * speed that froze (and is condemned later) leaves the one measured
          * before it, not the 0 it drew the filtered derivative to */
         if ((x->ax < 0.0f) && (x->ax > -15.0f) && !b->prot.ground_same) {
+            float a = brakes_decel(b, x->v);
             b->decel_hold_mps2 = -x->ax;
+            if (a >= 0.0f) {
+                /* what the brakes do not explain (drag, thrust, the model's
+                 * mass and gain), learnt on ABS_DECEL_GAP_S for the loss */
+                b->decel_gap_mps2 = abs_clampf(b->decel_gap_mps2 + ((-x->ax - a - b->decel_gap_mps2) * (dt_s / ABS_DECEL_GAP_S)),
+                                               -ABS_DECEL_GAP_MAX, ABS_DECEL_GAP_MAX);
+            }
         }
     } else {
         /* No usable ground speed (P5): V from the fastest plausible wheel,
@@ -64,10 +106,13 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
             }
         }
         if (vmax >= 0.0f) {
+            bool probe_end = false;
+            float a = brakes_decel(b, b->v_est_mps);
             if (b->probe_left > 0u) {
                 b->probe_left--;
                 if (b->probe_left == 0u) {
                     b->probe_wheel = (uint16_t)((b->probe_wheel + 1u) % p->n_wheels);
+                    probe_end = true;
                 }
             } else {
                 b->probe_countdown--;
@@ -77,10 +122,28 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
                 }
             }
             x->probe = (b->probe_left > 0u) ? (int16_t)b->probe_wheel : (int16_t)-1;
-            b->v_est_mps = abs_maxf(vmax, b->v_est_mps - abs_maxf(b->decel_hold_mps2, 0.5f) * dt_s);
+            /* the deceleration the brakes imply, with what they did not
+             * explain before the loss; without trusted pressures the one
+             * measured before it */
+            a = (a >= 0.0f) ? (a + b->decel_gap_mps2) : b->decel_hold_mps2;
+            b->v_est_mps = abs_maxf(vmax, b->v_est_mps - (abs_maxf(a, ABS_DECEL_FLOOR_MPS2) * dt_s));
+            b->free_periods = all_free(b) ? bcu_age_inc(b->free_periods) : 0u;
+            if (b->free_periods >= ABS_FREE_ANCHOR_PERIODS) {
+                /* every brake released for a while: the free wheels roll at
+                 * the aircraft's speed (a too high estimate released the
+                 * brakes, and the floor's slow fall kept them off) */
+                b->v_est_mps = vmax;
+            } else if (probe_end) {
+                /* the released wheel has spun up to the aircraft's speed:
+                 * the estimate re-anchored on it, downwards too (by at most
+                 * ABS_PROBE_DOWN of it: a wheel not quite spun up) */
+                b->v_est_mps = abs_maxf(vmax, (1.0f - ABS_PROBE_DOWN) * b->v_est_mps);
+            } else {
+                /* between probes: the brakes' deceleration alone */
+            }
             x->v = b->v_est_mps;
             x->v_eff = abs_maxf(x->v, p->v_min_mps);
-            x->ax = -b->decel_hold_mps2;
+            x->ax = -abs_maxf(a, ABS_DECEL_FLOOR_MPS2);
             x->n_m = bcu_nominal_wheel_load(b, x->v, x->ax);
         } else {
             x->rdu_ok[0] = false;

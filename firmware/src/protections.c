@@ -10,11 +10,26 @@
 
 #define PROT_TIME_CAP_S 1000.0f
 /* A brake below this pressure holds a rolling wheel's slip to a few tenths of
- * a percent (K_b P = mu R_g N: 750 N m at 0.3 MPa, mu 0.04 of a main wheel's
- * load; 0.6 % on ice), so a wheel reading a slip of 1 % or more with it is not
- * free only because the ground speed says so. */
-#define ABS_FREE_PRESSURE_PA 0.3e6f
+ * a percent even on ice (K_b P = mu R_g N: 125 N m at 0.05 MPa, mu 0.014 of a
+ * main wheel's load; 0.1 % of slip on Table 1 ice), so a wheel that reads a
+ * slip of 1 % or more with it, and is not spinning up, is not free only
+ * because the ground speed says so. The slip loop that releases a brake for a
+ * slip it reads drives it to 0. */
+#define ABS_FREE_PRESSURE_PA 0.05e6f
 #define ABS_FREE_RIM_RATIO   0.99f
+/* ... less what the ground speed's noise (0.1 m/s rms) and a few periods of
+ * its lag at a braked deceleration can take off a free wheel's reading */
+#define ABS_FREE_RIM_MARGIN_MPS 0.2f
+/* A free wheel spinning up gains at least mu R^2 N / (J V) of slip a second
+ * (0.66 /s on ice at 80 m/s): 2 % in the confirmation time; a slip the ground
+ * speed gives it falls by less than this per wheel (3 sigma of 0.1 m/s noise
+ * on two readings at 80 m/s) */
+#define ABS_FREE_SLIP_FALL 0.005f
+/* The ground observer's innovation is smoothed on this (s): 0.16 of the
+ * reading's noise per sample is left */
+#define ABS_OBS_SMOOTH_S 0.02f
+/* ... and runs while every wheel rolls at this fraction of the ground speed */
+#define ABS_OBS_ROLLING 0.7f
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -42,8 +57,11 @@ void abs_prot_default_params(abs_prot_params_t *p)
     p->pressure_rate_max_pa_s = 4.0e8f;
     p->reseed_periods = 100u;
     p->recover_periods = 20u;
-    p->overspeed_ratio = 1.1f;
-    p->overspeed_margin_mps = 2.0f;
+    /* a wheel is never faster than the aircraft: 2 % of the speed (a tyre's
+     * rolling radius) and 1 m/s (10 sigma of the ground speed's noise) over
+     * it for 10 periods is a reading high, or the ground speed low */
+    p->overspeed_ratio = 1.02f;
+    p->overspeed_margin_mps = 1.0f;
     p->overspeed_confirm_periods = 10u;
     p->release_timeout_s = 1.0f;
     /* a rolling wheel's speed follows the aircraft's: while the aircraft
@@ -57,6 +75,13 @@ void abs_prot_default_params(abs_prot_params_t *p)
     p->frozen_dv_mps = 0.3f;
     /* a locked wheel spins up within about 0.1 s on dry, 0.2 s on ice */
     p->sensor_release_s = 0.3f;
+
+    /* the reading, corrected on 0.25 s, may fall 20 % and 1 m/s^2 slower than
+     * the brakes imply (the BCU's mass and brake gain, the drag and thrust it
+     * does not model): a reading frozen under braking is 0.2 s from it */
+    p->obs_tau_s = 0.25f;
+    p->obs_decel_rel = 0.2f;
+    p->obs_decel_abs_mps2 = 1.0f;
 
     p->track_error_pa = 1.0e6f;
     p->track_timeout_s = 0.3f;
@@ -78,6 +103,8 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->ref_decel_mps2 > 0.0f) &&
            (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
            (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
+           (p->obs_tau_s >= 0.05f) && (p->obs_tau_s <= 5.0f) && (p->obs_decel_rel >= 0.0f) &&
+           (p->obs_decel_rel <= 1.0f) && (p->obs_decel_abs_mps2 >= 0.0f) &&
            (p->overspeed_margin_mps >= 0.0f) && (p->overspeed_confirm_periods >= 1u) &&
            (p->release_timeout_s > 0.0f) && (p->frozen_confirm_periods >= 1u) &&
            (p->frozen_dv_mps >= 0.0f) &&
@@ -115,6 +142,13 @@ void abs_prot_reset(abs_prot_t *s)
         s->limited_s[k] = 0.0f;
     }
     s->v_wheels_mps = 0.0f;
+    s->v_obs_mps = 0.0f;
+    s->obs_on = false;
+    s->obs_e_mps = 0.0f;
+    s->decel_brakes_mps2 = -1.0f;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        s->obs_w_prev[k] = 0.0f;
+    }
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
@@ -122,6 +156,8 @@ void abs_prot_reset(abs_prot_t *s)
     s->ground_bad = 0u;
     s->ground_last = -1.0f;
     s->ground_same = false;
+    s->ground_frozen_once = false;
+    s->ground_slip0 = 0.0f;
     s->ground_repeat = 0u;
 }
 
@@ -198,6 +234,54 @@ static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
         }
     }
     return true;
+}
+
+/* The ground speed against the deceleration the brakes imply (analytical
+ * redundancy, docs/safety.md section 2): V predicted from the trusted brake
+ * pressures (K_b P / (R_g m) each, less the torque that changes the wheels'
+ * speed, J dw / (R_g m)) and corrected on obs_tau_s by the
+ * reading. A reading that decelerates less than the brakes imply, by more
+ * than the model's uncertainty (obs_decel_rel of it and obs_decel_abs_mps2),
+ * runs ahead of the prediction by more than that times obs_tau_s: frozen,
+ * with or without noise on it, drifting up, high by a stuck bit. Blamed for
+ * the landing. */
+static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                            const abs_prot_output_t *o, uint16_t n)
+{
+    uint16_t k;
+    float v = in->ground_speed_mps;
+    float sum = 0.0f;
+    float spin = 0.0f; /* the wheels' change of speed this period: J dw / R_g of it is not on the ground */
+    bool usable = o->ground_ok && (in->rdu_ok[0] || in->rdu_ok[1]) && (in->decel_per_pa > 0.0f) && (n > 0u) &&
+                  (v > p->lock_min_speed_mps);
+    for (k = 0u; k < n; ++k) {
+        /* a wheel in deep slip (a lock, or its spin-up) holds its brake
+         * static: the brake's torque is then a bound, not the ground's */
+        usable = usable && in->fb_ok[k] && o->pressure_ok[k] && in->pressure_trusted[k] && o->wheel_ok[k] &&
+                 ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= (ABS_OBS_ROLLING * v));
+        sum += in->pressure_pa[k];
+        spin += in->wheel_speed_radps[k] - s->obs_w_prev[k];
+        s->obs_w_prev[k] = in->wheel_speed_radps[k];
+    }
+    s->decel_brakes_mps2 = usable ? (in->decel_per_pa * sum) : -1.0f;
+    if (!usable) {
+        s->obs_on = false;
+    } else if (!s->obs_on) {
+        s->obs_on = true;
+        s->v_obs_mps = v;
+        s->obs_e_mps = 0.0f;
+    } else {
+        float a = s->decel_brakes_mps2;
+        float allow = ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
+        s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / p->obs_tau_s)) - (a * in->dt_s) -
+                        (in->spin_per_radps * spin);
+        /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
+        s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
+        if (s->obs_e_mps > allow) {
+            s->ground_bad |= ABS_PROT_GROUND_CROSS;
+            s->obs_on = false;
+        }
+    }
 }
 
 abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
@@ -280,30 +364,51 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
      * noiseless, quantised one can, but then free wheels read no slip. The
      * repeat is tested first: the wheel loop runs only on repeats. */
     if (ground_fresh) {
+        bool free_slip = o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
+        float slip_sum = 0.0f;
+        for (k = 0u; (k < n) && free_slip; ++k) {
+            /* every braked wheel free (its brake released, not in a
+             * locked-wheel release) and still reading a slip no free wheel
+             * has */
+            float rim = r * in->wheel_speed_radps[k];
+            free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
+                        !s->released[k] && (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
+                        (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS));
+            slip_sum += 1.0f - (rim / v);
+        }
+        if (free_slip && (s->ground_repeat == 0u)) {
+            s->ground_slip0 = slip_sum;
+        }
+        /* ... and not spinning up: a free wheel's slip falls by several
+         * percent in the confirmation time, one the ground speed gives it
+         * stands */
+        free_slip = free_slip && ((s->ground_slip0 - slip_sum) < ((float)n * ABS_FREE_SLIP_FALL));
         s->ground_same = v == s->ground_last;
+        s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
         if (!s->ground_same) {
-            /* a reading that changes is believed again (not latched: the wheel-based
-             * estimate for the rest of a landing cost more than a short freeze, 1.6 x
-             * the stop without the fault in campaign stop 8164) */
-            s->ground_repeat = 0u;
+            /* a reading that changes is believed again after a freeze (not
+             * latched: the wheel-based estimate for the rest of a landing
+             * cost more than a short freeze) */
             s->ground_bad = (uint16_t)(s->ground_bad & ~ABS_PROT_GROUND_FROZEN);
-        } else if ((s->ground_bad & ABS_PROT_GROUND_FROZEN) == 0u) {
-            bool free_slip = o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
-            for (k = 0u; (k < n) && free_slip; ++k) {
-                free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
-                            (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
-                            ((r * in->wheel_speed_radps[k]) < (ABS_FREE_RIM_RATIO * v));
+        }
+        if (s->ground_repeat >= p->frozen_confirm_periods) {
+            /* the free wheels say the aircraft is slower than the reading:
+             * frozen bit for bit (until it changes), or else high by an
+             * offset, a gain, a drift, a stuck bit or a freeze with noise on
+             * it (for the landing). In the verdicts at the end now, in the
+             * spin-up and lock checks next period. */
+            if (s->ground_same && !s->ground_frozen_once) {
+                s->ground_bad |= ABS_PROT_GROUND_FROZEN;
+                s->ground_frozen_once = true;
+            } else {
+                s->ground_bad |= ABS_PROT_GROUND_CROSS; /* a second time: no freeze, an offset */
             }
-            s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
-            if (s->ground_repeat >= p->frozen_confirm_periods) {
-                s->ground_bad |= ABS_PROT_GROUND_FROZEN; /* in the verdicts at the end now, in the
-                                                          * spin-up and lock checks next period */
-            }
-        } else {
-            /* frozen: not believed until it changes */
+            s->ground_repeat = 0u;
         }
         s->ground_last = v;
     }
+
+    ground_observer(s, p, in, &o, n);
 
     /* ---- touchdown / spin-up */
     if (in->wow) {
@@ -326,6 +431,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
              * cleared */
             s->wow_time_s = 0.0f;
             s->ground_bad = 0u;
+            s->ground_frozen_once = false;
             for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
                 s->spun[k] = false;
                 s->wheel_bad[k] = false;

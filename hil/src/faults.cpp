@@ -18,10 +18,13 @@ double raw_scale(const std::string& signal) {
   return 100.0;                                  // wheel speed, 0.01 rad/s
 }
 
-double flip_bit(double v, double scale, int bit) {
+// The reading as its raw 16-bit field, bit `bit` flipped (level < 0) or forced to level.
+double set_bit(double v, double scale, int bit, int level) {
   double raw = std::round(std::max(v, 0.0) * scale);
   raw = std::min(raw, 65535.0);
-  const auto r = static_cast<std::uint32_t>(raw) ^ (1u << static_cast<unsigned>(bit & 15));
+  const std::uint32_t m = 1u << static_cast<unsigned>(bit & 15);
+  auto r = static_cast<std::uint32_t>(raw);
+  r = level < 0 ? (r ^ m) : (level > 0 ? (r | m) : (r & ~m));
   return static_cast<double>(r & 0xFFFFu) / scale;
 }
 
@@ -59,6 +62,7 @@ double FaultInjector::first_start_s() const {
 
 void FaultInjector::begin_period(double t_s) {
   ++period_;
+  t_ = t_s;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultConfig& f = faults_[i];
     was_active_[i] = active_[i];
@@ -95,11 +99,21 @@ void FaultInjector::sensors(abs_plant::SensorReadings& r) {
       if (f.kind == "sensor_dropout") {
         if (uniform01() < f.probability) *valid = false;
       } else if (f.kind == "sensor_stuck") {
+        // a freeze; with noise_std a frozen transducer or ADC with dither on it
         *v = f.has_value ? f.value : frozen_[i][k];
+        if (f.noise_std > 0.0) *v = std::max(0.0, *v + f.noise_std * gaussian());
       } else if (f.kind == "sensor_noise") {
         *v = std::max(0.0, *v + f.noise_std * gaussian());
       } else if (f.kind == "sensor_bitflip") {
-        *v = flip_bit(*v, raw_scale(f.signal), f.bit);
+        *v = set_bit(*v, raw_scale(f.signal), f.bit, -1);
+      } else if (f.kind == "sensor_stuck_bit") {
+        *v = set_bit(*v, raw_scale(f.signal), f.bit, f.level);
+      } else if (f.kind == "sensor_bias") {
+        *v = std::max(0.0, *v + f.bias);
+      } else if (f.kind == "sensor_gain") {
+        *v = std::max(0.0, *v * f.gain);
+      } else if (f.kind == "sensor_drift") {
+        *v = std::max(0.0, *v + f.rate * std::max(0.0, t_ - f.start_s));
       }
       ++counts_.readings_changed;
     }

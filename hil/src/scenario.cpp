@@ -95,9 +95,13 @@ struct FaultKindKeys {
 };
 const std::vector<FaultKindKeys> kFaultKinds = {
     {"sensor_dropout", {"signal", "wheel", "probability"}},
-    {"sensor_stuck", {"signal", "wheel", "value"}},
+    {"sensor_stuck", {"signal", "wheel", "value", "noise_std"}},
     {"sensor_noise", {"signal", "wheel", "noise_std"}},
     {"sensor_bitflip", {"signal", "wheel", "bit"}},
+    {"sensor_stuck_bit", {"signal", "wheel", "bit", "level"}},
+    {"sensor_bias", {"signal", "wheel", "bias"}},
+    {"sensor_gain", {"signal", "wheel", "gain"}},
+    {"sensor_drift", {"signal", "wheel", "rate"}},
     {"frame_loss", {"frame", "probability"}},
     {"frame_delay", {"frame", "delay_periods"}},
     {"frame_duplicate", {"frame", "probability"}},
@@ -328,11 +332,18 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
     r.fail(prefix + ".wheel", "not used with signal = \"weight_on_wheels\" (one switch)");
   if (f.signal == "weight_on_wheels" && f.kind != "sensor_stuck" && f.kind != "sensor_dropout")
     r.fail(prefix + ".signal", "weight_on_wheels is a switch: only sensor_stuck (value 0 or 1) and sensor_dropout");
+  if (f.signal == "weight_on_wheels" && t.get("noise_std"))
+    r.fail(prefix + ".noise_std", "not used with signal = \"weight_on_wheels\" (a switch has no noise)");
   f.has_value = t.get("value") != nullptr;
   f.value = r.number(t, "value", prefix, closed(0.0, 1.0e9), 0.0);
   f.noise_std = r.number(t, "noise_std", prefix, closed(0.0, 1.0e9), 0.0);
   f.bit = static_cast<int>(r.integer(t, "bit", prefix, 0, 63, 0));
-  if (f.kind == "sensor_bitflip" && f.bit > 15) r.fail(prefix + ".bit", "a raw signal has 16 bits: allowed [0, 15]");
+  if ((f.kind == "sensor_bitflip" || f.kind == "sensor_stuck_bit") && f.bit > 15)
+    r.fail(prefix + ".bit", "a raw signal has 16 bits: allowed [0, 15]");
+  f.level = static_cast<int>(r.integer(t, "level", prefix, 0, 1, 0));
+  f.bias = r.number(t, "bias", prefix, closed(-1.0e9, 1.0e9), 0.0);
+  f.gain = r.number(t, "gain", prefix, closed(0.0, 10.0), 1.0);
+  f.rate = r.number(t, "rate", prefix, closed(-1.0e9, 1.0e9), 0.0);
   f.probability = r.number(t, "probability", prefix, closed(0.0, 1.0), 1.0);
   f.frame = r.choice(t, "frame", prefix, kFaultFrames, "all");
   f.delay_periods = static_cast<int>(r.integer(t, "delay_periods", prefix, 1, 1000, 1));

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "abs_hil/closed_loop.hpp"
+#include "abs_hil/faults.hpp"
 #include "abs_hil/properties.hpp"
 #include "abs_hil/scenario.hpp"
 
@@ -36,6 +37,16 @@ const Expect kMatrix[] = {
     {"sensor_stuck_ground", ABS_FAULT_GROUND_SENSOR, 11},
     {"sensor_noise", ABS_FAULT_WHEEL_SENSOR, 15},
     {"sensor_bitflip", ABS_FAULT_PRESSURE_SENSOR, 11},
+    // issue 25's vocabulary: a step (bias, gain, stuck bit) trips the rate
+    // check at once; a freeze with noise on it and a drift are found by the
+    // deceleration the brakes imply (the ground observer, docs/safety.md)
+    {"sensor_freeze_noise_ground", ABS_FAULT_GROUND_SENSOR, 250},
+    {"sensor_drift_ground", ABS_FAULT_GROUND_SENSOR, 300},
+    {"sensor_bias_ground", ABS_FAULT_GROUND_SENSOR, 11},
+    {"sensor_gain_ground", ABS_FAULT_GROUND_SENSOR, 11},
+    // found only at 1.94 s, near the end of the stop: the screw-model check
+    // of a pressure reading in both directions is issue 25's open part
+    {"sensor_stuck_bit_pressure", ABS_FAULT_PRESSURE_SENSOR, 2100},
     {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
     {"frame_loss_cmd", ABS_FAULT_EMAC, 62},
@@ -131,6 +142,66 @@ TEST(FaultScenarios, EveryKindHasAScenario) {
   }
 }
 
+// The sensor kinds of issue 25 change a reading as docs/scenarios.md says:
+// an offset, a gain, a drift since the start, a bit forced in the raw field,
+// a freeze with noise on it; nothing before the start.
+TEST(FaultScenarios, TheNewSensorKindsChangeTheReadingAsDocumented) {
+  auto run = [](abs_hil::FaultConfig f, double t, double v) {
+    f.start_s = 1.0;
+    abs_hil::FaultInjector inj({f}, 1e-3, 3);
+    abs_plant::SensorReadings r;
+    r.n_wheels = 2;
+    if (t > 1.0) {  // the onset period first (a freeze takes its value there)
+      inj.begin_period(1.0);
+      r.ground_speed_mps = 50.0;
+      inj.sensors(r);
+    }
+    inj.begin_period(t);
+    r.ground_speed_mps = v;
+    inj.sensors(r);
+    return r.ground_speed_mps;
+  };
+  abs_hil::FaultConfig f;
+  f.signal = "ground_speed";
+  f.kind = "sensor_bias";
+  f.bias = 3.0;
+  EXPECT_DOUBLE_EQ(run(f, 0.5, 40.0), 40.0);
+  EXPECT_DOUBLE_EQ(run(f, 1.5, 40.0), 43.0);
+  f.kind = "sensor_gain";
+  f.gain = 1.08;
+  EXPECT_DOUBLE_EQ(run(f, 1.5, 40.0), 43.2);
+  f.kind = "sensor_drift";
+  f.rate = 2.0;
+  EXPECT_NEAR(run(f, 1.5, 40.0), 41.0, 1e-9);
+  f.kind = "sensor_stuck_bit";  // raw 0.01 m/s: 40 m/s is 4000 = 0b1111 1010 0000
+  f.bit = 9;                    // 5.12 m/s, set in 4000
+  f.level = 1;
+  EXPECT_NEAR(run(f, 1.5, 40.0), 40.0, 1e-9);
+  f.level = 0;
+  EXPECT_NEAR(run(f, 1.5, 40.0), 40.0 - 5.12, 1e-9);
+  f.bit = 4;                    // 0.16 m/s, clear in 4000
+  f.level = 1;
+  EXPECT_NEAR(run(f, 1.5, 40.0), 40.16, 1e-9);
+  f.kind = "sensor_stuck";
+  f.noise_std = 0.1;
+  f.start_s = 0.0;
+  abs_hil::FaultInjector inj({f}, 1e-3, 3);
+  double sum = 0.0, sq = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    abs_plant::SensorReadings r;
+    r.n_wheels = 2;
+    r.ground_speed_mps = 50.0 - 0.01 * k;  // the aircraft slows, the reading stays at 50
+    inj.begin_period(0.001 * k);
+    inj.sensors(r);
+    sum += r.ground_speed_mps;
+    sq += (r.ground_speed_mps - 50.0) * (r.ground_speed_mps - 50.0);
+  }
+  sum /= 2.0;  // sum / 200 below is the mean of the 400 samples
+  EXPECT_NEAR(sum / 200.0, 50.0, 0.03);
+  EXPECT_GT(std::sqrt(sq / 400.0), 0.08);
+  EXPECT_LT(std::sqrt(sq / 400.0), 0.12);
+}
+
 TEST(FaultScenarios, CorruptFramesAreAllRejectedAndCounted) {
   abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/frame_corrupt.toml");
   sc.faults.front().frame = "rdu";  // only frames towards the BCU
@@ -213,6 +284,23 @@ const Bound80 kBounds80[] = {
     {"sensor_noise", "sensor_noise", 0, 1.03, 1.025, 1.004, ""},
     // one pressure loop open (holding) for 0.05 + 0.3 s; measured 1.0022 / 1.0012 / 1.0000
     {"sensor_bitflip", "sensor_bitflip", 0, 1.03, 1.025, 1.003, ""},
+    // the ground speed frozen with 0.1 m/s of noise on it, drifting up at
+    // 5 m/s^2: the ground observer blames it within 0.13-0.21 s, the rest of
+    // the stop runs on the wheels; measured 1.061 / 1.063 / 1.030 and
+    // 1.053 / 1.058 / 1.029
+    {"sensor_freeze_noise_ground", "sensor_freeze_noise_ground", 0, 1.08, 1.08, 1.04, ""},
+    {"sensor_drift_ground", "sensor_drift_ground", 0, 1.08, 1.08, 1.04, ""},
+    // 3 m/s high, 8 % high: the step trips the rate check, but the reading is
+    // believed again 20 periods later, and the slip loop under-brakes by the
+    // slip the offset gives until the free-wheel check (a released brake)
+    // blames it at low speed; a gain error that keeps the brakes on is not
+    // found (issue 25, open): measured 1.117 / 1.223 / 1.028 and
+    // 1.195 / 1.332 / 1.028, P5 (1.15) violated where left out
+    {"sensor_bias_ground", "sensor_bias_ground", 0, 1.13, 1.25, 1.04, "wet:P5"},
+    {"sensor_gain_ground", "sensor_gain_ground", 0, 1.21, 1.35, 1.04, "dry:P5 wet:P5"},
+    // bit 12 of one pressure reading stuck at 1 (0.82 MPa high): that brake
+    // runs 0.82 MPa low; measured 1.0026 / 1.0003 / 1.0000
+    {"sensor_stuck_bit_pressure", "sensor_stuck_bit_pressure", 0, 1.01, 1.01, 1.003, ""},
     // every brake for 0.1 + 0.3 s; measured 1.0068 / 1.0003 / 1.0001
     {"frame_loss", "frame_loss", 0, 1.06, 1.05, 1.007, ""},
     // P8: a 10 ms gap of every RDU frame costs at most 0.3 %

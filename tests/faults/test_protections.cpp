@@ -852,3 +852,58 @@ TEST(BcuRejects, EveryBadCrcCounterOrDlcFrameIsRejectedAndCounted) {
 }
 
 }  // namespace
+
+// The ground observer (issue 25): a ground speed that slows as the brakes
+// imply is believed; one that stands still under the same brakes (frozen,
+// with noise on it) is blamed within a few tenths of a second, for the
+// landing. The decel per Pa is the reference aircraft's K_b / (R_g m).
+TEST(Protections, AGroundSpeedThatDoesNotSlowAsTheBrakesImplyIsBlamed) {
+    for (int frozen = 0; frozen < 2; ++frozen) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        for (int k = 0; k < 2; ++k) t.in.pressure_trusted[k] = true;
+        const float a = t.in.decel_per_pa * 10e6f;  // 5 MPa on each of two brakes: 5.95 m/s^2
+        float v = 60.0f;
+        uint32_t x = 7u;
+        int blamed_at = -1;
+        for (int k = 0; k < 1000 && blamed_at < 0; ++k) {
+            v -= a * 1e-3f;
+            x = x * 1103515245u + 12345u;
+            const float noise = 0.1f * (static_cast<float>((x >> 16) % 1000u) / 500.0f - 1.0f);
+            const float read = (frozen && k >= 200) ? 58.8f + noise : v + noise;
+            abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            if (!o.ground_ok) blamed_at = k;
+        }
+        if (frozen) {
+            EXPECT_GE(blamed_at, 200);
+            EXPECT_LE(blamed_at, 200 + 300) << "a frozen reading is blamed within 0.3 s";
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+        } else {
+            EXPECT_EQ(blamed_at, -1) << "a reading that slows with the brakes is believed";
+        }
+    }
+}
+
+// The free-wheel check: every brake released and every wheel still reading a
+// slip the ground speed gives it, not spinning up: the ground speed reads high
+// (3 m/s here, no freeze): blamed for the landing. Wheels that spin up after
+// a release (their slip falling) are not.
+TEST(Protections, FreeWheelsThatReadASteadySlipBlameTheGroundSpeed) {
+    Prot t;
+    int blamed_at = -1;
+    for (int k = 0; k < 100 && blamed_at < 0; ++k) {
+        const float v = 40.0f - 0.001f * static_cast<float>(k);
+        abs_prot_output_t o = t.step(v + 3.0f, Prot::w(v, 0.0f), Prot::w(v, 0.0f), 0.0f, 0.0f);
+        if (!o.ground_ok) blamed_at = k;
+    }
+    EXPECT_GE(blamed_at, 29);
+    EXPECT_LE(blamed_at, 35);
+    EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+    Prot u;
+    for (int k = 0; k < 100; ++k) {
+        const float slip = 0.3f * std::exp(-static_cast<float>(k) / 20.0f);  // spinning up
+        abs_prot_output_t o = u.step(40.0f, Prot::w(40.0f, slip), Prot::w(40.0f, slip), 0.0f, 0.0f);
+        EXPECT_TRUE(o.ground_ok) << k;
+    }
+}

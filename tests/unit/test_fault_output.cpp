@@ -91,8 +91,13 @@ struct Bench {
         abs_can_frame_t out[4];
         (void)abs_bcu_step(&bcu, 1e-3f, out, 4);
     }
+    // The aircraft slows at the deceleration its brakes give (the BCU's ground
+    // observer flags a ground speed that does not, protections.h).
+    float v_mps = 60.0f;
     void period(bool with_rdu = true) {
-        if (with_rdu) rdu(60.0f, 0.1f);
+        const abs_bcu_model_t& m = bcu.p.model;
+        v_mps -= m.kb * (p_pa[0] + p_pa[1]) / (m.wheel_radius_m * m.mass_kg) * 1e-3f;
+        if (with_rdu) rdu(v_mps, 0.1f);
         fb();
         demand(10e6f);
         step();

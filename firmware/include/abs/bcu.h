@@ -222,6 +222,8 @@ typedef struct {
     float v_prev_mps;
     float v_est_mps;           /* ground speed, or without one the wheels' estimate (P5) */
     float decel_hold_mps2;     /* deceleration measured while the ground speed was good */
+    float decel_gap_mps2;      /* ... less what the brakes implied then (bcu_protect.c) */
+    uint16_t free_periods;     /* periods with every brake released, ground speed lost */
     uint16_t probe_countdown;  /* without a ground speed: periods to the next re-anchoring release */
     uint16_t probe_left;       /* periods left of the current one (0: none) */
     uint16_t probe_wheel;      /* the wheel released to spin up to the aircraft's speed */

@@ -97,6 +97,10 @@ typedef struct {
     uint16_t frozen_confirm_periods; /* stuck: the same reading this many periods ... */
     float frozen_dv_mps;           /* ... while the ground speed fell by this much */
     float sensor_release_s;        /* release of a wheel whose sensor was just condemned */
+    /* the ground speed against the deceleration the brake pressures imply */
+    float obs_tau_s;               /* the observer's correction time constant (0.05..5 s) */
+    float obs_decel_rel;           /* the reading may decelerate this fraction ... */
+    float obs_decel_abs_mps2;      /* ... and this much less than the brakes imply */
     /* actuator supervision */
     float track_error_pa;
     float track_timeout_s;
@@ -118,12 +122,17 @@ typedef struct {
     bool  fb_fresh[ABS_MAX_WHEELS];         /* a new pressure sample this period */
     bool  fb_ok[ABS_MAX_WHEELS];            /* pressure feedback not timed out */
     float pressure_pa[ABS_MAX_WHEELS];
+    bool  pressure_trusted[ABS_MAX_WHEELS]; /* the reading follows the screw (bcu_protect.c) */
     bool  active[ABS_MAX_WHEELS];           /* the channel brakes (mode != OFF) */
     float x2d_prev_pa[ABS_MAX_WHEELS];      /* last period's desired pressure */
     bool  limited[ABS_MAX_WHEELS];          /* the EMAC's motor held short of its command (at most
                                              * the rated speed), mid-stroke (bcu_protect.c) */
     float slew_pa_s;                        /* the screw's pressure rate at full motor speed
                                              * (g_2 u_max); <= 0: x_2d itself is the reference */
+    float decel_per_pa;                     /* the aircraft's deceleration per Pa of one brake,
+                                             * K_b / (R_g m); <= 0: no observer */
+    float spin_per_radps;                   /* the aircraft's speed per rad/s of one wheel's
+                                             * spin-up, J / (R_g m) */
 } abs_prot_input_t;
 
 typedef struct {
@@ -170,10 +179,19 @@ typedef struct {
     uint16_t ground_bad;                    /* ABS_PROT_GROUND_* bits; 0: the ground speed is not blamed */
     float    ground_last;                   /* the last fresh ground-speed reading */
     bool     ground_same;                   /* the last fresh reading repeated the one before */
+    float    ground_slip0;                  /* the free wheels' summed slip when ground_repeat began */
+    bool     ground_frozen_once;            /* the free wheels contradicted a repeating reading once this
+                                             * landing (FROZEN); a second time is an offset (CROSS) */
     uint16_t ground_repeat;                 /* fresh repeats of it with every braked wheel free and
                                              * slipping; at frozen_confirm_periods the reading is frozen
                                              * (ABS_PROT_GROUND_FROZEN) until it changes */
     float    v_wheels_mps;                  /* the wheel-based speed estimate (ref_decel_mps2) */
+    float    v_obs_mps;                     /* the ground speed predicted by the brakes' deceleration */
+    bool     obs_on;                        /* v_obs_mps follows the reading */
+    float    obs_e_mps;                     /* the reading less v_obs_mps, smoothed */
+    float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
+    float    decel_brakes_mps2;             /* the deceleration the trusted pressures imply, this period;
+                                             * < 0: a pressure is not trusted */
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
     float    limited_s[ABS_MAX_WHEELS];     /* leaky sum of the time limited[] stood */

@@ -74,6 +74,7 @@ class FaultInjector {
   std::vector<bool> active_, was_active_;
   std::vector<std::array<double, abs_plant::kMaxWheels>> frozen_;  // sensor_stuck without value: values at onset
   double dt_;
+  double t_ = 0.0;  // the period's time (s since brake application), for sensor_drift
   std::uint64_t period_ = 0;
   std::uint64_t rng_;
   std::deque<Held> q_bcu_, q_plant_;

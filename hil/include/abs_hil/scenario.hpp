@@ -34,8 +34,12 @@ struct FaultConfig {
   int wheel = -1;                 // wheel index, -1 = every wheel
   bool has_value = false;         // sensor_stuck: value given (else frozen at onset)
   double value = 0.0;             // sensor_stuck value, signal units
-  double noise_std = 0.0;         // sensor_noise, signal units
-  int bit = 0;                    // sensor_bitflip / frame_corrupt: bit of the raw signal / frame
+  double noise_std = 0.0;         // sensor_noise, sensor_stuck (a freeze with noise), signal units
+  double bias = 0.0;              // sensor_bias: added to the reading, signal units
+  double gain = 1.0;              // sensor_gain: the reading multiplied by it
+  double rate = 0.0;              // sensor_drift: added to the reading per s since start, signal units / s
+  int level = 0;                  // sensor_stuck_bit: the value (0 or 1) the bit is stuck at
+  int bit = 0;                    // sensor_bitflip / sensor_stuck_bit / frame_corrupt: bit of the raw signal / frame
   double probability = 1.0;       // sensor_dropout, frame_*: probability per reading / frame
   std::string frame = "all";      // frame_*: rdu | emac_fb | demand | cmd | status | all
   int delay_periods = 1;          // frame_delay
