@@ -30,6 +30,9 @@
 #define ABS_OBS_SMOOTH_S 0.02f
 /* ... and runs while every wheel rolls at this fraction of the ground speed */
 #define ABS_OBS_ROLLING 0.7f
+/* ... and puts its alarm on the wheel whose brake is this much above the
+ * lowest (else on the ground speed) */
+#define ABS_OBS_ASYM_PA 1.5e6f
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -278,7 +281,23 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
         /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
         s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
         if (s->obs_e_mps > allow) {
-            s->ground_bad |= ABS_PROT_GROUND_CROSS;
+            /* Which reading: a ground speed that runs ahead makes the slip
+             * loop release every brake alike; a wheel whose brake the loop
+             * drives well above the others' (its reading stands, frozen over
+             * a wheel the brake is locking, whose torque then no longer
+             * reaches the ground) is that wheel's reading, and the ground
+             * speed is kept. */
+            uint16_t hi = 0u;
+            float p_lo = in->pressure_pa[0];
+            for (k = 1u; k < n; ++k) {
+                hi = (in->pressure_pa[k] > in->pressure_pa[hi]) ? k : hi;
+                p_lo = abs_minf(p_lo, in->pressure_pa[k]);
+            }
+            if ((n > 1u) && ((in->pressure_pa[hi] - p_lo) > ABS_OBS_ASYM_PA)) {
+                condemn_wheel(s, p, hi, n, in->dt_s);
+            } else {
+                s->ground_bad |= ABS_PROT_GROUND_CROSS;
+            }
             s->obs_on = false;
         }
     }

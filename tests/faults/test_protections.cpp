@@ -907,3 +907,28 @@ TEST(Protections, FreeWheelsThatReadASteadySlipBlameTheGroundSpeed) {
         EXPECT_TRUE(o.ground_ok) << k;
     }
 }
+
+// The observer's isolation: the brakes imply more deceleration than the
+// ground speed shows, and one brake is far above the other (the slip loop
+// drives it up over a reading that stands while its wheel locks, and that
+// brake's torque no longer reaches the ground): that wheel's sensor is
+// condemned and the ground speed kept. With the brakes alike the ground
+// speed is blamed (the test above).
+TEST(Protections, AnObserverAlarmWithOneBrakeFarAboveTheOtherCondemnsThatWheel) {
+    Prot t;
+    t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+    for (int k = 0; k < 2; ++k) t.in.pressure_trusted[k] = true;
+    float v = 60.0f;
+    int alarm_at = -1;
+    for (int k = 0; k < 1000 && alarm_at < 0; ++k) {
+        v -= 3.0f * 1e-3f;  // the aircraft slows at 3 m/s^2; 8 + 4 MPa imply 7.1
+        abs_prot_output_t o = t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f), 8e6f, 4e6f);
+        if (t.s.wheel_bad[0] || !o.ground_ok) alarm_at = k;
+    }
+    ASSERT_GE(alarm_at, 0) << "the observer never alarmed";
+    EXPECT_LE(alarm_at, 300);
+    EXPECT_TRUE(t.s.wheel_bad[0]);
+    EXPECT_FALSE(t.s.wheel_bad[1]);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+}
