@@ -28,14 +28,18 @@ static float brakes_decel(const abs_bcu_t *b, float v)
     return trusted ? (sum * p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg)) : -1.0f;
 }
 
-/* Every configured brake released (its trusted pressure below
- * ABS_FREE_BRAKE_PA) and every wheel's speed plausible. */
+/* Every configured brake released (its trusted pressure below ABS_FREE_BRAKE_PA)
+ * and every wheel's speed plausible and rolling at ABS_ROLLING_RATIO of the
+ * estimate or more (readings that all fell far below it at once are the
+ * RDU's, not free wheels). */
 static bool all_free(const abs_bcu_t *b)
 {
     uint16_t k;
     bool free = true;
     for (k = 0u; k < b->p.n_wheels; ++k) {
-        free = free && b->prot_out.wheel_ok[k] && (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA);
+        free = free && b->prot_out.wheel_ok[k] && !b->ch[k].frz_stuck && !b->ch[k].resp_bad &&
+               (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA) &&
+               ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
     }
     return free;
 }

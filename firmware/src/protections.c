@@ -316,6 +316,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
     float track_allow; /* the actuator check's allowance: its error and the motor's lag at full speed */
     bool over[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool no_slip[ABS_MAX_WHEELS] = {false, false, false, false}; /* braked, reading no slip at all */
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
     bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
     bool repeating[ABS_MAX_WHEELS] = {false, false, false, false};
@@ -340,6 +341,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         float w = in->wheel_speed_radps[k];
         bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
         over[k] = usable && ((r * w) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
+        no_slip[k] = usable && ((r * w) >= v);
         s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
         /* stuck: rolling (not a lock, which the locked-wheel check owns) and
          * braked. A period without a fresh sample repeats the last one too,
@@ -367,8 +369,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             condemn_wheel(s, p, k, n, dt);
         }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
-            if (all_others(over, in, k)) {
-                s->ground_bad |= ABS_PROT_GROUND_CROSS; /* every wheel faster than the aircraft: it is the ground speed */
+            if (all_others(over, in, k) || all_others(no_slip, in, k)) {
+                /* every wheel faster than the aircraft, or the others braked
+                 * and reading no slip at all: it is the ground speed */
+                s->ground_bad |= ABS_PROT_GROUND_CROSS;
             } else {
                 condemn_wheel(s, p, k, n, dt);
             }
@@ -388,11 +392,14 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         for (k = 0u; (k < n) && free_slip; ++k) {
             /* every braked wheel free (its brake released, not in a
              * locked-wheel release) and still reading a slip no free wheel
-             * has */
+             * has, but rolling (a wheel that reads far below the aircraft
+             * with its brake off is a dead reading, or the RDU's, not a
+             * slip) */
             float rim = r * in->wheel_speed_radps[k];
             free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
-                        !s->released[k] && (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
-                        (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS));
+                        in->pressure_trusted[k] && !s->released[k] && (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
+                        (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS)) &&
+                        (rim >= (ABS_OBS_ROLLING * v));
             slip_sum += 1.0f - (rim / v);
         }
         if (free_slip && (s->ground_repeat == 0u)) {

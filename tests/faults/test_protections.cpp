@@ -25,6 +25,7 @@ struct Prot {
         for (int k = 0; k < 4; ++k) {
             in.fb_ok[k] = true;
             in.active[k] = true;
+            in.pressure_trusted[k] = true;
         }
     }
     // one period with a fresh sample of everything
@@ -862,7 +863,6 @@ TEST(Protections, AGroundSpeedThatDoesNotSlowAsTheBrakesImplyIsBlamed) {
         Prot t;
         t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
         t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
-        for (int k = 0; k < 2; ++k) t.in.pressure_trusted[k] = true;
         const float a = t.in.decel_per_pa * 10e6f;  // 5 MPa on each of two brakes: 5.95 m/s^2
         float v = 60.0f;
         uint32_t x = 7u;
@@ -918,7 +918,6 @@ TEST(Protections, AnObserverAlarmWithOneBrakeFarAboveTheOtherCondemnsThatWheel) 
     Prot t;
     t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
     t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
-    for (int k = 0; k < 2; ++k) t.in.pressure_trusted[k] = true;
     float v = 60.0f;
     int alarm_at = -1;
     for (int k = 0; k < 1000 && alarm_at < 0; ++k) {
@@ -930,5 +929,43 @@ TEST(Protections, AnObserverAlarmWithOneBrakeFarAboveTheOtherCondemnsThatWheel) 
     EXPECT_LE(alarm_at, 300);
     EXPECT_TRUE(t.s.wheel_bad[0]);
     EXPECT_FALSE(t.s.wheel_bad[1]);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+}
+
+// A ground speed reading low (a bit flipped, 2.5 m/s): the wheel braked least
+// overspeeds first, and its partner, braked, reads no slip at all. That is the
+// ground speed, not the first wheel's sensor (campaign stop 7180 of seed 7
+// condemned the wheel while the tighter overspeed bound was new).
+TEST(Protections, OneWheelOverspeedingWhileItsPartnerReadsNoSlipBlamesTheGroundSpeed) {
+    Prot t;
+    const float v = 40.0f;
+    for (int k = 0; k < 20; ++k) t.step(v - 2.5f, Prot::w(v, 0.0f), Prot::w(v, 0.05f));
+    EXPECT_FALSE(t.s.wheel_bad[0]);
+    EXPECT_FALSE(t.s.wheel_bad[1]);
+    EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+    // the same overspeed with the partner reading a slip: that wheel's sensor
+    Prot u;
+    for (int k = 0; k < 20; ++k) u.step(v, Prot::w(v + 3.0f, 0.0f), Prot::w(v, 0.1f));
+    EXPECT_TRUE(u.s.wheel_bad[0]);
+    EXPECT_EQ(u.s.ground_bad, 0u);
+}
+
+// A pressure reading that stands at 0 is no released brake (the BCU does not
+// trust it: bcu_protect.c's stuck-pressure rule): free wheels need trusted
+// pressures (campaign stop 4876 of seed 7, every pressure stuck at 0 for
+// 0.4 s on wet, blamed the ground speed and locked a wheel).
+TEST(Protections, WheelsWithAnUntrustedZeroPressureAreNoFreeWheels) {
+    Prot t;
+    for (int k = 0; k < 2; ++k) t.in.pressure_trusted[k] = false;
+    for (int k = 0; k < 100; ++k) t.step(40.0f, Prot::w(40.0f, 0.1f), Prot::w(40.0f, 0.1f), 0.0f, 0.0f);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+}
+
+// Readings that all stand far below the ground speed with the brakes off
+// (every wheel stuck at 0: the RDU's data) are no free wheels: the free-wheel
+// check leaves the ground speed alone (campaign stop 8318 of seed 7).
+TEST(Protections, DeadReadingsAreNoFreeWheels) {
+    Prot t;
+    for (int k = 0; k < 200; ++k) t.step(40.0f - 0.001f * static_cast<float>(k), 0.0f, 0.0f, 0.0f, 0.0f);
     EXPECT_EQ(t.s.ground_bad, 0u);
 }
