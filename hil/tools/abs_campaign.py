@@ -38,7 +38,12 @@ DECLARED = {"dry": (0.12, 0.17), "wet": (0.10, 0.13), "icy": (0.05, 0.08)}
 FAMILIES = ("full", "partial", "step", "pumping", "release_reapply")
 FAULT_KINDS = ("sensor_dropout", "sensor_stuck", "sensor_noise", "sensor_bitflip", "frame_loss", "frame_delay",
                "frame_duplicate", "frame_reorder", "frame_corrupt", "emac_saturation", "actuator_stuck",
-               "bcu_restart", "runway_patch")
+               "bcu_restart", "runway_patch", "sensor_bias", "sensor_gain", "sensor_drift", "sensor_stuck_bit")
+# Gross ends of the issue-25 kinds' draws, per signal (signal units): a bias,
+# a drift rate per second; gains are drawn in [1 - GAIN_SPAN, 1 + GAIN_SPAN].
+BIAS_MAX = {"wheel_speed": 20.0, "ground_speed": 5.0, "pressure": 2.0e6}
+DRIFT_MAX = {"wheel_speed": 20.0, "ground_speed": 3.0, "pressure": 2.0e6}
+GAIN_SPAN = 0.2
 P_MAX = 10.0e6  # Pa, the reference aircraft's (the campaign does not vary it)
 N_WHEELS = 2
 
@@ -285,6 +290,17 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
                                                       "pressure": 5.0e5}[sig]), 3)
             elif fault_kind == "sensor_bitflip":
                 f["bit"] = rng.randint(0, 15)
+            # the issue-25 kinds (drawn only by campaigns that list them:
+            # the draws of the kinds above are unchanged)
+            elif fault_kind == "sensor_bias":
+                f["bias"] = _r(rng.uniform(-1.0, 1.0) * BIAS_MAX[sig], 3)
+            elif fault_kind == "sensor_gain":
+                f["gain"] = _r(1.0 + rng.uniform(-GAIN_SPAN, GAIN_SPAN), 4)
+            elif fault_kind == "sensor_drift":
+                f["rate"] = _r(rng.uniform(-1.0, 1.0) * DRIFT_MAX[sig], 3)
+            elif fault_kind == "sensor_stuck_bit":
+                f["bit"] = rng.randint(0, 15)
+                f["level"] = rng.randint(0, 1)
         elif fault_kind.startswith("frame_"):
             f["frame"] = rng.choice(["rdu", "emac_fb", "demand", "cmd", "status", "all"])
             if fault_kind == "frame_delay":

@@ -8,6 +8,16 @@ foreach(case determinism bad_files shrink resume hang cluster)
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
   set_tests_properties(campaign.${case} PROPERTIES LABELS campaign TIMEOUT 300)
 endforeach()
+# The issue-25 sensor-fault campaign (hil/campaigns/sensor_faults.toml): its
+# generator draws every new kind into scenarios abs-sim accepts (all 20 stops
+# run: "ok 20"); the violations are docs/campaign.md's to report, not gated.
+add_test(NAME campaign.sensor_faults_runs
+         COMMAND sh -c "rm -rf \"$1\" && exec \"$2\" \"$3\" run \"$4\" --stops 20 --seed 3 --out \"$1\" --abs-sim \"$5\" --no-plots --no-shrink --workers 1"
+                 sh ${CMAKE_CURRENT_BINARY_DIR}/sensor_faults_20 ${ABS_PYTHON}
+                 ${PROJECT_SOURCE_DIR}/hil/tools/abs_campaign.py ${PROJECT_SOURCE_DIR}/hil/campaigns/sensor_faults.toml
+                 $<TARGET_FILE:abs-sim>)
+set_tests_properties(campaign.sensor_faults_runs PROPERTIES LABELS campaign TIMEOUT 300 RUN_SERIAL ON
+                     PASS_REGULAR_EXPRESSION "20 stops, [0-9]+ violating \\(ok 20\\)")
 # each starts two worker processes: one at a time
 set_tests_properties(campaign.determinism campaign.resume campaign.cluster campaign.shrink campaign.hang
                      PROPERTIES RUN_SERIAL ON)
