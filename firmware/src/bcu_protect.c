@@ -8,6 +8,12 @@
  */
 #include "bcu_internal.h"
 
+/* Channel k's pressure reading follows the screw (bcu_pressure_estimate). */
+static bool pressure_follows(const abs_bcu_t *b, uint16_t k)
+{
+    return !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
+}
+
 /* The aircraft's deceleration the trusted brake pressures imply, K_b P /
  * (R_g m) summed over the wheels that roll (a wheel in deep slip holds its
  * brake static: its torque is then a bound, not the ground's, and it is left
@@ -20,7 +26,7 @@ static float brakes_decel(const abs_bcu_t *b, float v)
     uint16_t k;
     for (k = 0u; k < p->n_wheels; ++k) {
         trusted = trusted && (b->in.age_fb[k] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[k] &&
-                  !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
+                  pressure_follows(b, k);
         if ((p->model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * v)) {
             sum += b->in.pressure_pa[k];
         }
@@ -37,7 +43,7 @@ static bool all_free(const abs_bcu_t *b)
     uint16_t k;
     bool free = true;
     for (k = 0u; k < b->p.n_wheels; ++k) {
-        free = free && b->prot_out.wheel_ok[k] && !b->ch[k].frz_stuck && !b->ch[k].resp_bad &&
+        free = free && b->prot_out.wheel_ok[k] && pressure_follows(b, k) &&
                (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA) &&
                ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
     }
@@ -69,7 +75,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
         pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
         pi.pressure_pa[k] = in->pressure_pa[k];
-        pi.pressure_trusted[k] = !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
+        pi.pressure_trusted[k] = pressure_follows(b, k);
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
         /* held short of a command of at most u_max, the screw away from its

@@ -148,7 +148,6 @@ void abs_prot_reset(abs_prot_t *s)
     s->v_obs_mps = 0.0f;
     s->obs_on = false;
     s->obs_e_mps = 0.0f;
-    s->decel_brakes_mps2 = -1.0f;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         s->obs_w_prev[k] = 0.0f;
     }
@@ -266,7 +265,6 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
         spin += in->wheel_speed_radps[k] - s->obs_w_prev[k];
         s->obs_w_prev[k] = in->wheel_speed_radps[k];
     }
-    s->decel_brakes_mps2 = usable ? (in->decel_per_pa * sum) : -1.0f;
     if (!usable) {
         s->obs_on = false;
     } else if (!s->obs_on) {
@@ -274,7 +272,7 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
         s->v_obs_mps = v;
         s->obs_e_mps = 0.0f;
     } else {
-        float a = s->decel_brakes_mps2;
+        float a = in->decel_per_pa * sum;
         float allow = ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
         s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / p->obs_tau_s)) - (a * in->dt_s) -
                         (in->spin_per_radps * spin);

@@ -190,8 +190,6 @@ typedef struct {
     bool     obs_on;                        /* v_obs_mps follows the reading */
     float    obs_e_mps;                     /* the reading less v_obs_mps, smoothed */
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
-    float    decel_brakes_mps2;             /* the deceleration the trusted pressures imply, this period;
-                                             * < 0: a pressure is not trusted */
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
     float    limited_s[ABS_MAX_WHEELS];     /* leaky sum of the time limited[] stood */
