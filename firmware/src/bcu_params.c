@@ -18,6 +18,8 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->model.rho = 1.225f;
     p->model.cy = 0.25f;
     p->model.sy_m2 = 50.0f;
+    p->model.cx = 0.05f;
+    p->model.sx_m2 = 50.0f;
     p->model.a_m = 0.6f;
     p->model.b_m = 5.4f;
     p->model.hc_m = 1.4f;
@@ -142,7 +144,7 @@ static bool params_sane(const abs_bcu_params_t *p)
     const abs_bcu_model_t *m = &p->model;
     return bcu_algorithm_valid(p->algorithm) &&
            (p->n_wheels >= 1u) && (p->n_wheels <= ABS_MAX_WHEELS) &&
-           (m->mass_kg > 0.0f) && (m->g_mps2 > 0.0f) && (m->rho >= 0.0f) &&
+           (m->mass_kg > 0.0f) && (m->g_mps2 > 0.0f) && (m->rho >= 0.0f) && (m->cx >= 0.0f) && (m->sx_m2 >= 0.0f) &&
            (m->a_m > 0.0f) && (m->b_m > 0.0f) && (m->hc_m >= 0.0f) &&
            (m->wheel_radius_m > 0.0f) && (m->wheel_inertia > 0.0f) && (m->wheel_damping >= 0.0f) &&
            (m->kb > 0.0f) && (m->cb > 0.0f) && (m->l0 > 0.0f) &&

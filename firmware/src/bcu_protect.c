@@ -70,6 +70,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     pi.slew_pa_s = b->g2 * p->u_max_radps;
     pi.decel_per_pa = p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg);
     pi.spin_per_radps = p->model.wheel_inertia / (p->model.wheel_radius_m * p->model.mass_kg);
+    pi.drag_per_v2 = (0.5f * p->model.rho * p->model.cx * p->model.sx_m2) / p->model.mass_kg;
     for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);

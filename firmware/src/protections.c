@@ -33,6 +33,10 @@
 /* ... and puts its alarm on the wheel whose brake is this much above the
  * lowest (else on the ground speed) */
 #define ABS_OBS_ASYM_PA 1.5e6f
+/* the longest stretch of refused ground-speed samples the observer bridges
+ * (0.25 s at 1 ms, the default obs_tau_s: a model error at the allowance's
+ * rate over it stays within the allowance) */
+#define ABS_OBS_COAST_PERIODS 250u
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -148,6 +152,7 @@ void abs_prot_reset(abs_prot_t *s)
     s->v_obs_mps = 0.0f;
     s->obs_on = false;
     s->obs_e_mps = 0.0f;
+    s->obs_coast = 0u;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         s->obs_w_prev[k] = 0.0f;
     }
@@ -241,12 +246,55 @@ static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
 /* The ground speed against the deceleration the brakes imply (analytical
  * redundancy, docs/safety.md section 2): V predicted from the trusted brake
  * pressures (K_b P / (R_g m) each, less the torque that changes the wheels'
- * speed, J dw / (R_g m)) and corrected on obs_tau_s by the
- * reading. A reading that decelerates less than the brakes imply, by more
- * than the model's uncertainty (obs_decel_rel of it and obs_decel_abs_mps2),
- * runs ahead of the prediction by more than that times obs_tau_s: frozen,
- * with or without noise on it, drifting up, high by a stuck bit. Blamed for
- * the landing. */
+ * speed, J dw / (R_g m)) and the aerodynamic drag, and corrected on
+ * obs_tau_s by the reading. The innovation is allowed the model's
+ * uncertainty (obs_decel_rel of the deceleration and obs_decel_abs_mps2)
+ * times obs_tau_s either way. A reading that runs ahead (frozen, with or
+ * without noise on it, drifting up, high by a stuck bit) or falls behind
+ * (faster than brakes and drag can slow the aircraft: drifting down, low by
+ * an offset) is blamed for the landing. */
+/* The brakes' model holds this period: feedback from every brake, each
+ * pressure trusted, each wheel's reading plausible and its wheel rolling at
+ * ABS_OBS_ROLLING of v or more (a wheel in deep slip, a lock or its spin-up,
+ * holds its brake static: the brake's torque is then a bound, not the
+ * ground's). */
+static bool obs_model_holds(const abs_prot_input_t *in, const abs_prot_output_t *o, uint16_t n, float v)
+{
+    uint16_t k;
+    bool holds = (in->rdu_ok[0] || in->rdu_ok[1]) && (in->decel_per_pa > 0.0f) && (n > 0u);
+    for (k = 0u; k < n; ++k) {
+        holds = holds && in->fb_ok[k] && o->pressure_ok[k] && in->pressure_trusted[k] && o->wheel_ok[k] &&
+                ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= (ABS_OBS_ROLLING * v));
+    }
+    return holds;
+}
+
+/* The observer's innovation past its allowance: which reading is wrong. A
+ * ground speed that runs ahead makes the slip loop release every brake
+ * alike; a wheel whose brake the loop drives well above the others' (its
+ * reading stands, frozen over a wheel the brake is locking, whose torque then
+ * no longer reaches the ground) is that wheel's reading, and the ground speed
+ * is kept. A ground speed that falls behind (slower than the brakes and the
+ * drag can make it: the tyres pass on no more than the brake torque, less
+ * the wheels' spin-down) is the ground speed's. */
+static void obs_alarm(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t n,
+                      bool ahead)
+{
+    uint16_t k;
+    uint16_t hi = 0u;
+    float p_lo = in->pressure_pa[0];
+    for (k = 1u; k < n; ++k) {
+        hi = (in->pressure_pa[k] > in->pressure_pa[hi]) ? k : hi;
+        p_lo = abs_minf(p_lo, in->pressure_pa[k]);
+    }
+    if (ahead && (n > 1u) && ((in->pressure_pa[hi] - p_lo) > ABS_OBS_ASYM_PA)) {
+        condemn_wheel(s, p, hi, n, in->dt_s);
+    } else {
+        s->ground_bad |= ABS_PROT_GROUND_CROSS;
+    }
+    s->obs_on = false;
+}
+
 static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
                             const abs_prot_output_t *o, uint16_t n)
 {
@@ -254,49 +302,39 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
     float v = in->ground_speed_mps;
     float sum = 0.0f;
     float spin = 0.0f; /* the wheels' change of speed this period: J dw / R_g of it is not on the ground */
-    bool usable = o->ground_ok && (in->rdu_ok[0] || in->rdu_ok[1]) && (in->decel_per_pa > 0.0f) && (n > 0u) &&
-                  (v > p->lock_min_speed_mps);
+    bool reading = o->ground_ok && (v > p->lock_min_speed_mps);
+    /* a reading the rate check refuses for a while (a step: an offset's
+     * onset, a spike) is bridged by the prediction, so that the reading it
+     * comes back at is judged against it */
+    bool coast = !reading && s->obs_on && (s->ground_bad == 0u) && (s->ground.bad_countdown > 0u) &&
+                 (s->obs_coast < ABS_OBS_COAST_PERIODS);
+    float vref = reading ? v : s->v_obs_mps;
     for (k = 0u; k < n; ++k) {
-        /* a wheel in deep slip (a lock, or its spin-up) holds its brake
-         * static: the brake's torque is then a bound, not the ground's */
-        usable = usable && in->fb_ok[k] && o->pressure_ok[k] && in->pressure_trusted[k] && o->wheel_ok[k] &&
-                 ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= (ABS_OBS_ROLLING * v));
         sum += in->pressure_pa[k];
         spin += in->wheel_speed_radps[k] - s->obs_w_prev[k];
         s->obs_w_prev[k] = in->wheel_speed_radps[k];
     }
-    if (!usable) {
+    if (!(reading || coast) || !obs_model_holds(in, o, n, vref)) {
         s->obs_on = false;
     } else if (!s->obs_on) {
         s->obs_on = true;
         s->v_obs_mps = v;
         s->obs_e_mps = 0.0f;
+        s->obs_coast = 0u;
+    } else if (!reading) {
+        s->v_obs_mps -= (((in->decel_per_pa * sum) + (in->drag_per_v2 * vref * vref)) * in->dt_s) +
+                        (in->spin_per_radps * spin);
+        s->obs_coast = (uint16_t)(s->obs_coast + 1u);
     } else {
-        float a = in->decel_per_pa * sum;
+        float a = (in->decel_per_pa * sum) + (in->drag_per_v2 * v * v);
         float allow = ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
+        s->obs_coast = 0u;
         s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / p->obs_tau_s)) - (a * in->dt_s) -
                         (in->spin_per_radps * spin);
         /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
         s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
-        if (s->obs_e_mps > allow) {
-            /* Which reading: a ground speed that runs ahead makes the slip
-             * loop release every brake alike; a wheel whose brake the loop
-             * drives well above the others' (its reading stands, frozen over
-             * a wheel the brake is locking, whose torque then no longer
-             * reaches the ground) is that wheel's reading, and the ground
-             * speed is kept. */
-            uint16_t hi = 0u;
-            float p_lo = in->pressure_pa[0];
-            for (k = 1u; k < n; ++k) {
-                hi = (in->pressure_pa[k] > in->pressure_pa[hi]) ? k : hi;
-                p_lo = abs_minf(p_lo, in->pressure_pa[k]);
-            }
-            if ((n > 1u) && ((in->pressure_pa[hi] - p_lo) > ABS_OBS_ASYM_PA)) {
-                condemn_wheel(s, p, hi, n, in->dt_s);
-            } else {
-                s->ground_bad |= ABS_PROT_GROUND_CROSS;
-            }
-            s->obs_on = false;
+        if ((s->obs_e_mps > allow) || (s->obs_e_mps < -allow)) {
+            obs_alarm(s, p, in, n, s->obs_e_mps > 0.0f);
         }
     }
 }

@@ -49,6 +49,8 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   p.model.rho = float(a.rho);
   p.model.cy = float(a.cy);
   p.model.sy_m2 = float(a.sy);
+  p.model.cx = float(a.cx);
+  p.model.sx_m2 = float(a.sx);
   p.model.a_m = float(a.a);
   p.model.b_m = float(a.b);
   p.model.hc_m = float(a.hc);

@@ -885,6 +885,42 @@ TEST(Protections, AGroundSpeedThatDoesNotSlowAsTheBrakesImplyIsBlamed) {
     }
 }
 
+// The observer's other side: a ground speed that falls faster than the
+// brakes and the aerodynamic drag can slow the aircraft (a drift down, an
+// offset low) is blamed too. Drag is in the model (the reference aircraft's
+// rho C_x S_x / (2 m)): a reading that slows with brakes and drag is
+// believed. An offset's onset is a step the rate check refuses for tens of
+// periods; the observer bridges them on its prediction, and the reading it
+// comes back at, 3 m/s below, is blamed.
+TEST(Protections, AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed) {
+    for (int fault = 0; fault < 3; ++fault) {  // none, drift down, offset down
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.drag_per_v2 = 0.5f * 1.225f * 0.05f * 50.0f / 12000.0f;
+        const float a = t.in.decel_per_pa * 10e6f;  // 5 MPa on each of two brakes
+        float v = 60.0f;
+        int blamed_at = -1;
+        for (int k = 0; k < 1500 && blamed_at < 0; ++k) {
+            v -= (a + t.in.drag_per_v2 * v * v) * 1e-3f;
+            const float since = k >= 200 ? static_cast<float>(k - 200) * 1e-3f : -1.0f;
+            float read = v;
+            if (fault == 1 && since >= 0.0f) read -= 3.0f * since;  // 3 m/s^2 faster
+            if (fault == 2 && since >= 0.0f) read -= 3.0f;
+            abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            if (t.s.ground_bad) blamed_at = k;
+            (void)o;
+        }
+        if (fault == 0) {
+            EXPECT_EQ(blamed_at, -1) << "a reading that slows with brakes and drag is believed";
+        } else {
+            EXPECT_GE(blamed_at, 200) << fault;
+            EXPECT_LE(blamed_at, 200 + 600) << fault;
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS) << fault;
+        }
+    }
+}
+
 // The free-wheel check: every brake released and every wheel still reading a
 // slip the ground speed gives it, not spinning up: the ground speed reads high
 // (3 m/s here, no freeze): blamed for the landing. Wheels that spin up after

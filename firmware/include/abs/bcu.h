@@ -53,6 +53,8 @@ typedef struct {
     float rho;              /* air density (kg/m^3) */
     float cy;               /* lift coefficient and area */
     float sy_m2;
+    float cx;               /* drag coefficient and area */
+    float sx_m2;
     float a_m;              /* main / nose gear to CG */
     float b_m;
     float hc_m;             /* CG height */

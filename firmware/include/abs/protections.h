@@ -133,6 +133,8 @@ typedef struct {
                                              * K_b / (R_g m); <= 0: no observer */
     float spin_per_radps;                   /* the aircraft's speed per rad/s of one wheel's
                                              * spin-up, J / (R_g m) */
+    float drag_per_v2;                      /* the aircraft's deceleration per (m/s)^2 of
+                                             * airspeed, rho C_x S_x / (2 m) (aerodynamic drag) */
 } abs_prot_input_t;
 
 typedef struct {
@@ -189,6 +191,7 @@ typedef struct {
     float    v_obs_mps;                     /* the ground speed predicted by the brakes' deceleration */
     bool     obs_on;                        /* v_obs_mps follows the reading */
     float    obs_e_mps;                     /* the reading less v_obs_mps, smoothed */
+    uint16_t obs_coast;                     /* periods v_obs_mps has run on without a reading */
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
