@@ -45,6 +45,14 @@ static void channel_reset(abs_bcu_channel_t *c)
     c->frz_drive_pa = 0.0f;
     c->frz_change_pa = 0.0f;
     c->frz_stuck = false;
+    c->scr_w_radps = 0.0f;
+    c->scr_p_pa = 0.0f;
+    c->scr_e_pa = 0.0f;
+    c->scr_on = false;
+    c->scr_settle = 0u;
+    c->scr_cmd_radps = 0.0f;
+    c->scr_bad = false;
+    c->scr_agree = 0u;
     c->mu_nom_at = -1.0f; /* no slip evaluated yet (a slip is never below -1) */
     c->mu_nom = 0.0f;
     signals_clear(&c->sig);
@@ -65,6 +73,11 @@ void abs_bcu_reset(abs_bcu_t *b)
     b->decel_hold_mps2 = 0.0f;
     b->decel_gap_mps2 = 0.0f;
     b->free_periods = 0u;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        b->free_count[k] = 0u;
+        b->free_rim_mps[k] = 0.0f;
+        b->free_spun[k] = false;
+    }
     b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
     b->probe_left = 0u;
     b->probe_wheel = 0u;

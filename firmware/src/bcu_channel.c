@@ -62,8 +62,12 @@ static float slip_control(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     float mu_measured = 0.0f;
     if (x->auto_ref) {
         /* runway-agnostic reference (slip_reference.h) */
-        abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, b->in.pressure_pa[w],
-                                                   x->n_m, dt_s);
+        /* the friction it measures from the brake's pressure: the reading
+         * while it is trusted, else the screw's estimate (a drifting or
+         * frozen reading would have it measure a friction the runway does
+         * not have) */
+        float p_brake = bcu_pressure_trusted(b, w) ? b->in.pressure_pa[w] : c->p_est_pa;
+        abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, p_brake, x->n_m, dt_s);
         target = ro.lambda_ref;
         dtarget = ro.dlambda_ref;
         kb = ro.k_b;
@@ -359,7 +363,7 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
         if (c->sig.triggered) {
             send_bank[BANK_OF(k)] = true;
         }
-        if (c->resp_bad || c->frz_stuck) {
+        if (c->resp_bad || c->frz_stuck || c->scr_bad) {
             f |= ABS_FAULT_PRESSURE_SENSOR; /* the reading does not follow the screw */
         }
         switch (c->sig.mode) {

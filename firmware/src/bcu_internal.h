@@ -50,6 +50,13 @@
  * wheels have spun up): the estimate is the fastest wheel, down too. */
 #define ABS_FREE_BRAKE_PA       0.05e6f
 #define ABS_FREE_ANCHOR_PERIODS 50u
+/* One brake released that long, and its wheel no longer speeding up: its rim
+ * speed checked every ABS_SPUN_CHECK_PERIODS has risen by at most
+ * ABS_SPUN_RISE_MPS (a wheel spinning up on ice gains 2 m/s in that time, a
+ * free wheel loses what the aircraft does): the estimate is the fastest wheel,
+ * down too. */
+#define ABS_SPUN_CHECK_PERIODS  20u
+#define ABS_SPUN_RISE_MPS       0.05f
 /* The pedal is an upper bound (P3): with the pressure this far above
  * min(demand, p_max), no channel applies, whatever its law asks (a pressure
  * law chattering at full speed both ways on a noisy slip let the pressure
@@ -73,6 +80,18 @@
  * lags the command by up to 3 periods (one is the loop's own: at full speed
  * 0.16 MPa a period, so 0.64 MPa). */
 #define ABS_FROZEN_DRIVE_PA     0.1e6f
+/* The screw model (bcu_pressure_estimate): the pressure the EMAC's motor
+ * drives, c_b L_0 / (2 pi) times the command lagged by track_lag_s, held at
+ * the end stops, corrected by the reading on ABS_SCREW_TAU_S; the innovation
+ * smoothed on ABS_SCREW_SMOOTH_S may not leave ABS_SCREW_ALLOW_PA (the
+ * fault-free runs stay within ABS_SCREW_CALIBRATED of it, docs/safety.md). */
+#define ABS_SCREW_TAU_S         0.25f
+#define ABS_SCREW_SMOOTH_S      0.02f
+#define ABS_SCREW_ALLOW_PA      0.15e6f
+/* after a restart of the model: four of the motor's 5 ms time constants */
+#define ABS_SCREW_SETTLE_PERIODS 20u
+/* a condemned reading that meets the open-loop estimate this long is believed again */
+#define ABS_SCREW_READMIT_PERIODS 500u
 #define ABS_FROZEN_LAG_PERIODS  4.0f
 /* Sustained saturation (the actuator check): the BCU never commands more
  * than u_max, the EMAC's rated speed, which a healthy motor reaches; so an
@@ -209,6 +228,16 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
 
 /* ------------------------------------------------------------------------- */
 /* Small helpers of the hot path                                              */
+
+/* Channel w's pressure reading is the brake's pressure: fresh enough,
+ * plausible, and following the screw (not stuck bit for bit, answering an
+ * apply, within the screw model's allowance; bcu_protect.c). */
+static inline bool bcu_pressure_trusted(const abs_bcu_t *b, uint16_t w)
+{
+    const abs_bcu_channel_t *c = &b->ch[w];
+    return (b->in.age_fb[w] <= b->p.fb_timeout_periods) && b->prot_out.pressure_ok[w] && !c->frz_stuck &&
+           !c->resp_bad && !c->scr_bad;
+}
 
 static inline uint16_t bcu_age_inc(uint16_t a)
 {

@@ -11,7 +11,7 @@
 /* Channel k's pressure reading follows the screw (bcu_pressure_estimate). */
 static bool pressure_follows(const abs_bcu_t *b, uint16_t k)
 {
-    return !b->ch[k].frz_stuck && !b->ch[k].resp_bad;
+    return !b->ch[k].frz_stuck && !b->ch[k].resp_bad && !b->ch[k].scr_bad;
 }
 
 /* The aircraft's deceleration the trusted brake pressures imply, K_b P /
@@ -48,6 +48,38 @@ static bool all_free(const abs_bcu_t *b)
                ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
     }
     return free;
+}
+
+/* Some wheel rolls free: its brake released (a trusted pressure below
+ * ABS_FREE_BRAKE_PA) for ABS_FREE_ANCHOR_PERIODS, its reading plausible and at
+ * ABS_ROLLING_RATIO of the estimate or more, and it has spun up (no longer
+ * speeding up). A free wheel rolls at the aircraft's speed: the slip loop
+ * that released it read a slip the estimate gave it (an estimate that fell
+ * too slowly after an early loss of the ground speed, envelope stop 7180 of
+ * seed 7). */
+static bool some_wheel_free(abs_bcu_t *b)
+{
+    uint16_t k;
+    bool some = false;
+    for (k = 0u; k < b->p.n_wheels; ++k) {
+        float rim = b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k];
+        bool released = b->prot_out.wheel_ok[k] && pressure_follows(b, k) &&
+                        (b->in.age_fb[k] <= b->p.fb_timeout_periods) && (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA) &&
+                        (rim >= (ABS_ROLLING_RATIO * b->v_est_mps));
+        if (!released) {
+            b->free_count[k] = 0u;
+            b->free_spun[k] = false;
+            b->free_rim_mps[k] = rim;
+        } else {
+            b->free_count[k] = bcu_age_inc(b->free_count[k]);
+            if ((b->free_count[k] % ABS_SPUN_CHECK_PERIODS) == 0u) {
+                b->free_spun[k] = (rim - b->free_rim_mps[k]) <= ABS_SPUN_RISE_MPS;
+                b->free_rim_mps[k] = rim;
+            }
+        }
+        some = some || (b->free_spun[k] && (b->free_count[k] >= ABS_FREE_ANCHOR_PERIODS));
+    }
+    return some;
 }
 
 void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
@@ -89,6 +121,10 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     b->fault_latched |= b->prot_out.latch;
     x->probe = -1;
     if (b->prot_out.ground_ok) {
+        for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+            b->free_count[k] = 0u; /* the free wheels are counted without a ground speed */
+            b->free_spun[k] = false;
+        }
         b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
         b->probe_left = 0u;
         b->v_est_mps = x->v;
@@ -138,8 +174,9 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
              * measured before it */
             a = (a >= 0.0f) ? (a + b->decel_gap_mps2) : b->decel_hold_mps2;
             b->v_est_mps = abs_maxf(vmax, b->v_est_mps - (abs_maxf(a, ABS_DECEL_FLOOR_MPS2) * dt_s));
+            bool one_free = some_wheel_free(b);
             b->free_periods = all_free(b) ? bcu_age_inc(b->free_periods) : 0u;
-            if (b->free_periods >= ABS_FREE_ANCHOR_PERIODS) {
+            if ((b->free_periods >= ABS_FREE_ANCHOR_PERIODS) || one_free) {
                 /* every brake released for a while: the free wheels roll at
                  * the aircraft's speed (a too high estimate released the
                  * brakes, and the floor's slow fall kept them off) */
@@ -166,6 +203,87 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     }
 }
 
+/* The screw model of channel w (analytical redundancy for the pressure
+ * reading, docs/safety.md section 2): the EMAC's motor follows the command it
+ * holds with its lag (track_lag_s), the screw drives dP/dt = g2 w_m, held at
+ * the end stops 0 and p_max, and the reading corrects the model on
+ * ABS_SCREW_TAU_S. A reading that moves without the screw (a drift, an
+ * offset's or a stuck bit's step, a gain error's excess as the pressure
+ * changes) or stands while the screw moves (a freeze, with noise on it or
+ * not) leaves the innovation's allowance: the reading is not the screw's
+ * pressure for the landing. The model runs only while the EMAC does what the
+ * BCU commands: not while it follows the pedal, reports its motor held short
+ * (saturated) or leaves a command unanswered past the resend time; it
+ * restarts from the reading afterwards. */
+static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
+{
+    const abs_bcu_params_t *p = &b->p;
+    abs_bcu_channel_t *c = &b->ch[w];
+    const abs_bcu_rtt_t *r = &b->rtt[BANK_OF(w)];
+    float meas = b->in.pressure_pa[w];
+    float cmd = c->scr_cmd_radps; /* the command that drove the pressure this reading shows */
+    bool fresh = b->in.seen_fb[w] && (b->in.age_fb[w] == 1u) && b->prot_out.pressure_ok[w];
+    bool commanded = !c->follow_pedal && !b->in.emac_saturated[w] && !r->late &&
+                     (!r->waiting || (STAMP_AGE(b, r->wait_since) < ABS_RESEND_PERIODS)) &&
+                     (b->in.age_fb[w] <= p->fb_timeout_periods);
+    c->scr_cmd_radps = c->etm.held;
+    if (c->scr_bad) {
+        /* condemned: believed again once the reading has met the screw's
+         * own estimate (open loop meanwhile) and followed it for
+         * ABS_SCREW_READMIT_PERIODS (a transient fault); a reading that
+         * drifts, or stands while the screw moves, does not */
+        bool agree = fresh && !c->follow_pedal && (meas <= (c->p_est_pa + ABS_SCREW_ALLOW_PA)) &&
+                     (meas >= (c->p_est_pa - ABS_SCREW_ALLOW_PA));
+        c->scr_agree = agree ? bcu_age_inc(c->scr_agree) : 0u;
+        if ((c->scr_agree >= ABS_SCREW_READMIT_PERIODS) || (b->prot.airborne_time_s >= p->prot.airborne_rearm_s)) {
+            c->scr_bad = false;
+        }
+        c->scr_on = false; /* the model restarts from the reading it believes again */
+    } else if (!commanded || (!c->scr_on && !fresh)) {
+        c->scr_on = false;
+    } else if (!c->scr_on) {
+        /* the motor's speed is not known: for ABS_SCREW_SETTLE_PERIODS the
+         * model is held on the reading while its motor and the real one
+         * settle on the command */
+        c->scr_on = true;
+        c->scr_settle = ABS_SCREW_SETTLE_PERIODS;
+        c->scr_p_pa = meas;
+        c->scr_w_radps = 0.0f;
+        c->scr_e_pa = 0.0f;
+    } else {
+        float lag = (p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f;
+        c->scr_w_radps += (cmd - c->scr_w_radps) * lag;
+        c->scr_p_pa += b->g2 * c->scr_w_radps * dt_s;
+        if ((c->scr_p_pa <= 0.0f) || (c->scr_p_pa >= p->p_max_pa)) {
+            /* an end stop blocks the screw and its motor; when and how fast
+             * the real one met it is not known to a period, and the motor
+             * leaves it from rest: the model is held on the reading until it
+             * has left the stop for ABS_SCREW_SETTLE_PERIODS (a reading that
+             * does not rise off the stop is the response check's) */
+            c->scr_p_pa = abs_clampf(c->scr_p_pa, 0.0f, p->p_max_pa);
+            c->scr_w_radps = 0.0f;
+            c->scr_settle = ABS_SCREW_SETTLE_PERIODS;
+        } else {
+            /* mid-stroke */
+        }
+        if (c->scr_settle > 0u) {
+            c->scr_settle--;
+            c->scr_p_pa = meas;
+        } else if (fresh) {
+            /* a sample held through a frame gap is not judged; the model
+             * bridges the gap */
+            c->scr_p_pa += (meas - c->scr_p_pa) * (dt_s / ABS_SCREW_TAU_S);
+            c->scr_e_pa += ((meas - c->scr_p_pa) - c->scr_e_pa) * (dt_s / ABS_SCREW_SMOOTH_S);
+            if ((c->scr_e_pa > ABS_SCREW_ALLOW_PA) || (c->scr_e_pa < -ABS_SCREW_ALLOW_PA)) {
+                c->scr_bad = true;
+                c->scr_agree = 0u;
+            }
+        } else {
+            /* no new sample: the model runs on */
+        }
+    }
+}
+
 /* The pressure the laws close on: the measured one, or, while feedback is
  * lost or implausible, the last one advanced by the motor speed the EMAC
  * holds (dP/dt = g2 w_m, docs/safety.md). Release and braking keep their
@@ -175,7 +293,9 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
     abs_bcu_channel_t *c = &b->ch[w];
-    bool fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
+    bool fb_trusted;
+    screw_check(b, w, dt_s);
+    fb_trusted = (b->in.age_fb[w] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[w];
     if (fb_trusted) {
         /* Stuck reading: bit for bit the same while the screw moves. The
          * pressure then is the reading when it froze plus what the screw
@@ -233,7 +353,9 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
             c->resp_expect_pa += b->g2 * c->etm.held * dt_s;
             if (c->resp_expect_pa >= ABS_RESPONSE_MIN_PA) {
                 c->resp_bad = (meas - c->resp_anchor_pa) < (ABS_RESPONSE_RATIO * c->resp_expect_pa);
-                c->p_est_pa = c->resp_anchor_pa + c->resp_expect_pa;
+                if (c->resp_bad) {
+                    c->p_est_pa = c->resp_anchor_pa + c->resp_expect_pa; /* what the screw drove */
+                }
                 c->resp_anchor_pa = meas;
                 c->resp_expect_pa = 0.0f;
             }
@@ -243,6 +365,7 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
         }
         fb_trusted = !c->resp_bad;
     }
+    fb_trusted = fb_trusted && !c->scr_bad; /* the screw model's verdict (screw_check) */
     if (fb_trusted) {
         c->p_est_pa = b->in.pressure_pa[w];
     } else {

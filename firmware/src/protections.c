@@ -37,6 +37,8 @@
  * (0.25 s at 1 ms, the default obs_tau_s: a model error at the allowance's
  * rate over it stays within the allowance) */
 #define ABS_OBS_COAST_PERIODS 250u
+/* after a start: 2.5 of ABS_OBS_SMOOTH_S at 1 ms */
+#define ABS_OBS_SETTLE_PERIODS 50u
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -153,6 +155,7 @@ void abs_prot_reset(abs_prot_t *s)
     s->obs_on = false;
     s->obs_e_mps = 0.0f;
     s->obs_coast = 0u;
+    s->obs_settle = 0u;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         s->obs_w_prev[k] = 0.0f;
     }
@@ -321,6 +324,7 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
         s->v_obs_mps = v;
         s->obs_e_mps = 0.0f;
         s->obs_coast = 0u;
+        s->obs_settle = ABS_OBS_SETTLE_PERIODS;
     } else if (!reading) {
         s->v_obs_mps -= (((in->decel_per_pa * sum) + (in->drag_per_v2 * vref * vref)) * in->dt_s) +
                         (in->spin_per_radps * spin);
@@ -328,13 +332,22 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
     } else {
         float a = (in->decel_per_pa * sum) + (in->drag_per_v2 * v * v);
         float allow = ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
+        /* settling: the first sample's noise (0.1 m/s rms is ordinary, and
+         * 4 sigma passed the allowance at 0.2 m/s^2, envelope stop 1745 of
+         * seed 7) averaged out on ABS_OBS_SMOOTH_S before anything is judged */
+        float tau = (s->obs_settle > 0u) ? ABS_OBS_SMOOTH_S : p->obs_tau_s;
         s->obs_coast = 0u;
-        s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / p->obs_tau_s)) - (a * in->dt_s) -
+        s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / tau)) - (a * in->dt_s) -
                         (in->spin_per_radps * spin);
         /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
         s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
-        if ((s->obs_e_mps > allow) || (s->obs_e_mps < -allow)) {
+        if (s->obs_settle > 0u) {
+            s->obs_settle = (uint16_t)(s->obs_settle - 1u);
+            s->obs_e_mps = 0.0f;
+        } else if ((s->obs_e_mps > allow) || (s->obs_e_mps < -allow)) {
             obs_alarm(s, p, in, n, s->obs_e_mps > 0.0f);
+        } else {
+            /* within the model's uncertainty */
         }
     }
 }

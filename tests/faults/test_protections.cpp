@@ -528,7 +528,10 @@ struct Bcu {
         for (uint16_t i = 0; i < 2; ++i) {
             const uint16_t stamp = stuck_stamp >= 0 ? static_cast<uint16_t>(stuck_stamp)
                                                     : static_cast<uint16_t>((b.cnt.periods - echo_lag) & 0xFFu);
-            abs_emac_fb_t m{p0, false, false, stamp};
+            // an EMAC reports its motor held at a stroke limit (EmacSaturated)
+            const float held = b.ch[i].etm.held;
+            const bool at_stop = (p0 >= b.p.p_max_pa && held > 0.0f) || (p0 <= 0.0f && held < 0.0f);
+            abs_emac_fb_t m{p0, false, at_stop, stamp};
             abs_encode_emac_fb(&m, i, cfb[i]++, &f);
             abs_bcu_rx_frame(&b, &f);
         }
@@ -551,7 +554,10 @@ struct Bcu {
         return s;
     }
     // A pressure reading that follows the screw: P += g2 * w_held * dt.
-    float follow(float p, uint16_t w = 0) const { return p + b.g2 * b.ch[w].etm.held * 1e-3f; }
+    // Held at the screw's end stops, 0 and p_max.
+    float follow(float p, uint16_t w = 0) const {
+        return std::fmin(std::fmax(p + b.g2 * b.ch[w].etm.held * 1e-3f, 0.0f), b.p.p_max_pa);
+    }
     // n periods at slip s with that reading from p; returns the last reading.
     float periods_following(int n, float s, float p) {
         for (int k = 0; k < n; ++k) {
@@ -663,26 +669,23 @@ TEST(BcuProtections, PressureThatDoesNotFollowTheScrewIsNotTrusted) {
     // while the reading stays low it is not trusted again
     for (int k = 0; k < 50; ++k, ++t) u.period(50.0f, 0.05f, 0.05f, alive(t));
     EXPECT_TRUE(u.b.ch[0].resp_bad);
-    // the open-loop estimate is drawn to the reading (it drifts): the distrust
-    // of a reading that stays put is bounded (here within 3 s)
+    // a reading that stays put while the BCU holds the screw driven is not
+    // believed again while it does (the screw model, issue 25). Before, the
+    // open-loop estimate was drawn to it and the automatic reference, to
+    // which the stuck slip escalated, measured the friction from the stuck
+    // reading: it was believed again within 3 s.
     {
         Bcu v;
-        bool bad = false;
-        int j = 0;
-        for (; j < 200 && !bad; ++j) {
-            v.period(50.0f, 0.05f, 0.05f, alive(j));
-            bad = v.b.ch[0].resp_bad;
-        }
-        ASSERT_TRUE(bad);
-        int k = 0;
-        for (; k < 3000 && v.b.ch[0].resp_bad; ++k, ++j) v.period(50.0f, 0.05f, 0.05f, alive(j));
-        EXPECT_LT(k, 3000);
-        EXPECT_GT(k, 100);  // not at once: a stuck reading is not believed for a while
+        for (int j = 0; j < 3000; ++j) v.period(50.0f, 0.05f, 0.05f, alive(j));
+        EXPECT_TRUE(v.b.ch[0].resp_bad || v.b.ch[0].scr_bad);
+        EXPECT_TRUE(v.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+        EXPECT_GT(v.b.ch[0].p_est_pa, 5e6f) << "the screw's estimate, not the stuck reading";
     }
     // a reading that meets the estimate and follows the screw is trusted again
-    // (once the rate check, which saw it jump from the stuck value, lets it through)
+    // (once the rate check, which saw it jump from the stuck value, lets it
+    // through, and it has followed the screw model's estimate for 0.5 s)
     float p = u.b.ch[0].p_est_pa;
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0; k < 700; ++k) {
         u.period(50.0f, 0.05f, 0.05f, p);
         p = u.follow(p);
     }
@@ -710,9 +713,10 @@ TEST(BcuProtections, AStuckPressureReadingIsNotTrustedUntilItChanges) {
         ASSERT_TRUE(u.b.ch[0].frz_stuck) << j;
         ASSERT_GT(u.b.ch[0].p_est_pa, 1.2e6f) << j;
     }
-    // a reading that changes, meets the estimate and follows the screw is trusted again
+    // a reading that changes, meets the estimate and follows the screw is
+    // trusted again (after 0.5 s of following the screw model's estimate)
     float p = u.b.ch[0].p_est_pa;
-    for (int j = 0; j < 60; ++j) {
+    for (int j = 0; j < 700; ++j) {
         u.period(50.0f, 0.05f, 0.05f, p);
         p = u.follow(p);
     }

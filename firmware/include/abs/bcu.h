@@ -164,6 +164,16 @@ typedef struct {
                              * the pressure the loop closed on when the run began */
     bool  frz_stuck;        /* the reading repeats bit for bit while the screw moves: not
                              * trusted, and not drawn to, until it changes (docs/safety.md) */
+    float scr_w_radps;      /* screw model: the EMAC's motor speed (its lag on the command), */
+    float scr_p_pa;         /* the pressure c_b x it drives, corrected on ABS_SCREW_TAU_S by the reading, */
+    float scr_e_pa;         /* and the reading less it, smoothed (the innovation) */
+    bool  scr_on;           /* the model runs (the EMAC follows BCU_CMD, not saturated) */
+    uint16_t scr_settle;    /* periods left in which the model is held on the reading */
+    float scr_cmd_radps;    /* last period's command: the one that drove the pressure this
+                             * period's reading shows (it comes back a period later) */
+    bool  scr_bad;          /* the innovation left its allowance: the reading is not the
+                             * screw's pressure (docs/safety.md) */
+    uint16_t scr_agree;     /* periods a condemned reading has met the open-loop estimate */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
@@ -226,6 +236,9 @@ typedef struct {
     float decel_hold_mps2;     /* deceleration measured while the ground speed was good */
     float decel_gap_mps2;      /* ... less what the brakes implied then (bcu_protect.c) */
     uint16_t free_periods;     /* periods with every brake released, ground speed lost */
+    uint16_t free_count[ABS_MAX_WHEELS]; /* periods each wheel's brake has been released, */
+    float free_rim_mps[ABS_MAX_WHEELS];  /* its rim speed at the last check of its spin-up, */
+    bool  free_spun[ABS_MAX_WHEELS];     /* and whether it has spun up (no longer speeding up) */
     uint16_t probe_countdown;  /* without a ground speed: periods to the next re-anchoring release */
     uint16_t probe_left;       /* periods left of the current one (0: none) */
     uint16_t probe_wheel;      /* the wheel released to spin up to the aircraft's speed */

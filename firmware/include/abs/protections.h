@@ -192,6 +192,7 @@ typedef struct {
     bool     obs_on;                        /* v_obs_mps follows the reading */
     float    obs_e_mps;                     /* the reading less v_obs_mps, smoothed */
     uint16_t obs_coast;                     /* periods v_obs_mps has run on without a reading */
+    uint16_t obs_settle;                    /* periods left of its settling after a start */
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
