@@ -257,12 +257,17 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
         if ((c->scr_p_pa <= 0.0f) || (c->scr_p_pa >= p->p_max_pa)) {
             /* an end stop blocks the screw and its motor; when and how fast
              * the real one met it is not known to a period, and the motor
-             * leaves it from rest: the model is held on the reading until it
-             * has left the stop for ABS_SCREW_SETTLE_PERIODS (a reading that
-             * does not rise off the stop is the response check's) */
-            c->scr_p_pa = abs_clampf(c->scr_p_pa, 0.0f, p->p_max_pa);
+             * leaves it from rest: with the reading at the stop too (within
+             * twice the allowance: a period at full speed) the model is held
+             * on the reading until it has left the stop for
+             * ABS_SCREW_SETTLE_PERIODS. A reading far from the stop the
+             * model is at goes on being judged. */
+            float stop = (c->scr_p_pa <= 0.0f) ? 0.0f : p->p_max_pa;
+            c->scr_p_pa = stop;
             c->scr_w_radps = 0.0f;
-            c->scr_settle = ABS_SCREW_SETTLE_PERIODS;
+            if ((meas - stop) <= (2.0f * ABS_SCREW_ALLOW_PA) && (stop - meas) <= (2.0f * ABS_SCREW_ALLOW_PA)) {
+                c->scr_settle = ABS_SCREW_SETTLE_PERIODS;
+            }
         } else {
             /* mid-stroke */
         }

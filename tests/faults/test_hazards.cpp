@@ -87,6 +87,20 @@ TEST(Hazards, GroundSpeedLostCostsAtMostFifteenPercent) {
   }
 }
 
+// P5 when the ground speed fails before the brakes' deceleration is known
+// (envelope stop 7180 of seed 7: 2.56 m/s low for 1 s from 1 s after brake
+// application, a bit flipped). The observer blames it at its onset, and the
+// wheels' estimate comes down to a released wheel that has spun up: 1.10 x
+// the fault-free stop, 1.25 x before (the estimate fell too slowly and held
+// one brake released for 2 s).
+TEST(Hazards, GroundSpeedLostEarlyCostsAtMostFifteenPercent) {
+  Pair p = both("ground_glitch_early_dry.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+  EXPECT_LE(p.seen.lock_s, 0.1);
+}
+
 // The same on ice, where the speed estimate must not drift below the aircraft:
 // without the re-anchoring releases the wheels locked for 70 s (P1).
 TEST(Hazards, GroundSpeedLostOnIceDoesNotLock) {

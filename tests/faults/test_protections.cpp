@@ -752,6 +752,62 @@ TEST(BcuProtections, PressureThatFollowsTheScrewStaysTrusted) {
     EXPECT_GT(p, 2e6f);  // the screw did drive more than one check window
 }
 
+// An EMAC as the HIL rig has it: the command the BCU sends in one period
+// reaches the EMAC in the next, whose motor follows it with a 5 ms lag; the
+// screw drives P = c_b x, held at 0 and p_max; the pressure at the end of
+// that period is read by the BCU in the one after. Its reading, with a fault
+// added, is what the BCU is sent.
+struct LaggedScrew {
+    float w = 0.0f, p, cmd = 0.0f;
+    explicit LaggedScrew(float p0) : p(p0) {}
+    void step(const Bcu& u, uint16_t k = 0) {
+        w += (cmd - w) * (1e-3f / 5e-3f);
+        cmd = u.b.ch[k].etm.held;
+        p = std::fmin(std::fmax(p + u.b.g2 * w * 1e-3f, 0.0f), u.b.p.p_max_pa);
+        if (p <= 0.0f || p >= u.b.p.p_max_pa) w = 0.0f;
+    }
+};
+
+// The screw model (issue 25): a reading that follows a lagged screw through
+// applies and releases stays trusted; one that drifts away from it (1 MPa/s
+// either way), is offset by a step (1.5 MPa) or stands while the screw moves
+// is condemned within 0.3 s (a drift of 1 MPa/s in 0.25 s, the others in
+// 25 ms), and the channel closes on the screw's estimate.
+TEST(BcuProtections, AReadingThatLeavesTheScrewModelIsNotTrusted) {
+    for (int fault = 0; fault < 5; ++fault) {  // none, drift up, drift down, offset, frozen with noise
+        Bcu u;
+        LaggedScrew e(3e6f);
+        int condemned_at = -1;
+        uint32_t x = 11u;
+        for (int k = 0; k < 2000 && condemned_at < 0; ++k) {
+            // a wheel whose slip answers the true pressure (the reference at
+            // 5 MPa, 0.02 per MPa) and a disturbance: applies and releases
+            const float slip = 0.12f + (e.p - 5e6f) * 2e-8f + 0.02f * std::sin(static_cast<float>(k) * 0.02f);
+            const float since = k >= 500 ? static_cast<float>(k - 500) * 1e-3f : -1.0f;
+            x = x * 1103515245u + 12345u;
+            const float noise = 10e3f * (static_cast<float>((x >> 16) % 1000u) / 500.0f - 1.0f);
+            float read = e.p;
+            if (since >= 0.0f) {
+                if (fault == 1) read += 1e6f * since;
+                if (fault == 2) read = std::fmax(read - 1e6f * since, 0.0f);
+                if (fault == 3) read += 1.5e6f;
+                if (fault == 4) read = 4e6f + noise;
+            }
+            u.period(50.0f, slip, slip, read);
+            e.step(u);
+            if (u.b.ch[0].scr_bad) condemned_at = k;
+        }
+        if (fault == 0) {
+            EXPECT_EQ(condemned_at, -1) << "a reading that follows the screw is believed";
+        } else {
+            EXPECT_GE(condemned_at, 500) << fault;
+            EXPECT_LE(condemned_at, 800) << fault;
+            EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR) << fault;
+            EXPECT_TRUE(u.b.ch[0].scr_bad) << fault;
+        }
+    }
+}
+
 // Round trip (docs/safety.md): EMAC_FB echoes the stamp of the BCU_CMD its
 // EMAC applied. A late echo degrades the bank; a prompt one restores it.
 TEST(BcuProtections, LateEchoDegradesTheBankAndAPromptOneRestoresIt) {
