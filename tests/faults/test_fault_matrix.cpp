@@ -44,8 +44,9 @@ const Expect kMatrix[] = {
     {"sensor_drift_ground", ABS_FAULT_GROUND_SENSOR, 300},
     {"sensor_bias_ground", ABS_FAULT_GROUND_SENSOR, 11},
     {"sensor_gain_ground", ABS_FAULT_GROUND_SENSOR, 11},
-    // found only at 1.94 s, near the end of the stop: the screw-model check
-    // of a pressure reading in both directions is issue 25's open part
+    // bit 12 is set in the true pressure until 1.94 s after the fault's start
+    // (the reading is right until then); the screw model finds the reading's
+    // first 0.82 MPa step
     {"sensor_stuck_bit_pressure", ABS_FAULT_PRESSURE_SENSOR, 2100},
     {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
@@ -290,14 +291,14 @@ const Bound80 kBounds80[] = {
     // 1.053 / 1.058 / 1.029
     {"sensor_freeze_noise_ground", "sensor_freeze_noise_ground", 0, 1.08, 1.08, 1.04, ""},
     {"sensor_drift_ground", "sensor_drift_ground", 0, 1.08, 1.08, 1.04, ""},
-    // 3 m/s high, 8 % high: the step trips the rate check, but the reading is
-    // believed again 20 periods later, and the slip loop under-brakes by the
-    // slip the offset gives until the free-wheel check (a released brake)
-    // blames it at low speed; a gain error that keeps the brakes on is not
-    // found (issue 25, open): measured 1.117 / 1.223 / 1.028 and
-    // 1.195 / 1.332 / 1.028, P5 (1.15) violated where left out
-    {"sensor_bias_ground", "sensor_bias_ground", 0, 1.13, 1.25, 1.04, "wet:P5"},
-    {"sensor_gain_ground", "sensor_gain_ground", 0, 1.21, 1.35, 1.04, "dry:P5 wet:P5"},
+    // 3 m/s high, 8 % high: the step trips the rate check, the ground
+    // observer bridges the refused samples on its prediction and blames the
+    // value the reading comes back at; the stop runs on the wheels' estimate.
+    // Before the bridging the reading was believed again 20 periods later
+    // and P5 failed (1.117 / 1.223 / 1.028 and 1.195 / 1.332 / 1.028);
+    // measured 1.062 / 1.069 / 1.028 and 1.083 / 1.107 / 1.029
+    {"sensor_bias_ground", "sensor_bias_ground", 0, 1.09, 1.10, 1.04, ""},
+    {"sensor_gain_ground", "sensor_gain_ground", 0, 1.11, 1.14, 1.04, ""},
     // bit 12 of one pressure reading stuck at 1 (0.82 MPa high): that brake
     // runs 0.82 MPa low; measured 1.0026 / 1.0003 / 1.0000
     {"sensor_stuck_bit_pressure", "sensor_stuck_bit_pressure", 0, 1.01, 1.01, 1.003, ""},
