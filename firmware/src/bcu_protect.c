@@ -280,8 +280,14 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
             c->scr_p_pa += (meas - c->scr_p_pa) * (dt_s / ABS_SCREW_TAU_S);
             c->scr_e_pa += ((meas - c->scr_p_pa) - c->scr_e_pa) * (dt_s / ABS_SCREW_SMOOTH_S);
             if ((c->scr_e_pa > ABS_SCREW_ALLOW_PA) || (c->scr_e_pa < -ABS_SCREW_ALLOW_PA)) {
+                /* the estimate goes on from the model, which the bad reading
+                 * has drawn on 0.25 s only, not from that reading: a bit
+                 * flipped for 26 ms was believed for a few periods, and the
+                 * open-loop estimate that started on it stood 1.6 MPa below
+                 * the brake (P3, envelope stop 576 of seed 7) */
                 c->scr_bad = true;
                 c->scr_agree = 0u;
+                c->p_est_pa = c->scr_p_pa;
             }
         } else {
             /* no new sample: the model runs on */
@@ -311,7 +317,12 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
         if (meas_now == c->frz_last_pa) {
             /* a repeat; only a fresh sample counts: a value held through a
              * frame gap is the gap rules' (P8), not a sensor's repeat */
-            float drive = b->g2 * c->etm.held * dt_s;
+            /* what the screw drove: the screw model's lagged motor while it
+             * runs (a command chattering faster than the motor follows
+             * drove 0.1 MPa net on paper over a healthy reading behind a
+             * 9.7 kPa quantiser, envelope stop 9777 of seed 7), else the
+             * command */
+            float drive = b->g2 * (c->scr_on ? c->scr_w_radps : c->etm.held) * dt_s;
             float step = abs_maxf(drive, -drive);
             if ((b->in.age_fb[w] == 1u) && !b->in.emac_saturated[w] &&
                 ((drive > 0.0f) || (c->p_est_pa > ABS_RESPONSE_AGREE_PA))) {

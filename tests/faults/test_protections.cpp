@@ -704,9 +704,12 @@ TEST(BcuProtections, AStuckPressureReadingIsNotTrustedUntilItChanges) {
     ASSERT_TRUE(u.b.ch[0].frz_stuck);
     EXPECT_FALSE(u.b.ch[0].resp_bad) << "found before the 2 MPa of the response check";
     EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);
-    // the reading when it froze plus the screw's drive since: four periods
-    // at full speed (0.16 MPa each), the most a healthy reading may lag
-    EXPECT_NEAR(u.b.ch[0].p_est_pa, 1e6f + 4.0f * 0.16e6f, 0.05e6f) << "after " << k << " periods";
+    // the reading when it froze plus what the screw drove since: the screw
+    // model's motor, lagging the full-speed command from rest (5 ms), for
+    // four periods of its present speed, the most a healthy reading may lag;
+    // at most four periods at full speed (0.16 MPa each)
+    EXPECT_GT(u.b.ch[0].p_est_pa, 1e6f + 0.3e6f) << "after " << k << " periods";
+    EXPECT_LT(u.b.ch[0].p_est_pa, 1e6f + 4.0f * 0.16e6f + 0.05e6f) << "after " << k << " periods";
     // never drawn to the stuck reading, never trusted while it repeats
     for (int j = 0; j < 3000; ++j) {
         u.period(50.0f, 0.05f, 0.05f, 1e6f);
