@@ -40,7 +40,8 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
     emac_p_[static_cast<std::size_t>(w)] = r.pressure_valid[w] ? r.pressure_pa[w] : std::nan("");
     if (!r.pressure_valid[w] || !std::isfinite(r.pressure_pa[w])) continue;
     // the stamp of the last BCU_CMD of this wheel's bank the EMAC applied (the BCU's round trip)
-    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), in_fallback(), r.motor_limited[w],
+    const bool fault = r.emac_fault_on[w] || (in_fallback() && !r.emac_fault_off[w]);
+    abs_emac_fb_t m{static_cast<float>(clip(r.pressure_pa[w], 0.0, 12.0e6)), fault, r.motor_limited[w],
                     cmd_stamp_[static_cast<std::size_t>(w / 2)]};
     abs_can_frame_t f;
     if (abs_encode_emac_fb(&m, static_cast<uint16_t>(w), ctr_fb_[w], &f) == ABS_MSG_OK) {

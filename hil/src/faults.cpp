@@ -87,6 +87,18 @@ void FaultInjector::sensors(abs_plant::SensorReadings& r) {
     const bool ground = f.signal == "ground_speed" || wow;  // one signal, not per wheel
     const int lo = ground ? 0 : (f.wheel < 0 ? 0 : f.wheel);
     const int hi = ground ? 1 : (f.wheel < 0 ? n : f.wheel + 1);
+    if (f.signal == "emac_saturated" || f.signal == "emac_fault") {
+      // an EMAC_FB status bit held at `value` (sensor_stuck only, scenario.cpp)
+      for (int w = lo; w < hi && w < abs_plant::kMaxWheels; ++w) {
+        const auto k = static_cast<std::size_t>(w);
+        const bool set = f.value > 0.5;
+        if (f.signal == "emac_saturated") r.motor_limited[k] = set;
+        else if (set) r.emac_fault_on[k] = true;
+        else r.emac_fault_off[k] = true;
+        ++counts_.readings_changed;
+      }
+      continue;
+    }
     for (int w = lo; w < hi && w < abs_plant::kMaxWheels; ++w) {
       const auto k = static_cast<std::size_t>(w);
       double* v = wow ? &r.weight_on_wheels

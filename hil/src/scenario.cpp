@@ -112,7 +112,8 @@ const std::vector<FaultKindKeys> kFaultKinds = {
     {"bcu_restart", {}},
     {"runway_patch", {"patch_from", "patch_to", "c1", "c2", "c3"}},
 };
-const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure", "weight_on_wheels"};
+const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure", "weight_on_wheels",
+                                                "emac_saturated", "emac_fault"};
 const std::vector<std::string> kFaultFrames = {"rdu", "emac_fb", "demand", "cmd", "status", "all"};
 
 // ---- reading helpers ----------------------------------------------------------
@@ -334,8 +335,16 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
     r.fail(prefix + ".signal", "weight_on_wheels is a switch: only sensor_stuck (value 0 or 1) and sensor_dropout");
   if (f.signal == "weight_on_wheels" && t.get("noise_std"))
     r.fail(prefix + ".noise_std", "not used with signal = \"weight_on_wheels\" (a switch has no noise)");
+  const bool status = f.signal == "emac_saturated" || f.signal == "emac_fault";
+  if (status && f.kind != "sensor_stuck")
+    r.fail(prefix + ".signal", f.signal + " is an EMAC_FB status bit: only sensor_stuck (value 0 or 1)");
+  if (status && !t.get("value"))
+    r.fail(prefix + ".value", "required with signal = \"" + f.signal + "\": 0 (the bit held clear) or 1 (held set)");
+  if (status && t.get("noise_std"))
+    r.fail(prefix + ".noise_std", "not used with signal = \"" + f.signal + "\" (a status bit has no noise)");
   f.has_value = t.get("value") != nullptr;
   f.value = r.number(t, "value", prefix, closed(0.0, 1.0e9), 0.0);
+  if (status && f.value != 0.0 && f.value != 1.0) r.fail(prefix + ".value", "a status bit is 0 or 1");
   f.noise_std = r.number(t, "noise_std", prefix, closed(0.0, 1.0e9), 0.0);
   f.bit = static_cast<int>(r.integer(t, "bit", prefix, 0, 63, 0));
   if ((f.kind == "sensor_bitflip" || f.kind == "sensor_stuck_bit") && f.bit > 15)

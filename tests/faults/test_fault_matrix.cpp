@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +50,16 @@ const Expect kMatrix[] = {
     // (the reading is right until then); the screw model finds the reading's
     // first 0.82 MPa step
     {"sensor_stuck_bit_pressure", ABS_FAULT_PRESSURE_SENSOR, 2100},
+    // EMAC_FB status bits wrong in a well-formed frame (issue 25)
+    // EMAC_FB status bits wrong in a well-formed frame (issue 25): a false
+    // saturated flag in mid-stroke is the sustained-saturation rule's after
+    // track_timeout_s (0.3 s); a false EmacFault is reported at once; a
+    // saturation the EMAC hides (10 % of the motor's speed, the flag held
+    // clear) is seen only where the brake must move fast, here at the
+    // hand-over 3.8 s later (the actuator check)
+    {"status_saturated_set", ABS_FAULT_ACTUATOR, 311},
+    {"status_emac_fault_set", ABS_FAULT_EMAC, 11},
+    {"status_saturated_clear", ABS_FAULT_ACTUATOR | ABS_FAULT_PRESSURE_SENSOR, 4000},
     {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
     {"frame_loss_cmd", ABS_FAULT_EMAC, 62},
@@ -146,6 +158,58 @@ TEST(FaultScenarios, EveryKindHasAScenario) {
 // The sensor kinds of issue 25 change a reading as docs/scenarios.md says:
 // an offset, a gain, a drift since the start, a bit forced in the raw field,
 // a freeze with noise on it; nothing before the start.
+// The EMAC_FB status bits as fault signals: held set or clear on one EMAC
+// (its other EMAC untouched), and refused, naming file and key, unless the
+// entry is a sensor_stuck with a value of 0 or 1.
+TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
+  abs_hil::FaultConfig f;
+  f.kind = "sensor_stuck";
+  f.wheel = 0;
+  f.has_value = true;
+  for (const char* sig : {"emac_saturated", "emac_fault"}) {
+    for (double value : {0.0, 1.0}) {
+      f.signal = sig;
+      f.value = value;
+      abs_hil::FaultInjector inj({f}, 1e-3, 3);
+      abs_plant::SensorReadings r;
+      r.n_wheels = 2;
+      r.motor_limited = {true, true, false, false};
+      inj.begin_period(0.5);
+      inj.sensors(r);
+      if (std::string(sig) == "emac_saturated") {
+        EXPECT_EQ(r.motor_limited[0], value > 0.5) << sig << value;
+        EXPECT_TRUE(r.motor_limited[1]) << "the other EMAC is untouched";
+      } else {
+        EXPECT_EQ(r.emac_fault_on[0], value > 0.5);
+        EXPECT_EQ(r.emac_fault_off[0], value < 0.5);
+        EXPECT_FALSE(r.emac_fault_on[1] || r.emac_fault_off[1]);
+      }
+    }
+  }
+  const std::string base = std::string(ABS_FAULT_SCENARIO_DIR) + "/status_emac_fault_set.toml";
+  std::ifstream in(base);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string head = text.substr(0, text.find("[[fault]]"));
+  struct Bad {
+    const char* entry;
+    const char* key;
+  };
+  for (const Bad& b : {Bad{"kind = \"sensor_bias\"\nsignal = \"emac_fault\"\nbias = 1.0\n", "fault[0].signal"},
+                       Bad{"kind = \"sensor_stuck\"\nsignal = \"emac_saturated\"\n", "fault[0].value"},
+                       Bad{"kind = \"sensor_stuck\"\nsignal = \"emac_fault\"\nvalue = 2.0\n", "fault[0].value"}}) {
+    const std::string path = testing::TempDir() + "/bad_status.toml";
+    std::ofstream(path) << head << "[[fault]]\n" << b.entry;
+    try {
+      (void)abs_hil::load_scenario(path);
+      ADD_FAILURE() << b.entry << ": accepted";
+    } catch (const abs_hil::ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("bad_status.toml"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(b.key), std::string::npos) << msg;
+    }
+  }
+}
+
 TEST(FaultScenarios, TheNewSensorKindsChangeTheReadingAsDocumented) {
   auto run = [](abs_hil::FaultConfig f, double t, double v) {
     f.start_s = 1.0;
@@ -302,6 +366,13 @@ const Bound80 kBounds80[] = {
     // bit 12 of one pressure reading stuck at 1 (0.82 MPa high): that brake
     // runs 0.82 MPa low; measured 1.0026 / 1.0003 / 1.0000
     {"sensor_stuck_bit_pressure", "sensor_stuck_bit_pressure", 0, 1.01, 1.01, 1.003, ""},
+    // the EMAC_FB status bits: nothing the channel does changes with them
+    // (the screw model is off while an EMAC reports saturation; the slow
+    // EMAC that hides it still follows a slip loop at 80 m/s); measured
+    // 1.0000 x 3 for each
+    {"status_saturated_set", "status_saturated_set", 0, 1.003, 1.003, 1.003, ""},
+    {"status_emac_fault_set", "status_emac_fault_set", 0, 1.003, 1.003, 1.003, ""},
+    {"status_saturated_clear", "status_saturated_clear", 0, 1.003, 1.003, 1.003, ""},
     // every brake for 0.1 + 0.3 s; measured 1.0068 / 1.0003 / 1.0001
     {"frame_loss", "frame_loss", 0, 1.06, 1.05, 1.007, ""},
     // P8: a 10 ms gap of every RDU frame costs at most 0.3 %

@@ -92,6 +92,10 @@ struct SensorReadings {
   // The EMAC's motor held short of its command by a speed limit or an end stop
   // (the EMAC_FB saturated flag; not a sensor, so never delayed or noisy).
   std::array<bool, kMaxWheels> motor_limited{};
+  // The EMAC_FB EmacFault flag forced on or off (the plant's EMACs report a
+  // fault only on their own pedal path; the harness's status faults set these).
+  std::array<bool, kMaxWheels> emac_fault_on{};
+  std::array<bool, kMaxWheels> emac_fault_off{};
 };
 
 class Plant {
