@@ -38,7 +38,10 @@ DECLARED = {"dry": (0.12, 0.17), "wet": (0.10, 0.13), "icy": (0.05, 0.08)}
 FAMILIES = ("full", "partial", "step", "pumping", "release_reapply")
 FAULT_KINDS = ("sensor_dropout", "sensor_stuck", "sensor_noise", "sensor_bitflip", "frame_loss", "frame_delay",
                "frame_duplicate", "frame_reorder", "frame_corrupt", "emac_saturation", "actuator_stuck",
-               "bcu_restart", "runway_patch", "sensor_bias", "sensor_gain", "sensor_drift", "sensor_stuck_bit")
+               "bcu_restart", "runway_patch", "sensor_bias", "sensor_gain", "sensor_drift", "sensor_stuck_bit",
+               "emac_status")
+# "emac_status" is the generator's name for a wrong EMAC_FB status bit: a
+# sensor_stuck entry on signal emac_saturated or emac_fault, held set or clear.
 # Gross ends of the issue-25 kinds' draws, per signal (signal units): a bias,
 # a drift rate per second; gains are drawn in [1 - GAIN_SPAN, 1 + GAIN_SPAN].
 BIAS_MAX = {"wheel_speed": 20.0, "ground_speed": 5.0, "pressure": 2.0e6}
@@ -270,12 +273,17 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     fault_kind = None
     if rng.random() < fl["probability"]:
         fault_kind = rng.choice(fl["kinds"])
+        status = fault_kind == "emac_status"
         lo, hi = fl["duration"]
         dur = _r(math.exp(rng.uniform(math.log(lo), math.log(hi))) if hi > lo else lo, 4)
-        f = {"kind": fault_kind, "start": _r(_u(rng, fl["start"]), 3), "duration": dur}
+        f = {"kind": "sensor_stuck" if status else fault_kind, "start": _r(_u(rng, fl["start"]), 3), "duration": dur}
         wheel = rng.choice([-1] + list(range(N_WHEELS)))
         prob = 1.0 if rng.random() < 0.5 else _r(rng.uniform(0.05, 0.5), 3)
-        if fault_kind.startswith("sensor_"):
+        if status:
+            f["signal"] = rng.choice(["emac_saturated", "emac_fault"])
+            f["wheel"] = wheel
+            f["value"] = float(rng.randint(0, 1))
+        elif fault_kind.startswith("sensor_"):
             sig = rng.choice(["wheel_speed", "ground_speed", "pressure"])
             f["signal"] = sig
             if sig != "ground_speed":
