@@ -140,6 +140,11 @@ bool FaultInjector::matches(const FaultConfig& f, const abs_can_frame_t& fr, boo
   const bool cmd = id == ABS_ID_BCU_CMD_A || id == ABS_ID_BCU_CMD_B;
   const bool st = id == ABS_ID_BCU_STATUS;
   if (f.frame == "all") return true;
+  // wheel >= 0: that EMAC's feedback, or the frames of that wheel's bank (RDU_SENSOR_A/B, BCU_CMD_A/B)
+  const bool bank_b = id == ABS_ID_RDU_SENSOR_B || id == ABS_ID_BCU_CMD_B;
+  const bool one = f.wheel < 0 || (fb ? id == ABS_ID_EMAC_FB_BASE + static_cast<uint32_t>(f.wheel)
+                                      : bank_b == (f.wheel >= 2));
+  if (!one) return false;
   if (to_bcu) return (f.frame == "rdu" && rdu) || (f.frame == "emac_fb" && fb) || (f.frame == "demand" && dem);
   return (f.frame == "cmd" && cmd) || (f.frame == "status" && st);
 }

@@ -102,11 +102,11 @@ const std::vector<FaultKindKeys> kFaultKinds = {
     {"sensor_bias", {"signal", "wheel", "bias"}},
     {"sensor_gain", {"signal", "wheel", "gain"}},
     {"sensor_drift", {"signal", "wheel", "rate"}},
-    {"frame_loss", {"frame", "probability"}},
-    {"frame_delay", {"frame", "delay_periods"}},
-    {"frame_duplicate", {"frame", "probability"}},
-    {"frame_reorder", {"frame", "probability"}},
-    {"frame_corrupt", {"frame", "probability", "bit"}},
+    {"frame_loss", {"frame", "probability", "wheel"}},
+    {"frame_delay", {"frame", "delay_periods", "wheel"}},
+    {"frame_duplicate", {"frame", "probability", "wheel"}},
+    {"frame_reorder", {"frame", "probability", "wheel"}},
+    {"frame_corrupt", {"frame", "probability", "bit", "wheel"}},
     {"emac_saturation", {"wheel", "fraction"}},
     {"actuator_stuck", {"wheel"}},
     {"bcu_restart", {}},
@@ -355,6 +355,9 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
   f.rate = r.number(t, "rate", prefix, closed(-1.0e9, 1.0e9), 0.0);
   f.probability = r.number(t, "probability", prefix, closed(0.0, 1.0), 1.0);
   f.frame = r.choice(t, "frame", prefix, kFaultFrames, "all");
+  if (f.kind.rfind("frame_", 0) == 0 && t.get("wheel") &&
+      (f.frame == "demand" || f.frame == "status" || f.frame == "all"))
+    r.fail(prefix + ".wheel", "only with frame = \"emac_fb\" (that EMAC's feedback), \"cmd\" or \"rdu\" (the bank of that wheel)");
   f.delay_periods = static_cast<int>(r.integer(t, "delay_periods", prefix, 1, 1000, 1));
   f.fraction = r.number(t, "fraction", prefix, closed(0.0, 1.0), 0.1);
   if (f.kind == "runway_patch") {

@@ -60,6 +60,9 @@ const Expect kMatrix[] = {
     {"status_saturated_set", ABS_FAULT_ACTUATOR, 311},
     {"status_emac_fault_set", ABS_FAULT_EMAC, 11},
     {"status_saturated_clear", ABS_FAULT_ACTUATOR | ABS_FAULT_PRESSURE_SENSOR, 4000},
+    // one EMAC's feedback alone lost for 0.3 s: that channel closes its
+    // pressure loop on the screw's estimate, its partner is untouched
+    {"frame_loss_fb_one", ABS_FAULT_FB_TIMEOUT, 31},
     {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
     {"frame_loss_cmd", ABS_FAULT_EMAC, 62},
@@ -206,6 +209,33 @@ TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
       const std::string msg = e.what();
       EXPECT_NE(msg.find("bad_status.toml"), std::string::npos) << msg;
       EXPECT_NE(msg.find(b.key), std::string::npos) << msg;
+    }
+  }
+}
+
+// A frame fault with a wheel hits that EMAC's feedback alone, or the frames
+// of that wheel's bank; without one, every frame of its kind.
+TEST(FaultScenarios, AFrameFaultWithAWheelHitsThatEmacsFeedbackOnly) {
+  std::vector<abs_can_frame_t> in;
+  for (uint16_t i = 0; i < 2; ++i) {
+    abs_emac_fb_t m{1e6f, false, false, 0};
+    abs_can_frame_t f;
+    ASSERT_EQ(abs_encode_emac_fb(&m, i, 0, &f), ABS_MSG_OK);
+    in.push_back(f);
+  }
+  for (int wheel : {-1, 0, 1}) {
+    abs_hil::FaultConfig c;
+    c.kind = "frame_loss";
+    c.frame = "emac_fb";
+    c.wheel = wheel;
+    abs_hil::FaultInjector inj({c}, 1e-3, 3);
+    inj.begin_period(0.5);
+    const std::vector<abs_can_frame_t> out = inj.to_bcu(in);
+    if (wheel < 0) {
+      EXPECT_TRUE(out.empty());
+    } else {
+      ASSERT_EQ(out.size(), 1u) << wheel;
+      EXPECT_EQ(out[0].id, ABS_ID_EMAC_FB_BASE + static_cast<uint32_t>(1 - wheel)) << "the other EMAC's frame passes";
     }
   }
 }
@@ -373,6 +403,8 @@ const Bound80 kBounds80[] = {
     {"status_saturated_set", "status_saturated_set", 0, 1.003, 1.003, 1.003, ""},
     {"status_emac_fault_set", "status_emac_fault_set", 0, 1.003, 1.003, 1.003, ""},
     {"status_saturated_clear", "status_saturated_clear", 0, 1.003, 1.003, 1.003, ""},
+    // measured 1.0000 x 3
+    {"frame_loss_fb_one", "frame_loss_fb_one", 0, 1.003, 1.003, 1.003, ""},
     // every brake for 0.1 + 0.3 s; measured 1.0068 / 1.0003 / 1.0001
     {"frame_loss", "frame_loss", 0, 1.06, 1.05, 1.007, ""},
     // P8: a 10 ms gap of every RDU frame costs at most 0.3 %
