@@ -44,7 +44,9 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   abs_bcu_default_params(&p, alg);
   const auto& a = sc.aircraft;
   p.n_wheels = static_cast<uint16_t>(a.n_wheels);
-  p.model.mass_kg = float(a.mass);
+  // a parameter mismatch ([controller] *_error) is what the BCU is told
+  const ControllerConfig& cc = sc.controller;
+  p.model.mass_kg = float(a.mass * (1.0 + cc.mass_error));
   p.model.g_mps2 = float(a.g);
   p.model.rho = float(a.rho);
   p.model.cy = float(a.cy);
@@ -54,10 +56,10 @@ abs_bcu_params_t bcu_params_from_scenario(const Scenario& sc, const std::string&
   p.model.a_m = float(a.a);
   p.model.b_m = float(a.b);
   p.model.hc_m = float(a.hc);
-  p.model.wheel_radius_m = float(a.wheel_radius);
+  p.model.wheel_radius_m = float(a.wheel_radius * (1.0 + cc.wheel_radius_error));
   p.model.wheel_inertia = float(a.wheel_inertia);
   p.model.wheel_damping = float(a.wheel_damping);
-  p.model.kb = float(a.kb);
+  p.model.kb = float(a.kb * (1.0 + cc.brake_gain_error));
   p.model.cb = float(a.cb);
   p.model.l0 = float(a.l0);
   // The runway the crew declares (Table 1 curves); by default the true first segment.

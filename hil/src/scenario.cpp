@@ -500,7 +500,8 @@ Scenario load_scenario(const std::string& path) {
 
   // [controller]
   if (const toml::table* t = r.table(root, "controller", "")) {
-    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway"};
+    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway", "mass_error",
+                                        "brake_gain_error", "wheel_radius_error"};
     allowed.insert(allowed.end(), controller_number_keys().begin(), controller_number_keys().end());
     r.check_keys(*t, "controller", allowed, "controller key");
     sc.controller.algorithm = r.choice(*t, "algorithm", "controller", controller_algorithms(), sc.controller.algorithm);
@@ -520,6 +521,13 @@ Scenario load_scenario(const std::string& path) {
     }
     for (const auto& key : controller_number_keys())
       if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
+    const Range mismatch{-0.2, 0.2, false, false};
+    sc.controller.mass_error = r.number(*t, "mass_error", "controller", mismatch, 0.0);
+    sc.controller.brake_gain_error = r.number(*t, "brake_gain_error", "controller", mismatch, 0.0);
+    // a tyre's rolling radius is known to a few percent: beyond 5 % the slip
+    // the BCU computes is off by more than its reference (docs/scenarios.md)
+    sc.controller.wheel_radius_error =
+        r.number(*t, "wheel_radius_error", "controller", Range{-0.05, 0.05, false, false}, 0.0);
   }
   if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))
     r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(sc.controller.lambda_d) +

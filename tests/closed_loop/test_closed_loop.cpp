@@ -1,6 +1,8 @@
 // Plant + firmware in one process (abs-sim's loop), physics asserted
 // (issue 3 targets; figures in docs/comparison.md).
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
@@ -113,6 +115,30 @@ TEST(Config, UnknownAlgorithmAndRefusedGainsNameTheKey) {
     FAIL() << "accepted c1 < 0";
   } catch (const abs_hil::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.c1"), std::string::npos);
+  }
+}
+
+// A parameter mismatch (issue 25): the BCU is told the plant's mass, brake
+// gain and wheel radius times (1 + error); out of range is refused naming the key.
+TEST(Config, AParameterMismatchIsWhatTheBcuIsTold) {
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/dry.toml");
+  sc.controller.mass_error = 0.2;
+  sc.controller.brake_gain_error = -0.2;
+  sc.controller.wheel_radius_error = 0.05;
+  const abs_bcu_params_t p = abs_hil::bcu_params_from_scenario(sc, "nsmcr");
+  EXPECT_FLOAT_EQ(p.model.mass_kg, float(sc.aircraft.mass * 1.2));
+  EXPECT_FLOAT_EQ(p.model.kb, float(sc.aircraft.kb * 0.8));
+  EXPECT_FLOAT_EQ(p.model.wheel_radius_m, float(sc.aircraft.wheel_radius * 1.05));
+  const std::string path = testing::TempDir() + "/mismatch.toml";
+  for (const char* bad : {"mass_error = 0.3\n", "wheel_radius_error = -0.06\n"}) {
+    std::ofstream(path) << "[controller]\n" << bad;
+    try {
+      (void)abs_hil::load_scenario(path);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const abs_hil::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("controller.") + std::string(bad).substr(0, std::string(bad).find(' '))),
+                std::string::npos) << e.what();
+    }
   }
 }
 

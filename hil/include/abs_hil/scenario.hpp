@@ -23,6 +23,11 @@ struct ControllerConfig {
   double lambda_d = 0.12;
   double lambda_p = 0.17;
   std::map<std::string, double> numbers;  // optional tuning, validated by the firmware
+  // What the BCU is told against the aircraft (a parameter mismatch): its
+  // mass, brake gain and wheel radius are the plant's times (1 + error).
+  double mass_error = 0.0;
+  double brake_gain_error = 0.0;
+  double wheel_radius_error = 0.0;
 };
 
 /// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
