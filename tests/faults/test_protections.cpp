@@ -984,6 +984,31 @@ TEST(Protections, AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed) {
     }
 }
 
+// The observer starts on one sample of the reading; it settles on 20 ms for
+// 50 periods before judging, so a first sample 4 sigma off (0.35 m/s of
+// 0.1 m/s noise) is no alarm at a light deceleration (envelope stop 1745 of
+// seed 7 lit the caution at 0.06 s). A reading off by 3 m/s after the
+// settling still is.
+TEST(Protections, TheObserverSettlesOnItsFirstSamplesBeforeJudging) {
+    for (int late = 0; late < 2; ++late) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.drag_per_v2 = 0.5f * 1.225f * 0.05f * 50.0f / 12000.0f;
+        float v = 37.0f;
+        bool blamed = false;
+        for (int k = 0; k < 600; ++k) {
+            v -= t.in.drag_per_v2 * v * v * 1e-3f;
+            float read = v;
+            if (k == 0) read += 0.35f;                   // the first sample, 4 sigma off
+            if (late && k >= 300) read -= 3.0f;          // a step after the settling
+            t.step(read, Prot::w(v, 0.0f), Prot::w(v, 0.0f), 0.0f, 0.0f);
+            blamed = blamed || t.s.ground_bad != 0u;
+        }
+        EXPECT_EQ(blamed, late == 1) << (late ? "a 3 m/s step is blamed" : "a noisy first sample is not");
+    }
+}
+
 // The free-wheel check: every brake released and every wheel still reading a
 // slip the ground speed gives it, not spinning up: the ground speed reads high
 // (3 m/s here, no freeze): blamed for the landing. Wheels that spin up after
