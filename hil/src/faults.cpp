@@ -34,6 +34,7 @@ FaultInjector::FaultInjector(const std::vector<FaultConfig>& faults, double dt_s
     : faults_(faults),
       active_(faults.size(), false),
       was_active_(faults.size(), false),
+      burst_bad_(faults.size(), false),
       frozen_(faults.size()),
       dt_(dt_s),
       rng_(seed * 0x9E3779B97F4A7C15ull + 0x5EEDull),
@@ -67,6 +68,12 @@ void FaultInjector::begin_period(double t_s) {
     const FaultConfig& f = faults_[i];
     was_active_[i] = active_[i];
     active_[i] = fault_active(f, t_s, dt_);
+    if (f.kind == "frame_loss" && f.burst_enter > 0.0) {
+      // the Gilbert-Elliott channel: good at the fault's onset, then a
+      // two-state Markov chain stepped once a period
+      if (!active_[i] || !was_active_[i]) burst_bad_[i] = false;
+      else burst_bad_[i] = burst_bad_[i] ? !(uniform01() < f.burst_leave) : (uniform01() < f.burst_enter);
+    }
   }
   restarts_.begin_period(t_s);
 }
@@ -169,7 +176,8 @@ std::vector<abs_can_frame_t> FaultInjector::bus(const std::vector<abs_can_frame_
       const FaultConfig& c = faults_[i];
       if (!active_[i] || !is_frame(c.kind) || !matches(c, f, to_bcu)) continue;
       if (c.kind == "frame_loss") {
-        if (uniform01() < c.probability) { keep = false; ++counts_.frames_dropped; }
+        const bool channel_bad = c.burst_enter <= 0.0 || burst_bad_[i];
+        if (channel_bad && uniform01() < c.probability) { keep = false; ++counts_.frames_dropped; }
       } else if (c.kind == "frame_duplicate") {
         if (uniform01() < c.probability) { dup = true; ++counts_.frames_duplicated; }
       } else if (c.kind == "frame_corrupt") {

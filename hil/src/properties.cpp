@@ -45,7 +45,9 @@ PropertyResult not_judged(const char* id, const char* name, const char* unit, st
 }
 
 bool is_gap_fault(const abs_hil::FaultConfig& f) {
-  return (f.kind == "frame_loss" || f.kind == "sensor_dropout") && f.probability >= 1.0 && f.duration_s > 0.0;
+  // a Gilbert-Elliott channel (burst_*) is many gaps of random length, not one
+  return (f.kind == "frame_loss" || f.kind == "sensor_dropout") && f.probability >= 1.0 && f.duration_s > 0.0 &&
+         f.burst_enter <= 0.0;
 }
 
 // Every numeric field of the record that must be finite; fields the record

@@ -102,7 +102,7 @@ const std::vector<FaultKindKeys> kFaultKinds = {
     {"sensor_bias", {"signal", "wheel", "bias"}},
     {"sensor_gain", {"signal", "wheel", "gain"}},
     {"sensor_drift", {"signal", "wheel", "rate"}},
-    {"frame_loss", {"frame", "probability", "wheel"}},
+    {"frame_loss", {"frame", "probability", "wheel", "burst_enter", "burst_leave"}},
     {"frame_delay", {"frame", "delay_periods", "wheel"}},
     {"frame_duplicate", {"frame", "probability", "wheel"}},
     {"frame_reorder", {"frame", "probability", "wheel"}},
@@ -354,6 +354,11 @@ FaultConfig read_fault(const Reader& r, const toml::table& t, std::size_t index,
   f.gain = r.number(t, "gain", prefix, closed(0.0, 10.0), 1.0);
   f.rate = r.number(t, "rate", prefix, closed(-1.0e9, 1.0e9), 0.0);
   f.probability = r.number(t, "probability", prefix, closed(0.0, 1.0), 1.0);
+  if ((t.get("burst_enter") != nullptr) != (t.get("burst_leave") != nullptr))
+    r.fail(prefix + (t.get("burst_enter") ? ".burst_leave" : ".burst_enter"),
+           "burst_enter and burst_leave go together (a Gilbert-Elliott channel)");
+  f.burst_enter = r.number(t, "burst_enter", prefix, Range{0.0, 1.0, true, false}, 0.0);
+  f.burst_leave = r.number(t, "burst_leave", prefix, Range{0.0, 1.0, true, false}, 0.0);
   f.frame = r.choice(t, "frame", prefix, kFaultFrames, "all");
   if (f.kind.rfind("frame_", 0) == 0 && t.get("wheel") &&
       (f.frame == "demand" || f.frame == "status" || f.frame == "all"))

@@ -63,6 +63,9 @@ const Expect kMatrix[] = {
     // one EMAC's feedback alone lost for 0.3 s: that channel closes its
     // pressure loop on the screw's estimate, its partner is untouched
     {"frame_loss_fb_one", ABS_FAULT_FB_TIMEOUT, 31},
+    // bursts of lost frames (a Gilbert-Elliott channel, mean 5 ms every 55 ms):
+    // the alive counters jump
+    {"frame_loss_burst", ABS_FAULT_COUNTER | ABS_FAULT_INPUT_GAP, 62},
     {"frame_loss", ABS_FAULT_RDU_TIMEOUT, 31},
     {"frame_loss_random", ABS_FAULT_COUNTER, 15},
     {"frame_loss_cmd", ABS_FAULT_EMAC, 62},
@@ -163,7 +166,8 @@ TEST(FaultScenarios, EveryKindHasAScenario) {
 // a freeze with noise on it; nothing before the start.
 // The EMAC_FB status bits as fault signals: held set or clear on one EMAC
 // (its other EMAC untouched), and refused, naming file and key, unless the
-// entry is a sensor_stuck with a value of 0 or 1.
+// entry is a sensor_stuck with a value of 0 or 1; a Gilbert-Elliott loss
+// needs both of its probabilities, in (0, 1].
 TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
   abs_hil::FaultConfig f;
   f.kind = "sensor_stuck";
@@ -199,7 +203,9 @@ TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
   };
   for (const Bad& b : {Bad{"kind = \"sensor_bias\"\nsignal = \"emac_fault\"\nbias = 1.0\n", "fault[0].signal"},
                        Bad{"kind = \"sensor_stuck\"\nsignal = \"emac_saturated\"\n", "fault[0].value"},
-                       Bad{"kind = \"sensor_stuck\"\nsignal = \"emac_fault\"\nvalue = 2.0\n", "fault[0].value"}}) {
+                       Bad{"kind = \"sensor_stuck\"\nsignal = \"emac_fault\"\nvalue = 2.0\n", "fault[0].value"},
+                       Bad{"kind = \"frame_loss\"\nburst_enter = 0.1\n", "fault[0].burst_leave"},
+                       Bad{"kind = \"frame_loss\"\nburst_enter = 0.0\nburst_leave = 0.5\n", "fault[0].burst_enter"}}) {
     const std::string path = testing::TempDir() + "/bad_status.toml";
     std::ofstream(path) << head << "[[fault]]\n" << b.entry;
     try {
@@ -238,6 +244,34 @@ TEST(FaultScenarios, AFrameFaultWithAWheelHitsThatEmacsFeedbackOnly) {
       EXPECT_EQ(out[0].id, ABS_ID_EMAC_FB_BASE + static_cast<uint32_t>(1 - wheel)) << "the other EMAC's frame passes";
     }
   }
+}
+
+// frame_loss with burst_enter / burst_leave is a Gilbert-Elliott channel:
+// over many periods it is bad a fraction enter / (enter + leave) of them, in
+// bursts of 1 / leave periods on average, and loses every frame while bad.
+TEST(FaultScenarios, ABurstyLossIsAGilbertElliottChannel) {
+  abs_hil::FaultConfig c;
+  c.kind = "frame_loss";
+  c.frame = "emac_fb";
+  c.burst_enter = 0.02;
+  c.burst_leave = 0.2;
+  abs_hil::FaultInjector inj({c}, 1e-3, 5);
+  abs_emac_fb_t m{1e6f, false, false, 0};
+  abs_can_frame_t f;
+  ASSERT_EQ(abs_encode_emac_fb(&m, 0, 0, &f), ABS_MSG_OK);
+  const int periods = 200000;
+  int lost = 0, bursts = 0;
+  bool was_lost = false;
+  for (int k = 0; k < periods; ++k) {
+    inj.begin_period(1e-3 * k);
+    const bool now_lost = inj.to_bcu({f}).empty();
+    lost += now_lost ? 1 : 0;
+    bursts += (now_lost && !was_lost) ? 1 : 0;
+    was_lost = now_lost;
+  }
+  const double bad = static_cast<double>(lost) / periods;
+  EXPECT_NEAR(bad, 0.02 / 0.22, 0.01);
+  EXPECT_NEAR(static_cast<double>(lost) / bursts, 1.0 / 0.2, 0.5) << "mean burst length, periods";
 }
 
 TEST(FaultScenarios, TheNewSensorKindsChangeTheReadingAsDocumented) {
@@ -405,6 +439,8 @@ const Bound80 kBounds80[] = {
     {"status_saturated_clear", "status_saturated_clear", 0, 1.003, 1.003, 1.003, ""},
     // measured 1.0000 x 3
     {"frame_loss_fb_one", "frame_loss_fb_one", 0, 1.003, 1.003, 1.003, ""},
+    // measured 1.0001 / 1.0000 / 1.0000
+    {"frame_loss_burst", "frame_loss_burst", 0, 1.003, 1.003, 1.003, ""},
     // every brake for 0.1 + 0.3 s; measured 1.0068 / 1.0003 / 1.0001
     {"frame_loss", "frame_loss", 0, 1.06, 1.05, 1.007, ""},
     // P8: a 10 ms gap of every RDU frame costs at most 0.3 %

@@ -72,6 +72,7 @@ class FaultInjector {
 
   std::vector<FaultConfig> faults_;
   std::vector<bool> active_, was_active_;
+  std::vector<bool> burst_bad_;  // frame_loss with burst_*: the Gilbert-Elliott channel is in its bad state
   std::vector<std::array<double, abs_plant::kMaxWheels>> frozen_;  // sensor_stuck without value: values at onset
   double dt_;
   double t_ = 0.0;  // the period's time (s since brake application), for sensor_drift

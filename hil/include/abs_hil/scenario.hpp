@@ -46,6 +46,11 @@ struct FaultConfig {
   int level = 0;                  // sensor_stuck_bit: the value (0 or 1) the bit is stuck at
   int bit = 0;                    // sensor_bitflip / sensor_stuck_bit / frame_corrupt: bit of the raw signal / frame
   double probability = 1.0;       // sensor_dropout, frame_*: probability per reading / frame
+  // frame_loss as a Gilbert-Elliott channel: per period the channel enters its
+  // bad state with burst_enter and leaves it with burst_leave; frames are lost
+  // (with probability) only in the bad state. 0: independent losses.
+  double burst_enter = 0.0;
+  double burst_leave = 0.0;
   std::string frame = "all";      // frame_*: rdu | emac_fb | demand | cmd | status | all
   int delay_periods = 1;          // frame_delay
   double fraction = 0.1;          // emac_saturation: motor-speed limit as a fraction of w_max
