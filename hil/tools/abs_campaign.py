@@ -39,14 +39,17 @@ FAMILIES = ("full", "partial", "step", "pumping", "release_reapply")
 FAULT_KINDS = ("sensor_dropout", "sensor_stuck", "sensor_noise", "sensor_bitflip", "frame_loss", "frame_delay",
                "frame_duplicate", "frame_reorder", "frame_corrupt", "emac_saturation", "actuator_stuck",
                "bcu_restart", "runway_patch", "sensor_bias", "sensor_gain", "sensor_drift", "sensor_stuck_bit",
-               "emac_status")
+               "emac_status", "sensor_freeze_noise")
 # "emac_status" is the generator's name for a wrong EMAC_FB status bit: a
-# sensor_stuck entry on signal emac_saturated or emac_fault, held set or clear.
+# sensor_stuck entry on signal emac_saturated or emac_fault, held set or clear;
+# "sensor_freeze_noise" for a sensor_stuck frozen at its value with noise on it
+# (a failed transducer, a stuck ADC with dither), at the noise_std of FREEZE_NOISE_MAX.
 # Gross ends of the issue-25 kinds' draws, per signal (signal units): a bias,
 # a drift rate per second; gains are drawn in [1 - GAIN_SPAN, 1 + GAIN_SPAN].
 BIAS_MAX = {"wheel_speed": 20.0, "ground_speed": 5.0, "pressure": 2.0e6}
 DRIFT_MAX = {"wheel_speed": 20.0, "ground_speed": 3.0, "pressure": 2.0e6}
 GAIN_SPAN = 0.2
+FREEZE_NOISE_MAX = {"wheel_speed": 0.5, "ground_speed": 0.2, "pressure": 5.0e4}
 P_MAX = 10.0e6  # Pa, the reference aircraft's (the campaign does not vary it)
 N_WHEELS = 2
 
@@ -274,9 +277,11 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     if rng.random() < fl["probability"]:
         fault_kind = rng.choice(fl["kinds"])
         status = fault_kind == "emac_status"
+        freeze_noise = fault_kind == "sensor_freeze_noise"
         lo, hi = fl["duration"]
         dur = _r(math.exp(rng.uniform(math.log(lo), math.log(hi))) if hi > lo else lo, 4)
-        f = {"kind": "sensor_stuck" if status else fault_kind, "start": _r(_u(rng, fl["start"]), 3), "duration": dur}
+        f = {"kind": "sensor_stuck" if (status or freeze_noise) else fault_kind, "start": _r(_u(rng, fl["start"]), 3),
+             "duration": dur}
         wheel = rng.choice([-1] + list(range(N_WHEELS)))
         prob = 1.0 if rng.random() < 0.5 else _r(rng.uniform(0.05, 0.5), 3)
         if status:
@@ -309,6 +314,8 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
             elif fault_kind == "sensor_stuck_bit":
                 f["bit"] = rng.randint(0, 15)
                 f["level"] = rng.randint(0, 1)
+            elif freeze_noise:
+                f["noise_std"] = _r(rng.uniform(0.1, 1.0) * FREEZE_NOISE_MAX[sig], 4)
         elif fault_kind.startswith("frame_"):
             f["frame"] = rng.choice(["rdu", "emac_fb", "demand", "cmd", "status", "all"])
             if fault_kind == "frame_delay":
