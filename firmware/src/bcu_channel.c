@@ -363,7 +363,7 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
         if (c->sig.triggered) {
             send_bank[BANK_OF(k)] = true;
         }
-        if (c->resp_bad || c->frz_stuck || c->scr_bad) {
+        if (!bcu_pressure_follows(c)) {
             f |= ABS_FAULT_PRESSURE_SENSOR; /* the reading does not follow the screw */
         }
         switch (c->sig.mode) {

@@ -46,9 +46,9 @@
 #define ABS_DECEL_GAP_MAX       3.0f
 #define ABS_DECEL_FLOOR_MPS2    0.5f
 #define ABS_ROLLING_RATIO       0.7f
-/* Every brake below ABS_FREE_BRAKE_PA for ABS_FREE_ANCHOR_PERIODS (the
- * wheels have spun up): the estimate is the fastest wheel, down too. */
-#define ABS_FREE_BRAKE_PA       0.05e6f
+/* Every brake released (below ABS_PROT_FREE_BRAKE_PA, protections.h) for
+ * ABS_FREE_ANCHOR_PERIODS (the wheels have spun up): the estimate is the
+ * fastest wheel, down too. */
 #define ABS_FREE_ANCHOR_PERIODS 50u
 /* One brake released that long, and its wheel no longer speeding up: its rim
  * speed checked every ABS_SPUN_CHECK_PERIODS has risen by at most
@@ -229,14 +229,19 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
 /* ------------------------------------------------------------------------- */
 /* Small helpers of the hot path                                              */
 
+/* Channel c's pressure reading follows the screw: not stuck bit for bit,
+ * answering an apply, within the screw model's allowance (bcu_protect.c). */
+static inline bool bcu_pressure_follows(const abs_bcu_channel_t *c)
+{
+    return !c->frz_stuck && !c->resp_bad && !c->scr_bad;
+}
+
 /* Channel w's pressure reading is the brake's pressure: fresh enough,
- * plausible, and following the screw (not stuck bit for bit, answering an
- * apply, within the screw model's allowance; bcu_protect.c). */
+ * plausible, and following the screw. */
 static inline bool bcu_pressure_trusted(const abs_bcu_t *b, uint16_t w)
 {
-    const abs_bcu_channel_t *c = &b->ch[w];
-    return (b->in.age_fb[w] <= b->p.fb_timeout_periods) && b->prot_out.pressure_ok[w] && !c->frz_stuck &&
-           !c->resp_bad && !c->scr_bad;
+    return (b->in.age_fb[w] <= b->p.fb_timeout_periods) && b->prot_out.pressure_ok[w] &&
+           bcu_pressure_follows(&b->ch[w]);
 }
 
 static inline uint16_t bcu_age_inc(uint16_t a)

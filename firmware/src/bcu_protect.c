@@ -8,12 +8,6 @@
  */
 #include "bcu_internal.h"
 
-/* Channel k's pressure reading follows the screw (bcu_pressure_estimate). */
-static bool pressure_follows(const abs_bcu_t *b, uint16_t k)
-{
-    return !b->ch[k].frz_stuck && !b->ch[k].resp_bad && !b->ch[k].scr_bad;
-}
-
 /* The aircraft's deceleration the trusted brake pressures imply, K_b P /
  * (R_g m) summed over the wheels that roll (a wheel in deep slip holds its
  * brake static: its torque is then a bound, not the ground's, and it is left
@@ -25,8 +19,7 @@ static float brakes_decel(const abs_bcu_t *b, float v)
     bool trusted = true;
     uint16_t k;
     for (k = 0u; k < p->n_wheels; ++k) {
-        trusted = trusted && (b->in.age_fb[k] <= p->fb_timeout_periods) && b->prot_out.pressure_ok[k] &&
-                  pressure_follows(b, k);
+        trusted = trusted && bcu_pressure_trusted(b, k);
         if ((p->model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * v)) {
             sum += b->in.pressure_pa[k];
         }
@@ -34,26 +27,30 @@ static float brakes_decel(const abs_bcu_t *b, float v)
     return trusted ? (sum * p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg)) : -1.0f;
 }
 
-/* Every configured brake released (its trusted pressure below ABS_FREE_BRAKE_PA)
- * and every wheel's speed plausible and rolling at ABS_ROLLING_RATIO of the
- * estimate or more (readings that all fell far below it at once are the
- * RDU's, not free wheels). */
+/* Wheel k's brake released (its pressure, following the screw, below
+ * ABS_PROT_FREE_BRAKE_PA) and its speed plausible and rolling at
+ * ABS_ROLLING_RATIO of the estimate or more (readings that all fell far below
+ * it at once are the RDU's, not free wheels). */
+static bool brake_free(const abs_bcu_t *b, uint16_t k)
+{
+    return b->prot_out.wheel_ok[k] && bcu_pressure_follows(&b->ch[k]) &&
+           (b->in.pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA) &&
+           ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
+}
+
+/* Every configured brake released. */
 static bool all_free(const abs_bcu_t *b)
 {
     uint16_t k;
     bool free = true;
     for (k = 0u; k < b->p.n_wheels; ++k) {
-        free = free && b->prot_out.wheel_ok[k] && pressure_follows(b, k) &&
-               (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA) &&
-               ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
+        free = free && brake_free(b, k);
     }
     return free;
 }
 
-/* Some wheel rolls free: its brake released (a trusted pressure below
- * ABS_FREE_BRAKE_PA) for ABS_FREE_ANCHOR_PERIODS, its reading plausible and at
- * ABS_ROLLING_RATIO of the estimate or more, and it has spun up (no longer
- * speeding up). A free wheel rolls at the aircraft's speed: the slip loop
+/* Some wheel rolls free: its brake released (brake_free, with feedback) for
+ * ABS_FREE_ANCHOR_PERIODS, and it has spun up (no longer speeding up). A free wheel rolls at the aircraft's speed: the slip loop
  * that released it read a slip the estimate gave it (an estimate that fell
  * too slowly after an early loss of the ground speed, envelope stop 7180 of
  * seed 7). */
@@ -63,9 +60,7 @@ static bool some_wheel_free(abs_bcu_t *b)
     bool some = false;
     for (k = 0u; k < b->p.n_wheels; ++k) {
         float rim = b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k];
-        bool released = b->prot_out.wheel_ok[k] && pressure_follows(b, k) &&
-                        (b->in.age_fb[k] <= b->p.fb_timeout_periods) && (b->in.pressure_pa[k] < ABS_FREE_BRAKE_PA) &&
-                        (rim >= (ABS_ROLLING_RATIO * b->v_est_mps));
+        bool released = brake_free(b, k) && (b->in.age_fb[k] <= b->p.fb_timeout_periods);
         if (!released) {
             b->free_count[k] = 0u;
             b->free_spun[k] = false;
@@ -108,7 +103,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
         pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
         pi.pressure_pa[k] = in->pressure_pa[k];
-        pi.pressure_trusted[k] = pressure_follows(b, k);
+        pi.pressure_trusted[k] = bcu_pressure_follows(&b->ch[k]);
         pi.active[k] = b->ch[k].sig.mode != ABS_WHEEL_OFF;
         pi.x2d_prev_pa[k] = b->ch[k].x2d_prev_pa;
         /* held short of a command of at most u_max, the screw away from its
@@ -211,7 +206,8 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
  * offset's or a stuck bit's step, a gain error's excess as the pressure
  * changes) or stands while the screw moves (a freeze, with noise on it or
  * not) leaves the innovation's allowance: the reading is not the screw's
- * pressure for the landing. The model runs only while the EMAC does what the
+ * pressure until it has met the open-loop estimate again for
+ * ABS_SCREW_READMIT_PERIODS. The model runs only while the EMAC does what the
  * BCU commands: not while it follows the pedal, reports its motor held short
  * (saturated) or leaves a command unanswered past the resend time; it
  * restarts from the reading afterwards. */

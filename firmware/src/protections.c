@@ -9,13 +9,10 @@
 #include <math.h>
 
 #define PROT_TIME_CAP_S 1000.0f
-/* A brake below this pressure holds a rolling wheel's slip to a few tenths of
- * a percent even on ice (K_b P = mu R_g N: 125 N m at 0.05 MPa, mu 0.014 of a
- * main wheel's load; 0.1 % of slip on Table 1 ice), so a wheel that reads a
- * slip of 1 % or more with it, and is not spinning up, is not free only
- * because the ground speed says so. The slip loop that releases a brake for a
- * slip it reads drives it to 0. */
-#define ABS_FREE_PRESSURE_PA 0.05e6f
+/* A wheel whose brake is released (below ABS_PROT_FREE_BRAKE_PA) reads a slip
+ * of 1 % or more, and is not spinning up, is not free only because the
+ * ground speed says so. The slip loop that releases a brake for a slip it
+ * reads drives it to 0. */
 #define ABS_FREE_RIM_RATIO   0.99f
 /* ... less what the ground speed's noise (0.1 m/s rms) and a few periods of
  * its lag at a braked deceleration can take off a free wheel's reading */
@@ -446,7 +443,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
              * slip) */
             float rim = r * in->wheel_speed_radps[k];
             free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
-                        in->pressure_trusted[k] && !s->released[k] && (in->pressure_pa[k] < ABS_FREE_PRESSURE_PA) &&
+                        in->pressure_trusted[k] && !s->released[k] && (in->pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA) &&
                         (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS)) &&
                         (rim >= (ABS_OBS_ROLLING * v));
             slip_sum += 1.0f - (rim / v);

@@ -64,6 +64,13 @@
 extern "C" {
 #endif
 
+/* A brake below this pressure holds a rolling wheel's slip to a few tenths of
+ * a percent even on ice (K_b P = mu R_g N: 125 N m at 0.05 MPa, mu 0.014 of a
+ * main wheel's load; 0.1 % of slip on Table 1 ice): the brake is released and
+ * its wheel rolls free (the free-wheel check here, the speed estimate without
+ * a ground speed in bcu_protect.c). */
+#define ABS_PROT_FREE_BRAKE_PA 0.05e6f
+
 typedef struct {
     /* touchdown / spin-up */
     float spinup_speed_mps;        /* wheel rim speed that counts as spun up */
