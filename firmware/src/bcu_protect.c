@@ -92,6 +92,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     for (k = 0u; k < 2u; ++k) {
         pi.rdu_fresh[k] = in->seen_rdu[k] && (in->age_rdu[k] == 1u);
         pi.rdu_ok[k] = x->rdu_ok[k];
+        pi.ground_valid[k] = !in->ground_invalid[k];
     }
     pi.ground_speed_mps = in->ground_speed_mps;
     pi.slew_pa_s = b->g2 * p->u_max_radps;
@@ -100,6 +101,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     pi.drag_per_v2 = (0.5f * p->model.rho * p->model.cx * p->model.sx_m2) / p->model.mass_kg;
     for (k = 0u; k < p->n_wheels; ++k) { /* the protections read the configured wheels only */
         pi.wheel_speed_radps[k] = in->wheel_speed_radps[k];
+        pi.wheel_valid[k] = !in->wheel_invalid[k];
         pi.fb_fresh[k] = in->seen_fb[k] && (in->age_fb[k] == 1u);
         pi.fb_ok[k] = in->age_fb[k] <= p->fb_timeout_periods;
         pi.pressure_pa[k] = in->pressure_pa[k];

@@ -16,6 +16,7 @@ void bcu_rx_reset(abs_bcu_t *b)
         in->pressure_pa[k] = 0.0f;
         in->emac_fault[k] = false;
         in->emac_saturated[k] = false;
+        in->wheel_invalid[k] = false;
         in->age_fb[k] = 0xFFFFu;
         in->seen_fb[k] = false;
         abs_e2e_rx_init(&in->e2e_fb[k], b->p.counter_max_delta);
@@ -23,6 +24,7 @@ void bcu_rx_reset(abs_bcu_t *b)
     for (k = 0u; k < 2u; ++k) {
         in->age_rdu[k] = 0xFFFFu;
         in->seen_rdu[k] = false;
+        in->ground_invalid[k] = false;
         abs_e2e_rx_init(&in->e2e_rdu[k], b->p.counter_max_delta);
     }
     in->ground_speed_mps = 0.0f;
@@ -101,9 +103,17 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
         uint16_t bank = (uint16_t)((id == ABS_ID_RDU_SENSOR_A) ? 0u : 1u);
         st = abs_decode_rdu_sensor(f, bank, &m, &counter);
         if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
+            /* a signal the RDU flags invalid keeps its flag with its frame
+             * (protections.c: not plausible while it stands); an invalid
+             * ground speed does not overwrite the other bank's */
             in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
             in->wheel_speed_radps[(2u * bank) + 1u] = m.wheel_speed_radps[1];
-            in->ground_speed_mps = m.ground_speed_mps;
+            in->wheel_invalid[2u * bank] = m.wheel_invalid[0];
+            in->wheel_invalid[(2u * bank) + 1u] = m.wheel_invalid[1];
+            in->ground_invalid[bank] = m.ground_invalid;
+            if (!m.ground_invalid) {
+                in->ground_speed_mps = m.ground_speed_mps;
+            }
             in->weight_on_wheels = m.weight_on_wheels;
             in->age_rdu[bank] = 0u;
             in->seen_rdu[bank] = true;

@@ -86,28 +86,40 @@ static uint32_t rdu_sensor_id(uint16_t bank)
     return (bank == 0u) ? ABS_ID_RDU_SENSOR_A : ABS_ID_RDU_SENSOR_B;
 }
 
+/* b1[5], b1[6], b1[7]: wheel 0, wheel 1 and the ground speed flagged invalid */
+#define RDU_W0_INVALID 0x20u
+#define RDU_W1_INVALID 0x40u
+#define RDU_VG_INVALID 0x80u
+
 abs_msg_status_t abs_encode_rdu_sensor(const abs_rdu_sensor_t *m, uint16_t bank, uint16_t counter, abs_can_frame_t *f)
 {
-    uint16_t w0;
-    uint16_t w1;
-    uint16_t vg;
+    abs_msg_status_t st = ABS_MSG_OK;
+    uint16_t w0 = 0u;
+    uint16_t w1 = 0u;
+    uint16_t vg = 0u;
 
     if (bank > 1u) {
-        return ABS_MSG_ERR_ID;
+        st = ABS_MSG_ERR_ID;
+    } else if ((!m->wheel_invalid[0] &&
+                !scale_unsigned(m->wheel_speed_radps[0], WHEEL_SPEED_MAX, WHEEL_SPEED_SCALE, &w0)) ||
+               (!m->wheel_invalid[1] &&
+                !scale_unsigned(m->wheel_speed_radps[1], WHEEL_SPEED_MAX, WHEEL_SPEED_SCALE, &w1)) ||
+               (!m->ground_invalid &&
+                !scale_unsigned(m->ground_speed_mps, GROUND_SPEED_MAX, GROUND_SPEED_SCALE, &vg))) {
+        st = ABS_MSG_ERR_RANGE;
+    } else {
+        /* an invalid signal is sent as 0 */
+        uint32_t b1 = ((uint32_t)counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u) |
+                      (m->wheel_invalid[0] ? RDU_W0_INVALID : 0u) | (m->wheel_invalid[1] ? RDU_W1_INVALID : 0u) |
+                      (m->ground_invalid ? RDU_VG_INVALID : 0u);
+        abs_frame_begin(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
+        abs_frame_put_octet(f, 1u, b1);
+        abs_frame_put_u16le(f, 2u, w0);
+        abs_frame_put_u16le(f, 4u, w1);
+        abs_frame_put_u16le(f, 6u, vg);
+        abs_frame_seal(f);
     }
-    if (!scale_unsigned(m->wheel_speed_radps[0], WHEEL_SPEED_MAX, WHEEL_SPEED_SCALE, &w0) ||
-        !scale_unsigned(m->wheel_speed_radps[1], WHEEL_SPEED_MAX, WHEEL_SPEED_SCALE, &w1) ||
-        !scale_unsigned(m->ground_speed_mps, GROUND_SPEED_MAX, GROUND_SPEED_SCALE, &vg)) {
-        return ABS_MSG_ERR_RANGE;
-    }
-
-    abs_frame_begin(f, rdu_sensor_id(bank), ABS_DLC_RDU_SENSOR);
-    abs_frame_put_octet(f, 1u, ((uint32_t)counter & COUNTER_MASK) | (m->weight_on_wheels ? 0x10u : 0u));
-    abs_frame_put_u16le(f, 2u, w0);
-    abs_frame_put_u16le(f, 4u, w1);
-    abs_frame_put_u16le(f, 6u, vg);
-    abs_frame_seal(f);
-    return ABS_MSG_OK;
+    return st;
 }
 
 abs_msg_status_t abs_decode_rdu_sensor(const abs_can_frame_t *f, uint16_t bank, abs_rdu_sensor_t *m, uint16_t *counter)
@@ -129,8 +141,10 @@ abs_msg_status_t abs_decode_rdu_sensor(const abs_can_frame_t *f, uint16_t bank, 
     w0 = abs_frame_get_u16le(f, 2u);
     w1 = abs_frame_get_u16le(f, 4u);
     vg = abs_frame_get_u16le(f, 6u);
-    if (((b1 & 0xE0u) != 0u) || (w0 > WHEEL_SPEED_RAW_MAX) || (w1 > WHEEL_SPEED_RAW_MAX) ||
-        (vg > GROUND_SPEED_RAW_MAX)) {
+    /* an invalid signal must be sent as 0: anything else is a corrupt frame */
+    if ((w0 > (((b1 & RDU_W0_INVALID) != 0u) ? 0u : WHEEL_SPEED_RAW_MAX)) ||
+        (w1 > (((b1 & RDU_W1_INVALID) != 0u) ? 0u : WHEEL_SPEED_RAW_MAX)) ||
+        (vg > (((b1 & RDU_VG_INVALID) != 0u) ? 0u : GROUND_SPEED_RAW_MAX))) {
         return ABS_MSG_ERR_RANGE;
     }
 
@@ -138,6 +152,9 @@ abs_msg_status_t abs_decode_rdu_sensor(const abs_can_frame_t *f, uint16_t bank, 
     m->wheel_speed_radps[1] = (float)w1 * WHEEL_SPEED_FACTOR;
     m->ground_speed_mps = (float)vg * GROUND_SPEED_FACTOR;
     m->weight_on_wheels = (b1 & 0x10u) != 0u;
+    m->wheel_invalid[0] = (b1 & RDU_W0_INVALID) != 0u;
+    m->wheel_invalid[1] = (b1 & RDU_W1_INVALID) != 0u;
+    m->ground_invalid = (b1 & RDU_VG_INVALID) != 0u;
     *counter = (uint16_t)(b1 & COUNTER_MASK);
     return ABS_MSG_OK;
 }

@@ -357,7 +357,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     float dt = in->dt_s;
     float r = in->wheel_radius_m;
     float v = in->ground_speed_mps;
-    bool ground_fresh = in->rdu_fresh[0] || in->rdu_fresh[1];
+    /* a bank whose frames come and whose RDU does not flag the ground speed
+     * invalid carries it */
+    bool ground_valid = (in->rdu_ok[0] && in->ground_valid[0]) || (in->rdu_ok[1] && in->ground_valid[1]);
+    bool ground_fresh = (in->rdu_fresh[0] && in->ground_valid[0]) || (in->rdu_fresh[1] && in->ground_valid[1]);
     bool rolling;
     float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
     float track_allow; /* the actuator check's allowance: its error and the motor's lag at full speed */
@@ -371,16 +374,16 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
                        p->ground_noise_mps, dt, p->reseed_periods, p->recover_periods);
     for (k = 0u; k < n; ++k) {  /* channels beyond n_wheels are never read */
-        (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u],
+        (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u] && in->wheel_valid[k],
                            p->wheel_speed_max_radps, p->wheel_accel_max_radps2, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
-        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
+        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
         o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
     }
-    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u);
+    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
 
     /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
     for (k = 0u; k < n; ++k) {
@@ -598,7 +601,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 
     /* ---- verdicts after the cross checks, and the actuator supervision */
-    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u);
+    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
     if (!o.ground_ok) {
         o.fault |= ABS_FAULT_GROUND_SENSOR;
     }
@@ -633,7 +636,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if ((s->track_time_s[k] >= p->track_timeout_s) || (s->limited_s[k] >= p->track_timeout_s)) {
             o.fault |= ABS_FAULT_ACTUATOR;
         }
-        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k];
+        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
         if (!o.wheel_ok[k]) {
             o.fault |= ABS_FAULT_WHEEL_SENSOR;
         }

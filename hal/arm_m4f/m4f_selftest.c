@@ -117,6 +117,9 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
         rdu.wheel_speed_radps[1] = s.w_radps[1];
         rdu.ground_speed_mps = s.v_mps;
         rdu.weight_on_wheels = true;
+        rdu.wheel_invalid[0] = false;
+        rdu.wheel_invalid[1] = false;
+        rdu.ground_invalid = false;
         if (abs_encode_rdu_sensor(&rdu, 0u, counter, &f) == ABS_MSG_OK) {
             (void)m4f_loop_put(&f);
         }

@@ -20,18 +20,20 @@ std::vector<abs_can_frame_t> PlantNodes::sensor_frames(const abs_plant::SensorRe
   out.reserve(8);
   const int banks = (n_ + 1) / 2;
   for (int b = 0; b < banks; ++b) {
+    // a reading the RDU has lost is flagged invalid (sent as 0) in a frame
+    // that stays alive: one sensor's loss is not the RDU's
     abs_rdu_sensor_t m{};
-    bool ok = r.ground_speed_valid && std::isfinite(r.ground_speed_mps);
+    m.ground_invalid = !(r.ground_speed_valid && std::isfinite(r.ground_speed_mps));
     for (int k = 0; k < 2; ++k) {
       int w = 2 * b + k;
       double ws = (w < n_) ? r.wheel_speed_radps[w] : 0.0;
-      if (w < n_ && (!r.wheel_speed_valid[w] || !std::isfinite(ws))) ok = false;
-      m.wheel_speed_radps[k] = static_cast<float>(clip(ws, 0.0, 600.0));
+      m.wheel_invalid[k] = w < n_ && (!r.wheel_speed_valid[w] || !std::isfinite(ws));
+      m.wheel_speed_radps[k] = m.wheel_invalid[k] ? 0.0f : static_cast<float>(clip(ws, 0.0, 600.0));
     }
-    m.ground_speed_mps = static_cast<float>(clip(r.ground_speed_mps, 0.0, 150.0));
+    m.ground_speed_mps = m.ground_invalid ? 0.0f : static_cast<float>(clip(r.ground_speed_mps, 0.0, 150.0));
     m.weight_on_wheels = wow;
     abs_can_frame_t f;
-    if (ok && abs_encode_rdu_sensor(&m, static_cast<uint16_t>(b), ctr_rdu_[b], &f) == ABS_MSG_OK) {
+    if (abs_encode_rdu_sensor(&m, static_cast<uint16_t>(b), ctr_rdu_[b], &f) == ABS_MSG_OK) {
       ctr_rdu_[b] = static_cast<uint16_t>((ctr_rdu_[b] + 1u) & 0xFu);
       out.push_back(f);
     }
@@ -79,8 +81,12 @@ void PlantNodes::hear(const std::vector<abs_can_frame_t>& frames) {
     for (int k = 0; k < 2; ++k) {
       const int w = 2 * bank + k;
       if (w >= n_) continue;
-      const double rim = fallback_.wheel_radius_m * m.wheel_speed_radps[k];
       bool& rel = lock_release_[static_cast<std::size_t>(w)];
+      if (m.wheel_invalid[k] || m.ground_invalid) {
+        rel = false;  // no lock to see without both readings
+        continue;
+      }
+      const double rim = fallback_.wheel_radius_m * m.wheel_speed_radps[k];
       rel = fallback_.wheel_radius_m > 0.0 && (rel ? rim < 0.8 * v : (v > 5.0 && rim < 0.3 * v));
     }
   }

@@ -32,9 +32,10 @@ struct Expect {
 // Latencies: status frames go out every 10 periods, so every figure includes up
 // to 10 periods of reporting delay (docs/safety.md, "Detection latency").
 const Expect kMatrix[] = {
-    // gaps: ridden through (pressure held, ABS_FAULT_INPUT_GAP) after 2 periods,
-    // timed out (RDU_TIMEOUT, DEGRADED) after 20 (P8, docs/safety.md)
-    {"sensor_dropout", ABS_FAULT_RDU_TIMEOUT, 31},
+    // a wheel speed the RDU flags invalid in a live frame: that wheel's
+    // sensor fault at once (pair control), the RDU not timed out
+    {"sensor_dropout", ABS_FAULT_WHEEL_SENSOR, 11},
+    {"sensor_dropout_ground", ABS_FAULT_GROUND_SENSOR, 11},
     {"sensor_stuck", ABS_FAULT_WHEEL_SENSOR, 11},
     {"sensor_stuck_ground", ABS_FAULT_GROUND_SENSOR, 11},
     {"sensor_noise", ABS_FAULT_WHEEL_SENSOR, 15},
@@ -219,6 +220,36 @@ TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
   }
 }
 
+// sensor_dropout of a wheel speed or the ground speed: the RDU flags that
+// reading invalid (RDU_SENSOR b1[7:5]) and its frames stay alive, so the BCU
+// loses the one signal (its sensor fault, at once) and never the RDU (no
+// timeout, no input gap, no manual braking).
+TEST(FaultScenarios, ALostReadingLeavesItsRduFrameAlive) {
+  for (const auto& [file, bit] : {std::pair<const char*, uint16_t>{"sensor_dropout", ABS_FAULT_WHEEL_SENSOR},
+                                  {"sensor_dropout_ground", ABS_FAULT_GROUND_SENSOR}}) {
+    const abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file + ".toml");
+    uint16_t seen = 0;
+    bool manual = false;
+    abs_hil::RunOptions opt;
+    opt.on_period = [&](const abs_hil::PeriodView& v) {
+      for (int w = 0; w < sc.aircraft.n_wheels; ++w)
+        manual = manual || v.bcu.ch[w].sig.mode == ABS_WHEEL_MANUAL;
+      for (uint16_t i = 0; i < v.n_out; ++i) {
+        abs_bcu_status_t st;
+        uint16_t ctr;
+        if (v.bcu_out[i].id == ABS_ID_BCU_STATUS && abs_decode_bcu_status(&v.bcu_out[i], &st, &ctr) == ABS_MSG_OK)
+          seen = static_cast<uint16_t>(seen | st.fault_word);
+      }
+    };
+    const abs_hil::RunRecord r = abs_hil::run_in_process(sc, opt);
+    EXPECT_TRUE(r.stopped) << file;
+    EXPECT_TRUE(seen & bit) << file;
+    EXPECT_FALSE(seen & ABS_FAULT_RDU_TIMEOUT) << file;
+    EXPECT_FALSE(seen & ABS_FAULT_INPUT_GAP) << file;
+    EXPECT_FALSE(manual) << file;
+  }
+}
+
 // A frame fault with a wheel hits that EMAC's feedback alone, or the frames
 // of that wheel's bank; without one, every frame of its kind.
 TEST(FaultScenarios, AFrameFaultWithAWheelHitsThatEmacsFeedbackOnly) {
@@ -392,7 +423,9 @@ struct Bound80 {
 // 0.3 s onset ramp after it, rounded up; measured ratios (dry / wet / icy) in
 // the comment. Whole-stop faults are bounded by what they leave.
 const Bound80 kBounds80[] = {
-    // one of two brakes for 0.2 + 0.3 s; measured 1.011 / 1.0008 / -. On ice
+    // one of two brakes for 0.2 + 0.3 s; measured 1.0048 / 1.0003 / 1.0000
+    // since the RDU flags the lost reading in a live frame (pair control for
+    // its wheel); 1.011 / 1.0008 / - when it dropped the whole frame. On ice
     // the release cross-check blames the ground speed (the released wheel
     // spins up slowly on ice), so the rest of the stop runs on the wheels'
     // speed estimate with its re-anchoring releases (one brake of two for
@@ -409,6 +442,10 @@ const Bound80 kBounds80[] = {
     // braking; measured 1.123 / 1.127 / 1.027 (before the estimate: every
     // channel DEGRADED at 3 MPa, 1.624 / 1.265, and a wheel locked 141 s on ice)
     {"sensor_stuck_ground", "sensor_stuck_ground", 0, 1.15, 1.15, 1.05, ""},
+    // the ground speed lost (flagged invalid, its frames alive) for 1 s: the
+    // wheel-based estimate for the landing (not latched: it comes back, but
+    // P5's 15 % bounds it); measured 1.0003 / 1.0002 / 1.0000
+    {"sensor_dropout_ground", "sensor_dropout_ground", 0, 1.15, 1.15, 1.05, ""},
     // one brake for 0.1 + 0.3 s; measured 1.0065 / 1.0037 / 1.0000
     {"sensor_noise", "sensor_noise", 0, 1.03, 1.025, 1.004, ""},
     // one pressure loop open (holding) for 0.05 + 0.3 s; measured 1.0022 / 1.0012 / 1.0000

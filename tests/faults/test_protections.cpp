@@ -26,7 +26,9 @@ struct Prot {
             in.fb_ok[k] = true;
             in.active[k] = true;
             in.pressure_trusted[k] = true;
+            in.wheel_valid[k] = true;
         }
+        in.ground_valid[0] = in.ground_valid[1] = true;
     }
     // one period with a fresh sample of everything
     abs_prot_output_t step(float v, float w0, float w1, float p0 = 5e6f, float p1 = 5e6f) {
@@ -411,6 +413,44 @@ TEST(Protections, RangeAndRateViolationsInvalidateForRecoverPeriods) {
     for (int k = 0; k < 150; ++k) abs_prot_step(&t.s, &t.p, &t.in);
     o = t.step(20.0f, Prot::w(20.0f, 0.1f), Prot::w(20.0f, 0.1f), 1e6f, 1e6f);
     EXPECT_TRUE(o.wheel_ok[0] && o.ground_ok && o.pressure_ok[0]);
+}
+
+// A reading the RDU flags invalid (RDU_SENSOR b1[7:5]) in a frame that stays
+// alive: that signal is not plausible while the flag stands, at once and
+// without latching, and the others of the frame go on being used; its value
+// (sent as 0) never reaches the rate check, so the reading is believed again
+// from its first valid sample.
+TEST(Protections, ASignalTheRduFlagsInvalidIsNotUsedWhileTheFlagStands) {
+    Prot t;
+    const float v = 50.0f, w = Prot::w(50.0f, 0.1f);
+    abs_prot_output_t o = t.step(v, w, w);
+    ASSERT_TRUE(o.wheel_ok[0] && o.wheel_ok[1] && o.ground_ok);
+    t.in.wheel_valid[0] = false;
+    o = t.step(v, 0.0f, w);
+    EXPECT_FALSE(o.wheel_ok[0]);
+    EXPECT_TRUE(o.wheel_ok[1] && o.ground_ok);
+    EXPECT_TRUE(o.fault & ABS_FAULT_WHEEL_SENSOR);
+    for (int k = 0; k < 100; ++k) o = t.step(v, 0.0f, w);
+    EXPECT_FALSE(o.wheel_ok[0]);
+    t.in.wheel_valid[0] = true;
+    o = t.step(v, w, w);
+    EXPECT_TRUE(o.wheel_ok[0]) << "not latched, and the 0 sent meanwhile is not a rate violation";
+    EXPECT_FALSE(o.fault & ABS_FAULT_WHEEL_SENSOR);
+    // the ground speed: lost while every bank that carries it flags it
+    t.in.ground_valid[0] = false;
+    o = t.step(0.0f, w, w);
+    EXPECT_FALSE(o.ground_ok);
+    EXPECT_TRUE(o.fault & ABS_FAULT_GROUND_SENSOR);
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+    t.in.ground_valid[0] = true;
+    o = t.step(v, w, w);
+    EXPECT_TRUE(o.ground_ok);
+    EXPECT_EQ(t.s.implausible_samples, 0u);
+    // a bank that carries it valid keeps it: bank B's frames alive, its flag clear
+    t.in.rdu_ok[1] = true;
+    t.in.ground_valid[0] = false;
+    o = t.step(v, w, w);
+    EXPECT_TRUE(o.ground_ok);
 }
 
 TEST(Protections, ActuatorThatDoesNotFollowIsFlagged) {

@@ -37,6 +37,9 @@ E2E = [("CRC", 0, 8, False, None), ("Counter", 8, 4, False, None)]
 def _rdu(w0, w1):
     return E2E + [
         ("WeightOnWheels", 12, 1, False, None),
+        ("WheelSpeed%dInvalid" % w0, 13, 1, False, None),
+        ("WheelSpeed%dInvalid" % w1, 14, 1, False, None),
+        ("GroundSpeedInvalid", 15, 1, False, None),
         ("WheelSpeed%d" % w0, 16, 16, False, "wheel speed"),
         ("WheelSpeed%d" % w1, 32, 16, False, "wheel speed"),
         ("GroundSpeed", 48, 16, False, "ground speed"),

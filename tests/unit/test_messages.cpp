@@ -596,19 +596,48 @@ TEST(Messages, RawAboveRangeIsRejectedOnDecode)
     }
 }
 
+TEST(Messages, AnInvalidRduSignalIsFlaggedInALiveFrame)
+{
+    abs_can_frame_t f;
+    uint16_t ctr = 99u;
+    for (unsigned sig = 0u; sig < 3u; ++sig) {
+        abs_rdu_sensor_t r{{123.0f, 45.0f}, 67.0f, true};
+        // the lost signal carries a value out of range: not encoded, sent as 0
+        if (sig < 2u) {
+            r.wheel_invalid[sig] = true;
+            r.wheel_speed_radps[sig] = -1.0f;
+        } else {
+            r.ground_invalid = true;
+            r.ground_speed_mps = 1.0e9f;
+        }
+        ASSERT_EQ(abs_encode_rdu_sensor(&r, 0u, 3u, &f), ABS_MSG_OK) << sig;
+        EXPECT_EQ(f.data[1] & 0xE0u, 0x20u << sig) << sig;
+        EXPECT_EQ(u16le(f, 2u + 2u * sig), 0u) << sig;
+        abs_rdu_sensor_t o{};
+        ASSERT_EQ(abs_decode_rdu_sensor(&f, 0u, &o, &ctr), ABS_MSG_OK) << sig;
+        EXPECT_EQ(ctr, 3u);
+        EXPECT_EQ(o.wheel_invalid[0], sig == 0u);
+        EXPECT_EQ(o.wheel_invalid[1], sig == 1u);
+        EXPECT_EQ(o.ground_invalid, sig == 2u);
+        // the signals still valid are decoded
+        EXPECT_FLOAT_EQ(o.wheel_speed_radps[0], sig == 0u ? 0.0f : 123.0f);
+        EXPECT_FLOAT_EQ(o.wheel_speed_radps[1], sig == 1u ? 0.0f : 45.0f);
+        EXPECT_FLOAT_EQ(o.ground_speed_mps, sig == 2u ? 0.0f : 67.0f);
+        EXPECT_TRUE(o.weight_on_wheels);
+        // an invalid signal with a value other than 0 is a corrupt frame
+        f.data[2u + 2u * sig] = 1u;
+        reseal(f);
+        EXPECT_EQ(abs_decode_rdu_sensor(&f, 0u, &o, &ctr), ABS_MSG_ERR_RANGE) << sig;
+    }
+}
+
 TEST(Messages, ReservedBitsMustBeZero)
 {
     abs_can_frame_t f;
     uint16_t ctr;
 
-    abs_rdu_sensor_t r{{0.0f, 0.0f}, 0.0f, false};
-    abs_rdu_sensor_t ro;
-    for (unsigned bit : {5u, 6u, 7u}) {
-        ASSERT_EQ(abs_encode_rdu_sensor(&r, 1u, 0u, &f), ABS_MSG_OK);
-        f.data[1] = static_cast<uint_least8_t>(f.data[1] | (1u << bit));
-        reseal(f);
-        EXPECT_EQ(abs_decode_rdu_sensor(&f, 1u, &ro, &ctr), ABS_MSG_ERR_RANGE) << bit;
-    }
+    // RDU_SENSOR byte 1 bits 7:5 are the per-signal invalid flags
+    // (Messages.AnInvalidRduSignalIsFlaggedInALiveFrame), no reserved bit
     abs_emac_fb_t e{0.0f, false, false};
     abs_emac_fb_t eo;
     for (unsigned bit : {6u, 7u}) {

@@ -185,6 +185,8 @@ typedef struct {
     float pressure_pa[ABS_MAX_WHEELS];
     bool  emac_fault[ABS_MAX_WHEELS];
     bool  emac_saturated[ABS_MAX_WHEELS]; /* the EMAC's motor is at a speed or stroke limit */
+    bool  wheel_invalid[ABS_MAX_WHEELS];  /* the RDU flags the wheel's speed invalid (its last frame) */
+    bool  ground_invalid[2];              /* ... the ground speed, per bank */
     float demand_pa;
     uint16_t age_rdu[2];             /* periods since last valid frame, per bank */
     uint16_t age_fb[ABS_MAX_WHEELS];

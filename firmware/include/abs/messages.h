@@ -44,11 +44,15 @@ extern "C" {
 #define ABS_DLC_PILOT_DEMAND 5u
 #define ABS_DLC_BCU_STATUS   8u
 
-/* RDU_SENSOR_A/B: two wheel speeds and the ground speed. */
+/* RDU_SENSOR_A/B: two wheel speeds and the ground speed, each with the RDU's
+ * verdict on its sensor: a signal the RDU flags invalid (a sensor it has lost)
+ * is sent as 0 in a frame that stays alive, and its value is not to be used. */
 typedef struct {
     float wheel_speed_radps[2];
     float ground_speed_mps;
     bool  weight_on_wheels;
+    bool  wheel_invalid[2];  /* b1[5], b1[6] */
+    bool  ground_invalid;    /* b1[7] */
 } abs_rdu_sensor_t;
 
 /* EMAC_FB_i: measured brake pressure (clamp force / area) of EMAC i. */

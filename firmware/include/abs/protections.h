@@ -125,7 +125,9 @@ typedef struct {
     bool  rdu_fresh[2];                     /* a new RDU sample arrived this period, per bank */
     bool  rdu_ok[2];                        /* the bank is not timed out */
     float wheel_speed_radps[ABS_MAX_WHEELS];
+    bool  wheel_valid[ABS_MAX_WHEELS];      /* the RDU does not flag the reading invalid */
     float ground_speed_mps;
+    bool  ground_valid[2];                  /* ... the ground speed, per bank */
     bool  fb_fresh[ABS_MAX_WHEELS];         /* a new pressure sample this period */
     bool  fb_ok[ABS_MAX_WHEELS];            /* pressure feedback not timed out */
     float pressure_pa[ABS_MAX_WHEELS];
