@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -395,6 +396,9 @@ int main(int argc, char** argv) {
     const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
     params = abs_hil::bcu_params_from_scenario(sc, alg);
     static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
+    if (faults.any_hang())
+      throw std::runtime_error(scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
+                               "abs-campaign): a BCU process does not stop its own task");
     if (faults.any()) b.faults = &faults;
     b.params = params;
     b.dt_s = sc.simulation.bcu_period_s;

@@ -21,6 +21,7 @@
 #include <cctype>
 #include <cinttypes>
 #include <cstdio>
+#include <stdexcept>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -168,6 +169,9 @@ int main(int argc, char** argv) {
     const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
     r.params = abs_hil::bcu_params_from_scenario(sc, alg);
     static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
+    if (faults.any_hang())
+      throw std::runtime_error(scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
+                               "abs-campaign): a BCU process does not stop its own task");
     if (faults.any()) r.faults = &faults;
     r.dt_s = sc.simulation.bcu_period_s;
     r.dt = static_cast<float>(sc.simulation.bcu_period_s);

@@ -5,7 +5,9 @@ namespace abs_hil {
 BcuRestartSchedule::BcuRestartSchedule(const std::vector<FaultConfig>& faults, double dt_s) : dt_(dt_s) {
   for (const FaultConfig& f : faults)
     if (f.kind == "bcu_restart") restarts_.push_back(f);
+    else if (f.kind == "bcu_hang") hangs_.push_back(f);
   fired_.assign(restarts_.size(), false);
+  reset_.assign(hangs_.size(), false);
 }
 
 void BcuRestartSchedule::begin_period(double t_s) {
@@ -14,6 +16,30 @@ void BcuRestartSchedule::begin_period(double t_s) {
       fired_[i] = true;
       due_ = true;
     }
+  }
+  bool hang = false;
+  std::size_t which = 0;
+  for (std::size_t i = 0; i < hangs_.size(); ++i) {
+    if (!reset_[i] && fault_active(hangs_[i], t_s, dt_)) {
+      hang = true;
+      which = i;
+    }
+  }
+  if (!hang) {
+    hung_ = false;
+    hung_s_ = 0.0;
+    return;
+  }
+  // a period begins without the last one's service: the counter runs on
+  hung_s_ = hung_ ? hung_s_ + dt_ : dt_;
+  hung_ = true;
+  if (hung_s_ > kWatchdogTimeoutS) {
+    // the counter ran out during the last period: the chip reset, the BCU
+    // boots and runs this period (the reset ends the hang)
+    reset_[which] = true;
+    hung_ = false;
+    hung_s_ = 0.0;
+    due_ = true;
   }
 }
 

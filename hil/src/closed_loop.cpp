@@ -80,6 +80,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
       faults.begin_period(st.t);
       faults.plant(plant);
       if (faults.restart_bcu()) link.restart_bcu();
+      link.hang_bcu(faults.bcu_hung());
     }
     abs_plant::SensorReadings r = plant.measure();
     unsigned bits = 0, cmd_frames = 0;

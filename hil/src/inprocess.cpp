@@ -29,6 +29,11 @@ void InProcessLink::restart_bcu() { abs_bcu_init(&bcu_, &params_); }
 
 bool InProcessLink::exchange(uint64_t, const abs_plant::PlantState&, const std::vector<abs_can_frame_t>& to_bcu,
                              std::vector<abs_can_frame_t>& from_bcu) {
+  if (hung_) {  // bcu_hang: no frame taken in, none sent, no step
+    n_out_ = 0;
+    from_bcu.clear();
+    return true;
+  }
   for (const abs_can_frame_t& f : to_bcu) {
     if (!abs_loop_hal_put(&f)) {
       failure_ = "the loop HAL's queue to the BCU is full (more than 64 frames in one period)";

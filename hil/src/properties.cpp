@@ -126,7 +126,8 @@ RunFacts facts_from_scenario(const abs_hil::Scenario& sc) {
   }
   f.gap_s = only_gaps ? gap : -1.0;
   f.any_fault = !sc.faults.empty();
-  for (const auto& fc : sc.faults) f.bcu_restarts += fc.kind == "bcu_restart" ? 1 : 0;
+  // a bcu_hang may end in a watchdog reset: a restart too
+  for (const auto& fc : sc.faults) f.bcu_restarts += (fc.kind == "bcu_restart" || fc.kind == "bcu_hang") ? 1 : 0;
   f.caution_reaction_s = sc.pilot.caution_reaction_s;
   f.pressure_slew_pa_s = sc.aircraft.cb * sc.aircraft.l0 * sc.aircraft.w_max / (2.0 * 3.14159265358979323846);
   if (!sc.controller.lambda_auto && !sc.runway.empty()) {

@@ -110,6 +110,7 @@ const std::vector<FaultKindKeys> kFaultKinds = {
     {"emac_saturation", {"wheel", "fraction"}},
     {"actuator_stuck", {"wheel"}},
     {"bcu_restart", {}},
+    {"bcu_hang", {}},
     {"runway_patch", {"patch_from", "patch_to", "c1", "c2", "c3"}},
 };
 const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "pressure", "weight_on_wheels",

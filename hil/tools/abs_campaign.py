@@ -39,7 +39,7 @@ FAMILIES = ("full", "partial", "step", "pumping", "release_reapply")
 FAULT_KINDS = ("sensor_dropout", "sensor_stuck", "sensor_noise", "sensor_bitflip", "frame_loss", "frame_delay",
                "frame_duplicate", "frame_reorder", "frame_corrupt", "emac_saturation", "actuator_stuck",
                "bcu_restart", "runway_patch", "sensor_bias", "sensor_gain", "sensor_drift", "sensor_stuck_bit",
-               "emac_status", "sensor_freeze_noise")
+               "emac_status", "sensor_freeze_noise", "bcu_hang")
 # "emac_status" is the generator's name for a wrong EMAC_FB status bit: a
 # sensor_stuck entry on signal emac_saturated or emac_fault, held set or clear;
 # "sensor_freeze_noise" for a sensor_stuck frozen at its value with noise on it
@@ -332,6 +332,10 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
             f["fraction"] = _r(rng.uniform(0.3, 1.0), 3)
         elif fault_kind == "actuator_stuck":
             f["wheel"] = wheel
+        elif fault_kind == "bcu_hang":
+            # overruns shorter than the watchdog's 4.37 ms and hangs it ends
+            # (docs/scenarios.md), log-uniformly over 1-50 ms
+            f["duration"] = _r(math.exp(rng.uniform(math.log(0.001), math.log(0.05))), 4)
         elif fault_kind == "runway_patch":
             p0 = _r(rng.uniform(20.0, 400.0), 1)
             f["patch_from"], f["patch_to"] = p0, _r(p0 + rng.uniform(10.0, 200.0), 1)

@@ -17,6 +17,7 @@
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/faults.hpp"
 #include "abs_hil/properties.hpp"
+#include "abs_hil/bcu_restarts.hpp"
 #include "abs_hil/scenario.hpp"
 
 namespace {
@@ -81,6 +82,12 @@ const Expect kMatrix[] = {
     {"emac_saturation", ABS_FAULT_ACTUATOR, 400},
     {"actuator_stuck", ABS_FAULT_ACTUATOR, 360},
     {"bcu_restart", ABS_FAULT_RESTART, 1},
+    // the task hung: the watchdog resets the chip after 4.37 ms, the BCU
+    // restarts in the 5th period and reports it at once
+    {"bcu_hang", ABS_FAULT_RESTART, 6},
+    // a 3 ms overrun, shorter than the watchdog: resumed as it was, nothing
+    // to flag (the BCU has no clock to see the lost periods by, docs/safety.md)
+    {"bcu_overrun", 0, 0},
     {"runway_patch", 0, 0},
 };
 
@@ -218,6 +225,46 @@ TEST(FaultScenarios, TheStatusBitsAreHeldAsDocumentedAndBadEntriesRefused) {
       EXPECT_NE(msg.find(b.key), std::string::npos) << msg;
     }
   }
+}
+
+// bcu_hang against the F28335's watchdog (4.37 ms, serviced at the end of
+// every period): a 3 ms hang is an overrun the BCU resumes from, no restart;
+// one without end resets the chip in the period the counter runs out (the
+// 5th at 1 ms), and the reset ends the hang.
+TEST(FaultScenarios, AHangLongerThanTheWatchdogEndsInARestart) {
+  const double dt = 1e-3;
+  auto hang = [](double duration) {
+    abs_hil::FaultConfig f;
+    f.kind = "bcu_hang";
+    f.start_s = 0.010;
+    f.duration_s = duration;
+    return std::vector<abs_hil::FaultConfig>{f};
+  };
+  for (const double d : {0.003, 0.0}) {
+    abs_hil::BcuRestartSchedule s(hang(d), dt);
+    int hung = 0, restarts = 0, restart_at = -1, last_hung = -1;
+    for (int k = 0; k < 100; ++k) {
+      s.begin_period(k * dt);
+      if (s.restart_bcu()) {
+        ++restarts;
+        restart_at = k;
+      }
+      if (s.hung()) {
+        ++hung;
+        last_hung = k;
+      }
+    }
+    if (d > 0.0) {
+      EXPECT_EQ(hung, 3);
+      EXPECT_EQ(restarts, 0);
+    } else {
+      EXPECT_EQ(hung, 4) << "periods 10..13 without a service, 4 ms < 4.37 ms";
+      EXPECT_EQ(restarts, 1);
+      EXPECT_EQ(restart_at, 14);
+      EXPECT_EQ(last_hung, 13) << "the reset ends the hang";
+    }
+  }
+  EXPECT_NEAR(abs_hil::BcuRestartSchedule::kWatchdogTimeoutS, 4.369e-3, 1e-6);
 }
 
 // sensor_dropout of a wheel speed or the ground speed: the RDU flags that
@@ -502,6 +549,10 @@ const Bound80 kBounds80[] = {
     // the BCU re-initialised at 1 s: brakes released and re-applied through the
     // onset ramp, every brake for at most 0.3 + 0.3 s; measured 1.0029 / 1.0001 / -
     {"bcu_restart", "bcu_restart", 0, 1.09, 1.07, 1.01, ""},
+    // the same restart after the watchdog's 4.37 ms without a BCU; measured 1.0034 / 1.0005 / 1.0000
+    {"bcu_hang", "bcu_hang", 0, 1.09, 1.07, 1.01, ""},
+    // 3 ms without the BCU's periods, resumed: a P8 gap's bound; measured 1.0000 / 1.0000 / 1.0000
+    {"bcu_overrun", "bcu_overrun", 0, 1.003, 1.003, 1.003, ""},
     // ice on 60-120 m from 1 s: about 43 m of it left under the aircraft, with
     // braking down to 0.05 / mu_peak, then spin-up and the onset ramp (0.3 s of
     // every brake): 43 m + 22 m; ice on ice changes nothing; measured 1.090 / 1.055 / -

@@ -47,6 +47,17 @@ if(TARGET abs-bcu AND TARGET abs-plant)
   set_tests_properties(bcu_links_no_plant PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
+# A bcu_hang is run in-process only: the BCU processes refuse it, naming the file (label unit).
+if(TARGET abs-bcu AND TARGET abs-replay-bcu)
+  foreach(prog abs-bcu abs-replay-bcu)
+    add_test(NAME ${prog}_refuses_bcu_hang
+             COMMAND sh -c "$<TARGET_FILE:${prog}> '${PROJECT_SOURCE_DIR}/hil/scenarios/faults/bcu_hang.toml' < /dev/null; echo \"rc=$?\""
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(${prog}_refuses_bcu_hang PROPERTIES LABELS unit TIMEOUT 30
+      PASS_REGULAR_EXPRESSION "bcu_hang.toml: a bcu_hang fault runs with the in-process BCU only.*rc=2")
+  endforeach()
+endif()
+
 # The one table of [controller] keys against the firmware, the loader and the docs (label unit, < 1 s).
 if(TARGET abs_scenario)
   abs_add_gtest(test_controller_keys LABEL unit SOURCES test_controller_keys.cpp LIBS abs_scenario)

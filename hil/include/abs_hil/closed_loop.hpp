@@ -90,6 +90,10 @@ class BcuLink {
   virtual ~BcuLink() = default;
   // The scenario's bcu_restart fault fires this period (before the exchange).
   virtual void restart_bcu() = 0;
+  // A bcu_hang stands this period: the BCU's task does not run (the frames to
+  // it are lost, it sends none). A BCU process applies its own schedule
+  // (abs-bcu refuses bcu_hang): only the in-process BCU hangs here.
+  virtual void hang_bcu(bool) {}
   // Hands the period's plant frames (after the fault injector) to the BCU,
   // lets it run its period and fills from_bcu (cleared by the driver) with
   // the frames it answered. False ends the run; failure() says why.
@@ -152,6 +156,7 @@ class InProcessLink : public BcuLink {
  public:
   InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
   void restart_bcu() override;
+  void hang_bcu(bool hung) override { hung_ = hung; }
   bool exchange(uint64_t k, const abs_plant::PlantState& st, const std::vector<abs_can_frame_t>& to_bcu,
                 std::vector<abs_can_frame_t>& from_bcu) override;
   void period_done(const PeriodDone& d) override;
@@ -174,6 +179,7 @@ class InProcessLink : public BcuLink {
   abs_can_frame_t out_[kOutCap];
   uint16_t n_out_ = 0;
   std::string failure_ = "the BCU link failed";
+  bool hung_ = false;
 };
 
 // abs-sim's run: run_closed_loop with an InProcessLink.

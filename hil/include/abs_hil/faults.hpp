@@ -45,8 +45,10 @@ class FaultInjector {
   // Actuator and runway faults, set and cleared on the plant as faults start and end.
   void plant(abs_plant::Plant& p);
 
-  // True in the one period a bcu_restart fault fires.
+  // True in the one period a bcu_restart fault fires, or the watchdog ends a bcu_hang.
   bool restart_bcu();
+  // The BCU's task does not run this period (bcu_hang, bcu_restarts.hpp).
+  bool bcu_hung() const { return restarts_.hung(); }
 
   bool any() const { return !faults_.empty(); }
   bool active(std::size_t i) const { return active_[i]; }
