@@ -36,6 +36,28 @@
 #define ABS_OBS_COAST_PERIODS 250u
 /* after a start: 2.5 of ABS_OBS_SMOOTH_S at 1 ms */
 #define ABS_OBS_SETTLE_PERIODS 50u
+/* Do the wheels follow the aircraft (wheels_follow): the ground speed and the
+ * rims, smoothed on ABS_TRACK_SMOOTH_S (a freeze's noise), are kept whenever
+ * the ground speed has fallen by ABS_TRACK_DV_MPS since the last snapshot
+ * (two kept, each with every rim's range since), and judged against a
+ * snapshot the ground speed has fallen ABS_TRACK_DV_MPS or more from: rims
+ * whose range stayed within ABS_TRACK_STILL of that fall follow no wheel; a
+ * rim that moved by ABS_TRACK_MOVED_MPS since the newest is a live reading
+ * (docs/safety.md section 2). By the ground speed's fall, not by
+ * time: on ice it falls 0.5 m/s in half a second, on dry in 80 ms */
+#define ABS_TRACK_SMOOTH_S 0.05f
+#define ABS_TRACK_DV_MPS 0.5f
+#define ABS_TRACK_STILL 0.25f
+/* ... and STILL only where no brake let go since (its pressure fell by no more
+ * than this fraction, or ABS_TRACK_LET_GO_PA): a wheel whose brake is let go
+ * spins up, its rim falling slower than the aircraft or rising */
+#define ABS_TRACK_LET_GO 0.1f
+#define ABS_TRACK_LET_GO_PA 0.1e6f
+#define ABS_TRACK_MOVED_MPS 0.125f
+/* a check that cannot tell yet waits at most this long (periods), then
+ * blames the ground speed as before (an aircraft that does not slow: 0.5 s
+ * covers 0.5 m/s at the 1 m/s^2 of ice) */
+#define ABS_FOLLOW_WAIT_PERIODS 500u
 
 void abs_prot_default_params(abs_prot_params_t *p)
 {
@@ -155,7 +177,24 @@ void abs_prot_reset(abs_prot_t *s)
     s->obs_settle = 0u;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         s->obs_w_prev[k] = 0.0f;
+        s->sn_rim_mps[0][k] = 0.0f;
+        s->sn_rim_mps[1][k] = 0.0f;
+        s->sn_rmin_mps[0][k] = 0.0f;
+        s->sn_rmin_mps[1][k] = 0.0f;
+        s->sn_rmax_mps[0][k] = 0.0f;
+        s->sn_rmax_mps[1][k] = 0.0f;
+        s->sn_p_pa[0][k] = 0.0f;
+        s->sn_p_pa[1][k] = 0.0f;
+        s->sn_pmin_pa[0][k] = 0.0f;
+        s->sn_pmin_pa[1][k] = 0.0f;
+        s->sn_rf_mps[k] = 0.0f;
     }
+    s->sn_have = 0u;
+    s->sn_vf_mps = 0.0f;
+    s->fw_deferred = false;
+    s->fw_wait = 0u;
+    s->sn_v_mps[0] = 0.0f;
+    s->sn_v_mps[1] = 0.0f;
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
@@ -228,6 +267,130 @@ static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k,
     }
 }
 
+/* The snapshots of the ground speed and the rims, at the end of a period
+ * with a fresh and plausible ground speed (none: they restart). */
+static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool ground_ok)
+{
+    uint16_t j;
+    uint16_t k;
+    float a = in->dt_s / ABS_TRACK_SMOOTH_S;
+    if (!ground_ok) {
+        s->sn_have = 0u;
+    } else {
+        bool take = s->sn_have == 0u;
+        s->sn_vf_mps = take ? in->ground_speed_mps : (s->sn_vf_mps + ((in->ground_speed_mps - s->sn_vf_mps) * a));
+        for (k = 0u; k < n; ++k) {
+            float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
+            s->sn_rf_mps[k] = take ? rim : (s->sn_rf_mps[k] + ((rim - s->sn_rf_mps[k]) * a));
+            for (j = 0u; j < s->sn_have; ++j) {
+                s->sn_rmin_mps[j][k] = abs_minf(s->sn_rmin_mps[j][k], s->sn_rf_mps[k]);
+                s->sn_rmax_mps[j][k] = abs_maxf(s->sn_rmax_mps[j][k], s->sn_rf_mps[k]);
+                s->sn_pmin_pa[j][k] = abs_minf(s->sn_pmin_pa[j][k], in->pressure_pa[k]);
+            }
+        }
+        if (take || ((s->sn_v_mps[0] - s->sn_vf_mps) >= ABS_TRACK_DV_MPS)) {
+            s->sn_v_mps[1] = s->sn_v_mps[0];
+            s->sn_v_mps[0] = s->sn_vf_mps;
+            for (k = 0u; k < n; ++k) {
+                s->sn_rim_mps[1][k] = s->sn_rim_mps[0][k];
+                s->sn_rmin_mps[1][k] = s->sn_rmin_mps[0][k];
+                s->sn_rmax_mps[1][k] = s->sn_rmax_mps[0][k];
+                s->sn_p_pa[1][k] = s->sn_p_pa[0][k];
+                s->sn_pmin_pa[1][k] = s->sn_pmin_pa[0][k];
+                s->sn_p_pa[0][k] = in->pressure_pa[k];
+                s->sn_pmin_pa[0][k] = in->pressure_pa[k];
+                s->sn_rim_mps[0][k] = s->sn_rf_mps[k];
+                s->sn_rmin_mps[0][k] = s->sn_rf_mps[k];
+                s->sn_rmax_mps[0][k] = s->sn_rf_mps[k];
+            }
+            s->sn_have = (s->sn_have < 2u) ? (uint16_t)(s->sn_have + 1u) : 2u;
+        }
+    }
+}
+
+/* wheels_follow: the rims stood still while the ground speed fell (every
+ * wheel speed wrong), moved with the aircraft (a ground speed that disagrees
+ * with them is the ground speed's fault), or not yet known */
+#define ABS_FOLLOW_UNSURE 0u
+#define ABS_FOLLOW_STILL  1u
+#define ABS_FOLLOW_MOVING 2u
+
+/* Every wheel's reading wrong at once (the RDU's wheel data frozen, with or
+ * without noise on it: a common-mode fault). Wheels that roll follow the
+ * aircraft: their rims fall as the ground speed falls, (1 - slip) of it, and
+ * under a ground speed that drifts down they still fall with the aircraft,
+ * most of the way; a wheel whose brake let go spins up, its rim rising. Rims
+ * that stayed put, each within ABS_TRACK_STILL of it all along, while the
+ * ground speed fell by ABS_TRACK_DV_MPS since one of the last snapshots are
+ * no wheel's (STILL); a rim that moved (fell with the aircraft, or rose as
+ * its wheel spun up) is a live wheel's (MOVING: the disagreement is the
+ * ground speed's, as before). It
+ * decides, wherever the other checks would blame the ground speed for
+ * disagreeing with every wheel, between the ground speed and every wheel
+ * speed, and a check that cannot tell yet waits. Before, every wheel overspeeding blamed the ground speed, and
+ * the estimate then ran on the frozen readings: no slip, every brake applied,
+ * both wheels locked for the stop (14.8 s on dry, 142 s on ice). */
+static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
+{
+    uint16_t j;
+    uint16_t k;
+    bool still = false;
+    bool live = false;
+    for (j = 0u; j < s->sn_have; ++j) {
+        float dv = s->sn_v_mps[j] - s->sn_vf_mps;
+        bool flat = (n > 0u) && (dv >= ABS_TRACK_DV_MPS);
+        for (k = 0u; k < n; ++k) {
+            float range = s->sn_rmax_mps[j][k] - s->sn_rmin_mps[j][k];
+            /* neither fallen with the aircraft nor risen (a wheel spinning up
+             * after its brake let go is live) at any time since, under a
+             * brake that did not let go since, or (free_wheels) that was
+             * already free then */
+            bool brake = free_wheels ? (s->sn_p_pa[j][k] < ABS_PROT_FREE_BRAKE_PA)
+                                     : (s->sn_pmin_pa[j][k] >=
+                                        (s->sn_p_pa[j][k] -
+                                         abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA)));
+            flat = flat && (range < (ABS_TRACK_STILL * dv)) && brake;
+            /* a reading that moved since the newest snapshot is a live one */
+            live = live || ((j == 0u) && (range >= ABS_TRACK_MOVED_MPS));
+        }
+        still = still || flat;
+    }
+    return still ? ABS_FOLLOW_STILL
+                 : ((live || (s->fw_wait >= ABS_FOLLOW_WAIT_PERIODS)) ? ABS_FOLLOW_MOVING : ABS_FOLLOW_UNSURE);
+}
+
+/* a check waits on wheels_follow this period */
+static void follow_wait(abs_prot_t *s)
+{
+    s->fw_deferred = true;
+}
+
+/* Every wheel's sensor condemned at once: each released for sensor_release_s
+ * (every one read no slip under a brake: they may all be locked), then the
+ * channels, with no wheel to follow, hold and go MANUAL (section 1). */
+static void condemn_every_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t n, float dt_s)
+{
+    uint16_t k;
+    for (k = 0u; k < n; ++k) {
+        if (!s->wheel_bad[k]) {
+            s->wheel_bad[k] = true;
+            s->frozen_count[k] = 0u;
+            s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
+        }
+    }
+}
+
+/* true when every one of the n wheels is in the given condition */
+static bool all_read(const bool *cond, uint16_t n)
+{
+    uint16_t k;
+    bool every = n > 0u;
+    for (k = 0u; k < n; ++k) {
+        every = every && cond[k];
+    }
+    return every;
+}
+
 /* true when every braking wheel other than w is in the given condition */
 static bool all_others(const bool *cond, const abs_prot_input_t *in, uint16_t w)
 {
@@ -287,12 +450,22 @@ static void obs_alarm(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_
         hi = (in->pressure_pa[k] > in->pressure_pa[hi]) ? k : hi;
         p_lo = abs_minf(p_lo, in->pressure_pa[k]);
     }
+    uint16_t follow = ahead ? wheels_follow(s, n, false) : ABS_FOLLOW_MOVING;
     if (ahead && (n > 1u) && ((in->pressure_pa[hi] - p_lo) > ABS_OBS_ASYM_PA)) {
         condemn_wheel(s, p, hi, n, in->dt_s);
-    } else {
+        s->obs_on = false;
+    } else if (follow == ABS_FOLLOW_STILL) {
+        /* the brakes' torque does not reach the ground, and no wheel's
+         * reading follows the aircraft: every wheel locked under frozen
+         * readings, not a ground speed that runs ahead */
+        condemn_every_wheel(s, p, n, in->dt_s);
+        s->obs_on = false;
+    } else if (follow == ABS_FOLLOW_MOVING) {
         s->ground_bad |= ABS_PROT_GROUND_CROSS;
+        s->obs_on = false;
+    } else {
+        follow_wait(s); /* not known yet: the observer runs on and alarms again */
     }
-    s->obs_on = false;
 }
 
 static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
@@ -409,6 +582,11 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             s->frozen_last[k] = w;
         }
     }
+    if (all_read(no_slip, n) && (v > p->lock_min_speed_mps) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
+        /* every braked wheel reads no slip, and none follows the aircraft
+         * (which still moves: rims and ground speed at 0 are a stop) */
+        condemn_every_wheel(s, p, n, dt);
+    }
     for (k = 0u; k < n; ++k) {
         if (stuck[k] && !all_others(repeating, in, k)) {
             /* one reading stuck while another is alive; every reading
@@ -420,12 +598,23 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
             if (all_others(over, in, k) || all_others(no_slip, in, k)) {
                 /* every wheel faster than the aircraft, or the others braked
-                 * and reading no slip at all: it is the ground speed */
-                s->ground_bad |= ABS_PROT_GROUND_CROSS;
+                 * and reading no slip at all: the ground speed, unless no
+                 * wheel follows the aircraft (then every wheel speed); not
+                 * known yet: judged again next period */
+                uint16_t follow = wheels_follow(s, n, false);
+                if (follow == ABS_FOLLOW_STILL) {
+                    condemn_every_wheel(s, p, n, dt);
+                    s->over_count[k] = 0u;
+                } else if (follow == ABS_FOLLOW_MOVING) {
+                    s->ground_bad |= ABS_PROT_GROUND_CROSS;
+                    s->over_count[k] = 0u;
+                } else {
+                    follow_wait(s); /* wait for the ground speed to fall */
+                }
             } else {
                 condemn_wheel(s, p, k, n, dt);
+                s->over_count[k] = 0u;
             }
-            s->over_count[k] = 0u;
         }
     }
 
@@ -472,7 +661,12 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
              * offset, a gain, a drift, a stuck bit or a freeze with noise on
              * it (for the landing). In the verdicts at the end now, in the
              * spin-up and lock checks next period. */
-            if (s->ground_same && !s->ground_frozen_once) {
+            uint16_t follow = wheels_follow(s, n, true);
+            if (follow == ABS_FOLLOW_STILL) {
+                /* free wheels whose readings stand while the aircraft slows:
+                 * the wheel speeds, every one */
+                condemn_every_wheel(s, p, n, dt);
+            } else if (s->ground_same && !s->ground_frozen_once) {
                 s->ground_bad |= ABS_PROT_GROUND_FROZEN;
                 s->ground_frozen_once = true;
             } else {
@@ -582,7 +776,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         if (s->released[k] && (s->release_time_s[k] >= p->release_timeout_s)) {
             /* released but not spinning up: the sensor, or the ground speed if
              * every wheel is in the same state */
-            if (all_others(released_now, in, k)) {
+            if (all_others(released_now, in, k) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
+                condemn_every_wheel(s, p, n, dt); /* readings that stand while the aircraft slows */
+            } else if (all_others(released_now, in, k)) {
                 s->ground_bad |= ABS_PROT_GROUND_CROSS;
             } else {
                 s->wheel_bad[k] = true;
@@ -644,6 +840,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             o.fault |= ABS_FAULT_PRESSURE_SENSOR;
         }
     }
+    snapshot(s, in, n, o.ground_ok && ground_fresh);
+    s->fw_wait = (s->fw_deferred && (s->fw_wait < 60000u)) ? (uint16_t)(s->fw_wait + 1u) : (s->fw_deferred ? s->fw_wait : 0u);
+    s->fw_deferred = false;
     o.latch |= o.fault;
     return o;
 }

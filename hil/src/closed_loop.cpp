@@ -27,7 +27,7 @@ double technique_demand_pa(const Scenario& sc) {
 
 void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32_t status_age_periods,
                         abs_plant::Plant& plant) {
-  if (!status_seen) return;
+  if (!status_seen && status_age_periods <= kStatusSilentPeriods) return;  // a BCU never heard is silent too
   if (limiting_ && !std::isnan(release_until_) && t >= release_until_ - 1e-9) {
     release_until_ = std::nan("");
     plant.set_demand_limit(limit_pa_);  // the drill's release done: the technique's pedal

@@ -193,13 +193,25 @@ void PropertyChecker::sample(const PropertySample& s) {
 
   // P9: the caution the cockpit shows (the BCU's bit, or the BCU silent) against
   // what the BCU reports and what the EMACs do
-  silent_lit_ = silent_lit_ || (s.status_seen && s.status_age_periods > kStatusSilentPeriods);
+  // (silent from the start counts: the cockpit annunciates a BCU it has not
+  // heard for 100 ms, whether or not it ever heard it)
+  silent_lit_ = silent_lit_ || s.status_age_periods > kStatusSilentPeriods;
   const bool caution = (sw & ABS_STATUS_CAUTION) != 0u || silent_lit_;
   if (caution && !caution_prev_) {
     ++caution_rises_;
     if (caution_first_s_ < 0.0) caution_first_s_ = s.t_s;
   }
-  if (!caution && caution_prev_) ++caution_drops_;
+  if (!caution && caution_prev_) {
+    if (s.t_s < kPowerUpS && caution_rises_ > 0) {
+      // the BCU's power-up display (it shows its conditions unlatched until
+      // every input has been seen once: the harness starts it at brake
+      // application), gone within the cockpit's own 100 ms: no caution
+      --caution_rises_;
+      if (caution_rises_ == 0) caution_first_s_ = -1.0;
+    } else {
+      ++caution_drops_;
+    }
+  }
   caution_prev_ = caution;
   const bool degraded = manual || (sw & ABS_STATUS_DEGRADED) != 0u;
   degraded_seen_ = degraded_seen_ || degraded;

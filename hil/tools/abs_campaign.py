@@ -103,6 +103,10 @@ SCHEMA = {
     "faults": {
         "probability": ("num", 0.0, 0.0, 1.0),
         "kinds": ("list", list(FAULT_KINDS), FAULT_KINDS, None),
+        # double faults: with this probability a stop with a fault has a second one,
+        # latent (drawn from latent_kinds, present from the start to the end)
+        "double": ("num", 0.0, 0.0, 1.0),
+        "latent_kinds": ("list", list(FAULT_KINDS), FAULT_KINDS, None),
         "start": ("range", [0.2, 8.0], 0.0, 1000.0),
         "duration": ("range", [0.005, 3.0], 0.001, 1000.0),
     },
@@ -201,6 +205,91 @@ def _r(x: float, nd: int = 6) -> float:
     return float(round(x, nd))
 
 
+def fault_class(f: dict) -> str:
+    """What a [[fault]] entry hits: the signal of a sensor fault (status: an EMAC_FB status bit),
+    frames, the actuator, the BCU or the runway (the double-fault table of docs/campaign.md)."""
+    k = f["kind"]
+    if k.startswith("sensor_"):
+        sig = f.get("signal", "wheel_speed")
+        return "status" if sig in ("emac_saturated", "emac_fault") else sig
+    if k.startswith("frame_"):
+        return "frames"
+    if k in ("emac_saturation", "actuator_stuck"):
+        return "actuator"
+    return "bcu" if k.startswith("bcu_") else "runway"
+
+
+def _draw_fault(rng: random.Random, fl: dict, fault_kind: str) -> dict:
+    """One [[fault]] entry of the given kind (a generator kind: emac_status and
+    sensor_freeze_noise become sensor_stuck entries), its start and duration
+    drawn from the campaign's ranges."""
+    status = fault_kind == "emac_status"
+    freeze_noise = fault_kind == "sensor_freeze_noise"
+    lo, hi = fl["duration"]
+    dur = _r(math.exp(rng.uniform(math.log(lo), math.log(hi))) if hi > lo else lo, 4)
+    f = {"kind": "sensor_stuck" if (status or freeze_noise) else fault_kind, "start": _r(_u(rng, fl["start"]), 3),
+         "duration": dur}
+    wheel = rng.choice([-1] + list(range(N_WHEELS)))
+    prob = 1.0 if rng.random() < 0.5 else _r(rng.uniform(0.05, 0.5), 3)
+    if status:
+        f["signal"] = rng.choice(["emac_saturated", "emac_fault"])
+        f["wheel"] = wheel
+        f["value"] = float(rng.randint(0, 1))
+    elif fault_kind.startswith("sensor_"):
+        sig = rng.choice(["wheel_speed", "ground_speed", "pressure"])
+        f["signal"] = sig
+        if sig != "ground_speed":
+            f["wheel"] = wheel
+        if fault_kind == "sensor_dropout":
+            f["probability"] = prob
+        elif fault_kind == "sensor_stuck":
+            if rng.random() < 0.5:
+                f["value"] = 0.0
+        elif fault_kind == "sensor_noise":
+            f["noise_std"] = _r(rng.uniform(0.0, {"wheel_speed": 5.0, "ground_speed": 2.0,
+                                                  "pressure": 5.0e5}[sig]), 3)
+        elif fault_kind == "sensor_bitflip":
+            f["bit"] = rng.randint(0, 15)
+        # the issue-25 kinds (drawn only by campaigns that list them:
+        # the draws of the kinds above are unchanged)
+        elif fault_kind == "sensor_bias":
+            f["bias"] = _r(rng.uniform(-1.0, 1.0) * BIAS_MAX[sig], 3)
+        elif fault_kind == "sensor_gain":
+            f["gain"] = _r(1.0 + rng.uniform(-GAIN_SPAN, GAIN_SPAN), 4)
+        elif fault_kind == "sensor_drift":
+            f["rate"] = _r(rng.uniform(-1.0, 1.0) * DRIFT_MAX[sig], 3)
+        elif fault_kind == "sensor_stuck_bit":
+            f["bit"] = rng.randint(0, 15)
+            f["level"] = rng.randint(0, 1)
+        elif freeze_noise:
+            f["noise_std"] = _r(rng.uniform(0.1, 1.0) * FREEZE_NOISE_MAX[sig], 4)
+    elif fault_kind.startswith("frame_"):
+        f["frame"] = rng.choice(["rdu", "emac_fb", "demand", "cmd", "status", "all"])
+        if fault_kind == "frame_delay":
+            # The BCU-EMAC loop's round trip is supervised (docs/safety.md): any delay
+            # there is detected. The RDU's own delay is not (no room for a stamp in
+            # RDU_SENSOR): the design bound is 16 periods (docs/campaign.md).
+            f["delay_periods"] = rng.randint(1, 16 if f["frame"] == "rdu" else 20)
+        else:
+            f["probability"] = prob
+        if fault_kind == "frame_corrupt":
+            f["bit"] = rng.randint(0, 63)
+    elif fault_kind == "emac_saturation":
+        f["wheel"] = wheel
+        f["fraction"] = _r(rng.uniform(0.3, 1.0), 3)
+    elif fault_kind == "actuator_stuck":
+        f["wheel"] = wheel
+    elif fault_kind == "bcu_hang":
+        # overruns shorter than the watchdog's 4.37 ms and hangs it ends
+        # (docs/scenarios.md), log-uniformly over 1-50 ms
+        f["duration"] = _r(math.exp(rng.uniform(math.log(0.001), math.log(0.05))), 4)
+    elif fault_kind == "runway_patch":
+        p0 = _r(rng.uniform(20.0, 400.0), 1)
+        f["patch_from"], f["patch_to"] = p0, _r(p0 + rng.uniform(10.0, 200.0), 1)
+        f["c1"], f["c2"], f["c3"] = SURFACES["icy"]
+    return f
+
+
 def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     """Scenario dict and the sampled parameters of stop i of seed s: a function of (cfg, seed, i) only."""
     rng = random.Random(f"abs-campaign:{seed}:{i}")  # string seeds hash with SHA-512: same on every machine
@@ -271,76 +360,19 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
         if d:
             sensors[name] = d
 
-    # at most one fault
+    # at most one fault; with [faults] double a latent one beside it
     faults = []
     fault_kind = None
+    latent_kind = None
     if rng.random() < fl["probability"]:
         fault_kind = rng.choice(fl["kinds"])
-        status = fault_kind == "emac_status"
-        freeze_noise = fault_kind == "sensor_freeze_noise"
-        lo, hi = fl["duration"]
-        dur = _r(math.exp(rng.uniform(math.log(lo), math.log(hi))) if hi > lo else lo, 4)
-        f = {"kind": "sensor_stuck" if (status or freeze_noise) else fault_kind, "start": _r(_u(rng, fl["start"]), 3),
-             "duration": dur}
-        wheel = rng.choice([-1] + list(range(N_WHEELS)))
-        prob = 1.0 if rng.random() < 0.5 else _r(rng.uniform(0.05, 0.5), 3)
-        if status:
-            f["signal"] = rng.choice(["emac_saturated", "emac_fault"])
-            f["wheel"] = wheel
-            f["value"] = float(rng.randint(0, 1))
-        elif fault_kind.startswith("sensor_"):
-            sig = rng.choice(["wheel_speed", "ground_speed", "pressure"])
-            f["signal"] = sig
-            if sig != "ground_speed":
-                f["wheel"] = wheel
-            if fault_kind == "sensor_dropout":
-                f["probability"] = prob
-            elif fault_kind == "sensor_stuck":
-                if rng.random() < 0.5:
-                    f["value"] = 0.0
-            elif fault_kind == "sensor_noise":
-                f["noise_std"] = _r(rng.uniform(0.0, {"wheel_speed": 5.0, "ground_speed": 2.0,
-                                                      "pressure": 5.0e5}[sig]), 3)
-            elif fault_kind == "sensor_bitflip":
-                f["bit"] = rng.randint(0, 15)
-            # the issue-25 kinds (drawn only by campaigns that list them:
-            # the draws of the kinds above are unchanged)
-            elif fault_kind == "sensor_bias":
-                f["bias"] = _r(rng.uniform(-1.0, 1.0) * BIAS_MAX[sig], 3)
-            elif fault_kind == "sensor_gain":
-                f["gain"] = _r(1.0 + rng.uniform(-GAIN_SPAN, GAIN_SPAN), 4)
-            elif fault_kind == "sensor_drift":
-                f["rate"] = _r(rng.uniform(-1.0, 1.0) * DRIFT_MAX[sig], 3)
-            elif fault_kind == "sensor_stuck_bit":
-                f["bit"] = rng.randint(0, 15)
-                f["level"] = rng.randint(0, 1)
-            elif freeze_noise:
-                f["noise_std"] = _r(rng.uniform(0.1, 1.0) * FREEZE_NOISE_MAX[sig], 4)
-        elif fault_kind.startswith("frame_"):
-            f["frame"] = rng.choice(["rdu", "emac_fb", "demand", "cmd", "status", "all"])
-            if fault_kind == "frame_delay":
-                # The BCU-EMAC loop's round trip is supervised (docs/safety.md): any delay
-                # there is detected. The RDU's own delay is not (no room for a stamp in
-                # RDU_SENSOR): the design bound is 16 periods (docs/campaign.md).
-                f["delay_periods"] = rng.randint(1, 16 if f["frame"] == "rdu" else 20)
-            else:
-                f["probability"] = prob
-            if fault_kind == "frame_corrupt":
-                f["bit"] = rng.randint(0, 63)
-        elif fault_kind == "emac_saturation":
-            f["wheel"] = wheel
-            f["fraction"] = _r(rng.uniform(0.3, 1.0), 3)
-        elif fault_kind == "actuator_stuck":
-            f["wheel"] = wheel
-        elif fault_kind == "bcu_hang":
-            # overruns shorter than the watchdog's 4.37 ms and hangs it ends
-            # (docs/scenarios.md), log-uniformly over 1-50 ms
-            f["duration"] = _r(math.exp(rng.uniform(math.log(0.001), math.log(0.05))), 4)
-        elif fault_kind == "runway_patch":
-            p0 = _r(rng.uniform(20.0, 400.0), 1)
-            f["patch_from"], f["patch_to"] = p0, _r(p0 + rng.uniform(10.0, 200.0), 1)
-            f["c1"], f["c2"], f["c3"] = SURFACES["icy"]
-        faults.append(f)
+        faults.append(_draw_fault(rng, fl, fault_kind))
+        # no draw at all when double is 0: the single-fault campaigns' stops are unchanged
+        if fl["double"] > 0.0 and rng.random() < fl["double"]:
+            latent_kind = rng.choice(fl["latent_kinds"])
+            latent = _draw_fault(rng, fl, latent_kind)
+            latent["start"], latent["duration"] = 0.0, 0.0  # present from the start, to the end
+            faults.insert(0, latent)
 
     name = f"{c['name']}-s{seed}-{i:05d}"
     sc = {"scenario": {"name": name, "v0": v0, "t_max": c["t_max"]}, "aircraft": aircraft, "runway": segments,
@@ -348,7 +380,9 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     params = {"algorithm": algorithm, "reference": reference, "law": f"{algorithm}/{reference}", "v0": v0,
               "mass": mass, "a": a, "hc": hc, "segments": n_seg, "surfaces": classes, "runway_class": runway_class,
               "declared": declared, "declared_wrong": bool(declared and declared != classes[0]),
-              "pedal": family, "fault": fault_kind, "wheel_speed_noise": ws["noise_std"],
+              "pedal": family, "fault": fault_kind, "latent": latent_kind,
+              "fault_class": fault_class(faults[-1]) if faults else None,
+              "latent_class": fault_class(faults[0]) if latent_kind else None, "wheel_speed_noise": ws["noise_std"],
               "ground_speed_noise": gs["noise_std"], "pressure_noise": ps["noise_std"]}
     return sc, params
 
@@ -627,6 +661,26 @@ def _pct(xs: list[float]) -> dict:
 SCORES = ("oracle_ratio", "slip_efficiency", "trigger_ratio", "max_slip", "locked_wheel_s", "release_time_s")
 
 
+def double_fault_table(done: dict) -> dict:
+    """The stops with a latent fault, by the latent fault's class and the active one's
+    ("pressure + wheel_speed"): stops, violating stops, violations per property and the
+    violating stops' numbers (docs/campaign.md, double faults). Empty without any."""
+    pairs: dict = {}
+    for i, r in sorted(done.items()):
+        prm = r["params"]
+        if not prm.get("latent"):
+            continue
+        g = pairs.setdefault(f"{prm['latent_class']} + {prm['fault_class']}",
+                             {"stops": 0, "violating": 0, "properties": {}, "violating_stops": []})
+        g["stops"] += 1
+        if r["violated"]:
+            g["violating"] += 1
+            g["violating_stops"].append(i)
+            for pid in r["violated"]:
+                g["properties"][pid] = g["properties"].get(pid, 0) + 1
+    return pairs
+
+
 def make_summary(meta: dict, done: dict, wall: float, failures: dict) -> dict:
     props: dict = {}
     by: dict = {}
@@ -649,6 +703,7 @@ def make_summary(meta: dict, done: dict, wall: float, failures: dict) -> dict:
             for d in (props.setdefault(pid, {"name": p["name"], "holds": 0, "violated": 0, "not_judged": 0}),
                       g["properties"].setdefault(pid, {"holds": 0, "violated": 0, "not_judged": 0})):
                 d[p["verdict"]] += 1
+    pairs = double_fault_table(done)
     for d in props.values():
         judged = d["holds"] + d["violated"]
         d["pass_rate"] = d["holds"] / judged if judged else None
@@ -658,6 +713,7 @@ def make_summary(meta: dict, done: dict, wall: float, failures: dict) -> dict:
     return {"campaign": meta["campaign"], "seed": meta["seed"], "stops": meta["stops"], "done": len(done),
             "status": status, "violating_stops": sum(1 for r in done.values() if r["violated"]),
             "properties": props, "by_law_and_runway": by, "wall_time_s": round(wall, 3),
+            **({"by_fault_pair": pairs} if pairs else {}),
             "failures": {f"stop-{i:05d}": v for i, v in sorted(failures.items())}}
 
 
@@ -762,6 +818,16 @@ def table(args) -> int:
             cells.append(f"{v}" if j else "-")
         print(f"| {law} | {sum(g['stops'] for g in gs)} | {sum(g['violating'] for g in gs)} | " +
               " | ".join(cells) + " |")
+    pairs = s.get("by_fault_pair")
+    if pairs:
+        print("\ndouble faults: latent (from the start) + active\n")
+        print("| latent + active | stops | violating | properties | stops violating |")
+        print("|---|---|---|---|---|")
+        for k in sorted(pairs):
+            g = pairs[k]
+            pr = ", ".join(f"{pid} {n}" for pid, n in sorted(g["properties"].items())) or "-"
+            st = ", ".join(str(x) for x in g["violating_stops"][:8]) + (" ..." if len(g["violating_stops"]) > 8 else "")
+            print(f"| {k} | {g['stops']} | {g['violating']} | {pr} | {st or '-'} |")
     classes = [c for c in ("dry", "wet", "icy") if any(c in law for law in by.values())]
     print("\ndistance / oracle, p50 / p95 / p99 / max\n")
     print("| law/reference | " + " | ".join(classes) + " |")

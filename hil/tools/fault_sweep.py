@@ -40,6 +40,7 @@ FAULTS = {
     "w_bit1": {"kind": "sensor_stuck_bit", "signal": "wheel_speed", "wheel": 0, "bit": 10, "level": 1},
     "w_bit0": {"kind": "sensor_stuck_bit", "signal": "wheel_speed", "wheel": 0, "bit": 12, "level": 0},
     "w_lost": {"kind": "sensor_dropout", "signal": "wheel_speed", "wheel": 0},
+    "w_all_freeze_n": {"kind": "sensor_stuck", "signal": "wheel_speed", "wheel": -1, "noise_std": 0.2},
     "g_freeze_n": {"kind": "sensor_stuck", "signal": "ground_speed", "noise_std": 0.1},
     "g_bias_hi": {"kind": "sensor_bias", "signal": "ground_speed", "bias": 3.0},
     "g_bias_lo": {"kind": "sensor_bias", "signal": "ground_speed", "bias": -3.0},

@@ -2,7 +2,7 @@
 # (hil/tools/abs_campaign.py, Dask) driving the abs-sim of this build.
 # Not for the asan preset (each stop is a separate abs-sim process: slow under
 # the sanitizers and no C++ of its own to check): ctest --preset asan -LE campaign.
-foreach(case determinism bad_files shrink resume hang cluster)
+foreach(case determinism bad_files shrink resume hang cluster double)
   add_test(NAME campaign.${case}
            COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/campaign_tests.py ${case}
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
@@ -20,6 +20,7 @@ set_tests_properties(campaign.sensor_faults_runs PROPERTIES LABELS campaign TIME
                      PASS_REGULAR_EXPRESSION "20 stops, [0-9]+ violating \\(ok 20\\)")
 # each starts two worker processes: one at a time
 set_tests_properties(campaign.determinism campaign.resume campaign.cluster campaign.shrink campaign.hang
+                     campaign.double
                      PROPERTIES RUN_SERIAL ON)
 
 # The issue's 300-stop envelope campaign (hil/campaigns/envelope.toml) for NSMCR,

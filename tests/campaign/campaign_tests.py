@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from pathlib import Path
 
 ARGS = None
@@ -339,6 +340,35 @@ def t_envelope(tmp: Path) -> None:
         check(mine and not bad, f"nsmcr/{ref}: {len(bad)} of {len(mine)} stops violate {kinds or 'nothing'}"
               + (": " + ", ".join(f"stop {r['stop']} {r['violated']}" for r in bad[:12]) if bad else ""))
     print(f"     300 stops in {wall:.1f} s")
+
+
+def t_double(tmp: Path) -> None:
+    """hil/campaigns/double_faults.toml: every stop has a latent fault (from brake application to
+    the end, first in the file) and an active one; abs-sim accepts and runs every stop; the
+    summary's double-fault table counts each stop once, under its latent + active classes; with
+    [faults] double = 0 the generator draws the single-fault stop of the same seed unchanged."""
+    out = tmp / "double"
+    p = campaign(out, 20, 3, file="hil/campaigns/double_faults.toml", extra=["--workers", "1", "--no-shrink"])
+    recs = records(out)
+    check(len(recs) == 20 and all(r["status"] == "ok" for r in recs), "20 double-fault stops run: " + p.stdout[-300:])
+    for r in recs:
+        text = (out / r["scenario_file"]).read_text()
+        faults = tomllib.loads(text).get("fault", [])
+        check(len(faults) == 2 and faults[0]["start"] == 0.0 and faults[0]["duration"] == 0.0,
+              f"stop {r['stop']}: a latent fault from the start to the end, then the active one: {faults}")
+        check(r["params"]["latent"] is not None and r["params"]["fault_class"] and r["params"]["latent_class"],
+              f"stop {r['stop']}: latent kind and classes recorded")
+    pairs = json.loads((out / "summary.json").read_text())["by_fault_pair"]
+    check(sum(g["stops"] for g in pairs.values()) == 20, f"each stop once in by_fault_pair: {pairs}")
+    sys.path.insert(0, str(ARGS.src / "hil" / "tools"))
+    import abs_campaign as ac
+    cfg = ac.load_campaign(ARGS.src / "hil" / "campaigns" / "double_faults.toml")
+    single = {**cfg, "faults": {**cfg["faults"], "double": 0.0}}
+    for i in range(50):
+        a, pa = ac.generate_stop(cfg, 3, i)
+        b, pb = ac.generate_stop(single, 3, i)
+        check(a["fault"][-1] == b["fault"][0] and len(b["fault"]) == 1 and pb["latent"] is None,
+              f"stop {i}: the active fault is the single-fault draw")
 
 
 def main() -> int:

@@ -136,6 +136,37 @@ TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
 // before pair control. Before, the slip loop applied on the frozen reading
 // until the wheel locked, the overspeed check condemned it 1.2 s later, and
 // 3 MPa held it locked: 2.86 s above slip 0.9 on wet, 0.26 s on dry.
+// Every wheel's reading frozen, with noise on it (the RDU's wheel data; a
+// common-mode fault), at brake application or 2 s into the stop, fixed
+// reference: no wheel follows the aircraft, so every wheel speed is condemned
+// and the channels go MANUAL (the caution lit), rather than the ground speed
+// being blamed and the estimate running on the frozen readings, which locked
+// both wheels for the stop (11.8 s dry, 17.5 s wet, 139-142 s on ice).
+// Measured: MANUAL after 0.15-0.55 s (at application) and 0.6-1.3 s (2 s in),
+// wheels locked 0.8-1.5 s in all; at application on dry and wet no lock
+// counts for P1 (the manual reversion comes before the pilot could act).
+TEST(Hazards, EveryWheelReadingFrozenGoesManualInsteadOfLockingForTheStop) {
+  for (const char* runway : {"dry", "wet", "icy"}) {
+    for (const double start : {0.0, 2.0}) {
+      abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+      abs_hil::FaultConfig f;
+      f.kind = "sensor_stuck";
+      f.signal = "wheel_speed";
+      f.wheel = -1;
+      f.noise_std = 0.2;
+      f.start_s = start;
+      sc.faults.push_back(f);
+      Seen seen;
+      const abs_hil::RunRecord r = run(sc, &seen);
+      const std::string what = std::string(runway) + " from " + std::to_string(start) + " s";
+      EXPECT_TRUE(seen.manual) << what;
+      EXPECT_TRUE(r.stopped) << what;
+      EXPECT_LE(r.locked_wheel_s, 1.6) << what;
+      if (start == 0.0 && std::string(runway) != "icy") EXPECT_LE(seen.lock_s, 0.1) << what;
+    }
+  }
+}
+
 TEST(Hazards, AStuckWheelReadingLocksNoWheel) {
   for (const char* r : {"wet", "dry"}) {
     Pair p = both(std::string("wheel_stuck_") + r + ".toml");

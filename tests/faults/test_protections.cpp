@@ -1,6 +1,8 @@
 // Protections (firmware/src/protections.c) and the BCU's rejection of bad
 // frames: every frame with a bad CRC, alive counter or DLC is rejected and counted.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <utility>
 extern "C" {
@@ -182,10 +184,54 @@ TEST(Protections, OverspeedMarksTheWheelOrTheGroundSpeed) {
     EXPECT_FALSE(o.wheel_ok[0]);
     EXPECT_TRUE(o.wheel_ok[1]);
     EXPECT_TRUE(o.ground_ok);
+    // every wheel faster than the aircraft while the wheels follow it (their
+    // rims fall as it slows, 8 m/s^2): the ground speed reads low
     Prot all;
-    for (int k = 0; k < 15; ++k) o = all.step(30.0f, Prot::w(40.0f, 0.0f), Prot::w(40.0f, 0.0f));
+    float v = 40.0f;
+    // (judged once the rims, smoothed on 50 ms, have moved 0.125 m/s: 60 periods)
+    for (int k = 0; k < 100; ++k, v -= 8e-3f) o = all.step(v - 10.0f, Prot::w(v, 0.0f), Prot::w(v, 0.0f));
     EXPECT_FALSE(o.ground_ok);
     EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+}
+
+// Every wheel's reading frozen (the RDU's wheel data, with noise on it) while
+// the aircraft slows under the brakes: the wheels read no slip, the slip loop
+// applies, the wheels lock and their readings stand. No wheel follows the
+// aircraft: every wheel speed is condemned (and each wheel released), the
+// ground speed kept. Before, every wheel overspeeding blamed the ground speed
+// and the estimate ran on the frozen readings (both wheels locked for the
+// stop). Readings that follow the aircraft (rims falling with it), or rise as
+// a released wheel spins up, are live: the ground speed is blamed as before.
+TEST(Protections, EveryWheelReadingThatStandsWhileTheAircraftSlowsIsCondemned) {
+    for (const float decel : {8.0f, 1.0f}) {
+        Prot t;
+        float v = 60.0f;
+        const float frozen = Prot::w(v, 0.0f);
+        uint32_t seed = 7u;
+        auto noise = [&seed]() {  // +-0.1 rad/s, deterministic
+            seed = seed * 1664525u + 1013904223u;
+            return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+        };
+        abs_prot_output_t o{};
+        int condemned = -1;
+        for (int k = 0; k < 3000 && condemned < 0; ++k, v -= decel * 1e-3f) {
+            o = t.step(v, frozen + noise(), frozen + noise(), 8e6f, 8e6f);
+            if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) condemned = k;
+        }
+        ASSERT_GE(condemned, 0) << decel;
+        // once the ground speed has fallen 0.5 m/s (and the 0.05 s smoothing)
+        EXPECT_LE(static_cast<float>(condemned), (0.5f / decel + 0.1f) * 1000.0f) << decel;
+        EXPECT_EQ(t.s.ground_bad, 0u) << decel;
+        EXPECT_GT(t.s.fault_release[0], 0u) << "each wheel released";
+        EXPECT_GT(t.s.fault_release[1], 0u);
+    }
+    // rims that rise as released wheels spin up are live, whatever the ground speed does
+    Prot up;
+    float v = 60.0f, rim = 50.0f;
+    for (int k = 0; k < 1500; ++k, v -= 6e-3f, rim = std::min(rim + 0.02f, v)) {
+        up.step(v, rim / 0.35f, rim / 0.35f, 0.0f, 0.0f);
+    }
+    EXPECT_FALSE(up.s.wheel_bad[0] || up.s.wheel_bad[1]);
 }
 
 TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
@@ -1102,13 +1148,14 @@ TEST(Protections, AnObserverAlarmWithOneBrakeFarAboveTheOtherCondemnsThatWheel) 
 // condemned the wheel while the tighter overspeed bound was new).
 TEST(Protections, OneWheelOverspeedingWhileItsPartnerReadsNoSlipBlamesTheGroundSpeed) {
     Prot t;
-    const float v = 40.0f;
-    for (int k = 0; k < 20; ++k) t.step(v - 2.5f, Prot::w(v, 0.0f), Prot::w(v, 0.05f));
+    float v = 40.0f;  // slowing at 8 m/s^2, both wheels' rims following it
+    for (int k = 0; k < 100; ++k, v -= 8e-3f) t.step(v - 2.5f, Prot::w(v, 0.0f), Prot::w(v, 0.05f));
     EXPECT_FALSE(t.s.wheel_bad[0]);
     EXPECT_FALSE(t.s.wheel_bad[1]);
     EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
     // the same overspeed with the partner reading a slip: that wheel's sensor
     Prot u;
+    v = 40.0f;
     for (int k = 0; k < 20; ++k) u.step(v, Prot::w(v + 3.0f, 0.0f), Prot::w(v, 0.1f));
     EXPECT_TRUE(u.s.wheel_bad[0]);
     EXPECT_EQ(u.s.ground_bad, 0u);

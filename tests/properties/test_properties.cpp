@@ -605,6 +605,35 @@ TEST(P9, ABcuSilentOnTheBusIsAnnunciatedByTheCockpitAndLatched) {
   EXPECT_EQ(get(judge(3000, lock_only, f), "P1").verdict, Verdict::violated);
 }
 
+// The BCU's power-up display (its conditions shown unlatched until every
+// input has been seen: the harness starts it at brake application) lit and
+// off again within kPowerUpS is no caution; later it is a caution that went
+// off. A BCU never heard on the bus is silent from brake application: the
+// cockpit annunciates it after kStatusSilentPeriods as one that fell silent.
+TEST(P9, APowerUpDisplayIsNoCautionAndABcuNeverHeardIsSilent) {
+  RunFacts f;
+  f.any_fault = true;
+  auto flicker = [](double from_s, double to_s) {
+    return [=](PropertySample& s) {
+      s.status_seen = true;
+      s.status_word = (s.t_s >= from_s && s.t_s < to_s) ? ABS_STATUS_CAUTION : 0u;
+    };
+  };
+  const auto up = judge(2000, flicker(0.0, 0.004), f);
+  EXPECT_EQ(get(up, "P9").verdict, Verdict::holds) << get(up, "P9").reason;
+  EXPECT_NE(get(up, "P9").reason.find("rose 0 time"), std::string::npos) << get(up, "P9").reason;
+  const auto later = judge(2000, flicker(0.2, 0.204), f);
+  EXPECT_EQ(get(later, "P9").verdict, Verdict::violated) << get(later, "P9").reason;
+  const auto never = judge(3000, [](PropertySample& s) {
+    s.status_seen = false;
+    s.status_age_periods = static_cast<uint32_t>(std::lround(s.t_s * 1000.0));
+    s.command_lost = s.t_s >= 0.025;
+  }, f);
+  EXPECT_EQ(get(never, "P9").verdict, Verdict::holds) << get(never, "P9").reason;
+  EXPECT_NE(get(never, "P9").reason.find("rose 1 time(s), first at t = 0.10"), std::string::npos)
+      << get(never, "P9").reason;
+}
+
 TEST(P10, AnEmacThatFollowsThePedalStaysWithinItBeyondTheScrewsTime) {
   RunFacts f;
   f.pressure_slew_pa_s = 1.6e8;

@@ -203,6 +203,20 @@ typedef struct {
     uint16_t obs_coast;                     /* periods v_obs_mps has run on without a reading */
     uint16_t obs_settle;                    /* periods left of its settling after a start */
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
+    /* snapshots of the ground speed and the rims each ABS_TRACK_DV_MPS of the
+     * ground speed's fall, the newest [0] and the one before [1]: do the
+     * wheels follow the aircraft (wheels_stand_still) */
+    uint16_t sn_have;
+    float    sn_vf_mps;                     /* the ground speed, smoothed on ABS_TRACK_SMOOTH_S */
+    float    sn_rf_mps[ABS_MAX_WHEELS];     /* the rims, likewise */
+    float    sn_rmin_mps[2][ABS_MAX_WHEELS];/* each rim's range since each snapshot */
+    float    sn_rmax_mps[2][ABS_MAX_WHEELS];
+    float    sn_p_pa[2][ABS_MAX_WHEELS];    /* each brake's pressure at each snapshot ... */
+    float    sn_pmin_pa[2][ABS_MAX_WHEELS]; /* ... and its lowest since */
+    bool     fw_deferred;                   /* a check waited on wheels_follow this period */
+    uint16_t fw_wait;                       /* periods in a row one has waited */                       /* snapshots taken (0..2) */
+    float    sn_v_mps[2];
+    float    sn_rim_mps[2][ABS_MAX_WHEELS];
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
     float    limited_s[ABS_MAX_WHEELS];     /* leaky sum of the time limited[] stood */

@@ -123,6 +123,9 @@ struct PropertySample {
 // landing: what the crew sees when the bus, not the BCU, carries the failure.
 // The reacting pilot and P9 read the caution so.
 constexpr uint32_t kStatusSilentPeriods = 100;
+// P9: a caution that is lit and off again before this (s after brake
+// application) is the BCU's power-up display, not counted
+constexpr double kPowerUpS = 0.1;
 
 // The true state of the plant at the start of a period (demand from st.demand_pa).
 PropertySample sample_of(const abs_plant::PlantState& st, const double* signals = nullptr,
