@@ -324,12 +324,13 @@ static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool
  * ground speed fell by ABS_TRACK_DV_MPS since one of the last snapshots are
  * no wheel's (STILL); a rim that moved (fell with the aircraft, or rose as
  * its wheel spun up) is a live wheel's (MOVING: the disagreement is the
- * ground speed's, as before). It
- * decides, wherever the other checks would blame the ground speed for
- * disagreeing with every wheel, between the ground speed and every wheel
- * speed, and a check that cannot tell yet waits. Before, every wheel overspeeding blamed the ground speed, and
- * the estimate then ran on the frozen readings: no slip, every brake applied,
- * both wheels locked for the stop (14.8 s on dry, 142 s on ice). */
+ * ground speed's, as before). It decides, wherever the other checks would
+ * blame the ground speed for disagreeing with every wheel, between the ground
+ * speed and every wheel speed; a check that cannot tell yet waits, at most
+ * ABS_FOLLOW_WAIT_PERIODS. Before, every wheel disagreeing blamed the ground
+ * speed, and the estimate then ran on the frozen readings: no slip, every
+ * brake applied, both wheels locked for the stop (11.8-14.8 s on dry,
+ * 139-142 s on ice). */
 static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
 {
     uint16_t j;
