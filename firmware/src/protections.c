@@ -346,10 +346,9 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
              * after its brake let go is live) at any time since, under a
              * brake that did not let go since, or (free_wheels) that was
              * already free then */
-            bool brake = free_wheels ? (s->sn_p_pa[j][k] < ABS_PROT_FREE_BRAKE_PA)
-                                     : (s->sn_pmin_pa[j][k] >=
-                                        (s->sn_p_pa[j][k] -
-                                         abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA)));
+            bool brake = free_wheels || (s->sn_pmin_pa[j][k] >=
+                                          (s->sn_p_pa[j][k] -
+                                           abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA)));
             flat = flat && (range < (ABS_TRACK_STILL * dv)) && brake;
             /* a reading that moved since the newest snapshot is a live one */
             live = live || ((j == 0u) && (range >= ABS_TRACK_MOVED_MPS));
@@ -667,13 +666,17 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                 /* free wheels whose readings stand while the aircraft slows:
                  * the wheel speeds, every one */
                 condemn_every_wheel(s, p, n, dt);
+                s->ground_repeat = 0u;
+            } else if (follow == ABS_FOLLOW_UNSURE) {
+                follow_wait(s); /* readings that have not moved yet: judged again next period */
             } else if (s->ground_same && !s->ground_frozen_once) {
                 s->ground_bad |= ABS_PROT_GROUND_FROZEN;
                 s->ground_frozen_once = true;
+                s->ground_repeat = 0u;
             } else {
                 s->ground_bad |= ABS_PROT_GROUND_CROSS; /* a second time: no freeze, an offset */
+                s->ground_repeat = 0u;
             }
-            s->ground_repeat = 0u;
         }
         s->ground_last = v;
     }

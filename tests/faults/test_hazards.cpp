@@ -138,7 +138,7 @@ TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
 // 3 MPa held it locked: 2.86 s above slip 0.9 on wet, 0.26 s on dry.
 // Every wheel's reading frozen, with noise on it (the RDU's wheel data; a
 // common-mode fault), at brake application or 2 s into the stop, fixed
-// reference: no wheel follows the aircraft, so every wheel speed is condemned
+// reference and the automatic one on dry: no wheel follows the aircraft, so every wheel speed is condemned
 // and the channels go MANUAL (the caution lit), rather than the ground speed
 // being blamed and the estimate running on the frozen readings, which locked
 // both wheels for the stop (11.8 s dry, 17.5 s wet, 139-142 s on ice).
@@ -146,7 +146,7 @@ TEST(Hazards, NoWheelSpeedFramesStillBrakes) {
 // wheels locked 0.8-1.5 s in all; at application on dry and wet no lock
 // counts for P1 (the manual reversion comes before the pilot could act).
 TEST(Hazards, EveryWheelReadingFrozenGoesManualInsteadOfLockingForTheStop) {
-  for (const char* runway : {"dry", "wet", "icy"}) {
+  for (const char* runway : {"dry", "wet", "icy", "auto/dry"}) {
     for (const double start : {0.0, 2.0}) {
       abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
       abs_hil::FaultConfig f;
@@ -163,6 +163,8 @@ TEST(Hazards, EveryWheelReadingFrozenGoesManualInsteadOfLockingForTheStop) {
       EXPECT_TRUE(r.stopped) << what;
       EXPECT_LE(r.locked_wheel_s, 1.6) << what;
       if (start == 0.0 && std::string(runway) != "icy") EXPECT_LE(seen.lock_s, 0.1) << what;
+      // the reference's search let the brakes go, the free wheels' readings judged: 0.9 s locked
+      if (start == 2.0 && std::string(runway) == "auto/dry") EXPECT_LE(r.locked_wheel_s, 1.0) << what;
     }
   }
 }

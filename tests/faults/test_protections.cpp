@@ -1100,15 +1100,19 @@ TEST(Protections, TheObserverSettlesOnItsFirstSamplesBeforeJudging) {
 // (3 m/s here, no freeze): blamed for the landing. Wheels that spin up after
 // a release (their slip falling) are not.
 TEST(Protections, FreeWheelsThatReadASteadySlipBlameTheGroundSpeed) {
+    // free wheels slowing with the aircraft at 1 m/s^2 under a reading 3 m/s
+    // high: blamed once the 30 repeats are in and the free wheels' readings
+    // have moved (0.125 m/s, smoothed on 50 ms: wheels_follow tells them from
+    // readings that stand, every wheel's frozen)
     Prot t;
     int blamed_at = -1;
-    for (int k = 0; k < 100 && blamed_at < 0; ++k) {
+    for (int k = 0; k < 400 && blamed_at < 0; ++k) {
         const float v = 40.0f - 0.001f * static_cast<float>(k);
         abs_prot_output_t o = t.step(v + 3.0f, Prot::w(v, 0.0f), Prot::w(v, 0.0f), 0.0f, 0.0f);
         if (!o.ground_ok) blamed_at = k;
     }
     EXPECT_GE(blamed_at, 29);
-    EXPECT_LE(blamed_at, 35);
+    EXPECT_LE(blamed_at, 200);
     EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
     Prot u;
     for (int k = 0; k < 100; ++k) {
