@@ -845,7 +845,13 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
     snapshot(s, in, n, o.ground_ok && ground_fresh);
-    s->fw_wait = (s->fw_deferred && (s->fw_wait < 60000u)) ? (uint16_t)(s->fw_wait + 1u) : (s->fw_deferred ? s->fw_wait : 0u);
+    if (!s->fw_deferred) {
+        s->fw_wait = 0u;
+    } else if (s->fw_wait < 60000u) {
+        s->fw_wait = (uint16_t)(s->fw_wait + 1u);
+    } else {
+        /* saturated */
+    }
     s->fw_deferred = false;
     o.latch |= o.fault;
     return o;

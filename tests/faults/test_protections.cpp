@@ -188,7 +188,7 @@ TEST(Protections, OverspeedMarksTheWheelOrTheGroundSpeed) {
     // rims fall as it slows, 8 m/s^2): the ground speed reads low
     Prot all;
     float v = 40.0f;
-    // (judged once the rims, smoothed on 50 ms, have moved 0.125 m/s: 60 periods)
+    // (judged once the rims, smoothed on 50 ms, have moved 0.125 m/s: 46 periods)
     for (int k = 0; k < 100; ++k, v -= 8e-3f) o = all.step(v - 10.0f, Prot::w(v, 0.0f), Prot::w(v, 0.0f));
     EXPECT_FALSE(o.ground_ok);
     EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
