@@ -54,6 +54,11 @@
 #define ABS_TRACK_LET_GO 0.1f
 #define ABS_TRACK_LET_GO_PA 0.1e6f
 #define ABS_TRACK_MOVED_MPS 0.125f
+/* ... and another wheel's rim that moved by this fraction of the fall is a
+ * live one (wheel_stands) */
+#define ABS_TRACK_FOLLOWS 0.5f
+#define ABS_TRACK_RISE_PA 0.15e6f
+#define ABS_TRACK_RISE 0.04f
 /* a check that cannot tell yet waits at most this long (periods), then
  * blames the ground speed as before (an aircraft that does not slow: 0.5 s
  * covers 0.5 m/s at the 1 m/s^2 of ice) */
@@ -160,6 +165,7 @@ void abs_prot_reset(abs_prot_t *s)
         s->released[k] = false;
         s->release_time_s[k] = 0.0f;
         s->over_count[k] = 0u;
+        s->noslip_count[k] = 0u;
         s->wheel_bad[k] = false;
         s->frozen_last[k] = -1.0f;
         s->frozen_v[k] = 0.0f;
@@ -185,6 +191,12 @@ void abs_prot_reset(abs_prot_t *s)
         s->sn_rmax_mps[1][k] = 0.0f;
         s->sn_p_pa[0][k] = 0.0f;
         s->sn_p_pa[1][k] = 0.0f;
+        s->sn_xs_pa[0][k] = 0.0f;
+        s->sn_xs_pa[1][k] = 0.0f;
+        s->sn_ps_pa[0][k] = 0.0f;
+        s->sn_ps_pa[1][k] = 0.0f;
+        s->sn_xf_pa[k] = 0.0f;
+        s->sn_pf_pa[k] = 0.0f;
         s->sn_pmin_pa[0][k] = 0.0f;
         s->sn_pmin_pa[1][k] = 0.0f;
         s->sn_rf_mps[k] = 0.0f;
@@ -250,19 +262,36 @@ static float time_add(float t, float dt_s)
 }
 
 /* Wheel k's speed sensor condemned by a cross check for the landing. If it
- * was trusted until now and its partner is, the wheel is first released for
- * sensor_release_s (its reading was wrong for an unknown time: the wheel may
- * be locked), and pair control brakes it afterwards. Without a partner to
- * follow, the channel's DEGRADED braking holds its last slip-controlled
- * pressure, which a release would have set to 0. */
-static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, uint16_t k, uint16_t n, float dt_s)
+ * was trusted until now and its partner is, the wheel is first released (its
+ * reading was wrong for an unknown time: the wheel may be locked), and pair
+ * control brakes it afterwards. The release lasts sensor_release_s, or as
+ * long as a locked wheel takes to spin up if that is longer: the tyre's
+ * force, about what the partner's brake passes to the ground (K_b P_q / R),
+ * turns the wheel up to V / R in J V / (R K_b P_q), J / K_b being
+ * spin_per_radps / decel_per_pa; ABS_SPIN_MARGIN of it for a locked tyre's
+ * lower friction, at most ABS_SPIN_MAX_S (Table 1 ice at 77 m/s, the partner
+ * at 0.2 MPa: 1.3 s, 2.0 s with the margin, where 0.3 s left the wheel locked
+ * when pair control braked it again; dry at 65 m/s and 4.6 MPa: 0.05 s).
+ * Without a partner to follow, the channel's DEGRADED braking holds its last
+ * slip-controlled pressure, which a release would have set to 0. */
+#define ABS_SPIN_MARGIN 1.5f
+#define ABS_SPIN_MAX_S 2.0f
+static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t k,
+                          uint16_t n)
 {
     uint16_t q = (uint16_t)(k ^ 1u);
     if (!s->wheel_bad[k]) {
         s->wheel_bad[k] = true;
         s->frozen_count[k] = 0u;
         if ((q < n) && !s->wheel_bad[q]) {
-            s->fault_release[k] = (uint16_t)abs_minf((p->sensor_release_s / dt_s) + 0.5f, 60000.0f);
+            float release_s = p->sensor_release_s;
+            float torque = in->decel_per_pa * in->wheel_radius_m * in->pressure_pa[q]; /* K_b P_q / m */
+            float v = in->ground_speed_mps;
+            if ((torque > 0.0f) && (in->spin_per_radps > 0.0f) && (v > 0.0f) && abs_is_finite(torque + v)) {
+                release_s = abs_maxf(release_s, abs_minf(ABS_SPIN_MARGIN * v * in->spin_per_radps / torque,
+                                                         ABS_SPIN_MAX_S));
+            }
+            s->fault_release[k] = (uint16_t)abs_minf((release_s / in->dt_s) + 0.5f, 60000.0f);
         }
     }
 }
@@ -281,7 +310,10 @@ static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool
         s->sn_vf_mps = take ? in->ground_speed_mps : (s->sn_vf_mps + ((in->ground_speed_mps - s->sn_vf_mps) * a));
         for (k = 0u; k < n; ++k) {
             float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
+            float p = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : s->sn_pf_pa[k];
             s->sn_rf_mps[k] = take ? rim : (s->sn_rf_mps[k] + ((rim - s->sn_rf_mps[k]) * a));
+            s->sn_pf_pa[k] = take ? p : (s->sn_pf_pa[k] + ((p - s->sn_pf_pa[k]) * a));
+            s->sn_xf_pa[k] = take ? in->x2d_prev_pa[k] : (s->sn_xf_pa[k] + ((in->x2d_prev_pa[k] - s->sn_xf_pa[k]) * a));
             for (j = 0u; j < s->sn_have; ++j) {
                 s->sn_rmin_mps[j][k] = abs_minf(s->sn_rmin_mps[j][k], s->sn_rf_mps[k]);
                 s->sn_rmax_mps[j][k] = abs_maxf(s->sn_rmax_mps[j][k], s->sn_rf_mps[k]);
@@ -296,6 +328,10 @@ static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool
                 s->sn_rmin_mps[1][k] = s->sn_rmin_mps[0][k];
                 s->sn_rmax_mps[1][k] = s->sn_rmax_mps[0][k];
                 s->sn_p_pa[1][k] = s->sn_p_pa[0][k];
+                s->sn_xs_pa[1][k] = s->sn_xs_pa[0][k];
+                s->sn_xs_pa[0][k] = s->sn_xf_pa[k];
+                s->sn_ps_pa[1][k] = s->sn_ps_pa[0][k];
+                s->sn_ps_pa[0][k] = s->sn_pf_pa[k];
                 s->sn_pmin_pa[1][k] = s->sn_pmin_pa[0][k];
                 s->sn_p_pa[0][k] = in->pressure_pa[k];
                 s->sn_pmin_pa[0][k] = in->pressure_pa[k];
@@ -331,6 +367,19 @@ static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool
  * speed, and the estimate then ran on the frozen readings: no slip, every
  * brake applied, both wheels locked for the stop (11.8-14.8 s on dry,
  * 139-142 s on ice). */
+/* wheel k's brake did not let go since snapshot j */
+static bool held_since(const abs_prot_t *s, uint16_t j, uint16_t k)
+{
+    return s->sn_pmin_pa[j][k] >=
+           (s->sn_p_pa[j][k] - abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA));
+}
+
+/* ... and was applied then */
+static bool braked_since(const abs_prot_t *s, uint16_t j, uint16_t k)
+{
+    return (s->sn_p_pa[j][k] >= ABS_PROT_FREE_BRAKE_PA) && held_since(s, j, k);
+}
+
 static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
 {
     uint16_t j;
@@ -346,10 +395,7 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
              * after its brake let go is live) at any time since, under a
              * brake that did not let go since, or (free_wheels) that was
              * already free then */
-            bool brake = free_wheels || (s->sn_pmin_pa[j][k] >=
-                                          (s->sn_p_pa[j][k] -
-                                           abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA)));
-            flat = flat && (range < (ABS_TRACK_STILL * dv)) && brake;
+            flat = flat && (range < (ABS_TRACK_STILL * dv)) && (free_wheels || held_since(s, j, k));
             /* a reading that moved since the newest snapshot is a live one */
             live = live || ((j == 0u) && (range >= ABS_TRACK_MOVED_MPS));
         }
@@ -357,6 +403,78 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
     }
     return still ? ABS_FOLLOW_STILL
                  : ((live || (s->fw_wait >= ABS_FOLLOW_WAIT_PERIODS)) ? ABS_FOLLOW_MOVING : ABS_FOLLOW_UNSURE);
+}
+
+/* One wheel's reading stands (a freeze of its sensor, with or without noise
+ * on it): since a snapshot the ground speed has fallen ABS_TRACK_DV_MPS or
+ * more from, its rim stayed within ABS_TRACK_STILL of that fall under a brake
+ * that was applied then and did not let go, while another plausible wheel's
+ * rim fell or rose by ABS_TRACK_FOLLOWS of it. A braked wheel that rolls
+ * slows with the aircraft unless its slip falls, and its slip falls under a
+ * brake that holds only as fast as the tyre's slope lets a small torque
+ * change move it: not by the aircraft's whole fall. Before, only a reading
+ * repeated bit for bit was stuck; with noise on it the slip loop read the
+ * slip falling as the aircraft slowed, raised the brake and locked the wheel
+ * in 0.3-0.5 s on dry (docs/safety.md section 2). */
+static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n,
+                         const bool *wheel_ok)
+{
+    uint16_t j;
+    uint16_t q;
+    bool stands = false;
+    for (j = 0u; j < s->sn_have; ++j) {
+        float dv = s->sn_v_mps[j] - s->sn_vf_mps;
+        bool other = false;
+        /* how far wheel k's brake rose since, by its demand and by its
+         * reading (a screw short of its demand did not rise) */
+        float rise = abs_minf(s->sn_xf_pa[k] - s->sn_xs_pa[j][k], s->sn_pf_pa[k] - s->sn_ps_pa[j][k]);
+        for (q = 0u; q < n; ++q) {
+            float q_rise = abs_maxf(s->sn_xf_pa[q] - s->sn_xs_pa[j][q], s->sn_pf_pa[q] - s->sn_ps_pa[j][q]);
+            other = other || ((q != k) && wheel_ok[q] && in->pressure_trusted[q] && braked_since(s, j, q) &&
+                              (s->sn_xf_pa[q] >= (s->sn_xs_pa[j][q] * (1.0f - ABS_TRACK_LET_GO))) &&
+                              ((s->sn_rim_mps[j][q] - s->sn_rf_mps[q]) >= (ABS_TRACK_FOLLOWS * dv)) &&
+                              ((rise - abs_maxf(q_rise, 0.0f)) >=
+                               abs_maxf(ABS_TRACK_RISE_PA, ABS_TRACK_RISE * s->sn_ps_pa[j][k])));
+        }
+        stands = stands || ((dv >= ABS_TRACK_DV_MPS) && other && in->pressure_trusted[k] &&
+                            ((s->sn_rmax_mps[j][k] - s->sn_rmin_mps[j][k]) < (ABS_TRACK_STILL * dv)) &&
+                            held_since(s, j, k));
+    }
+    return stands;
+}
+
+/* No slip under a firm brake (a reading frozen at brake application, with or
+ * without noise: wheel_stands needs the aircraft to have slowed, and the slip
+ * loop, reading no slip, locks the wheel in 0.15 s on dry). A tyre passes
+ * no force without slip: below 1 % of slip the steepest curve of the project
+ * (Table 1 dry, c1 c2 = 31 a unit of slip) gives mu 0.27, Pacejka's at most
+ * B C D = 19 x 0.01. A brake whose torque would need mu ABS_NOSLIP_MU on a
+ * wheel carrying ABS_NOSLIP_LOAD of its share of the weight (K_b P / (R m),
+ * decel_per_pa P, above ABS_NOSLIP_MU g ABS_NOSLIP_LOAD / n: 2.9 m/s^2, 4.9
+ * MPa, on the reference aircraft) turns a rolling wheel into slip within
+ * milliseconds; a reading that stays at no slip under it for
+ * ABS_NOSLIP_PERIODS is no wheel's, while the partner, braked, reads a slip
+ * (so the ground speed is not the one reading low). The brake by its reading
+ * and by its demand, the smaller: a reading biased high under a light demand
+ * is no brake. */
+#define ABS_NOSLIP_MU 0.5f
+#define ABS_NOSLIP_LOAD 1.2f
+#define ABS_G_MPS2 9.81f
+#define ABS_NOSLIP_PERIODS 20u
+static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, float v, const bool *wheel_ok)
+{
+    uint16_t q = (uint16_t)(k ^ 1u);
+    bool firm = false;
+    if ((q < n) && (in->decel_per_pa > 0.0f)) {
+        float brake = abs_minf(in->pressure_pa[k], in->x2d_prev_pa[k]);
+        float limit = (v * ABS_FREE_RIM_RATIO) - ABS_FREE_RIM_MARGIN_MPS;
+        firm = in->pressure_trusted[k] && wheel_ok[q] &&
+               ((in->decel_per_pa * brake) >= ((ABS_NOSLIP_MU * ABS_G_MPS2 * ABS_NOSLIP_LOAD) / (float)n)) &&
+               ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= limit) &&
+               ((in->wheel_radius_m * in->wheel_speed_radps[q]) < limit) &&
+               (in->pressure_pa[q] >= ABS_PROT_FREE_BRAKE_PA);
+    }
+    return firm;
 }
 
 /* a check waits on wheels_follow this period */
@@ -452,7 +570,7 @@ static void obs_alarm(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_
     }
     uint16_t follow = ahead ? wheels_follow(s, n, false) : ABS_FOLLOW_MOVING;
     if (ahead && (n > 1u) && ((in->pressure_pa[hi] - p_lo) > ABS_OBS_ASYM_PA)) {
-        condemn_wheel(s, p, hi, n, in->dt_s);
+        condemn_wheel(s, p, in, hi, n);
         s->obs_on = false;
     } else if (follow == ABS_FOLLOW_STILL) {
         /* the brakes' torque does not reach the ground, and no wheel's
@@ -542,6 +660,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
     bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
     bool repeating[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool stands[ABS_MAX_WHEELS] = {false, false, false, false};
 
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
@@ -581,6 +700,16 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             s->frozen_count[k] = 0u;
             s->frozen_last[k] = w;
         }
+        stands[k] = usable && (v > p->lock_min_speed_mps) && ((r * w) >= (p->lock_ratio * v)) &&
+                    wheel_stands(s, in, k, n, o.wheel_ok);
+        if (!(usable && (v > p->lock_min_speed_mps) && firm_no_slip(in, k, n, v, o.wheel_ok))) {
+            s->noslip_count[k] = 0u;
+        } else if (s->noslip_count[k] < ABS_NOSLIP_PERIODS) {
+            s->noslip_count[k] = (uint16_t)(s->noslip_count[k] + 1u);
+        } else {
+            /* confirmed: held */
+        }
+        stands[k] = stands[k] || (s->noslip_count[k] >= ABS_NOSLIP_PERIODS);
     }
     if (all_read(no_slip, n) && (v > p->lock_min_speed_mps) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
         /* every braked wheel reads no slip, and none follows the aircraft
@@ -588,12 +717,12 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         condemn_every_wheel(s, p, n, dt);
     }
     for (k = 0u; k < n; ++k) {
-        if (stuck[k] && !all_others(repeating, in, k)) {
+        if ((stuck[k] && !all_others(repeating, in, k)) || stands[k]) {
             /* one reading stuck while another is alive; every reading
              * repeating at once is the RDU's data, not one sensor: left to the
              * other checks (condemning every wheel for the landing left no
              * wheel to follow, and a stop went 90 x the oracle) */
-            condemn_wheel(s, p, k, n, dt);
+            condemn_wheel(s, p, in, k, n);
         }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
             if (all_others(over, in, k) || all_others(no_slip, in, k)) {
@@ -612,7 +741,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                     follow_wait(s); /* wait for the ground speed to fall */
                 }
             } else {
-                condemn_wheel(s, p, k, n, dt);
+                condemn_wheel(s, p, in, k, n);
                 s->over_count[k] = 0u;
             }
         }

@@ -169,6 +169,44 @@ TEST(Hazards, EveryWheelReadingFrozenGoesManualInsteadOfLockingForTheStop) {
   }
 }
 
+// One wheel's reading frozen with noise on it (0.2 rad/s rms), 2 s into the
+// stop, on dry, wet and ice with the fixed reference and on dry and wet with
+// the automatic one: the reading stands while the partner's rim falls with
+// the aircraft and the slip loop raises that brake, and the sensor is
+// condemned before the wheel locks (0.15-0.56 s after the freeze, no lock).
+// Frozen at brake application on dry and wet: it reads no slip under a brake
+// no tyre without slip could hold, condemned at 0.13-0.14 s (at most 0.026 s
+// above slip 0.9). Before, only a reading repeated bit for bit was stuck: the
+// wheel locked for 0.2-1.0 s (P1) until the overspeed check caught the
+// reading above the aircraft. The automatic reference on ice, and ice at
+// brake application, are still open (docs/safety.md).
+TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
+  struct Case {
+    const char* runway;
+    double start;
+  };
+  for (const Case c : {Case{"dry", 2.0}, {"wet", 2.0}, {"icy", 2.0}, {"auto/dry", 2.0}, {"auto/wet", 2.0},
+                       {"dry", 0.0}, {"wet", 0.0}, {"auto/dry", 0.0}, {"auto/wet", 0.0}}) {
+    const char* runway = c.runway;
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+    abs_hil::FaultConfig f;
+    f.kind = "sensor_stuck";
+    f.signal = "wheel_speed";
+    f.wheel = 0;
+    f.noise_std = 0.2;
+    f.start_s = c.start;
+    sc.faults.push_back(f);
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    const std::string what = std::string(runway) + " from " + std::to_string(c.start) + " s";
+    EXPECT_TRUE(r.stopped) << what;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << what;
+    EXPECT_TRUE(seen.degraded) << what;
+    EXPECT_LE(seen.lock_s, 0.1) << what;
+    EXPECT_TRUE(seen.finite) << what;
+  }
+}
+
 TEST(Hazards, AStuckWheelReadingLocksNoWheel) {
   for (const char* r : {"wet", "dry"}) {
     Pair p = both(std::string("wheel_stuck_") + r + ".toml");

@@ -234,6 +234,52 @@ TEST(Protections, EveryWheelReadingThatStandsWhileTheAircraftSlowsIsCondemned) {
     EXPECT_FALSE(up.s.wheel_bad[0] || up.s.wheel_bad[1]);
 }
 
+// One wheel's reading frozen with noise on it (a failed transducer, a stuck
+// ADC with dither) while the aircraft slows: the slip loop reads its slip
+// falling and raises that brake, and the wheel locks in 0.3-0.5 s on dry. Its
+// rim stands while the partner's falls with the aircraft and its brake rose
+// by more than the partner's: the reading is condemned (and the wheel
+// released) within the 0.5-1.0 m/s of ground-speed fall the snapshots need.
+// A rim that stands under a brake that holds (a slip falling as the tyre's
+// flat peak allows, a lower slip reference) or beside a partner whose brake
+// let go is no evidence: nothing is condemned.
+TEST(Protections, OneWheelReadingThatStandsUnderARisingBrakeIsCondemned) {
+    enum class Case { rising, holding, partner_let_go };
+    for (const float decel : {8.0f, 1.0f}) {
+        for (const Case c : {Case::rising, Case::holding, Case::partner_let_go}) {
+            Prot t;
+            float v = 60.0f;
+            uint32_t seed = 11u;
+            auto noise = [&seed]() {  // +-0.1 rad/s, deterministic
+                seed = seed * 1664525u + 1013904223u;
+                return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+            };
+            for (int k = 0; k < 200; ++k, v -= decel * 1e-3f) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            const float frozen = Prot::w(v, 0.1f);
+            const float limit_s = 1.0f / decel + 0.15f;  // two snapshots and the smoothing
+            int condemned = -1;
+            float p0 = 5e6f, p1 = 5e6f;
+            for (int k = 0; k < static_cast<int>(limit_s * 1000.0f) && condemned < 0; ++k, v -= decel * 1e-3f) {
+                if (c == Case::rising) p0 += 3e6f * 1e-3f;  // the slip loop raising the brake, 3 MPa/s
+                if (c == Case::partner_let_go) {
+                    p0 += 3e6f * 1e-3f;
+                    p1 = std::max(0.0f, p1 - 20e6f * 1e-3f);
+                }
+                t.step(v, frozen + noise(), Prot::w(v, 0.1f), p0, p1);
+                if (t.s.wheel_bad[0]) condemned = k;
+            }
+            if (c == Case::rising) {
+                EXPECT_GE(condemned, 0) << decel << " m/s^2: condemned within " << limit_s << " s";
+                EXPECT_GT(t.s.fault_release[0], 0u) << "released first";
+            } else {
+                EXPECT_LT(condemned, 0) << decel << " m/s^2, case " << static_cast<int>(c);
+            }
+            EXPECT_FALSE(t.s.wheel_bad[1]) << "the live partner is kept";
+            EXPECT_EQ(t.s.ground_bad, 0u);
+        }
+    }
+}
+
 TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
     // campaign stop 6244: wheel 1's reading froze at 48.7 rad/s while the
     // aircraft decelerated; the slip loop, seeing its slip fall, applied
@@ -265,6 +311,73 @@ TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
         }
         EXPECT_NEAR(released, 300, 1);
         EXPECT_FALSE(o.wheel_ok[1]) << "latched for the landing";
+    }
+}
+
+// A reading frozen at brake application reads no slip while the slip loop
+// applies: a tyre passes no force without slip, so a brake whose torque would
+// need mu 0.5 (2.9 m/s^2 of the aircraft's deceleration from one brake on the
+// reference aircraft, 4.9 MPa) turns a rolling wheel into slip within
+// milliseconds. A reading that stays at no slip under it for 20 periods,
+// while the partner reads a slip, is condemned; under a brake below that, or
+// with the partner reading no slip too (the ground speed low, not a wheel),
+// it is not.
+TEST(Protections, AWheelReadingNoSlipUnderAFirmBrakeIsCondemned) {
+    enum class Case { firm, light, partner_no_slip };
+    for (const Case c : {Case::firm, Case::light, Case::partner_no_slip}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        const float v0 = 80.0f;
+        float v = v0;
+        float p0 = 0.0f;
+        int condemned = -1;
+        uint32_t seed = 5u;
+        auto noise = [&seed]() {  // +-0.1 rad/s, deterministic: no bit-for-bit repeat
+            seed = seed * 1664525u + 1013904223u;
+            return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+        };
+        // 150 periods: the aircraft slows by 0.3 m/s, less than wheel_stands needs
+        for (int k = 0; k < 150 && condemned < 0; ++k, v -= 2e-3f) {
+            p0 = std::min(p0 + 1e8f * 1e-3f, c == Case::light ? 4.0e6f : 10.0e6f);  // the screw at full speed
+            const float partner = c == Case::partner_no_slip ? Prot::w(v, 0.0f) : Prot::w(v, 0.05f);
+            t.step(v, Prot::w(v0, 0.0f) + noise(), partner, p0, 3e6f);
+            if (t.s.wheel_bad[0]) condemned = k;
+        }
+        if (c == Case::firm) {
+            // 4.9 MPa after 49 periods, then 20 more
+            EXPECT_NEAR(condemned, 49 + 20, 2);
+            EXPECT_GT(t.s.fault_release[0], 0u);
+        } else {
+            EXPECT_LT(condemned, 0) << static_cast<int>(c);
+        }
+        EXPECT_FALSE(t.s.wheel_bad[1]);
+    }
+}
+
+// A condemned wheel's release lasts as long as a locked wheel takes to spin
+// up, J V / (R K_b P_q) with the partner's brake P_q standing for what the
+// ground returns, 1.5 times that for a locked tyre's lower friction, between
+// sensor_release_s (0.3 s) and 2 s: at 40 m/s under a 0.2 MPa partner (ice)
+// 1.03 s, under a 5 MPa one (dry) the 0.3 s floor. Reference aircraft:
+// K_b 2.5e-3 N m/Pa, J 3 kg m^2, R 0.35 m, m 12 000 kg.
+TEST(Protections, ACondemnedWheelIsReleasedAsLongAsItsSpinUpTakes) {
+    for (const auto& c : {std::pair<float, bool>{0.2e6f, true}, {5.0e6f, false}}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        float v = 40.0f;
+        const float dv = 4e-3f;  // 4 m/s^2, what the two brakes give on no runway in particular
+        for (int k = 0; k < 50; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f), c.first, 5e6f);
+        const float stuck = Prot::w(v, 0.1f);
+        int k = 0;
+        for (; k < 300 && !t.s.wheel_bad[1]; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), stuck, c.first, 5e6f);
+        ASSERT_TRUE(t.s.wheel_bad[1]) << c.first;
+        EXPECT_FALSE(t.s.wheel_bad[0]);
+        const float v_c = t.in.ground_speed_mps;  // the speed it was condemned at
+        const float expect_s = c.second ? 1.5f * 3.0f * v_c / (0.35f * 2.5e-3f * c.first) : 0.3f;
+        if (c.second) EXPECT_GT(expect_s, 0.9f) << "well above the 0.3 s floor";
+        EXPECT_NEAR(static_cast<float>(t.s.fault_release[1]), expect_s * 1000.0f, 2.0f) << c.first << " Pa";
     }
 }
 

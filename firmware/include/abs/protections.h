@@ -182,6 +182,7 @@ typedef struct {
     bool     released[ABS_MAX_WHEELS];
     float    release_time_s[ABS_MAX_WHEELS];
     uint16_t over_count[ABS_MAX_WHEELS];
+    uint16_t noslip_count[ABS_MAX_WHEELS];  /* periods a wheel read no slip under a firm brake */
     bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
     float    frozen_last[ABS_MAX_WHEELS];   /* the last reading that differed from the one before */
     float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */
@@ -205,18 +206,22 @@ typedef struct {
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
     /* snapshots of the ground speed and the rims each ABS_TRACK_DV_MPS of the
      * ground speed's fall, the newest [0] and the one before [1]: do the
-     * wheels follow the aircraft (wheels_stand_still) */
-    uint16_t sn_have;
+     * wheels follow the aircraft (wheels_follow, wheel_stands) */
+    uint16_t sn_have;                       /* snapshots taken (0..2) */
     float    sn_vf_mps;                     /* the ground speed, smoothed on ABS_TRACK_SMOOTH_S */
     float    sn_rf_mps[ABS_MAX_WHEELS];     /* the rims, likewise */
     float    sn_rmin_mps[2][ABS_MAX_WHEELS];/* each rim's range since each snapshot */
     float    sn_rmax_mps[2][ABS_MAX_WHEELS];
     float    sn_p_pa[2][ABS_MAX_WHEELS];    /* each brake's pressure at each snapshot ... */
     float    sn_pmin_pa[2][ABS_MAX_WHEELS]; /* ... and its lowest since */
+    float    sn_xf_pa[ABS_MAX_WHEELS];      /* x_2d and the pressure, smoothed like the rims ... */
+    float    sn_pf_pa[ABS_MAX_WHEELS];
+    float    sn_xs_pa[2][ABS_MAX_WHEELS];   /* ... and at each snapshot (wheel_stands) */
+    float    sn_ps_pa[2][ABS_MAX_WHEELS];
     bool     fw_deferred;                   /* a check waited on wheels_follow this period */
-    uint16_t fw_wait;                       /* periods in a row one has waited */                       /* snapshots taken (0..2) */
-    float    sn_v_mps[2];
-    float    sn_rim_mps[2][ABS_MAX_WHEELS];
+    uint16_t fw_wait;                       /* periods in a row one has waited */
+    float    sn_v_mps[2];                   /* the smoothed ground speed at each snapshot */
+    float    sn_rim_mps[2][ABS_MAX_WHEELS]; /* each smoothed rim at each snapshot */
     float    track_time_s[ABS_MAX_WHEELS];
     float    track_ref_pa[ABS_MAX_WHEELS];  /* x_2d at the screw's full speed (the actuator check) */
     float    limited_s[ABS_MAX_WHEELS];     /* leaky sum of the time limited[] stood */
