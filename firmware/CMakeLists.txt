@@ -10,6 +10,7 @@ add_library(abs_firmware STATIC
   src/e2e.c
   src/messages.c
   src/protections.c
+  src/protections_params.c
   src/bcu_params.c
   src/bcu_rx.c
   src/bcu_protect.c

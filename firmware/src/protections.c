@@ -59,92 +59,15 @@
 #define ABS_TRACK_FOLLOWS 0.5f
 #define ABS_TRACK_RISE_PA 0.15e6f
 #define ABS_TRACK_RISE 0.04f
+/* ... above this speed: below it the slip is ill-defined (0.5 m/s of fall is
+ * 5 % of slip at 10 m/s) and a slip loop chattering at 5 m/s on a noisy
+ * reading swings its brake by 1 MPa (envelope stop 3868, a fault-free stop
+ * whose wheel was condemned at 5.3 m/s) */
+#define ABS_TRACK_MIN_MPS 10.0f
 /* a check that cannot tell yet waits at most this long (periods), then
  * blames the ground speed as before (an aircraft that does not slow: 0.5 s
  * covers 0.5 m/s at the 1 m/s^2 of ice) */
 #define ABS_FOLLOW_WAIT_PERIODS 500u
-
-void abs_prot_default_params(abs_prot_params_t *p)
-{
-    p->spinup_speed_mps = 15.0f;
-    p->spinup_ratio = 0.7f;
-    p->wow_delay_s = 3.0f;
-    p->airborne_rearm_s = 0.5f;
-
-    p->lock_min_speed_mps = 4.0f; /* the BCU's hand-over speed (abs_bcu_init lowers it to a lower one) */
-    p->lock_ratio = 0.3f;
-    p->lock_partner_ratio = 0.3f;
-    p->lock_release_ratio = 0.8f;
-    p->lock_confirm_periods = 3u;
-
-    /* rim speed 140 m/s at R_g = 0.35 m; braking decelerates a wheel by at most
-     * about (K_b P_max + mu R N) / J = 16 000 rad/s^2, spin-up is slower */
-    p->wheel_speed_max_radps = 400.0f;
-    p->wheel_accel_max_radps2 = 30000.0f;
-    p->ref_decel_mps2 = 12.0f; /* above any braked deceleration of the aircraft (mu <= 1.2) */
-    p->ground_speed_max_mps = 120.0f;
-    p->ground_accel_max_mps2 = 30.0f;
-    p->ground_noise_mps = 1.0f; /* 7 sigma of the difference of two readings with 0.1 m/s rms noise */
-    /* the EMA moves at most c_b L_0 w_max / (2 pi) = 1.6e8 Pa/s */
-    p->pressure_max_pa = 11.0e6f;
-    p->pressure_rate_max_pa_s = 4.0e8f;
-    p->reseed_periods = 100u;
-    p->recover_periods = 20u;
-    /* a wheel is never faster than the aircraft: 2 % of the speed (a tyre's
-     * rolling radius) and 1 m/s (10 sigma of the ground speed's noise) over
-     * it for 10 periods is a reading high, or the ground speed low */
-    p->overspeed_ratio = 1.02f;
-    p->overspeed_margin_mps = 1.0f;
-    p->overspeed_confirm_periods = 10u;
-    p->release_timeout_s = 1.0f;
-    /* a rolling wheel's speed follows the aircraft's: while the aircraft
-     * slows by 0.3 m/s it changes by about 0.3 (1 - slip) / R = 0.77 rad/s,
-     * 15 steps of a coarse 0.05 rad/s quantiser (the frame's is 0.01), at any
-     * deceleration. A reading that repeats bit for bit meanwhile, for at
-     * least 30 periods (so that the ground speed's 0.1 m/s rms noise in one
-     * reading cannot fake the 0.3 m/s, and more than the 20 periods a held
-     * value lasts before its bank times out), is stuck */
-    p->frozen_confirm_periods = 30u;
-    p->frozen_dv_mps = 0.3f;
-    /* a locked wheel spins up within about 0.1 s on dry, 0.2 s on ice */
-    p->sensor_release_s = 0.3f;
-
-    /* the reading, corrected on 0.25 s, may fall 20 % and 1 m/s^2 slower than
-     * the brakes imply (the BCU's mass and brake gain, the drag and thrust it
-     * does not model): a reading frozen under braking is 0.2 s from it */
-    p->obs_tau_s = 0.25f;
-    p->obs_decel_rel = 0.2f;
-    p->obs_decel_abs_mps2 = 1.0f;
-
-    p->track_error_pa = 1.0e6f;
-    p->track_timeout_s = 0.3f;
-    /* the EMAC's motor: its speed follows a command on 5 ms (SPEC section 2, tau_m) */
-    p->track_lag_s = 0.005f;
-}
-
-bool abs_prot_params_valid(const abs_prot_params_t *p)
-{
-    return (p->spinup_speed_mps >= 0.0f) && (p->spinup_ratio >= 0.0f) && (p->spinup_ratio <= 1.0f) &&
-           (p->wow_delay_s >= 0.0f) && (p->airborne_rearm_s >= 0.0f) &&
-           (p->lock_min_speed_mps >= 0.0f) && (p->lock_ratio >= 0.0f) &&
-           (p->lock_release_ratio > p->lock_ratio) && (p->lock_release_ratio <= 1.0f) &&
-           (p->lock_partner_ratio >= 0.0f) && (p->lock_partner_ratio < 1.0f) &&
-           (p->lock_confirm_periods >= 1u) &&
-           (p->wheel_speed_max_radps > 0.0f) && (p->wheel_accel_max_radps2 > 0.0f) &&
-           (p->ground_speed_max_mps > 0.0f) && (p->ground_accel_max_mps2 > 0.0f) &&
-           (p->ground_noise_mps >= 0.0f) &&
-           (p->ref_decel_mps2 > 0.0f) &&
-           (p->pressure_max_pa > 0.0f) && (p->pressure_rate_max_pa_s > 0.0f) &&
-           (p->reseed_periods >= 1u) && (p->overspeed_ratio >= 1.0f) &&
-           (p->obs_tau_s >= 0.05f) && (p->obs_tau_s <= 5.0f) && (p->obs_decel_rel >= 0.0f) &&
-           (p->obs_decel_rel <= 1.0f) && (p->obs_decel_abs_mps2 >= 0.0f) &&
-           (p->overspeed_margin_mps >= 0.0f) && (p->overspeed_confirm_periods >= 1u) &&
-           (p->release_timeout_s > 0.0f) && (p->frozen_confirm_periods >= 1u) &&
-           (p->frozen_dv_mps >= 0.0f) &&
-           (p->sensor_release_s >= 0.0f) && (p->sensor_release_s <= 2.0f) &&
-           (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f) &&
-           (p->track_lag_s >= 0.0f) && (p->track_lag_s <= 0.1f);
-}
 
 static void signal_reset(abs_prot_signal_t *g)
 {
@@ -374,6 +297,16 @@ static bool held_since(const abs_prot_t *s, uint16_t j, uint16_t k)
            (s->sn_p_pa[j][k] - abs_maxf(ABS_TRACK_LET_GO * s->sn_p_pa[j][k], ABS_TRACK_LET_GO_PA));
 }
 
+/* how far wheel k's brake rose since snapshot j, by its demand and by its
+ * reading, smoothed: the smaller (a screw short of its demand did not
+ * rise), or the larger (upper) */
+static float rise_since(const abs_prot_t *s, uint16_t j, uint16_t k, bool upper)
+{
+    float dx = s->sn_xf_pa[k] - s->sn_xs_pa[j][k];
+    float dp = s->sn_pf_pa[k] - s->sn_ps_pa[j][k];
+    return upper ? abs_maxf(dx, dp) : abs_minf(dx, dp);
+}
+
 /* ... and was applied then */
 static bool braked_since(const abs_prot_t *s, uint16_t j, uint16_t k)
 {
@@ -425,11 +358,9 @@ static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16
     for (j = 0u; j < s->sn_have; ++j) {
         float dv = s->sn_v_mps[j] - s->sn_vf_mps;
         bool other = false;
-        /* how far wheel k's brake rose since, by its demand and by its
-         * reading (a screw short of its demand did not rise) */
-        float rise = abs_minf(s->sn_xf_pa[k] - s->sn_xs_pa[j][k], s->sn_pf_pa[k] - s->sn_ps_pa[j][k]);
+        float rise = rise_since(s, j, k, false);
         for (q = 0u; q < n; ++q) {
-            float q_rise = abs_maxf(s->sn_xf_pa[q] - s->sn_xs_pa[j][q], s->sn_pf_pa[q] - s->sn_ps_pa[j][q]);
+            float q_rise = rise_since(s, j, q, true);
             other = other || ((q != k) && wheel_ok[q] && in->pressure_trusted[q] && braked_since(s, j, q) &&
                               (s->sn_xf_pa[q] >= (s->sn_xs_pa[j][q] * (1.0f - ABS_TRACK_LET_GO))) &&
                               ((s->sn_rim_mps[j][q] - s->sn_rf_mps[q]) >= (ABS_TRACK_FOLLOWS * dv)) &&
@@ -452,7 +383,7 @@ static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16
  * wheel carrying ABS_NOSLIP_LOAD of its share of the weight (K_b P / (R m),
  * decel_per_pa P, above ABS_NOSLIP_MU g ABS_NOSLIP_LOAD / n: 2.9 m/s^2, 4.9
  * MPa, on the reference aircraft) turns a rolling wheel into slip within
- * milliseconds; a reading that stays at no slip under it for
+ * milliseconds; a reading that stays at no slip (below) under it for
  * ABS_NOSLIP_PERIODS is no wheel's, while the partner, braked, reads a slip
  * (so the ground speed is not the one reading low). The brake by its reading
  * and by its demand, the smaller: a reading biased high under a light demand
@@ -461,13 +392,18 @@ static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16
 #define ABS_NOSLIP_LOAD 1.2f
 #define ABS_G_MPS2 9.81f
 #define ABS_NOSLIP_PERIODS 20u
+/* "no slip": the free-wheel ratio less ABS_NOSLIP_MARGIN_MPS, and only above
+ * ABS_NOSLIP_MIN_MPS, where that is at most 1.5 % of slip (dry's mu 0.39: a
+ * healthy wheel cannot sit there under the bound's brake) */
+#define ABS_NOSLIP_MARGIN_MPS 0.1f
+#define ABS_NOSLIP_MIN_MPS 20.0f
 static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, float v, const bool *wheel_ok)
 {
     uint16_t q = (uint16_t)(k ^ 1u);
     bool firm = false;
     if ((q < n) && (in->decel_per_pa > 0.0f)) {
         float brake = abs_minf(in->pressure_pa[k], in->x2d_prev_pa[k]);
-        float limit = (v * ABS_FREE_RIM_RATIO) - ABS_FREE_RIM_MARGIN_MPS;
+        float limit = (v * ABS_FREE_RIM_RATIO) - ABS_NOSLIP_MARGIN_MPS;
         firm = in->pressure_trusted[k] && wheel_ok[q] &&
                ((in->decel_per_pa * brake) >= ((ABS_NOSLIP_MU * ABS_G_MPS2 * ABS_NOSLIP_LOAD) / (float)n)) &&
                ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= limit) &&
@@ -700,9 +636,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             s->frozen_count[k] = 0u;
             s->frozen_last[k] = w;
         }
-        stands[k] = usable && (v > p->lock_min_speed_mps) && ((r * w) >= (p->lock_ratio * v)) &&
+        stands[k] = usable && (v > ABS_TRACK_MIN_MPS) && ((r * w) >= (p->lock_ratio * v)) &&
                     wheel_stands(s, in, k, n, o.wheel_ok);
-        if (!(usable && (v > p->lock_min_speed_mps) && firm_no_slip(in, k, n, v, o.wheel_ok))) {
+        if (!(usable && (v > ABS_NOSLIP_MIN_MPS) && firm_no_slip(in, k, n, v, o.wheel_ok))) {
             s->noslip_count[k] = 0u;
         } else if (s->noslip_count[k] < ABS_NOSLIP_PERIODS) {
             s->noslip_count[k] = (uint16_t)(s->noslip_count[k] + 1u);

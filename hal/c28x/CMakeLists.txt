@@ -16,9 +16,11 @@ if(CMAKE_C_COMPILER_ID STREQUAL "TI")
   # The control core runs from RAM too: every firmware function into .TI.ramfunc.
   target_compile_options(abs_firmware PRIVATE --ramfunc=on)
   # ... except the boot-time initialisation (defaults, validation, derived
-  # constants: abs_bcu_default_params, abs_bcu_init), which runs once before the
-  # timer starts and stays in flash (docs/dsp.md, "Code and data size").
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/src/bcu_params.c TARGET_DIRECTORY abs_firmware
+  # constants: abs_bcu_default_params, abs_bcu_init, abs_prot_default_params,
+  # abs_prot_params_valid), which runs once before the timer starts and stays
+  # in flash (docs/dsp.md, "Code and data size").
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/src/bcu_params.c
+                              ${PROJECT_SOURCE_DIR}/firmware/src/protections_params.c TARGET_DIRECTORY abs_firmware
                               PROPERTIES COMPILE_OPTIONS "--ramfunc=off")
   target_link_options(abs_bcu_f28335 PRIVATE
     --rom_model --reread_libs --warn_sections
