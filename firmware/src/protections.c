@@ -79,6 +79,7 @@ static void signal_reset(abs_prot_signal_t *g)
 
 void abs_prot_reset(abs_prot_t *s)
 {
+    uint16_t j;
     uint16_t k;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         signal_reset(&s->wheel[k]);
@@ -106,22 +107,17 @@ void abs_prot_reset(abs_prot_t *s)
     s->obs_settle = 0u;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
         s->obs_w_prev[k] = 0.0f;
-        s->sn_rim_mps[0][k] = 0.0f;
-        s->sn_rim_mps[1][k] = 0.0f;
-        s->sn_rmin_mps[0][k] = 0.0f;
-        s->sn_rmin_mps[1][k] = 0.0f;
-        s->sn_rmax_mps[0][k] = 0.0f;
-        s->sn_rmax_mps[1][k] = 0.0f;
-        s->sn_p_pa[0][k] = 0.0f;
-        s->sn_p_pa[1][k] = 0.0f;
-        s->sn_xs_pa[0][k] = 0.0f;
-        s->sn_xs_pa[1][k] = 0.0f;
-        s->sn_ps_pa[0][k] = 0.0f;
-        s->sn_ps_pa[1][k] = 0.0f;
+        for (j = 0u; j < 2u; ++j) {
+            s->sn_rim_mps[j][k] = 0.0f;
+            s->sn_rmin_mps[j][k] = 0.0f;
+            s->sn_rmax_mps[j][k] = 0.0f;
+            s->sn_p_pa[j][k] = 0.0f;
+            s->sn_pmin_pa[j][k] = 0.0f;
+            s->sn_xs_pa[j][k] = 0.0f;
+            s->sn_ps_pa[j][k] = 0.0f;
+        }
         s->sn_xf_pa[k] = 0.0f;
         s->sn_pf_pa[k] = 0.0f;
-        s->sn_pmin_pa[0][k] = 0.0f;
-        s->sn_pmin_pa[1][k] = 0.0f;
         s->sn_rf_mps[k] = 0.0f;
     }
     s->sn_have = 0u;
@@ -208,10 +204,12 @@ static void condemn_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_p
         s->frozen_count[k] = 0u;
         if ((q < n) && !s->wheel_bad[q]) {
             float release_s = p->sensor_release_s;
-            float torque = in->decel_per_pa * in->wheel_radius_m * in->pressure_pa[q]; /* K_b P_q / m */
+            /* the partner's brake torque per kg of aircraft, K_b P_q / m */
+            float torque_per_kg = in->decel_per_pa * in->wheel_radius_m * in->pressure_pa[q];
             float v = in->ground_speed_mps;
-            if ((torque > 0.0f) && (in->spin_per_radps > 0.0f) && (v > 0.0f) && abs_is_finite(torque + v)) {
-                release_s = abs_maxf(release_s, abs_minf(ABS_SPIN_MARGIN * v * in->spin_per_radps / torque,
+            if ((torque_per_kg > 0.0f) && (in->spin_per_radps > 0.0f) && (v > 0.0f) &&
+                abs_is_finite(torque_per_kg + v)) {
+                release_s = abs_maxf(release_s, abs_minf(ABS_SPIN_MARGIN * v * in->spin_per_radps / torque_per_kg,
                                                          ABS_SPIN_MAX_S));
             }
             s->fault_release[k] = (uint16_t)abs_minf((release_s / in->dt_s) + 0.5f, 60000.0f);
@@ -341,14 +339,16 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
 /* One wheel's reading stands (a freeze of its sensor, with or without noise
  * on it): since a snapshot the ground speed has fallen ABS_TRACK_DV_MPS or
  * more from, its rim stayed within ABS_TRACK_STILL of that fall under a brake
- * that was applied then and did not let go, while another plausible wheel's
- * rim fell or rose by ABS_TRACK_FOLLOWS of it. A braked wheel that rolls
- * slows with the aircraft unless its slip falls, and its slip falls under a
- * brake that holds only as fast as the tyre's slope lets a small torque
- * change move it: not by the aircraft's whole fall. Before, only a reading
- * repeated bit for bit was stuck; with noise on it the slip loop read the
- * slip falling as the aircraft slowed, raised the brake and locked the wheel
- * in 0.3-0.5 s on dry (docs/safety.md section 2). */
+ * that did not let go and rose by max(ABS_TRACK_RISE_PA, ABS_TRACK_RISE of
+ * it) more than a partner's, the partner plausible, its brake applied and
+ * held and its rim fallen by ABS_TRACK_FOLLOWS of the fall. A standing rim
+ * alone is no evidence: on a flat tyre peak a healthy slip falls as far under
+ * a brake within 2 % (a lower reference, friction rising as the speed
+ * falls), and the partner, on the same runway, moves alike. The slip loop
+ * raising this brake alone on a reading that does not answer is the fault's
+ * mark. Before, only a reading repeated bit for bit was stuck; with noise on
+ * it the slip loop locked the wheel in 0.3-0.5 s on dry (docs/safety.md
+ * section 2). */
 static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n,
                          const bool *wheel_ok)
 {
