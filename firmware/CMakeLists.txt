@@ -1,8 +1,10 @@
 # BCU firmware: pure C99 control core. No HAL headers, no heap, no globals.
 add_library(abs_firmware STATIC
   src/tyre_nominal.c
+  src/tyre_nominal_params.c
   src/slip_blf.c
   src/slip_reference.c
+  src/slip_reference_params.c
   src/pressure_csmc.c
   src/comparison_laws.c
   src/etm.c

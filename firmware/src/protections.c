@@ -69,82 +69,6 @@
  * covers 0.5 m/s at the 1 m/s^2 of ice) */
 #define ABS_FOLLOW_WAIT_PERIODS 500u
 
-static void signal_reset(abs_prot_signal_t *g)
-{
-    g->last_good = 0.0f;
-    g->age = 0u;
-    g->have = false;
-    g->bad_countdown = 0u;
-}
-
-void abs_prot_reset(abs_prot_t *s)
-{
-    uint16_t j;
-    uint16_t k;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        signal_reset(&s->wheel[k]);
-        signal_reset(&s->pressure[k]);
-        s->spun[k] = false;
-        s->lock_count[k] = 0u;
-        s->released[k] = false;
-        s->release_time_s[k] = 0.0f;
-        s->over_count[k] = 0u;
-        s->noslip_count[k] = 0u;
-        s->wheel_bad[k] = false;
-        s->frozen_last[k] = -1.0f;
-        s->frozen_v[k] = 0.0f;
-        s->frozen_count[k] = 0u;
-        s->fault_release[k] = 0u;
-        s->track_time_s[k] = 0.0f;
-        s->track_ref_pa[k] = 0.0f;
-        s->limited_s[k] = 0.0f;
-    }
-    s->v_wheels_mps = 0.0f;
-    s->v_obs_mps = 0.0f;
-    s->obs_on = false;
-    s->obs_e_mps = 0.0f;
-    s->obs_coast = 0u;
-    s->obs_settle = 0u;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        s->obs_w_prev[k] = 0.0f;
-        for (j = 0u; j < 2u; ++j) {
-            s->sn_rim_mps[j][k] = 0.0f;
-            s->sn_rmin_mps[j][k] = 0.0f;
-            s->sn_rmax_mps[j][k] = 0.0f;
-            s->sn_p_pa[j][k] = 0.0f;
-            s->sn_pmin_pa[j][k] = 0.0f;
-            s->sn_xs_pa[j][k] = 0.0f;
-            s->sn_ps_pa[j][k] = 0.0f;
-        }
-        s->sn_xf_pa[k] = 0.0f;
-        s->sn_pf_pa[k] = 0.0f;
-        s->sn_rf_mps[k] = 0.0f;
-    }
-    s->sn_have = 0u;
-    s->sn_vf_mps = 0.0f;
-    s->fw_deferred = false;
-    s->fw_wait = 0u;
-    s->sn_v_mps[0] = 0.0f;
-    s->sn_v_mps[1] = 0.0f;
-    signal_reset(&s->ground);
-    s->wow_time_s = 0.0f;
-    s->airborne_time_s = 0.0f;
-    s->rolling = false;
-    s->ground_bad = 0u;
-    s->ground_last = -1.0f;
-    s->ground_same = false;
-    s->ground_frozen_once = false;
-    s->ground_slip0 = 0.0f;
-    s->ground_repeat = 0u;
-}
-
-void abs_prot_init(abs_prot_t *s)
-{
-    abs_prot_reset(s);
-    s->implausible_samples = 0u;
-    s->lock_releases = 0u;
-}
-
 /* Range and rate check of one new sample; returns true on a violation. The
  * change from the last good sample may be rate_max times the time since it,
  * plus margin (the sensor's noise). */
@@ -336,6 +260,43 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
                  : ((live || (s->fw_wait >= ABS_FOLLOW_WAIT_PERIODS)) ? ABS_FOLLOW_MOVING : ABS_FOLLOW_UNSURE);
 }
 
+/* Every wheel's reading frozen (the RDU's wheel data, with or without noise
+ * on it) while the slip loops raise every brake: since a snapshot the ground
+ * speed has fallen ABS_FROZEN_DV_MPS or more from, every rim stayed within
+ * ABS_FROZEN_STILL of the fall, under a brake that rose by max(ABS_TRACK_RISE_PA,
+ * ABS_TRACK_RISE of it). A live rim follows the aircraft, (1 - slip) of its
+ * fall, and a brake that rises drives its slip deeper, not shallower: to
+ * stand within a tenth of a 1 m/s fall a healthy wheel's slip would have to
+ * fall by 1.5 % at 60 m/s within 0.13 s on dry under a rising brake. The
+ * tighter band than wheels_follow's quarter is what tells them apart:
+ * frozen readings with 0.2 rad/s of noise stand within 0.03-0.05 of the
+ * fall (smoothed on 50 ms), while the fault-free envelope stops whose rims
+ * stood within a quarter under rising brakes (friction rising as the speed
+ * falls; 6439, 8390 of seed 7) stood at 0.24-0.25, and the two others
+ * (3419, 8762) at 2 m/s, below ABS_TRACK_MIN_MPS. Before, every wheel's
+ * reading frozen 2 s into the stop was found only once the readings were
+ * above the aircraft: MANUAL 0.6-1.3 s after the freeze, the wheels locked
+ * 0.9-1.5 s (P1). */
+#define ABS_FROZEN_DV_MPS 0.9f
+#define ABS_FROZEN_STILL 0.125f
+static bool rims_frozen(const abs_prot_t *s, uint16_t n)
+{
+    uint16_t j;
+    uint16_t k;
+    bool frozen = false;
+    for (j = 0u; j < s->sn_have; ++j) {
+        float dv = s->sn_v_mps[j] - s->sn_vf_mps;
+        bool flat = (n > 0u) && (dv >= ABS_FROZEN_DV_MPS);
+        for (k = 0u; k < n; ++k) {
+            flat = flat && ((s->sn_rmax_mps[j][k] - s->sn_rmin_mps[j][k]) < (ABS_FROZEN_STILL * dv)) &&
+                   held_since(s, j, k) &&
+                   (rise_since(s, j, k, false) >= abs_maxf(ABS_TRACK_RISE_PA, ABS_TRACK_RISE * s->sn_ps_pa[j][k]));
+        }
+        frozen = frozen || flat;
+    }
+    return frozen;
+}
+
 /* One wheel's reading stands (a freeze of its sensor, with or without noise
  * on it): since a snapshot the ground speed has fallen ABS_TRACK_DV_MPS or
  * more from, its rim stayed within ABS_TRACK_STILL of that fall under a brake
@@ -374,43 +335,162 @@ static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16
     return stands;
 }
 
-/* No slip under a firm brake (a reading frozen at brake application, with or
- * without noise: wheel_stands needs the aircraft to have slowed, and the slip
- * loop, reading no slip, locks the wheel in 0.15 s on dry). A tyre passes
- * no force without slip: below 1 % of slip the steepest curve of the project
- * (Table 1 dry, c1 c2 = 31 a unit of slip) gives mu 0.27, Pacejka's at most
- * B C D = 19 x 0.01. A brake whose torque would need mu ABS_NOSLIP_MU on a
- * wheel carrying ABS_NOSLIP_LOAD of its share of the weight (K_b P / (R m),
- * decel_per_pa P, above ABS_NOSLIP_MU g ABS_NOSLIP_LOAD / n: 2.9 m/s^2, 4.9
- * MPa, on the reference aircraft) turns a rolling wheel into slip within
- * milliseconds; a reading that stays at no slip (below) under it for
- * ABS_NOSLIP_PERIODS is no wheel's, while the partner, braked, reads a slip
- * (so the ground speed is not the one reading low). The brake by its reading
- * and by its demand, the smaller: a reading biased high under a light demand
- * is no brake. */
-#define ABS_NOSLIP_MU 0.5f
+/* Too little slip for its brake (a reading frozen at brake application, or
+ * held near no slip by a reference that followed a drifting reading down,
+ * with or without noise: wheel_stands needs the aircraft to have slowed, and
+ * the slip loop, reading no slip, locks the wheel in 0.15 s on dry). A tyre
+ * passes no force without slip, and no more than its curve's initial slope
+ * times the slip: the curves are concave up to the peak, and the steepest of
+ * the project is Table 1 dry (c1 c2 = 31 a unit of slip; Pacejka's B C D at
+ * most 19). A brake whose torque would need mu on a wheel carrying
+ * ABS_NOSLIP_LOAD of its share of the weight (K_b P / (R m) = decel_per_pa P
+ * against mu g ABS_NOSLIP_LOAD / n) above ABS_NOSLIP_MU0 + ABS_NOSLIP_SLOPE
+ * times the read slip cannot hold its wheel at that slip: it turns a rolling
+ * wheel deeper within milliseconds. ABS_NOSLIP_MU0 covers the wheel's own
+ * deceleration while it dives into slip under the screw's full-speed apply
+ * (J dw/dt / (N R): about 0.02), the load ABS_NOSLIP_LOAD (the main wheels
+ * carry 0.9 of their share on the reference aircraft); the bound is 0.49
+ * MPa at no slip there, 3.6 MPa at 1 %, 9.6 MPa at 3 %. A reading that stays
+ * under it for ABS_NOSLIP_PERIODS is no wheel's (firm_no_slip), or every one
+ * reads so and the ground speed reads low (thin_every). The brake by its
+ * reading above what it read at rest (rest_track) and by its demand, the
+ * smaller: a reading biased high under a light demand is no brake. */
+#define ABS_NOSLIP_MU0 0.05f
+#define ABS_NOSLIP_SLOPE 31.0f
 #define ABS_NOSLIP_LOAD 1.2f
 #define ABS_G_MPS2 9.81f
 #define ABS_NOSLIP_PERIODS 20u
-/* "no slip": the free-wheel ratio less ABS_NOSLIP_MARGIN_MPS, and only above
- * ABS_NOSLIP_MIN_MPS, where that is at most 1.5 % of slip (dry's mu 0.39: a
- * healthy wheel cannot sit there under the bound's brake) */
+/* the partner reads a slip: below the free-wheel ratio less
+ * ABS_NOSLIP_MARGIN_MPS; and only above ABS_NOSLIP_MIN_MPS, where the slip
+ * a wheel reads is sharp (0.1 m/s is 0.5 % of it at 20 m/s) */
 #define ABS_NOSLIP_MARGIN_MPS 0.1f
 #define ABS_NOSLIP_MIN_MPS 20.0f
-static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, float v, const bool *wheel_ok)
+static bool thin_slip(const abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n, float v)
+{
+    bool thin = false;
+    if ((in->decel_per_pa > 0.0f) && (v > 0.0f) && (n > 0u)) {
+        float brake = abs_minf(in->pressure_pa[k] - s->rest_pa[k], in->x2d_prev_pa[k]);
+        float slip = abs_maxf(1.0f - ((in->wheel_radius_m * in->wheel_speed_radps[k]) / v), 0.0f);
+        float mu = ABS_NOSLIP_MU0 + (ABS_NOSLIP_SLOPE * slip);
+        thin = in->pressure_trusted[k] &&
+               ((in->decel_per_pa * brake) >= ((mu * ABS_G_MPS2 * ABS_NOSLIP_LOAD) / (float)n));
+    }
+    return thin;
+}
+
+/* The pressure a brake reads at rest (its demand 0: the screw retracted to
+ * its stop), the lowest of each stretch at rest: what thin_slip counts as
+ * brake is the reading above it. A reading offset from before the screw
+ * model starts (present at power-up) is invisible to the screw check, and
+ * the slip loop closing on it puts the true brake that far below the
+ * reading: counted from 0, an offset of 1.6 MPa read as a brake on a wheel
+ * that rolls at no slip, and a healthy wheel speed was condemned at brake
+ * application (P10 on dry and wet, P4 on ice, in the run that tried it). */
+static void rest_track(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k)
+{
+    float pk = in->pressure_pa[k];
+    if ((in->x2d_prev_pa[k] > 0.0f) || !abs_is_finite(pk)) {
+        s->rest_on[k] = false;
+    } else if (!s->rest_on[k]) {
+        s->rest_on[k] = true;
+        s->rest_pa[k] = abs_maxf(pk, 0.0f);
+    } else {
+        s->rest_pa[k] = abs_maxf(abs_minf(s->rest_pa[k], pk), 0.0f);
+    }
+}
+
+/* ... wheel k's alone: its partner, braked, reads a slip its brake can hold */
+static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, float v, const bool *wheel_ok,
+                         const bool *thin)
 {
     uint16_t q = (uint16_t)(k ^ 1u);
-    bool firm = false;
-    if ((q < n) && (in->decel_per_pa > 0.0f)) {
-        float brake = abs_minf(in->pressure_pa[k], in->x2d_prev_pa[k]);
-        float limit = (v * ABS_FREE_RIM_RATIO) - ABS_NOSLIP_MARGIN_MPS;
-        firm = in->pressure_trusted[k] && wheel_ok[q] &&
-               ((in->decel_per_pa * brake) >= ((ABS_NOSLIP_MU * ABS_G_MPS2 * ABS_NOSLIP_LOAD) / (float)n)) &&
-               ((in->wheel_radius_m * in->wheel_speed_radps[k]) >= limit) &&
-               ((in->wheel_radius_m * in->wheel_speed_radps[q]) < limit) &&
-               (in->pressure_pa[q] >= ABS_PROT_FREE_BRAKE_PA);
+    return thin[k] && (q < n) && wheel_ok[q] && !thin[q] &&
+           ((in->wheel_radius_m * in->wheel_speed_radps[q]) < ((v * ABS_FREE_RIM_RATIO) - ABS_NOSLIP_MARGIN_MPS)) &&
+           (in->pressure_pa[q] >= ABS_PROT_FREE_BRAKE_PA);
+}
+
+/* One wheel's reading drifting off its wheel while the slip loop holds what
+ * it reads: the two wheels of a pair read the same slip, and their brakes
+ * part. The pair rolls on one runway with one load, so at one slip its tyres
+ * pass one force, and a brake balances that force (K_b P = R F - J dw/dt,
+ * the last term alike at one read slip): brakes apart by a fifth at equal
+ * read slips mean frictions apart by a fifth, one slip read wrong. The
+ * wheel whose brake is the lower one is the wrong one, on either side of the
+ * peak: a reading drifting up holds its wheel deeper, past the peak, where
+ * the friction falls (0.76 locked against 1.17 at the peak on dry); one
+ * drifting down holds it shallower, where the friction is lower too. (From
+ * a reference below the peak a deeper wheel first gains up to 2 %, never a
+ * fifth.) Before, a reading drifting up 10 rad/s a second held the slip
+ * loop on 0.12 of read slip while its wheel went from 0.12 to lock in 6 s,
+ * found by the overspeed check 0.7-0.9 s after the lock on dry and wet.
+ * Only a parting that grew at a drift's pace while the slips stayed equal:
+ * the ratio left ABS_PAIR_HELD ABS_PAIR_SLOW_PERIODS or more before it stood
+ * at ABS_PAIR_PARTED or below, for ABS_PAIR_PERIODS, without going below
+ * ABS_PAIR_DEEP on the way. A brake that differs from its partner's from the
+ * start (a gain) never was within; a wheel that runs onto a slicker surface
+ * than its partner dives into slip before its loop lets its brake go, and
+ * the run restarts; a slip loop's transient (a restart, a limit cycle of
+ * slowed EMACs, the slip a biased ground speed gives at low speed) parts the
+ * brakes by a third within 70 ms (double faults, seed 7: 238, 266, 679,
+ * 740), a drift up or down of 10 rad/s a second by a tenth in 0.14-1.8 s.
+ * And this wheel's own brake fell (ABS_PAIR_FELL of its highest in the
+ * run): a partner's brake rising alone is not this wheel's fault (a frozen
+ * partner reading, which the slip loop raises). Brakes by their smoothed
+ * reading and demand: the partner's by the smaller, this one's by the
+ * larger, both firm (ABS_PAIR_MIN_PA: on ice the brakes are 0.2-0.3 MPa and
+ * the friction curve flat, no parting to see); above ABS_PAIR_MIN_MPS,
+ * where a ground speed's offset is a small part of the slip. */
+#define ABS_PAIR_SLIP 0.015f
+#define ABS_PAIR_DEEPER 0.05f
+#define ABS_PAIR_MIN_PA 1.0e6f
+#define ABS_PAIR_MIN_MPS 20.0f
+#define ABS_PAIR_HELD 0.9f
+#define ABS_PAIR_PARTED 0.8f
+#define ABS_PAIR_DEEP 0.7f
+#define ABS_PAIR_FELL 0.95f
+#define ABS_PAIR_SLOW_PERIODS 100u
+#define ABS_PAIR_PERIODS 50u
+static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n, bool run,
+                       const bool *wheel_ok)
+{
+    uint16_t q = (uint16_t)(k ^ 1u);
+    float v = in->ground_speed_mps;
+    float lo = 0.0f;
+    float hi = 0.0f;
+    float ratio = 0.0f;
+    bool on = run && (q < n) && (s->sn_have > 0u) && (v > ABS_PAIR_MIN_MPS);
+    if (on) {
+        lo = abs_minf(s->sn_pf_pa[q], s->sn_xf_pa[q]);
+        on = wheel_ok[q] && in->pressure_trusted[k] && in->pressure_trusted[q] && (lo >= ABS_PAIR_MIN_PA) &&
+             ((s->sn_rf_mps[k] - s->sn_rf_mps[q]) <= (ABS_PAIR_SLIP * v)) &&
+             ((s->sn_rf_mps[q] - s->sn_rf_mps[k]) <= (ABS_PAIR_DEEPER * v));
     }
-    return firm;
+    if (on) {
+        hi = abs_maxf(s->sn_pf_pa[k], s->sn_xf_pa[k]);
+        ratio = hi / lo;
+        s->pair_hi_pa[k] = abs_maxf(s->pair_hi_pa[k], hi);
+        if (ratio >= ABS_PAIR_HELD) {
+            s->pair_since[k] = 0u;
+        } else if (ratio < ABS_PAIR_DEEP) {
+            s->pair_since[k] = ABS_PROT_PAIR_UNSEEN; /* parted too far too fast: a transient */
+        } else if (s->pair_since[k] < 60000u) {
+            s->pair_since[k] = (uint16_t)(s->pair_since[k] + 1u);
+        } else {
+            /* saturated (or unseen) */
+        }
+    } else {
+        s->pair_since[k] = ABS_PROT_PAIR_UNSEEN;
+        s->pair_hi_pa[k] = 0.0f;
+    }
+    if (!(on && (ratio <= ABS_PAIR_PARTED) && (s->pair_since[k] >= ABS_PAIR_SLOW_PERIODS) &&
+          (s->pair_since[k] != ABS_PROT_PAIR_UNSEEN) && (hi <= (ABS_PAIR_FELL * s->pair_hi_pa[k])))) {
+        s->pair_count[k] = 0u;
+    } else if (s->pair_count[k] < ABS_PAIR_PERIODS) {
+        s->pair_count[k] = (uint16_t)(s->pair_count[k] + 1u);
+    } else {
+        /* confirmed: held */
+    }
+    return s->pair_count[k] >= ABS_PAIR_PERIODS;
 }
 
 /* a check waits on wheels_follow this period */
@@ -576,6 +656,42 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
     }
 }
 
+/* Every wheel reading too little slip for its brake (thin_slip) for
+ * ABS_NOSLIP_PERIODS: the ground speed reads low (a drift down, an offset, a
+ * gain) if the wheels follow the aircraft, every wheel speed if none does;
+ * not known yet: judged again next period. Before, a ground speed drifting
+ * down 2 m/s^2 with the automatic reference drove both references to the
+ * search's floor and locked both wheels for 2.4 s with the caution off, and
+ * thin_slip alone condemned one healthy wheel speed for it. Judged by
+ * wheels_follow once the ground speed has fallen twice ABS_TRACK_DV_MPS since
+ * the readings began to disagree with the brakes. */
+static void thin_every(abs_prot_t *s, const abs_prot_params_t *p, uint16_t n, float dt_s, const bool *thin)
+{
+    if (!all_read(thin, n)) {
+        s->thin_count = 0u;
+    } else if (s->thin_count < ABS_NOSLIP_PERIODS) {
+        if (s->thin_count == 0u) {
+            s->thin_v_mps = s->sn_vf_mps;
+        }
+        s->thin_count = (uint16_t)(s->thin_count + 1u);
+    } else if ((s->thin_v_mps - s->sn_vf_mps) < (2.0f * ABS_TRACK_DV_MPS)) {
+        /* judged once both snapshots have been taken since it began: a rim
+         * that moved before, or whose smoothing settled after a freeze, is
+         * no evidence of a live wheel now */
+    } else {
+        uint16_t follow = wheels_follow(s, n, false);
+        if (follow == ABS_FOLLOW_STILL) {
+            condemn_every_wheel(s, p, n, dt_s);
+            s->thin_count = 0u;
+        } else if (follow == ABS_FOLLOW_MOVING) {
+            s->ground_bad |= ABS_PROT_GROUND_CROSS;
+            s->thin_count = 0u;
+        } else {
+            follow_wait(s);
+        }
+    }
+}
+
 abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
 {
     abs_prot_output_t o = {0}; /* every flag false, every word 0, channels beyond n_wheels too */
@@ -597,6 +713,8 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
     bool repeating[ABS_MAX_WHEELS] = {false, false, false, false};
     bool stands[ABS_MAX_WHEELS] = {false, false, false, false};
+    bool thin[ABS_MAX_WHEELS] = {false, false, false, false}; /* too little slip for its brake */
+    bool judged[ABS_MAX_WHEELS] = {false, false, false, false}; /* the cross checks ran on it */
 
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
@@ -614,6 +732,12 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
 
     /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
+    for (k = 0u; k < n; ++k) {
+        rest_track(s, in, k);
+        thin[k] = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking && (v > ABS_NOSLIP_MIN_MPS) &&
+                  thin_slip(s, in, k, n, v);
+    }
+    thin_every(s, p, n, dt, thin);
     for (k = 0u; k < n; ++k) {
         float w = in->wheel_speed_radps[k];
         bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
@@ -638,7 +762,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
         stands[k] = usable && (v > ABS_TRACK_MIN_MPS) && ((r * w) >= (p->lock_ratio * v)) &&
                     wheel_stands(s, in, k, n, o.wheel_ok);
-        if (!(usable && (v > ABS_NOSLIP_MIN_MPS) && firm_no_slip(in, k, n, v, o.wheel_ok))) {
+        if (!firm_no_slip(in, k, n, v, o.wheel_ok, thin)) {
             s->noslip_count[k] = 0u;
         } else if (s->noslip_count[k] < ABS_NOSLIP_PERIODS) {
             s->noslip_count[k] = (uint16_t)(s->noslip_count[k] + 1u);
@@ -646,6 +770,11 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             /* confirmed: held */
         }
         stands[k] = stands[k] || (s->noslip_count[k] >= ABS_NOSLIP_PERIODS);
+        stands[k] = pair_parts(s, in, k, n, usable && ((r * w) >= (p->lock_ratio * v)), o.wheel_ok) || stands[k];
+        judged[k] = usable;
+    }
+    if (all_read(judged, n) && (v > ABS_TRACK_MIN_MPS) && rims_frozen(s, n)) {
+        condemn_every_wheel(s, p, n, dt);
     }
     if (all_read(no_slip, n) && (v > p->lock_min_speed_mps) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
         /* every braked wheel reads no slip, and none follows the aircraft

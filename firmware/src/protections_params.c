@@ -1,6 +1,7 @@
 /*
- * The protections' parameters: their defaults and their validation
- * (protections.h). Boot-time code, apart from protections.c: the C28x build
+ * The protections' parameters, their defaults and their validation, and the
+ * protections' initialisation (protections.h). Boot-time code (and a BCU
+ * restart's), apart from protections.c: the C28x build
  * keeps it in flash with the other initialisation (bcu_params.c), out of the
  * RAM the period runs from (docs/dsp.md, "Code and data size").
  */
@@ -86,4 +87,87 @@ bool abs_prot_params_valid(const abs_prot_params_t *p)
            (p->sensor_release_s >= 0.0f) && (p->sensor_release_s <= 2.0f) &&
            (p->track_error_pa > 0.0f) && (p->track_timeout_s > 0.0f) &&
            (p->track_lag_s >= 0.0f) && (p->track_lag_s <= 0.1f);
+}
+
+static void signal_reset(abs_prot_signal_t *g)
+{
+    g->last_good = 0.0f;
+    g->age = 0u;
+    g->have = false;
+    g->bad_countdown = 0u;
+}
+
+void abs_prot_reset(abs_prot_t *s)
+{
+    uint16_t j;
+    uint16_t k;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        signal_reset(&s->wheel[k]);
+        signal_reset(&s->pressure[k]);
+        s->spun[k] = false;
+        s->lock_count[k] = 0u;
+        s->released[k] = false;
+        s->release_time_s[k] = 0.0f;
+        s->over_count[k] = 0u;
+        s->noslip_count[k] = 0u;
+        s->pair_since[k] = ABS_PROT_PAIR_UNSEEN;
+        s->pair_hi_pa[k] = 0.0f;
+        s->pair_count[k] = 0u;
+        s->rest_pa[k] = 0.0f;
+        s->rest_on[k] = false;
+        s->wheel_bad[k] = false;
+        s->frozen_last[k] = -1.0f;
+        s->frozen_v[k] = 0.0f;
+        s->frozen_count[k] = 0u;
+        s->fault_release[k] = 0u;
+        s->track_time_s[k] = 0.0f;
+        s->track_ref_pa[k] = 0.0f;
+        s->limited_s[k] = 0.0f;
+    }
+    s->v_wheels_mps = 0.0f;
+    s->v_obs_mps = 0.0f;
+    s->obs_on = false;
+    s->obs_e_mps = 0.0f;
+    s->obs_coast = 0u;
+    s->obs_settle = 0u;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        s->obs_w_prev[k] = 0.0f;
+        for (j = 0u; j < 2u; ++j) {
+            s->sn_rim_mps[j][k] = 0.0f;
+            s->sn_rmin_mps[j][k] = 0.0f;
+            s->sn_rmax_mps[j][k] = 0.0f;
+            s->sn_p_pa[j][k] = 0.0f;
+            s->sn_pmin_pa[j][k] = 0.0f;
+            s->sn_xs_pa[j][k] = 0.0f;
+            s->sn_ps_pa[j][k] = 0.0f;
+        }
+        s->sn_xf_pa[k] = 0.0f;
+        s->sn_pf_pa[k] = 0.0f;
+        s->sn_rf_mps[k] = 0.0f;
+    }
+    s->sn_have = 0u;
+    s->sn_vf_mps = 0.0f;
+    s->fw_deferred = false;
+    s->fw_wait = 0u;
+    s->sn_v_mps[0] = 0.0f;
+    s->sn_v_mps[1] = 0.0f;
+    signal_reset(&s->ground);
+    s->wow_time_s = 0.0f;
+    s->airborne_time_s = 0.0f;
+    s->rolling = false;
+    s->ground_bad = 0u;
+    s->ground_last = -1.0f;
+    s->ground_same = false;
+    s->ground_frozen_once = false;
+    s->ground_slip0 = 0.0f;
+    s->ground_repeat = 0u;
+    s->thin_count = 0u;
+    s->thin_v_mps = 0.0f;
+}
+
+void abs_prot_init(abs_prot_t *s)
+{
+    abs_prot_reset(s);
+    s->implausible_samples = 0u;
+    s->lock_releases = 0u;
 }

@@ -1,19 +1,11 @@
+/*
+ * The automatic slip reference's period step and reset (slip_reference.h);
+ * its initialisation, which checks the parameters, is in
+ * slip_reference_params.c.
+ */
 #include "abs/slip_reference.h"
 #include "abs/abs_math.h"
 #include <math.h>
-
-bool abs_slipref_init(abs_slipref_t *s, const abs_slipref_params_t *p)
-{
-    s->p = *p;
-    abs_slipref_reset(s);
-    return (p->lambda_min > 0.0f) && (p->lambda_max > p->lambda_min) && (p->lambda_max < 0.5f) &&
-           (p->lambda_init >= p->lambda_min) && (p->lambda_init <= p->lambda_max) &&
-           (p->k_b > 0.0f) && (p->k_b < 0.2f) && (p->search_gain >= 0.0f) && (p->search_rate_max > 0.0f) &&
-           (p->filter_wn > 0.0f) && (p->dither_amp >= 0.0f) && (p->dither_amp < (0.5f * p->k_b)) &&
-           (p->dither_hz >= 0.0f) && (p->meas_tau_s >= 0.0f) && (p->highpass_tau_s > 0.0f) &&
-           (p->demod_tau_s > 0.0f) && (p->min_excitation > 0.0f) && (p->mu_tau_s >= 0.0f) && (p->settle_s >= 0.0f) &&
-           (p->wheel_inertia > 0.0f) && (p->wheel_radius_m > 0.0f) && (p->kb > 0.0f);
-}
 
 void abs_slipref_reset(abs_slipref_t *s)
 {

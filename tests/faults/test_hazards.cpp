@@ -27,6 +27,17 @@ struct Seen {
   bool finite = true;
 };
 
+// A sensor fault of `kind` on `signal` (wheel -1: every wheel) from start_s;
+// the kind's own key (rate, bias, noise_std) is set by the caller.
+abs_hil::FaultConfig sensor_fault(const char* kind, const char* signal, int wheel, double start_s) {
+  abs_hil::FaultConfig f;
+  f.kind = kind;
+  f.signal = signal;
+  f.wheel = wheel;
+  f.start_s = start_s;
+  return f;
+}
+
 abs_hil::RunRecord run(const abs_hil::Scenario& sc, Seen* seen) {
   abs_hil::RunOptions opt;
   const double dt = sc.simulation.bcu_period_s;
@@ -189,12 +200,8 @@ TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
                        {"dry", 0.0}, {"wet", 0.0}, {"auto/dry", 0.0}, {"auto/wet", 0.0}}) {
     const char* runway = c.runway;
     abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
-    abs_hil::FaultConfig f;
-    f.kind = "sensor_stuck";
-    f.signal = "wheel_speed";
-    f.wheel = 0;
+    abs_hil::FaultConfig f = sensor_fault("sensor_stuck", "wheel_speed", 0, c.start);
     f.noise_std = 0.2;
-    f.start_s = c.start;
     sc.faults.push_back(f);
     Seen seen;
     const abs_hil::RunRecord r = run(sc, &seen);
@@ -204,6 +211,107 @@ TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
     EXPECT_TRUE(seen.degraded) << what;
     EXPECT_LE(seen.lock_s, 0.1) << what;
     EXPECT_TRUE(seen.finite) << what;
+  }
+}
+
+// One wheel's reading drifting 10 rad/s a second off its wheel from 2 s in,
+// up or down, on dry and wet with the fixed and the automatic reference. Up:
+// the slip loop holds the read slip while the wheel goes past the peak to a
+// lock in 6 s; the pair reads equal slips and the brakes part, the drifting
+// wheel's falling (pair_parts), or, with the automatic reference walked to
+// its floor, it reads too little slip for its brake (thin_slip). Before, the
+// overspeed check found it 0.5-0.9 s after the lock (P1). Down: the brakes
+// part the same way, found 3.4-3.8 s in (10 s before on dry). Ice is open:
+// its brakes are too light and its curve too flat to part (docs/safety.md).
+TEST(Hazards, OneWheelReadingDriftingLocksNoWheel) {
+  for (const char* runway : {"dry", "wet", "auto/dry", "auto/wet"}) {
+    for (const double rate : {10.0, -10.0}) {
+      abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+      abs_hil::FaultConfig f = sensor_fault("sensor_drift", "wheel_speed", 0, 2.0);
+      f.rate = rate;
+      sc.faults.push_back(f);
+      Seen seen;
+      const abs_hil::RunRecord r = run(sc, &seen);
+      const std::string what = std::string(runway) + " at " + std::to_string(rate) + " rad/s^2";
+      EXPECT_TRUE(r.stopped) << what;
+      EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << what;
+      EXPECT_LE(seen.lock_s, 0.1) << what;
+      EXPECT_TRUE(seen.finite) << what;
+    }
+  }
+}
+
+// The ground speed drifting down 2 m/s^2 from 2 s in, within what the ground
+// observer allows on dry (20 % of the deceleration and 1 m/s^2): the wheels
+// read less slip than they have. With the automatic reference both references
+// walked to the search's floor under firm brakes and both wheels locked for
+// 2.4 s with the caution off. Every wheel now reads too little slip for its
+// brake while the rims fall with the aircraft: the ground speed is blamed
+// (thin_every), and the wheel-based estimate stops the aircraft within P5's
+// 15 % of the stop without the fault.
+TEST(Hazards, AGroundSpeedDriftingDownLocksNoWheel) {
+  for (const char* runway : {"dry", "wet", "auto/dry", "auto/wet"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+    const abs_hil::RunRecord clean = run(sc, nullptr);
+    abs_hil::FaultConfig f = sensor_fault("sensor_drift", "ground_speed", -1, 2.0);
+    f.rate = -2.0;
+    sc.faults.push_back(f);
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << runway;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_GROUND_SENSOR) << runway;
+    EXPECT_LE(seen.lock_s, 0.1) << runway;
+    EXPECT_LE(r.distance_m, 1.15 * clean.distance_m) << runway;
+    EXPECT_TRUE(seen.finite) << runway;
+  }
+}
+
+// A pressure reading 1.6 MPa high from power-up, before the screw model
+// starts (the screw check cannot see it): the pressure loop closing on it
+// holds the true brake 1.6 MPa below its demand, and the slip loop raises the
+// demand until the wheel slips. Counted from 0, that reading is a brake on a
+// wheel rolling at no slip, and the first version of thin_slip condemned the
+// healthy wheel speed at brake application (P10 on dry and wet, P4 and P10 on
+// ice). Counted from what it read at rest, it is not: no wheel speed is
+// condemned, and the stop is within 1 % of the one without the fault.
+TEST(Hazards, APressureReadingOffsetFromPowerUpCondemnsNoWheelSpeed) {
+  for (const char* runway : {"dry", "wet", "icy", "auto/dry"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+    const abs_hil::RunRecord clean = run(sc, nullptr);
+    abs_hil::FaultConfig f = sensor_fault("sensor_bias", "pressure", 1, 0.0);
+    f.bias = 1.64e6;
+    sc.faults.push_back(f);
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << runway;
+    EXPECT_FALSE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << runway;
+    EXPECT_FALSE(seen.degraded) << runway;
+    EXPECT_LE(seen.lock_s, 0.1) << runway;
+    EXPECT_LE(r.distance_m, 1.01 * clean.distance_m) << runway;
+  }
+}
+
+// Every wheel's reading frozen with noise on it (0.2 rad/s rms) 2 s into the
+// stop: the slip loops read their slips falling and raise every brake, and
+// every rim stands within a tenth of the ground speed's fall (rims_frozen).
+// Every wheel speed is condemned 0.21-0.28 s after the freeze and the
+// channels go MANUAL; before, only once the readings stood above the aircraft
+// (0.6-0.7 s), the wheels locked 0.9-1.0 s past what the reacting pilot
+// could have caught (P1). Ice and wet with the automatic reference are open
+// (docs/safety.md).
+TEST(Hazards, EveryWheelReadingFrozenWithNoiseLocksNoWheel) {
+  for (const char* runway : {"dry", "wet", "auto/dry"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+    abs_hil::FaultConfig f = sensor_fault("sensor_stuck", "wheel_speed", -1, 2.0);
+    f.noise_std = 0.2;
+    sc.faults.push_back(f);
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << runway;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << runway;
+    EXPECT_TRUE(seen.manual) << runway;
+    EXPECT_LE(seen.lock_s, 0.1) << runway;
+    EXPECT_TRUE(seen.finite) << runway;
   }
 }
 

@@ -34,6 +34,12 @@ struct Prot {
     }
     // one period with a fresh sample of everything
     abs_prot_output_t step(float v, float w0, float w1, float p0 = 5e6f, float p1 = 5e6f) {
+        return step_x(v, w0, w1, p0, p1, p0, p1);
+    }
+    // ... with the demands apart from the readings
+    abs_prot_output_t step_x(float v, float w0, float w1, float p0, float p1, float x0, float x1) {
+        in.x2d_prev_pa[0] = x0;
+        in.x2d_prev_pa[1] = x1;
         in.rdu_fresh[0] = true;
         in.rdu_ok[0] = true;
         in.ground_speed_mps = v;
@@ -42,8 +48,6 @@ struct Prot {
         in.fb_fresh[0] = in.fb_fresh[1] = true;
         in.pressure_pa[0] = p0;
         in.pressure_pa[1] = p1;
-        in.x2d_prev_pa[0] = p0;
-        in.x2d_prev_pa[1] = p1;
         return abs_prot_step(&s, &p, &in);
     }
     static float w(float v, float slip) { return v * (1.0f - slip) / 0.35f; }
@@ -234,6 +238,50 @@ TEST(Protections, EveryWheelReadingThatStandsWhileTheAircraftSlowsIsCondemned) {
     EXPECT_FALSE(up.s.wheel_bad[0] || up.s.wheel_bad[1]);
 }
 
+// Every wheel's reading frozen with noise (the RDU's wheel data) while the
+// slip loops raise every brake: every rim stands within a tenth of the ground
+// speed's fall of 0.9 m/s or more. A live rim follows the aircraft, and a
+// rising brake drives its slip deeper: every wheel speed is condemned (not
+// the ground speed) once the smoothing has settled on the frozen value and
+// the ground speed has fallen 0.9 m/s from a snapshot taken since.
+// Rims that fall a fifth as fast as the aircraft (a slip falling as friction
+// rises with falling speed: fault-free envelope stops stood at 0.24-0.25)
+// or frozen rims under brakes that hold are no evidence for this rule.
+TEST(Protections, EveryWheelReadingFrozenUnderRisingBrakesIsCondemned) {
+    enum class Case { frozen, slow_fall, holding };
+    for (const Case c : {Case::frozen, Case::slow_fall, Case::holding}) {
+        Prot t;
+        float v = 60.0f;
+        const float dv = 8e-3f;  // 8 m/s^2
+        uint32_t seed = 3u;
+        auto noise = [&seed]() {  // +-0.1 rad/s, deterministic
+            seed = seed * 1664525u + 1013904223u;
+            return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+        };
+        for (int k = 0; k < 200; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+        const float v_freeze = v;
+        const float rim0 = v * 0.9f;
+        float p = 5e6f;
+        int condemned = -1;
+        for (int k = 0; k < 400 && condemned < 0; ++k, v -= dv) {  // 3.2 m/s of fall
+            if (c != Case::holding) p += 10e6f * 1e-3f;  // the slip loops raising both brakes, 10 MPa/s
+            const float rim = c == Case::slow_fall ? rim0 - 0.2f * (v_freeze - v) : rim0;
+            t.step(v, rim / 0.35f + noise(), rim / 0.35f + noise(), p, p);
+            if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) condemned = k;
+        }
+        if (c == Case::frozen) {
+            ASSERT_GE(condemned, 0);
+            // the 50 ms smoothing settled on the frozen value (0.15 s), then up to 0.5 m/s
+            // to the next snapshot and 0.9 m/s of fall from it
+            EXPECT_LE(static_cast<float>(condemned), (0.15f + 1.4f / 8.0f) * 1000.0f);
+            EXPECT_EQ(t.s.ground_bad, 0u);
+        } else {
+            EXPECT_LT(condemned, 0) << static_cast<int>(c);
+            EXPECT_FALSE(t.s.wheel_bad[0] || t.s.wheel_bad[1]) << static_cast<int>(c);
+        }
+    }
+}
+
 // One wheel's reading frozen with noise on it (a failed transducer, a stuck
 // ADC with dither) while the aircraft slows: the slip loop reads its slip
 // falling and raises that brake, and the wheel locks in 0.3-0.5 s on dry. Its
@@ -265,7 +313,8 @@ TEST(Protections, OneWheelReadingThatStandsUnderARisingBrakeIsCondemned) {
                     p0 += 3e6f * 1e-3f;
                     p1 = std::max(0.0f, p1 - 20e6f * 1e-3f);
                 }
-                t.step(v, frozen + noise(), Prot::w(v, 0.1f), p0, p1);
+                // the partner's slip goes with its brake (a brake let go spins its wheel up)
+                t.step(v, frozen + noise(), Prot::w(v, 0.1f * p1 / 5e6f), p0, p1);
                 if (t.s.wheel_bad[0]) condemned = k;
             }
             if (c == Case::rising) {
@@ -314,24 +363,85 @@ TEST(Protections, AStuckWheelReadingIsCondemnedAndThatWheelReleasedFirst) {
     }
 }
 
-// A reading frozen at brake application reads no slip while the slip loop
-// applies: a tyre passes no force without slip, so a brake whose torque would
-// need mu 0.5 (2.9 m/s^2 of the aircraft's deceleration from one brake on the
-// reference aircraft, 4.9 MPa) turns a rolling wheel into slip within
-// milliseconds. A reading that stays at no slip under it for 20 periods,
-// while the partner reads a slip, is condemned; under a brake below that, or
-// with the partner reading no slip too (the ground speed low, not a wheel),
-// it is not.
-TEST(Protections, AWheelReadingNoSlipUnderAFirmBrakeIsCondemned) {
-    enum class Case { firm, light, partner_no_slip };
-    for (const Case c : {Case::firm, Case::light, Case::partner_no_slip}) {
+// One wheel's reading drifting off its wheel while the slip loop holds what it
+// reads: the pair reads equal slips and the brakes part, the drifting wheel's
+// falling (past the peak its friction falls) while its partner's holds or
+// rises. At equal read slips on one runway and one load, brakes a fifth apart
+// are frictions a fifth apart: the wheel whose brake fell is condemned once
+// its brake has stood below 0.8 of its partner's for 50 periods. Not: brakes
+// apart from the start (a gain), a partner's brake rising alone (a frozen
+// partner the slip loop raises), a wheel reading a shallower slip with the
+// lower brake (the rising side of the curve), one diving deeper (a slicker
+// surface under it), or brakes parting by 0.4 within 50 ms (a slip loop's
+// transient: a drift parts them at its own pace, 0.1 in 0.14 s or more).
+TEST(Protections, APairReadingEqualSlipsWhoseBrakesPartCondemnsTheOneThatFell) {
+    enum class Case { drift, gain, partner_rises, shallower, diving, fast };
+    for (const Case c : {Case::drift, Case::gain, Case::partner_rises, Case::shallower, Case::diving, Case::fast}) {
         Prot t;
-        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        float v = 60.0f;
+        const float dv = 6e-3f;
+        const float start0 = c == Case::gain ? 0.75f * 5e6f : 5e6f;
+        for (int k = 0; k < 200; ++k, v -= dv) t.step(v, Prot::w(v, 0.12f), Prot::w(v, 0.12f), start0, 5e6f);
+        float slip0 = 0.12f;
+        if (c == Case::shallower) slip0 = 0.09f;
+        if (c == Case::diving) slip0 = 0.20f;
+        float p0 = start0;
+        float p1 = 5e6f;
+        int parted = -1;  // the period p0 / p1 first fell to 0.8
+        int condemned = -1;
+        for (int k = 0; k < 1500 && condemned < 0; ++k, v -= dv) {
+            if (c == Case::partner_rises) {
+                p1 += 2e6f * 1e-3f;
+            } else if (c == Case::fast) {
+                p0 = std::max(3e6f, p0 - 40e6f * 1e-3f);  // a transient: 0.6 of the partner's in 50 ms
+            } else {
+                p1 += 0.5e6f * 1e-3f;
+                p0 = c == Case::gain ? 0.75f * p1 : p0 - 1e6f * 1e-3f;
+            }
+            if (parted < 0 && p0 <= 0.8f * p1) parted = k;
+            t.step(v, Prot::w(v, slip0), Prot::w(v, 0.12f), p0, p1);
+            if (t.s.wheel_bad[0]) condemned = k;
+        }
+        if (c == Case::drift) {
+            ASSERT_GE(parted, 0);
+            // 50 periods, and the 0.05 s smoothing of both brakes
+            EXPECT_GE(condemned, parted + 50);
+            EXPECT_LE(condemned, parted + 50 + 60);
+            EXPECT_GT(t.s.fault_release[0], 0u) << "released first";
+        } else {
+            EXPECT_LT(condemned, 0) << static_cast<int>(c);
+        }
+        EXPECT_FALSE(t.s.wheel_bad[1]) << static_cast<int>(c);
+        EXPECT_EQ(t.s.ground_bad, 0u) << static_cast<int>(c);
+    }
+}
+
+// Too little slip for its brake. A tyre passes no more force than its curve's
+// initial slope (31 a unit of slip, Table 1 dry, the steepest of the project)
+// times the slip; a brake whose torque would need more, on 1.2 times the
+// wheel's share of the weight, plus mu 0.05 for the wheel's own deceleration,
+// turns a rolling wheel deeper within milliseconds. The bound on the
+// reference aircraft: (0.05 + 31 slip) g 1.2 / 2 / decel_per_pa, 0.49 MPa at
+// no slip, 3.6 MPa at 1 %. A reading frozen at brake application (no slip
+// under a brake the slip loop raises at the screw's full speed), or one held
+// at 1 % under 4.5 MPa, is condemned after 20 periods while the partner,
+// braked, reads a slip its brake can hold. Under a brake below the bound, at
+// a slip the brake can hold, or with the partner reading too little slip
+// for its brake as well, no wheel is; nor under a pressure reading offset
+// from power-up: the brake counts from what it read at rest.
+TEST(Protections, AWheelReadingTooLittleSlipForItsBrakeIsCondemned) {
+    enum class Case { frozen, floor, light, held, partner_too, offset };
+    const float decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    const auto bound_pa = [&](float slip) { return (0.05f + 31.0f * slip) * 9.81f * 1.2f / 2.0f / decel_per_pa; };
+    for (const Case c : {Case::frozen, Case::floor, Case::light, Case::held, Case::partner_too, Case::offset}) {
+        Prot t;
+        t.in.decel_per_pa = decel_per_pa;
         t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
         const float v0 = 80.0f;
         float v = v0;
         float p0 = 0.0f;
         int condemned = -1;
+        int over = -1;  // the period the brake first passed the bound
         uint32_t seed = 5u;
         auto noise = [&seed]() {  // +-0.1 rad/s, deterministic: no bit-for-bit repeat
             seed = seed * 1664525u + 1013904223u;
@@ -339,19 +449,80 @@ TEST(Protections, AWheelReadingNoSlipUnderAFirmBrakeIsCondemned) {
         };
         // 150 periods: the aircraft slows by 0.3 m/s, less than wheel_stands needs
         for (int k = 0; k < 150 && condemned < 0; ++k, v -= 2e-3f) {
-            p0 = std::min(p0 + 1e8f * 1e-3f, c == Case::light ? 4.0e6f : 10.0e6f);  // the screw at full speed
-            const float partner = c == Case::partner_no_slip ? Prot::w(v, 0.0f) : Prot::w(v, 0.05f);
-            t.step(v, Prot::w(v0, 0.0f) + noise(), partner, p0, 3e6f);
+            float w0 = Prot::w(v0, 0.0f) + noise();  // frozen at no slip
+            float slip0 = 0.0f;
+            float top = 10.0e6f;
+            if (c == Case::light) top = 0.8f * bound_pa(0.0f);
+            if (c == Case::floor) { slip0 = 0.01f; top = 4.5e6f; w0 = Prot::w(v, slip0); }
+            if (c == Case::held) { slip0 = 0.03f; top = 5.0e6f; w0 = Prot::w(v, slip0); }
+            p0 = std::min(p0 + 1e8f * 1e-3f, top);  // the screw at full speed
+            if (over < 0 && p0 >= bound_pa(std::max(0.0f, 1.0f - 0.35f * w0 / v))) over = k;
+            const float partner = c == Case::partner_too ? Prot::w(v, 0.0f) : Prot::w(v, 0.05f);
+            if (c == Case::offset) {
+                // the reading 1.6 MPa high from power-up: at rest it reads 1.6 MPa, and the
+                // pressure loop closing on it holds the true brake 1.6 MPa below its demand
+                // (2 MPa here: 0.4 MPa true, the wheel rolling at 0.1 % of slip)
+                const float x0 = k == 0 ? 0.0f : std::min(1e8f * 1e-3f * static_cast<float>(k), 2.0e6f);
+                if (over < 0 && x0 >= bound_pa(0.0f)) over = k;
+                t.step_x(v, Prot::w(v, 0.001f), partner, std::max(1.6e6f, x0), 3e6f, x0, 3e6f);
+            } else {
+                t.step(v, w0, partner, p0, c == Case::partner_too ? 5e6f : 3e6f);
+            }
             if (t.s.wheel_bad[0]) condemned = k;
         }
-        if (c == Case::firm) {
-            // 4.9 MPa after 49 periods, then 20 more
-            EXPECT_NEAR(condemned, 49 + 20, 2);
+        if (c == Case::frozen || c == Case::floor) {
+            ASSERT_GE(over, 0);
+            EXPECT_NEAR(condemned, over + 20, 2) << static_cast<int>(c);
             EXPECT_GT(t.s.fault_release[0], 0u);
         } else {
             EXPECT_LT(condemned, 0) << static_cast<int>(c);
         }
         EXPECT_FALSE(t.s.wheel_bad[1]);
+    }
+}
+
+// Every wheel reading too little slip for its brake, the rims falling with the
+// aircraft: the ground speed reads low (a drift down: the automatic
+// reference, reading the slip low, walked both references to its floor and
+// locked both wheels). The ground speed is blamed, no wheel speed, once the
+// read slip has stood under what 5 MPa holds (1.5 %) for 20 periods and the
+// ground speed has fallen 1 m/s since, long before the rims read faster than
+// the ground speed. With the rims standing
+// under a ground speed that falls, every wheel speed is (wheels_follow).
+TEST(Protections, EveryWheelReadingTooLittleSlipForItsBrakeBlamesTheGroundSpeed) {
+    for (const bool rims_follow : {true, false}) {
+        Prot t;
+        const float decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.decel_per_pa = decel_per_pa;
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        const float holds = (decel_per_pa * 5e6f * 2.0f / (9.81f * 1.2f) - 0.05f) / 31.0f;  // the slip 5 MPa holds
+        float v = 60.0f;
+        const float dv = 6e-3f;  // 6 m/s^2
+        for (int k = 0; k < 100; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+        const float w_stand = Prot::w(v, 0.1f);  // frozen where they were
+        float drift = 0.0f;
+        int thin = -1;  // the period the read slip fell under what the brake holds
+        int k = 0;
+        for (; k < 4000 && t.s.ground_bad == 0u && !t.s.wheel_bad[0]; ++k, v -= dv) {
+            // rims_follow: the wheels at 10 % slip, the ground speed drifting down 1.5 m/s^2
+            // (within what the ground observer allows: 20 % of the deceleration and 1 m/s^2)
+            if (rims_follow) drift += 1.5e-3f;
+            const float w = rims_follow ? Prot::w(v, 0.1f) : w_stand;
+            const float g = v - drift;
+            if (thin < 0 && 1.0f - 0.35f * w / g < holds) thin = k;
+            t.step(g, w, w);
+        }
+        ASSERT_GE(thin, 0);
+        if (rims_follow) {
+            EXPECT_NE(t.s.ground_bad & ABS_PROT_GROUND_CROSS, 0u);
+            EXPECT_FALSE(t.s.wheel_bad[0] || t.s.wheel_bad[1]);
+            // 20 periods, and a fall of the smoothed ground speed by 1 m/s since (the
+            // snapshots wheels_follow judges on): 133 periods at 6 + 1.5 m/s^2
+            EXPECT_NEAR(k, thin + 133, 5);
+        } else {
+            EXPECT_EQ(t.s.ground_bad, 0u);
+            EXPECT_TRUE(t.s.wheel_bad[0] && t.s.wheel_bad[1]);
+        }
     }
 }
 

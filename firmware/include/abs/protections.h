@@ -160,7 +160,8 @@ typedef struct {
 
 /* Why the ground speed is not believed (abs_prot_t.ground_bad). */
 #define ABS_PROT_GROUND_CROSS  0x0001u /* a cross check blamed it: latched for the landing */
-#define ABS_PROT_GROUND_FROZEN 0x0002u /* frozen above the aircraft: until the reading changes */
+#define ABS_PROT_GROUND_FROZEN 0x0002u
+#define ABS_PROT_PAIR_UNSEEN   0xFFFFu /* pair_since: no run of equal read slips with the brakes near each other */ /* frozen above the aircraft: until the reading changes */
 
 /* One plausibility-checked signal. */
 typedef struct {
@@ -183,6 +184,14 @@ typedef struct {
     float    release_time_s[ABS_MAX_WHEELS];
     uint16_t over_count[ABS_MAX_WHEELS];
     uint16_t noslip_count[ABS_MAX_WHEELS];  /* periods a wheel read no slip under a firm brake */
+    float    rest_pa[ABS_MAX_WHEELS];       /* a brake's lowest reading at rest (thin_slip counts above it) */
+    bool     rest_on[ABS_MAX_WHEELS];       /* its demand was 0 last period */
+    uint16_t thin_count;                    /* periods every wheel read too little slip for its brake */
+    float    thin_v_mps;                    /* the smoothed ground speed when that began */
+    uint16_t pair_since[ABS_MAX_WHEELS];    /* periods since the ratio of its brake to its partner's was
+                                             * last near 1 at equal read slips (pair_parts; 0xFFFF: not) */
+    float    pair_hi_pa[ABS_MAX_WHEELS];    /* its brake's highest since then */
+    uint16_t pair_count[ABS_MAX_WHEELS];    /* periods the brakes have stood parted since */
     bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
     float    frozen_last[ABS_MAX_WHEELS];   /* the last reading that differed from the one before */
     float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */

@@ -42,6 +42,7 @@ typedef struct {
  * coefficients are not finite or give no positive friction. */
 bool abs_tyre_init(abs_tyre_t *t, const abs_tyre_params_t *p);
 float abs_tyre_mu(const abs_tyre_t *t, float lambda);
+float abs_tyre_mu_positive(const abs_tyre_params_t *p, float lambda); /* lambda in [0, 1] */
 
 /* Table 1 of the paper read as Burckhardt coefficients (SPEC section 2). */
 abs_tyre_params_t abs_tyre_dry_asphalt(void);
