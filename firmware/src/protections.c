@@ -264,7 +264,10 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
  * on it) while the slip loops raise every brake: since a snapshot the ground
  * speed has fallen ABS_FROZEN_DV_MPS or more from, every rim stayed within
  * ABS_FROZEN_STILL of the fall, under a brake that rose by max(ABS_TRACK_RISE_PA,
- * ABS_TRACK_RISE of it). A live rim follows the aircraft, (1 - slip) of its
+ * ABS_TRACK_RISE of it), let go on the way or not (a live wheel whose brake
+ * is let go spins up, its rim rising out of the band; the automatic
+ * reference's search lets the brakes go 0.3 s after a freeze on wet). A
+ * live rim follows the aircraft, (1 - slip) of its
  * fall, and a brake that rises drives its slip deeper, not shallower: to
  * stand within a tenth of a 1 m/s fall a healthy wheel's slip would have to
  * fall by 1.5 % at 60 m/s within 0.13 s on dry under a rising brake. The
@@ -289,7 +292,6 @@ static bool rims_frozen(const abs_prot_t *s, uint16_t n)
         bool flat = (n > 0u) && (dv >= ABS_FROZEN_DV_MPS);
         for (k = 0u; k < n; ++k) {
             flat = flat && ((s->sn_rmax_mps[j][k] - s->sn_rmin_mps[j][k]) < (ABS_FROZEN_STILL * dv)) &&
-                   held_since(s, j, k) &&
                    (rise_since(s, j, k, false) >= abs_maxf(ABS_TRACK_RISE_PA, ABS_TRACK_RISE * s->sn_ps_pa[j][k]));
         }
         frozen = frozen || flat;

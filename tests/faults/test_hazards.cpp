@@ -294,13 +294,13 @@ TEST(Hazards, APressureReadingOffsetFromPowerUpCondemnsNoWheelSpeed) {
 // Every wheel's reading frozen with noise on it (0.2 rad/s rms) 2 s into the
 // stop: the slip loops read their slips falling and raise every brake, and
 // every rim stands within a tenth of the ground speed's fall (rims_frozen).
-// Every wheel speed is condemned 0.21-0.28 s after the freeze and the
-// channels go MANUAL; before, only once the readings stood above the aircraft
-// (0.6-0.7 s), the wheels locked 0.9-1.0 s past what the reacting pilot
-// could have caught (P1). Ice and wet with the automatic reference are open
-// (docs/safety.md).
+// Every wheel speed is condemned 0.21-0.28 s after the freeze (0.64 s on wet
+// with the automatic reference, whose search lets the brakes go first) and
+// the channels go MANUAL; before, only once the readings stood above the
+// aircraft (0.6-0.75 s), the wheels locked 0.9-1.0 s past what the reacting
+// pilot could have caught (P1). Ice is open (docs/safety.md).
 TEST(Hazards, EveryWheelReadingFrozenWithNoiseLocksNoWheel) {
-  for (const char* runway : {"dry", "wet", "auto/dry"}) {
+  for (const char* runway : {"dry", "wet", "auto/dry", "auto/wet"}) {
     abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
     abs_hil::FaultConfig f = sensor_fault("sensor_stuck", "wheel_speed", -1, 2.0);
     f.noise_std = 0.2;

@@ -244,12 +244,15 @@ TEST(Protections, EveryWheelReadingThatStandsWhileTheAircraftSlowsIsCondemned) {
 // rising brake drives its slip deeper: every wheel speed is condemned (not
 // the ground speed) once the smoothing has settled on the frozen value and
 // the ground speed has fallen 0.9 m/s from a snapshot taken since.
-// Rims that fall a fifth as fast as the aircraft (a slip falling as friction
-// rises with falling speed: fault-free envelope stops stood at 0.24-0.25)
-// or frozen rims under brakes that hold are no evidence for this rule.
+// Brakes let go on the way (the automatic reference's search) count once they
+// have risen past where they were: a live wheel whose brake is let go spins
+// up, its rim rising out of the band. Rims that fall a fifth as fast as the
+// aircraft (a slip falling as friction rises with falling speed: fault-free
+// envelope stops stood at 0.24-0.25) or frozen rims under brakes that hold
+// are no evidence for this rule.
 TEST(Protections, EveryWheelReadingFrozenUnderRisingBrakesIsCondemned) {
-    enum class Case { frozen, slow_fall, holding };
-    for (const Case c : {Case::frozen, Case::slow_fall, Case::holding}) {
+    enum class Case { frozen, let_go, slow_fall, holding };
+    for (const Case c : {Case::frozen, Case::let_go, Case::slow_fall, Case::holding}) {
         Prot t;
         float v = 60.0f;
         const float dv = 8e-3f;  // 8 m/s^2
@@ -264,12 +267,30 @@ TEST(Protections, EveryWheelReadingFrozenUnderRisingBrakesIsCondemned) {
         float p = 5e6f;
         int condemned = -1;
         for (int k = 0; k < 400 && condemned < 0; ++k, v -= dv) {  // 3.2 m/s of fall
-            if (c != Case::holding) p += 10e6f * 1e-3f;  // the slip loops raising both brakes, 10 MPa/s
+            if (c == Case::let_go) {
+                // the automatic reference's search letting both brakes go from 5 to 3 MPa
+                // 0.2 s after the freeze, the slip loops then driving them to 10 MPa at the
+                // screw's speed (wet, automatic reference, in fault_sweep.py)
+                if (k >= 300) {
+                    p = std::min(p + 100e6f * 1e-3f, 10e6f);
+                } else if (k >= 200) {
+                    p -= 20e6f * 1e-3f;
+                }
+            } else if (c != Case::holding) {
+                p += 10e6f * 1e-3f;  // the slip loops raising both brakes, 10 MPa/s
+            }
             const float rim = c == Case::slow_fall ? rim0 - 0.2f * (v_freeze - v) : rim0;
             t.step(v, rim / 0.35f + noise(), rim / 0.35f + noise(), p, p);
             if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) condemned = k;
         }
-        if (c == Case::frozen) {
+        if (c == Case::let_go) {
+            // judged from the snapshot before the let-go once the brakes are back above
+            // it (raw at 5.2 MPa at 322, smoothed 50 ms later), not from one after the
+            // bottom (300) and 0.9 m/s of fall: 412 at the earliest
+            ASSERT_GE(condemned, 0);
+            EXPECT_LE(condemned, 400);
+            EXPECT_EQ(t.s.ground_bad, 0u);
+        } else if (c == Case::frozen) {
             ASSERT_GE(condemned, 0);
             // the 50 ms smoothing settled on the frozen value (0.15 s), then up to 0.5 m/s
             // to the next snapshot and 0.9 m/s of fall from it
