@@ -14,6 +14,7 @@ add_library(abs_firmware STATIC
   src/protections.c
   src/protections_params.c
   src/bcu_params.c
+  src/laws_params.c
   src/bcu_rx.c
   src/bcu_protect.c
   src/bcu_law.c

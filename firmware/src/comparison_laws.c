@@ -2,14 +2,6 @@
 #include "abs/abs_math.h"
 
 /* ---- PID ------------------------------------------------------------------ */
-bool abs_pid_init(abs_pid_t *s, const abs_pid_params_t *p)
-{
-    s->p = *p;
-    abs_pid_reset(s);
-    return (p->kp >= 0.0f) && (p->ki >= 0.0f) && (p->kd >= 0.0f) && (p->d_tau >= 0.0f) &&
-           (p->out_max > p->out_min);
-}
-
 void abs_pid_reset(abs_pid_t *s)
 {
     s->integral = 0.0f;
@@ -45,13 +37,6 @@ float abs_pid_step(abs_pid_t *s, float e, float out_max, float dt_s)
 }
 
 /* ---- QLF slip loop -------------------------------------------------------- */
-bool abs_slip_qlf_init(abs_slip_qlf_t *s, const abs_slip_qlf_params_t *p)
-{
-    s->p = *p;
-    abs_slip_qlf_reset(s);
-    return (p->c1 > 0.0f) && (p->r1 >= 0.0f) && (p->d1_min <= 0.0f) && (p->d1_max >= 0.0f);
-}
-
 void abs_slip_qlf_reset(abs_slip_qlf_t *s) { s->d1_hat = 0.0f; }
 
 abs_slip_output_t abs_slip_qlf_step(abs_slip_qlf_t *s, const abs_slip_input_t *in, float dt_s)
@@ -69,14 +54,6 @@ abs_slip_output_t abs_slip_qlf_step(abs_slip_qlf_t *s, const abs_slip_input_t *i
 }
 
 /* ---- QLF pressure loop ---------------------------------------------------- */
-bool abs_pressure_bs_init(abs_pressure_bs_t *s, const abs_pressure_bs_params_t *p)
-{
-    s->p = *p;
-    abs_pressure_bs_reset(s);
-    return (p->c2 > 0.0f) && (p->r2 >= 0.0f) && (p->d2_min <= 0.0f) && (p->d2_max >= 0.0f) &&
-           (p->g2 > 0.0f) && (p->u_max > 0.0f) && (p->dx2d_tau >= 0.0f);
-}
-
 void abs_pressure_bs_reset(abs_pressure_bs_t *s)
 {
     s->d2_hat = 0.0f;
@@ -106,13 +83,6 @@ abs_pressure_output_t abs_pressure_bs_step(abs_pressure_bs_t *s, const abs_press
 }
 
 /* ---- PI pressure loop ----------------------------------------------------- */
-bool abs_pressure_pi_init(abs_pressure_pi_t *s, const abs_pressure_pi_params_t *p)
-{
-    s->p = *p;
-    abs_pressure_pi_reset(s);
-    return (p->kp > 0.0f) && (p->ki >= 0.0f) && (p->g2 > 0.0f) && (p->u_max > 0.0f);
-}
-
 void abs_pressure_pi_reset(abs_pressure_pi_t *s) { s->integral = 0.0f; }
 
 abs_pressure_output_t abs_pressure_pi_step(abs_pressure_pi_t *s, const abs_pressure_input_t *in, float dt_s)
@@ -131,13 +101,6 @@ abs_pressure_output_t abs_pressure_pi_step(abs_pressure_pi_t *s, const abs_press
 }
 
 /* ---- Conventional SMC pressure loop --------------------------------------- */
-bool abs_pressure_smc_init(abs_pressure_smc_t *s, const abs_pressure_smc_params_t *p)
-{
-    s->p = *p;
-    abs_pressure_smc_reset(s);
-    return (p->c > 0.0f) && (p->k >= 0.0f) && (p->g2 > 0.0f) && (p->u_max > 0.0f) && (p->dx2d_tau >= 0.0f);
-}
-
 void abs_pressure_smc_reset(abs_pressure_smc_t *s)
 {
     s->integral = 0.0f;

@@ -2,15 +2,6 @@
 #include "abs/abs_math.h"
 #include <math.h>
 
-bool abs_etm_init(abs_etm_t *e, const abs_etm_params_t *p)
-{
-    e->p = *p;
-    abs_etm_reset(e);
-    return (p->heartbeat_periods >= 1u) && (p->min_interval_periods >= 1u) &&
-           (p->zeta >= 0.0f) && (p->theta >= 0.0f) && (p->gamma >= 0.0f) &&
-           ((p->mode == ABS_ETM_NONE) || (p->mode == ABS_ETM_FIXED) || (p->mode == ABS_ETM_RELATIVE));
-}
-
 void abs_etm_reset(abs_etm_t *e)
 {
     e->held = 0.0f;

@@ -1,15 +1,6 @@
 #include "abs/pressure_csmc.h"
 #include "abs/abs_math.h"
 
-bool abs_csmc_init(abs_csmc_t *s, const abs_csmc_params_t *p)
-{
-    s->p = *p;
-    abs_csmc_reset(s);
-    return (p->c >= 0.0f) && (p->eps1 > 0.0f) && (p->eps2 >= 0.0f) && (p->phi > 0.0f) &&
-           (p->r2 >= 0.0f) && (p->d2_min <= 0.0f) && (p->d2_max >= 0.0f) && (p->g2 > 0.0f) &&
-           (p->u_max > 0.0f) && (p->dx2d_tau >= 0.0f);
-}
-
 void abs_csmc_reset(abs_csmc_t *s)
 {
     s->integral = 0.0f;

@@ -495,6 +495,151 @@ static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, ui
     return s->pair_count[k] >= ABS_PAIR_PERIODS;
 }
 
+/* A brake its tyre cannot be holding (one wheel's reading frozen, with or
+ * without noise on it, while its slip loop drives the brake up: the wheel
+ * locks within 25-60 ms at the brakes of dry and wet, 0.3-1.4 s on ice,
+ * before the aircraft has slowed enough for wheel_stands). A wheel obeys
+ * J dw/dt = R F - K_b P: its tyre's force, as the pressure that balances
+ * it, is P + (J / K_b) dw/dt, whatever the slip loop does (tyre_track; a
+ * brake swinging 0 to 5.4 MPa on wet over a tyre that passed 2.0-3.2 MPa of
+ * it on the trace of sensor-fault stop 184 of seed 7). No tyre passes more
+ * than the runway's peak, and the two wheels of a pair roll on one runway
+ * with one load. The bound on wheel k's tyre is ABS_TYRE_RATIO times the
+ * most of: its partner's force now, the most the partner's has passed (its
+ * hold), and k's own most (risen no faster than ABS_TYRE_GROW a second once
+ * the pair has agreed, so that a freeze's rise is not its own bound, while a
+ * partner that reads wrong from before never sets k's); and
+ * ABS_TYRE_MARGIN_PA. A brake above it (its reading above rest, rest_track,
+ * and its demand, the smaller) spins the wheel down by (J / K_b) of the
+ * excess a second: summed (a CUSUM), the speed the wheel must have lost by
+ * now, and a reading that has not lost ABS_TYRE_SLIP of its speed by then is
+ * no wheel's. A live wheel whose brake passes what its tyre holds dives at
+ * once (833 rad/s^2 a MPa of excess on the reference aircraft), its force
+ * still the tyre's. Judged only while the partner's hold has stood for
+ * ABS_TYRE_RISEN (a runway turned grippier raises both wheels' forces, not
+ * at the same pace) and is firm (ABS_TYRE_FLOOR_PA). A hold that the force
+ * has not come within ABS_TYRE_NEAR of for ABS_TYRE_STALE_S starts again (a
+ * runway turned slicker; a partner released; the tyres' load rises as the
+ * lift falls, by a third on wet in the 3.8 s a partner whose reading read
+ * low stood released). The partner's force by its brake's raw reading (a
+ * rest taken while its screw still retracts is too high a rest). Filters of
+ * ABS_TYRE_SMOOTH_S on the fresh samples; a change no brake and no tyre can
+ * give (ABS_TYRE_STEP of the largest pressure) restarts them. */
+#define ABS_TYRE_SMOOTH_S 0.005f
+#define ABS_TYRE_GROW 0.1f
+#define ABS_TYRE_RISE 1.05f
+#define ABS_TYRE_RISEN 50u
+#define ABS_TYRE_AGREE 0.1f
+#define ABS_TYRE_GAP 10u
+#define ABS_TYRE_STEP 2.0f
+#define ABS_TYRE_NEAR 0.8f
+#define ABS_TYRE_STALE_S 0.5f
+#define ABS_TYRE_RATIO 1.2f
+#define ABS_TYRE_MARGIN_PA 0.05e6f
+#define ABS_TYRE_FLOOR_PA 0.15e6f
+#define ABS_TYRE_SLIP 0.1f
+static void tyre_track(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t k,
+                       bool fresh)
+{
+    float w = in->wheel_speed_radps[k];
+    float b = in->pressure_pa[k];
+    if (!fresh || !abs_is_finite(w + b) || !(in->decel_per_pa > 0.0f)) {
+        s->ty_age[k] = (s->ty_age[k] < ABS_TYRE_GAP) ? (uint16_t)(s->ty_age[k] + 1u) : ABS_TYRE_GAP;
+        s->ty_n[k] = (s->ty_age[k] >= ABS_TYRE_GAP) ? 0u : s->ty_n[k]; /* a long gap restarts it */
+    } else {
+        float dt = ((float)s->ty_age[k] + 1.0f) * in->dt_s;
+        float a = abs_minf(dt / ABS_TYRE_SMOOTH_S, 1.0f);
+        float jk = in->spin_per_radps / in->decel_per_pa; /* J / K_b */
+        float f;
+        if (s->ty_n[k] == 0u) {
+            s->ty_wf[k] = w;
+            s->ty_pf[k] = b;
+            s->ty_pa[k] = b;
+            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
+        }
+        s->ty_wf[k] += (w - s->ty_wf[k]) * a;
+        s->ty_pf[k] += (b - s->ty_pf[k]) * a;
+        /* a first-order filter lags a ramp by (ABS_TYRE_SMOOTH_S - dt) of its slope */
+        f = (jk * (w - s->ty_wf[k])) / abs_maxf(ABS_TYRE_SMOOTH_S - in->dt_s, in->dt_s);
+        if (!(fabsf(f) <= (ABS_TYRE_STEP * p->pressure_max_pa))) {
+            /* a change no brake and no tyre can give the wheel (a stuck
+             * bit's step of 41 rad/s in a sample is 49 MPa of it): the
+             * reading is no measure of its tyre until it settles again */
+            s->ty_n[k] = 0u;
+        }
+        s->ty_pa[k] += ((s->ty_pf[k] + f) - s->ty_pa[k]) * a;
+        if (s->ty_n[k] < ABS_PROT_TYRE_SETTLE) {
+            s->ty_n[k] = (uint16_t)(s->ty_n[k] + 1u);
+            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
+        } else if (s->ty_pa[k] >= (ABS_TYRE_NEAR * s->ty_hold_pa[k])) {
+            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], s->ty_pa[k]);
+            s->ty_seen[k] = 0u;
+        } else if (((float)s->ty_seen[k] * in->dt_s) < ABS_TYRE_STALE_S) {
+            s->ty_seen[k] = (uint16_t)(s->ty_seen[k] + s->ty_age[k] + 1u);
+        } else {
+            /* not near its most for ABS_TYRE_STALE_S: a runway turned
+             * slicker, or a brake that no longer tests its tyre; its most
+             * starts again from now */
+            s->ty_hold_pa[k] = s->ty_pa[k];
+            s->ty_seen[k] = 0u;
+        }
+        if ((s->ty_hold_pa[k] > (ABS_TYRE_RISE * s->ty_mark_pa[k])) || (s->ty_hold_pa[k] < s->ty_mark_pa[k])) {
+            s->ty_mark_pa[k] = s->ty_hold_pa[k];
+            s->ty_risen[k] = 0u;
+        } else if (s->ty_risen[k] < ABS_TYRE_RISEN) {
+            s->ty_risen[k] = (uint16_t)(s->ty_risen[k] + s->ty_age[k] + 1u);
+        } else {
+            /* its most has stood: the tyre has shown the runway */
+        }
+        s->ty_age[k] = 0u;
+    }
+}
+
+static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n,
+                          const bool *wheel_ok, bool judge)
+{
+    uint16_t q = (uint16_t)(k ^ 1u);
+    bool on = false;
+    float excess = 0.0f;
+    if ((q < n) && (s->ty_n[k] >= ABS_PROT_TYRE_SETTLE) && (s->ty_n[q] >= ABS_PROT_TYRE_SETTLE)) {
+        float ref = abs_maxf(s->ty_hold_pa[q], s->ty_pa[q]);
+        float lim;
+        /* the pair has agreed on the runway: both tyres' forces settled
+         * (their most stood for ABS_TYRE_RISEN) within ABS_TYRE_AGREE of
+         * each other for as long, in this application */
+        bool agree = in->braking && (s->ty_risen[k] >= ABS_TYRE_RISEN) && (s->ty_risen[q] >= ABS_TYRE_RISEN) &&
+                     (s->ty_pa[q] >= ABS_TYRE_FLOOR_PA) &&
+                     (fabsf(s->ty_pa[k] - s->ty_pa[q]) <= (ABS_TYRE_AGREE * abs_maxf(s->ty_pa[k], s->ty_pa[q])));
+        float grown;
+        if (!in->braking) {
+            s->ty_agree[k] = 0u; /* a new application agrees again */
+        } else if (agree && (s->ty_agree[k] < ABS_TYRE_RISEN)) {
+            s->ty_agree[k] = (uint16_t)(s->ty_agree[k] + 1u);
+        } else if (s->ty_agree[k] < ABS_TYRE_RISEN) {
+            s->ty_agree[k] = 0u;
+        } else {
+            /* agreed: held for the application */
+        }
+        /* its own most: until the pair has agreed, all of it (a partner
+         * that reads wrong from before may never pass what this tyre
+         * does); after, risen no faster than ABS_TYRE_GROW a second beyond
+         * the partner's */
+        grown = (s->ty_agree[k] >= ABS_TYRE_RISEN)
+                    ? abs_maxf(ref, s->ty_own_pa[k] * (1.0f + (ABS_TYRE_GROW * in->dt_s)))
+                    : s->ty_pa[k];
+        s->ty_own_pa[k] = abs_minf(abs_maxf(s->ty_own_pa[k], abs_minf(s->ty_pa[k], grown)), s->ty_hold_pa[k]);
+        lim = (ABS_TYRE_RATIO * abs_maxf(ref, s->ty_own_pa[k])) + ABS_TYRE_MARGIN_PA;
+        excess = abs_minf(s->ty_pa[k] - s->rest_pa[k], in->x2d_prev_pa[k]) - lim;
+        on = judge && (s->ty_risen[q] >= ABS_TYRE_RISEN) && wheel_ok[q] && in->pressure_trusted[k] &&
+             in->pressure_trusted[q] && (s->ty_hold_pa[q] >= ABS_TYRE_FLOOR_PA) && abs_is_finite(excess);
+    }
+    /* the speed the wheel must have lost by now if its tyre passed no more
+     * than the bound, J / K_b times it (a CUSUM of the excess) */
+    s->ty_cusum[k] = on ? abs_maxf(s->ty_cusum[k] + (excess * in->dt_s), 0.0f) : 0.0f;
+    return on && (s->ty_cusum[k] >= ((ABS_TYRE_SLIP * in->wheel_speed_radps[k] * in->spin_per_radps) /
+                                     in->decel_per_pa));
+}
+
 /* a check waits on wheels_follow this period */
 static void follow_wait(abs_prot_t *s)
 {
@@ -736,6 +881,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
     for (k = 0u; k < n; ++k) {
         rest_track(s, in, k);
+        tyre_track(s, p, in, k, in->rdu_fresh[k / 2u] && in->wheel_valid[k] && (s->wheel[k].age == 0u));
         thin[k] = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking && (v > ABS_NOSLIP_MIN_MPS) &&
                   thin_slip(s, in, k, n, v);
     }
@@ -773,6 +919,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
         stands[k] = stands[k] || (s->noslip_count[k] >= ABS_NOSLIP_PERIODS);
         stands[k] = pair_parts(s, in, k, n, usable && ((r * w) >= (p->lock_ratio * v)), o.wheel_ok) || stands[k];
+        stands[k] = tyre_exceeded(s, in, k, n, o.wheel_ok,
+                                  usable && (v > p->lock_min_speed_mps) && ((r * w) >= (ABS_OBS_ROLLING * v))) ||
+                    stands[k];
         judged[k] = usable;
     }
     if (all_read(judged, n) && (v > ABS_TRACK_MIN_MPS) && rims_frozen(s, n)) {

@@ -2,14 +2,6 @@
 #include "abs/abs_math.h"
 #include <math.h>
 
-bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p)
-{
-    s->p = *p;
-    abs_slip_blf_reset(s);
-    return (p->c1 > 0.0f) && (p->r1 >= 0.0f) && (p->d1_min <= 0.0f) && (p->d1_max >= 0.0f) &&
-           (p->barrier_guard > 0.0f) && (p->barrier_guard < 1.0f);
-}
-
 void abs_slip_blf_reset(abs_slip_blf_t *s)
 {
     s->d1_hat = 0.0f;

@@ -18,13 +18,14 @@ if(CMAKE_C_COMPILER_ID STREQUAL "TI")
   # ... except the boot-time initialisation (defaults, validation, derived
   # constants: abs_bcu_default_params, abs_bcu_init, abs_prot_default_params,
   # abs_prot_params_valid, abs_prot_init, abs_prot_reset, abs_tyre_init, the
-  # built-in runways, abs_slipref_init), which runs before the timer starts
+  # built-in runways, abs_slipref_init, the laws' inits in laws_params.c), which runs before the timer starts
   # (and at a BCU restart) and stays in flash (docs/dsp.md, "Code and data
   # size").
   set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/src/bcu_params.c
                               ${PROJECT_SOURCE_DIR}/firmware/src/protections_params.c
                               ${PROJECT_SOURCE_DIR}/firmware/src/tyre_nominal_params.c
-                              ${PROJECT_SOURCE_DIR}/firmware/src/slip_reference_params.c TARGET_DIRECTORY abs_firmware
+                              ${PROJECT_SOURCE_DIR}/firmware/src/slip_reference_params.c
+                              ${PROJECT_SOURCE_DIR}/firmware/src/laws_params.c TARGET_DIRECTORY abs_firmware
                               PROPERTIES COMPILE_OPTIONS "--ramfunc=off")
   target_link_options(abs_bcu_f28335 PRIVATE
     --rom_model --reread_libs --warn_sections

@@ -42,7 +42,7 @@ def main():
     ap.add_argument("--map", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--size", default="arm-none-eabi-size")
-    ap.add_argument("--flash-objects", default="bcu_params.c.obj,protections_params.c.obj,tyre_nominal_params.c.obj,slip_reference_params.c.obj",
+    ap.add_argument("--flash-objects", default="bcu_params.c.obj,protections_params.c.obj,tyre_nominal_params.c.obj,slip_reference_params.c.obj,laws_params.c.obj",
                     help="firmware objects the C28x build keeps in flash (boot-time initialisation, "
                          "hal/c28x/CMakeLists.txt): not counted in the RAM code budget")
     ap.add_argument("--parts", default="libabs_firmware.a(,libabs_c28x_shim_m4f.a(c28x_",

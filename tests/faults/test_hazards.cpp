@@ -189,14 +189,18 @@ TEST(Hazards, EveryWheelReadingFrozenGoesManualInsteadOfLockingForTheStop) {
 // no tyre without slip could hold, condemned at 0.13-0.14 s (at most 0.026 s
 // above slip 0.9). Before, only a reading repeated bit for bit was stuck: the
 // wheel locked for 0.2-1.0 s (P1) until the overspeed check caught the
-// reading above the aircraft. The automatic reference on ice, and ice at
-// brake application, are still open (docs/safety.md).
+// reading above the aircraft. With the automatic reference on ice (its
+// search had just let the brake go, so the brake's rise was not the
+// partner's) the loop drove the brake past what the partner's tyre passes:
+// found by the wheel's own equation (tyre_exceeded), no lock. Ice at brake
+// application is still open (docs/safety.md).
 TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
   struct Case {
     const char* runway;
     double start;
   };
   for (const Case c : {Case{"dry", 2.0}, {"wet", 2.0}, {"icy", 2.0}, {"auto/dry", 2.0}, {"auto/wet", 2.0},
+                       {"auto/icy", 2.0},
                        {"dry", 0.0}, {"wet", 0.0}, {"auto/dry", 0.0}, {"auto/wet", 0.0}}) {
     const char* runway = c.runway;
     abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
@@ -212,6 +216,23 @@ TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
     EXPECT_LE(seen.lock_s, 0.1) << what;
     EXPECT_TRUE(seen.finite) << what;
   }
+}
+
+// Healthy wheel readings onto a grippier runway under a ground speed with 1
+// m/s of noise (sensor-fault stop 789 of seed 7, ice then wet, the fixed
+// reference told icy): on the change one tyre passed 3.5 times its partner's
+// within 40 ms. The rule on a brake its tyre cannot be passing waits for the
+// partner's most to stand (a runway turned grippier raises both, not at the
+// same pace); before it did, it condemned the leading wheel and it locked.
+TEST(Hazards, AGrippierRunwayUnderANoisyGroundSpeedCondemnsNoWheel) {
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/ground_noise_onto_wet.toml");
+  ASSERT_FALSE(sc.faults.empty());
+  Seen seen;
+  const abs_hil::RunRecord r = run(sc, &seen);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_FALSE(seen.faults & ABS_FAULT_WHEEL_SENSOR);
+  EXPECT_LE(seen.lock_s, 0.1);
+  EXPECT_TRUE(seen.finite);
 }
 
 // One wheel's reading drifting 10 rad/s a second off its wheel from 2 s in,

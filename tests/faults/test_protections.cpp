@@ -502,6 +502,97 @@ TEST(Protections, AWheelReadingTooLittleSlipForItsBrakeIsCondemned) {
     }
 }
 
+// A brake its tyre cannot be passing (tyre_exceeded): one wheel's reading
+// frozen, with or without noise, while its slip loop drives the brake up at
+// the screw's full speed. Both tyres passed 4 MPa of brake at slip 0.1 for
+// 0.3 s (the pair agreed); no tyre on that runway passes 1.2 times that, and
+// a brake above it spins a live wheel down at once. The reading that does
+// not lose a tenth of its speed as the excess says it must is condemned,
+// within 40 periods of the freeze (the wheel would lock in 25-60 ms). Not
+// condemned: a live wheel whose reading dives as its brake passes its tyre;
+// both brakes rising together onto a grippier runway, or one leading the
+// other there by 30 ms (both wheels by their equation on Table 1's curves:
+// the lagging wheel's tyre passes more at once and spins it up, and its most
+// is still rising); a partner whose
+// tyre never passed this one's (a reading wrong from before the pair agreed).
+TEST(Protections, AWheelReadingFrozenUnderABrakeItsTyreCannotPassIsCondemned) {
+    enum class Case { frozen, frozen_noisy, live, grippier, leading, partner_low };
+    const float decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    const float spin_per_radps = 3.0f / (0.35f * 12000.0f);
+    const float jk = spin_per_radps / decel_per_pa;  // J / K_b, Pa per rad/s^2
+    for (const Case c : {Case::frozen, Case::frozen_noisy, Case::live, Case::grippier, Case::leading,
+                         Case::partner_low}) {
+        Prot t;
+        t.in.decel_per_pa = decel_per_pa;
+        t.in.spin_per_radps = spin_per_radps;
+        float v = 60.0f;
+        const float a = 6.0f;  // m/s^2
+        uint32_t seed = 11u;
+        auto noise = [&seed](float amp) {
+            seed = seed * 1664525u + 1013904223u;
+            return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 2.0f * amp;
+        };
+        const int freeze = 300;
+        float w_live = Prot::w(v, 0.1f);  // wheel 0's true speed once its brake passes its tyre
+        float frozen_at = 0.0f;
+        float wt[2] = {0.0f, 0.0f};  // the wheels' true speeds (grippier, leading)
+        int condemned = -1;
+        for (int k = 0; k < 800 && condemned < 0; ++k) {
+            v -= a * 1e-3f;
+            const int after = k - freeze;
+            const float rise = after > 0 ? std::min(1e8f * 1e-3f * static_cast<float>(after), 6e6f) : 0.0f;
+            float p0 = 4e6f;
+            float p1 = c == Case::partner_low ? 2.5e6f : 4e6f;
+            float w0 = Prot::w(v, 0.1f) + noise(0.05f);
+            float w1 = Prot::w(v, c == Case::partner_low ? 0.02f : 0.1f) + noise(0.05f);
+            if (c == Case::frozen || c == Case::frozen_noisy || c == Case::live) {
+                p0 += rise;
+                if (after == 0) frozen_at = w0;
+                if (after >= 0 && c != Case::live) w0 = frozen_at + (c == Case::frozen_noisy ? noise(0.3f) : 0.0f);
+                if (after >= 0 && c == Case::live) {
+                    w_live -= (p0 - 4e6f) / jk * 1e-3f;  // the excess spins it down
+                    w0 = std::max(w_live, 0.0f) + noise(0.05f);
+                }
+            } else if (c == Case::grippier || c == Case::leading) {
+                // wet turning dry: both wheels by J dw/dt = R mu(slip) N - K_b P, their
+                // brakes from what holds slip 0.1 on wet to what holds it on dry, at the
+                // screw's full speed, wheel 1's 30 ms behind wheel 0's (leading)
+                const int lag = c == Case::leading ? 30 : 0;
+                const float n_load = 12000.0f * 9.81f / 2.0f;
+                const auto mu = [after](float slip) {
+                    return after >= 0 ? 1.2801f * (1.0f - std::exp(-23.99f * slip)) - 0.52f * slip
+                                      : 0.857f * (1.0f - std::exp(-33.822f * slip)) - 0.347f * slip;
+                };
+                const auto hold_pa = [&](float m) { return 0.35f * m * n_load / 2.5e-3f; };
+                const float p_wet = hold_pa(0.857f * (1.0f - std::exp(-3.3822f)) - 0.0347f);
+                const float p_dry = hold_pa(1.2801f * (1.0f - std::exp(-2.399f)) - 0.052f);
+                const auto ramp = [&](int from) {
+                    return from > 0 ? std::min(p_wet + 1e8f * 1e-3f * static_cast<float>(from), p_dry) : p_wet;
+                };
+                p0 = ramp(after);
+                p1 = ramp(after - lag);
+                if (k == 0) { wt[0] = wt[1] = Prot::w(v, 0.1f); }
+                for (int i = 0; i < 2; ++i) {
+                    const float slip = 1.0f - 0.35f * wt[i] / v;
+                    wt[i] += (0.35f * mu(slip) * n_load - 2.5e-3f * (i == 0 ? p0 : p1)) / 3.0f * 1e-3f;
+                }
+                w0 = wt[0] + noise(0.05f);
+                w1 = wt[1] + noise(0.05f);
+            }
+            t.step(v, w0, w1, p0, p1);
+            if (t.s.wheel_bad[0]) condemned = after;
+            EXPECT_FALSE(t.s.wheel_bad[1]) << static_cast<int>(c) << " at " << k;
+        }
+        if (c == Case::frozen || c == Case::frozen_noisy) {
+            EXPECT_GE(condemned, 0) << static_cast<int>(c);
+            EXPECT_LE(condemned, 40) << static_cast<int>(c);
+            EXPECT_GT(t.s.fault_release[0], 0u) << "released first: the wheel may be locking";
+        } else {
+            EXPECT_LT(condemned, 0) << static_cast<int>(c);
+        }
+    }
+}
+
 // Every wheel reading too little slip for its brake, the rims falling with the
 // aircraft: the ground speed reads low (a drift down: the automatic
 // reference, reading the slip low, walked both references to its floor and

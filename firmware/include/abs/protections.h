@@ -160,8 +160,9 @@ typedef struct {
 
 /* Why the ground speed is not believed (abs_prot_t.ground_bad). */
 #define ABS_PROT_GROUND_CROSS  0x0001u /* a cross check blamed it: latched for the landing */
-#define ABS_PROT_GROUND_FROZEN 0x0002u
-#define ABS_PROT_PAIR_UNSEEN   0xFFFFu /* pair_since: no run of equal read slips with the brakes near each other */ /* frozen above the aircraft: until the reading changes */
+#define ABS_PROT_GROUND_FROZEN 0x0002u /* frozen above the aircraft: until the reading changes */
+#define ABS_PROT_TYRE_SETTLE   30u    /* tyre_track: samples before its force is judged */
+#define ABS_PROT_PAIR_UNSEEN   0xFFFFu /* pair_since: no run of equal read slips with the brakes near each other */
 
 /* One plausibility-checked signal. */
 typedef struct {
@@ -192,6 +193,20 @@ typedef struct {
                                              * last near 1 at equal read slips (pair_parts; 0xFFFF: not) */
     float    pair_hi_pa[ABS_MAX_WHEELS];    /* its brake's highest since then */
     uint16_t pair_count[ABS_MAX_WHEELS];    /* periods the brakes have stood parted since */
+    /* each tyre's force, as the brake pressure that balances it (K_b P + J dw/dt
+     * over K_b), and the most its partner has shown (tyre_track, tyre_exceeded) */
+    float    ty_wf[ABS_MAX_WHEELS];         /* the wheel's reading, smoothed on ABS_TYRE_SMOOTH_S */
+    float    ty_pf[ABS_MAX_WHEELS];         /* its brake's reading, likewise */
+    float    ty_pa[ABS_MAX_WHEELS];         /* the tyre's force in Pa of brake, smoothed again */
+    float    ty_hold_pa[ABS_MAX_WHEELS];    /* the most it has passed (since it last stood near it) */
+    float    ty_own_pa[ABS_MAX_WHEELS];     /* ... and risen at most ABS_TYRE_GROW a second beyond its partner's */
+    uint16_t ty_agree[ABS_MAX_WHEELS];      /* periods its pair agreed on the runway (ABS_TYRE_RISEN: it has) */
+    float    ty_mark_pa[ABS_MAX_WHEELS];    /* its most when it last rose by ABS_TYRE_RISE */
+    uint16_t ty_risen[ABS_MAX_WHEELS];      /* periods since (at most ABS_TYRE_RISEN) */
+    uint16_t ty_n[ABS_MAX_WHEELS];          /* samples since its filters started (at most ABS_PROT_TYRE_SETTLE) */
+    uint16_t ty_age[ABS_MAX_WHEELS];        /* periods since its last fresh sample */
+    uint16_t ty_seen[ABS_MAX_WHEELS];       /* periods since its force last stood near that most */
+    float    ty_cusum[ABS_MAX_WHEELS];      /* the brake's excess over that, summed (Pa s; tyre_exceeded) */
     bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
     float    frozen_last[ABS_MAX_WHEELS];   /* the last reading that differed from the one before */
     float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */
