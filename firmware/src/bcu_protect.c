@@ -89,6 +89,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
     pi.dt_s = dt_s;
     pi.wow = in->weight_on_wheels;
     pi.braking = x->demand >= p->min_demand_pa;
+    pi.demand_pa = x->demand;
     for (k = 0u; k < 2u; ++k) {
         pi.rdu_fresh[k] = in->seen_rdu[k] && (in->age_rdu[k] == 1u);
         pi.rdu_ok[k] = x->rdu_ok[k];

@@ -517,7 +517,13 @@ static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, ui
  * once (833 rad/s^2 a MPa of excess on the reference aircraft), its force
  * still the tyre's. Judged only while the partner's hold has stood for
  * ABS_TYRE_RISEN (a runway turned grippier raises both wheels' forces, not
- * at the same pace) and is firm (ABS_TYRE_FLOOR_PA). A hold that the force
+ * at the same pace) and is firm (ABS_TYRE_FLOOR_PA), and the partner reads
+ * a slip at least ABS_TYRE_DEEP of this wheel's (a partner held shallower,
+ * on the rising part of its curve, passes less than the runway holds). A
+ * hold that jumps ABS_TYRE_JUMP above the one that last stood while its
+ * wheel spins up (its tyre passing ABS_TYRE_SPIN more than its brake, which
+ * a frozen reading never shows) is a runway turned grippier: the pair agrees
+ * again before its own most is rate-limited. A hold that the force
  * has not come within ABS_TYRE_NEAR of for ABS_TYRE_STALE_S starts again (a
  * runway turned slicker; a partner released; the tyres' load rises as the
  * lift falls, by a third on wet in the 3.8 s a partner whose reading read
@@ -529,6 +535,12 @@ static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, ui
 #define ABS_TYRE_GROW 0.1f
 #define ABS_TYRE_RISE 1.05f
 #define ABS_TYRE_RISEN 50u
+#define ABS_TYRE_JUMP 1.5f
+#define ABS_TYRE_SPIN_PA 0.2e6f
+#define ABS_TYRE_SPIN 0.2f
+#define ABS_TYRE_DEEP 0.7f
+#define ABS_TYRE_LOOP 0.95f
+#define ABS_TYRE_DEEP_SLIP 0.005f
 #define ABS_TYRE_AGREE 0.1f
 #define ABS_TYRE_GAP 10u
 #define ABS_TYRE_STEP 2.0f
@@ -589,7 +601,27 @@ static void tyre_track(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot
         } else if (s->ty_risen[k] < ABS_TYRE_RISEN) {
             s->ty_risen[k] = (uint16_t)(s->ty_risen[k] + s->ty_age[k] + 1u);
         } else {
-            /* its most has stood: the tyre has shown the runway */
+            s->ty_stood_pa[k] = s->ty_hold_pa[k]; /* its most has stood: the tyre has shown the runway */
+        }
+        /* a most far above the one that last stood, risen with the wheel
+         * spinning up (its tyre's own force, which a frozen reading never
+         * shows: its force is its brake): the runway has turned grippier
+         * (ice to wet: 0.28 to 1.07 MPa within 6 ms on envelope stop 3454
+         * of seed 7) */
+        if ((s->ty_pa[k] - s->ty_pf[k]) >= abs_maxf(ABS_TYRE_SPIN_PA, ABS_TYRE_SPIN * s->ty_pf[k])) {
+            s->ty_spun[k] = 0u; /* its tyre passes more than its brake: the wheel spins up */
+        } else if (s->ty_spun[k] < ABS_TYRE_RISEN) {
+            s->ty_spun[k] = (uint16_t)(s->ty_spun[k] + s->ty_age[k] + 1u);
+        } else {
+            /* no spin-up lately */
+        }
+        if ((s->ty_hold_pa[k] > (ABS_TYRE_JUMP * s->ty_stood_pa[k])) && (s->ty_spun[k] < ABS_TYRE_RISEN)) {
+            s->ty_stood_pa[k] = s->ty_hold_pa[k];
+            s->ty_jumped[k] = 0u;
+        } else if (s->ty_jumped[k] < ABS_TYRE_RISEN) {
+            s->ty_jumped[k] = (uint16_t)(s->ty_jumped[k] + s->ty_age[k] + 1u);
+        } else {
+            /* no jump lately */
         }
         s->ty_age[k] = 0u;
     }
@@ -606,13 +638,23 @@ static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k,
         float lim;
         /* the pair has agreed on the runway: both tyres' forces settled
          * (their most stood for ABS_TYRE_RISEN) within ABS_TYRE_AGREE of
-         * each other for as long, in this application */
+         * each other for as long, in this application, both brakes set by
+         * their slip loops (their demands below ABS_TYRE_LOOP of the
+         * pilot's: a pair held by the pedal agrees on the pedal, not the
+         * runway, and a pedal step then parts it, envelope stop 6520) */
         bool agree = in->braking && (s->ty_risen[k] >= ABS_TYRE_RISEN) && (s->ty_risen[q] >= ABS_TYRE_RISEN) &&
+                     (s->sn_xf_pa[k] < (ABS_TYRE_LOOP * in->demand_pa)) &&
+                     (s->sn_xf_pa[q] < (ABS_TYRE_LOOP * in->demand_pa)) &&
                      (s->ty_pa[q] >= ABS_TYRE_FLOOR_PA) &&
                      (fabsf(s->ty_pa[k] - s->ty_pa[q]) <= (ABS_TYRE_AGREE * abs_maxf(s->ty_pa[k], s->ty_pa[q])));
         float grown;
-        if (!in->braking) {
-            s->ty_agree[k] = 0u; /* a new application agrees again */
+        if (!in->braking || (s->ty_jumped[k] < ABS_TYRE_RISEN) || (s->ty_jumped[q] < ABS_TYRE_RISEN)) {
+            /* a new application, or a new runway (a tyre's most jumped with
+             * its wheel spinning up, within ABS_TYRE_RISEN: the loops may
+             * hold the two wheels at different slips for a while, ice
+             * turning dry on envelope stop 5435, one at 0.2 %, one at 1 %):
+             * the pair agrees again */
+            s->ty_agree[k] = 0u;
         } else if (agree && (s->ty_agree[k] < ABS_TYRE_RISEN)) {
             s->ty_agree[k] = (uint16_t)(s->ty_agree[k] + 1u);
         } else if (s->ty_agree[k] < ABS_TYRE_RISEN) {
@@ -630,7 +672,14 @@ static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k,
         s->ty_own_pa[k] = abs_minf(abs_maxf(s->ty_own_pa[k], abs_minf(s->ty_pa[k], grown)), s->ty_hold_pa[k]);
         lim = (ABS_TYRE_RATIO * abs_maxf(ref, s->ty_own_pa[k])) + ABS_TYRE_MARGIN_PA;
         excess = abs_minf(s->ty_pa[k] - s->rest_pa[k], in->x2d_prev_pa[k]) - lim;
-        on = judge && (s->ty_risen[q] >= ABS_TYRE_RISEN) && wheel_ok[q] && in->pressure_trusted[k] &&
+        /* the partner at least as deep in slip as this wheel reads (a
+         * partner held shallower, on the rising part of the curve, passes
+         * less than its runway: the automatic reference after ice turned
+         * wet held the pair at 1 % and 5 % on envelope stop 4680) */
+        float v = s->sn_vf_mps;
+        bool deep = (s->sn_have > 0u) && (v > 0.0f) &&
+                    ((v - s->sn_rf_mps[q]) >= ((ABS_TYRE_DEEP * (v - s->sn_rf_mps[k])) - (ABS_TYRE_DEEP_SLIP * v)));
+        on = judge && deep && (s->ty_risen[q] >= ABS_TYRE_RISEN) && wheel_ok[q] && in->pressure_trusted[k] &&
              in->pressure_trusted[q] && (s->ty_hold_pa[q] >= ABS_TYRE_FLOOR_PA) && abs_is_finite(excess);
     }
     /* the speed the wheel must have lost by now if its tyre passed no more

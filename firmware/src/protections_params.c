@@ -122,6 +122,9 @@ void abs_prot_reset(abs_prot_t *s)
         s->ty_own_pa[k] = 0.0f;
         s->ty_mark_pa[k] = 0.0f;
         s->ty_risen[k] = 0u;
+        s->ty_stood_pa[k] = 0.0f;
+        s->ty_jumped[k] = 0u;
+        s->ty_spun[k] = 0u;
         s->ty_agree[k] = 0u;
         s->ty_n[k] = 0u;
         s->ty_age[k] = 0u;

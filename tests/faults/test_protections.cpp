@@ -24,6 +24,7 @@ struct Prot {
         in.dt_s = 1e-3f;
         in.wow = true;
         in.braking = true;
+        in.demand_pa = 10e6f;
         for (int k = 0; k < 4; ++k) {
             in.fb_ok[k] = true;
             in.active[k] = true;
@@ -514,14 +515,17 @@ TEST(Protections, AWheelReadingTooLittleSlipForItsBrakeIsCondemned) {
 // other there by 30 ms (both wheels by their equation on Table 1's curves:
 // the lagging wheel's tyre passes more at once and spins it up, and its most
 // is still rising); a partner whose
-// tyre never passed this one's (a reading wrong from before the pair agreed).
+// tyre never passed this one's (a reading wrong from before the pair agreed);
+// a partner held at a shallower slip than this wheel (its tyre on the rising
+// part of the curve passes less than the runway holds); a pair held by the
+// pedal (it agreed on the pedal, not the runway) parted by a pedal step.
 TEST(Protections, AWheelReadingFrozenUnderABrakeItsTyreCannotPassIsCondemned) {
-    enum class Case { frozen, frozen_noisy, live, grippier, leading, partner_low };
+    enum class Case { frozen, frozen_noisy, live, grippier, leading, partner_low, shallower, pedal };
     const float decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
     const float spin_per_radps = 3.0f / (0.35f * 12000.0f);
     const float jk = spin_per_radps / decel_per_pa;  // J / K_b, Pa per rad/s^2
     for (const Case c : {Case::frozen, Case::frozen_noisy, Case::live, Case::grippier, Case::leading,
-                         Case::partner_low}) {
+                         Case::partner_low, Case::shallower, Case::pedal}) {
         Prot t;
         t.in.decel_per_pa = decel_per_pa;
         t.in.spin_per_radps = spin_per_radps;
@@ -553,6 +557,20 @@ TEST(Protections, AWheelReadingFrozenUnderABrakeItsTyreCannotPassIsCondemned) {
                     w_live -= (p0 - 4e6f) / jk * 1e-3f;  // the excess spins it down
                     w0 = std::max(w_live, 0.0f) + noise(0.05f);
                 }
+            } else if (c == Case::pedal) {
+                // both brakes held by the pedal at 4 MPa, then the pedal steps to 10 MPa:
+                // wheel 0's loop takes it to 5.5 MPa (its tyre passes it, a little deeper),
+                // wheel 1's holds it where its slip loop already stood
+                t.in.demand_pa = after >= 0 ? 10e6f : 4e6f;
+                p0 = std::min(4e6f + rise, 5.5e6f);
+                w0 = Prot::w(v, 0.1f + 0.02f * std::min(1.0f, rise / 1.5e6f)) + noise(0.05f);
+            } else if (c == Case::shallower && after >= 0) {
+                // the loops part the pair on the rising part of the curve (two automatic
+                // references apart): wheel 1 held at 3 % under 2 MPa, wheel 0 at 15 % under 5.5
+                p0 = std::min(4e6f + rise, 5.5e6f);
+                p1 = std::max(4e6f - rise, 2e6f);
+                w0 = Prot::w(v, 0.1f + 0.05f * std::min(1.0f, static_cast<float>(after) / 20.0f)) + noise(0.05f);
+                w1 = Prot::w(v, 0.1f - 0.07f * std::min(1.0f, static_cast<float>(after) / 20.0f)) + noise(0.05f);
             } else if (c == Case::grippier || c == Case::leading) {
                 // wet turning dry: both wheels by J dw/dt = R mu(slip) N - K_b P, their
                 // brakes from what holds slip 0.1 on wet to what holds it on dry, at the

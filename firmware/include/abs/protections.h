@@ -122,6 +122,7 @@ typedef struct {
     float dt_s;
     bool  wow;                              /* weight on wheels (last RDU frame) */
     bool  braking;                          /* brake demand present */
+    float demand_pa;                        /* the pilot's demand (every brake's upper bound) */
     bool  rdu_fresh[2];                     /* a new RDU sample arrived this period, per bank */
     bool  rdu_ok[2];                        /* the bank is not timed out */
     float wheel_speed_radps[ABS_MAX_WHEELS];
@@ -203,6 +204,9 @@ typedef struct {
     uint16_t ty_agree[ABS_MAX_WHEELS];      /* periods its pair agreed on the runway (ABS_TYRE_RISEN: it has) */
     float    ty_mark_pa[ABS_MAX_WHEELS];    /* its most when it last rose by ABS_TYRE_RISE */
     uint16_t ty_risen[ABS_MAX_WHEELS];      /* periods since (at most ABS_TYRE_RISEN) */
+    float    ty_stood_pa[ABS_MAX_WHEELS];   /* its most when it last stood that long */
+    uint16_t ty_spun[ABS_MAX_WHEELS];       /* periods since its tyre passed more than its brake (at most ABS_TYRE_RISEN) */
+    uint16_t ty_jumped[ABS_MAX_WHEELS];     /* periods since its most rose ABS_TYRE_JUMP above that (at most ABS_TYRE_RISEN) */
     uint16_t ty_n[ABS_MAX_WHEELS];          /* samples since its filters started (at most ABS_PROT_TYRE_SETTLE) */
     uint16_t ty_age[ABS_MAX_WHEELS];        /* periods since its last fresh sample */
     uint16_t ty_seen[ABS_MAX_WHEELS];       /* periods since its force last stood near that most */
