@@ -607,7 +607,7 @@ static void tyre_track(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot
          * spinning up (its tyre's own force, which a frozen reading never
          * shows: its force is its brake): the runway has turned grippier
          * (ice to wet: 0.28 to 1.07 MPa within 6 ms on envelope stop 3454
-         * of seed 7) */
+         * of seed 7, from a temporary trace build) */
         if ((s->ty_pa[k] - s->ty_pf[k]) >= abs_maxf(ABS_TYRE_SPIN_PA, ABS_TYRE_SPIN * s->ty_pf[k])) {
             s->ty_spun[k] = 0u; /* its tyre passes more than its brake: the wheel spins up */
         } else if (s->ty_spun[k] < ABS_TYRE_RISEN) {

@@ -221,9 +221,9 @@ TEST(Hazards, OneWheelReadingFrozenWithNoiseLocksNoWheel) {
 // Healthy wheel readings onto a grippier runway under a ground speed with 1
 // m/s of noise (sensor-fault stop 789 of seed 7, ice then wet, the fixed
 // reference told icy): on the change one tyre passed 3.5 times its partner's
-// within 40 ms. The rule on a brake its tyre cannot be passing waits for the
-// partner's most to stand (a runway turned grippier raises both, not at the
-// same pace); before it did, it condemned the leading wheel and it locked.
+// within 40 ms. The first version of the rule on a brake its tyre cannot be
+// passing, bounded by the partner alone, condemned the leading wheel and it
+// locked; the wheel's own most (free until the pair agrees) is its bound now.
 TEST(Hazards, AGrippierRunwayUnderANoisyGroundSpeedCondemnsNoWheel) {
   abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/ground_noise_onto_wet.toml");
   ASSERT_FALSE(sc.faults.empty());
