@@ -48,11 +48,16 @@ static void channel_reset(abs_bcu_channel_t *c)
     c->scr_w_radps = 0.0f;
     c->scr_p_pa = 0.0f;
     c->scr_e_pa = 0.0f;
+    c->scr_o_pa = 0.0f;
+    c->scr_cu_hi = 0.0f;
+    c->scr_cu_lo = 0.0f;
     c->scr_on = false;
     c->scr_settle = 0u;
     c->scr_cmd_radps = 0.0f;
     c->scr_bad = false;
     c->scr_agree = 0u;
+    c->scr_lo_pa = 0.0f;
+    c->scr_hi_pa = 0.0f;
     c->mu_nom_at = -1.0f; /* no slip evaluated yet (a slip is never below -1) */
     c->mu_nom = 0.0f;
     signals_clear(&c->sig);

@@ -88,10 +88,20 @@
 #define ABS_SCREW_TAU_S         0.25f
 #define ABS_SCREW_SMOOTH_S      0.02f
 #define ABS_SCREW_ALLOW_PA      0.15e6f
+/* the open-loop estimate a condemned reading leaves the loop starts from the
+ * model as it was when the innovation was last within this band */
+#define ABS_SCREW_ANCHOR_PA     (0.25f * ABS_SCREW_ALLOW_PA)
+/* the CUSUM of the innovation past the anchor band that condemns a reading:
+ * the allowance held for 50 ms */
+#define ABS_SCREW_CUSUM_PA_S    (0.05f * ABS_SCREW_ALLOW_PA)
 /* after a restart of the model: four of the motor's 5 ms time constants */
 #define ABS_SCREW_SETTLE_PERIODS 20u
-/* a condemned reading that meets the open-loop estimate this long is believed again */
+/* a condemned reading that meets the open-loop estimate this long, while
+ * that estimate travels at least ABS_SCREW_READMIT_TRAVEL_PA, is believed
+ * again: three allowances, so that a reading standing still cannot stay
+ * within the allowance of an estimate that moved past it */
 #define ABS_SCREW_READMIT_PERIODS 500u
+#define ABS_SCREW_READMIT_TRAVEL_PA (3.0f * ABS_SCREW_ALLOW_PA)
 #define ABS_FROZEN_LAG_PERIODS  4.0f
 /* Sustained saturation (the actuator check): the BCU never commands more
  * than u_max, the EMAC's rated speed, which a healthy motor reaches; so an

@@ -229,14 +229,36 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
     if (c->scr_bad) {
         /* condemned: believed again once the reading has met the screw's
          * own estimate (open loop meanwhile) and followed it for
-         * ABS_SCREW_READMIT_PERIODS (a transient fault); a reading that
-         * drifts, or stands while the screw moves, does not */
+         * ABS_SCREW_READMIT_PERIODS while the screw moved
+         * ABS_SCREW_READMIT_TRAVEL_PA (a transient fault); a reading that
+         * drifts, or stands while the screw moves, does not. Agreement
+         * while the screw stands shows nothing: a reading frozen at the
+         * pressure the loop holds agrees with it (believed again every
+         * 0.5 s, condemned again as the loop chased its noise, the brake
+         * went 0.5 MPa above a partial pedal: sensor campaign stop 6101) */
         bool agree = fresh && !c->follow_pedal && (meas <= (c->p_est_pa + ABS_SCREW_ALLOW_PA)) &&
                      (meas >= (c->p_est_pa - ABS_SCREW_ALLOW_PA));
-        c->scr_agree = agree ? bcu_age_inc(c->scr_agree) : 0u;
-        if ((c->scr_agree >= ABS_SCREW_READMIT_PERIODS) || (b->prot.airborne_time_s >= p->prot.airborne_rearm_s)) {
+        if (!agree) {
+            c->scr_agree = 0u;
+        } else if (c->scr_agree == 0u) {
+            c->scr_agree = 1u;
+            c->scr_lo_pa = c->p_est_pa;
+            c->scr_hi_pa = c->p_est_pa;
+        } else {
+            c->scr_agree = bcu_age_inc(c->scr_agree);
+            c->scr_lo_pa = abs_minf(c->scr_lo_pa, c->p_est_pa);
+            c->scr_hi_pa = abs_maxf(c->scr_hi_pa, c->p_est_pa);
+        }
+        if (((c->scr_agree >= ABS_SCREW_READMIT_PERIODS) && ((c->scr_hi_pa - c->scr_lo_pa) >= ABS_SCREW_READMIT_TRAVEL_PA)) ||
+            (b->prot.airborne_time_s >= p->prot.airborne_rearm_s)) {
             c->scr_bad = false;
         }
+        /* its motor goes on following the commands (the open-loop estimate
+         * integrates it, bcu_pressure_estimate): a full-speed command that
+         * reverses every few periods moves a lagged motor, and its screw,
+         * far less than the commands would (0.7 MPa apart in 10 ms, sensor
+         * campaign stop 5528) */
+        c->scr_w_radps += (cmd - c->scr_w_radps) * ((p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f);
         c->scr_on = false; /* the model restarts from the reading it believes again */
     } else if (!commanded || (!c->scr_on && !fresh)) {
         c->scr_on = false;
@@ -249,10 +271,14 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
         c->scr_p_pa = meas;
         c->scr_w_radps = 0.0f;
         c->scr_e_pa = 0.0f;
+        c->scr_o_pa = meas;
+        c->scr_cu_hi = 0.0f;
+        c->scr_cu_lo = 0.0f;
     } else {
         float lag = (p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f;
         c->scr_w_radps += (cmd - c->scr_w_radps) * lag;
         c->scr_p_pa += b->g2 * c->scr_w_radps * dt_s;
+        c->scr_o_pa = abs_clampf(c->scr_o_pa + (b->g2 * c->scr_w_radps * dt_s), 0.0f, p->p_max_pa);
         if ((c->scr_p_pa <= 0.0f) || (c->scr_p_pa >= p->p_max_pa)) {
             /* an end stop blocks the screw and its motor; when and how fast
              * the real one met it is not known to a period, and the motor
@@ -273,12 +299,23 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
         if (c->scr_settle > 0u) {
             c->scr_settle--;
             c->scr_p_pa = meas;
+            c->scr_o_pa = meas;
         } else if (fresh) {
             /* a sample held through a frame gap is not judged; the model
              * bridges the gap */
             c->scr_p_pa += (meas - c->scr_p_pa) * (dt_s / ABS_SCREW_TAU_S);
             c->scr_e_pa += ((meas - c->scr_p_pa) - c->scr_e_pa) * (dt_s / ABS_SCREW_SMOOTH_S);
-            if ((c->scr_e_pa > ABS_SCREW_ALLOW_PA) || (c->scr_e_pa < -ABS_SCREW_ALLOW_PA)) {
+            if ((c->scr_e_pa <= ABS_SCREW_ANCHOR_PA) && (c->scr_e_pa >= -ABS_SCREW_ANCHOR_PA)) {
+                c->scr_o_pa = c->scr_p_pa;
+            }
+            /* the innovation's one-sided sums past the anchor band (a CUSUM):
+             * a reading that stands while the screw wanders under a loop
+             * chasing its noise holds the innovation on one side below the
+             * allowance for seconds (0.03-0.13 MPa, sensor campaign stop 7981) */
+            c->scr_cu_hi = abs_maxf(c->scr_cu_hi + ((c->scr_e_pa - ABS_SCREW_ANCHOR_PA) * dt_s), 0.0f);
+            c->scr_cu_lo = abs_maxf(c->scr_cu_lo + ((-c->scr_e_pa - ABS_SCREW_ANCHOR_PA) * dt_s), 0.0f);
+            if ((c->scr_e_pa > ABS_SCREW_ALLOW_PA) || (c->scr_e_pa < -ABS_SCREW_ALLOW_PA) ||
+                (c->scr_cu_hi >= ABS_SCREW_CUSUM_PA_S) || (c->scr_cu_lo >= ABS_SCREW_CUSUM_PA_S)) {
                 /* the estimate goes on from the model, which the bad reading
                  * has drawn on 0.25 s only, not from that reading: a bit
                  * flipped for 26 ms was believed for a few periods, and the
@@ -286,7 +323,7 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
                  * the brake (P3, envelope stop 576 of seed 7) */
                 c->scr_bad = true;
                 c->scr_agree = 0u;
-                c->p_est_pa = c->scr_p_pa;
+                c->p_est_pa = c->scr_o_pa;
             }
         } else {
             /* no new sample: the model runs on */
@@ -383,6 +420,20 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s)
     fb_trusted = fb_trusted && !c->scr_bad; /* the screw model's verdict (screw_check) */
     if (fb_trusted) {
         c->p_est_pa = b->in.pressure_pa[w];
+    } else if (c->scr_bad) {
+        /* condemned by the screw model: its lagged motor drives the
+         * estimate; an end stop blocks screw and motor */
+        c->p_est_pa = abs_clampf(c->p_est_pa + (b->g2 * c->scr_w_radps * dt_s), 0.0f, p->p_max_pa);
+        if ((c->p_est_pa <= 0.0f) || (c->p_est_pa >= p->p_max_pa)) {
+            c->scr_w_radps = 0.0f;
+        }
+    } else if (!b->prot_out.pressure_ok[w] && c->scr_on) {
+        /* samples refused by the rate check while the screw model runs: the
+         * model bridges them, not the last sample let through. Under heavy
+         * noise on a reading (0.24 MPa) the last sample before a refusal
+         * stood 0.35 MPa below the brake, and the loop closed on it
+         * (P3, sensor campaign stop 1624) */
+        c->p_est_pa = c->scr_p_pa;
     } else {
         c->p_est_pa = abs_clampf(c->p_est_pa + (b->g2 * c->etm.held * dt_s), 0.0f, p->p_max_pa);
     }

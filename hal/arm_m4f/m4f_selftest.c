@@ -1,8 +1,9 @@
 /*
  * A deliberately small plant, independent of plant_host/: one aircraft mass,
  * two braked main wheels with a Pacejka-style friction curve different from
- * the BCU's nominal one, and EMACs whose pressure integrates the commanded
- * motor speed (dP/dt = c_b L_0 / (2 pi) u). Explicit Euler at 10 kHz inside
+ * the BCU's nominal one, and EMACs whose pressure integrates their motor's
+ * speed (dP/dt = c_b L_0 / (2 pi) w_m, the motor following the command with
+ * the 5 ms lag the BCU's parameters declare). Explicit Euler at 10 kHz inside
  * each 1 kHz BCU period. Frames go through the real encoders and decoders,
  * and the BCU runs as on every target: the BCU task (hal/app/bcu_task.c) on
  * this image's HAL, an in-memory bus (m4f_loop_hal.c).
@@ -24,13 +25,15 @@
 #define ST_TYRE_B      6.0f     /* peak near lambda = 0.18, above lambda_d */
 #define ST_TYRE_C      1.9f
 #define ST_TYRE_D      0.85f
+#define ST_MOTOR_LAG_S 0.005f   /* the EMAC motor's lag, as the BCU's parameters declare it */
 
 typedef struct {
     float v_mps;
     float x_m;
     float w_radps[2];
     float p_pa[2];
-    float u_radps[2];
+    float u_radps[2];    /* the command each EMAC holds */
+    float wm_radps[2];   /* its motor's speed, which follows the command with ST_MOTOR_LAG_S */
 } st_plant_t;
 
 static float st_mu(float lambda)
@@ -59,7 +62,8 @@ static void st_plant_step(st_plant_t *s, const abs_bcu_model_t *m, float dt)
         if (s->w_radps[i] < 0.0f) {
             s->w_radps[i] = 0.0f;
         }
-        s->p_pa[i] += g2 * s->u_radps[i] * dt;
+        s->wm_radps[i] += (s->u_radps[i] - s->wm_radps[i]) * (dt / ST_MOTOR_LAG_S);
+        s->p_pa[i] += g2 * s->wm_radps[i] * dt;
         s->p_pa[i] = abs_clampf(s->p_pa[i], 0.0f, 12.0e6f);
         fx_sum += fx;
     }
@@ -100,6 +104,7 @@ bool m4f_selftest_run(abs_bcu_t *bcu, m4f_selftest_result_t *r)
     s.w_radps[0] = s.w_radps[1] = ST_V0_MPS / m->wheel_radius_m;
     s.p_pa[0] = s.p_pa[1] = 0.0f;
     s.u_radps[0] = s.u_radps[1] = 0.0f;
+    s.wm_radps[0] = s.wm_radps[1] = 0.0f;
     r->cmd_frames = 0u;
     r->bad_frames = 0u;
     r->max_slip = 0.0f;

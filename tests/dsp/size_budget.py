@@ -7,8 +7,8 @@ Reads the link map (the 'Linker script and memory map' part, i.e. only
 input sections that were kept after --gc-sections) and adds up, per
 archive or object, the bytes of its code (.text*, .rodata*) and of its data
 (.data*, .bss*, COMMON). The F28335 puts the firmware and the shim's period
-path into .TI.ramfunc (RAML0_L4, 20 K words) and their data into .ebss
-(RAML5_L7, 12 K words); the budgets for the M4F figures of those parts are
+path into .TI.ramfunc (RAML0_L5, 24 K words) and their data into .ebss
+(RAML6_L7, 8 K words); the budgets for the M4F figures of those parts are
 stated in docs/dsp.md. Exit 0 within budget, 1 over, 2 bad input.
 """
 import argparse
@@ -48,8 +48,8 @@ def main():
     ap.add_argument("--parts", default="libabs_firmware.a(,libabs_c28x_shim_m4f.a(c28x_",
                     help="prefixes of the archive members that make .TI.ramfunc / .ebss on the F28335 "
                          "(the firmware and the shim, not the register model)")
-    ap.add_argument("--text-budget", type=int, default=30720)
-    ap.add_argument("--data-budget", type=int, default=12288)
+    ap.add_argument("--text-budget", type=int, default=36864)
+    ap.add_argument("--data-budget", type=int, default=8192)
     ap.add_argument("--image-text-max", type=int, default=65536)
     a = ap.parse_args()
     try:

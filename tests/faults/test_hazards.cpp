@@ -18,6 +18,8 @@ namespace {
 const std::string kDir = ABS_HAZARD_SCENARIO_DIR;
 
 struct Seen {
+  double over_demand_s = 0.0;  // P3 as the property checker judges it: the worst stretch above the
+                               // pedal + 0.3 MPa beyond what the screw needs at full speed
   double lock_s = 0.0;       // P1 as the property checker judges it: time any wheel had slip > 0.9 above
                              // 5 m/s, in manual only once the reacting pilot could have acted
   uint16_t faults = 0;       // OR of every fault word the BCU reported
@@ -60,7 +62,10 @@ abs_hil::RunRecord run(const abs_hil::Scenario& sc, Seen* seen) {
     }
   };
   abs_hil::JudgedRun j = abs_hil::run_judged(sc, opt, std::nullopt, false);
-  if (seen) seen->lock_s = abs_hil::find_property(j.properties, "P1")->measured;
+  if (seen) {
+    seen->lock_s = abs_hil::find_property(j.properties, "P1")->measured;
+    seen->over_demand_s = abs_hil::find_property(j.properties, "P3")->measured;
+  }
   (void)dt;
   return j.record;
 }
@@ -456,4 +461,42 @@ TEST(Hazards, AWeightOnWheelsGlitchClearsNothing) {
   EXPECT_LE(open_periods, 1010);
   EXPECT_DOUBLE_EQ(with.distance_m, without.distance_m);
   EXPECT_TRUE(std::isnan(with.caution_first_s));
+}
+
+// One brake's pressure reading frozen with noise on it (37 kPa, a stuck
+// transducer with dither) for 2 s under a partial pedal, on dry and wet, with
+// the fixed and the automatic reference: the slip loop chases the noise and
+// the screw wanders while the reading stands. Sensor campaign stops 7981 and
+// 6101: the screw model, drawn after the reading on 0.25 s, condemned it
+// 1.4 s late and its open-loop estimate started 0.3 MPa below the brake; and
+// a reading frozen at the pressure the loop held met that estimate, was
+// believed again every 0.5 s and condemned again as the loop chased its
+// noise. The brake stood 0.3-0.5 MPa above the pedal for 7-13 s (P3). The
+// estimate now starts from the model as it was when the reading last agreed
+// with it within a quarter of the allowance, and a reading is believed again
+// only once it has followed the screw through a travel of three allowances.
+TEST(Hazards, APressureReadingFrozenWithNoiseKeepsTheBrakeUnderThePedal) {
+  for (const char* file : {"pressure_frozen_noisy_dry.toml", "pressure_frozen_at_pedal_dry.toml"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
+    ASSERT_FALSE(sc.faults.empty()) << file;
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << file;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_PRESSURE_SENSOR) << file;
+    EXPECT_LE(seen.over_demand_s, 0.05) << file;
+  }
+  for (const char* runway : {"dry", "wet", "auto/dry", "auto/wet"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/../" + runway + ".toml");
+    sc.pilot.demand_pa = 3.6e6;
+    abs_hil::FaultConfig f = sensor_fault("sensor_stuck", "pressure", 1, 2.0);
+    f.duration_s = 2.0;
+    f.noise_std = 37e3;
+    sc.faults.push_back(f);
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << runway;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_PRESSURE_SENSOR) << runway;
+    EXPECT_LE(seen.over_demand_s, 0.05) << runway;
+    EXPECT_LE(seen.lock_s, 0.1) << runway;
+  }
 }

@@ -1053,10 +1053,16 @@ struct Bcu {
         }
         return s;
     }
-    // A pressure reading that follows the screw: P += g2 * w_held * dt.
-    // Held at the screw's end stops, 0 and p_max.
-    float follow(float p, uint16_t w = 0) const {
-        return std::fmin(std::fmax(p + b.g2 * b.ch[w].etm.held * 1e-3f, 0.0f), b.p.p_max_pa);
+    // A pressure reading that follows the screw: P += g2 * w_m * dt, the
+    // motor following the held command with the 5 ms lag the BCU's
+    // parameters declare (track_lag_s). Held at the screw's end stops, 0 and
+    // p_max, which stop the motor too.
+    float wm[2] = {0.0f, 0.0f};
+    float follow(float p, uint16_t w = 0) {
+        wm[w] += (b.ch[w].etm.held - wm[w]) * (1e-3f / b.p.prot.track_lag_s);
+        const float q = p + b.g2 * wm[w] * 1e-3f;
+        if (q <= 0.0f || q >= b.p.p_max_pa) wm[w] = 0.0f;
+        return std::fmin(std::fmax(q, 0.0f), b.p.p_max_pa);
     }
     // n periods at slip s with that reading from p; returns the last reading.
     float periods_following(int n, float s, float p) {
@@ -1216,13 +1222,26 @@ TEST(BcuProtections, AStuckPressureReadingIsNotTrustedUntilItChanges) {
         ASSERT_TRUE(u.b.ch[0].frz_stuck) << j;
         ASSERT_GT(u.b.ch[0].p_est_pa, 1.2e6f) << j;
     }
-    // a reading that changes, meets the estimate and follows the screw is
-    // trusted again (after 0.5 s of following the screw model's estimate)
+    // a reading that changes and meets the estimate while the screw stands
+    // (the brake at the pilot's demand) shows nothing: a reading frozen at
+    // the pressure the loop holds would do as much, so it is not believed
+    // again (sensor campaign stop 6101)
     float p = u.b.ch[0].p_est_pa;
+    EXPECT_GT(p, 9.5e6f) << "the brake at the pilot's 10 MPa";
     for (int j = 0; j < 700; ++j) {
         u.period(50.0f, 0.05f, 0.05f, p);
         p = u.follow(p);
     }
+    EXPECT_TRUE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR) << "believed with the screw standing";
+    // one that follows the screw through a release and a re-apply (more
+    // than ABS_SCREW_READMIT_TRAVEL_PA) for 0.5 s is trusted again
+    float lo = p;
+    for (int j = 0; j < 700; ++j) {
+        u.period(50.0f, (j < 150) ? 0.3f : 0.05f, (j < 150) ? 0.3f : 0.05f, p);  // slip past the reference: release
+        p = u.follow(p);
+        lo = std::fmin(lo, p);
+    }
+    EXPECT_LT(lo, 10e6f - 1e6f) << "the release moved the screw";
     EXPECT_FALSE(u.b.ch[0].frz_stuck);
     EXPECT_FALSE(u.b.ch[0].resp_bad);
     EXPECT_FALSE(u.b.fault_word & ABS_FAULT_PRESSURE_SENSOR);

@@ -42,7 +42,7 @@ TEST(ResidualCalibration, TheInnovationsStayWellInsideTheirAllowancesWithoutThei
       if (e.path().extension() == ".toml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   ASSERT_GT(files.size(), 50u);
-  double obs_worst = 0.0, screw_worst = 0.0;
+  double obs_worst = 0.0, screw_worst = 0.0, cusum_worst = 0.0;
   int judged_obs = 0, judged_screw = 0;
   for (const std::string& path : files) {
     const abs_hil::Scenario sc = abs_hil::load_scenario(path);
@@ -52,14 +52,17 @@ TEST(ResidualCalibration, TheInnovationsStayWellInsideTheirAllowancesWithoutThei
       pressure = pressure || touches_pressure(f);
     }
     if (ground && pressure) continue;
-    double obs_peak = 0.0, screw_peak = 0.0, obs_min_allow = 0.0;
+    double obs_peak = 0.0, screw_peak = 0.0, cusum_peak = 0.0, obs_min_allow = 0.0;
     abs_hil::RunOptions opt;
     opt.on_period = [&](const abs_hil::PeriodView& v) {
       const abs_prot_params_t& pp = v.bcu.p.prot;
       obs_min_allow = pp.obs_decel_abs_mps2 * pp.obs_tau_s;
       if (v.bcu.prot.obs_on) obs_peak = std::max(obs_peak, std::fabs(double(v.bcu.prot.obs_e_mps)));
       for (uint16_t w = 0; w < v.bcu.p.n_wheels; ++w)
-        if (v.bcu.ch[w].scr_on) screw_peak = std::max(screw_peak, std::fabs(double(v.bcu.ch[w].scr_e_pa)));
+        if (v.bcu.ch[w].scr_on) {
+          screw_peak = std::max(screw_peak, std::fabs(double(v.bcu.ch[w].scr_e_pa)));
+          cusum_peak = std::max({cusum_peak, double(v.bcu.ch[w].scr_cu_hi), double(v.bcu.ch[w].scr_cu_lo)});
+        }
     };
     (void)abs_hil::run_in_process(sc, opt);
     const std::string name = std::filesystem::relative(path, kDir).string();
@@ -71,14 +74,19 @@ TEST(ResidualCalibration, TheInnovationsStayWellInsideTheirAllowancesWithoutThei
       ++judged_obs;
     }
     if (!pressure) {
-      std::printf("%-40s screw model %.4f MPa\n", name.c_str(), screw_peak / 1e6);
+      std::printf("%-40s screw model %.4f MPa, its CUSUM %.2f kPa s\n", name.c_str(), screw_peak / 1e6,
+                  cusum_peak / 1e3);
       EXPECT_LE(screw_peak, 0.5 * 0.15e6) << name << ": half of ABS_SCREW_ALLOW_PA";
+      EXPECT_LE(cusum_peak, 0.5 * 0.05 * 0.15e6) << name << ": half of ABS_SCREW_CUSUM_PA_S";
       screw_worst = std::max(screw_worst, screw_peak);
+      cusum_worst = std::max(cusum_worst, cusum_peak);
       ++judged_screw;
     }
   }
-  std::printf("worst: observer %.2f of its smallest allowance over %d scenarios, screw model %.4f MPa over %d\n",
-              obs_worst, judged_obs, screw_worst / 1e6, judged_screw);
+  std::printf(
+      "worst: observer %.2f of its smallest allowance over %d scenarios, screw model %.4f MPa (its CUSUM %.2f kPa s) "
+      "over %d\n",
+      obs_worst, judged_obs, screw_worst / 1e6, cusum_worst / 1e3, judged_screw);
   EXPECT_GT(judged_obs, 40);
   EXPECT_GT(judged_screw, 40);
 }

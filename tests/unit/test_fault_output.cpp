@@ -69,12 +69,15 @@ struct Bench {
         ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, ctr_rdu++, &f), ABS_MSG_OK);
         ASSERT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
     }
-    // The EMACs: the pressure follows the screw (P += g2 w_held dt, from 5 MPa),
-    // and each echoes the stamp of this period's command.
+    // The EMACs: the pressure follows the screw (P += g2 w_m dt, from 5 MPa),
+    // the motor the held command with the 5 ms lag the BCU's parameters
+    // declare, and each echoes the stamp of this period's command.
     float p_pa[2] = {5e6f, 5e6f};
+    float wm_radps[2] = {0.0f, 0.0f};
     void fb() {
         for (uint16_t i = 0; i < 2; ++i) {
-            p_pa[i] = std::min(12e6f, std::max(0.0f, p_pa[i] + bcu.g2 * bcu.ch[i].etm.held * 1e-3f));
+            wm_radps[i] += (bcu.ch[i].etm.held - wm_radps[i]) * (1e-3f / 0.005f);
+            p_pa[i] = std::min(12e6f, std::max(0.0f, p_pa[i] + bcu.g2 * wm_radps[i] * 1e-3f));
             abs_emac_fb_t m{p_pa[i], false, false, static_cast<uint16_t>(bcu.cnt.periods & 0xFFu)};
             abs_can_frame_t f;
             ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);

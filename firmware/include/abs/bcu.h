@@ -167,6 +167,9 @@ typedef struct {
     float scr_w_radps;      /* screw model: the EMAC's motor speed (its lag on the command), */
     float scr_p_pa;         /* the pressure c_b x it drives, corrected on ABS_SCREW_TAU_S by the reading, */
     float scr_e_pa;         /* and the reading less it, smoothed (the innovation) */
+    float scr_cu_hi;        /* the innovation's one-sided sums past ABS_SCREW_ANCHOR_PA (a CUSUM, Pa s) */
+    float scr_cu_lo;
+    float scr_o_pa;         /* the model open loop since the innovation was last within ABS_SCREW_ANCHOR_PA */
     bool  scr_on;           /* the model runs (the EMAC follows BCU_CMD, not saturated) */
     uint16_t scr_settle;    /* periods left in which the model is held on the reading */
     float scr_cmd_radps;    /* last period's command: the one that drove the pressure this
@@ -174,6 +177,8 @@ typedef struct {
     bool  scr_bad;          /* the innovation left its allowance: the reading is not the
                              * screw's pressure (docs/safety.md) */
     uint16_t scr_agree;     /* periods a condemned reading has met the open-loop estimate */
+    float scr_lo_pa;        /* and the least and the most that estimate was meanwhile: the */
+    float scr_hi_pa;        /* screw must have moved for the reading to show it follows */
     abs_bcu_channel_signals_t sig;
 } abs_bcu_channel_t;
 
