@@ -320,10 +320,17 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
                  * has drawn on 0.25 s only, not from that reading: a bit
                  * flipped for 26 ms was believed for a few periods, and the
                  * open-loop estimate that started on it stood 1.6 MPa below
-                 * the brake (P3, envelope stop 576 of seed 7) */
+                 * the brake (P3, envelope stop 576 of seed 7). Which of the
+                 * two is wrong is not known: a reading above the model may
+                 * be right, the model behind (frames reordered in a
+                 * full-speed ramp, a frozen reading that came back after it
+                 * had drawn the model down), so the estimate takes the
+                 * higher by at most the allowance: at worst the brake stands
+                 * that much lower, never above the pedal on a model that
+                 * lagged (P3, envelope stops 4968 and 7443, sensor stop 402) */
                 c->scr_bad = true;
                 c->scr_agree = 0u;
-                c->p_est_pa = c->scr_o_pa;
+                c->p_est_pa = c->scr_o_pa + abs_clampf(meas - c->scr_o_pa, 0.0f, ABS_SCREW_ALLOW_PA);
             }
         } else {
             /* no new sample: the model runs on */
