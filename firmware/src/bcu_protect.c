@@ -297,9 +297,12 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
             /* mid-stroke */
         }
         if (c->scr_settle > 0u) {
+            /* a sample the rate check refused does not hold the model */
             c->scr_settle--;
-            c->scr_p_pa = meas;
-            c->scr_o_pa = meas;
+            if (fresh) {
+                c->scr_p_pa = meas;
+                c->scr_o_pa = meas;
+            }
         } else if (fresh) {
             /* a sample held through a frame gap is not judged; the model
              * bridges the gap */
