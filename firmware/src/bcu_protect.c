@@ -225,6 +225,7 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
     bool commanded = !c->follow_pedal && !b->in.emac_saturated[w] && !r->late &&
                      (!r->waiting || (STAMP_AGE(b, r->wait_since) < ABS_RESEND_PERIODS)) &&
                      (b->in.age_fb[w] <= p->fb_timeout_periods);
+    float lag = (p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f; /* the motor's, a period */
     c->scr_cmd_radps = c->etm.held;
     if (c->scr_bad) {
         /* condemned: believed again once the reading has met the screw's
@@ -258,7 +259,7 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
          * reverses every few periods moves a lagged motor, and its screw,
          * far less than the commands would (0.7 MPa apart in 10 ms, sensor
          * campaign stop 5528) */
-        c->scr_w_radps += (cmd - c->scr_w_radps) * ((p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f);
+        c->scr_w_radps += (cmd - c->scr_w_radps) * lag;
         c->scr_on = false; /* the model restarts from the reading it believes again */
     } else if (!commanded || (!c->scr_on && !fresh)) {
         c->scr_on = false;
@@ -275,7 +276,6 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
         c->scr_cu_hi = 0.0f;
         c->scr_cu_lo = 0.0f;
     } else {
-        float lag = (p->prot.track_lag_s > dt_s) ? (dt_s / p->prot.track_lag_s) : 1.0f;
         c->scr_w_radps += (cmd - c->scr_w_radps) * lag;
         c->scr_p_pa += b->g2 * c->scr_w_radps * dt_s;
         c->scr_o_pa = abs_clampf(c->scr_o_pa + (b->g2 * c->scr_w_radps * dt_s), 0.0f, p->p_max_pa);
