@@ -888,6 +888,212 @@ static void thin_every(abs_prot_t *s, const abs_prot_params_t *p, uint16_t n, fl
     }
 }
 
+/* A wheel speed condemned by a cross check is believed again once it reads
+ * like a live wheel: its reading has moved ABS_READMIT_MOVE_MPS from where it
+ * stood when condemned (a frozen reading, with or without noise on it, does
+ * not), and then for ABS_READMIT_PERIODS fresh samples, and as long as the
+ * ground speed takes to fall ABS_READMIT_DV_MPS, it has passed its range and
+ * rate checks, stood no faster than the overspeed limit, and either moved by
+ * ABS_TRACK_STILL of that fall (it follows the aircraft, or spins up) or read
+ * a lock (below lock_ratio V: the locked-wheel check then releases it, and a
+ * reading that does not spin up is condemned again at release_timeout_s).
+ * ABS_PROT_READMITS times a landing; after, it stays condemned. A freeze of
+ * the RDU's wheel data that ends (a fraction of a second, a restart of the
+ * RDU) had cost anti-skid for the rest of the landing: the pilot's manual
+ * technique on wet from 45 m/s, 2.8 x the oracle on sensor-fault stop 3812 of
+ * seed 7 once the freeze was found within 0.17 s. */
+#define ABS_READMIT_MOVE_MPS 1.0f
+#define ABS_READMIT_PERIODS 500u
+#define ABS_READMIT_DV_MPS 0.3f
+static void readmit_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t k,
+                          bool judge)
+{
+    float v = s->sn_vf_mps;
+    float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
+    if (!s->wheel_bad[k]) {
+        s->ra_armed[k] = false;
+    } else if (!s->ra_armed[k]) {
+        s->ra_armed[k] = true;
+        s->ra_moved[k] = false;
+        s->ra_count[k] = 0u;
+        s->ra_r0_mps[k] = s->sn_rf_mps[k];
+    } else if (!judge || (s->sn_have == 0u) || (s->ra_left[k] == 0u)) {
+        s->ra_count[k] = 0u;
+    } else {
+        bool plausible = (s->wheel[k].bad_countdown == 0u) && in->wheel_valid[k] &&
+                         (rim <= ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
+        s->ra_moved[k] = s->ra_moved[k] || (fabsf(s->sn_rf_mps[k] - s->ra_r0_mps[k]) >= ABS_READMIT_MOVE_MPS);
+        if (!(plausible && s->ra_moved[k])) {
+            s->ra_count[k] = 0u;
+        } else {
+            float fall;
+            if (s->ra_count[k] == 0u) {
+                s->ra_vw_mps[k] = v;
+                s->ra_rw_mps[k] = s->sn_rf_mps[k];
+            }
+            s->ra_count[k] = (s->ra_count[k] < ABS_READMIT_PERIODS) ? (uint16_t)(s->ra_count[k] + 1u)
+                                                                    : ABS_READMIT_PERIODS;
+            fall = s->ra_vw_mps[k] - v;
+            if ((s->ra_count[k] >= ABS_READMIT_PERIODS) && (fall >= ABS_READMIT_DV_MPS) &&
+                ((rim < (p->lock_ratio * v)) ||
+                 (fabsf(s->ra_rw_mps[k] - s->sn_rf_mps[k]) >= (ABS_TRACK_STILL * fall)))) {
+                s->wheel_bad[k] = false;
+                s->ra_armed[k] = false;
+                s->ra_left[k] = (uint16_t)(s->ra_left[k] - 1u);
+            }
+        }
+    }
+}
+
+/* The brakes' torque against the aircraft's deceleration. No tyre force
+ * pushes the aircraft on (a wheel is not driven), so the fall of the ground
+ * speed, less the drag's, is at least what the tyres of the wheels that roll
+ * pass: K_b P + J dw/dt over R_g each, K_b P / (R_g m) = decel_per_pa P of
+ * the aircraft's deceleration, J dw / (R_g m) = spin_per_radps dw of its
+ * speed (a wheel that dives into slip takes its brake's excess itself, and
+ * its reading shows it). A locked wheel's brake holds it static, its torque a
+ * bound, so a wheel that reads rolling (ABS_OBS_ROLLING of V) and whose brake
+ * does not reach the ground is a wheel whose reading is wrong: frozen, with
+ * or without noise on it, over a wheel the slip loop has locked. The ratio
+ * of the fall to the brakes' is learnt while every wheel rolls under firm
+ * brakes (ABS_BG_LEARN_S: the BCU's mass and K_b may be 20 % off each,
+ * and the thrust, the nose wheel and a slope are in it), and a CUSUM sums
+ * the brakes' excess over the fall past ABS_BG_REL of that ratio and
+ * ABS_BG_ABS_MPS2; unlearnt, the ratio is taken at ABS_BG_KAPPA_MIN. All on
+ * the signals smoothed alike (snapshot, ABS_TRACK_SMOOTH_S). At
+ * ABS_BG_THRESHOLD_MPS it decides, once the ground speed has fallen
+ * ABS_BG_DV_MPS since the sum left 0: the rims that stood within
+ * ABS_BG_STILL of that fall are no wheel's (a live rim follows the aircraft,
+ * and a live wheel whose brake passes its tyre dives out of the sum), every
+ * one of them if every wheel stood. Rims that moved leave it to the other
+ * checks (a pressure reading high, a ground speed that runs ahead: the
+ * observer). */
+#define ABS_BG_LEARN_S 0.5f
+#define ABS_BG_LEARN_MIN_MPS2 1.5f
+#define ABS_BG_LEARN_PERIODS 200u
+#define ABS_BG_KAPPA_MIN 0.6f
+#define ABS_BG_KAPPA_MAX 1.6f
+#define ABS_BG_REL 0.15f
+#define ABS_BG_ABS_MPS2 0.3f
+#define ABS_BG_THRESHOLD_MPS 0.05f
+#define ABS_BG_DV_MPS 0.3f
+#define ABS_BG_STILL 0.25f
+#define ABS_BG_RAW_MPS 1.2f
+/* the smoothed signals settle after a start of the snapshots: 3 of ABS_TRACK_SMOOTH_S at 1 ms (their
+ * first sample's noise, 0.1 m/s, drew a 0.035 m/s sum on pilot/partial_noisy_wet) */
+#define ABS_BG_SETTLE_PERIODS 150u
+static uint16_t bg_rolling(const abs_prot_t *s, const abs_prot_input_t *in, const abs_prot_output_t *o,
+                           uint16_t n)
+{
+    uint16_t k;
+    uint16_t set = 0u;
+    for (k = 0u; k < n; ++k) {
+        if (in->rdu_ok[k / 2u] && o->wheel_ok[k] && in->fb_fresh[k] && o->pressure_ok[k] && in->pressure_trusted[k] &&
+            (s->sn_rf_mps[k] >= (ABS_OBS_ROLLING * s->sn_vf_mps))) {
+            set |= (uint16_t)(1u << k);
+        }
+    }
+    return set;
+}
+
+/* the rims of set that stood since the sum left 0 (a bit each): smoothed,
+ * within ABS_BG_STILL of the fall, and raw within ABS_BG_RAW_MPS (a wheel in
+ * a slip loop's limit cycle swings 4.5 m/s at 25 Hz, which the smoothing
+ * hides, and its brake's torque passes the ground in phase with the swing:
+ * the balance, rectified by the CUSUM, reached its threshold on fault-free
+ * envelope stop 184 of seed 7; a reading frozen with 0.44 rad/s of noise on
+ * it spans 0.8 m/s over 100 samples) */
+static uint16_t bg_stood(const abs_prot_t *s, uint16_t set, uint16_t n, float fall)
+{
+    uint16_t k;
+    uint16_t stood = 0u;
+    for (k = 0u; k < n; ++k) {
+        if (((set & (1u << k)) != 0u) && (fabsf(s->bg_r0_mps[k] - s->sn_rf_mps[k]) <= (ABS_BG_STILL * fall)) &&
+            ((s->bg_rmax_mps[k] - s->bg_rmin_mps[k]) <= ABS_BG_RAW_MPS)) {
+            stood |= (uint16_t)(1u << k);
+        }
+    }
+    return stood;
+}
+
+static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                                const abs_prot_output_t *o, uint16_t n, bool fresh)
+{
+    uint16_t k;
+    float v = s->sn_vf_mps;
+    bool run = fresh && s->bg_on && (s->bg_settle == 0u) && in->braking && (n > 0u) &&
+               (in->decel_per_pa > 0.0f) && (v > p->lock_min_speed_mps);
+    if (!run) {
+        s->bg_cusum_mps = 0.0f;
+        s->bg_settle = (fresh && s->bg_on) ? ((s->bg_settle > 0u) ? (uint16_t)(s->bg_settle - 1u) : 0u)
+                                            : ABS_BG_SETTLE_PERIODS;
+    } else {
+        uint16_t set = bg_rolling(s, in, o, n);
+        uint16_t every = (uint16_t)((1u << n) - 1u);
+        float pred = 0.0f;
+        float span = in->dt_s; /* since the last fresh sample: a gap restarts the snapshots */
+        float net = (s->bg_vf_mps - v) - (in->drag_per_v2 * v * v * span);
+        float kappa = ABS_BG_KAPPA_MIN;
+        float x;
+        for (k = 0u; k < n; ++k) {
+            if ((set & (1u << k)) != 0u) {
+                float brake = abs_maxf(s->sn_pf_pa[k], 0.0f); /* a trusted reading: linear, unlike a min with x_2d */
+                pred += (in->decel_per_pa * brake * span) +
+                        ((in->spin_per_radps * (s->sn_rf_mps[k] - s->bg_rf_mps[k])) / in->wheel_radius_m);
+            }
+        }
+        if ((set == every) && (s->bg_cusum_mps <= 0.0f) && (pred >= (ABS_BG_LEARN_MIN_MPS2 * span))) {
+            float a = span / ABS_BG_LEARN_S;
+            s->bg_net_mps2 += ((net / span) - s->bg_net_mps2) * a;
+            s->bg_pred_mps2 += ((pred / span) - s->bg_pred_mps2) * a;
+            s->bg_learnt = (s->bg_learnt < ABS_BG_LEARN_PERIODS) ? (uint16_t)(s->bg_learnt + 1u) : ABS_BG_LEARN_PERIODS;
+        }
+        if ((s->bg_learnt >= ABS_BG_LEARN_PERIODS) && (s->bg_pred_mps2 > 0.0f)) {
+            kappa = abs_clampf(s->bg_net_mps2 / s->bg_pred_mps2, ABS_BG_KAPPA_MIN, ABS_BG_KAPPA_MAX) *
+                    (1.0f - ABS_BG_REL);
+        }
+        x = (kappa * pred) - net - (ABS_BG_ABS_MPS2 * span);
+        if ((s->bg_cusum_mps <= 0.0f) && (x > 0.0f)) {
+            s->bg_set = set;
+            s->bg_v0_mps = s->bg_vf_mps;
+            for (k = 0u; k < n; ++k) {
+                s->bg_r0_mps[k] = s->bg_rf_mps[k];
+                s->bg_rmin_mps[k] = in->wheel_radius_m * in->wheel_speed_radps[k];
+                s->bg_rmax_mps[k] = s->bg_rmin_mps[k];
+            }
+        }
+        for (k = 0u; k < n; ++k) {
+            float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
+            s->bg_rmin_mps[k] = abs_minf(s->bg_rmin_mps[k], rim);
+            s->bg_rmax_mps[k] = abs_maxf(s->bg_rmax_mps[k], rim);
+        }
+        s->bg_cusum_mps = ((set == s->bg_set) && abs_is_finite(x)) ? abs_maxf(s->bg_cusum_mps + x, 0.0f) : 0.0f;
+        if (s->bg_cusum_mps >= ABS_BG_THRESHOLD_MPS) {
+            float fall = s->bg_v0_mps - v;
+            uint16_t stood = bg_stood(s, set, n, fall);
+            s->bg_cusum_mps = ABS_BG_THRESHOLD_MPS; /* held at the threshold while it waits */
+            if ((fall < ABS_BG_DV_MPS) || (stood == 0u)) {
+                /* not known yet, or rims that moved: the other checks' */
+            } else if (stood == every) {
+                condemn_every_wheel(s, p, n, in->dt_s);
+                s->bg_cusum_mps = 0.0f;
+            } else {
+                for (k = 0u; k < n; ++k) {
+                    if ((stood & (1u << k)) != 0u) {
+                        condemn_wheel(s, p, in, k, n);
+                    }
+                }
+                s->bg_cusum_mps = 0.0f;
+            }
+        }
+    }
+    s->bg_on = fresh;
+    s->bg_vf_mps = v;
+    for (k = 0u; k < n; ++k) {
+        s->bg_rf_mps[k] = s->sn_rf_mps[k];
+    }
+}
+
 abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
 {
     abs_prot_output_t o = {0}; /* every flag false, every word 0, channels beyond n_wheels too */
@@ -1102,6 +1308,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
                 s->spun[k] = false;
                 s->wheel_bad[k] = false;
+                s->ra_left[k] = ABS_PROT_READMITS;
             }
         }
     }
@@ -1194,6 +1401,10 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
 
+    for (k = 0u; k < n; ++k) {
+        readmit_wheel(s, p, in, k, o.ground_ok && ground_fresh && in->rdu_fresh[k / 2u]);
+    }
+
     /* ---- verdicts after the cross checks, and the actuator supervision */
     o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
     if (!o.ground_ok) {
@@ -1239,6 +1450,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
     snapshot(s, in, n, o.ground_ok && ground_fresh);
+    brakes_reach_ground(s, p, in, &o, n, o.ground_ok && ground_fresh);
     if (!s->fw_deferred) {
         s->fw_wait = 0u;
     } else if (s->fw_wait < 60000u) {

@@ -500,3 +500,48 @@ TEST(Hazards, APressureReadingFrozenWithNoiseKeepsTheBrakeUnderThePedal) {
     EXPECT_LE(seen.lock_s, 0.1) << runway;
   }
 }
+
+// Every wheel's reading frozen, with noise on it, while the slip loops brake
+// (docs/safety.md section 2, "The brakes' torque against the aircraft's
+// deceleration"): the wheels' brakes no longer reach the ground, the readings
+// stand, and both are condemned before a lock costs P1.
+TEST(Hazards, EveryWheelFrozenWithNoiseIsFoundBeforeALockCounts) {
+  for (const char* file : {"wheels_frozen_noisy_wet.toml", "wheels_frozen_noisy_onto_ice.toml"}) {
+    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
+    ASSERT_FALSE(sc.faults.empty()) << file;
+    Seen seen;
+    const abs_hil::RunRecord r = run(sc, &seen);
+    EXPECT_TRUE(r.stopped) << file;
+    EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << file;
+    EXPECT_TRUE(seen.manual) << file;
+    EXPECT_LE(seen.lock_s, 0.1) << file;
+  }
+}
+
+// A freeze of every wheel's reading that ends: the condemned readings are
+// believed again once they read like live wheels, and anti-skid comes back
+// (docs/safety.md section 2, "A condemned wheel speed believed again").
+TEST(Hazards, WheelReadingsThatComeBackBringAntiSkidBack) {
+  abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/wheels_frozen_briefly_wet.toml");
+  ASSERT_FALSE(sc.faults.empty());
+  Seen seen;
+  bool antiskid_after = false;
+  const double end_s = sc.faults[0].start_s + sc.faults[0].duration_s;
+  const double dt = sc.simulation.bcu_period_s;
+  abs_hil::RunOptions opt;
+  opt.on_period = [&](const abs_hil::PeriodView& v) {
+    if (double(v.k) * dt > end_s + 1.0 && v.bcu.ch[0].sig.mode == ABS_WHEEL_ANTISKID &&
+        v.bcu.ch[1].sig.mode == ABS_WHEEL_ANTISKID)
+      antiskid_after = true;
+  };
+  (void)abs_hil::run_in_process(sc, opt);
+  const abs_hil::RunRecord r = run(sc, &seen);
+  abs_hil::Scenario clean = sc;
+  clean.faults.clear();
+  const abs_hil::RunRecord r0 = run(clean, nullptr);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR);  // found, and the caution lit
+  EXPECT_TRUE(antiskid_after);
+  EXPECT_LE(r.distance_m, 1.15 * r0.distance_m);
+  EXPECT_LE(seen.lock_s, 0.1);
+}

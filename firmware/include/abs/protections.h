@@ -162,6 +162,7 @@ typedef struct {
 /* Why the ground speed is not believed (abs_prot_t.ground_bad). */
 #define ABS_PROT_GROUND_CROSS  0x0001u /* a cross check blamed it: latched for the landing */
 #define ABS_PROT_GROUND_FROZEN 0x0002u /* frozen above the aircraft: until the reading changes */
+#define ABS_PROT_READMITS      2u     /* readmissions of a condemned wheel speed a landing (readmit_wheel) */
 #define ABS_PROT_TYRE_SETTLE   30u    /* tyre_track: samples before its force is judged */
 #define ABS_PROT_PAIR_UNSEEN   0xFFFFu /* pair_since: no run of equal read slips with the brakes near each other */
 
@@ -211,7 +212,14 @@ typedef struct {
     uint16_t ty_age[ABS_MAX_WHEELS];        /* periods since its last fresh sample */
     uint16_t ty_seen[ABS_MAX_WHEELS];       /* periods since its force last stood near that most */
     float    ty_cusum[ABS_MAX_WHEELS];      /* the brake's excess over that, summed (Pa s; tyre_exceeded) */
-    bool     wheel_bad[ABS_MAX_WHEELS];     /* latched cross-check failure */
+    bool     wheel_bad[ABS_MAX_WHEELS];     /* cross-check failure: until readmitted (readmit_wheel) */
+    bool     ra_armed[ABS_MAX_WHEELS];      /* its readmission watch runs (wheel_bad seen) */
+    bool     ra_moved[ABS_MAX_WHEELS];      /* its reading has moved ABS_READMIT_MOVE_MPS from where it stood */
+    float    ra_r0_mps[ABS_MAX_WHEELS];     /* its smoothed rim when condemned */
+    float    ra_vw_mps[ABS_MAX_WHEELS];     /* the smoothed ground speed when its plausible stretch began */
+    float    ra_rw_mps[ABS_MAX_WHEELS];     /* ... and its smoothed rim then */
+    uint16_t ra_count[ABS_MAX_WHEELS];      /* fresh periods of that stretch */
+    uint16_t ra_left[ABS_MAX_WHEELS];       /* readmissions left this landing */
     float    frozen_last[ABS_MAX_WHEELS];   /* the last reading that differed from the one before */
     float    frozen_v[ABS_MAX_WHEELS];      /* the ground speed at its first repeat */
     uint16_t frozen_count[ABS_MAX_WHEELS];  /* periods equal to it since, rolling and braked */
@@ -232,6 +240,20 @@ typedef struct {
     uint16_t obs_coast;                     /* periods v_obs_mps has run on without a reading */
     uint16_t obs_settle;                    /* periods left of its settling after a start */
     float    obs_w_prev[ABS_MAX_WHEELS];    /* last period's wheel speeds (their change) */
+    /* the brakes' torque against the aircraft's deceleration (brakes_reach_ground) */
+    bool     bg_on;                         /* bg_vf_mps and bg_rf_mps hold last period's (a fresh sample) */
+    uint16_t bg_settle;                     /* periods left before it judges, after a start */
+    float    bg_vf_mps;                     /* the smoothed ground speed last period */
+    float    bg_rf_mps[ABS_MAX_WHEELS];     /* the smoothed rims last period */
+    float    bg_net_mps2;                   /* the fall the tyres made, smoothed on ABS_BG_LEARN_S */
+    float    bg_pred_mps2;                  /* ... and the one the brakes imply, likewise */
+    uint16_t bg_learnt;                     /* periods learnt (at most ABS_BG_LEARN_PERIODS) */
+    float    bg_cusum_mps;                  /* the brakes' excess over the fall, summed (m/s) */
+    uint16_t bg_set;                        /* the wheels in the sum when it left 0 (a bit each) */
+    float    bg_v0_mps;                     /* the smoothed ground speed then */
+    float    bg_r0_mps[ABS_MAX_WHEELS];     /* each smoothed rim then */
+    float    bg_rmin_mps[ABS_MAX_WHEELS];   /* each raw rim's range since */
+    float    bg_rmax_mps[ABS_MAX_WHEELS];
     /* snapshots of the ground speed and the rims each ABS_TRACK_DV_MPS of the
      * ground speed's fall, the newest [0] and the one before [1]: do the
      * wheels follow the aircraft (wheels_follow, wheel_stands) */
