@@ -976,7 +976,7 @@ static void readmit_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_p
 #define ABS_BG_REL 0.15f
 #define ABS_BG_ABS_MPS2 0.3f
 #define ABS_BG_THRESHOLD_MPS 0.05f
-#define ABS_BG_DV_MPS 0.3f
+#define ABS_BG_DV_MPS 0.2f
 #define ABS_BG_STILL 0.25f
 #define ABS_BG_RAW_MPS 1.2f
 /* the smoothed signals settle after a start of the snapshots: 3 of ABS_TRACK_SMOOTH_S at 1 ms (their
