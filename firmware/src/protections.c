@@ -979,6 +979,8 @@ static void readmit_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_p
 #define ABS_BG_DV_MPS 0.2f
 #define ABS_BG_STILL 0.25f
 #define ABS_BG_RAW_MPS 1.2f
+#define ABS_BG_FAST 3.0f
+#define ABS_BG_FAST_DV_MPS 0.05f
 /* the smoothed signals settle after a start of the snapshots: 3 of ABS_TRACK_SMOOTH_S at 1 ms (their
  * first sample's noise, 0.1 m/s, drew a 0.035 m/s sum on pilot/partial_noisy_wet) */
 #define ABS_BG_SETTLE_PERIODS 150u
@@ -1014,6 +1016,29 @@ static uint16_t bg_stood(const abs_prot_t *s, uint16_t set, uint16_t n, float fa
         }
     }
     return stood;
+}
+
+/* every raw rim of set within ABS_BG_RAW_MPS since the sum left 0 */
+static bool bg_raw_still(const abs_prot_t *s, uint16_t set, uint16_t n)
+{
+    uint16_t k;
+    bool still = true;
+    for (k = 0u; k < n; ++k) {
+        still = still && (((set & (1u << k)) == 0u) || ((s->bg_rmax_mps[k] - s->bg_rmin_mps[k]) <= ABS_BG_RAW_MPS));
+    }
+    return still;
+}
+
+/* every brake of set rose (smoothed reading) by max(ABS_TRACK_RISE_PA, ABS_TRACK_RISE of it) since then */
+static bool bg_brakes_rose(const abs_prot_t *s, uint16_t set, uint16_t n)
+{
+    uint16_t k;
+    bool rose = true;
+    for (k = 0u; k < n; ++k) {
+        rose = rose && (((set & (1u << k)) == 0u) ||
+                        ((s->sn_pf_pa[k] - s->bg_p0_pa[k]) >= abs_maxf(ABS_TRACK_RISE_PA, ABS_TRACK_RISE * s->bg_p0_pa[k])));
+    }
+    return rose;
 }
 
 static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
@@ -1058,6 +1083,7 @@ static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const
             s->bg_v0_mps = s->bg_vf_mps;
             for (k = 0u; k < n; ++k) {
                 s->bg_r0_mps[k] = s->bg_rf_mps[k];
+                s->bg_p0_pa[k] = s->sn_pf_pa[k];
                 s->bg_rmin_mps[k] = in->wheel_radius_m * in->wheel_speed_radps[k];
                 s->bg_rmax_mps[k] = s->bg_rmin_mps[k];
             }
@@ -1071,7 +1097,20 @@ static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const
         if (s->bg_cusum_mps >= ABS_BG_THRESHOLD_MPS) {
             float fall = s->bg_v0_mps - v;
             uint16_t stood = bg_stood(s, set, n, fall);
-            s->bg_cusum_mps = ABS_BG_THRESHOLD_MPS; /* held at the threshold while it waits */
+            if ((fall < ABS_BG_DV_MPS) && (fall >= ABS_BG_FAST_DV_MPS) &&
+                (s->bg_cusum_mps >= (ABS_BG_FAST * ABS_BG_THRESHOLD_MPS)) &&
+                (set == every) && bg_raw_still(s, set, n) && bg_brakes_rose(s, set, n)) {
+                /* overwhelming: the brakes' share ABS_BG_FAST times the
+                 * threshold past the fall, every raw reading still and every
+                 * brake driven up by its slip loop (a ground speed that runs
+                 * ahead has them let go), and the ground speed falling (the
+                 * locked tyres still slow the aircraft; one that stands is
+                 * no witness): on ice the 0.2 m/s of fall takes 0.4 s, and a
+                 * frozen rim's smoothing settles for 0.15 s */
+                fall = ABS_BG_DV_MPS;
+                stood = set;
+            }
+            s->bg_cusum_mps = abs_minf(s->bg_cusum_mps, ABS_BG_FAST * ABS_BG_THRESHOLD_MPS); /* held while it waits */
             if ((fall < ABS_BG_DV_MPS) || (stood == 0u)) {
                 /* not known yet, or rims that moved: the other checks' */
             } else if (stood == every) {

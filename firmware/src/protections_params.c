@@ -165,6 +165,7 @@ void abs_prot_reset(abs_prot_t *s)
         s->obs_w_prev[k] = 0.0f;
         s->bg_rf_mps[k] = 0.0f;
         s->bg_r0_mps[k] = 0.0f;
+        s->bg_p0_pa[k] = 0.0f;
         s->bg_rmin_mps[k] = 0.0f;
         s->bg_rmax_mps[k] = 0.0f;
         for (j = 0u; j < 2u; ++j) {

@@ -252,6 +252,7 @@ typedef struct {
     uint16_t bg_set;                        /* the wheels in the sum when it left 0 (a bit each) */
     float    bg_v0_mps;                     /* the smoothed ground speed then */
     float    bg_r0_mps[ABS_MAX_WHEELS];     /* each smoothed rim then */
+    float    bg_p0_pa[ABS_MAX_WHEELS];      /* each smoothed brake reading then */
     float    bg_rmin_mps[ABS_MAX_WHEELS];   /* each raw rim's range since */
     float    bg_rmax_mps[ABS_MAX_WHEELS];
     /* snapshots of the ground speed and the rims each ABS_TRACK_DV_MPS of the
