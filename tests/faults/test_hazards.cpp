@@ -75,6 +75,13 @@ struct Pair {
   Seen seen;
 };
 
+// A hazard file of kDir run with its faults, what the BCU showed in seen.
+abs_hil::RunRecord run_file(const std::string& file, Seen* seen) {
+  const abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
+  EXPECT_FALSE(sc.faults.empty()) << file;
+  return run(sc, seen);
+}
+
 Pair both(const std::string& file) {
   abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
   EXPECT_FALSE(sc.faults.empty()) << file;
@@ -477,10 +484,8 @@ TEST(Hazards, AWeightOnWheelsGlitchClearsNothing) {
 // only once it has followed the screw through a travel of three allowances.
 TEST(Hazards, APressureReadingFrozenWithNoiseKeepsTheBrakeUnderThePedal) {
   for (const char* file : {"pressure_frozen_noisy_dry.toml", "pressure_frozen_at_pedal_dry.toml"}) {
-    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
-    ASSERT_FALSE(sc.faults.empty()) << file;
     Seen seen;
-    const abs_hil::RunRecord r = run(sc, &seen);
+    const abs_hil::RunRecord r = run_file(file, &seen);
     EXPECT_TRUE(r.stopped) << file;
     EXPECT_TRUE(seen.faults & ABS_FAULT_PRESSURE_SENSOR) << file;
     EXPECT_LE(seen.over_demand_s, 0.05) << file;
@@ -507,10 +512,8 @@ TEST(Hazards, APressureReadingFrozenWithNoiseKeepsTheBrakeUnderThePedal) {
 // stand, and both are condemned before a lock costs P1.
 TEST(Hazards, EveryWheelFrozenWithNoiseIsFoundBeforeALockCounts) {
   for (const char* file : {"wheels_frozen_noisy_wet.toml", "wheels_frozen_noisy_onto_ice.toml"}) {
-    abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/" + file);
-    ASSERT_FALSE(sc.faults.empty()) << file;
     Seen seen;
-    const abs_hil::RunRecord r = run(sc, &seen);
+    const abs_hil::RunRecord r = run_file(file, &seen);
     EXPECT_TRUE(r.stopped) << file;
     EXPECT_TRUE(seen.faults & ABS_FAULT_WHEEL_SENSOR) << file;
     EXPECT_TRUE(seen.manual) << file;
