@@ -16,7 +16,9 @@
  *                aircraft (overspeed) or a released wheel that does not spin
  *                up within release_timeout_s marks that wheel's sensor bad,
  *                the same on every wheel at once marks the ground speed bad
- *                (both latched for the landing: cleared when airborne again);
+ *                (both held for the landing: cleared when airborne again; a
+ *                wheel speed whose reading comes back live is believed
+ *                again, ABS_PROT_READMITS times a landing, readmit_wheel);
  *                a rolling, braked wheel whose reading repeats bit for bit
  *                for frozen_confirm_periods periods while the ground speed
  *                falls by frozen_dv_mps is stuck (a real reading of a braked
