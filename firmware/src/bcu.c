@@ -82,6 +82,7 @@ void abs_bcu_reset(abs_bcu_t *b)
         b->free_count[k] = 0u;
         b->free_rim_mps[k] = 0.0f;
         b->free_spun[k] = false;
+        b->free_live[k] = false;
     }
     b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
     b->probe_left = 0u;

@@ -50,6 +50,12 @@
  * ABS_FREE_ANCHOR_PERIODS (the wheels have spun up): the estimate is the
  * fastest wheel, down too. */
 #define ABS_FREE_ANCHOR_PERIODS 50u
+/* ... and when that takes the estimate down by more than ABS_REARM_DROP of
+ * it (beyond a probe's ABS_PROBE_DOWN: a wheel not quite spun up), the slip
+ * loops adapted on a wrong speed and start again (their disturbance estimate
+ * wound up to its bound: 2.5 s of brakes released at the right speed on
+ * sensor-fault stop 1390 of seed 7) */
+#define ABS_REARM_DROP          0.05f
 /* One brake released that long, and its wheel no longer speeding up: its rim
  * speed checked every ABS_SPUN_CHECK_PERIODS has risen by at most
  * ABS_SPUN_RISE_MPS (a wheel spinning up on ice gains 2 m/s in that time, a
@@ -197,7 +203,7 @@ typedef struct {
     bool  demand_stale;
     bool  demand_late;  /* the demand frames come, but late by their echoed stamp */
     bool  auto_ref;   /* the automatic reference: configured, or escalated to (P7) */
-    bool  ref_switched; /* escalated this period: every slip loop starts again */
+    bool  ref_switched; /* escalated this period, or the speed estimate corrected: every slip loop starts again */
     int16_t probe;    /* the wheel released to re-anchor the speed estimate, or -1 */
     const bcu_law_t *law; /* the algorithm's laws (bcu_law_of, once a period) */
 } bcu_step_ctx_t;

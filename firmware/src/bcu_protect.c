@@ -27,14 +27,20 @@ static float brakes_decel(const abs_bcu_t *b, float v)
     return trusted ? (sum * p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg)) : -1.0f;
 }
 
-/* Wheel k's brake released (its pressure, following the screw, below
- * ABS_PROT_FREE_BRAKE_PA) and its speed plausible and rolling at
- * ABS_ROLLING_RATIO of the estimate or more (readings that all fell far below
- * it at once are the RDU's, not free wheels). */
-static bool brake_free(const abs_bcu_t *b, uint16_t k)
+/* Wheel k's brake released: its pressure, following the screw, below
+ * ABS_PROT_FREE_BRAKE_PA, and its speed plausible. */
+static bool brake_released(const abs_bcu_t *b, uint16_t k)
 {
     return b->prot_out.wheel_ok[k] && bcu_pressure_follows(&b->ch[k]) &&
-           (b->in.pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA) &&
+           (b->in.pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA);
+}
+
+/* Wheel k's brake released and its wheel rolling at ABS_ROLLING_RATIO of the
+ * estimate or more (readings that all fell far below it at once may be the
+ * RDU's, not free wheels). */
+static bool brake_free(const abs_bcu_t *b, uint16_t k)
+{
+    return brake_released(b, k) &&
            ((b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k]) >= (ABS_ROLLING_RATIO * b->v_est_mps));
 }
 
@@ -49,31 +55,45 @@ static bool all_free(const abs_bcu_t *b)
     return free;
 }
 
-/* Some wheel rolls free: its brake released (brake_free, with feedback) for
- * ABS_FREE_ANCHOR_PERIODS, and it has spun up (no longer speeding up). A free wheel rolls at the aircraft's speed: the slip loop
- * that released it read a slip the estimate gave it (an estimate that fell
- * too slowly after an early loss of the ground speed, envelope stop 7180 of
- * seed 7). */
-static bool some_wheel_free(abs_bcu_t *b)
+/* The free wheels, counted while their brakes stay released (with feedback):
+ * true when some wheel rolls free, released for ABS_FREE_ANCHOR_PERIODS,
+ * spun up (no longer speeding up) and at ABS_ROLLING_RATIO of the estimate or
+ * more. A free wheel rolls at the aircraft's speed: the slip loop that
+ * released it read a slip the estimate gave it (an estimate that fell too
+ * slowly after an early loss of the ground speed, envelope stop 7180 of seed
+ * 7). *every_spun: every wheel so, whatever the estimate, and its reading
+ * live (changed between two checks): no brake holds any wheel back, so none
+ * rolls slower than the aircraft (an estimate started on a ground speed that
+ * stepped high before it was blamed: brakes released under a firm pedal to
+ * the end of the stop, sensor-fault stop 7496 of seed 7). A reading that
+ * repeats bit for bit is a dead one, not a free wheel: every wheel's reading
+ * stuck at 0 took the estimate to 0 (sensor-fault stop 354 of seed 7). */
+static bool some_wheel_free(abs_bcu_t *b, bool *every_spun)
 {
     uint16_t k;
     bool some = false;
+    bool every = true;
     for (k = 0u; k < b->p.n_wheels; ++k) {
         float rim = b->p.model.wheel_radius_m * b->in.wheel_speed_radps[k];
-        bool released = brake_free(b, k) && (b->in.age_fb[k] <= b->p.fb_timeout_periods);
+        bool released = brake_released(b, k) && (b->in.age_fb[k] <= b->p.fb_timeout_periods);
         if (!released) {
             b->free_count[k] = 0u;
             b->free_spun[k] = false;
+            b->free_live[k] = false;
             b->free_rim_mps[k] = rim;
         } else {
             b->free_count[k] = bcu_age_inc(b->free_count[k]);
             if ((b->free_count[k] % ABS_SPUN_CHECK_PERIODS) == 0u) {
                 b->free_spun[k] = (rim - b->free_rim_mps[k]) <= ABS_SPUN_RISE_MPS;
+                b->free_live[k] = rim != b->free_rim_mps[k];
                 b->free_rim_mps[k] = rim;
             }
         }
-        some = some || (b->free_spun[k] && (b->free_count[k] >= ABS_FREE_ANCHOR_PERIODS));
+        bool spun = b->free_spun[k] && (b->free_count[k] >= ABS_FREE_ANCHOR_PERIODS);
+        some = some || (spun && brake_free(b, k));
+        every = every && spun && b->free_live[k];
     }
+    *every_spun = every;
     return some;
 }
 
@@ -96,6 +116,7 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
         pi.ground_valid[k] = !in->ground_invalid[k];
     }
     pi.ground_speed_mps = in->ground_speed_mps;
+    pi.v_est_mps = b->v_est_mps;
     pi.slew_pa_s = b->g2 * p->u_max_radps;
     pi.decel_per_pa = p->model.kb / (p->model.wheel_radius_m * p->model.mass_kg);
     pi.spin_per_radps = p->model.wheel_inertia / (p->model.wheel_radius_m * p->model.mass_kg);
@@ -172,12 +193,16 @@ void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
              * measured before it */
             a = (a >= 0.0f) ? (a + b->decel_gap_mps2) : b->decel_hold_mps2;
             b->v_est_mps = abs_maxf(vmax, b->v_est_mps - (abs_maxf(a, ABS_DECEL_FLOOR_MPS2) * dt_s));
-            bool one_free = some_wheel_free(b);
+            bool every_spun = false;
+            bool one_free = some_wheel_free(b, &every_spun);
             b->free_periods = all_free(b) ? bcu_age_inc(b->free_periods) : 0u;
-            if ((b->free_periods >= ABS_FREE_ANCHOR_PERIODS) || one_free) {
+            if ((b->free_periods >= ABS_FREE_ANCHOR_PERIODS) || one_free || every_spun) {
                 /* every brake released for a while: the free wheels roll at
                  * the aircraft's speed (a too high estimate released the
-                 * brakes, and the floor's slow fall kept them off) */
+                 * brakes, and the floor's slow fall kept them off). An
+                 * estimate that was well above them was the speed every slip
+                 * loop adapted on: they start again from the slip they read */
+                x->ref_switched = x->ref_switched || (vmax < ((1.0f - ABS_REARM_DROP) * b->v_est_mps));
                 b->v_est_mps = vmax;
             } else if (probe_end) {
                 /* the released wheel has spun up to the aircraft's speed:

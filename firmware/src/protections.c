@@ -798,6 +798,25 @@ static void obs_alarm(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_
     }
 }
 
+/* One period of the observer on a reading it judges: the prediction
+ * corrected on tau, the innovation smoothed and held to its allowance. */
+static void observe(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t n, float v,
+                    float a, float allow, float tau, float spin)
+{
+    s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / tau)) - (a * in->dt_s) -
+                    (in->spin_per_radps * spin);
+    /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
+    s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
+    if (s->obs_settle > 0u) {
+        s->obs_settle = (uint16_t)(s->obs_settle - 1u);
+        s->obs_e_mps = 0.0f;
+    } else if ((s->obs_e_mps > allow) || (s->obs_e_mps < -allow)) {
+        obs_alarm(s, p, in, n, s->obs_e_mps > 0.0f);
+    } else {
+        /* within the model's uncertainty */
+    }
+}
+
 static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
                             const abs_prot_output_t *o, uint16_t n)
 {
@@ -811,7 +830,9 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
      * comes back at is judged against it */
     bool coast = !reading && s->obs_on && (s->ground_bad == 0u) && (s->ground.bad_countdown > 0u) &&
                  (s->obs_coast < ABS_OBS_COAST_PERIODS);
-    float vref = reading ? v : s->v_obs_mps;
+    /* the first reading after the bridge is judged against the bridge */
+    bool bridged = reading && s->obs_on && (s->obs_coast > 0u);
+    float vref = (reading && !bridged) ? v : s->v_obs_mps;
     for (k = 0u; k < n; ++k) {
         sum += in->pressure_pa[k];
         spin += in->wheel_speed_radps[k] - s->obs_w_prev[k];
@@ -837,17 +858,14 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
          * seed 7) averaged out on ABS_OBS_SMOOTH_S before anything is judged */
         float tau = (s->obs_settle > 0u) ? ABS_OBS_SMOOTH_S : p->obs_tau_s;
         s->obs_coast = 0u;
-        s->v_obs_mps += ((v - s->v_obs_mps) * (in->dt_s / tau)) - (a * in->dt_s) -
-                        (in->spin_per_radps * spin);
-        /* the innovation, smoothed on ABS_OBS_SMOOTH_S against the reading's noise */
-        s->obs_e_mps += ((v - s->v_obs_mps) - s->obs_e_mps) * (in->dt_s / ABS_OBS_SMOOTH_S);
-        if (s->obs_settle > 0u) {
-            s->obs_settle = (uint16_t)(s->obs_settle - 1u);
-            s->obs_e_mps = 0.0f;
-        } else if ((s->obs_e_mps > allow) || (s->obs_e_mps < -allow)) {
-            obs_alarm(s, p, in, n, s->obs_e_mps > 0.0f);
+        if (bridged && (fabsf(v - s->v_obs_mps) > (allow + p->ground_noise_mps))) {
+            /* the reading the rate check refused comes back where the
+             * aircraft cannot be: the reading stepped (an offset's onset, a
+             * stuck or flipped bit), not the aircraft */
+            s->ground_bad |= ABS_PROT_GROUND_STEP;
+            s->obs_on = false;
         } else {
-            /* within the model's uncertainty */
+            observe(s, p, in, n, v, a, allow, tau, spin);
         }
     }
 }
@@ -1027,6 +1045,30 @@ static bool bg_raw_still(const abs_prot_t *s, uint16_t set, uint16_t n)
         still = still && (((set & (1u << k)) == 0u) || ((s->bg_rmax_mps[k] - s->bg_rmin_mps[k]) <= ABS_BG_RAW_MPS));
     }
     return still;
+}
+
+/* The aircraft does not speed up under its brakes: with the pedal pressed
+ * on the ground, the smoothed ground speed risen ABS_GROUND_RISE_MPS above
+ * the newest snapshot (within ABS_TRACK_DV_MPS of its lowest since), while no
+ * rim rose by ABS_GROUND_RISE_RIMS of that (a wheel rolls with the aircraft:
+ * had the aircraft sped up, the free wheels would have too), is the reading's
+ * (a drift up, slower than the rate check sees). Before, a ground speed
+ * drifting up at 1.2 m/s^2 after the observer had condemned a wheel for it
+ * held both brakes released for 3 s under a 10 MPa pedal (sensor-fault stop
+ * 1390 of seed 7, P5). */
+#define ABS_GROUND_RISE_MPS 1.0f
+#define ABS_GROUND_RISE_RIMS 0.5f
+static void ground_rises(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool ground_ok)
+{
+    uint16_t k;
+    float rise = s->sn_vf_mps - s->sn_v_mps[0];
+    bool rims_stay = n > 0u;
+    for (k = 0u; k < n; ++k) {
+        rims_stay = rims_stay && ((s->sn_rf_mps[k] - s->sn_rim_mps[0][k]) < (ABS_GROUND_RISE_RIMS * rise));
+    }
+    if (ground_ok && in->wow && in->braking && (s->sn_have > 0u) && (rise > ABS_GROUND_RISE_MPS) && rims_stay) {
+        s->ground_bad |= ABS_PROT_GROUND_RISE;
+    }
 }
 
 /* every brake of set rose (smoothed reading) by max(ABS_TRACK_RISE_PA, ABS_TRACK_RISE of it) since then */
@@ -1378,6 +1420,13 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
      * implausible, against the wheel-based estimate (P5) */
     s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * dt));
     if (!o.ground_ok) {
+        /* no higher than the task's estimate, which its free wheels bring
+         * down (after every wheel's reading flipped high for 1.7 s, the fall
+         * at ref_decel_mps2 read the wheels, rolling free at the aircraft's
+         * speed, as locked for 7 s: sensor-fault stop 1823 of seed 7) */
+        if (in->v_est_mps > 0.0f) {
+            s->v_wheels_mps = abs_minf(s->v_wheels_mps, abs_maxf(in->v_est_mps, vmax));
+        }
         v = s->v_wheels_mps;
     }
     for (k = 0u; k < n; ++k) {
@@ -1489,6 +1538,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
     }
     snapshot(s, in, n, o.ground_ok && ground_fresh);
+    ground_rises(s, in, n, o.ground_ok && ground_fresh);
     brakes_reach_ground(s, p, in, &o, n, o.ground_ok && ground_fresh);
     if (!s->fw_deferred) {
         s->fw_wait = 0u;

@@ -124,6 +124,51 @@ TEST(Hazards, GroundSpeedLostEarlyCostsAtMostFifteenPercent) {
   EXPECT_LE(p.seen.lock_s, 0.1);
 }
 
+// The ground speed's bit 13 stuck high for 1.5 s, 81.92 m/s more (sensor-fault
+// stop 4184 of seed 7). The rate check refuses the step for 0.1 s and then
+// takes the new value; the observer judges the value it comes back at against
+// its bridge and blames the reading before the BCU uses it. Before, the BCU
+// believed 116 m/s for 1 s and its wheel-based estimate started there: 19 s of
+// brakes released under a 5 MPa pedal, 8.5 x the oracle.
+TEST(Hazards, AGroundSpeedThatStepsHighIsBlamedBeforeItReleasesTheBrakes) {
+  Pair p = both("ground_bit_stuck_high_dry.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+  EXPECT_LE(p.seen.lock_s, 0.1);
+}
+
+// The same kind of step at 5 m/s (bit 12 flipped, sensor-fault stop 7496 of
+// seed 7), where the observer is off and the stepped value is taken and
+// blamed only later: the wheel-based estimate starts at 45 m/s over wheels at
+// 3.7 m/s. Every brake released and every wheel spun up, no brake holds a
+// wheel back: the estimate is the fastest wheel, however far below it. Before,
+// the estimate fell at its 0.5 m/s^2 floor and the brakes stayed released
+// (1.56 x the fault-free stop, P5).
+TEST(Hazards, SpunUpFreeWheelsCorrectAnEstimateThatStartedHigh) {
+  Pair p = both("ground_bit_flip_slow_dry.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+  EXPECT_LE(p.seen.lock_s, 0.1);
+}
+
+// Every wheel's reading with bit 13 flipped for 0.28 s (the RDU's wheel data,
+// sensor-fault stop 6237 of seed 7): every wheel overspeeds and the ground
+// speed is blamed, so both wheel-based estimates start far above the
+// aircraft. When the flip ends the wheels roll free under released brakes:
+// the task's estimate comes down to them, and the locked-wheel check's is no
+// higher than it. Before, that check's estimate fell at its own rate from the
+// flipped speed, read the free wheels as locked and held the brakes released
+// under a 10 MPa pedal to 7.4 s (3.1 x the oracle, P4).
+TEST(Hazards, WheelReadingsFlippedHighBrieflyLeaveTheBrakesWorking) {
+  Pair p = both("wheels_bitflip_brief_dry.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+  EXPECT_LE(p.seen.lock_s, 0.1);
+}
+
 // The same on ice, where the speed estimate must not drift below the aircraft:
 // without the re-anchoring releases the wheels locked for 70 s (P1).
 TEST(Hazards, GroundSpeedLostOnIceDoesNotLock) {

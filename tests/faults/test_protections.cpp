@@ -1498,9 +1498,82 @@ TEST(Protections, AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed) {
         } else {
             EXPECT_GE(blamed_at, 200) << fault;
             EXPECT_LE(blamed_at, 200 + 600) << fault;
-            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS) << fault;
+            // the drift by the observer's innovation; the offset's step by
+            // the value it comes back at after the bridge
+            EXPECT_TRUE(t.s.ground_bad & (fault == 1 ? ABS_PROT_GROUND_CROSS : ABS_PROT_GROUND_STEP)) << fault;
         }
     }
+}
+
+// A reading that steps (a bit stuck or flipped: 81.92 m/s more for bit 13)
+// is refused by the rate check for reseed_periods and then taken; the value
+// it comes back at is judged against the observer's bridge, and the reading
+// is blamed before the BCU believes it (sensor-fault stop 4184 of seed 7: the
+// BCU believed 116 m/s for 1 s and released every brake). A spike of one
+// sample, or a step that ends within the refusal, comes back where the
+// aircraft is and is no fault.
+TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
+    for (int fault = 0; fault < 4; ++fault) {  // a step up, a step down, a spike, a step that ends
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.drag_per_v2 = 0.5f * 1.225f * 0.05f * 50.0f / 12000.0f;
+        const float a = t.in.decel_per_pa * 10e6f;
+        float v = 40.0f;
+        bool believed_wrong = false;
+        for (int k = 0; k < 1500; ++k) {
+            v -= (a + t.in.drag_per_v2 * v * v) * 1e-3f;
+            float read = v;
+            if (k >= 300 && ((fault == 0) || (fault == 1 && k < 1400) || (fault == 2 && k == 300) ||
+                             (fault == 3 && k < 350))) {
+                read += (fault == 1) ? -20.48f : 81.92f;
+            }
+            abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            believed_wrong = believed_wrong || (o.ground_ok && std::fabs(read - v) > 1.0f);
+        }
+        EXPECT_FALSE(believed_wrong) << fault;
+        if (fault < 2) {
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_STEP) << fault;
+        } else {
+            EXPECT_EQ(t.s.ground_bad, 0u) << fault;
+        }
+    }
+}
+
+// The aircraft does not speed up under its brakes: with the pedal pressed, a
+// ground speed that rises 1 m/s above its lowest while no rim rises with it
+// is the reading's (a drift up: sensor-fault stop 1390 of seed 7, after the
+// observer had switched off). An aircraft that does speed up takes its
+// rolling wheels with it, and one that slows is no fault either. The observer
+// is off here (no brake model), so this check alone judges.
+TEST(Protections, AGroundSpeedThatRisesUnderTheBrakesAloneIsBlamed) {
+    for (int c = 0; c < 3; ++c) {  // the reading rises alone, with the rims, falls with them
+        Prot t;
+        float v = 30.0f;
+        float read = v;
+        for (int k = 0; k < 3000; ++k) {
+            if (k >= 500) {
+                if (c == 0) read += 1.5e-3f;                       // 1.5 m/s^2 up, the aircraft not
+                if (c == 1) { v += 1.5e-3f; read = v; }            // the aircraft speeds up
+                if (c == 2) { v -= 1.5e-3f; read = v; }
+            }
+            t.step(read, Prot::w(v, 0.02f), Prot::w(v, 0.02f), 1e6f, 1e6f);
+        }
+        if (c == 0) {
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_RISE);
+        } else {
+            EXPECT_EQ(t.s.ground_bad & ABS_PROT_GROUND_RISE, 0u) << c;
+        }
+    }
+    // not while the pedal is released: idle thrust may speed the aircraft up
+    Prot t;
+    t.in.braking = false;
+    float read = 30.0f;
+    for (int k = 0; k < 3000; ++k) {
+        if (k >= 500) read += 1.5e-3f;
+        t.step(read, Prot::w(30.0f, 0.02f), Prot::w(30.0f, 0.02f), 0.0f, 0.0f);
+    }
+    EXPECT_EQ(t.s.ground_bad & ABS_PROT_GROUND_RISE, 0u);
 }
 
 // The observer starts on one sample of the reading; it settles on 20 ms for

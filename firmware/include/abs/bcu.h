@@ -246,6 +246,7 @@ typedef struct {
     uint16_t free_count[ABS_MAX_WHEELS]; /* periods each wheel's brake has been released, */
     float free_rim_mps[ABS_MAX_WHEELS];  /* its rim speed at the last check of its spin-up, */
     bool  free_spun[ABS_MAX_WHEELS];     /* and whether it has spun up (no longer speeding up) */
+    bool  free_live[ABS_MAX_WHEELS];     /* and whether its reading changed since the check before */
     uint16_t probe_countdown;  /* without a ground speed: periods to the next re-anchoring release */
     uint16_t probe_left;       /* periods left of the current one (0: none) */
     uint16_t probe_wheel;      /* the wheel released to spin up to the aircraft's speed */

@@ -130,6 +130,8 @@ typedef struct {
     float wheel_speed_radps[ABS_MAX_WHEELS];
     bool  wheel_valid[ABS_MAX_WHEELS];      /* the RDU does not flag the reading invalid */
     float ground_speed_mps;
+    float v_est_mps;           /* the task's own speed estimate without the ground speed, last
+                                * period (its free wheels correct it); <= 0: none */
     bool  ground_valid[2];                  /* ... the ground speed, per bank */
     bool  fb_fresh[ABS_MAX_WHEELS];         /* a new pressure sample this period */
     bool  fb_ok[ABS_MAX_WHEELS];            /* pressure feedback not timed out */
@@ -164,6 +166,8 @@ typedef struct {
 /* Why the ground speed is not believed (abs_prot_t.ground_bad). */
 #define ABS_PROT_GROUND_CROSS  0x0001u /* a cross check blamed it: latched for the landing */
 #define ABS_PROT_GROUND_FROZEN 0x0002u /* frozen above the aircraft: until the reading changes */
+#define ABS_PROT_GROUND_STEP   0x0004u /* stepped away from the observer's bridge: latched for the landing */
+#define ABS_PROT_GROUND_RISE   0x0008u /* rose under the brakes, the rims not: latched for the landing */
 #define ABS_PROT_READMITS      2u     /* readmissions of a condemned wheel speed a landing (readmit_wheel) */
 #define ABS_PROT_TYRE_SETTLE   30u    /* tyre_track: samples before its force is judged */
 #define ABS_PROT_PAIR_UNSEEN   0xFFFFu /* pair_since: no run of equal read slips with the brakes near each other */
