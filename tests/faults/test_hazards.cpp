@@ -95,17 +95,24 @@ Pair both(const std::string& file) {
   return p;
 }
 
+// P5 on a hazard whose ground speed is blamed: the fault seen, the stop at
+// most 15 % longer than without the fault, no wheel locked.
+Pair expect_ground_blamed_within_15_percent(const std::string& file) {
+  Pair p = both(file);
+  EXPECT_TRUE(p.with.stopped) << file;
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR) << file;
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m) << file;
+  EXPECT_LE(p.seen.lock_s, 0.1) << file;
+  return p;
+}
+
 }  // namespace
 
 // P5: a stuck ground speed costs at most 15 % distance on dry and wet, and the
 // wheels never lock (locked-wheel protection and slip control stay active).
 TEST(Hazards, GroundSpeedLostCostsAtMostFifteenPercent) {
   for (const char* r : {"dry", "wet"}) {
-    Pair p = both(std::string("ground_lost_") + r + ".toml");
-    ASSERT_TRUE(p.with.stopped) << r;
-    EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR) << r;
-    EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m) << r;
-    EXPECT_LE(p.seen.lock_s, 0.1) << r;
+    Pair p = expect_ground_blamed_within_15_percent(std::string("ground_lost_") + r + ".toml");
     EXPECT_TRUE(p.seen.finite) << r;
   }
 }
@@ -117,11 +124,7 @@ TEST(Hazards, GroundSpeedLostCostsAtMostFifteenPercent) {
 // the fault-free stop, 1.25 x before (the estimate fell too slowly and held
 // one brake released for 2 s).
 TEST(Hazards, GroundSpeedLostEarlyCostsAtMostFifteenPercent) {
-  Pair p = both("ground_glitch_early_dry.toml");
-  ASSERT_TRUE(p.with.stopped);
-  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
-  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
-  EXPECT_LE(p.seen.lock_s, 0.1);
+  expect_ground_blamed_within_15_percent("ground_glitch_early_dry.toml");
 }
 
 // The ground speed's bit 13 stuck high for 1.5 s, 81.92 m/s more (sensor-fault
@@ -131,11 +134,7 @@ TEST(Hazards, GroundSpeedLostEarlyCostsAtMostFifteenPercent) {
 // believed 116 m/s for 1 s and its wheel-based estimate started there: 19 s of
 // brakes released under a 5 MPa pedal, 8.5 x the oracle.
 TEST(Hazards, AGroundSpeedThatStepsHighIsBlamedBeforeItReleasesTheBrakes) {
-  Pair p = both("ground_bit_stuck_high_dry.toml");
-  ASSERT_TRUE(p.with.stopped);
-  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
-  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
-  EXPECT_LE(p.seen.lock_s, 0.1);
+  expect_ground_blamed_within_15_percent("ground_bit_stuck_high_dry.toml");
 }
 
 // The same kind of step at 5 m/s (bit 12 flipped, sensor-fault stop 7496 of
@@ -146,11 +145,7 @@ TEST(Hazards, AGroundSpeedThatStepsHighIsBlamedBeforeItReleasesTheBrakes) {
 // the estimate fell at its 0.5 m/s^2 floor and the brakes stayed released
 // (1.56 x the fault-free stop, P5).
 TEST(Hazards, SpunUpFreeWheelsCorrectAnEstimateThatStartedHigh) {
-  Pair p = both("ground_bit_flip_slow_dry.toml");
-  ASSERT_TRUE(p.with.stopped);
-  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
-  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
-  EXPECT_LE(p.seen.lock_s, 0.1);
+  expect_ground_blamed_within_15_percent("ground_bit_flip_slow_dry.toml");
 }
 
 // Every wheel's reading with bit 13 flipped for 0.28 s (the RDU's wheel data,
@@ -162,11 +157,7 @@ TEST(Hazards, SpunUpFreeWheelsCorrectAnEstimateThatStartedHigh) {
 // flipped speed, read the free wheels as locked and held the brakes released
 // under a 10 MPa pedal to 7.4 s (3.1 x the oracle, P4).
 TEST(Hazards, WheelReadingsFlippedHighBrieflyLeaveTheBrakesWorking) {
-  Pair p = both("wheels_bitflip_brief_dry.toml");
-  ASSERT_TRUE(p.with.stopped);
-  EXPECT_TRUE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
-  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
-  EXPECT_LE(p.seen.lock_s, 0.1);
+  expect_ground_blamed_within_15_percent("wheels_bitflip_brief_dry.toml");
 }
 
 // The same on ice, where the speed estimate must not drift below the aircraft:
