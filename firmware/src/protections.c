@@ -817,6 +817,18 @@ static void observe(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_in
     }
 }
 
+/* The deceleration the brakes (sum: their pressures) and the drag at v imply,
+ * and the observer's allowance on it. */
+static float obs_decel(const abs_prot_input_t *in, float sum, float v)
+{
+    return (in->decel_per_pa * sum) + (in->drag_per_v2 * v * v);
+}
+
+static float obs_allow(const abs_prot_params_t *p, float a)
+{
+    return ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
+}
+
 static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
                             const abs_prot_output_t *o, uint16_t n)
 {
@@ -830,15 +842,16 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
      * comes back at is judged against it */
     bool coast = !reading && s->obs_on && (s->ground_bad == 0u) && (s->ground.bad_countdown > 0u) &&
                  (s->obs_coast < ABS_OBS_COAST_PERIODS);
-    /* the first reading after the bridge is judged against the bridge */
-    bool bridged = reading && s->obs_on && (s->obs_coast > 0u);
-    float vref = (reading && !bridged) ? v : s->v_obs_mps;
+    /* the first reading believed after the bridge, at any speed (a reading
+     * stuck at 0 too), is judged against the bridge */
+    bool back = o->ground_ok && s->obs_on && (s->obs_coast > 0u);
+    float vref = (reading && !back) ? v : s->v_obs_mps;
     for (k = 0u; k < n; ++k) {
         sum += in->pressure_pa[k];
         spin += in->wheel_speed_radps[k] - s->obs_w_prev[k];
         s->obs_w_prev[k] = in->wheel_speed_radps[k];
     }
-    if (!(reading || coast) || !obs_model_holds(in, o, n, vref)) {
+    if (!(reading || coast || back) || !obs_model_holds(in, o, n, vref)) {
         s->obs_on = false;
     } else if (!s->obs_on) {
         s->obs_on = true;
@@ -846,27 +859,26 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
         s->obs_e_mps = 0.0f;
         s->obs_coast = 0u;
         s->obs_settle = ABS_OBS_SETTLE_PERIODS;
+    } else if (back && (fabsf(v - s->v_obs_mps) > (obs_allow(p, obs_decel(in, sum, vref)) + p->ground_noise_mps))) {
+        /* the reading the rate check refused comes back where the aircraft
+         * cannot be: the reading stepped (an offset's onset, a stuck or
+         * flipped bit, a reading stuck at 0), not the aircraft */
+        s->ground_bad |= ABS_PROT_GROUND_STEP;
+        s->obs_on = false;
+        s->obs_coast = 0u;
+    } else if (back && !reading) {
+        s->obs_on = false; /* back where the bridge is, below the observer's speeds */
     } else if (!reading) {
-        s->v_obs_mps -= (((in->decel_per_pa * sum) + (in->drag_per_v2 * vref * vref)) * in->dt_s) +
-                        (in->spin_per_radps * spin);
+        s->v_obs_mps -= (obs_decel(in, sum, vref) * in->dt_s) + (in->spin_per_radps * spin);
         s->obs_coast = (uint16_t)(s->obs_coast + 1u);
     } else {
-        float a = (in->decel_per_pa * sum) + (in->drag_per_v2 * v * v);
-        float allow = ((p->obs_decel_rel * a) + p->obs_decel_abs_mps2) * p->obs_tau_s;
+        float a = obs_decel(in, sum, v);
         /* settling: the first sample's noise (0.1 m/s rms is ordinary, and
          * 4 sigma passed the allowance at 0.2 m/s^2, envelope stop 1745 of
          * seed 7) averaged out on ABS_OBS_SMOOTH_S before anything is judged */
         float tau = (s->obs_settle > 0u) ? ABS_OBS_SMOOTH_S : p->obs_tau_s;
         s->obs_coast = 0u;
-        if (bridged && (fabsf(v - s->v_obs_mps) > (allow + p->ground_noise_mps))) {
-            /* the reading the rate check refused comes back where the
-             * aircraft cannot be: the reading stepped (an offset's onset, a
-             * stuck or flipped bit), not the aircraft */
-            s->ground_bad |= ABS_PROT_GROUND_STEP;
-            s->obs_on = false;
-        } else {
-            observe(s, p, in, n, v, a, allow, tau, spin);
-        }
+        observe(s, p, in, n, v, a, obs_allow(p, a), tau, spin);
     }
 }
 

@@ -1511,9 +1511,11 @@ TEST(Protections, AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed) {
 // is blamed before the BCU believes it (sensor-fault stop 4184 of seed 7: the
 // BCU believed 116 m/s for 1 s and released every brake). A spike of one
 // sample, or a step that ends within the refusal, comes back where the
-// aircraft is and is no fault.
+// aircraft is and is no fault; a reading stuck at 0 is judged as a step too
+// (sensor-fault stop 7897 of seed 7: believed for one period, it took the
+// BCU's estimate down to the braked wheels).
 TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
-    for (int fault = 0; fault < 4; ++fault) {  // a step up, a step down, a spike, a step that ends
+    for (int fault = 0; fault < 5; ++fault) {  // a step up, a step down, a spike, a step that ends, stuck at 0
         Prot t;
         t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
         t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
@@ -1528,11 +1530,12 @@ TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
                              (fault == 3 && k < 350))) {
                 read += (fault == 1) ? -20.48f : 81.92f;
             }
+            if (fault == 4 && k >= 300) read = 0.0f;  // below the observer's speeds, blamed all the same
             abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
             believed_wrong = believed_wrong || (o.ground_ok && std::fabs(read - v) > 1.0f);
         }
         EXPECT_FALSE(believed_wrong) << fault;
-        if (fault < 2) {
+        if (fault < 2 || fault == 4) {
             EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_STEP) << fault;
         } else {
             EXPECT_EQ(t.s.ground_bad, 0u) << fault;
