@@ -1083,6 +1083,35 @@ static void ground_rises(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, 
     }
 }
 
+
+/* A wheel's reading that the rate check refused and then took far from where
+ * it was (ABS_WHEEL_STEP_RADPS, 14 m/s of rim at 0.35 m: no wheel changes so
+ * much in a few periods) stepped: remembered for ABS_WHEEL_STEP_MEMORY
+ * periods, long enough for the overspeed check to confirm. */
+#define ABS_WHEEL_STEP_RADPS 40.0f
+#define ABS_WHEEL_STEP_MEMORY 250u
+static void wheel_step_track(abs_prot_t *s, uint16_t k, bool stepped)
+{
+    if (stepped) {
+        s->wheel_stepped[k] = ABS_WHEEL_STEP_MEMORY;
+    } else if (s->wheel_stepped[k] > 0u) {
+        s->wheel_stepped[k] = (uint16_t)(s->wheel_stepped[k] - 1u);
+    } else {
+        /* no step remembered */
+    }
+}
+
+/* Every wheel's reading stepped together within ABS_WHEEL_STEP_MEMORY. */
+static bool every_wheel_stepped(const abs_prot_t *s, uint16_t n)
+{
+    uint16_t k;
+    bool every = n > 0u;
+    for (k = 0u; k < n; ++k) {
+        every = every && (s->wheel_stepped[k] > 0u);
+    }
+    return every;
+}
+
 /* every brake of set rose (smoothed reading) by max(ABS_TRACK_RISE_PA, ABS_TRACK_RISE of it) since then */
 static bool bg_brakes_rose(const abs_prot_t *s, uint16_t set, uint16_t n)
 {
@@ -1215,9 +1244,13 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
                        p->ground_noise_mps, dt, p->reseed_periods, p->recover_periods);
     for (k = 0u; k < n; ++k) {  /* channels beyond n_wheels are never read */
+        bool refusing = s->wheel[k].have && (s->wheel[k].bad_countdown > 0u);
+        float from = s->wheel[k].last_good;
         (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u] && in->wheel_valid[k],
                            p->wheel_speed_max_radps, p->wheel_accel_max_radps2, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
+        wheel_step_track(s, k, refusing && (s->wheel[k].age == 0u) &&
+                                   (fabsf(in->wheel_speed_radps[k] - from) > ABS_WHEEL_STEP_RADPS));
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
@@ -1289,7 +1322,16 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             condemn_wheel(s, p, in, k, n);
         }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
-            if (all_others(over, in, k) || all_others(no_slip, in, k)) {
+            if (all_others(over, in, k) && every_wheel_stepped(s, n)) {
+                /* every wheel's reading stepped above the aircraft together:
+                 * the RDU's wheel data (a bit flipped on every wheel), not
+                 * the ground speed. Before, the ground speed was blamed, and
+                 * the slip loops braked on readings 54 m/s above wheels that
+                 * locked on ice for 4 s under a 10 MPa pedal (sensor-fault
+                 * stop 5441 of seed 7) */
+                condemn_every_wheel(s, p, n, dt);
+                s->over_count[k] = 0u;
+            } else if (all_others(over, in, k) || all_others(no_slip, in, k)) {
                 /* every wheel faster than the aircraft, or the others braked
                  * and reading no slip at all: the ground speed, unless no
                  * wheel follows the aircraft (then every wheel speed); not

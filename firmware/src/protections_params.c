@@ -131,6 +131,7 @@ void abs_prot_reset(abs_prot_t *s)
         s->ty_seen[k] = 0u;
         s->ty_cusum[k] = 0.0f;
         s->wheel_bad[k] = false;
+        s->wheel_stepped[k] = 0u;
         s->ra_armed[k] = false;
         s->ra_moved[k] = false;
         s->ra_r0_mps[k] = 0.0f;

@@ -149,15 +149,20 @@ TEST(Hazards, SpunUpFreeWheelsCorrectAnEstimateThatStartedHigh) {
 }
 
 // Every wheel's reading with bit 13 flipped for 0.28 s (the RDU's wheel data,
-// sensor-fault stop 6237 of seed 7): every wheel overspeeds and the ground
-// speed is blamed, so both wheel-based estimates start far above the
-// aircraft. When the flip ends the wheels roll free under released brakes:
-// the task's estimate comes down to them, and the locked-wheel check's is no
-// higher than it. Before, that check's estimate fell at its own rate from the
-// flipped speed, read the free wheels as locked and held the brakes released
-// under a 10 MPa pedal to 7.4 s (3.1 x the oracle, P4).
+// sensor-fault stop 6237 of seed 7): every reading steps 82 rad/s above the
+// aircraft at once, so the wheel data is condemned, not the ground speed
+// (anti-skid inoperative, the caution), and the readings are believed again
+// once the flip ends and they follow the aircraft. Before, the ground speed
+// was blamed and the wheel-based estimates started far above the aircraft:
+// the locked-wheel check read the free wheels as locked and held the brakes
+// released under a 10 MPa pedal to 7.4 s (3.1 x the oracle, P4).
 TEST(Hazards, WheelReadingsFlippedHighBrieflyLeaveTheBrakesWorking) {
-  expect_ground_blamed_within_15_percent("wheels_bitflip_brief_dry.toml");
+  Pair p = both("wheels_bitflip_brief_dry.toml");
+  ASSERT_TRUE(p.with.stopped);
+  EXPECT_TRUE(p.seen.faults & ABS_FAULT_WHEEL_SENSOR);
+  EXPECT_FALSE(p.seen.faults & ABS_FAULT_GROUND_SENSOR);
+  EXPECT_LE(p.with.distance_m, 1.15 * p.without.distance_m);
+  EXPECT_LE(p.seen.lock_s, 0.1);
 }
 
 // The same on ice, where the speed estimate must not drift below the aircraft:

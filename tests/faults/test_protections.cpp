@@ -1543,6 +1543,61 @@ TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
     }
 }
 
+// Every wheel faster than the aircraft blames the ground speed, unless every
+// wheel's reading stepped there together (refused by the rate check, then
+// taken far from where it was): that is the RDU's wheel data, a bit flipped on
+// every wheel (sensor-fault stop 5441 of seed 7: the ground speed was blamed
+// and the slip loops braked on readings 54 m/s above wheels locked on ice).
+// A ground speed that reads low from the start, with no step, is still the
+// ground speed's.
+TEST(Protections, EveryWheelSteppingAboveTheAircraftIsTheWheelData) {
+    for (int stepped = 0; stepped < 2; ++stepped) {
+        Prot t;
+        float v = 60.0f;
+        for (int k = 0; k < 1500; ++k) {
+            v -= 2e-3f;
+            float w0 = Prot::w(v, 0.05f);
+            float w1 = Prot::w(v, 0.05f);
+            float read = v;
+            if (stepped && k >= 500) {
+                w0 += 154.0f;  // bit 15 of the wheel data
+                w1 += 154.0f;
+            }
+            if (!stepped) read = v - 8.0f;  // the ground speed low all along
+            t.step(read, w0, w1, 1e6f, 1e6f);
+        }
+        if (stepped) {
+            EXPECT_TRUE(t.s.wheel_bad[0] && t.s.wheel_bad[1]);
+            EXPECT_EQ(t.s.ground_bad, 0u);
+        } else {
+            EXPECT_FALSE(t.s.wheel_bad[0] || t.s.wheel_bad[1]);
+            EXPECT_NE(t.s.ground_bad, 0u);
+        }
+    }
+}
+
+// Without a ground speed the locked-wheel check runs on its own wheel-based
+// estimate, which falls at ref_decel_mps2 from the fastest plausible wheel: no
+// higher than the task's estimate of the period before (in.v_est_mps), which
+// the task's free wheels bring down. An estimate left high by readings that
+// were wrong (sensor-fault stop 1823 of seed 7, every wheel flipped high, the
+// ground speed blamed for it) otherwise reads wheels rolling free at the
+// aircraft's speed as locked, and releases them.
+TEST(Protections, TheLockCheckWithoutAGroundSpeedIsNoHigherThanTheTasksEstimate) {
+    for (int bounded = 0; bounded < 2; ++bounded) {
+        Prot t;
+        t.s.ground_bad = ABS_PROT_GROUND_CROSS;  // blamed before
+        t.s.v_wheels_mps = 160.0f;              // left high by wrong readings (bit 15)
+        t.in.v_est_mps = bounded ? 40.0f : 0.0f;  // 0: no estimate given
+        bool released = false;
+        for (int k = 0; k < 50; ++k) {
+            abs_prot_output_t o = t.step(40.0f, Prot::w(40.0f, 0.0f), Prot::w(40.0f, 0.0f), 1e6f, 1e6f);
+            released = released || o.release[0] || o.release[1];
+        }
+        EXPECT_EQ(released, bounded == 0) << bounded;
+    }
+}
+
 // The aircraft does not speed up under its brakes: with the pedal pressed, a
 // ground speed that rises 1 m/s above its lowest while no rim rises with it
 // is the reading's (a drift up: sensor-fault stop 1390 of seed 7, after the
