@@ -1083,7 +1083,6 @@ static void ground_rises(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, 
     }
 }
 
-
 /* A wheel's reading that the rate check refused and then took far from where
  * it was (ABS_WHEEL_STEP_RADPS, 14 m/s of rim at 0.35 m: no wheel changes so
  * much in a few periods) stepped: remembered for ABS_WHEEL_STEP_MEMORY
