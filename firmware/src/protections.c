@@ -1083,13 +1083,13 @@ static void ground_rises(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, 
     }
 }
 
-/* A wheel's reading that the rate check refused and then took far from where
- * it was (ABS_WHEEL_STEP_RADPS, 14 m/s of rim at 0.35 m: no wheel changes so
- * much in a few periods) stepped: remembered for ABS_WHEEL_STEP_MEMORY
- * periods, long enough for the overspeed check to confirm. */
-#define ABS_WHEEL_STEP_RADPS 40.0f
+/* A wheel's reading that the rate check refused and then took further from
+ * where it was than one period's allowance (wheel_accel_max_radps2 dt; a
+ * spike that ends comes back where it was) stepped: remembered for
+ * ABS_WHEEL_STEP_MEMORY periods, long enough for the overspeed check to
+ * confirm. Returns whether a step is remembered. */
 #define ABS_WHEEL_STEP_MEMORY 250u
-static void wheel_step_track(abs_prot_t *s, uint16_t k, bool stepped)
+static bool wheel_step_track(abs_prot_t *s, uint16_t k, bool stepped)
 {
     if (stepped) {
         s->wheel_stepped[k] = ABS_WHEEL_STEP_MEMORY;
@@ -1098,17 +1098,7 @@ static void wheel_step_track(abs_prot_t *s, uint16_t k, bool stepped)
     } else {
         /* no step remembered */
     }
-}
-
-/* Every wheel's reading stepped together within ABS_WHEEL_STEP_MEMORY. */
-static bool every_wheel_stepped(const abs_prot_t *s, uint16_t n)
-{
-    uint16_t k;
-    bool every = n > 0u;
-    for (k = 0u; k < n; ++k) {
-        every = every && (s->wheel_stepped[k] > 0u);
-    }
-    return every;
+    return s->wheel_stepped[k] > 0u;
 }
 
 /* every brake of set rose (smoothed reading) by max(ABS_TRACK_RISE_PA, ABS_TRACK_RISE of it) since then */
@@ -1238,6 +1228,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
     bool stands[ABS_MAX_WHEELS] = {false, false, false, false};
     bool thin[ABS_MAX_WHEELS] = {false, false, false, false}; /* too little slip for its brake */
     bool judged[ABS_MAX_WHEELS] = {false, false, false, false}; /* the cross checks ran on it */
+    bool stepped[ABS_MAX_WHEELS] = {false, false, false, false}; /* its reading stepped lately */
 
     /* ---- plausibility: range and rate of every new sample */
     (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
@@ -1248,8 +1239,9 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u] && in->wheel_valid[k],
                            p->wheel_speed_max_radps, p->wheel_accel_max_radps2, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
-        wheel_step_track(s, k, refusing && (s->wheel[k].age == 0u) &&
-                                   (fabsf(in->wheel_speed_radps[k] - from) > ABS_WHEEL_STEP_RADPS));
+        stepped[k] = wheel_step_track(s, k, refusing && (s->wheel[k].age == 0u) &&
+                                                (fabsf(in->wheel_speed_radps[k] - from) >
+                                                 (p->wheel_accel_max_radps2 * dt)));
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
@@ -1321,7 +1313,7 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             condemn_wheel(s, p, in, k, n);
         }
         if (s->over_count[k] >= p->overspeed_confirm_periods) {
-            if (all_others(over, in, k) && every_wheel_stepped(s, n)) {
+            if (all_others(over, in, k) && all_read(stepped, n)) {
                 /* every wheel's reading stepped above the aircraft together:
                  * the RDU's wheel data (a bit flipped on every wheel), not
                  * the ground speed. Before, the ground speed was blamed, and

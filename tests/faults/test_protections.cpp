@@ -1515,30 +1515,40 @@ TEST(Protections, AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed) {
 // (sensor-fault stop 7897 of seed 7: believed for one period, it took the
 // BCU's estimate down to the braked wheels).
 TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
-    for (int fault = 0; fault < 5; ++fault) {  // a step up, a step down, a spike, a step that ends, stuck at 0
-        Prot t;
-        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
-        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
-        t.in.drag_per_v2 = 0.5f * 1.225f * 0.05f * 50.0f / 12000.0f;
-        const float a = t.in.decel_per_pa * 10e6f;
-        float v = 40.0f;
-        bool believed_wrong = false;
-        for (int k = 0; k < 1500; ++k) {
-            v -= (a + t.in.drag_per_v2 * v * v) * 1e-3f;
-            float read = v;
-            if (k >= 300 && ((fault == 0) || (fault == 1 && k < 1400) || (fault == 2 && k == 300) ||
-                             (fault == 3 && k < 350))) {
-                read += (fault == 1) ? -20.48f : 81.92f;
+    // noise-free and with 0.1 m/s on the ground speed and 0.2 rad/s on the
+    // wheels, the step early or late in the window
+    for (int variant = 0; variant < 4; ++variant) {
+        const bool noisy = (variant & 1) != 0;
+        const int at = (variant & 2) ? 700 : 300;
+        for (int fault = 0; fault < 5; ++fault) {  // a step up, a step down, a spike, a step that ends, stuck at 0
+            Prot t;
+            t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+            t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+            t.in.drag_per_v2 = 0.5f * 1.225f * 0.05f * 50.0f / 12000.0f;
+            const float a = t.in.decel_per_pa * 10e6f;
+            float v = 40.0f;
+            uint32_t x = 11u;
+            bool believed_wrong = false;
+            for (int k = 0; k < at + 1200; ++k) {
+                v -= (a + t.in.drag_per_v2 * v * v) * 1e-3f;
+                x = x * 1103515245u + 12345u;
+                const float u = static_cast<float>((x >> 16) % 1000u) / 500.0f - 1.0f;  // -1 .. 1
+                float read = v + (noisy ? 0.1f * u : 0.0f);
+                if (k >= at && ((fault == 0) || (fault == 1 && k < at + 1100) || (fault == 2 && k == at) ||
+                                (fault == 3 && k < at + 50))) {
+                    read += (fault == 1) ? -20.48f : 81.92f;
+                }
+                if (fault == 4 && k >= at) read = 0.0f;  // below the observer's speeds, blamed all the same
+                const float wn = noisy ? 0.2f * u : 0.0f;
+                abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f) + wn, Prot::w(v, 0.1f) - wn);
+                believed_wrong = believed_wrong || (o.ground_ok && std::fabs(read - v) > 1.0f);
             }
-            if (fault == 4 && k >= 300) read = 0.0f;  // below the observer's speeds, blamed all the same
-            abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
-            believed_wrong = believed_wrong || (o.ground_ok && std::fabs(read - v) > 1.0f);
-        }
-        EXPECT_FALSE(believed_wrong) << fault;
-        if (fault < 2 || fault == 4) {
-            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_STEP) << fault;
-        } else {
-            EXPECT_EQ(t.s.ground_bad, 0u) << fault;
+            EXPECT_FALSE(believed_wrong) << fault << " variant " << variant;
+            if (fault < 2 || fault == 4) {
+                EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_STEP) << fault << " variant " << variant;
+            } else {
+                EXPECT_EQ(t.s.ground_bad, 0u) << fault << " variant " << variant;
+            }
         }
     }
 }
@@ -1551,27 +1561,39 @@ TEST(Protections, AGroundSpeedThatStepsIsBlamedBeforeItIsBelieved) {
 // A ground speed that reads low from the start, with no step, is still the
 // ground speed's.
 TEST(Protections, EveryWheelSteppingAboveTheAircraftIsTheWheelData) {
-    for (int stepped = 0; stepped < 2; ++stepped) {
-        Prot t;
-        float v = 60.0f;
-        for (int k = 0; k < 1500; ++k) {
-            v -= 2e-3f;
-            float w0 = Prot::w(v, 0.05f);
-            float w1 = Prot::w(v, 0.05f);
-            float read = v;
-            if (stepped && k >= 500) {
-                w0 += 154.0f;  // bit 15 of the wheel data
-                w1 += 154.0f;
+    // steps of 154 rad/s (what stop 5441 read) and 40.96 rad/s (bit 12, just
+    // past one period's rate allowance), noise-free and with 0.2 rad/s of
+    // noise, early or late in the window
+    for (int variant = 0; variant < 8; ++variant) {
+        const float jump = (variant & 1) ? 40.96f : 154.0f;
+        const bool noisy = (variant & 2) != 0;
+        const int at = (variant & 4) ? 900 : 500;
+        for (int stepped = 0; stepped < 2; ++stepped) {
+            Prot t;
+            float v = 60.0f;
+            uint32_t x = 5u;
+            for (int k = 0; k < at + 1000; ++k) {
+                v -= 2e-3f;
+                x = x * 1103515245u + 12345u;
+                const float u = static_cast<float>((x >> 16) % 1000u) / 500.0f - 1.0f;  // -1 .. 1
+                const float wn = noisy ? 0.2f * u : 0.0f;
+                float w0 = Prot::w(v, 0.05f) + wn;
+                float w1 = Prot::w(v, 0.05f) - wn;
+                float read = v;
+                if (stepped && k >= at) {
+                    w0 += jump;  // every wheel's reading at once
+                    w1 += jump;
+                }
+                if (!stepped) read = v - 8.0f;  // the ground speed low all along
+                t.step(read, w0, w1, 1e6f, 1e6f);
             }
-            if (!stepped) read = v - 8.0f;  // the ground speed low all along
-            t.step(read, w0, w1, 1e6f, 1e6f);
-        }
-        if (stepped) {
-            EXPECT_TRUE(t.s.wheel_bad[0] && t.s.wheel_bad[1]);
-            EXPECT_EQ(t.s.ground_bad, 0u);
-        } else {
-            EXPECT_FALSE(t.s.wheel_bad[0] || t.s.wheel_bad[1]);
-            EXPECT_NE(t.s.ground_bad, 0u);
+            if (stepped) {
+                EXPECT_TRUE(t.s.wheel_bad[0] && t.s.wheel_bad[1]) << variant;
+                EXPECT_EQ(t.s.ground_bad, 0u) << variant;
+            } else {
+                EXPECT_FALSE(t.s.wheel_bad[0] || t.s.wheel_bad[1]) << variant;
+                EXPECT_NE(t.s.ground_bad, 0u) << variant;
+            }
         }
     }
 }
@@ -1605,22 +1627,33 @@ TEST(Protections, TheLockCheckWithoutAGroundSpeedIsNoHigherThanTheTasksEstimate)
 // rolling wheels with it, and one that slows is no fault either. The observer
 // is off here (no brake model), so this check alone judges.
 TEST(Protections, AGroundSpeedThatRisesUnderTheBrakesAloneIsBlamed) {
-    for (int c = 0; c < 3; ++c) {  // the reading rises alone, with the rims, falls with them
-        Prot t;
-        float v = 30.0f;
-        float read = v;
-        for (int k = 0; k < 3000; ++k) {
-            if (k >= 500) {
-                if (c == 0) read += 1.5e-3f;                       // 1.5 m/s^2 up, the aircraft not
-                if (c == 1) { v += 1.5e-3f; read = v; }            // the aircraft speeds up
-                if (c == 2) { v -= 1.5e-3f; read = v; }
+    // 1.5 and 0.8 m/s^2, noise-free and with 0.1 m/s on the ground speed and
+    // 0.2 rad/s on the wheels
+    for (int variant = 0; variant < 4; ++variant) {
+        const float rate = (variant & 1) ? 0.8e-3f : 1.5e-3f;  // m/s a period
+        const bool noisy = (variant & 2) != 0;
+        for (int c = 0; c < 3; ++c) {  // the reading rises alone, with the rims, falls with them
+            Prot t;
+            float v = 30.0f;
+            float drift = 0.0f;
+            uint32_t x = 3u;
+            for (int k = 0; k < 3000; ++k) {
+                if (k >= 500) {
+                    if (c == 0) drift += rate;  // the reading up, the aircraft not
+                    if (c == 1) v += rate;      // the aircraft speeds up
+                    if (c == 2) v -= rate;
+                }
+                x = x * 1103515245u + 12345u;
+                const float u = static_cast<float>((x >> 16) % 1000u) / 500.0f - 1.0f;  // -1 .. 1
+                const float gn = noisy ? 0.1f * u : 0.0f;
+                const float wn = noisy ? 0.2f * u : 0.0f;
+                t.step(v + drift + gn, Prot::w(v, 0.02f) + wn, Prot::w(v, 0.02f) - wn, 1e6f, 1e6f);
             }
-            t.step(read, Prot::w(v, 0.02f), Prot::w(v, 0.02f), 1e6f, 1e6f);
-        }
-        if (c == 0) {
-            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_RISE);
-        } else {
-            EXPECT_EQ(t.s.ground_bad & ABS_PROT_GROUND_RISE, 0u) << c;
+            if (c == 0) {
+                EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_RISE) << variant;
+            } else {
+                EXPECT_EQ(t.s.ground_bad & ABS_PROT_GROUND_RISE, 0u) << c << " variant " << variant;
+            }
         }
     }
     // not while the pedal is released: idle thrust may speed the aircraft up

@@ -219,7 +219,7 @@ typedef struct {
     uint16_t ty_seen[ABS_MAX_WHEELS];       /* periods since its force last stood near that most */
     float    ty_cusum[ABS_MAX_WHEELS];      /* the brake's excess over that, summed (Pa s; tyre_exceeded) */
     bool     wheel_bad[ABS_MAX_WHEELS];     /* cross-check failure: until readmitted (readmit_wheel) */
-    uint16_t wheel_stepped[ABS_MAX_WHEELS]; /* periods left since its reading stepped (ABS_WHEEL_STEP_RADPS) */
+    uint16_t wheel_stepped[ABS_MAX_WHEELS]; /* periods left of its reading's last step (wheel_step_track) */
     bool     ra_armed[ABS_MAX_WHEELS];      /* its readmission watch runs (wheel_bad seen) */
     bool     ra_moved[ABS_MAX_WHEELS];      /* its reading has moved ABS_READMIT_MOVE_MPS from where it stood */
     float    ra_r0_mps[ABS_MAX_WHEELS];     /* its smoothed rim when condemned */
