@@ -550,6 +550,89 @@ static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, ui
 #define ABS_TYRE_MARGIN_PA 0.05e6f
 #define ABS_TYRE_FLOOR_PA 0.15e6f
 #define ABS_TYRE_SLIP 0.1f
+/* tyre_track's filters on a usable sample: the wheel's reading, the brake's
+ * and the tyre's force as a pressure (ty_pa, the brake and J / K_b dw/dt) */
+static void tyre_force(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t k, float w,
+                       float b)
+{
+    float dt = ((float)s->ty_age[k] + 1.0f) * in->dt_s;
+    float a = abs_minf(dt / ABS_TYRE_SMOOTH_S, 1.0f);
+    float jk = in->spin_per_radps / in->decel_per_pa; /* J / K_b */
+    float f;
+    if (s->ty_n[k] == 0u) {
+        s->ty_wf[k] = w;
+        s->ty_pf[k] = b;
+        s->ty_pa[k] = b;
+        s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
+    }
+    s->ty_wf[k] += (w - s->ty_wf[k]) * a;
+    s->ty_pf[k] += (b - s->ty_pf[k]) * a;
+    /* a first-order filter lags a ramp by (ABS_TYRE_SMOOTH_S - dt) of its slope */
+    f = (jk * (w - s->ty_wf[k])) / abs_maxf(ABS_TYRE_SMOOTH_S - in->dt_s, in->dt_s);
+    if (!(fabsf(f) <= (ABS_TYRE_STEP * p->pressure_max_pa))) {
+        /* a change no brake and no tyre can give the wheel (a stuck
+         * bit's step of 41 rad/s in a sample is 49 MPa of it): the
+         * reading is no measure of its tyre until it settles again */
+        s->ty_n[k] = 0u;
+    }
+    s->ty_pa[k] += ((s->ty_pf[k] + f) - s->ty_pa[k]) * a;
+}
+
+/* tyre_track's most: the force's hold once settled, started again when the
+ * force has not come near it for ABS_TYRE_STALE_S */
+static void tyre_hold(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k)
+{
+    if (s->ty_n[k] < ABS_PROT_TYRE_SETTLE) {
+        s->ty_n[k] = (uint16_t)(s->ty_n[k] + 1u);
+        s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
+    } else if (s->ty_pa[k] >= (ABS_TYRE_NEAR * s->ty_hold_pa[k])) {
+        s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], s->ty_pa[k]);
+        s->ty_seen[k] = 0u;
+    } else if (((float)s->ty_seen[k] * in->dt_s) < ABS_TYRE_STALE_S) {
+        s->ty_seen[k] = (uint16_t)(s->ty_seen[k] + s->ty_age[k] + 1u);
+    } else {
+        /* not near its most for ABS_TYRE_STALE_S: a runway turned
+         * slicker, or a brake that no longer tests its tyre; its most
+         * starts again from now */
+        s->ty_hold_pa[k] = s->ty_pa[k];
+        s->ty_seen[k] = 0u;
+    }
+}
+
+/* tyre_track's verdicts on the most: whether it has stood (ty_stood_pa), the
+ * wheel spins up (ty_spun) and the most jumped (ty_jumped) */
+static void tyre_stood(abs_prot_t *s, uint16_t k)
+{
+    if ((s->ty_hold_pa[k] > (ABS_TYRE_RISE * s->ty_mark_pa[k])) || (s->ty_hold_pa[k] < s->ty_mark_pa[k])) {
+        s->ty_mark_pa[k] = s->ty_hold_pa[k];
+        s->ty_risen[k] = 0u;
+    } else if (s->ty_risen[k] < ABS_TYRE_RISEN) {
+        s->ty_risen[k] = (uint16_t)(s->ty_risen[k] + s->ty_age[k] + 1u);
+    } else {
+        s->ty_stood_pa[k] = s->ty_hold_pa[k]; /* its most has stood: the tyre has shown the runway */
+    }
+    /* a most far above the one that last stood, risen with the wheel
+     * spinning up (its tyre's own force, which a frozen reading never
+     * shows: its force is its brake): the runway has turned grippier
+     * (ice to wet: 0.28 to 1.07 MPa within 6 ms on envelope stop 3454
+     * of seed 7, from a temporary trace build) */
+    if ((s->ty_pa[k] - s->ty_pf[k]) >= abs_maxf(ABS_TYRE_SPIN_PA, ABS_TYRE_SPIN * s->ty_pf[k])) {
+        s->ty_spun[k] = 0u; /* its tyre passes more than its brake: the wheel spins up */
+    } else if (s->ty_spun[k] < ABS_TYRE_RISEN) {
+        s->ty_spun[k] = (uint16_t)(s->ty_spun[k] + s->ty_age[k] + 1u);
+    } else {
+        /* no spin-up lately */
+    }
+    if ((s->ty_hold_pa[k] > (ABS_TYRE_JUMP * s->ty_stood_pa[k])) && (s->ty_spun[k] < ABS_TYRE_RISEN)) {
+        s->ty_stood_pa[k] = s->ty_hold_pa[k];
+        s->ty_jumped[k] = 0u;
+    } else if (s->ty_jumped[k] < ABS_TYRE_RISEN) {
+        s->ty_jumped[k] = (uint16_t)(s->ty_jumped[k] + s->ty_age[k] + 1u);
+    } else {
+        /* no jump lately */
+    }
+}
+
 static void tyre_track(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t k,
                        bool fresh)
 {
@@ -559,70 +642,9 @@ static void tyre_track(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot
         s->ty_age[k] = (s->ty_age[k] < ABS_TYRE_GAP) ? (uint16_t)(s->ty_age[k] + 1u) : ABS_TYRE_GAP;
         s->ty_n[k] = (s->ty_age[k] >= ABS_TYRE_GAP) ? 0u : s->ty_n[k]; /* a long gap restarts it */
     } else {
-        float dt = ((float)s->ty_age[k] + 1.0f) * in->dt_s;
-        float a = abs_minf(dt / ABS_TYRE_SMOOTH_S, 1.0f);
-        float jk = in->spin_per_radps / in->decel_per_pa; /* J / K_b */
-        float f;
-        if (s->ty_n[k] == 0u) {
-            s->ty_wf[k] = w;
-            s->ty_pf[k] = b;
-            s->ty_pa[k] = b;
-            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
-        }
-        s->ty_wf[k] += (w - s->ty_wf[k]) * a;
-        s->ty_pf[k] += (b - s->ty_pf[k]) * a;
-        /* a first-order filter lags a ramp by (ABS_TYRE_SMOOTH_S - dt) of its slope */
-        f = (jk * (w - s->ty_wf[k])) / abs_maxf(ABS_TYRE_SMOOTH_S - in->dt_s, in->dt_s);
-        if (!(fabsf(f) <= (ABS_TYRE_STEP * p->pressure_max_pa))) {
-            /* a change no brake and no tyre can give the wheel (a stuck
-             * bit's step of 41 rad/s in a sample is 49 MPa of it): the
-             * reading is no measure of its tyre until it settles again */
-            s->ty_n[k] = 0u;
-        }
-        s->ty_pa[k] += ((s->ty_pf[k] + f) - s->ty_pa[k]) * a;
-        if (s->ty_n[k] < ABS_PROT_TYRE_SETTLE) {
-            s->ty_n[k] = (uint16_t)(s->ty_n[k] + 1u);
-            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], 0.0f);
-        } else if (s->ty_pa[k] >= (ABS_TYRE_NEAR * s->ty_hold_pa[k])) {
-            s->ty_hold_pa[k] = abs_maxf(s->ty_hold_pa[k], s->ty_pa[k]);
-            s->ty_seen[k] = 0u;
-        } else if (((float)s->ty_seen[k] * in->dt_s) < ABS_TYRE_STALE_S) {
-            s->ty_seen[k] = (uint16_t)(s->ty_seen[k] + s->ty_age[k] + 1u);
-        } else {
-            /* not near its most for ABS_TYRE_STALE_S: a runway turned
-             * slicker, or a brake that no longer tests its tyre; its most
-             * starts again from now */
-            s->ty_hold_pa[k] = s->ty_pa[k];
-            s->ty_seen[k] = 0u;
-        }
-        if ((s->ty_hold_pa[k] > (ABS_TYRE_RISE * s->ty_mark_pa[k])) || (s->ty_hold_pa[k] < s->ty_mark_pa[k])) {
-            s->ty_mark_pa[k] = s->ty_hold_pa[k];
-            s->ty_risen[k] = 0u;
-        } else if (s->ty_risen[k] < ABS_TYRE_RISEN) {
-            s->ty_risen[k] = (uint16_t)(s->ty_risen[k] + s->ty_age[k] + 1u);
-        } else {
-            s->ty_stood_pa[k] = s->ty_hold_pa[k]; /* its most has stood: the tyre has shown the runway */
-        }
-        /* a most far above the one that last stood, risen with the wheel
-         * spinning up (its tyre's own force, which a frozen reading never
-         * shows: its force is its brake): the runway has turned grippier
-         * (ice to wet: 0.28 to 1.07 MPa within 6 ms on envelope stop 3454
-         * of seed 7, from a temporary trace build) */
-        if ((s->ty_pa[k] - s->ty_pf[k]) >= abs_maxf(ABS_TYRE_SPIN_PA, ABS_TYRE_SPIN * s->ty_pf[k])) {
-            s->ty_spun[k] = 0u; /* its tyre passes more than its brake: the wheel spins up */
-        } else if (s->ty_spun[k] < ABS_TYRE_RISEN) {
-            s->ty_spun[k] = (uint16_t)(s->ty_spun[k] + s->ty_age[k] + 1u);
-        } else {
-            /* no spin-up lately */
-        }
-        if ((s->ty_hold_pa[k] > (ABS_TYRE_JUMP * s->ty_stood_pa[k])) && (s->ty_spun[k] < ABS_TYRE_RISEN)) {
-            s->ty_stood_pa[k] = s->ty_hold_pa[k];
-            s->ty_jumped[k] = 0u;
-        } else if (s->ty_jumped[k] < ABS_TYRE_RISEN) {
-            s->ty_jumped[k] = (uint16_t)(s->ty_jumped[k] + s->ty_age[k] + 1u);
-        } else {
-            /* no jump lately */
-        }
+        tyre_force(s, p, in, k, w, b);
+        tyre_hold(s, in, k);
+        tyre_stood(s, k);
         s->ty_age[k] = 0u;
     }
 }
@@ -1113,6 +1135,119 @@ static bool bg_brakes_rose(const abs_prot_t *s, uint16_t set, uint16_t n)
     return rose;
 }
 
+/* the brakes' share of the fall this period: each rolling brake's
+ * deceleration less what changed its wheel's speed */
+static float bg_predict(const abs_prot_t *s, const abs_prot_input_t *in, uint16_t set, uint16_t n, float span)
+{
+    uint16_t k;
+    float pred = 0.0f;
+    for (k = 0u; k < n; ++k) {
+        if ((set & (1u << k)) != 0u) {
+            float brake = abs_maxf(s->sn_pf_pa[k], 0.0f); /* a trusted reading: linear, unlike a min with x_2d */
+            pred += (in->decel_per_pa * brake * span) +
+                    ((in->spin_per_radps * (s->sn_rf_mps[k] - s->bg_rf_mps[k])) / in->wheel_radius_m);
+        }
+    }
+    return pred;
+}
+
+/* the ratio of the fall to the brakes' share, learnt while every wheel rolls
+ * and the sum stands at 0; ABS_BG_KAPPA_MIN until it is learnt */
+static float bg_kappa(abs_prot_t *s, uint16_t set, uint16_t every, float net, float pred, float span)
+{
+    float kappa = ABS_BG_KAPPA_MIN;
+    if ((set == every) && (s->bg_cusum_mps <= 0.0f) && (pred >= (ABS_BG_LEARN_MIN_MPS2 * span))) {
+        float a = span / ABS_BG_LEARN_S;
+        s->bg_net_mps2 += ((net / span) - s->bg_net_mps2) * a;
+        s->bg_pred_mps2 += ((pred / span) - s->bg_pred_mps2) * a;
+        s->bg_learnt = (s->bg_learnt < ABS_BG_LEARN_PERIODS) ? (uint16_t)(s->bg_learnt + 1u) : ABS_BG_LEARN_PERIODS;
+    }
+    if ((s->bg_learnt >= ABS_BG_LEARN_PERIODS) && (s->bg_pred_mps2 > 0.0f)) {
+        kappa = abs_clampf(s->bg_net_mps2 / s->bg_pred_mps2, ABS_BG_KAPPA_MIN, ABS_BG_KAPPA_MAX) *
+                (1.0f - ABS_BG_REL);
+    }
+    return kappa;
+}
+
+/* the sum leaving 0 starts the rims' and brakes' record (x, this period's
+ * excess), and every raw rim's range is kept since */
+static void bg_record(abs_prot_t *s, const abs_prot_input_t *in, uint16_t set, uint16_t n, float x)
+{
+    uint16_t k;
+    if ((s->bg_cusum_mps <= 0.0f) && (x > 0.0f)) {
+        s->bg_set = set;
+        s->bg_v0_mps = s->bg_vf_mps;
+        for (k = 0u; k < n; ++k) {
+            s->bg_r0_mps[k] = s->bg_rf_mps[k];
+            s->bg_p0_pa[k] = s->sn_pf_pa[k];
+            s->bg_rmin_mps[k] = in->wheel_radius_m * in->wheel_speed_radps[k];
+            s->bg_rmax_mps[k] = s->bg_rmin_mps[k];
+        }
+    }
+    for (k = 0u; k < n; ++k) {
+        float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
+        s->bg_rmin_mps[k] = abs_minf(s->bg_rmin_mps[k], rim);
+        s->bg_rmax_mps[k] = abs_maxf(s->bg_rmax_mps[k], rim);
+    }
+}
+
+/* the sum at its threshold: the rims that stood condemned once the ground
+ * speed has fallen ABS_BG_DV_MPS (or at once, when overwhelming) */
+static void bg_verdict(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, uint16_t set,
+                       uint16_t n, float v)
+{
+    uint16_t k;
+    uint16_t every = (uint16_t)((1u << n) - 1u);
+    float fall = s->bg_v0_mps - v;
+    uint16_t stood = bg_stood(s, set, n, fall);
+    if ((fall < ABS_BG_DV_MPS) && (fall >= ABS_BG_FAST_DV_MPS) &&
+        (s->bg_cusum_mps >= (ABS_BG_FAST * ABS_BG_THRESHOLD_MPS)) &&
+        (set == every) && bg_raw_still(s, set, n) && bg_brakes_rose(s, set, n)) {
+        /* overwhelming: the brakes' share ABS_BG_FAST times the
+         * threshold past the fall, every raw reading still and every
+         * brake driven up by its slip loop (a ground speed that runs
+         * ahead has them let go), and the ground speed falling (the
+         * locked tyres still slow the aircraft; one that stands is
+         * no witness): on ice the 0.2 m/s of fall takes 0.4 s, and a
+         * frozen rim's smoothing settles for 0.15 s */
+        fall = ABS_BG_DV_MPS;
+        stood = set;
+    }
+    s->bg_cusum_mps = abs_minf(s->bg_cusum_mps, ABS_BG_FAST * ABS_BG_THRESHOLD_MPS); /* held while it waits */
+    if ((fall < ABS_BG_DV_MPS) || (stood == 0u)) {
+        /* not known yet, or rims that moved: the other checks' */
+    } else if (stood == every) {
+        condemn_every_wheel(s, p, n, in->dt_s);
+        s->bg_cusum_mps = 0.0f;
+    } else {
+        for (k = 0u; k < n; ++k) {
+            if ((stood & (1u << k)) != 0u) {
+                condemn_wheel(s, p, in, k, n);
+            }
+        }
+        s->bg_cusum_mps = 0.0f;
+    }
+}
+
+/* one period of brakes_reach_ground while it runs: the brakes' share of the
+ * fall against the fall, summed (a CUSUM), and judged at its threshold */
+static void bg_balance(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                       const abs_prot_output_t *o, uint16_t n, float v)
+{
+    uint16_t set = bg_rolling(s, in, o, n);
+    uint16_t every = (uint16_t)((1u << n) - 1u);
+    float span = in->dt_s; /* since the last fresh sample: a gap restarts the snapshots */
+    float pred = bg_predict(s, in, set, n, span);
+    float net = (s->bg_vf_mps - v) - (in->drag_per_v2 * v * v * span);
+    float kappa = bg_kappa(s, set, every, net, pred, span);
+    float x = (kappa * pred) - net - (ABS_BG_ABS_MPS2 * span);
+    bg_record(s, in, set, n, x);
+    s->bg_cusum_mps = ((set == s->bg_set) && abs_is_finite(x)) ? abs_maxf(s->bg_cusum_mps + x, 0.0f) : 0.0f;
+    if (s->bg_cusum_mps >= ABS_BG_THRESHOLD_MPS) {
+        bg_verdict(s, p, in, set, n, v);
+    }
+}
+
 static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
                                 const abs_prot_output_t *o, uint16_t n, bool fresh)
 {
@@ -1125,78 +1260,7 @@ static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const
         s->bg_settle = (fresh && s->bg_on) ? ((s->bg_settle > 0u) ? (uint16_t)(s->bg_settle - 1u) : 0u)
                                             : ABS_BG_SETTLE_PERIODS;
     } else {
-        uint16_t set = bg_rolling(s, in, o, n);
-        uint16_t every = (uint16_t)((1u << n) - 1u);
-        float pred = 0.0f;
-        float span = in->dt_s; /* since the last fresh sample: a gap restarts the snapshots */
-        float net = (s->bg_vf_mps - v) - (in->drag_per_v2 * v * v * span);
-        float kappa = ABS_BG_KAPPA_MIN;
-        float x;
-        for (k = 0u; k < n; ++k) {
-            if ((set & (1u << k)) != 0u) {
-                float brake = abs_maxf(s->sn_pf_pa[k], 0.0f); /* a trusted reading: linear, unlike a min with x_2d */
-                pred += (in->decel_per_pa * brake * span) +
-                        ((in->spin_per_radps * (s->sn_rf_mps[k] - s->bg_rf_mps[k])) / in->wheel_radius_m);
-            }
-        }
-        if ((set == every) && (s->bg_cusum_mps <= 0.0f) && (pred >= (ABS_BG_LEARN_MIN_MPS2 * span))) {
-            float a = span / ABS_BG_LEARN_S;
-            s->bg_net_mps2 += ((net / span) - s->bg_net_mps2) * a;
-            s->bg_pred_mps2 += ((pred / span) - s->bg_pred_mps2) * a;
-            s->bg_learnt = (s->bg_learnt < ABS_BG_LEARN_PERIODS) ? (uint16_t)(s->bg_learnt + 1u) : ABS_BG_LEARN_PERIODS;
-        }
-        if ((s->bg_learnt >= ABS_BG_LEARN_PERIODS) && (s->bg_pred_mps2 > 0.0f)) {
-            kappa = abs_clampf(s->bg_net_mps2 / s->bg_pred_mps2, ABS_BG_KAPPA_MIN, ABS_BG_KAPPA_MAX) *
-                    (1.0f - ABS_BG_REL);
-        }
-        x = (kappa * pred) - net - (ABS_BG_ABS_MPS2 * span);
-        if ((s->bg_cusum_mps <= 0.0f) && (x > 0.0f)) {
-            s->bg_set = set;
-            s->bg_v0_mps = s->bg_vf_mps;
-            for (k = 0u; k < n; ++k) {
-                s->bg_r0_mps[k] = s->bg_rf_mps[k];
-                s->bg_p0_pa[k] = s->sn_pf_pa[k];
-                s->bg_rmin_mps[k] = in->wheel_radius_m * in->wheel_speed_radps[k];
-                s->bg_rmax_mps[k] = s->bg_rmin_mps[k];
-            }
-        }
-        for (k = 0u; k < n; ++k) {
-            float rim = in->wheel_radius_m * in->wheel_speed_radps[k];
-            s->bg_rmin_mps[k] = abs_minf(s->bg_rmin_mps[k], rim);
-            s->bg_rmax_mps[k] = abs_maxf(s->bg_rmax_mps[k], rim);
-        }
-        s->bg_cusum_mps = ((set == s->bg_set) && abs_is_finite(x)) ? abs_maxf(s->bg_cusum_mps + x, 0.0f) : 0.0f;
-        if (s->bg_cusum_mps >= ABS_BG_THRESHOLD_MPS) {
-            float fall = s->bg_v0_mps - v;
-            uint16_t stood = bg_stood(s, set, n, fall);
-            if ((fall < ABS_BG_DV_MPS) && (fall >= ABS_BG_FAST_DV_MPS) &&
-                (s->bg_cusum_mps >= (ABS_BG_FAST * ABS_BG_THRESHOLD_MPS)) &&
-                (set == every) && bg_raw_still(s, set, n) && bg_brakes_rose(s, set, n)) {
-                /* overwhelming: the brakes' share ABS_BG_FAST times the
-                 * threshold past the fall, every raw reading still and every
-                 * brake driven up by its slip loop (a ground speed that runs
-                 * ahead has them let go), and the ground speed falling (the
-                 * locked tyres still slow the aircraft; one that stands is
-                 * no witness): on ice the 0.2 m/s of fall takes 0.4 s, and a
-                 * frozen rim's smoothing settles for 0.15 s */
-                fall = ABS_BG_DV_MPS;
-                stood = set;
-            }
-            s->bg_cusum_mps = abs_minf(s->bg_cusum_mps, ABS_BG_FAST * ABS_BG_THRESHOLD_MPS); /* held while it waits */
-            if ((fall < ABS_BG_DV_MPS) || (stood == 0u)) {
-                /* not known yet, or rims that moved: the other checks' */
-            } else if (stood == every) {
-                condemn_every_wheel(s, p, n, in->dt_s);
-                s->bg_cusum_mps = 0.0f;
-            } else {
-                for (k = 0u; k < n; ++k) {
-                    if ((stood & (1u << k)) != 0u) {
-                        condemn_wheel(s, p, in, k, n);
-                    }
-                }
-                s->bg_cusum_mps = 0.0f;
-            }
-        }
+        bg_balance(s, p, in, o, n, v);
     }
     s->bg_on = fresh;
     s->bg_vf_mps = v;
@@ -1205,174 +1269,262 @@ static void brakes_reach_ground(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 }
 
-abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
-{
-    abs_prot_output_t o = {0}; /* every flag false, every word 0, channels beyond n_wheels too */
-    uint16_t n = (in->n_wheels > ABS_MAX_WHEELS) ? ABS_MAX_WHEELS : in->n_wheels;
-    uint16_t k;
-    float dt = in->dt_s;
-    float r = in->wheel_radius_m;
-    float v = in->ground_speed_mps;
+/* One period of abs_prot_step: its inputs' shorthands and the per-wheel
+ * findings its phases pass on (on the caller's stack) */
+typedef struct {
+    uint16_t n;
+    float dt;
+    float r;
+    float v;  /* the ground speed's reading */
     /* a bank whose frames come and whose RDU does not flag the ground speed
      * invalid carries it */
-    bool ground_valid = (in->rdu_ok[0] && in->ground_valid[0]) || (in->rdu_ok[1] && in->ground_valid[1]);
-    bool ground_fresh = (in->rdu_fresh[0] && in->ground_valid[0]) || (in->rdu_fresh[1] && in->ground_valid[1]);
-    bool rolling;
-    float vmax = 0.0f; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
-    float track_allow; /* the actuator check's allowance: its error and the motor's lag at full speed */
-    bool over[ABS_MAX_WHEELS] = {false, false, false, false};
-    bool no_slip[ABS_MAX_WHEELS] = {false, false, false, false}; /* braked, reading no slip at all */
-    bool released_now[ABS_MAX_WHEELS] = {false, false, false, false};
-    bool stuck[ABS_MAX_WHEELS] = {false, false, false, false};
-    bool repeating[ABS_MAX_WHEELS] = {false, false, false, false};
-    bool stands[ABS_MAX_WHEELS] = {false, false, false, false};
-    bool thin[ABS_MAX_WHEELS] = {false, false, false, false}; /* too little slip for its brake */
-    bool judged[ABS_MAX_WHEELS] = {false, false, false, false}; /* the cross checks ran on it */
-    bool stepped[ABS_MAX_WHEELS] = {false, false, false, false}; /* its reading stepped lately */
+    bool ground_valid;
+    bool ground_fresh;
+    float vmax; /* the fastest plausible wheel (spin-up loop), for the wheel-based estimate */
+    bool over[ABS_MAX_WHEELS];
+    bool no_slip[ABS_MAX_WHEELS]; /* braked, reading no slip at all */
+    bool released_now[ABS_MAX_WHEELS];
+    bool stuck[ABS_MAX_WHEELS];
+    bool repeating[ABS_MAX_WHEELS];
+    bool stands[ABS_MAX_WHEELS];
+    bool thin[ABS_MAX_WHEELS]; /* too little slip for its brake */
+    bool judged[ABS_MAX_WHEELS]; /* the cross checks ran on it */
+    bool stepped[ABS_MAX_WHEELS]; /* its reading stepped lately */
+} prot_period_t;
 
-    /* ---- plausibility: range and rate of every new sample */
-    (void)signal_check(s, &s->ground, v, ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
+/* plausibility: range and rate of every new sample */
+static void prot_plausibility(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                              abs_prot_output_t *o, prot_period_t *c)
+{
+    uint16_t k;
+    float dt = c->dt;
+    (void)signal_check(s, &s->ground, c->v, c->ground_fresh, p->ground_speed_max_mps, p->ground_accel_max_mps2,
                        p->ground_noise_mps, dt, p->reseed_periods, p->recover_periods);
-    for (k = 0u; k < n; ++k) {  /* channels beyond n_wheels are never read */
+    for (k = 0u; k < c->n; ++k) {  /* channels beyond n_wheels are never read */
         bool refusing = s->wheel[k].have && (s->wheel[k].bad_countdown > 0u);
         float from = s->wheel[k].last_good;
         (void)signal_check(s, &s->wheel[k], in->wheel_speed_radps[k], in->rdu_fresh[k / 2u] && in->wheel_valid[k],
                            p->wheel_speed_max_radps, p->wheel_accel_max_radps2, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
-        stepped[k] = wheel_step_track(s, k, refusing && (s->wheel[k].age == 0u) &&
-                                                (fabsf(in->wheel_speed_radps[k] - from) >
-                                                 (p->wheel_accel_max_radps2 * dt)));
+        c->stepped[k] = wheel_step_track(s, k, refusing && (s->wheel[k].age == 0u) &&
+                                                   (fabsf(in->wheel_speed_radps[k] - from) >
+                                                    (p->wheel_accel_max_radps2 * dt)));
         (void)signal_check(s, &s->pressure[k], in->pressure_pa[k], in->fb_fresh[k],
                            p->pressure_max_pa, p->pressure_rate_max_pa_s, 0.0f, dt, p->reseed_periods,
                            p->recover_periods);
-        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
-        o.pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
+        o->wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
+        o->pressure_ok[k] = s->pressure[k].bad_countdown == 0u;
     }
-    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
+    o->ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && c->ground_valid;
+}
 
-    /* ---- cross checks: a wheel faster than the aircraft; a reading stuck */
-    for (k = 0u; k < n; ++k) {
+/* the cross checks' rules on wheel k: faster than the aircraft, stuck, no
+ * slip, standing, its pair parted or its tyre exceeded */
+static void prot_wheel_rules(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                             const abs_prot_output_t *o, prot_period_t *c, uint16_t k)
+{
+    uint16_t n = c->n;
+    float r = c->r;
+    float v = c->v;
+    float w = in->wheel_speed_radps[k];
+    bool usable = in->rdu_ok[k / 2u] && o->wheel_ok[k] && o->ground_ok && in->braking;
+    c->over[k] = usable && ((r * w) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
+    c->no_slip[k] = usable && ((r * w) >= v);
+    s->over_count[k] = c->over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
+    /* stuck: rolling (not a lock, which the locked-wheel check owns) and
+     * braked. A period without a fresh sample repeats the last one too,
+     * but only until the bank times out (sensor_timeout_periods, 20 by
+     * default, fewer than the 30 repeats needed) and the count restarts. */
+    if (usable && (w == s->frozen_last[k]) && (v > p->lock_min_speed_mps) &&
+        ((r * w) >= (p->lock_ratio * v))) {
+        if (s->frozen_count[k] == 0u) {
+            s->frozen_v[k] = v; /* the aircraft's speed at the first repeat */
+        }
+        s->frozen_count[k] = (uint16_t)(s->frozen_count[k] + 1u);
+        c->repeating[k] = true;
+        c->stuck[k] = (s->frozen_count[k] >= p->frozen_confirm_periods) && ((s->frozen_v[k] - v) >= p->frozen_dv_mps);
+    } else {
+        s->frozen_count[k] = 0u;
+        s->frozen_last[k] = w;
+    }
+    c->stands[k] = usable && (v > ABS_TRACK_MIN_MPS) && ((r * w) >= (p->lock_ratio * v)) &&
+                   wheel_stands(s, in, k, n, o->wheel_ok);
+    if (!firm_no_slip(in, k, n, v, o->wheel_ok, c->thin)) {
+        s->noslip_count[k] = 0u;
+    } else if (s->noslip_count[k] < ABS_NOSLIP_PERIODS) {
+        s->noslip_count[k] = (uint16_t)(s->noslip_count[k] + 1u);
+    } else {
+        /* confirmed: held */
+    }
+    c->stands[k] = c->stands[k] || (s->noslip_count[k] >= ABS_NOSLIP_PERIODS);
+    c->stands[k] = pair_parts(s, in, k, n, usable && ((r * w) >= (p->lock_ratio * v)), o->wheel_ok) || c->stands[k];
+    c->stands[k] = tyre_exceeded(s, in, k, n, o->wheel_ok,
+                                 usable && (v > p->lock_min_speed_mps) && ((r * w) >= (ABS_OBS_ROLLING * v))) ||
+                   c->stands[k];
+    c->judged[k] = usable;
+}
+
+/* cross checks: a wheel faster than the aircraft; a reading stuck */
+static void prot_cross_checks(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                              const abs_prot_output_t *o, prot_period_t *c)
+{
+    uint16_t k;
+    for (k = 0u; k < c->n; ++k) {
         rest_track(s, in, k);
         tyre_track(s, p, in, k, in->rdu_fresh[k / 2u] && in->wheel_valid[k] && (s->wheel[k].age == 0u));
-        thin[k] = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking && (v > ABS_NOSLIP_MIN_MPS) &&
-                  thin_slip(s, in, k, n, v);
+        c->thin[k] = in->rdu_ok[k / 2u] && o->wheel_ok[k] && o->ground_ok && in->braking &&
+                     (c->v > ABS_NOSLIP_MIN_MPS) && thin_slip(s, in, k, c->n, c->v);
     }
-    thin_every(s, p, n, dt, thin);
-    for (k = 0u; k < n; ++k) {
-        float w = in->wheel_speed_radps[k];
-        bool usable = in->rdu_ok[k / 2u] && o.wheel_ok[k] && o.ground_ok && in->braking;
-        over[k] = usable && ((r * w) > ((p->overspeed_ratio * v) + p->overspeed_margin_mps));
-        no_slip[k] = usable && ((r * w) >= v);
-        s->over_count[k] = over[k] ? (uint16_t)(s->over_count[k] + 1u) : 0u;
-        /* stuck: rolling (not a lock, which the locked-wheel check owns) and
-         * braked. A period without a fresh sample repeats the last one too,
-         * but only until the bank times out (sensor_timeout_periods, 20 by
-         * default, fewer than the 30 repeats needed) and the count restarts. */
-        if (usable && (w == s->frozen_last[k]) && (v > p->lock_min_speed_mps) &&
-            ((r * w) >= (p->lock_ratio * v))) {
-            if (s->frozen_count[k] == 0u) {
-                s->frozen_v[k] = v; /* the aircraft's speed at the first repeat */
+    thin_every(s, p, c->n, c->dt, c->thin);
+    for (k = 0u; k < c->n; ++k) {
+        prot_wheel_rules(s, p, in, o, c, k);
+    }
+}
+
+/* wheel k faster than the aircraft for overspeed_confirm_periods: its
+ * sensor, every wheel's, or the ground speed */
+static void prot_overspeed(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                           const prot_period_t *c, uint16_t k)
+{
+    uint16_t n = c->n;
+    float dt = c->dt;
+    if (s->over_count[k] >= p->overspeed_confirm_periods) {
+        if (all_others(c->over, in, k) && all_read(c->stepped, n)) {
+            /* every wheel's reading stepped above the aircraft together:
+             * the RDU's wheel data (a bit flipped on every wheel), not
+             * the ground speed. Before, the ground speed was blamed, and
+             * the slip loops braked on readings 54 m/s above wheels that
+             * locked on ice for 4 s under a 10 MPa pedal (sensor-fault
+             * stop 5441 of seed 7) */
+            condemn_every_wheel(s, p, n, dt);
+            s->over_count[k] = 0u;
+        } else if (all_others(c->over, in, k) || all_others(c->no_slip, in, k)) {
+            /* every wheel faster than the aircraft, or the others braked
+             * and reading no slip at all: the ground speed, unless no
+             * wheel follows the aircraft (then every wheel speed); not
+             * known yet: judged again next period */
+            uint16_t follow = wheels_follow(s, n, false);
+            if (follow == ABS_FOLLOW_STILL) {
+                condemn_every_wheel(s, p, n, dt);
+                s->over_count[k] = 0u;
+            } else if (follow == ABS_FOLLOW_MOVING) {
+                s->ground_bad |= ABS_PROT_GROUND_CROSS;
+                s->over_count[k] = 0u;
+            } else {
+                follow_wait(s); /* wait for the ground speed to fall */
             }
-            s->frozen_count[k] = (uint16_t)(s->frozen_count[k] + 1u);
-            repeating[k] = true;
-            stuck[k] = (s->frozen_count[k] >= p->frozen_confirm_periods) && ((s->frozen_v[k] - v) >= p->frozen_dv_mps);
         } else {
-            s->frozen_count[k] = 0u;
-            s->frozen_last[k] = w;
+            condemn_wheel(s, p, in, k, n);
+            s->over_count[k] = 0u;
         }
-        stands[k] = usable && (v > ABS_TRACK_MIN_MPS) && ((r * w) >= (p->lock_ratio * v)) &&
-                    wheel_stands(s, in, k, n, o.wheel_ok);
-        if (!firm_no_slip(in, k, n, v, o.wheel_ok, thin)) {
-            s->noslip_count[k] = 0u;
-        } else if (s->noslip_count[k] < ABS_NOSLIP_PERIODS) {
-            s->noslip_count[k] = (uint16_t)(s->noslip_count[k] + 1u);
-        } else {
-            /* confirmed: held */
-        }
-        stands[k] = stands[k] || (s->noslip_count[k] >= ABS_NOSLIP_PERIODS);
-        stands[k] = pair_parts(s, in, k, n, usable && ((r * w) >= (p->lock_ratio * v)), o.wheel_ok) || stands[k];
-        stands[k] = tyre_exceeded(s, in, k, n, o.wheel_ok,
-                                  usable && (v > p->lock_min_speed_mps) && ((r * w) >= (ABS_OBS_ROLLING * v))) ||
-                    stands[k];
-        judged[k] = usable;
     }
-    if (all_read(judged, n) && (v > ABS_TRACK_MIN_MPS) && rims_frozen(s, n)) {
+}
+
+/* the cross checks' verdicts: every wheel's rims frozen or reading no slip,
+ * then each wheel stuck, standing or too fast */
+static void prot_cross_verdicts(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                                const prot_period_t *c)
+{
+    uint16_t k;
+    uint16_t n = c->n;
+    float dt = c->dt;
+    float v = c->v;
+    if (all_read(c->judged, n) && (v > ABS_TRACK_MIN_MPS) && rims_frozen(s, n)) {
         condemn_every_wheel(s, p, n, dt);
     }
-    if (all_read(no_slip, n) && (v > p->lock_min_speed_mps) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
+    if (all_read(c->no_slip, n) && (v > p->lock_min_speed_mps) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
         /* every braked wheel reads no slip, and none follows the aircraft
          * (which still moves: rims and ground speed at 0 are a stop) */
         condemn_every_wheel(s, p, n, dt);
     }
     for (k = 0u; k < n; ++k) {
-        if ((stuck[k] && !all_others(repeating, in, k)) || stands[k]) {
+        if ((c->stuck[k] && !all_others(c->repeating, in, k)) || c->stands[k]) {
             /* one reading stuck while another is alive; every reading
              * repeating at once is the RDU's data, not one sensor: left to the
              * other checks (condemning every wheel for the landing left no
              * wheel to follow, and a stop went 90 x the oracle) */
             condemn_wheel(s, p, in, k, n);
         }
-        if (s->over_count[k] >= p->overspeed_confirm_periods) {
-            if (all_others(over, in, k) && all_read(stepped, n)) {
-                /* every wheel's reading stepped above the aircraft together:
-                 * the RDU's wheel data (a bit flipped on every wheel), not
-                 * the ground speed. Before, the ground speed was blamed, and
-                 * the slip loops braked on readings 54 m/s above wheels that
-                 * locked on ice for 4 s under a 10 MPa pedal (sensor-fault
-                 * stop 5441 of seed 7) */
-                condemn_every_wheel(s, p, n, dt);
-                s->over_count[k] = 0u;
-            } else if (all_others(over, in, k) || all_others(no_slip, in, k)) {
-                /* every wheel faster than the aircraft, or the others braked
-                 * and reading no slip at all: the ground speed, unless no
-                 * wheel follows the aircraft (then every wheel speed); not
-                 * known yet: judged again next period */
-                uint16_t follow = wheels_follow(s, n, false);
-                if (follow == ABS_FOLLOW_STILL) {
-                    condemn_every_wheel(s, p, n, dt);
-                    s->over_count[k] = 0u;
-                } else if (follow == ABS_FOLLOW_MOVING) {
-                    s->ground_bad |= ABS_PROT_GROUND_CROSS;
-                    s->over_count[k] = 0u;
-                } else {
-                    follow_wait(s); /* wait for the ground speed to fall */
-                }
-            } else {
-                condemn_wheel(s, p, in, k, n);
-                s->over_count[k] = 0u;
-            }
+        prot_overspeed(s, p, in, c, k);
+    }
+}
+
+/* the free wheels' slip: true while every wheel reads one with its brake
+ * off, the sum of their slips through slip_sum */
+static bool prot_free_slip(const abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                           const abs_prot_output_t *o, const prot_period_t *c, float *slip_sum)
+{
+    uint16_t k;
+    float r = c->r;
+    float v = c->v;
+    float sum = 0.0f;
+    bool free_slip = o->ground_ok && in->braking && (c->n > 0u) && (v > p->lock_min_speed_mps);
+    for (k = 0u; (k < c->n) && free_slip; ++k) {
+        /* every braked wheel free (its brake released, not in a
+         * locked-wheel release) and still reading a slip no free wheel
+         * has, but rolling (a wheel that reads far below the aircraft
+         * with its brake off is a dead reading, or the RDU's, not a
+         * slip) */
+        float rim = r * in->wheel_speed_radps[k];
+        free_slip = in->rdu_ok[k / 2u] && o->wheel_ok[k] && in->fb_ok[k] && o->pressure_ok[k] &&
+                    in->pressure_trusted[k] && !s->released[k] && (in->pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA) &&
+                    (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS)) &&
+                    (rim >= (ABS_OBS_ROLLING * v));
+        sum += 1.0f - (rim / v);
+    }
+    *slip_sum = sum;
+    return free_slip;
+}
+
+/* the free wheels' slip confirmed for frozen_confirm_periods: the wheel
+ * speeds, or the ground speed frozen or high */
+static void prot_ground_verdict(abs_prot_t *s, const abs_prot_params_t *p, const prot_period_t *c)
+{
+    if (s->ground_repeat >= p->frozen_confirm_periods) {
+        /* the free wheels say the aircraft is slower than the reading:
+         * frozen bit for bit (until it changes), or else high by an
+         * offset, a gain, a drift, a stuck bit or a freeze with noise on
+         * it (for the landing). In the verdicts at the end now, in the
+         * spin-up and lock checks next period. */
+        uint16_t follow = wheels_follow(s, c->n, true);
+        if (follow == ABS_FOLLOW_STILL) {
+            /* free wheels whose readings stand while the aircraft slows:
+             * the wheel speeds, every one */
+            condemn_every_wheel(s, p, c->n, c->dt);
+            s->ground_repeat = 0u;
+        } else if (follow == ABS_FOLLOW_UNSURE) {
+            follow_wait(s); /* readings that have not moved yet: judged again next period */
+        } else if (s->ground_same && !s->ground_frozen_once) {
+            s->ground_bad |= ABS_PROT_GROUND_FROZEN;
+            s->ground_frozen_once = true;
+            s->ground_repeat = 0u;
+        } else {
+            s->ground_bad |= ABS_PROT_GROUND_CROSS; /* a second time: no freeze, an offset */
+            s->ground_repeat = 0u;
         }
     }
+}
 
-    /* ---- a ground speed stuck high (campaign stop 5375: frozen 0.5 m/s above
-     * the aircraft, 2.8 % of slip on every wheel; the slip loop released both
-     * brakes, and the free wheels went on reading that slip, for the 2.4 s of
-     * the fault). A live reading with noise does not repeat bit for bit; a
-     * noiseless, quantised one can, but then free wheels read no slip. The
-     * repeat is tested first: the wheel loop runs only on repeats. */
-    if (ground_fresh) {
-        bool free_slip = o.ground_ok && in->braking && (n > 0u) && (v > p->lock_min_speed_mps);
+/* a ground speed stuck high (campaign stop 5375: frozen 0.5 m/s above
+ * the aircraft, 2.8 % of slip on every wheel; the slip loop released both
+ * brakes, and the free wheels went on reading that slip, for the 2.4 s of
+ * the fault). A live reading with noise does not repeat bit for bit; a
+ * noiseless, quantised one can, but then free wheels read no slip. The
+ * repeat is tested first: the wheel loop runs only on repeats. */
+static void prot_ground_frozen(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                               const abs_prot_output_t *o, const prot_period_t *c)
+{
+    float v = c->v;
+    if (c->ground_fresh) {
         float slip_sum = 0.0f;
-        for (k = 0u; (k < n) && free_slip; ++k) {
-            /* every braked wheel free (its brake released, not in a
-             * locked-wheel release) and still reading a slip no free wheel
-             * has, but rolling (a wheel that reads far below the aircraft
-             * with its brake off is a dead reading, or the RDU's, not a
-             * slip) */
-            float rim = r * in->wheel_speed_radps[k];
-            free_slip = in->rdu_ok[k / 2u] && o.wheel_ok[k] && in->fb_ok[k] && o.pressure_ok[k] &&
-                        in->pressure_trusted[k] && !s->released[k] && (in->pressure_pa[k] < ABS_PROT_FREE_BRAKE_PA) &&
-                        (rim < ((ABS_FREE_RIM_RATIO * v) - ABS_FREE_RIM_MARGIN_MPS)) &&
-                        (rim >= (ABS_OBS_ROLLING * v));
-            slip_sum += 1.0f - (rim / v);
-        }
+        bool free_slip = prot_free_slip(s, p, in, o, c, &slip_sum);
         if (free_slip && (s->ground_repeat == 0u)) {
             s->ground_slip0 = slip_sum;
         }
         /* ... and not spinning up: a free wheel's slip falls by several
          * percent in the confirmation time, one the ground speed gives it
          * stands */
-        free_slip = free_slip && ((s->ground_slip0 - slip_sum) < ((float)n * ABS_FREE_SLIP_FALL));
+        free_slip = free_slip && ((s->ground_slip0 - slip_sum) < ((float)c->n * ABS_FREE_SLIP_FALL));
         s->ground_same = v == s->ground_last;
         s->ground_repeat = free_slip ? (uint16_t)(s->ground_repeat + 1u) : 0u;
         if (!s->ground_same) {
@@ -1381,35 +1533,16 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
              * cost more than a short freeze) */
             s->ground_bad = (uint16_t)(s->ground_bad & ~ABS_PROT_GROUND_FROZEN);
         }
-        if (s->ground_repeat >= p->frozen_confirm_periods) {
-            /* the free wheels say the aircraft is slower than the reading:
-             * frozen bit for bit (until it changes), or else high by an
-             * offset, a gain, a drift, a stuck bit or a freeze with noise on
-             * it (for the landing). In the verdicts at the end now, in the
-             * spin-up and lock checks next period. */
-            uint16_t follow = wheels_follow(s, n, true);
-            if (follow == ABS_FOLLOW_STILL) {
-                /* free wheels whose readings stand while the aircraft slows:
-                 * the wheel speeds, every one */
-                condemn_every_wheel(s, p, n, dt);
-                s->ground_repeat = 0u;
-            } else if (follow == ABS_FOLLOW_UNSURE) {
-                follow_wait(s); /* readings that have not moved yet: judged again next period */
-            } else if (s->ground_same && !s->ground_frozen_once) {
-                s->ground_bad |= ABS_PROT_GROUND_FROZEN;
-                s->ground_frozen_once = true;
-                s->ground_repeat = 0u;
-            } else {
-                s->ground_bad |= ABS_PROT_GROUND_CROSS; /* a second time: no freeze, an offset */
-                s->ground_repeat = 0u;
-            }
-        }
+        prot_ground_verdict(s, p, c);
         s->ground_last = v;
     }
+}
 
-    ground_observer(s, p, in, &o, n);
-
-    /* ---- touchdown / spin-up */
+/* touchdown: the time on the wheels, and a new landing after
+ * airborne_rearm_s in the air */
+static void prot_touchdown(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, float dt)
+{
+    uint16_t k;
     if (in->wow) {
         s->wow_time_s = time_add(s->wow_time_s, dt);
         s->airborne_time_s = 0.0f;
@@ -1438,15 +1571,23 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             }
         }
     }
-    rolling = false;
-    for (k = 0u; k < n; ++k) {
+}
+
+/* spin-up: a wheel that has rolled at the criterion is no longer inhibited;
+ * the fastest plausible wheel into vmax */
+static void prot_spinup(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                        abs_prot_output_t *o, prot_period_t *c)
+{
+    uint16_t k;
+    bool rolling = false;
+    for (k = 0u; k < c->n; ++k) {
         float need = p->spinup_speed_mps;
-        if (o.ground_ok && in->rdu_ok[k / 2u]) {
-            need = abs_minf(need, p->spinup_ratio * v);
+        if (o->ground_ok && in->rdu_ok[k / 2u]) {
+            need = abs_minf(need, p->spinup_ratio * c->v);
         }
-        if (in->rdu_ok[k / 2u] && o.wheel_ok[k]) {
-            float rim = r * in->wheel_speed_radps[k];
-            vmax = abs_maxf(vmax, rim);
+        if (in->rdu_ok[k / 2u] && o->wheel_ok[k]) {
+            float rim = c->r * in->wheel_speed_radps[k];
+            c->vmax = abs_maxf(c->vmax, rim);
             if (rim >= need) {
                 s->spun[k] = true;
                 rolling = true;
@@ -1454,48 +1595,41 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         }
         /* only while the RDU reports: without wheel-speed frames there is no
          * spin-up to wait for, and the channel brakes DEGRADED (P4) */
-        o.inhibit[k] = in->rdu_ok[k / 2u] && !s->spun[k] && !(in->wow && (s->wow_time_s >= p->wow_delay_s));
-        if (o.inhibit[k]) {
-            o.status |= ABS_STATUS_TOUCHDOWN;
+        o->inhibit[k] = in->rdu_ok[k / 2u] && !s->spun[k] && !(in->wow && (s->wow_time_s >= p->wow_delay_s));
+        if (o->inhibit[k]) {
+            o->status |= ABS_STATUS_TOUCHDOWN;
         }
     }
     s->rolling = rolling;
+}
 
-    /* ---- locked wheel: against the ground speed, or, when that is lost or
-     * implausible, against the wheel-based estimate (P5) */
-    s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * dt));
-    if (!o.ground_ok) {
-        /* no higher than the task's estimate, which its free wheels bring
-         * down (after every wheel's reading flipped high for 1.7 s, the fall
-         * at ref_decel_mps2 read the wheels, rolling free at the aircraft's
-         * speed, as locked for 7 s: sensor-fault stop 1823 of seed 7) */
-        if (in->v_est_mps > 0.0f) {
-            s->v_wheels_mps = abs_minf(s->v_wheels_mps, abs_maxf(in->v_est_mps, vmax));
-        }
-        v = s->v_wheels_mps;
-    }
-    for (k = 0u; k < n; ++k) {
-        uint16_t partner = (uint16_t)(k ^ 1u);
-        float rim = r * in->wheel_speed_radps[k];
-        bool usable = in->active[k] && in->braking && in->rdu_ok[k / 2u] && o.wheel_ok[k] &&
-                      (v > p->lock_min_speed_mps);
-        if (!usable) {
-            s->released[k] = false;
-            s->lock_count[k] = 0u;
-            s->release_time_s[k] = 0.0f;
-            continue;
-        }
+/* wheel k against the aircraft's speed v: released once its lock is
+ * confirmed, rearmed once it has spun up again */
+static void prot_lock_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                            abs_prot_output_t *o, prot_period_t *c, uint16_t k, float v)
+{
+    uint16_t n = c->n;
+    float r = c->r;
+    uint16_t partner = (uint16_t)(k ^ 1u);
+    float rim = r * in->wheel_speed_radps[k];
+    bool usable = in->active[k] && in->braking && in->rdu_ok[k / 2u] && o->wheel_ok[k] &&
+                  (v > p->lock_min_speed_mps);
+    if (!usable) {
+        s->released[k] = false;
+        s->lock_count[k] = 0u;
+        s->release_time_s[k] = 0.0f;
+    } else {
         if (s->released[k]) {
             if (rim >= (p->lock_release_ratio * v)) {
                 s->released[k] = false;
                 s->release_time_s[k] = 0.0f;
-                o.rearm[k] = true;
+                o->rearm[k] = true;
             } else {
-                s->release_time_s[k] = time_add(s->release_time_s[k], dt);
+                s->release_time_s[k] = time_add(s->release_time_s[k], c->dt);
             }
         } else {
             bool locked = rim < (p->lock_ratio * v);
-            if ((partner < n) && o.wheel_ok[partner]) {
+            if ((partner < n) && o->wheel_ok[partner]) {
                 float prim = r * in->wheel_speed_radps[partner];
                 locked = locked || ((prim > p->lock_min_speed_mps) && (rim < (p->lock_partner_ratio * prim)));
             }
@@ -1505,18 +1639,51 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
                 s->release_time_s[k] = 0.0f;
                 s->lock_count[k] = 0u;
                 s->lock_releases++;
-                o.latch |= ABS_FAULT_LOCKED_WHEEL;
+                o->latch |= ABS_FAULT_LOCKED_WHEEL;
             }
         }
-        released_now[k] = s->released[k];
+        c->released_now[k] = s->released[k];
     }
+}
+
+/* locked wheel: against the ground speed, or, when that is lost or
+ * implausible, against the wheel-based estimate (P5) */
+static void prot_locked_wheel(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                              abs_prot_output_t *o, prot_period_t *c)
+{
+    uint16_t k;
+    float v = c->v;
+    float vmax = c->vmax;
+    s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * c->dt));
+    if (!o->ground_ok) {
+        /* no higher than the task's estimate, which its free wheels bring
+         * down (after every wheel's reading flipped high for 1.7 s, the fall
+         * at ref_decel_mps2 read the wheels, rolling free at the aircraft's
+         * speed, as locked for 7 s: sensor-fault stop 1823 of seed 7) */
+        if (in->v_est_mps > 0.0f) {
+            s->v_wheels_mps = abs_minf(s->v_wheels_mps, abs_maxf(in->v_est_mps, vmax));
+        }
+        v = s->v_wheels_mps;
+    }
+    for (k = 0u; k < c->n; ++k) {
+        prot_lock_wheel(s, p, in, o, c, k, v);
+    }
+}
+
+/* a release that has not spun its wheel up in release_timeout_s, and the
+ * releases (locked wheel, condemned sensor) into the output */
+static void prot_release_timeouts(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                                  abs_prot_output_t *o, const prot_period_t *c)
+{
+    uint16_t k;
+    uint16_t n = c->n;
     for (k = 0u; k < n; ++k) {
         if (s->released[k] && (s->release_time_s[k] >= p->release_timeout_s)) {
             /* released but not spinning up: the sensor, or the ground speed if
              * every wheel is in the same state */
-            if (all_others(released_now, in, k) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
-                condemn_every_wheel(s, p, n, dt); /* readings that stand while the aircraft slows */
-            } else if (all_others(released_now, in, k)) {
+            if (all_others(c->released_now, in, k) && (wheels_follow(s, n, false) == ABS_FOLLOW_STILL)) {
+                condemn_every_wheel(s, p, n, c->dt); /* readings that stand while the aircraft slows */
+            } else if (all_others(c->released_now, in, k)) {
                 s->ground_bad |= ABS_PROT_GROUND_CROSS;
             } else {
                 s->wheel_bad[k] = true;
@@ -1524,67 +1691,86 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
             s->released[k] = false;
             s->release_time_s[k] = 0.0f;
         }
-        o.release[k] = s->released[k];
+        o->release[k] = s->released[k];
         if (s->fault_release[k] > 0u) {
             s->fault_release[k]--; /* a condemned sensor's release (sensor_release_s) */
-            o.release[k] = true;
+            o->release[k] = true;
         }
-        if (o.release[k]) {
-            o.status |= ABS_STATUS_LOCK_RELEASE;
+        if (o->release[k]) {
+            o->status |= ABS_STATUS_LOCK_RELEASE;
         }
     }
+}
 
-    for (k = 0u; k < n; ++k) {
-        readmit_wheel(s, p, in, k, o.ground_ok && ground_fresh && in->rdu_fresh[k / 2u]);
+/* actuator supervision of channel k (its brake against the reference within
+ * track_allow), and the wheel's and the pressure's verdicts */
+static void prot_actuator_watch(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                                abs_prot_output_t *o, float dt, uint16_t k, float track_allow)
+{
+    /* in OFF too: a brake that does not release (x_2d = 0) is a fault.
+     * The reference is x_2d followed at the screw's full speed from the
+     * pressure the watch last started on, and a healthy screw lags it by
+     * up to its motor's time constant at full speed (a reversal), so the
+     * allowance grows by that: a demand swung faster than any screw
+     * follows (a slip loop's limit cycle on ice, the motor reversing at
+     * every swing) is no fault. */
+    bool watch = in->fb_ok[k] && o->pressure_ok[k];
+    if (watch) {
+        float ref = s->track_ref_pa[k];
+        float step = in->slew_pa_s * dt;
+        ref = (step > 0.0f) ? (ref + abs_clampf(in->x2d_prev_pa[k] - ref, -step, step)) : in->x2d_prev_pa[k];
+        s->track_ref_pa[k] = ref;
+    } else {
+        s->track_ref_pa[k] = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : 0.0f;
     }
+    if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) > track_allow)) {
+        s->track_time_s[k] = time_add(s->track_time_s[k], dt);
+    } else {
+        s->track_time_s[k] = 0.0f;
+    }
+    if (in->limited[k]) {
+        s->limited_s[k] = time_add(s->limited_s[k], dt);
+    } else {
+        s->limited_s[k] = abs_maxf(s->limited_s[k] - (0.25f * dt), 0.0f);
+    }
+    if ((s->track_time_s[k] >= p->track_timeout_s) || (s->limited_s[k] >= p->track_timeout_s)) {
+        o->fault |= ABS_FAULT_ACTUATOR;
+    }
+    o->wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
+    if (!o->wheel_ok[k]) {
+        o->fault |= ABS_FAULT_WHEEL_SENSOR;
+    }
+    if (!o->pressure_ok[k]) {
+        o->fault |= ABS_FAULT_PRESSURE_SENSOR;
+    }
+}
 
-    /* ---- verdicts after the cross checks, and the actuator supervision */
-    o.ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && ground_valid;
-    if (!o.ground_ok) {
-        o.fault |= ABS_FAULT_GROUND_SENSOR;
+/* verdicts after the cross checks, and the actuator supervision */
+static void prot_verdicts(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
+                          abs_prot_output_t *o, const prot_period_t *c)
+{
+    uint16_t k;
+    float track_allow; /* the actuator check's allowance: its error and the motor's lag at full speed */
+    o->ground_ok = (s->ground.bad_countdown == 0u) && (s->ground_bad == 0u) && c->ground_valid;
+    if (!o->ground_ok) {
+        o->fault |= ABS_FAULT_GROUND_SENSOR;
     }
     track_allow = p->track_error_pa + (abs_maxf(in->slew_pa_s, 0.0f) * p->track_lag_s);
-    for (k = 0u; k < n; ++k) {
-        /* in OFF too: a brake that does not release (x_2d = 0) is a fault.
-         * The reference is x_2d followed at the screw's full speed from the
-         * pressure the watch last started on, and a healthy screw lags it by
-         * up to its motor's time constant at full speed (a reversal), so the
-         * allowance grows by that: a demand swung faster than any screw
-         * follows (a slip loop's limit cycle on ice, the motor reversing at
-         * every swing) is no fault. */
-        bool watch = in->fb_ok[k] && o.pressure_ok[k];
-        if (watch) {
-            float ref = s->track_ref_pa[k];
-            float step = in->slew_pa_s * dt;
-            ref = (step > 0.0f) ? (ref + abs_clampf(in->x2d_prev_pa[k] - ref, -step, step)) : in->x2d_prev_pa[k];
-            s->track_ref_pa[k] = ref;
-        } else {
-            s->track_ref_pa[k] = abs_is_finite(in->pressure_pa[k]) ? in->pressure_pa[k] : 0.0f;
-        }
-        if (watch && (fabsf(s->track_ref_pa[k] - in->pressure_pa[k]) > track_allow)) {
-            s->track_time_s[k] = time_add(s->track_time_s[k], dt);
-        } else {
-            s->track_time_s[k] = 0.0f;
-        }
-        if (in->limited[k]) {
-            s->limited_s[k] = time_add(s->limited_s[k], dt);
-        } else {
-            s->limited_s[k] = abs_maxf(s->limited_s[k] - (0.25f * dt), 0.0f);
-        }
-        if ((s->track_time_s[k] >= p->track_timeout_s) || (s->limited_s[k] >= p->track_timeout_s)) {
-            o.fault |= ABS_FAULT_ACTUATOR;
-        }
-        o.wheel_ok[k] = (s->wheel[k].bad_countdown == 0u) && !s->wheel_bad[k] && in->wheel_valid[k];
-        if (!o.wheel_ok[k]) {
-            o.fault |= ABS_FAULT_WHEEL_SENSOR;
-        }
-        if (!o.pressure_ok[k]) {
-            o.fault |= ABS_FAULT_PRESSURE_SENSOR;
-        }
+    for (k = 0u; k < c->n; ++k) {
+        prot_actuator_watch(s, p, in, o, c->dt, k, track_allow);
     }
-    snapshot(s, in, n, o.ground_ok && ground_fresh);
-    ground_rises(s, in, n, o.ground_ok && ground_fresh);
-    brakes_reach_ground(s, p, in, &o, n, o.ground_ok && ground_fresh);
+}
+
+/* the end of the period: the snapshots and the checks on them, the wait on
+ * wheels_follow, and the latched faults */
+static void prot_end(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in, abs_prot_output_t *o,
+                     const prot_period_t *c)
+{
+    uint16_t n = c->n;
+    bool ground_fresh = c->ground_fresh;
+    snapshot(s, in, n, o->ground_ok && ground_fresh);
+    ground_rises(s, in, n, o->ground_ok && ground_fresh);
+    brakes_reach_ground(s, p, in, o, n, o->ground_ok && ground_fresh);
     if (!s->fw_deferred) {
         s->fw_wait = 0u;
     } else if (s->fw_wait < 60000u) {
@@ -1593,6 +1779,35 @@ abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const
         /* saturated */
     }
     s->fw_deferred = false;
-    o.latch |= o.fault;
+    o->latch |= o->fault;
+}
+
+abs_prot_output_t abs_prot_step(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in)
+{
+    abs_prot_output_t o = {0}; /* every flag false, every word 0, channels beyond n_wheels too */
+    prot_period_t c = {0}; /* every per-wheel finding false */
+    uint16_t k;
+    c.n = (in->n_wheels > ABS_MAX_WHEELS) ? ABS_MAX_WHEELS : in->n_wheels;
+    c.dt = in->dt_s;
+    c.r = in->wheel_radius_m;
+    c.v = in->ground_speed_mps;
+    c.ground_valid = (in->rdu_ok[0] && in->ground_valid[0]) || (in->rdu_ok[1] && in->ground_valid[1]);
+    c.ground_fresh = (in->rdu_fresh[0] && in->ground_valid[0]) || (in->rdu_fresh[1] && in->ground_valid[1]);
+    c.vmax = 0.0f;
+
+    prot_plausibility(s, p, in, &o, &c);
+    prot_cross_checks(s, p, in, &o, &c);
+    prot_cross_verdicts(s, p, in, &c);
+    prot_ground_frozen(s, p, in, &o, &c);
+    ground_observer(s, p, in, &o, c.n);
+    prot_touchdown(s, p, in, c.dt);
+    prot_spinup(s, p, in, &o, &c);
+    prot_locked_wheel(s, p, in, &o, &c);
+    prot_release_timeouts(s, p, in, &o, &c);
+    for (k = 0u; k < c.n; ++k) {
+        readmit_wheel(s, p, in, k, o.ground_ok && c.ground_fresh && in->rdu_fresh[k / 2u]);
+    }
+    prot_verdicts(s, p, in, &o, &c);
+    prot_end(s, p, in, &o, &c);
     return o;
 }
