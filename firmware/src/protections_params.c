@@ -97,56 +97,71 @@ static void signal_reset(abs_prot_signal_t *g)
     g->bad_countdown = 0u;
 }
 
-void abs_prot_reset(abs_prot_t *s)
+/* A wheel's signal checks, lock and spin-up state, the pair of brakes it
+ * belongs to and its brake at rest. */
+static void wheel_checks_reset(abs_prot_t *s, uint16_t k)
 {
-    uint16_t j;
-    uint16_t k;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        signal_reset(&s->wheel[k]);
-        signal_reset(&s->pressure[k]);
-        s->spun[k] = false;
-        s->lock_count[k] = 0u;
-        s->released[k] = false;
-        s->release_time_s[k] = 0.0f;
-        s->over_count[k] = 0u;
-        s->noslip_count[k] = 0u;
-        s->pair_since[k] = ABS_PROT_PAIR_UNSEEN;
-        s->pair_hi_pa[k] = 0.0f;
-        s->pair_count[k] = 0u;
-        s->rest_pa[k] = 0.0f;
-        s->rest_on[k] = false;
-        s->ty_wf[k] = 0.0f;
-        s->ty_pf[k] = 0.0f;
-        s->ty_pa[k] = 0.0f;
-        s->ty_hold_pa[k] = 0.0f;
-        s->ty_own_pa[k] = 0.0f;
-        s->ty_mark_pa[k] = 0.0f;
-        s->ty_risen[k] = 0u;
-        s->ty_stood_pa[k] = 0.0f;
-        s->ty_jumped[k] = 0u;
-        s->ty_spun[k] = 0u;
-        s->ty_agree[k] = 0u;
-        s->ty_n[k] = 0u;
-        s->ty_age[k] = 0u;
-        s->ty_seen[k] = 0u;
-        s->ty_cusum[k] = 0.0f;
-        s->wheel_bad[k] = false;
-        s->wheel_stepped[k] = 0u;
-        s->ra_armed[k] = false;
-        s->ra_moved[k] = false;
-        s->ra_r0_mps[k] = 0.0f;
-        s->ra_vw_mps[k] = 0.0f;
-        s->ra_rw_mps[k] = 0.0f;
-        s->ra_count[k] = 0u;
-        s->ra_left[k] = ABS_PROT_READMITS;
-        s->frozen_last[k] = -1.0f;
-        s->frozen_v[k] = 0.0f;
-        s->frozen_count[k] = 0u;
-        s->fault_release[k] = 0u;
-        s->track_time_s[k] = 0.0f;
-        s->track_ref_pa[k] = 0.0f;
-        s->limited_s[k] = 0.0f;
-    }
+    signal_reset(&s->wheel[k]);
+    signal_reset(&s->pressure[k]);
+    s->spun[k] = false;
+    s->lock_count[k] = 0u;
+    s->released[k] = false;
+    s->release_time_s[k] = 0.0f;
+    s->over_count[k] = 0u;
+    s->noslip_count[k] = 0u;
+    s->pair_since[k] = ABS_PROT_PAIR_UNSEEN;
+    s->pair_hi_pa[k] = 0.0f;
+    s->pair_count[k] = 0u;
+    s->rest_pa[k] = 0.0f;
+    s->rest_on[k] = false;
+}
+
+/* A wheel's tyre force tracking (tyre_track, tyre_exceeded). */
+static void tyre_reset(abs_prot_t *s, uint16_t k)
+{
+    s->ty_wf[k] = 0.0f;
+    s->ty_pf[k] = 0.0f;
+    s->ty_pa[k] = 0.0f;
+    s->ty_hold_pa[k] = 0.0f;
+    s->ty_own_pa[k] = 0.0f;
+    s->ty_mark_pa[k] = 0.0f;
+    s->ty_risen[k] = 0u;
+    s->ty_stood_pa[k] = 0.0f;
+    s->ty_jumped[k] = 0u;
+    s->ty_spun[k] = 0u;
+    s->ty_agree[k] = 0u;
+    s->ty_n[k] = 0u;
+    s->ty_age[k] = 0u;
+    s->ty_seen[k] = 0u;
+    s->ty_cusum[k] = 0.0f;
+}
+
+/* A wheel's condemned speed reading and its readmission watch, its frozen
+ * reading check, its fault release and its actuator check. */
+static void wheel_faults_reset(abs_prot_t *s, uint16_t k)
+{
+    s->wheel_bad[k] = false;
+    s->wheel_stepped[k] = 0u;
+    s->ra_armed[k] = false;
+    s->ra_moved[k] = false;
+    s->ra_r0_mps[k] = 0.0f;
+    s->ra_vw_mps[k] = 0.0f;
+    s->ra_rw_mps[k] = 0.0f;
+    s->ra_count[k] = 0u;
+    s->ra_left[k] = ABS_PROT_READMITS;
+    s->frozen_last[k] = -1.0f;
+    s->frozen_v[k] = 0.0f;
+    s->frozen_count[k] = 0u;
+    s->fault_release[k] = 0u;
+    s->track_time_s[k] = 0.0f;
+    s->track_ref_pa[k] = 0.0f;
+    s->limited_s[k] = 0.0f;
+}
+
+/* The wheel-based speed, the ground speed's observer and the brakes' balance
+ * against the aircraft's deceleration (brakes_reach_ground): their scalars. */
+static void observer_balance_reset(abs_prot_t *s)
+{
     s->v_wheels_mps = 0.0f;
     s->v_obs_mps = 0.0f;
     s->obs_on = false;
@@ -162,32 +177,48 @@ void abs_prot_reset(abs_prot_t *s)
     s->bg_cusum_mps = 0.0f;
     s->bg_set = 0u;
     s->bg_v0_mps = 0.0f;
-    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        s->obs_w_prev[k] = 0.0f;
-        s->bg_rf_mps[k] = 0.0f;
-        s->bg_r0_mps[k] = 0.0f;
-        s->bg_p0_pa[k] = 0.0f;
-        s->bg_rmin_mps[k] = 0.0f;
-        s->bg_rmax_mps[k] = 0.0f;
-        for (j = 0u; j < 2u; ++j) {
-            s->sn_rim_mps[j][k] = 0.0f;
-            s->sn_rmin_mps[j][k] = 0.0f;
-            s->sn_rmax_mps[j][k] = 0.0f;
-            s->sn_p_pa[j][k] = 0.0f;
-            s->sn_pmin_pa[j][k] = 0.0f;
-            s->sn_xs_pa[j][k] = 0.0f;
-            s->sn_ps_pa[j][k] = 0.0f;
-        }
-        s->sn_xf_pa[k] = 0.0f;
-        s->sn_pf_pa[k] = 0.0f;
-        s->sn_rf_mps[k] = 0.0f;
+}
+
+/* A wheel's part of the observer and of the brakes' balance, and its
+ * snapshots (wheels_follow, wheel_stands). */
+static void wheel_snapshots_reset(abs_prot_t *s, uint16_t k)
+{
+    uint16_t j;
+    s->obs_w_prev[k] = 0.0f;
+    s->bg_rf_mps[k] = 0.0f;
+    s->bg_r0_mps[k] = 0.0f;
+    s->bg_p0_pa[k] = 0.0f;
+    s->bg_rmin_mps[k] = 0.0f;
+    s->bg_rmax_mps[k] = 0.0f;
+    for (j = 0u; j < 2u; ++j) {
+        s->sn_rim_mps[j][k] = 0.0f;
+        s->sn_rmin_mps[j][k] = 0.0f;
+        s->sn_rmax_mps[j][k] = 0.0f;
+        s->sn_p_pa[j][k] = 0.0f;
+        s->sn_pmin_pa[j][k] = 0.0f;
+        s->sn_xs_pa[j][k] = 0.0f;
+        s->sn_ps_pa[j][k] = 0.0f;
     }
+    s->sn_xf_pa[k] = 0.0f;
+    s->sn_pf_pa[k] = 0.0f;
+    s->sn_rf_mps[k] = 0.0f;
+}
+
+/* The snapshots' ground speed and count, and the wait on wheels_follow. */
+static void snapshots_reset(abs_prot_t *s)
+{
     s->sn_have = 0u;
     s->sn_vf_mps = 0.0f;
     s->fw_deferred = false;
     s->fw_wait = 0u;
     s->sn_v_mps[0] = 0.0f;
     s->sn_v_mps[1] = 0.0f;
+}
+
+/* The ground speed's checks, the weight on wheels and the airborne time,
+ * and the thin-slip count. */
+static void ground_reset(abs_prot_t *s)
+{
     signal_reset(&s->ground);
     s->wow_time_s = 0.0f;
     s->airborne_time_s = 0.0f;
@@ -200,6 +231,22 @@ void abs_prot_reset(abs_prot_t *s)
     s->ground_repeat = 0u;
     s->thin_count = 0u;
     s->thin_v_mps = 0.0f;
+}
+
+void abs_prot_reset(abs_prot_t *s)
+{
+    uint16_t k;
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        wheel_checks_reset(s, k);
+        tyre_reset(s, k);
+        wheel_faults_reset(s, k);
+    }
+    observer_balance_reset(s);
+    for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
+        wheel_snapshots_reset(s, k);
+    }
+    snapshots_reset(s);
+    ground_reset(s);
 }
 
 void abs_prot_init(abs_prot_t *s)
