@@ -184,84 +184,83 @@ static uint16_t caution_step(abs_bcu_t *b, uint16_t fault)
     return (b->caution || !b->config_ok || (!armed && (cond != 0u))) ? ABS_STATUS_CAUTION : 0u;
 }
 
-uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16_t cap)
+/* The aircraft state of the period in x: the ground speed, its filtered
+ * derivative, the nominal wheel load and the pedal's demand. */
+static void aircraft_state(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
 {
-    float dt_s = dt_arg_s;
     const abs_bcu_params_t *p = &b->p;
-    abs_bcu_inputs_t *in = &b->in;
-    bcu_step_ctx_t x = {0};
-    uint16_t n = 0u;
-    uint16_t k;
-    uint16_t banks = (uint16_t)((p->n_wheels + 1u) / 2u);
-    bool send_bank[2] = {false, false};
-    uint16_t fault;
-    uint16_t status = 0u;
+    const abs_bcu_inputs_t *in = &b->in;
 
-    b->cnt.periods++;
-    x.law = bcu_law_of(p->algorithm);
-    if (!(dt_s > 0.0f) || !abs_is_finite(dt_s)) {
-        dt_s = 1.0e-3f;
-    }
-
-    fault = bcu_rx_supervise(b, &x); /* input supervision */
-
-    /* aircraft state */
-    x.v = in->ground_speed_mps;
+    x->v = in->ground_speed_mps;
     if (b->ax_primed) {
-        b->ax_mps2 = abs_lowpass(b->ax_mps2, (x.v - b->v_prev_mps) / dt_s, p->ax_tau_s, dt_s);
+        b->ax_mps2 = abs_lowpass(b->ax_mps2, (x->v - b->v_prev_mps) / dt_s, p->ax_tau_s, dt_s);
     } else {
         b->ax_mps2 = 0.0f;
-        b->ax_primed = x.rdu_ok[0];
+        b->ax_primed = x->rdu_ok[0];
     }
-    b->v_prev_mps = x.v;
-    x.ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
-    x.v_eff = abs_maxf(x.v, p->v_min_mps);
-    x.n_m = bcu_nominal_wheel_load(b, x.v, x.ax);
-    x.demand = abs_clampf(in->demand_pa, 0.0f, p->p_max_pa);
+    b->v_prev_mps = x->v;
+    x->ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
+    x->v_eff = abs_maxf(x->v, p->v_min_mps);
+    x->n_m = bcu_nominal_wheel_load(b, x->v, x->ax);
+    x->demand = abs_clampf(in->demand_pa, 0.0f, p->p_max_pa);
+}
+
+/* The configuration's, the pedal's and the protections' fault and status
+ * bits; the protections run on this period's inputs. Returns the status. */
+static uint16_t protections_words(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s, uint16_t *fault)
+{
+    const abs_bcu_params_t *p = &b->p;
+    uint16_t status;
 
     if (!b->config_ok) {
-        fault |= ABS_FAULT_CONFIG;
+        *fault |= ABS_FAULT_CONFIG;
     }
     status = b->config_ok ? ABS_STATUS_CONFIG_OK : 0u;
-    if (x.demand >= p->min_demand_pa) {
+    if (x->demand >= p->min_demand_pa) {
         status |= ABS_STATUS_BRAKING;
     }
-    if (x.demand_late) {
+    if (x->demand_late) {
         status |= ABS_STATUS_DEMAND_LATE;
     }
-    bcu_protections(b, &x, dt_s);
-    fault |= b->prot_out.fault;
+    bcu_protections(b, x, dt_s);
+    *fault |= b->prot_out.fault;
     status |= b->prot_out.status;
+    return status;
+}
 
-    /* Runway surprise (P7): a fixed reference that locked a wheel, or whose
-     * slip loop ran out of adaptation range, is beyond this runway's peak;
-     * the automatic reference takes over for the rest of the landing (until
-     * the aircraft is airborne again). */
+/* Runway surprise (P7): a fixed reference that locked a wheel, or whose
+ * slip loop ran out of adaptation range, is beyond this runway's peak;
+ * the automatic reference takes over for the rest of the landing (until
+ * the aircraft is airborne again). Sets x->auto_ref (and x->ref_switched);
+ * returns the status bit. */
+static uint16_t reference_escalation(abs_bcu_t *b, bcu_step_ctx_t *x)
+{
+    const abs_bcu_params_t *p = &b->p;
+
     if (b->ref_escalated && (b->prot.airborne_time_s >= p->prot.airborne_rearm_s)) {
         b->ref_escalated = false;
     }
     if (p->escalate_reference && !p->lambda_auto && !b->ref_escalated &&
         (b->escalate_request || ((b->prot_out.latch & ABS_FAULT_LOCKED_WHEEL) != 0u))) {
         b->ref_escalated = true; /* d1_hat pinned last period, or a wheel released now */
-        x.ref_switched = true;
+        x->ref_switched = true;
     }
     b->escalate_request = false;
-    x.auto_ref = p->lambda_auto || b->ref_escalated;
-    if (b->ref_escalated) {
-        status |= ABS_STATUS_REF_ESCALATED;
-    }
+    x->auto_ref = p->lambda_auto || b->ref_escalated;
+    return b->ref_escalated ? ABS_STATUS_REF_ESCALATED : 0u;
+}
 
-    b->nonfinite_now = false;
-    bcu_channels_step(b, &x, dt_s, send_bank, &fault, &status);
-    if (b->nonfinite_now) {
-        fault |= ABS_FAULT_NONFINITE; /* stands while a law keeps producing NaN/Inf */
-    }
-    b->fault_word = fault;
-    b->fault_latched |= fault; /* the status frame reports every fault of its interval */
-    b->status_word = (uint16_t)(status | caution_step(b, fault));
+/* command frames: a bank goes out when any of its channels fires; the other
+ * channel repeats the value its EMAC already holds. Returns the frames in
+ * out[] (n before). */
+static uint16_t emit_commands(abs_bcu_t *b, const bool send_bank[2], abs_can_frame_t *out, uint16_t n_in,
+                              uint16_t cap)
+{
+    const abs_bcu_params_t *p = &b->p;
+    uint16_t banks = (uint16_t)((p->n_wheels + 1u) / 2u);
+    uint16_t n = n_in;
+    uint16_t k;
 
-    /* command frames: a bank goes out when any of its channels fires; the other
-     * channel repeats the value its EMAC already holds */
     for (k = 0u; k < banks; ++k) {
         abs_bcu_cmd_t cmd;
         uint16_t w0 = (uint16_t)(2u * k);
@@ -270,7 +269,7 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
         }
         cmd.motor_speed_radps[0] = b->ch[w0].etm.held;
         cmd.motor_speed_radps[1] = ((w0 + 1u) < p->n_wheels) ? b->ch[w0 + 1u].etm.held : 0.0f;
-        cmd.echo = in->rdu_counter_a;
+        cmd.echo = b->in.rdu_counter_a;
         cmd.stamp = STAMP_NOW(b);
         if (abs_encode_bcu_cmd(&cmd, k, b->cmd_counter[k], &out[n]) == ABS_MSG_OK) {
             abs_bcu_rtt_t *r = &b->rtt[k];
@@ -285,6 +284,16 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
             b->fault_latched |= ABS_FAULT_NONFINITE;
         }
     }
+    return n;
+}
+
+/* The status frame, every status_every_periods or at once on a MANUAL change.
+ * Returns the frames in out[] (n before). */
+static uint16_t status_due(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n_in, uint16_t cap)
+{
+    const abs_bcu_params_t *p = &b->p;
+    uint16_t n = n_in;
+    uint16_t k;
 
     b->status_countdown = (uint16_t)(b->status_countdown - 1u);
     for (k = 0u; k < p->n_wheels; ++k) {
@@ -296,6 +305,44 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
         b->status_countdown = p->status_every_periods;
         n = emit_status(b, out, n, cap);
     }
+    return n;
+}
+
+uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16_t cap)
+{
+    float dt_s = dt_arg_s;
+    const abs_bcu_params_t *p = &b->p;
+    bcu_step_ctx_t x = {0};
+    uint16_t n = 0u;
+    bool send_bank[2] = {false, false};
+    uint16_t fault;
+    uint16_t status = 0u;
+
+    b->cnt.periods++;
+    x.law = bcu_law_of(p->algorithm);
+    if (!(dt_s > 0.0f) || !abs_is_finite(dt_s)) {
+        dt_s = 1.0e-3f;
+    }
+
+    fault = bcu_rx_supervise(b, &x); /* input supervision */
+
+    /* aircraft state */
+    aircraft_state(b, &x, dt_s);
+
+    status = protections_words(b, &x, dt_s, &fault);
+    status |= reference_escalation(b, &x);
+
+    b->nonfinite_now = false;
+    bcu_channels_step(b, &x, dt_s, send_bank, &fault, &status);
+    if (b->nonfinite_now) {
+        fault |= ABS_FAULT_NONFINITE; /* stands while a law keeps producing NaN/Inf */
+    }
+    b->fault_word = fault;
+    b->fault_latched |= fault; /* the status frame reports every fault of its interval */
+    b->status_word = (uint16_t)(status | caution_step(b, fault));
+
+    n = emit_commands(b, send_bank, out, n, cap);
+    n = status_due(b, out, n, cap);
     return n;
 }
 

@@ -8,11 +8,9 @@
 /* ------------------------------------------------------------------------- */
 /* Defaults: reference aircraft of SPEC section 2, gains of docs/control-law.md */
 
-void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
+/* The reference aircraft of SPEC section 2 (the nominal model). */
+static void model_defaults(abs_bcu_params_t *p)
 {
-    p->algorithm = alg;
-    p->n_wheels = 2u;
-
     p->model.mass_kg = 12000.0f;
     p->model.g_mps2 = 9.81f;
     p->model.rho = 1.225f;
@@ -30,7 +28,12 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->model.cb = 5.0e9f;
     p->model.l0 = 2.0e-4f;
     p->model.tyre = abs_tyre_dry_asphalt();
+}
 
+/* The slip loop of a channel: reference, onset, hand-over, limits, the
+ * escalation of the reference (P7) of algorithm alg. */
+static void channel_defaults(abs_bcu_params_t *p, abs_algorithm_t alg)
+{
     p->lambda_d = 0.12f;
     p->lambda_p = 0.17f;
     p->onset_time_s = 0.25f;
@@ -48,6 +51,11 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     /* the paper's laws escalate; the comparison laws keep the fixed reference */
     p->escalate_reference = bcu_algorithm_valid(alg) && bcu_laws[alg].escalates;
     p->escalate_d1_s = 0.1f;
+}
+
+/* The automatic slip reference (slip_reference.h). */
+static void slipref_defaults(abs_bcu_params_t *p)
+{
     p->slipref.lambda_init = 0.10f;
     p->slipref.lambda_min = 0.01f;
     p->slipref.lambda_max = 0.25f;
@@ -68,7 +76,11 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->slipref.wheel_damping = 0.0f;
     p->slipref.wheel_radius_m = 0.0f;
     p->slipref.kb = 0.0f;
+}
 
+/* The slip laws: BLF and QLF backstepping. */
+static void slip_law_defaults(abs_bcu_params_t *p)
+{
     p->blf.c1 = 0.05f;
     p->blf.r1 = 0.5f;
     p->blf.d1_min = -60.0f;
@@ -79,7 +91,12 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->qlf.r1 = 2000.0f;
     p->qlf.d1_min = -60.0f;
     p->qlf.d1_max = 60.0f;
+}
 
+/* The pressure laws: CSMC, backstepping, PI, the PID composition's servo, SMC
+ * (g2 and u_max derived by init). */
+static void pressure_law_defaults(abs_bcu_params_t *p)
+{
     p->csmc.c = 3.0f;
     p->csmc.eps1 = 80.0f;
     p->csmc.eps2 = 2.0e6f;
@@ -114,21 +131,33 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->smc.g2 = 0.0f;
     p->smc.u_max = 0.0f;
     p->smc.dx2d_tau = 0.005f;
+}
 
+/* The PID composition's slip PID. */
+static void pid_defaults(abs_bcu_params_t *p)
+{
     p->pid.kp = 1.0e7f;
     p->pid.ki = 3.0e8f;
     p->pid.kd = 0.0f;
     p->pid.d_tau = 0.005f;
     p->pid.out_min = 0.0f;
     p->pid.out_max = 10.0e6f;
+}
 
+/* The event trigger of the command frames (its mode set by init). */
+static void etm_defaults(abs_bcu_params_t *p)
+{
     p->etm.mode = ABS_ETM_NONE;
     p->etm.zeta = 20.0f;
     p->etm.theta = 0.5f;
     p->etm.gamma = 10.0f;
     p->etm.heartbeat_periods = 20u;
     p->etm.min_interval_periods = 1u;
+}
 
+/* Input supervision: time-outs, status period, counters, short gaps. */
+static void supervision_defaults(abs_bcu_params_t *p)
+{
     p->sensor_timeout_periods = 20u; /* P8: a gap of up to 20 ms is ridden through */
     p->fb_timeout_periods = 20u;
     p->demand_timeout_periods = 50u;
@@ -136,6 +165,21 @@ void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
     p->counter_max_delta = 1u;
     p->counter_max_jump = 4u; /* up to three frames lost: 3 ms of a 1 kHz stream */
     p->gap_hold_periods = 2u;
+}
+
+void abs_bcu_default_params(abs_bcu_params_t *p, abs_algorithm_t alg)
+{
+    p->algorithm = alg;
+    p->n_wheels = 2u;
+
+    model_defaults(p);
+    channel_defaults(p, alg);
+    slipref_defaults(p);
+    slip_law_defaults(p);
+    pressure_law_defaults(p);
+    pid_defaults(p);
+    etm_defaults(p);
+    supervision_defaults(p);
     abs_prot_default_params(&p->prot);
 }
 

@@ -91,72 +91,107 @@ static inline bool counter_accepts(abs_bcu_t *b, abs_e2e_rx_t *rx, uint16_t coun
     return true;
 }
 
+/* An RDU sensor frame (id A or B) decoded and, when accepted, into the
+ * inputs of its bank. Returns its status. */
+static abs_msg_status_t rx_rdu_sensor(abs_bcu_t *b, const abs_can_frame_t *f, uint32_t id)
+{
+    abs_msg_status_t st;
+    uint16_t counter = 0u;
+    abs_bcu_inputs_t *in = &b->in;
+    abs_rdu_sensor_t m;
+    uint16_t bank = (uint16_t)((id == ABS_ID_RDU_SENSOR_A) ? 0u : 1u);
+
+    st = abs_decode_rdu_sensor(f, bank, &m, &counter);
+    if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
+        /* a signal the RDU flags invalid keeps its flag with its frame
+         * (protections.c: not plausible while it stands); an invalid
+         * ground speed does not overwrite the other bank's */
+        in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
+        in->wheel_speed_radps[(2u * bank) + 1u] = m.wheel_speed_radps[1];
+        in->wheel_invalid[2u * bank] = m.wheel_invalid[0];
+        in->wheel_invalid[(2u * bank) + 1u] = m.wheel_invalid[1];
+        in->ground_invalid[bank] = m.ground_invalid;
+        if (!m.ground_invalid) {
+            in->ground_speed_mps = m.ground_speed_mps;
+        }
+        in->weight_on_wheels = m.weight_on_wheels;
+        in->age_rdu[bank] = 0u;
+        in->seen_rdu[bank] = true;
+        if (bank == 0u) {
+            in->rdu_counter_a = counter;
+        }
+    }
+    return st;
+}
+
+/* An EMAC feedback frame (id in the EMAC_FB range) decoded and, when
+ * accepted, into its wheel's inputs, its echoed stamp timing its bank's round
+ * trip. Returns its status. */
+static abs_msg_status_t rx_emac_fb(abs_bcu_t *b, const abs_can_frame_t *f, uint32_t id)
+{
+    abs_msg_status_t st;
+    uint16_t counter = 0u;
+    abs_bcu_inputs_t *in = &b->in;
+    abs_emac_fb_t m;
+    uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
+
+    st = abs_decode_emac_fb(f, i, &m, &counter);
+    if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_fb[i], counter, &st)) {
+        abs_bcu_rtt_t *r = &b->rtt[BANK_OF(i)];
+        in->pressure_pa[i] = m.pressure_pa;
+        in->emac_fault[i] = m.emac_fault;
+        in->emac_saturated[i] = m.emac_saturated;
+        /* the EMAC applied a command sent at or after the oldest one
+         * waiting (a lost one is passed by a later one): its round trip */
+        /* ... and only a stamp it did not echo before: an EMAC that
+         * applies nothing new keeps echoing an old one, which every 256
+         * periods looks recent mod 256 */
+        if (r->waiting && (m.cmd_stamp != r->echo_prev)) {
+            uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
+            if (rtt <= STAMP_AGE(b, r->wait_since)) {
+                r->late = rtt > ABS_LATENCY_MAX_PERIODS;
+                r->waiting = false;
+            }
+        }
+        r->echo_prev = m.cmd_stamp;
+        in->age_fb[i] = 0u;
+        in->seen_fb[i] = true;
+    }
+    return st;
+}
+
+/* A pilot demand frame decoded and, when accepted, into the demand and its
+ * age. Returns its status. */
+static abs_msg_status_t rx_pilot_demand(abs_bcu_t *b, const abs_can_frame_t *f)
+{
+    abs_msg_status_t st;
+    uint16_t counter = 0u;
+    abs_bcu_inputs_t *in = &b->in;
+    abs_pilot_demand_t m;
+
+    st = abs_decode_pilot_demand(f, &m, &counter);
+    if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_demand, counter, &st)) {
+        in->demand_pa = m.parking ? 0.0f : m.demand_pa;
+        in->age_demand = 0u;
+        in->seen_demand = true;
+        /* its age: the cockpit echoes the stamp of the last BCU_CMD it
+         * heard, at most a heartbeat old when the frame left */
+        in->demand_age_stamp = m.echo_valid ? STAMP_AGE(b, m.cmd_echo) : 0xFFFFu;
+    }
+    return st;
+}
+
 abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f)
 {
     abs_msg_status_t st = ABS_MSG_ERR_ID;
-    uint16_t counter = 0u;
-    abs_bcu_inputs_t *in = &b->in;
     uint32_t id = f->id;
 
     if ((id == ABS_ID_RDU_SENSOR_A) || (id == ABS_ID_RDU_SENSOR_B)) {
-        abs_rdu_sensor_t m;
-        uint16_t bank = (uint16_t)((id == ABS_ID_RDU_SENSOR_A) ? 0u : 1u);
-        st = abs_decode_rdu_sensor(f, bank, &m, &counter);
-        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_rdu[bank], counter, &st)) {
-            /* a signal the RDU flags invalid keeps its flag with its frame
-             * (protections.c: not plausible while it stands); an invalid
-             * ground speed does not overwrite the other bank's */
-            in->wheel_speed_radps[2u * bank] = m.wheel_speed_radps[0];
-            in->wheel_speed_radps[(2u * bank) + 1u] = m.wheel_speed_radps[1];
-            in->wheel_invalid[2u * bank] = m.wheel_invalid[0];
-            in->wheel_invalid[(2u * bank) + 1u] = m.wheel_invalid[1];
-            in->ground_invalid[bank] = m.ground_invalid;
-            if (!m.ground_invalid) {
-                in->ground_speed_mps = m.ground_speed_mps;
-            }
-            in->weight_on_wheels = m.weight_on_wheels;
-            in->age_rdu[bank] = 0u;
-            in->seen_rdu[bank] = true;
-            if (bank == 0u) {
-                in->rdu_counter_a = counter;
-            }
-        }
+        st = rx_rdu_sensor(b, f, id);
     } else if ((id >= ABS_ID_EMAC_FB_BASE) && (id < (ABS_ID_EMAC_FB_BASE + ABS_MAX_WHEELS))) {
-        abs_emac_fb_t m;
-        uint16_t i = (uint16_t)((id - ABS_ID_EMAC_FB_BASE) & 0x3u);
-        st = abs_decode_emac_fb(f, i, &m, &counter);
-        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_fb[i], counter, &st)) {
-            abs_bcu_rtt_t *r = &b->rtt[BANK_OF(i)];
-            in->pressure_pa[i] = m.pressure_pa;
-            in->emac_fault[i] = m.emac_fault;
-            in->emac_saturated[i] = m.emac_saturated;
-            /* the EMAC applied a command sent at or after the oldest one
-             * waiting (a lost one is passed by a later one): its round trip */
-            /* ... and only a stamp it did not echo before: an EMAC that
-             * applies nothing new keeps echoing an old one, which every 256
-             * periods looks recent mod 256 */
-            if (r->waiting && (m.cmd_stamp != r->echo_prev)) {
-                uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
-                if (rtt <= STAMP_AGE(b, r->wait_since)) {
-                    r->late = rtt > ABS_LATENCY_MAX_PERIODS;
-                    r->waiting = false;
-                }
-            }
-            r->echo_prev = m.cmd_stamp;
-            in->age_fb[i] = 0u;
-            in->seen_fb[i] = true;
-        }
+        st = rx_emac_fb(b, f, id);
     } else if (id == ABS_ID_PILOT_DEMAND) {
-        abs_pilot_demand_t m;
-        st = abs_decode_pilot_demand(f, &m, &counter);
-        if ((st == ABS_MSG_OK) && counter_accepts(b, &in->e2e_demand, counter, &st)) {
-            in->demand_pa = m.parking ? 0.0f : m.demand_pa;
-            in->age_demand = 0u;
-            in->seen_demand = true;
-            /* its age: the cockpit echoes the stamp of the last BCU_CMD it
-             * heard, at most a heartbeat old when the frame left */
-            in->demand_age_stamp = m.echo_valid ? STAMP_AGE(b, m.cmd_echo) : 0xFFFFu;
-        }
+        st = rx_pilot_demand(b, f);
     } else {
         st = ABS_MSG_ERR_ID;
     }

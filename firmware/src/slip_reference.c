@@ -30,22 +30,14 @@ void abs_slipref_reset(abs_slipref_t *s)
     s->elapsed_s = 0.0f;
 }
 
-abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float wheel_radps,
-                                      float pressure_pa, float load_n, float dt_s)
+/* The friction measured from the wheel equation (its filters primed on the
+ * first period): returns mu_m, and s->mu_hat smooths it. */
+static float measured_friction(abs_slipref_t *s, float lambda, float wheel_radps, float pressure_pa, float n,
+                               float dt_s)
 {
     const abs_slipref_params_t *p = &s->p;
-    abs_slipref_output_t out;
-    float n = abs_maxf(load_n, 100.0f);
     float wdot;
     float mu_m;
-    float x;
-    float y;
-    float sn;
-    float cs;
-    float a2;
-    float rate;
-    float acc;
-    float two_pi_f = 2.0f * ABS_PI_F * p->dither_hz;
 
     /* friction from the wheel equation, all terms through one low-pass */
     wdot = s->primed ? ((wheel_radps - s->w_prev) / dt_s) : 0.0f;
@@ -68,8 +60,19 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
         s->primed = true;
     }
     s->mu_hat = abs_lowpass(s->mu_hat, mu_m, p->mu_tau_s, dt_s);
+    return mu_m;
+}
 
-    /* slope at the dither frequency: I/Q demodulation of the high-passed signals */
+/* The I/Q demodulation at the dither frequency of the high-passed slip and
+ * friction mu_m. Returns the slip's squared amplitude a2. */
+static float demodulate(abs_slipref_t *s, float mu_m, float dt_s)
+{
+    const abs_slipref_params_t *p = &s->p;
+    float x;
+    float y;
+    float sn;
+    float cs;
+
     s->lambda_lp = abs_lowpass(s->lambda_lp, s->lambda_f, p->highpass_tau_s, dt_s);
     s->mu_lp = abs_lowpass(s->mu_lp, mu_m, p->highpass_tau_s, dt_s);
     x = s->lambda_f - s->lambda_lp;
@@ -80,7 +83,17 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     s->ql = abs_lowpass(s->ql, x * cs, p->demod_tau_s, dt_s);
     s->im = abs_lowpass(s->im, y * sn, p->demod_tau_s, dt_s);
     s->qm = abs_lowpass(s->qm, y * cs, p->demod_tau_s, dt_s);
-    a2 = (s->il * s->il) + (s->ql * s->ql);
+    return (s->il * s->il) + (s->ql * s->ql);
+}
+
+/* The search's rate of lambda_star at the slip lambda: none while settling or
+ * without excitation, down in a skid, else toward the target slope (s->slope
+ * from the demodulated signals of amplitude a2). */
+static float search_rate(abs_slipref_t *s, float lambda, float a2, float dt_s)
+{
+    const abs_slipref_params_t *p = &s->p;
+    float rate;
+
     s->elapsed_s = abs_minf(s->elapsed_s + dt_s, 1.0e6f);
     if (s->elapsed_s < p->settle_s) {
         rate = 0.0f;
@@ -94,8 +107,18 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     } else {
         rate = 0.0f;
     }
-    rate = abs_clampf(rate, -p->search_rate_max, p->search_rate_max);
-    s->lambda_star = abs_clampf(s->lambda_star + (rate * dt_s), p->lambda_min, p->lambda_max);
+    return abs_clampf(rate, -p->search_rate_max, p->search_rate_max);
+}
+
+/* lambda_star through the critically damped second-order filter into
+ * lambda_d and dlambda_d, then the dither on top: the reference output. */
+static abs_slipref_output_t filtered_reference(abs_slipref_t *s, float two_pi_f, float dt_s)
+{
+    const abs_slipref_params_t *p = &s->p;
+    abs_slipref_output_t out;
+    float acc;
+    float sn;
+    float cs;
 
     /* critically damped second-order filter: continuous lambda_d, dlambda_d, d2lambda_d */
     acc = (p->filter_wn * p->filter_wn * (s->lambda_star - s->lambda_d)) - (2.0f * p->filter_wn * s->dlambda_d);
@@ -113,4 +136,24 @@ abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float whee
     out.k_b = p->k_b;
     out.mu_hat = s->mu_hat;
     return out;
+}
+
+abs_slipref_output_t abs_slipref_step(abs_slipref_t *s, float lambda, float wheel_radps,
+                                      float pressure_pa, float load_n, float dt_s)
+{
+    const abs_slipref_params_t *p = &s->p;
+    float n = abs_maxf(load_n, 100.0f);
+    float mu_m;
+    float a2;
+    float rate;
+    float two_pi_f = 2.0f * ABS_PI_F * p->dither_hz;
+
+    mu_m = measured_friction(s, lambda, wheel_radps, pressure_pa, n, dt_s);
+
+    /* slope at the dither frequency: I/Q demodulation of the high-passed signals */
+    a2 = demodulate(s, mu_m, dt_s);
+    rate = search_rate(s, lambda, a2, dt_s);
+    s->lambda_star = abs_clampf(s->lambda_star + (rate * dt_s), p->lambda_min, p->lambda_max);
+
+    return filtered_reference(s, two_pi_f, dt_s);
 }
