@@ -287,158 +287,109 @@ void drain_pipe(int fd, Console& con) {
   while ((n = read(fd, b, sizeof b)) > 0) con.feed(b, static_cast<size_t>(n));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") return usage();
-  if (std::string(argv[1]) != "run") { std::fprintf(stderr, "%s: unknown command '%s'\n", kProg, argv[1]); return usage(); }
+// The command line of "abs-hil run".
+struct HilOptions {
   std::string scenario, transport = "lcm", mode = "realtime", iface = "vcan0", out, algorithm;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0", timeout_ms, trace_every, lcm_log;
   bool plots = true, netns = true, quiet = false, probe_on = true;
   std::string cpu_opt = "auto";
+  int fixed_cpu = -1;  // --cpu N
   std::vector<std::string> bcu_extra, plant_extra;
+};
+
+// Parses and checks the options and creates the output directory; returns -1 when
+// the run may go on, else the exit status.
+int parse_hil_args(int argc, char** argv, HilOptions& o) {
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) { std::fprintf(stderr, "%s: %s needs a value\n", kProg, a.c_str()); std::exit(2); }
       return argv[++i];
     };
-    if (a == "--transport") transport = value();
-    else if (a == "--mode") mode = value();
-    else if (a == "--iface") iface = value();
-    else if (a == "--out") out = value();
-    else if (a == "--algorithm") algorithm = value();
-    else if (a == "--lcm-url") lcm_url = value();
-    else if (a == "--timeout-ms") timeout_ms = value();
-    else if (a == "--trace-every") trace_every = value();
-    else if (a == "--lcm-log") lcm_log = value();
-    else if (a == "--no-plots") plots = false;
-    else if (a == "--no-netns") netns = false;
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--cpu") cpu_opt = value();
-    else if (a == "--no-probe") probe_on = false;
-    else if (a == "--bcu-opt") bcu_extra.push_back(value());
-    else if (a == "--plant-opt") plant_extra.push_back(value());
+    if (a == "--transport") o.transport = value();
+    else if (a == "--mode") o.mode = value();
+    else if (a == "--iface") o.iface = value();
+    else if (a == "--out") o.out = value();
+    else if (a == "--algorithm") o.algorithm = value();
+    else if (a == "--lcm-url") o.lcm_url = value();
+    else if (a == "--timeout-ms") o.timeout_ms = value();
+    else if (a == "--trace-every") o.trace_every = value();
+    else if (a == "--lcm-log") o.lcm_log = value();
+    else if (a == "--no-plots") o.plots = false;
+    else if (a == "--no-netns") o.netns = false;
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--cpu") o.cpu_opt = value();
+    else if (a == "--no-probe") o.probe_on = false;
+    else if (a == "--bcu-opt") o.bcu_extra.push_back(value());
+    else if (a == "--plant-opt") o.plant_extra.push_back(value());
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str()); return usage(); }
-    else if (scenario.empty()) scenario = a;
+    else if (o.scenario.empty()) o.scenario = a;
     else return usage();
   }
-  if (scenario.empty() || out.empty()) return usage();
-  if (transport != "lcm" && transport != "socketcan") { std::fprintf(stderr, "%s: --transport lcm|socketcan\n", kProg); return 2; }
-  if (mode != "lockstep" && mode != "realtime") { std::fprintf(stderr, "%s: --mode lockstep|realtime\n", kProg); return 2; }
-  int fixed_cpu = -1;
-  if (cpu_opt != "auto" && cpu_opt != "none") {
+  if (o.scenario.empty() || o.out.empty()) return usage();
+  if (o.transport != "lcm" && o.transport != "socketcan") { std::fprintf(stderr, "%s: --transport lcm|socketcan\n", kProg); return 2; }
+  if (o.mode != "lockstep" && o.mode != "realtime") { std::fprintf(stderr, "%s: --mode lockstep|realtime\n", kProg); return 2; }
+  if (o.cpu_opt != "auto" && o.cpu_opt != "none") {
     char* end = nullptr;
-    const long c = std::strtol(cpu_opt.c_str(), &end, 10);
-    if (cpu_opt.empty() || *end != '\0' || c < 0 || c > 1023) {
-      std::fprintf(stderr, "%s: --cpu auto|none|N, got '%s'\n", kProg, cpu_opt.c_str());
+    const long c = std::strtol(o.cpu_opt.c_str(), &end, 10);
+    if (o.cpu_opt.empty() || *end != '\0' || c < 0 || c > 1023) {
+      std::fprintf(stderr, "%s: --cpu auto|none|N, got '%s'\n", kProg, o.cpu_opt.c_str());
       return 2;
     }
-    fixed_cpu = static_cast<int>(c);
+    o.fixed_cpu = static_cast<int>(c);
   }
-  if (!file_exists(scenario)) { std::fprintf(stderr, "%s: no scenario file %s\n", kProg, scenario.c_str()); return 2; }
-  if (!run_cmd({"mkdir", "-p", out}, &algorithm) && !file_exists(out)) {
-    std::fprintf(stderr, "%s: cannot create %s\n", kProg, out.c_str());
+  if (!file_exists(o.scenario)) { std::fprintf(stderr, "%s: no scenario file %s\n", kProg, o.scenario.c_str()); return 2; }
+  if (!run_cmd({"mkdir", "-p", o.out}, &o.algorithm) && !file_exists(o.out)) {
+    std::fprintf(stderr, "%s: cannot create %s\n", kProg, o.out.c_str());
     return 2;
   }
+  return -1;
+}
 
-  const bool udpm = transport == "lcm" && lcm_url.rfind("udpm://", 0) == 0;
-  if (udpm && netns) {
-    std::string why;
-    if (!enter_private_netns(&why)) {
-      std::fprintf(stderr, "%s: cannot set up the private network namespace for LCM udpm: %s\n", kProg, why.c_str());
-      return 3;
-    }
-  }
+// What both processes take: the scenario, the bus and the algorithm.
+std::vector<std::string> common_args(const HilOptions& o) {
+  std::vector<std::string> common = {o.scenario, "--transport", o.transport, "--mode", o.mode};
+  if (o.transport == "socketcan") { common.push_back("--iface"); common.push_back(o.iface); }
+  else { common.push_back("--lcm-url"); common.push_back(o.lcm_url); }
+  if (!o.algorithm.empty()) { common.push_back("--algorithm"); common.push_back(o.algorithm); }
+  return common;
+}
 
-  std::vector<std::string> common = {scenario, "--transport", transport, "--mode", mode};
-  if (transport == "socketcan") { common.push_back("--iface"); common.push_back(iface); }
-  else { common.push_back("--lcm-url"); common.push_back(lcm_url); }
-  if (!algorithm.empty()) { common.push_back("--algorithm"); common.push_back(algorithm); }
-  const std::string own_file = out + "/bcu_own.json";
-  std::remove(own_file.c_str());
-
-  sigset_t set, oldmask;
-  sigemptyset(&set);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
-  // blocked before any thread starts: they inherit the mask, and the signals
-  // reach the harness through its signalfd
-  sigprocmask(SIG_BLOCK, &set, &oldmask);
-  // real time on a shared host: one CPU for both processes, kept awake (host_rt.hpp)
-  abs_host_rt::CpuKeeper keeper;
-  const bool place = mode == "realtime" && cpu_opt != "none";
-  if (place) {
-    std::string msg;
-    if (keeper.start(fixed_cpu, 300, &msg)) {
-      common.push_back("--cpu");
-      common.push_back(std::to_string(keeper.cpu()));
-    }
-    std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
-  }
-
-  std::vector<std::string> bcu_args = {ABS_BCU_PATH};
-  bcu_args.insert(bcu_args.end(), common.begin(), common.end());
-  if (mode == "realtime") { bcu_args.push_back("--self-timing"); bcu_args.push_back(own_file); }
-  bcu_args.insert(bcu_args.end(), bcu_extra.begin(), bcu_extra.end());
-  std::vector<std::string> plant_args = {ABS_PLANT_PATH};
-  plant_args.insert(plant_args.end(), common.begin(), common.end());
-  for (const char* o : {"--json", "record.json", "--trace", "trace.csv", "--summary", "summary.txt", "--timing", "timing.json"}) {
-    std::string s = o;
-    plant_args.push_back(s[0] == '-' ? s : out + "/" + s);
-  }
-  if (!timeout_ms.empty()) { plant_args.push_back("--timeout-ms"); plant_args.push_back(timeout_ms); }
-  if (!trace_every.empty()) { plant_args.push_back("--trace-every"); plant_args.push_back(trace_every); }
-  if (!quiet) plant_args.push_back("--progress");
-  plant_args.insert(plant_args.end(), plant_extra.begin(), plant_extra.end());
-  std::remove((out + "/record.json").c_str());
-  std::remove((out + "/summary.txt").c_str());
-
-
-  // the children's stderr comes through the harness (Console)
-  int errp[2];
-  if (pipe2(errp, O_CLOEXEC) != 0) { std::fprintf(stderr, "%s: pipe: %s\n", kProg, std::strerror(errno)); return 3; }
+// The pipe the children's stderr comes through to the harness (Console); false after
+// saying why when it cannot be made.
+bool error_pipe(int errp[2]) {
+  if (pipe2(errp, O_CLOEXEC) != 0) { std::fprintf(stderr, "%s: pipe: %s\n", kProg, std::strerror(errno)); return false; }
   fcntl(errp[0], F_SETFL, O_NONBLOCK);
   // a full pipe must never block a real-time process: it loses the line instead
   fcntl(errp[1], F_SETFL, O_NONBLOCK);
   fcntl(errp[1], F_SETPIPE_SZ, 1 << 20);
-  Console con;
-  const int sfd = signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
-  if (sfd < 0) { std::fprintf(stderr, "%s: signalfd: %s\n", kProg, std::strerror(errno)); return 3; }
+  return true;
+}
 
-  Child bcu{"abs-bcu"}, plant{"abs-plant"}, logger{"lcm-logger"};
-  pid_t pgid = 0;
-  if (!lcm_log.empty() && transport == "lcm") {
-    // logger first, so that it hears the run from its first frame
-    pgid = spawn(logger, {"/usr/bin/lcm-logger", "-f", "--lcm-url=" + lcm_url, lcm_log}, 0, oldmask, errp[1], true);
-    if (pgid < 0) return 3;
-    struct timespec ts{0, 300000000L};
-    nanosleep(&ts, nullptr);
+// The two processes' command lines: what both take (common), then each one's own.
+void child_args(const HilOptions& o, const std::vector<std::string>& common, const std::string& own_file,
+                std::vector<std::string>& bcu_args, std::vector<std::string>& plant_args) {
+  bcu_args = {ABS_BCU_PATH};
+  bcu_args.insert(bcu_args.end(), common.begin(), common.end());
+  if (o.mode == "realtime") { bcu_args.push_back("--self-timing"); bcu_args.push_back(own_file); }
+  bcu_args.insert(bcu_args.end(), o.bcu_extra.begin(), o.bcu_extra.end());
+  plant_args = {ABS_PLANT_PATH};
+  plant_args.insert(plant_args.end(), common.begin(), common.end());
+  for (const char* opt : {"--json", "record.json", "--trace", "trace.csv", "--summary", "summary.txt", "--timing", "timing.json"}) {
+    std::string s = opt;
+    plant_args.push_back(s[0] == '-' ? s : o.out + "/" + s);
   }
-  {
-    pid_t p = spawn(bcu, bcu_args, pgid, oldmask, errp[1]);
-    if (p < 0) { if (pgid > 0) kill(-pgid, SIGKILL); return 3; }
-    if (pgid == 0) pgid = p;
-  }
-  if (spawn(plant, plant_args, pgid, oldmask, errp[1]) < 0) { stop_group(pgid, {&bcu, &logger}); return 3; }
-  close(errp[1]);  // the children hold the write end: EOF once they are gone
-  std::fprintf(stderr, "%s: %s over %s%s: abs-bcu pid %d, abs-plant pid %d (process group %d)\n", kProg,
-               mode.c_str(), transport.c_str(), udpm && netns ? " in a private network namespace" : "",
-               static_cast<int>(bcu.pid), static_cast<int>(plant.pid), static_cast<int>(pgid));
+  if (!o.timeout_ms.empty()) { plant_args.push_back("--timeout-ms"); plant_args.push_back(o.timeout_ms); }
+  if (!o.trace_every.empty()) { plant_args.push_back("--trace-every"); plant_args.push_back(o.trace_every); }
+  if (!o.quiet) plant_args.push_back("--progress");
+  plant_args.insert(plant_args.end(), o.plant_extra.begin(), o.plant_extra.end());
+}
 
-  keeper.add(bcu.pid);
-  keeper.add(plant.pid);
-  abs_host_rt::WakeProbe probe;
-  const bool probing = mode == "realtime" && probe_on;
-  if (probing) {
-    std::string msg;
-    // priority 90, above the plant (81) and the BCU (80): the run can never
-    // delay it, so its lateness is the platform's alone, and a run that loses
-    // more periods than it did lost them itself (docs/hil.md "Timing verdict")
-    if (!probe.start(keeper.cpu(), 90, 1000u, &msg)) std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
-  }
-
-  int rc = 0;
-  std::string error;
+// Watches the run until the plant ends it, a process dies or a signal comes: the
+// exit status so far (0 or 1 from the plant, 3 a process failed, 130 interrupted),
+// with what went wrong in error.
+int supervise(Child& bcu, Child& plant, abs_host_rt::CpuKeeper& keeper, abs_host_rt::WakeProbe& probe, bool place,
+              int sfd, int err_fd, Console& con, std::string& error) {
   for (;;) {
     if (place) {
       const std::string moved = keeper.watch();
@@ -451,23 +402,20 @@ int main(int argc, char** argv) {
     reap(plant);
     if (!plant.running) {
       if (WIFEXITED(plant.status) && (WEXITSTATUS(plant.status) == 0 || WEXITSTATUS(plant.status) == 1)) {
-        rc = WEXITSTATUS(plant.status);
-      } else {
-        error = "abs-plant (pid " + std::to_string(plant.pid) + ") ended the run: " + describe(plant.status) +
-                (bcu.running ? "; stopping abs-bcu" : "");
-        rc = 3;
+        return WEXITSTATUS(plant.status);
       }
-      break;
+      error = "abs-plant (pid " + std::to_string(plant.pid) + ") ended the run: " + describe(plant.status) +
+              (bcu.running ? "; stopping abs-bcu" : "");
+      return 3;
     }
     if (!bcu.running) {
       error = "abs-bcu (pid " + std::to_string(bcu.pid) + ") died during the run: " + describe(bcu.status) +
               "; stopping abs-plant";
-      rc = 3;
-      break;
+      return 3;
     }
-    struct pollfd pf[2] = {{sfd, POLLIN, 0}, {errp[0], POLLIN, 0}};
+    struct pollfd pf[2] = {{sfd, POLLIN, 0}, {err_fd, POLLIN, 0}};
     poll(pf, 2, 200);
-    drain_pipe(errp[0], con);
+    drain_pipe(err_fd, con);
     struct signalfd_siginfo si;
     int sig = 0;
     while (read(sfd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
@@ -475,31 +423,19 @@ int main(int argc, char** argv) {
     }
     if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
       error = std::string("interrupted (") + strsignal(sig) + "): stopping abs-bcu and abs-plant";
-      rc = 130;
-      break;
+      return 130;
     }
   }
-  const bool was_awake = keeper.keeping_awake();
-  keeper.stop();
-  const abs_host_rt::ProbeResult floor = probing ? probe.stop() : abs_host_rt::ProbeResult{};
-  stop_group(pgid, {&bcu, &plant, &logger});
-  // what the children wrote until they ended (every writer is gone now)
-  drain_pipe(errp[0], con);
-  con.finish();
-  close(errp[0]);
-  close(sfd);
-  if (!error.empty()) std::fprintf(stderr, "%s: error: %s\n", kProg, error.c_str());
-  if (probing && floor.periods > 0) write_file((out + "/floor.json").c_str(),
-                                               abs_host_rt::probe_json(floor, keeper.cpu(), was_awake));
-  if (rc != 0 && rc != 1) {
-    std::fprintf(stderr, "%s: run failed; both processes stopped\n", kProg);
-    return rc;
-  }
+}
 
-  std::ifstream sf(out + "/summary.txt");
+// The plant's summary, the platform's floor and the placement on stdout; false
+// when the plant wrote no record.
+bool print_report(const HilOptions& o, bool probing, const abs_host_rt::ProbeResult& floor,
+                  const abs_host_rt::CpuKeeper& keeper) {
+  std::ifstream sf(o.out + "/summary.txt");
   std::stringstream ss;
   ss << sf.rdbuf();
-  if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return 3; }
+  if (ss.str().empty()) { std::fprintf(stderr, "%s: error: abs-plant wrote no record\n", kProg); return false; }
   std::fputs(ss.str().c_str(), stdout);
   if (probing && floor.periods > 0) {
     std::printf("  platform floor: a bare %s thread %s on CPU %d woke more than 500 us late in "
@@ -510,25 +446,141 @@ int main(int argc, char** argv) {
     if (keeper.moves() > 0)
       std::printf("  placement: the real-time processes followed another process's load %d times\n", keeper.moves());
   }
-  if (mode == "realtime") {
-    const int own_rc = judge_bcu_own_figures(out);
+  return true;
+}
+
+// The plots of the run (hil/tools/abs_plots.py), with the signals unblocked for it.
+void run_plots(const HilOptions& o, const sigset_t& oldmask) {
+  const std::string script = std::string(ABS_SOURCE_DIR) + "/hil/tools/abs_plots.py";
+  if (!file_exists(script)) {
+    std::fprintf(stderr, "%s: %s not found: no plots (record and trace are written)\n", kProg, script.c_str());
+  } else {
+    std::string why;
+    sigprocmask(SIG_SETMASK, &oldmask, nullptr);
+    if (!run_cmd({ABS_PYTHON, script, "--trace", o.out + "/trace.csv", "--record", o.out + "/record.json", "--out", o.out}, &why))
+      std::fprintf(stderr, "%s: warning: plots failed: %s\n", kProg, why.c_str());
+  }
+}
+
+// Starts the logger (with --lcm-log), abs-bcu and abs-plant in one process group;
+// returns the group, or -1 when one cannot start (the others stopped).
+pid_t start_children(const HilOptions& o, const std::vector<std::string>& bcu_args,
+                     const std::vector<std::string>& plant_args, const sigset_t& oldmask, int err_fd, Child& bcu,
+                     Child& plant, Child& logger) {
+  pid_t pgid = 0;
+  if (!o.lcm_log.empty() && o.transport == "lcm") {
+    // logger first, so that it hears the run from its first frame
+    pgid = spawn(logger, {"/usr/bin/lcm-logger", "-f", "--lcm-url=" + o.lcm_url, o.lcm_log}, 0, oldmask, err_fd, true);
+    if (pgid < 0) return -1;
+    struct timespec ts{0, 300000000L};
+    nanosleep(&ts, nullptr);
+  }
+  {
+    pid_t p = spawn(bcu, bcu_args, pgid, oldmask, err_fd);
+    if (p < 0) { if (pgid > 0) kill(-pgid, SIGKILL); return -1; }
+    if (pgid == 0) pgid = p;
+  }
+  if (spawn(plant, plant_args, pgid, oldmask, err_fd) < 0) { stop_group(pgid, {&bcu, &logger}); return -1; }
+  return pgid;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") return usage();
+  if (std::string(argv[1]) != "run") { std::fprintf(stderr, "%s: unknown command '%s'\n", kProg, argv[1]); return usage(); }
+  HilOptions o;
+  if (const int parsed = parse_hil_args(argc, argv, o); parsed >= 0) return parsed;
+
+  const bool udpm = o.transport == "lcm" && o.lcm_url.rfind("udpm://", 0) == 0;
+  if (udpm && o.netns) {
+    std::string why;
+    if (!enter_private_netns(&why)) {
+      std::fprintf(stderr, "%s: cannot set up the private network namespace for LCM udpm: %s\n", kProg, why.c_str());
+      return 3;
+    }
+  }
+
+  std::vector<std::string> common = common_args(o);
+  const std::string own_file = o.out + "/bcu_own.json";
+  std::remove(own_file.c_str());
+
+  sigset_t set, oldmask;
+  sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
+  // blocked before any thread starts: they inherit the mask, and the signals
+  // reach the harness through its signalfd
+  sigprocmask(SIG_BLOCK, &set, &oldmask);
+  // real time on a shared host: one CPU for both processes, kept awake (host_rt.hpp)
+  abs_host_rt::CpuKeeper keeper;
+  const bool place = o.mode == "realtime" && o.cpu_opt != "none";
+  if (place) {
+    std::string msg;
+    if (keeper.start(o.fixed_cpu, 300, &msg)) {
+      common.push_back("--cpu");
+      common.push_back(std::to_string(keeper.cpu()));
+    }
+    std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
+  }
+
+  std::vector<std::string> bcu_args, plant_args;
+  child_args(o, common, own_file, bcu_args, plant_args);
+  std::remove((o.out + "/record.json").c_str());
+  std::remove((o.out + "/summary.txt").c_str());
+
+  int errp[2];
+  if (!error_pipe(errp)) return 3;
+  Console con;
+  const int sfd = signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
+  if (sfd < 0) { std::fprintf(stderr, "%s: signalfd: %s\n", kProg, std::strerror(errno)); return 3; }
+
+  Child bcu{"abs-bcu"}, plant{"abs-plant"}, logger{"lcm-logger"};
+  const pid_t pgid = start_children(o, bcu_args, plant_args, oldmask, errp[1], bcu, plant, logger);
+  if (pgid < 0) return 3;
+  close(errp[1]);  // the children hold the write end: EOF once they are gone
+  std::fprintf(stderr, "%s: %s over %s%s: abs-bcu pid %d, abs-plant pid %d (process group %d)\n", kProg,
+               o.mode.c_str(), o.transport.c_str(), udpm && o.netns ? " in a private network namespace" : "",
+               static_cast<int>(bcu.pid), static_cast<int>(plant.pid), static_cast<int>(pgid));
+
+  keeper.add(bcu.pid);
+  keeper.add(plant.pid);
+  abs_host_rt::WakeProbe probe;
+  const bool probing = o.mode == "realtime" && o.probe_on;
+  if (probing) {
+    std::string msg;
+    // priority 90, above the plant (81) and the BCU (80): the run can never
+    // delay it, so its lateness is the platform's alone, and a run that loses
+    // more periods than it did lost them itself (docs/hil.md "Timing verdict")
+    if (!probe.start(keeper.cpu(), 90, 1000u, &msg)) std::fprintf(stderr, "%s: %s\n", kProg, msg.c_str());
+  }
+
+  std::string error;
+  int rc = supervise(bcu, plant, keeper, probe, place, sfd, errp[0], con, error);
+  const bool was_awake = keeper.keeping_awake();
+  keeper.stop();
+  const abs_host_rt::ProbeResult floor = probing ? probe.stop() : abs_host_rt::ProbeResult{};
+  stop_group(pgid, {&bcu, &plant, &logger});
+  // what the children wrote until they ended (every writer is gone now)
+  drain_pipe(errp[0], con);
+  con.finish();
+  close(errp[0]);
+  close(sfd);
+  if (!error.empty()) std::fprintf(stderr, "%s: error: %s\n", kProg, error.c_str());
+  if (probing && floor.periods > 0) write_file((o.out + "/floor.json").c_str(),
+                                               abs_host_rt::probe_json(floor, keeper.cpu(), was_awake));
+  if (rc != 0 && rc != 1) {
+    std::fprintf(stderr, "%s: run failed; both processes stopped\n", kProg);
+    return rc;
+  }
+  if (!print_report(o, probing, floor, keeper)) return 3;
+  if (o.mode == "realtime") {
+    const int own_rc = judge_bcu_own_figures(o.out);
     if (own_rc == 3) return 3;
     if (own_rc != 0) rc = own_rc;
   }
   std::fflush(stdout);
-
-  if (plots) {
-    const std::string script = std::string(ABS_SOURCE_DIR) + "/hil/tools/abs_plots.py";
-    if (!file_exists(script)) {
-      std::fprintf(stderr, "%s: %s not found: no plots (record and trace are written)\n", kProg, script.c_str());
-    } else {
-      std::string why;
-      sigprocmask(SIG_SETMASK, &oldmask, nullptr);
-      if (!run_cmd({ABS_PYTHON, script, "--trace", out + "/trace.csv", "--record", out + "/record.json", "--out", out}, &why))
-        std::fprintf(stderr, "%s: warning: plots failed: %s\n", kProg, why.c_str());
-    }
-  }
-  std::fprintf(stderr, "%s: report in %s (record.json, summary.txt, trace.csv, timing.json%s)\n", kProg, out.c_str(),
-               plots ? ", plots" : "");
+  if (o.plots) run_plots(o, oldmask);
+  std::fprintf(stderr, "%s: report in %s (record.json, summary.txt, trace.csv, timing.json%s)\n", kProg, o.out.c_str(),
+               o.plots ? ", plots" : "");
   return rc;
 }

@@ -358,9 +358,8 @@ void run_free(Bcu& b) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line (CLI11); parse_command_line returns -1 when the run may go on.
+struct Options {
   abs_proc::BusOptions bus;
   std::string scenario, algorithm, telemetry_url, telemetry_channel = "ABS_BCU";
   bool telemetry_off = false, no_harness = false;
@@ -369,35 +368,40 @@ int main(int argc, char** argv) {
   int cpu = -1;
   std::string self_timing;
   long burn_us = 0, drop_every = 0;
+};
+
+int parse_options(int argc, char** argv, Options& o) {
   CLI::App app{"abs-bcu"};
   abs_proc::keep_last_value(app);
-  abs_proc::add_bus_options(app, bus);
-  app.add_option("scenario", scenario);
-  app.add_option("--algorithm", algorithm);
-  app.add_option("--telemetry-url", telemetry_url);
-  app.add_option("--telemetry-channel", telemetry_channel);
-  app.add_flag("--no-telemetry", telemetry_off);
-  app.add_option("--rt-priority", rt_priority);
-  app.add_option("--tick-timeout-ms", tick_timeout_ms);
-  app.add_option("--cpu", cpu);
-  app.add_flag("--no-harness", no_harness);
-  app.add_option("--self-timing", self_timing);
-  app.add_option("--test-burn-us", burn_us);
-  app.add_option("--test-drop-every", drop_every);
+  abs_proc::add_bus_options(app, o.bus);
+  app.add_option("scenario", o.scenario);
+  app.add_option("--algorithm", o.algorithm);
+  app.add_option("--telemetry-url", o.telemetry_url);
+  app.add_option("--telemetry-channel", o.telemetry_channel);
+  app.add_flag("--no-telemetry", o.telemetry_off);
+  app.add_option("--rt-priority", o.rt_priority);
+  app.add_option("--tick-timeout-ms", o.tick_timeout_ms);
+  app.add_option("--cpu", o.cpu);
+  app.add_flag("--no-harness", o.no_harness);
+  app.add_option("--self-timing", o.self_timing);
+  app.add_option("--test-burn-us", o.burn_us);
+  app.add_option("--test-drop-every", o.drop_every);
   if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
-  if (scenario.empty()) return usage();
-  if (!abs_proc::check_bus_options(kProg, bus)) return 2;
-  abs_proc::install_signals();
+  if (o.scenario.empty()) return usage();
+  if (!abs_proc::check_bus_options(kProg, o.bus)) return 2;
+  return -1;
+}
 
-  static Bcu b;  // static: the BCU state stays in locked, pre-faulted memory
-  abs_bcu_params_t params;
+// The BCU's parameters and period from the scenario, and its restart faults.
+// Returns false (after saying why) when the scenario cannot run on a BCU process.
+bool configure(Bcu& b, const Options& o, abs_bcu_params_t& params) {
   try {
-    abs_hil::Scenario sc = abs_hil::load_scenario(scenario);
-    const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
+    abs_hil::Scenario sc = abs_hil::load_scenario(o.scenario);
+    const std::string alg = o.algorithm.empty() ? sc.controller.algorithm : o.algorithm;
     params = abs_hil::bcu_params_from_scenario(sc, alg);
     static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
     if (faults.any_hang())
-      throw std::runtime_error(scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
+      throw std::runtime_error(o.scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
                                "abs-campaign): a BCU process does not stop its own task");
     if (faults.any()) b.faults = &faults;
     b.params = params;
@@ -406,47 +410,29 @@ int main(int argc, char** argv) {
     b.period_us = static_cast<uint32_t>(std::lround(sc.simulation.bcu_period_s * 1e6));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
-    return 2;
+    return false;
   }
-  if (no_harness && bus.lockstep()) {
-    std::fprintf(stderr, "%s: --no-harness needs --mode realtime (without ticks there is no lockstep)\n", kProg);
-    return 2;
-  }
-  b.harness = !no_harness;
-  b.bind();
-  if (burn_us < 0 || burn_us > 100000 || drop_every < 0) {
-    std::fprintf(stderr, "%s: --test-burn-us takes 0..100000, --test-drop-every 0 (off) or more\n", kProg);
-    return 2;
-  }
-  b.burn_ns = burn_us * 1000L;
-  b.drop_every = static_cast<uint64_t>(drop_every);
-  // 10 min of 1 ms periods, reserved before the run (nothing without --self-timing)
-  static abs_hil::BcuOwnSamples own(self_timing.empty() ? 0u : 600000u);
-  if (!self_timing.empty()) b.own = &own;
-  if (tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
+  return true;
+}
 
-  if (!bus.lockstep()) {
-    char warn[512];
-    if (!hal_linux_pin_cpu(cpu, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
-    if (!hal_linux_rt_setup(rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
-  }
-  static abs_can_transport_t can;
-  abs_proc::open_transport(kProg, bus,
+// The bus, the telemetry and the HAL; returns 0, or the exit status when one cannot start.
+int open_io(Bcu& b, const Options& o, abs_can_transport_t& can) {
+  abs_proc::open_transport(kProg, o.bus,
                            {ABS_ID_RDU_SENSOR_A, ABS_ID_RDU_SENSOR_B, ABS_ID_EMAC_FB_BASE, ABS_ID_EMAC_FB_BASE + 1,
                             ABS_ID_EMAC_FB_BASE + 2, ABS_ID_EMAC_FB_BASE + 3, ABS_ID_PILOT_DEMAND, ABS_ID_HIL_TICK},
                            &can);
   b.can = &can;
-  if (!telemetry_off) {
-    if (!telemetry_url.empty()) {
+  if (!o.telemetry_off) {
+    if (!o.telemetry_url.empty()) {
       char err[512];
-      b.telemetry = abs_lcm_open_checked(telemetry_url.c_str(), err, sizeof err);
+      b.telemetry = abs_lcm_open_checked(o.telemetry_url.c_str(), err, sizeof err);
       if (!b.telemetry) { std::fprintf(stderr, "%s: telemetry: %s\n", kProg, err); return 3; }
     } else {
       b.telemetry = abs_can_transport_lcm(&can);  // LCM transport: same instance; SocketCAN: none
       b.telemetry_direct = abs_can_transport_lcm_direct(&can);
     }
   }
-  b.telemetry_channel = telemetry_channel;
+  b.telemetry_channel = o.telemetry_channel;
   hal_linux_fault_set_log_name(kProg);
   hal_linux_can_attach(&can);
   hal_fault_init();
@@ -454,21 +440,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: HAL init failed\n", kProg);
     return 3;
   }
-  if (!bus.lockstep()) hal_watchdog_start();  // in lockstep the plant sets the pace: nothing to supervise
-  if (!abs_bcu_init(&b.bcu, &params)) {
-    std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG): braking on the built-in set (NSMCR, declared dry)\n", kProg);
-  }
-  std::fprintf(stderr, "%s: %s, %s over %s%s%s, period %u us, telemetry %s\n", kProg,
-               abs_algorithm_name(params.algorithm), bus.mode.c_str(), bus.transport.c_str(),
-               bus.transport == "socketcan" ? " " : "", bus.transport == "socketcan" ? bus.iface.c_str() : "",
-               b.period_us, (b.telemetry || b.telemetry_direct) ? b.telemetry_channel.c_str() : "off");
+  if (!o.bus.lockstep()) hal_watchdog_start();  // in lockstep the plant sets the pace: nothing to supervise
+  return 0;
+}
 
-  if (no_harness) {
-    run_free(b);
-  } else {
-    run_loop(b, !bus.lockstep(), tick_timeout_ms * 1000000LL);
-  }
-
+// The counters at the end, and the self-timing record (--self-timing); the exit status.
+int report_stop(const Bcu& b, const Options& o, abs_hil::BcuOwnSamples& own) {
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "
                "%" PRIu32 " command frames, %" PRIu32 " deadline misses, %" PRIu32 " watchdog misses, "
@@ -477,17 +454,69 @@ int main(int argc, char** argv) {
                b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors + b.task.tx_refused, b.restarts);
   if (b.own) {
     abs_hil::BcuOwnTiming t = own.summary();
-    t.burn_us = static_cast<double>(burn_us);
+    t.burn_us = static_cast<double>(o.burn_us);
     t.drop_every = b.drop_every;
     abs_hil::judge_bcu_own(t);
     std::fputs(abs_hil::bcu_own_line(t).c_str(), stderr);
-    FILE* f = std::fopen(self_timing.c_str(), "w");
+    FILE* f = std::fopen(o.self_timing.c_str(), "w");
     const std::string text = abs_hil::json_text(abs_hil::bcu_own_json(t));
     if (!f || std::fputs(text.c_str(), f) < 0 || std::fclose(f) != 0) {
-      std::fprintf(stderr, "%s: cannot write %s: %s\n", kProg, self_timing.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "%s: cannot write %s: %s\n", kProg, o.self_timing.c_str(), std::strerror(errno));
       return 3;
     }
   }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const int rc = parse_options(argc, argv, o); rc >= 0) return rc;
+  abs_proc::install_signals();
+
+  static Bcu b;  // static: the BCU state stays in locked, pre-faulted memory
+  abs_bcu_params_t params;
+  if (!configure(b, o, params)) return 2;
+  if (o.no_harness && o.bus.lockstep()) {
+    std::fprintf(stderr, "%s: --no-harness needs --mode realtime (without ticks there is no lockstep)\n", kProg);
+    return 2;
+  }
+  b.harness = !o.no_harness;
+  b.bind();
+  if (o.burn_us < 0 || o.burn_us > 100000 || o.drop_every < 0) {
+    std::fprintf(stderr, "%s: --test-burn-us takes 0..100000, --test-drop-every 0 (off) or more\n", kProg);
+    return 2;
+  }
+  b.burn_ns = o.burn_us * 1000L;
+  b.drop_every = static_cast<uint64_t>(o.drop_every);
+  // 10 min of 1 ms periods, reserved before the run (nothing without --self-timing)
+  static abs_hil::BcuOwnSamples own(o.self_timing.empty() ? 0u : 600000u);
+  if (!o.self_timing.empty()) b.own = &own;
+  if (o.tick_timeout_ms < 1) { std::fprintf(stderr, "%s: --tick-timeout-ms must be at least 1\n", kProg); return 2; }
+
+  if (!o.bus.lockstep()) {
+    char warn[512];
+    if (!hal_linux_pin_cpu(o.cpu, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
+    if (!hal_linux_rt_setup(o.rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
+  }
+  static abs_can_transport_t can;
+  if (const int rc = open_io(b, o, can); rc != 0) return rc;
+  if (!abs_bcu_init(&b.bcu, &params)) {
+    std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG): braking on the built-in set (NSMCR, declared dry)\n", kProg);
+  }
+  std::fprintf(stderr, "%s: %s, %s over %s%s%s, period %u us, telemetry %s\n", kProg,
+               abs_algorithm_name(params.algorithm), o.bus.mode.c_str(), o.bus.transport.c_str(),
+               o.bus.transport == "socketcan" ? " " : "", o.bus.transport == "socketcan" ? o.bus.iface.c_str() : "",
+               b.period_us, (b.telemetry || b.telemetry_direct) ? b.telemetry_channel.c_str() : "off");
+
+  if (o.no_harness) {
+    run_free(b);
+  } else {
+    run_loop(b, !o.bus.lockstep(), o.tick_timeout_ms * 1000000LL);
+  }
+  const int rc = report_stop(b, o, own);
+  if (rc != 0) return rc;
   if (b.telemetry && b.telemetry != abs_can_transport_lcm(&can)) lcm_destroy(b.telemetry);
   abs_can_transport_close(&can);
   return 0;

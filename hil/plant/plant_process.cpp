@@ -501,14 +501,10 @@ bool write_file(const std::string& path, const std::string& body) {
   return true;
 }
 
-}  // namespace
-
-int run(const Options& o) {
-  const abs_proc::BusOptions& bus = o.bus;
-  abs_hil::Scenario sc;
-  std::string alg;
-  uint32_t status_every = 10;
-  abs_bcu_params_t bcu_params{};
+// The scenario, the algorithm and the BCU's parameters (validated as abs-sim does);
+// returns false after saying why when they do not load.
+bool configure(const Options& o, abs_hil::Scenario& sc, std::string& alg, uint32_t& status_every,
+               abs_bcu_params_t& bcu_params) {
   try {
     sc = abs_hil::load_scenario(o.scenario);
     if (o.substeps > 0) sc.simulation.substeps = o.substeps;
@@ -517,8 +513,119 @@ int run(const Options& o) {
     status_every = bcu_params.status_every_periods;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
-    return 2;
+    return false;
   }
+  return true;
+}
+
+// The bus and the telemetry (its own LCM instance, the transport's, or none);
+// returns 0, or the exit status when the telemetry cannot be opened.
+int open_io(const Options& o, BusLink& link, abs_can_transport_t& can) {
+  abs_proc::open_transport(kProg, o.bus,
+                           {ABS_ID_BCU_CMD_A, ABS_ID_BCU_CMD_B, ABS_ID_BCU_STATUS, ABS_ID_HIL_ACK}, &can);
+  link.can = &can;
+  if (!o.telemetry_url.empty()) {
+    char err[512];
+    link.lcm_pub = abs_lcm_open_checked(o.telemetry_url.c_str(), err, sizeof err);
+    if (!link.lcm_pub) { std::fprintf(stderr, "%s: telemetry: %s\n", kProg, err); return 3; }
+  } else {
+    link.lcm_pub = abs_can_transport_lcm(&can);
+  }
+  link.direct = !link.lcm_pub && abs_can_transport_lcm_direct(&can);
+  g_bcu_channel = o.bcu_channel;
+  if (link.direct) abs_can_transport_lcm_set_handler(&can, on_direct, nullptr);
+  if (link.lcm_pub) {
+    abs_lcm_bcu_telemetry_t_subscription_t* s =
+        abs_lcm_bcu_telemetry_t_subscribe(link.lcm_pub, o.bcu_channel.c_str(), on_telemetry, nullptr);
+    if (s) abs_lcm_bcu_telemetry_t_subscription_set_queue_capacity(s, 1000);
+  }
+  link.separate_lcm = link.lcm_pub && link.lcm_pub != abs_can_transport_lcm(&can);
+  return 0;
+}
+
+// Waits for the BCU's first frame; returns 0, or the exit status (interrupted, no BCU).
+int wait_for_bcu(const Options& o, BusLink& link, abs_can_transport_t& can) {
+  const abs_proc::BusOptions& bus = o.bus;
+  const int64_t until = abs_monotonic_ns() + static_cast<int64_t>(o.ready_timeout_ms) * 1000000LL;
+  while (!link.ready_seen && !abs_proc::g_stop && abs_monotonic_ns() < until) {
+    abs_can_transport_wait(&can, std::min<int64_t>(until, abs_monotonic_ns() + 50000000LL));
+    link.drain();
+  }
+  if (abs_proc::g_stop) { std::fprintf(stderr, "%s: interrupted while waiting for the BCU\n", kProg); return 130; }
+  if (!link.ready_seen) {
+    std::fprintf(stderr,
+                 o.free_running
+                     ? "%s: no BCU_STATUS within %.1f s on %s (channel/interface %s): is the BCU powered and on "
+                       "the bus (abs-bcu --no-harness with the same --transport, --channel/--iface, --lcm-url)?\n"
+                     : "%s: no BCU answered within %.1f s on %s (channel/interface %s): is abs-bcu running with the "
+                       "same --transport, --channel/--iface and --lcm-url?\n",
+                 kProg, o.ready_timeout_ms / 1000.0, bus.transport.c_str(),
+                 bus.transport == "lcm" ? bus.channel.c_str() : bus.iface.c_str());
+    return 4;
+  }
+  return 0;
+}
+
+// The trace's last rows: the telemetry still on its way, then the rows to the file
+// (in real time they waited in memory). Returns false when the file cannot be written.
+bool finish_trace(const Options& o, BusLink& link, abs_can_transport_t& can, uint64_t periods, std::ofstream& tf,
+                  const std::ostringstream& trace_mem, bool lockstep) {
+  const int64_t until = abs_monotonic_ns() + 300000000LL;
+  while (!link.pending.empty() && link.telemetry_seen && abs_monotonic_ns() < until) {
+    abs_can_transport_wait(&can, abs_monotonic_ns() + 20000000LL);
+    link.drain();
+    link.pump_separate();
+    link.flush_rows(periods, false);
+    if (link.pending.empty()) break;
+    if (!link.have_telemetry(link.pending.front().k) && abs_monotonic_ns() > until - 200000000LL)
+      break;  // 100 ms without this row's telemetry: give up, leave its BCU columns empty
+  }
+  link.flush_rows(periods, true);
+  if (!lockstep) tf << trace_mem.str();
+  tf.close();
+  if (!tf) { std::fprintf(stderr, "%s: cannot write %s\n", kProg, o.trace.c_str()); return false; }
+  return true;
+}
+
+// The timing file and its line on stderr; returns false when the file cannot be written.
+bool write_timing(const Options& o, const BusLink& link, const abs_hil::RunRecord& rec, double wall_s, double dt,
+                  bool lockstep) {
+  const abs_proc::BusOptions& bus = o.bus;
+  const double sim_s = static_cast<double>(rec.periods) * dt;
+  abs_hil::Json tj;
+  tj["mode"] = bus.mode;
+  tj["transport"] = bus.transport;
+  tj["period_us"] = abs_hil::json_fixed(link.T / 1000.0, 1);
+  tj["periods"] = rec.periods;
+  tj["simulated_s"] = abs_hil::json_fixed(sim_s, 4);
+  tj["wall_s"] = abs_hil::json_fixed(wall_s, 4);
+  tj["speed_x_realtime"] = abs_hil::json_fixed(wall_s > 0 ? sim_s / wall_s : 0.0, 3);
+  if (!lockstep) {
+    tj["guard_us"] = link.guard_us;
+    tj["acks_in_period"] = link.acks_current;
+    tj["acks_after_guard"] = link.acks_other;
+    tj["acks_stale"] = link.acks_stale;
+    tj["timing"] = abs_hil::timing_json(link.rt);
+  }
+  const std::string body = abs_hil::json_text(tj);
+  const bool ok = write_file(o.timing_file, body);
+  if (!lockstep)
+    std::fprintf(stderr, "%s: %s", kProg, abs_hil::verdict_line(link.rt).c_str() + 2);
+  else
+    std::fprintf(stderr, "%s: %.2f s simulated in %.2f s wall (%.1f x real time)\n", kProg, sim_s, wall_s,
+                 wall_s > 0 ? sim_s / wall_s : 0.0);
+  return ok;
+}
+
+}  // namespace
+
+int run(const Options& o) {
+  const abs_proc::BusOptions& bus = o.bus;
+  abs_hil::Scenario sc;
+  std::string alg;
+  uint32_t status_every = 10;
+  abs_bcu_params_t bcu_params{};
+  if (!configure(o, sc, alg, status_every, bcu_params)) return 2;
   const double dt = sc.simulation.bcu_period_s;
   const bool lockstep = bus.lockstep();
   // before real time: the oracle is a whole simulated stop, and run between
@@ -541,48 +648,9 @@ int run(const Options& o) {
     if (!hal_linux_rt_setup(o.rt_priority, warn, sizeof warn)) std::fprintf(stderr, "%s: %s\n", kProg, warn);
   }
   static abs_can_transport_t can;
-  abs_proc::open_transport(kProg, bus,
-                           {ABS_ID_BCU_CMD_A, ABS_ID_BCU_CMD_B, ABS_ID_BCU_STATUS, ABS_ID_HIL_ACK}, &can);
-  link.can = &can;
-  if (!o.telemetry_url.empty()) {
-    char err[512];
-    link.lcm_pub = abs_lcm_open_checked(o.telemetry_url.c_str(), err, sizeof err);
-    if (!link.lcm_pub) { std::fprintf(stderr, "%s: telemetry: %s\n", kProg, err); return 3; }
-  } else {
-    link.lcm_pub = abs_can_transport_lcm(&can);
-  }
-  link.direct = !link.lcm_pub && abs_can_transport_lcm_direct(&can);
-  g_bcu_channel = o.bcu_channel;
-  if (link.direct) abs_can_transport_lcm_set_handler(&can, on_direct, nullptr);
-  if (link.lcm_pub) {
-    abs_lcm_bcu_telemetry_t_subscription_t* s =
-        abs_lcm_bcu_telemetry_t_subscribe(link.lcm_pub, o.bcu_channel.c_str(), on_telemetry, nullptr);
-    if (s) abs_lcm_bcu_telemetry_t_subscription_set_queue_capacity(s, 1000);
-  }
-  link.separate_lcm = link.lcm_pub && link.lcm_pub != abs_can_transport_lcm(&can);
-
+  if (const int rc = open_io(o, link, can); rc != 0) return rc;
   if (o.pil_params) send_pil_params(link, bcu_params);
-
-  // --- wait for the BCU ---
-  {
-    const int64_t until = abs_monotonic_ns() + static_cast<int64_t>(o.ready_timeout_ms) * 1000000LL;
-    while (!link.ready_seen && !abs_proc::g_stop && abs_monotonic_ns() < until) {
-      abs_can_transport_wait(&can, std::min<int64_t>(until, abs_monotonic_ns() + 50000000LL));
-      link.drain();
-    }
-    if (abs_proc::g_stop) { std::fprintf(stderr, "%s: interrupted while waiting for the BCU\n", kProg); return 130; }
-    if (!link.ready_seen) {
-      std::fprintf(stderr,
-                   o.free_running
-                       ? "%s: no BCU_STATUS within %.1f s on %s (channel/interface %s): is the BCU powered and on "
-                         "the bus (abs-bcu --no-harness with the same --transport, --channel/--iface, --lcm-url)?\n"
-                       : "%s: no BCU answered within %.1f s on %s (channel/interface %s): is abs-bcu running with the "
-                         "same --transport, --channel/--iface and --lcm-url?\n",
-                   kProg, o.ready_timeout_ms / 1000.0, bus.transport.c_str(),
-                   bus.transport == "lcm" ? bus.channel.c_str() : bus.iface.c_str());
-      return 4;
-    }
-  }
+  if (const int rc = wait_for_bcu(o, link, can); rc != 0) return rc;
   std::fprintf(stderr, "%s: %s on %s, %s%s over %s, BCU ready\n", kProg, alg.c_str(), sc.name.c_str(),
                bus.mode.c_str(), o.free_running ? " (free-running)" : "", bus.transport.c_str());
 
@@ -608,52 +676,11 @@ int run(const Options& o) {
   rec.transport = bus.transport;
   rec.mode = bus.mode;
   if (!lockstep) finish_timing(link, rec, wall_s, dt, status_every);
-
-  // remaining telemetry for the trace
-  if (tf.is_open()) {
-    const int64_t until = abs_monotonic_ns() + 300000000LL;
-    while (!link.pending.empty() && link.telemetry_seen && abs_monotonic_ns() < until) {
-      abs_can_transport_wait(&can, abs_monotonic_ns() + 20000000LL);
-      link.drain();
-      link.pump_separate();
-      link.flush_rows(res.periods, false);
-      if (link.pending.empty()) break;
-      if (!link.have_telemetry(link.pending.front().k) && abs_monotonic_ns() > until - 200000000LL)
-        break;  // 100 ms without this row's telemetry: give up, leave its BCU columns empty
-    }
-    link.flush_rows(res.periods, true);
-    if (!lockstep) tf << trace_mem.str();
-    tf.close();
-    if (!tf) { std::fprintf(stderr, "%s: cannot write %s\n", kProg, o.trace.c_str()); return 2; }
-  }
+  if (tf.is_open() && !finish_trace(o, link, can, res.periods, tf, trace_mem, lockstep)) return 2;
 
   const std::string text = abs_hil::summary(rec);
   bool ok = write_file(o.json, abs_hil::to_json(rec)) && write_file(o.summary_file, text);
-  {
-    const double sim_s = static_cast<double>(rec.periods) * dt;
-    abs_hil::Json tj;
-    tj["mode"] = bus.mode;
-    tj["transport"] = bus.transport;
-    tj["period_us"] = abs_hil::json_fixed(link.T / 1000.0, 1);
-    tj["periods"] = rec.periods;
-    tj["simulated_s"] = abs_hil::json_fixed(sim_s, 4);
-    tj["wall_s"] = abs_hil::json_fixed(wall_s, 4);
-    tj["speed_x_realtime"] = abs_hil::json_fixed(wall_s > 0 ? sim_s / wall_s : 0.0, 3);
-    if (!lockstep) {
-      tj["guard_us"] = link.guard_us;
-      tj["acks_in_period"] = link.acks_current;
-      tj["acks_after_guard"] = link.acks_other;
-      tj["acks_stale"] = link.acks_stale;
-      tj["timing"] = abs_hil::timing_json(link.rt);
-    }
-    const std::string body = abs_hil::json_text(tj);
-    ok = write_file(o.timing_file, body) && ok;
-    if (!lockstep)
-      std::fprintf(stderr, "%s: %s", kProg, abs_hil::verdict_line(link.rt).c_str() + 2);
-    else
-      std::fprintf(stderr, "%s: %.2f s simulated in %.2f s wall (%.1f x real time)\n", kProg, sim_s, wall_s,
-                   wall_s > 0 ? sim_s / wall_s : 0.0);
-  }
+  ok = write_timing(o, link, rec, wall_s, dt, lockstep) && ok;
   if (link.separate_lcm) lcm_destroy(link.lcm_pub);
   abs_can_transport_close(&can);
   if (!ok) return 2;

@@ -159,10 +159,8 @@ PropertySample sample_of(const abs_plant::PlantState& st, const double* signals,
 PropertyChecker::PropertyChecker(RunFacts facts, double period_s, PropertyBounds bounds)
     : facts_(std::move(facts)), dt_(period_s), b_(bounds) {}
 
-void PropertyChecker::sample(const PropertySample& s) {
-  ++samples_;
-  const int n = std::clamp(s.n_wheels, 0, abs_plant::kMaxWheels);
-  // P6: every value of the period
+// P6: every value of the period finite
+void PropertyChecker::sample_finite(const PropertySample& s, int n) {
   std::size_t bad = 0;
   for (double x : {s.t_s, s.V_mps, s.demand_pa}) bad += std::isfinite(x) ? 0u : 1u;
   for (int w = 0; w < n; ++w) {
@@ -172,12 +170,13 @@ void PropertyChecker::sample(const PropertySample& s) {
   for (std::size_t i = 0; i < s.n_signals && s.signals; ++i) bad += std::isfinite(s.signals[i]) ? 0u : 1u;
   if (bad && non_finite_ == 0) first_non_finite_t_s_ = s.t_s;
   non_finite_ += bad;
+}
 
-  // P1: total time with any wheel locked above the lock speed; in manual,
-  // before the pilot could act, apart
+// P1: total time with any wheel locked above the lock speed; in manual,
+// before the pilot could act, apart. Returns whether the period is in manual (P9 uses it)
+bool PropertyChecker::sample_lock(const PropertySample& s, int n, uint16_t sw) {
   bool following = false;
   for (int w = 0; w < n; ++w) following = following || s.follows_pedal[static_cast<std::size_t>(w)];
-  const uint16_t sw = s.status_seen ? s.status_word : 0u;
   const bool manual = following || s.command_lost || (sw & ABS_STATUS_MANUAL) != 0u;
   if (manual) {
     if (manual_since_ < 0.0) manual_since_ = s.t_s;
@@ -190,9 +189,12 @@ void PropertyChecker::sample(const PropertySample& s) {
   bool locked = false;
   for (int w = 0; w < n; ++w) locked = locked || s.slip[static_cast<std::size_t>(w)] > b_.lock_slip;
   if (locked && s.V_mps > b_.lock_speed_mps) (excused ? lock_excused_s_ : lock_total_s_) += dt_;
+  return manual;
+}
 
-  // P9: the caution the cockpit shows (the BCU's bit, or the BCU silent) against
-  // what the BCU reports and what the EMACs do
+// P9: the caution the cockpit shows (the BCU's bit, or the BCU silent) against
+// what the BCU reports and what the EMACs do
+void PropertyChecker::sample_caution(const PropertySample& s, uint16_t sw, bool manual) {
   // (silent from the start counts: the cockpit annunciates a BCU it has not
   // heard for 100 ms, whether or not it ever heard it)
   silent_lit_ = silent_lit_ || s.status_age_periods > kStatusSilentPeriods;
@@ -220,8 +222,11 @@ void PropertyChecker::sample(const PropertySample& s) {
     degraded_worst_s_ = degraded_wait_s_;
     degraded_worst_at_s_ = s.t_s - degraded_wait_s_ + dt_;
   }
+}
 
-  // P3: longest stretch of one wheel above demand + margin
+// P3: longest stretch of one wheel above demand + margin; returns the highest
+// pressure of the period (P2 uses it)
+double PropertyChecker::sample_over_demand(const PropertySample& s, int n) {
   double max_p = 0.0;
   for (int w = 0; w < n; ++w) {
     const auto k = static_cast<std::size_t>(w);
@@ -244,8 +249,11 @@ void PropertyChecker::sample(const PropertySample& s) {
       over_need_s_ = need_s;
     }
   }
+  return max_p;
+}
 
-  // P10: an EMAC that follows the pedal, within 0.3 MPa of it
+// P10: an EMAC that follows the pedal, within 0.3 MPa of it
+void PropertyChecker::sample_manual(const PropertySample& s, int n) {
   for (int w = 0; w < n; ++w) {
     const auto k = static_cast<std::size_t>(w);
     if (!s.follows_pedal[k]) {
@@ -268,193 +276,209 @@ void PropertyChecker::sample(const PropertySample& s) {
       man_longest_at_s_ = s.t_s - man_run_s_[k] + dt_;
     }
   }
+}
+
+void PropertyChecker::sample(const PropertySample& s) {
+  ++samples_;
+  const int n = std::clamp(s.n_wheels, 0, abs_plant::kMaxWheels);
+  sample_finite(s, n);
+  const uint16_t sw = s.status_seen ? s.status_word : 0u;
+  const bool manual = sample_lock(s, n, sw);
+  sample_caution(s, sw, manual);
+  const double max_p = sample_over_demand(s, n);
+  sample_manual(s, n);
 
   // P2: pedal releases
   releases_.sample(s.t_s, s.demand_pa, max_p);
   last_demand_pa_ = s.demand_pa;
 }
 
-std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
-  if (!finished_) releases_.finish(r.stop_time_s);
-  finished_ = true;
-  std::vector<PropertyResult> out;
+// P5 and P8: the distance against the run without the fault
+PropertyResult PropertyChecker::against_reference(const RunRecord& r, const char* id, const char* name,
+                                                  double factor) const {
+  const double ref = *facts_.reference_distance_m;
+  if (!r.stopped)
+    return result(id, name, Verdict::violated, kNan, factor, "x reference",
+                  fmt("not stopped after %.1f s (%.1f m; %.1f m without the fault)", r.stop_time_s, r.distance_m, ref));
+  if (!(ref > 0.0) || !std::isfinite(ref))
+    return not_judged(id, name, "x reference", fmt("reference distance %.1f m is not a distance", ref));
+  const double ratio = r.distance_m / ref;
+  return result(id, name, ratio <= factor ? Verdict::holds : Verdict::violated, ratio, factor, "x reference",
+                fmt("%.1f m = %.4f x %.1f m without the fault, bound %.4f x", r.distance_m, ratio, ref, factor));
+}
 
-  // P1
-  {
-    const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
-    out.push_back(result("P1", "no lock", ok ? Verdict::holds : Verdict::violated, lock_total_s_, b_.lock_total_s, "s",
-                         fmt("a wheel above slip %.2f while V > %.0f m/s for %.3f s in total, bound %.3f s"
-                             "; %.3f s more in manual before the pilot could act (reaction %.1f s)",
-                             b_.lock_slip, b_.lock_speed_mps, lock_total_s_, b_.lock_total_s, lock_excused_s_,
-                             facts_.caution_reaction_s)));
-  }
+// P1: the time locked against its bound
+PropertyResult PropertyChecker::p1_no_lock() const {
+  const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
+  return result("P1", "no lock", ok ? Verdict::holds : Verdict::violated, lock_total_s_, b_.lock_total_s, "s",
+                fmt("a wheel above slip %.2f while V > %.0f m/s for %.3f s in total, bound %.3f s"
+                    "; %.3f s more in manual before the pilot could act (reaction %.1f s)",
+                    b_.lock_slip, b_.lock_speed_mps, lock_total_s_, b_.lock_total_s, lock_excused_s_,
+                    facts_.caution_reaction_s));
+}
 
-  // P2
-  {
-    const auto& rel = releases_.releases();
-    if (rel.empty()) {
-      out.push_back(not_judged("P2", "release authority", "s", "the pedal is never released"));
+// P2: the longest pedal release against its bound
+PropertyResult PropertyChecker::p2_release() const {
+  const auto& rel = releases_.releases();
+  if (rel.empty()) {
+    return not_judged("P2", "release authority", "s", "the pedal is never released");
+  } else {
+    const ReleaseTracker::Release* worst = &rel.front();
+    const ReleaseTracker::Release* cut = nullptr;  // ended early by the run's end or a re-apply
+    for (const auto& x : rel) {
+      if (x.duration_s > worst->duration_s) worst = &x;
+      if (!x.completed && x.duration_s <= b_.release_s + kEps && !cut) cut = &x;
+    }
+    const double dur = worst->duration_s;
+    const char* how = worst->completed ? "every brake below 0.5 MPa after"
+                                       : (worst->reapplied ? "brakes still above 0.5 MPa at the re-apply after"
+                                                           : "brakes still above 0.5 MPa at the end of the run after");
+    const std::string line = fmt("%zu release(s); longest from t = %.3f s: %s %.3f s, bound %.3f s", rel.size(),
+                                 worst->t_s, how, dur, b_.release_s);
+    if (dur > b_.release_s + kEps) {
+      return result("P2", "release authority", Verdict::violated, dur, b_.release_s, "s", line);
+    } else if (cut) {
+      return not_judged("P2", "release authority", "s",
+                        fmt("the release at t = %.3f s was cut short after %.3f s by %s before the brakes "
+                            "fell below 0.5 MPa",
+                            cut->t_s, cut->duration_s, cut->reapplied ? "the re-apply" : "the end of the run"));
     } else {
-      const ReleaseTracker::Release* worst = &rel.front();
-      const ReleaseTracker::Release* cut = nullptr;  // ended early by the run's end or a re-apply
-      for (const auto& x : rel) {
-        if (x.duration_s > worst->duration_s) worst = &x;
-        if (!x.completed && x.duration_s <= b_.release_s + kEps && !cut) cut = &x;
-      }
-      const double dur = worst->duration_s;
-      const char* how = worst->completed ? "every brake below 0.5 MPa after"
-                                         : (worst->reapplied ? "brakes still above 0.5 MPa at the re-apply after"
-                                                             : "brakes still above 0.5 MPa at the end of the run after");
-      const std::string line = fmt("%zu release(s); longest from t = %.3f s: %s %.3f s, bound %.3f s", rel.size(),
-                                   worst->t_s, how, dur, b_.release_s);
-      if (dur > b_.release_s + kEps) {
-        out.push_back(result("P2", "release authority", Verdict::violated, dur, b_.release_s, "s", line));
-      } else if (cut) {
-        out.push_back(not_judged("P2", "release authority", "s",
-                                 fmt("the release at t = %.3f s was cut short after %.3f s by %s before the brakes "
-                                     "fell below 0.5 MPa",
-                                     cut->t_s, cut->duration_s, cut->reapplied ? "the re-apply" : "the end of the run")));
-      } else {
-        out.push_back(result("P2", "release authority", Verdict::holds, dur, b_.release_s, "s", line));
-      }
+      return result("P2", "release authority", Verdict::holds, dur, b_.release_s, "s", line);
     }
   }
+}
 
-  // P3
-  {
-    const bool ok = over_late_s_ <= b_.over_demand_s + kEps;
-    std::string line = fmt("worst stretch with a pressure above demand + %.1f MPa: %.3f s", b_.over_demand_pa / 1e6,
-                           over_longest_s_);
-    if (over_longest_s_ > 0) line += fmt(" from t = %.3f s", over_longest_at_s_);
-    line += fmt(", of which %.3f s the screw needs at full speed: %.3f s late (largest excess %.2f MPa), bound %.3f s",
-                over_need_s_, over_late_s_, over_worst_pa_ / 1e6, b_.over_demand_s);
-    out.push_back(result("P3", "the pedal is an upper bound", ok ? Verdict::holds : Verdict::violated,
-                         over_late_s_, b_.over_demand_s, "s", line));
+// P3: the longest stretch above the pedal, less what the screw needs
+PropertyResult PropertyChecker::p3_pedal_bound() const {
+  const bool ok = over_late_s_ <= b_.over_demand_s + kEps;
+  std::string line = fmt("worst stretch with a pressure above demand + %.1f MPa: %.3f s", b_.over_demand_pa / 1e6,
+                         over_longest_s_);
+  if (over_longest_s_ > 0) line += fmt(" from t = %.3f s", over_longest_at_s_);
+  line += fmt(", of which %.3f s the screw needs at full speed: %.3f s late (largest excess %.2f MPa), bound %.3f s",
+              over_need_s_, over_late_s_, over_worst_pa_ / 1e6, b_.over_demand_s);
+  return result("P3", "the pedal is an upper bound", ok ? Verdict::holds : Verdict::violated,
+                over_late_s_, b_.over_demand_s, "s", line);
+}
+
+// P4: the stop against the oracle
+PropertyResult PropertyChecker::p4_braking(const RunRecord& r) const {
+  const char* rw = runway_class_name(facts_.runway);
+  const double ratio = r.oracle_distance_m > 0 ? r.distance_m / r.oracle_distance_m : kNan;
+  if (samples_ > 0 && last_demand_pa_ <= ReleaseTracker::kMinDemandPa) {
+    return not_judged("P4", "braking never lost while demanded", "x oracle",
+                      fmt("the pedal does not demand braking at the end of the run (%.2f MPa)",
+                          last_demand_pa_ / 1e6));
+  } else if (!r.stopped) {
+    return result("P4", "braking never lost while demanded", Verdict::violated, ratio,
+                  facts_.runway == RunwayClass::icy ? kNan : b_.oracle_factor, "x oracle",
+                  fmt("not stopped after %.1f s (%.1f m, %s runway)", r.stop_time_s, r.distance_m, rw));
+  } else if (facts_.runway == RunwayClass::icy) {
+    return result("P4", "braking never lost while demanded", Verdict::holds, ratio, kNan, "x oracle",
+                  fmt("stopped in %.1f m (%.3f x oracle %.1f m); on ice only the stop is required",
+                      r.distance_m, ratio, r.oracle_distance_m));
+  } else if (!std::isfinite(ratio)) {
+    return not_judged("P4", "braking never lost while demanded", "x oracle", "no oracle distance in the record");
+  } else {
+    const bool ok = ratio <= b_.oracle_factor;
+    return result("P4", "braking never lost while demanded", ok ? Verdict::holds : Verdict::violated, ratio,
+                  b_.oracle_factor, "x oracle",
+                  fmt("stopped in %.1f m = %.3f x oracle %.1f m (%s runway), bound %.2f x", r.distance_m,
+                      ratio, r.oracle_distance_m, rw, b_.oracle_factor));
   }
+}
 
-  // P4
-  {
-    const char* rw = runway_class_name(facts_.runway);
-    const double ratio = r.oracle_distance_m > 0 ? r.distance_m / r.oracle_distance_m : kNan;
-    if (samples_ > 0 && last_demand_pa_ <= ReleaseTracker::kMinDemandPa) {
-      out.push_back(not_judged("P4", "braking never lost while demanded", "x oracle",
-                               fmt("the pedal does not demand braking at the end of the run (%.2f MPa)",
-                                   last_demand_pa_ / 1e6)));
-    } else if (!r.stopped) {
-      out.push_back(result("P4", "braking never lost while demanded", Verdict::violated, ratio,
-                           facts_.runway == RunwayClass::icy ? kNan : b_.oracle_factor, "x oracle",
-                           fmt("not stopped after %.1f s (%.1f m, %s runway)", r.stop_time_s, r.distance_m, rw)));
-    } else if (facts_.runway == RunwayClass::icy) {
-      out.push_back(result("P4", "braking never lost while demanded", Verdict::holds, ratio, kNan, "x oracle",
-                           fmt("stopped in %.1f m (%.3f x oracle %.1f m); on ice only the stop is required",
-                               r.distance_m, ratio, r.oracle_distance_m)));
-    } else if (!std::isfinite(ratio)) {
-      out.push_back(not_judged("P4", "braking never lost while demanded", "x oracle", "no oracle distance in the record"));
-    } else {
-      const bool ok = ratio <= b_.oracle_factor;
-      out.push_back(result("P4", "braking never lost while demanded", ok ? Verdict::holds : Verdict::violated, ratio,
-                           b_.oracle_factor, "x oracle",
-                           fmt("stopped in %.1f m = %.3f x oracle %.1f m (%s runway), bound %.2f x", r.distance_m,
-                               ratio, r.oracle_distance_m, rw, b_.oracle_factor)));
-    }
-  }
-
-  // P5 and P8: against the run without the fault
-  auto against_reference = [&](const char* id, const char* name, double factor) {
-    const double ref = *facts_.reference_distance_m;
-    if (!r.stopped)
-      return result(id, name, Verdict::violated, kNan, factor, "x reference",
-                    fmt("not stopped after %.1f s (%.1f m; %.1f m without the fault)", r.stop_time_s, r.distance_m, ref));
-    if (!(ref > 0.0) || !std::isfinite(ref))
-      return not_judged(id, name, "x reference", fmt("reference distance %.1f m is not a distance", ref));
-    const double ratio = r.distance_m / ref;
-    return result(id, name, ratio <= factor ? Verdict::holds : Verdict::violated, ratio, factor, "x reference",
-                  fmt("%.1f m = %.4f x %.1f m without the fault, bound %.4f x", r.distance_m, ratio, ref, factor));
-  };
+// P5: the ground speed lost, against the run without the fault
+PropertyResult PropertyChecker::p5_ground_speed_loss(const RunRecord& r) const {
   if (!facts_.ground_speed_fault)
-    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference", "no ground-speed fault in the run"));
+    return not_judged("P5", "graceful ground-speed loss", "x reference", "no ground-speed fault in the run");
   else if (facts_.runway == RunwayClass::icy)
-    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference", "P5 is stated for dry and wet runways"));
+    return not_judged("P5", "graceful ground-speed loss", "x reference", "P5 is stated for dry and wet runways");
   else if (!facts_.reference_distance_m)
-    out.push_back(not_judged("P5", "graceful ground-speed loss", "x reference",
-                             "reference distance (the run without the fault) not given"));
+    return not_judged("P5", "graceful ground-speed loss", "x reference",
+                      "reference distance (the run without the fault) not given");
   else
-    out.push_back(against_reference("P5", "graceful ground-speed loss", b_.ground_speed_factor));
+    return against_reference(r, "P5", "graceful ground-speed loss", b_.ground_speed_factor);
+}
 
-  // P6
-  {
-    std::string bad_fields;
-    std::size_t n_bad = 0;
-    for (const auto& [name, v] : record_numbers(r))
-      if (!std::isfinite(v)) {
-        bad_fields += (n_bad++ ? " " : "") + std::string(name);
-      }
-    if (non_finite_ == 0 && n_bad == 0) {
-      out.push_back(result("P6", "no silent non-finite", Verdict::holds, 0.0, 0.0, "values",
-                           fmt("no NaN/Inf in %llu periods of signals nor in the record",
-                               static_cast<unsigned long long>(samples_))));
-    } else {
-      std::string line = fmt("%llu non-finite signal value(s)", static_cast<unsigned long long>(non_finite_));
-      if (non_finite_) line += fmt(", the first at t = %.3f s", first_non_finite_t_s_);
-      if (n_bad) line += "; non-finite record field(s): " + bad_fields;
-      out.push_back(result("P6", "no silent non-finite", Verdict::violated, static_cast<double>(non_finite_ + n_bad),
-                           0.0, "values", line));
+// P6: no non-finite signal nor record field
+PropertyResult PropertyChecker::p6_finite(const RunRecord& r) const {
+  std::string bad_fields;
+  std::size_t n_bad = 0;
+  for (const auto& [name, v] : record_numbers(r))
+    if (!std::isfinite(v)) {
+      bad_fields += (n_bad++ ? " " : "") + std::string(name);
     }
+  if (non_finite_ == 0 && n_bad == 0) {
+    return result("P6", "no silent non-finite", Verdict::holds, 0.0, 0.0, "values",
+                  fmt("no NaN/Inf in %llu periods of signals nor in the record",
+                      static_cast<unsigned long long>(samples_)));
+  } else {
+    std::string line = fmt("%llu non-finite signal value(s)", static_cast<unsigned long long>(non_finite_));
+    if (non_finite_) line += fmt(", the first at t = %.3f s", first_non_finite_t_s_);
+    if (n_bad) line += "; non-finite record field(s): " + bad_fields;
+    return result("P6", "no silent non-finite", Verdict::violated, static_cast<double>(non_finite_ + n_bad),
+                  0.0, "values", line);
   }
+}
 
-  // P7: P1 on a runway slicker than declared, with the escalation time
+// P7: P1 on a runway slicker than declared, with the escalation time
+PropertyResult PropertyChecker::p7_runway_surprise(const RunRecord& r) const {
   if (!facts_.runway_surprise) {
-    out.push_back(not_judged("P7", "runway surprise", "s",
-                             "the reference is automatic or no segment is slicker than the declared runway"));
+    return not_judged("P7", "runway surprise", "s",
+                      "the reference is automatic or no segment is slicker than the declared runway");
   } else {
     const bool ok = lock_total_s_ <= b_.lock_total_s + kEps;
     const std::string esc = std::isfinite(r.reference_escalated_s)
                                 ? fmt("reference escalated at t = %.3f s", r.reference_escalated_s)
                                 : std::string("reference never escalated");
-    out.push_back(result("P7", "runway surprise", ok ? Verdict::holds : Verdict::violated, lock_total_s_,
-                         b_.lock_total_s, "s",
-                         fmt("%s runway, slicker than declared: locked %.3f s in total, bound %.3f s; %s",
-                             runway_class_name(facts_.runway), lock_total_s_, b_.lock_total_s, esc.c_str())));
+    return result("P7", "runway surprise", ok ? Verdict::holds : Verdict::violated, lock_total_s_,
+                  b_.lock_total_s, "s",
+                  fmt("%s runway, slicker than declared: locked %.3f s in total, bound %.3f s; %s",
+                      runway_class_name(facts_.runway), lock_total_s_, b_.lock_total_s, esc.c_str()));
   }
+}
 
-  // P8
+// P8: a short input gap, against the run without it
+PropertyResult PropertyChecker::p8_gaps(const RunRecord& r) const {
   if (!(facts_.gap_s > 0.0))
-    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference", "no input-gap fault alone in the run"));
+    return not_judged("P8", "short gaps are ridden through", "x reference", "no input-gap fault alone in the run");
   else if (facts_.gap_s > b_.gap_max_s + kEps)
-    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference",
-                             fmt("the gap of %.3f s is longer than the %.3f s P8 bounds", facts_.gap_s, b_.gap_max_s)));
+    return not_judged("P8", "short gaps are ridden through", "x reference",
+                      fmt("the gap of %.3f s is longer than the %.3f s P8 bounds", facts_.gap_s, b_.gap_max_s));
   else if (!facts_.reference_distance_m)
-    out.push_back(not_judged("P8", "short gaps are ridden through", "x reference",
-                             "reference distance (the run without the gap) not given"));
+    return not_judged("P8", "short gaps are ridden through", "x reference",
+                      "reference distance (the run without the gap) not given");
   else
-    out.push_back(against_reference("P8", "short gaps are ridden through", b_.gap_factor));
+    return against_reference(r, "P8", "short gaps are ridden through", b_.gap_factor);
+}
 
-  // P9
-  {
-    const uint64_t allowed = 1u + static_cast<uint64_t>(std::max(0, facts_.bcu_restarts));
-    std::string line = fmt("caution rose %llu time(s)", static_cast<unsigned long long>(caution_rises_));
-    if (caution_first_s_ >= 0.0) line += fmt(", first at t = %.3f s", caution_first_s_);
-    line += fmt(", went off %llu time(s); longest degraded stretch without it %.3f s",
-                static_cast<unsigned long long>(caution_drops_), degraded_worst_s_);
-    if (degraded_worst_s_ > 0.0) line += fmt(" from t = %.3f s", degraded_worst_at_s_);
-    line += fmt(", bound %.3f s", b_.caution_s);
-    Verdict v = Verdict::holds;
-    if (!facts_.any_fault && caution_rises_ > 0) {
-      v = Verdict::violated;
-      line = "lit in a run without a fault: " + line;
-    } else if (degraded_worst_s_ > b_.caution_s + kEps) {
-      v = Verdict::violated;
-    } else if (caution_rises_ > allowed || (caution_drops_ > 0 && facts_.bcu_restarts == 0)) {
-      v = Verdict::violated;
-      line = "not latched: " + line;
-    }
-    if (!degraded_seen_ && facts_.any_fault && caution_rises_ == 0) line += " (no degraded mode in the run)";
-    out.push_back(result("P9", "a caution that means something", v, degraded_worst_s_, b_.caution_s, "s", line));
+// P9: the caution against the degraded modes
+PropertyResult PropertyChecker::p9_caution() const {
+  const uint64_t allowed = 1u + static_cast<uint64_t>(std::max(0, facts_.bcu_restarts));
+  std::string line = fmt("caution rose %llu time(s)", static_cast<unsigned long long>(caution_rises_));
+  if (caution_first_s_ >= 0.0) line += fmt(", first at t = %.3f s", caution_first_s_);
+  line += fmt(", went off %llu time(s); longest degraded stretch without it %.3f s",
+              static_cast<unsigned long long>(caution_drops_), degraded_worst_s_);
+  if (degraded_worst_s_ > 0.0) line += fmt(" from t = %.3f s", degraded_worst_at_s_);
+  line += fmt(", bound %.3f s", b_.caution_s);
+  Verdict v = Verdict::holds;
+  if (!facts_.any_fault && caution_rises_ > 0) {
+    v = Verdict::violated;
+    line = "lit in a run without a fault: " + line;
+  } else if (degraded_worst_s_ > b_.caution_s + kEps) {
+    v = Verdict::violated;
+  } else if (caution_rises_ > allowed || (caution_drops_ > 0 && facts_.bcu_restarts == 0)) {
+    v = Verdict::violated;
+    line = "not latched: " + line;
   }
+  if (!degraded_seen_ && facts_.any_fault && caution_rises_ == 0) line += " (no degraded mode in the run)";
+  return result("P9", "a caution that means something", v, degraded_worst_s_, b_.caution_s, "s", line);
+}
 
-  // P10
+// P10: the EMACs that followed the pedal
+PropertyResult PropertyChecker::p10_manual() const {
   if (man_periods_ == 0) {
-    out.push_back(not_judged("P10", "manual authority", "s", "no EMAC followed the pedal"));
+    return not_judged("P10", "manual authority", "s", "no EMAC followed the pedal");
   } else {
     const bool ok = man_late_s_ <= b_.manual_error_s + kEps;
     std::string line = fmt("%.3f s of EMAC pedal following; worst stretch off the pedal by more than %.1f MPa: "
@@ -462,9 +486,25 @@ std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
                            static_cast<double>(man_periods_) * dt_, b_.manual_error_pa / 1e6, man_late_s_);
     if (man_longest_s_ > 0.0) line += fmt(" (%.3f s from t = %.3f s)", man_longest_s_, man_longest_at_s_);
     line += fmt(", bound %.3f s", b_.manual_error_s);
-    out.push_back(result("P10", "manual authority", ok ? Verdict::holds : Verdict::violated, man_late_s_,
-                         b_.manual_error_s, "s", line));
+    return result("P10", "manual authority", ok ? Verdict::holds : Verdict::violated, man_late_s_,
+                  b_.manual_error_s, "s", line);
   }
+}
+
+std::vector<PropertyResult> PropertyChecker::finish(const RunRecord& r) {
+  if (!finished_) releases_.finish(r.stop_time_s);
+  finished_ = true;
+  std::vector<PropertyResult> out;
+  out.push_back(p1_no_lock());
+  out.push_back(p2_release());
+  out.push_back(p3_pedal_bound());
+  out.push_back(p4_braking(r));
+  out.push_back(p5_ground_speed_loss(r));
+  out.push_back(p6_finite(r));
+  out.push_back(p7_runway_surprise(r));
+  out.push_back(p8_gaps(r));
+  out.push_back(p9_caution());
+  out.push_back(p10_manual());
   return out;
 }
 

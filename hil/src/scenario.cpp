@@ -454,15 +454,10 @@ Scenario reference_scenario() {
   return s;
 }
 
-Scenario load_scenario(const std::string& path) {
-  const toml::table root = parse_toml_file(path);
-  const Reader r{path};
-  r.check_keys(root, "", kTopLevel, "table");
+namespace {
 
-  Scenario sc = reference_scenario();
-  sc.source_path = path;
-
-  // [scenario]
+// [scenario], then the reference aircraft file and the scenario's [aircraft] overrides
+void read_scenario_and_aircraft(const Reader& r, const toml::table& root, const std::string& path, Scenario& sc) {
   static const toml::table kEmpty;
   const toml::table* st = r.table(root, "scenario", "");
   const toml::table& scen = st ? *st : kEmpty;
@@ -482,8 +477,10 @@ Scenario load_scenario(const std::string& path) {
   read_reference_aircraft(aircraft_file, sc.aircraft);
   if (const toml::table* t = r.table(root, "aircraft", "")) read_aircraft(r, *t, sc.aircraft);
   sc.pilot.demand_pa = sc.aircraft.p_max;
+}
 
-  // [[runway]]
+// [[runway]]: the segments, from 0 m at increasing positions
+void read_runways(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::node* n = root.get("runway")) {
     const toml::array* arr = n->as_array();
     if (!arr || arr->empty())
@@ -503,8 +500,10 @@ Scenario load_scenario(const std::string& path) {
                "segments must start at increasing positions: " + num(sc.runway[i].from_m) + " m is not greater than " +
                    num(sc.runway[i - 1].from_m) + " m");
   }
+}
 
-  // [controller]
+// [controller]: the algorithm, its slip reference and numbers, the BCU's model mismatch
+void read_controller(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::table* t = r.table(root, "controller", "")) {
     std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway", "mass_error",
                                         "brake_gain_error", "wheel_radius_error"};
@@ -538,8 +537,10 @@ Scenario load_scenario(const std::string& path) {
   if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))
     r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(sc.controller.lambda_d) +
                                       "), got " + num(sc.controller.lambda_p));
+}
 
-  // [sensors]
+// [sensors]
+void read_sensors(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::table* t = r.table(root, "sensors", "")) {
     r.check_keys(*t, "sensors", {"seed", "wheel_speed", "ground_speed", "pressure", "accel"}, "sensor key");
     sc.sensors.seed = static_cast<std::uint64_t>(
@@ -549,15 +550,19 @@ Scenario load_scenario(const std::string& path) {
     read_channel(r, *t, "pressure", sc.sensors.pressure);
     read_channel(r, *t, "accel", sc.sensors.accel);
   }
+}
 
-  // [simulation]
+// [simulation]
+void read_simulation(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::table* t = r.table(root, "simulation", "")) {
     r.check_keys(*t, "simulation", {"bcu_period_s", "substeps"}, "simulation key");
     sc.simulation.bcu_period_s = r.number(*t, "bcu_period_s", "simulation", open_closed(0.0, 0.1), 0.001);
     sc.simulation.substeps = static_cast<int>(r.integer(*t, "substeps", "simulation", 1, 256, 4));
   }
+}
 
-  // [pilot]
+// [pilot]: the demand or its profile, and the caution response
+void read_pilot(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::table* t = r.table(root, "pilot", "")) {
     r.check_keys(*t, "pilot", {"demand_pa", "apply_time_s", "profile", "caution_response"}, "pilot key");
     if (const toml::table* c = r.table(*t, "caution_response", "pilot")) {
@@ -578,8 +583,10 @@ Scenario load_scenario(const std::string& path) {
       sc.pilot.profile = read_profile(r, *t->get("profile"), sc.aircraft.p_max);
     }
   }
+}
 
-  // [[fault]] (docs/scenarios.md)
+// [[fault]] (docs/scenarios.md)
+void read_faults(const Reader& r, const toml::table& root, Scenario& sc) {
   if (const toml::node* n = root.get("fault")) {
     const toml::array* arr = n->as_array();
     if (!arr) r.fail("fault", std::string("expected an array of tables ([[fault]]), got ") + type_name(n->type()));
@@ -589,6 +596,24 @@ Scenario load_scenario(const std::string& path) {
       sc.faults.push_back(read_fault(r, *t, i, sc));
     }
   }
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  const Reader r{path};
+  r.check_keys(root, "", kTopLevel, "table");
+
+  Scenario sc = reference_scenario();
+  sc.source_path = path;
+  read_scenario_and_aircraft(r, root, path, sc);
+  read_runways(r, root, sc);
+  read_controller(r, root, sc);
+  read_sensors(r, root, sc);
+  read_simulation(r, root, sc);
+  read_pilot(r, root, sc);
+  read_faults(r, root, sc);
   return sc;
 }
 

@@ -102,3 +102,18 @@ add_test(NAME m4f_pil_refuses_foreign_params
                  --elf ${CMAKE_BINARY_DIR}/arm-m4f/hal/arm_m4f/abs_bcu_m4f_pil.elf)
 set_tests_properties(m4f_pil_refuses_foreign_params PROPERTIES LABELS dsp TIMEOUT 60
                      FIXTURES_REQUIRED arm_m4f_image)
+
+# The size limit of a function (issue 26; docs/architecture.md): no function in
+# firmware/ over 60 lines, none in hil/ over 100 (tests/dsp/function_length.py).
+# The third test shows that the check can fail, on a C and a C++ fixture (a
+# lambda, a namespace, a constructor's initialiser list).
+add_test(NAME function_length_firmware
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py --limit 60 ${CMAKE_SOURCE_DIR}/firmware)
+add_test(NAME function_length_hil
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py --limit 100 ${CMAKE_SOURCE_DIR}/hil)
+set_tests_properties(function_length_firmware function_length_hil PROPERTIES LABELS dsp TIMEOUT 60)
+add_test(NAME function_length_detects
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py --limit 60
+                 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_selftest)
+set_tests_properties(function_length_detects PROPERTIES LABELS dsp TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "66  Counter::add  [^\n]*nested\\.cpp:15\n +62  too_long  [^\n]*long\\.c:5\n.*2 of 5 functions over 60 lines")

@@ -161,6 +161,24 @@ class PropertyChecker {
   std::vector<PropertyResult> finish(const RunRecord& r);
 
  private:
+  // one property's part of a period (sample) and its verdict (finish)
+  void sample_finite(const PropertySample& s, int n);
+  bool sample_lock(const PropertySample& s, int n, uint16_t sw);
+  void sample_caution(const PropertySample& s, uint16_t sw, bool manual);
+  double sample_over_demand(const PropertySample& s, int n);
+  void sample_manual(const PropertySample& s, int n);
+  PropertyResult against_reference(const RunRecord& r, const char* id, const char* name, double factor) const;
+  PropertyResult p1_no_lock() const;
+  PropertyResult p2_release() const;
+  PropertyResult p3_pedal_bound() const;
+  PropertyResult p4_braking(const RunRecord& r) const;
+  PropertyResult p5_ground_speed_loss(const RunRecord& r) const;
+  PropertyResult p6_finite(const RunRecord& r) const;
+  PropertyResult p7_runway_surprise(const RunRecord& r) const;
+  PropertyResult p8_gaps(const RunRecord& r) const;
+  PropertyResult p9_caution() const;
+  PropertyResult p10_manual() const;
+
   RunFacts facts_;
   double dt_;
   PropertyBounds b_;
