@@ -13,7 +13,7 @@ set(common
   --enable=warning,portability
   --std=c99 --language=c
   --error-exitcode=1 --inline-suppr --quiet
-  -I ${SRC}/firmware/include -I ${SRC}/hal/include -I ${SRC}/hal/c28x)
+  -I ${SRC}/firmware/include -I ${SRC}/hal/include -I ${SRC}/hal/app/include -I ${SRC}/hal/c28x)
 
 execute_process(COMMAND ${CPPCHECK} --version OUTPUT_VARIABLE ver OUTPUT_STRIP_TRAILING_WHITESPACE)
 message(STATUS "${ver}, platform ${SRC}/cmake/c28x-platform.xml")

@@ -15,8 +15,17 @@ endif()
 
 # The BCU period task of every target (hal/app/bcu_task.c, docs/hal.md): C99 on
 # the HAL headers and the firmware, compiled into each target's image next to
-# that target's HAL implementation.
+# that target's HAL implementation. Its header is the application's
+# (hal/app/include/app/bcu_task.h), not one of the HAL's: abs_bcu_task_headers.
 set(ABS_BCU_TASK_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/app/bcu_task.c)
+add_library(abs_bcu_task_headers INTERFACE)
+target_include_directories(abs_bcu_task_headers INTERFACE app/include)
+target_link_libraries(abs_bcu_task_headers INTERFACE abs_hal_headers)
+
+# Code every target but the F28335 image uses (the harness frames, the SLCAN codec).
+if(ABS_BUILD_HOST OR ABS_TARGET_ARM_M4F)
+  add_subdirectory(common)
+endif()
 
 # F28335 shim: the device image with cl2000, the register-model library on the host.
 add_subdirectory(c28x)
@@ -31,7 +40,7 @@ endif()
 if(ABS_BUILD_HOST)
   add_library(abs_loop_hal STATIC loop/loop_hal.c ${ABS_BCU_TASK_SOURCE})
   target_include_directories(abs_loop_hal PUBLIC loop)
-  target_link_libraries(abs_loop_hal PUBLIC abs_hal_headers abs_firmware)
+  target_link_libraries(abs_loop_hal PUBLIC abs_bcu_task_headers abs_firmware)
   target_compile_options(abs_loop_hal PRIVATE
     -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror)
 endif()

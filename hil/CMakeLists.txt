@@ -42,7 +42,7 @@ add_library(abs_hil_core STATIC
 )
 target_include_directories(abs_hil_core PUBLIC include)
 target_compile_options(abs_hil_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_hil_core PUBLIC abs_scenario abs_plant abs_firmware abs_hal_headers abs_json abs_rt_timing)
+target_link_libraries(abs_hil_core PUBLIC abs_scenario abs_plant abs_firmware abs_bcu_task_headers abs_json abs_rt_timing)
 
 # ... and the in-process run: the BCU task on the loop HAL (abs-sim, the tests).
 add_library(abs_hil STATIC src/inprocess.cpp src/judged_run.cpp)

@@ -1,8 +1,8 @@
 /*
- * The BCU period task of every target (hal/include/hal/bcu_task.h,
+ * The BCU period task of every target (hal/app/include/app/bcu_task.h,
  * docs/hal.md "The BCU task").
  */
-#include "hal/bcu_task.h"
+#include "app/bcu_task.h"
 #include "hal/hal_ramfunc.h"   /* HAL_RAMFUNC: the DSP runs the task from RAM */
 
 void abs_bcu_task_init(abs_bcu_task_t *t, abs_bcu_t *bcu, abs_can_frame_t *tx, uint16_t tx_cap,

@@ -5,7 +5,7 @@
 add_executable(abs_bcu_m4f m4f_startup.c m4f_semihost.c m4f_selftest.c m4f_main.c m4f_loop_hal.c
                ${ABS_BCU_TASK_SOURCE})
 set_target_properties(abs_bcu_m4f PROPERTIES SUFFIX ".elf")
-target_link_libraries(abs_bcu_m4f PRIVATE abs_hal_headers abs_firmware)
+target_link_libraries(abs_bcu_m4f PRIVATE abs_bcu_task_headers abs_firmware)
 target_compile_options(abs_bcu_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 target_link_options(abs_bcu_m4f PRIVATE
   -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
@@ -20,11 +20,9 @@ add_custom_command(TARGET abs_bcu_m4f POST_BUILD
 # register model) stepped per HIL_TICK received over UART0 as SLCAN text
 # (docs/dsp.md "Processor in the loop"). Its objects are also what the stack
 # bound (tests/dsp/stack_bound.py) analyses from the period entry.
-add_executable(abs_bcu_m4f_pil m4f_startup.c m4f_semihost.c m4f_uart.c m4f_pil_main.c
-               ${PROJECT_SOURCE_DIR}/hal/linux/src/hil_frames.c)
+add_executable(abs_bcu_m4f_pil m4f_startup.c m4f_semihost.c m4f_uart.c m4f_pil_main.c)
 set_target_properties(abs_bcu_m4f_pil PROPERTIES SUFFIX ".elf")
-target_include_directories(abs_bcu_m4f_pil PRIVATE ${PROJECT_SOURCE_DIR}/hal/linux/include)
-target_link_libraries(abs_bcu_m4f_pil PRIVATE abs_c28x_shim_m4f abs_firmware)
+target_link_libraries(abs_bcu_m4f_pil PRIVATE abs_c28x_shim_m4f abs_hal_common abs_firmware)
 target_compile_options(abs_bcu_m4f_pil PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 target_link_options(abs_bcu_m4f_pil PRIVATE
   -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld

@@ -25,7 +25,8 @@
 #include "abs/bcu.h"
 #include "c28x_hw.h"
 #include "c28x_shim.h"
-#include "hal_linux/hil_frames.h"
+#include "hal_common/hil_frames.h"
+#include "hal_common/slcan_codec.h"
 #include "m4f_semihost.h"
 #include "m4f_uart.h"
 
@@ -58,73 +59,16 @@ typedef struct {
 static pil_state_t pil;
 static abs_bcu_params_t pil_params;
 
-static int hexval(char c)
-{
-    if (c >= '0' && c <= '9') {
-        return c - '0';
-    }
-    if (c >= 'a' && c <= 'f') {
-        return c - 'a' + 10;
-    }
-    if (c >= 'A' && c <= 'F') {
-        return c - 'A' + 10;
-    }
-    return -1;
-}
-
 /* "tIIIL<2L hex digits>" without the CR; false if malformed. */
 static bool parse_frame(const char *s, uint16_t len, abs_can_frame_t *f)
 {
-    uint16_t k;
-    int v;
-    uint32_t id = 0u;
-    if (len < 5u || s[0] != 't') {
-        return false;
-    }
-    for (k = 1u; k <= 3u; k++) {
-        v = hexval(s[k]);
-        if (v < 0) {
-            return false;
-        }
-        id = (id << 4) | (uint32_t)v;
-    }
-    v = hexval(s[4]);
-    if (v < 0 || v > 8 || len != (uint16_t)(5u + 2u * (uint16_t)v)) {
-        return false;
-    }
-    f->id = id;
-    f->dlc = (uint16_t)v;
-    for (k = 0u; k < 8u; k++) {
-        f->data[k] = 0u;
-    }
-    for (k = 0u; k < f->dlc; k++) {
-        int hi = hexval(s[5u + 2u * k]);
-        int lo = hexval(s[6u + 2u * k]);
-        if (hi < 0 || lo < 0) {
-            return false;
-        }
-        f->data[k] = (uint_least8_t)((hi << 4) | lo);
-    }
-    return true;
+    return abs_slcan_parse(s, len, f);
 }
 
 static void put_frame(const abs_can_frame_t *f)
 {
-    static const char hex[] = "0123456789ABCDEF";
-    char line[PIL_LINE_MAX];
-    uint16_t n = 0u;
-    uint16_t k;
-    line[n++] = 't';
-    line[n++] = hex[(f->id >> 8) & 0xFu];
-    line[n++] = hex[(f->id >> 4) & 0xFu];
-    line[n++] = hex[f->id & 0xFu];
-    line[n++] = hex[f->dlc & 0xFu];
-    for (k = 0u; k < f->dlc && k < 8u; k++) {
-        line[n++] = hex[(f->data[k] >> 4) & 0xFu];
-        line[n++] = hex[f->data[k] & 0xFu];
-    }
-    line[n++] = '\r';
-    line[n] = '\0';
+    char line[ABS_SLCAN_LINE_MAX];
+    (void)abs_slcan_format(f, line);
     m4f_uart_puts(line);
 }
 

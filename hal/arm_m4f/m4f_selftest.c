@@ -12,7 +12,7 @@
 
 #include <math.h>
 #include "abs/abs_math.h"
-#include "hal/bcu_task.h"
+#include "app/bcu_task.h"
 #include "m4f_loop_hal.h"
 
 #define ST_DT_S        0.001f

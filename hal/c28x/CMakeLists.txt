@@ -36,7 +36,7 @@ if(CMAKE_C_COMPILER_ID STREQUAL "TI")
   # Linker command file, then the run-time library (libc.a selects
   # rts2800_fpu32.lib from the build options).
   target_link_libraries(abs_bcu_f28335 PRIVATE
-    abs_hal_headers abs_firmware
+    abs_bcu_task_headers abs_firmware
     ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd
     "--library=libc.a")
   set_property(TARGET abs_bcu_f28335 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/F28335.cmd)
@@ -47,12 +47,12 @@ elseif(ABS_TARGET_ARM_M4F)
   # plain loads and stores.
   add_library(abs_c28x_shim_m4f STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
   target_include_directories(abs_c28x_shim_m4f PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(abs_c28x_shim_m4f PUBLIC abs_hal_headers abs_firmware)
+  target_link_libraries(abs_c28x_shim_m4f PUBLIC abs_bcu_task_headers abs_firmware)
   target_compile_options(abs_c28x_shim_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 elseif(NOT CMAKE_CROSSCOMPILING)
   # Host: the same shim sources against the register model (tests/dsp).
   add_library(abs_c28x_shim_host STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
   target_include_directories(abs_c28x_shim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(abs_c28x_shim_host PUBLIC abs_hal_headers abs_firmware)
+  target_link_libraries(abs_c28x_shim_host PUBLIC abs_bcu_task_headers abs_firmware)
   target_compile_options(abs_c28x_shim_host PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 endif()

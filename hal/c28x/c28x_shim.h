@@ -23,7 +23,7 @@
 #include "hal/hal_ramfunc.h"
 #include "abs/bcu.h"
 #include "hal/hal.h"
-#include "hal/bcu_task.h"
+#include "app/bcu_task.h"
 #include "c28x_regs.h"
 
 #ifdef __cplusplus

@@ -35,10 +35,9 @@ add_library(abs_hal_linux STATIC
   src/socketcan.c
   src/lcm_transport.c
   src/slcan.c
-  src/hil_frames.c
   ${ABS_BCU_TASK_SOURCE}
 )
 target_include_directories(abs_hal_linux PUBLIC include)
-target_link_libraries(abs_hal_linux PUBLIC abs_hal_headers abs_firmware abs_lcm_can_types PkgConfig::LCM)
+target_link_libraries(abs_hal_linux PUBLIC abs_bcu_task_headers abs_hal_common abs_firmware abs_lcm_can_types PkgConfig::LCM)
 target_compile_options(abs_hal_linux PRIVATE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror)

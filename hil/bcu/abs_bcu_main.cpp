@@ -49,8 +49,9 @@
 extern "C" {
 #include "abs/bcu.h"
 #include "abs_lcm_bcu_telemetry_t.h"
-#include "hal/bcu_task.h"
+#include "app/bcu_task.h"
 #include "hal_linux/hal_linux.h"
+#include "hal_linux/lcm_transport.h"
 }
 
 namespace {

@@ -31,7 +31,8 @@
 
 extern "C" {
 #include "abs/bcu.h"
-#include "hal_linux/hil_frames.h"
+#include "hal_common/hil_frames.h"
+#include "hal_common/slcan_codec.h"
 }
 
 namespace {
@@ -94,13 +95,6 @@ struct Replay {
   }
 };
 
-int hexval(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
 // "ID DLC HEX" -> frame; false on anything malformed.
 bool parse_frame(const char* line, abs_can_frame_t* f) {
   char* end = nullptr;
@@ -115,8 +109,8 @@ bool parse_frame(const char* line, abs_can_frame_t* f) {
   f->id = static_cast<uint32_t>(id);
   f->dlc = static_cast<uint16_t>(dlc);
   for (unsigned long k = 0; k < dlc; ++k) {
-    const int hi = hexval(p[2 * k]);
-    const int lo = hi < 0 ? -1 : hexval(p[2 * k + 1]);
+    const int hi = abs_hex_digit(p[2 * k]);
+    const int lo = hi < 0 ? -1 : abs_hex_digit(p[2 * k + 1]);
     if (hi < 0 || lo < 0) return false;
     f->data[k] = static_cast<uint_least8_t>(hi * 16 + lo);
   }

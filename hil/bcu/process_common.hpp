@@ -13,7 +13,7 @@
 
 extern "C" {
 #include "hal_linux/can_transport.h"
-#include "hal_linux/hil_frames.h"
+#include "hal_common/hil_frames.h"
 }
 
 namespace abs_proc {

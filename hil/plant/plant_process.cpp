@@ -49,6 +49,7 @@ extern "C" {
 #include "abs_lcm_bcu_telemetry_t.h"
 #include "abs_lcm_plant_state_t.h"
 #include "hal_linux/hal_linux.h"
+#include "hal_linux/lcm_transport.h"
 }
 
 namespace abs_plant_proc {

@@ -9,7 +9,7 @@ set -u
 cc=$1; src=$2; work=$3
 mkdir -p "$work"
 flags="-std=c99 -Werror -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshorten-64-to-32 -fsyntax-only"
-inc="-I$src/firmware/include -I$src/hal/include -I$src/hal/c28x -I$src/hal/c28x/regmodel -I$src/hal/app"
+inc="-I$src/firmware/include -I$src/hal/include -I$src/hal/c28x -I$src/hal/c28x/regmodel -I$src/hal/app -I$src/hal/app/include"
 printf '#include <stdint.h>\nuint32_t f(unsigned n) { uint32_t b = 1UL << n; return b; }\n' > "$work/bad.c"
 # shellcheck disable=SC2086
 if "$cc" $flags "$work/bad.c" 2>/dev/null; then

@@ -17,7 +17,8 @@
 
 extern "C" {
 #include "hal_linux/can_transport.h"
-#include "hal_linux/hil_frames.h"
+#include "hal_linux/hal_linux.h"
+#include "hal_common/hil_frames.h"
 }
 
 namespace {

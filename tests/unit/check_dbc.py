@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check that docs/abs.dbc describes what firmware/include/abs/messages.h implements.
 
-(plus the harness-only HIL_TICK / HIL_ACK of hal/linux/include/hal_linux/hil_frames.h)
+(plus the harness-only HIL_TICK / HIL_ACK of hal/common/include/hal_common/hil_frames.h)
 
 Checks, for every message of the set:
   * it exists in the DBC with the ID and DLC of the ABS_ID_* / ABS_DLC_* macros
@@ -90,7 +90,7 @@ LAYOUT = {
 }
 
 # Harness-only frames of the HIL rig (docs/messages.md "Harness-only frames"),
-# IDs and DLCs from hal/linux/include/hal_linux/hil_frames.h.
+# IDs and DLCs from hal/common/include/hal_common/hil_frames.h.
 HARNESS_LAYOUT = {
     "HIL_TICK": ("ABS_ID_HIL_TICK", 0, "ABS_DLC_HIL_TICK", E2E + [
         ("Seq", 16, 16, False, None),
@@ -148,7 +148,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dbc", default=str(REPO / "docs" / "abs.dbc"))
     ap.add_argument("--header", default=str(REPO / "firmware" / "include" / "abs" / "messages.h"))
-    ap.add_argument("--harness-header", default=str(REPO / "hal" / "linux" / "include" / "hal_linux" / "hil_frames.h"),
+    ap.add_argument("--harness-header", default=str(REPO / "hal" / "common" / "include" / "hal_common" / "hil_frames.h"),
                     help="header defining the harness-only IDs (absent: harness frames not allowed)")
     args = ap.parse_args()
 

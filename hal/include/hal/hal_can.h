@@ -1,7 +1,7 @@
 /*
  * HAL CAN: classic CAN 2.0A frames in and out of the BCU.
  *
- * Frames are abs_can_frame_t (firmware/include/abs/messages.h): data[k] holds
+ * Frames are abs_can_frame_t (firmware/include/abs/can_frame.h): data[k] holds
  * one octet whatever CHAR_BIT is, so the same frame type works on the C28x
  * (16-bit char), on Cortex-M and in a Linux process.
  *
@@ -18,7 +18,7 @@
 
 #include <stdint.h>
 #include <stdbool.h>
-#include "abs/messages.h"
+#include "abs/can_frame.h"
 
 #ifdef __cplusplus
 extern "C" {

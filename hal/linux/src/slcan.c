@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "can_transport_impl.h"
+#include "hal_common/slcan_codec.h"
 
 #define SLCAN_LINE_MAX 40u
 #define SLCAN_QUEUE 64u
@@ -36,14 +37,6 @@ typedef struct {
     unsigned head;
     unsigned tail;
 } slcan_t;
-
-static int hexval(char c)
-{
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
 
 /* send(MSG_NOSIGNAL) on a socket: a peer that is gone is an error, not SIGPIPE. */
 static bool write_all(int fd, bool is_socket, const char *buf, size_t n)
@@ -72,21 +65,9 @@ static bool write_all(int fd, bool is_socket, const char *buf, size_t n)
 
 static hal_can_status_t sl_send(abs_can_transport_t *t, const abs_can_frame_t *f)
 {
-    static const char hex[] = "0123456789ABCDEF";
     slcan_t *s = (slcan_t *)t->impl;
-    char buf[SLCAN_LINE_MAX];
-    size_t n = 0u;
-    uint16_t k;
-    buf[n++] = 't';
-    buf[n++] = hex[(f->id >> 8) & 0xFu];
-    buf[n++] = hex[(f->id >> 4) & 0xFu];
-    buf[n++] = hex[f->id & 0xFu];
-    buf[n++] = hex[f->dlc & 0xFu];
-    for (k = 0u; k < f->dlc; ++k) {
-        buf[n++] = hex[(f->data[k] >> 4) & 0xFu];
-        buf[n++] = hex[f->data[k] & 0xFu];
-    }
-    buf[n++] = '\r';
+    char buf[ABS_SLCAN_LINE_MAX];
+    uint16_t n = abs_slcan_format(f, buf);
     return write_all(s->fd, s->is_socket, buf, n) ? HAL_CAN_OK : HAL_CAN_ERR_HW;
 }
 
@@ -94,34 +75,12 @@ static void parse_line(abs_can_transport_t *t, slcan_t *s)
 {
     abs_can_frame_t f;
     const char *l = s->line;
-    size_t k;
-    int v;
-    uint32_t id = 0u;
     if (s->len == 0u || l[0] != 't') {
         return;  /* a command reply or an empty line */
     }
-    if (s->overlong || s->len < 5u) {
+    if (s->overlong || !abs_slcan_parse(l, (uint16_t)s->len, &f)) {
         t->error_frames++;
         return;
-    }
-    for (k = 1u; k <= 3u; ++k) {
-        v = hexval(l[k]);
-        if (v < 0) { t->error_frames++; return; }
-        id = (id << 4) | (uint32_t)v;
-    }
-    v = hexval(l[4]);
-    if (v < 0 || v > 8 || s->len != 5u + 2u * (size_t)v) {
-        t->error_frames++;
-        return;
-    }
-    memset(&f, 0, sizeof f);
-    f.id = id;
-    f.dlc = (uint16_t)v;
-    for (k = 0u; k < f.dlc; ++k) {
-        int hi = hexval(l[5u + 2u * k]);
-        int lo = hexval(l[6u + 2u * k]);
-        if (hi < 0 || lo < 0) { t->error_frames++; return; }
-        f.data[k] = (uint_least8_t)((hi << 4) | lo);
     }
     if (!abs_can_transport_accepts(t, f.id)) {
         return;

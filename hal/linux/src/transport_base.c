@@ -5,6 +5,7 @@
  * it depends on none of them. */
 #define _GNU_SOURCE
 #include "hal_linux/can_transport.h"
+#include "hal_linux/hal_linux.h"
 
 #include <string.h>
 #include <time.h>

@@ -25,7 +25,7 @@
 
 extern "C" {
 #include "abs/bcu.h"
-#include "hal/bcu_task.h"
+#include "app/bcu_task.h"
 }
 
 namespace abs_hil {

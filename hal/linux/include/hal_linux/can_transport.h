@@ -1,6 +1,6 @@
 /*
  * The Linux CAN transport: one interface, three implementations chosen at run
- * time through a function-pointer table (ARCHITECTURE.md lesson 2):
+ * time through a function-pointer table (docs/hil.md, "The Linux shim"):
  *
  *   SocketCAN  CAN_RAW on a named interface (can0, vcan0): kernel receive
  *              filters for the identifiers the node consumes, non-blocking,
@@ -13,8 +13,10 @@
  *              socket (unix:PATH), e.g. QEMU's UART for the M4F processor in
  *              the loop; software filtering (src/slcan.c).
  *
- * Both are non-blocking; abs_can_transport_fd() gives a descriptor to poll()
- * for "a frame may be pending".
+ * All three are non-blocking; abs_can_transport_fd() gives a descriptor to
+ * poll() for "a frame may be pending". This header names what every transport
+ * has; the LCM transport's own calls (its lcm_t, direct udpm publishing) are in
+ * hal_linux/lcm_transport.h, the process clock in hal_linux/hal_linux.h.
  */
 #ifndef HAL_LINUX_CAN_TRANSPORT_H
 #define HAL_LINUX_CAN_TRANSPORT_H
@@ -22,7 +24,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdbool.h>
-#include "abs/messages.h"
+#include "abs/can_frame.h"
 #include "hal/hal_can.h"
 
 #ifdef __cplusplus
@@ -86,35 +88,11 @@ int abs_can_transport_fd(abs_can_transport_t *t);
  * deadline_ns passes; true if the descriptor became readable. */
 bool abs_can_transport_wait(abs_can_transport_t *t, int64_t deadline_ns);
 
-/* The LCM handle of an LCM transport (NULL for SocketCAN), so that the process
- * can publish and receive its typed telemetry on the same instance. Its
- * subscriptions are dispatched from abs_can_transport_receive. */
-struct _lcm_t *abs_can_transport_lcm(abs_can_transport_t *t);
-
-/* Direct udpm mode (the LCM transport on a udpm URL, unless the environment
- * sets ABS_LCM_VIA_LIBLCM): the transport owns the socket and there is no
- * lcm_t (abs_can_transport_lcm returns NULL). Typed messages are published
- * with lcm-gen's *_encode and abs_can_transport_lcm_publish (same wire format
- * as lcm_publish), and messages on channels other than the bus reach the
- * handler from inside abs_can_transport_receive. */
-typedef void (*abs_lcm_raw_handler_t)(const char *channel, const void *payload, size_t len, void *user);
-bool abs_can_transport_lcm_direct(abs_can_transport_t *t);
-bool abs_can_transport_lcm_publish(abs_can_transport_t *t, const char *channel, const void *data, size_t len);
-void abs_can_transport_lcm_set_handler(abs_can_transport_t *t, abs_lcm_raw_handler_t fn, void *user);
-
 /* true if id is in the receive filter list. */
 bool abs_can_transport_accepts(const abs_can_transport_t *t, uint32_t id);
 
 /* "socketcan" / "lcm" / "slcan" -> kind. */
 bool abs_can_transport_kind_from_name(const char *name, abs_can_transport_kind_t *out);
-
-/* Opens an LCM instance on url and checks that it can hear itself (udpm needs
- * a multicast route); NULL and a message in err when not. Used by the LCM
- * transport and by processes that publish telemetry beside SocketCAN. */
-struct _lcm_t *abs_lcm_open_checked(const char *url, char *err, size_t err_len);
-
-/* CLOCK_MONOTONIC in nanoseconds. */
-int64_t abs_monotonic_ns(void);
 
 #ifdef __cplusplus
 }

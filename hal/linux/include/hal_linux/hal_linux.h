@@ -49,6 +49,9 @@ uint32_t hal_linux_watchdog_misses(void);
 /* The process's log prefix for fault-output lines ("abs-bcu"). */
 void hal_linux_fault_set_log_name(const char *name);
 
+/* CLOCK_MONOTONIC in nanoseconds (the processes' clock). */
+int64_t abs_monotonic_ns(void);
+
 #ifdef __cplusplus
 }
 #endif

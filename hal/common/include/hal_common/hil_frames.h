@@ -11,8 +11,8 @@
  * The BCU shim intercepts them: the firmware (abs_bcu_rx_frame) never sees them
  * and the scorer does not count them in the bus load.
  */
-#ifndef HAL_LINUX_HIL_FRAMES_H
-#define HAL_LINUX_HIL_FRAMES_H
+#ifndef HAL_COMMON_HIL_FRAMES_H
+#define HAL_COMMON_HIL_FRAMES_H
 
 #include <stdint.h>
 #include <stdbool.h>
@@ -66,4 +66,4 @@ uint16_t abs_pil_fletcher16(const uint_least8_t *b, uint16_t n);
 }
 #endif
 
-#endif /* HAL_LINUX_HIL_FRAMES_H */
+#endif /* HAL_COMMON_HIL_FRAMES_H */

@@ -1,6 +1,6 @@
-/* Harness-only frames HIL_TICK / HIL_ACK (hal_linux/hil_frames.h), packed,
+/* Harness-only frames HIL_TICK / HIL_ACK (hal_common/hil_frames.h), packed,
  * sealed and checked with the firmware's helpers (abs/can_frame.h, abs/e2e.h). */
-#include "hal_linux/hil_frames.h"
+#include "hal_common/hil_frames.h"
 
 #include <stddef.h>
 #include "abs/bcu.h"

@@ -26,8 +26,8 @@
  * The task has no state of its own beyond this context struct, which the
  * target owns (on the DSP a field of c28x_dev): no heap, no statics.
  */
-#ifndef HAL_BCU_TASK_H
-#define HAL_BCU_TASK_H
+#ifndef APP_BCU_TASK_H
+#define APP_BCU_TASK_H
 
 #include <stdint.h>
 #include <stdbool.h>
@@ -86,4 +86,4 @@ void abs_bcu_task_period(abs_bcu_task_t *t, float dt_s);
 }
 #endif
 
-#endif /* HAL_BCU_TASK_H */
+#endif /* APP_BCU_TASK_H */
