@@ -135,10 +135,10 @@ static abs_slip_output_t slip_law(abs_bcu_channel_t *c, const abs_bcu_params_t *
     } else {
         float d1_before = c->blf.d1_hat;
         slip_out = abs_slip_blf_step(&c->blf, slip_in, dt_s);
-        /* Clamped by the pedal (issue 12, finding 3): d1_hat would integrate
-         * a slip error the pedal, not the runway, causes, and release it
-         * as an overshoot when the pedal rises. At p_max it adapts on:
-         * there the estimate is what follows a runway change. */
+        /* Clamped by the pedal: d1_hat would integrate a slip error the
+         * pedal, not the runway, causes, and release it as an overshoot
+         * when the pedal rises. At p_max it adapts on: there the estimate
+         * is what follows a runway change. */
         if (!(slip_out.x2d < upper) && (upper < p->p_max_pa)) {
             c->blf.d1_hat = d1_before;
         }
@@ -350,8 +350,8 @@ static abs_pressure_output_t release_command(const abs_bcu_t *b, uint16_t w, con
     /* release: drive the screw back with the pressure falling on a 10 ms
      * time constant (at most full speed) until P ~ 0: all brakes below
      * 0.5 MPa within 0.25 s of a pedal release (P2), the pressure never
-     * long above a falling pedal (P3). A tenth of full speed, as before,
-     * took 0.29 s from 5 MPa. */
+     * long above a falling pedal (P3). A tenth of full speed would take
+     * 0.29 s from 5 MPa. */
     press_out.e2 = -press_in->pressure;
     if (!fb_trusted && b->in.seen_fb[w]) {
         /* blind (feedback lost or implausible): the estimate runs ahead of

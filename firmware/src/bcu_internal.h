@@ -53,8 +53,8 @@
 /* ... and when that takes the estimate down by more than ABS_REARM_DROP of
  * it (beyond a probe's ABS_PROBE_DOWN: a wheel not quite spun up), the slip
  * loops adapted on a wrong speed and start again (their disturbance estimate
- * wound up to its bound: 2.5 s of brakes released at the right speed on
- * sensor-fault stop 1390 of seed 7) */
+ * wound up to its bound would hold the brakes released for 2.5 s at the
+ * right speed) */
 #define ABS_REARM_DROP          0.05f
 /* One brake released that long, and its wheel no longer speeding up: its rim
  * speed checked every ABS_SPUN_CHECK_PERIODS has risen by at most
@@ -65,8 +65,8 @@
 #define ABS_SPUN_RISE_MPS       0.05f
 /* The pedal is an upper bound (P3): with the pressure this far above
  * min(demand, p_max), no channel applies, whatever its law asks (a pressure
- * law chattering at full speed both ways on a noisy slip let the pressure
- * creep 0.7 MPa above a partial pedal for 0.1 s, campaign stop 7393). */
+ * law chattering at full speed both ways on a noisy slip lets the pressure
+ * creep 0.7 MPa above a partial pedal for 0.1 s). */
 #define ABS_PEDAL_MARGIN_PA     1.0e5f
 /* Time constant of the pressure's fall in a release (OFF). */
 #define ABS_RELEASE_TAU_S       0.010f

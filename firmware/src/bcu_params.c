@@ -259,7 +259,7 @@ bool abs_bcu_init(abs_bcu_t *b, const abs_bcu_params_t *p)
     }
     ok = params_sane(p) && configure(b);
     if (!ok) {
-        /* Refused (issue 12): the built-in set takes over, the F28335
+        /* Refused: the built-in set takes over, the F28335
          * image's default (NSMCR, declared dry, escalating reference), on the
          * channels wired if their number is valid, so that the pilot still
          * brakes with anti-skid; ABS_FAULT_CONFIG stands (fault output). */

@@ -60,14 +60,13 @@ static bool all_free(const abs_bcu_t *b)
  * spun up (no longer speeding up) and at ABS_ROLLING_RATIO of the estimate or
  * more. A free wheel rolls at the aircraft's speed: the slip loop that
  * released it read a slip the estimate gave it (an estimate that fell too
- * slowly after an early loss of the ground speed, envelope stop 7180 of seed
- * 7). *every_spun: every wheel so, whatever the estimate, and its reading
- * live (changed between two checks): no brake holds any wheel back, so none
- * rolls slower than the aircraft (an estimate started on a ground speed that
- * stepped high before it was blamed: brakes released under a firm pedal to
- * the end of the stop, sensor-fault stop 7496 of seed 7). A reading that
- * repeats bit for bit is a dead one, not a free wheel: every wheel's reading
- * stuck at 0 took the estimate to 0 (sensor-fault stop 354 of seed 7). */
+ * slowly after an early loss of the ground speed). *every_spun: every wheel
+ * so, whatever the estimate, and its reading live (changed between two
+ * checks): no brake holds any wheel back, so none rolls slower than the
+ * aircraft (an estimate started on a ground speed that stepped high before
+ * it was blamed keeps the brakes released under a firm pedal to the end of
+ * the stop). A reading that repeats bit for bit is a dead one, not a free
+ * wheel: every wheel's reading stuck at 0 would take the estimate to 0. */
 static bool some_wheel_free(abs_bcu_t *b, bool *every_spun)
 {
     uint16_t k;
@@ -291,8 +290,8 @@ static void screw_readmit(abs_bcu_t *b, uint16_t w, float meas, bool fresh)
      * drifts, or stands while the screw moves, does not. Agreement
      * while the screw stands shows nothing: a reading frozen at the
      * pressure the loop holds agrees with it (believed again every
-     * 0.5 s, condemned again as the loop chased its noise, the brake
-     * went 0.5 MPa above a partial pedal: sensor campaign stop 6101) */
+     * 0.5 s, condemned again as the loop chases its noise, the brake
+     * goes 0.5 MPa above a partial pedal) */
     bool agree = fresh && !c->follow_pedal && (meas <= (c->p_est_pa + ABS_SCREW_ALLOW_PA)) &&
                  (meas >= (c->p_est_pa - ABS_SCREW_ALLOW_PA));
     if (!agree) {
@@ -369,23 +368,23 @@ static void screw_judge(abs_bcu_channel_t *c, float meas, float dt_s)
     /* the innovation's one-sided sums past the anchor band (a CUSUM):
      * a reading that stands while the screw wanders under a loop
      * chasing its noise holds the innovation on one side below the
-     * allowance for seconds (0.03-0.13 MPa, sensor campaign stop 7981) */
+     * allowance for seconds (0.03-0.13 MPa) */
     c->scr_cu_hi = abs_maxf(c->scr_cu_hi + ((c->scr_e_pa - ABS_SCREW_ANCHOR_PA) * dt_s), 0.0f);
     c->scr_cu_lo = abs_maxf(c->scr_cu_lo + ((-c->scr_e_pa - ABS_SCREW_ANCHOR_PA) * dt_s), 0.0f);
     if ((c->scr_e_pa > ABS_SCREW_ALLOW_PA) || (c->scr_e_pa < -ABS_SCREW_ALLOW_PA) ||
         (c->scr_cu_hi >= ABS_SCREW_CUSUM_PA_S) || (c->scr_cu_lo >= ABS_SCREW_CUSUM_PA_S)) {
         /* the estimate goes on from the model, which the bad reading
          * has drawn on 0.25 s only, not from that reading: a bit
-         * flipped for 26 ms was believed for a few periods, and the
-         * open-loop estimate that started on it stood 1.6 MPa below
-         * the brake (P3, envelope stop 576 of seed 7). Which of the
+         * flipped for 26 ms is believed for a few periods, and an
+         * open-loop estimate started on it stands 1.6 MPa below
+         * the brake (P3). Which of the
          * two is wrong is not known: a reading above the model may
          * be right, the model behind (frames reordered in a
          * full-speed ramp, a frozen reading that came back after it
          * had drawn the model down), so the estimate takes the
          * higher by at most the allowance: at worst the brake stands
          * that much lower, never above the pedal on a model that
-         * lagged (P3, envelope stops 4968 and 7443, sensor stop 402) */
+         * lags (P3) */
         c->scr_bad = true;
         c->scr_agree = 0u;
         c->p_est_pa = c->scr_o_pa + abs_clampf(meas - c->scr_o_pa, 0.0f, ABS_SCREW_ALLOW_PA);
@@ -443,8 +442,7 @@ static void screw_check(abs_bcu_t *b, uint16_t w, float dt_s)
         /* its motor goes on following the commands (the open-loop estimate
          * integrates it, bcu_pressure_estimate): a full-speed command that
          * reverses every few periods moves a lagged motor, and its screw,
-         * far less than the commands would (0.7 MPa apart in 10 ms, sensor
-         * campaign stop 5528) */
+         * far less than the commands would (0.7 MPa apart in 10 ms) */
         c->scr_w_radps += (cmd - c->scr_w_radps) * lag;
         c->scr_on = false; /* the model restarts from the reading it believes again */
     } else if (!commanded || (!c->scr_on && !fresh)) {
@@ -467,9 +465,8 @@ static void frozen_repeat(abs_bcu_t *b, uint16_t w, float meas_now, float dt_s)
      * frame gap is the gap rules' (P8), not a sensor's repeat */
     /* what the screw drove: the screw model's lagged motor while it
      * runs (a command chattering faster than the motor follows
-     * drove 0.1 MPa net on paper over a healthy reading behind a
-     * 9.7 kPa quantiser, envelope stop 9777 of seed 7), else the
-     * command */
+     * drives 0.1 MPa net on paper over a healthy reading behind a
+     * 9.7 kPa quantiser), else the command */
     float drive = b->g2 * (c->scr_on ? c->scr_w_radps : c->etm.held) * dt_s;
     float step = abs_maxf(drive, -drive);
     if ((b->in.age_fb[w] == 1u) && !b->in.emac_saturated[w] &&
@@ -499,8 +496,8 @@ static bool reading_live(abs_bcu_t *b, uint16_t w, float dt_s)
     /* Stuck reading: bit for bit the same while the screw moves. The
      * pressure then is the reading when it froze plus what the screw
      * drove since; the reading is not believed, nor the estimate drawn to
-     * it, until it changes (a stuck reading drew the estimate to itself
-     * and was trusted again, campaign stops 4454 and 9947). */
+     * it, until it changes (else a stuck reading draws the estimate to
+     * itself and is trusted again). */
     float meas_now = b->in.pressure_pa[w];
     if (meas_now == c->frz_last_pa) {
         frozen_repeat(b, w, meas_now, dt_s);
@@ -508,9 +505,9 @@ static bool reading_live(abs_bcu_t *b, uint16_t w, float dt_s)
         /* a new value: a run of repeats may start here. It starts from
          * the new value, or from the pressure the loop closed on until now
          * if that is higher: a reading that jumped from 6.45 MPa to 0, was
-         * refused by the rate check and froze there is not the pressure
-         * (envelope stop 290), and a reading stuck low must not make the
-         * BCU apply (P3). The excess starts the signed sum. */
+         * refused by the rate check and froze there is not the pressure,
+         * and a reading stuck low must not make the BCU apply (P3). The
+         * excess starts the signed sum. */
         c->frz_change_pa = abs_maxf(c->p_est_pa - meas_now, 0.0f);
         c->frz_last_pa = meas_now;
         c->frz_drive_pa = 0.0f;
@@ -571,8 +568,8 @@ static void estimate_update(abs_bcu_t *b, uint16_t w, bool fb_trusted, float dt_
         /* samples refused by the rate check while the screw model runs: the
          * model bridges them, not the last sample let through. Under heavy
          * noise on a reading (0.24 MPa) the last sample before a refusal
-         * stood 0.35 MPa below the brake, and the loop closed on it
-         * (P3, sensor campaign stop 1624) */
+         * can stand 0.35 MPa below the brake, and the loop would close on
+         * it (P3) */
         c->p_est_pa = c->scr_p_pa;
     } else {
         c->p_est_pa = abs_clampf(c->p_est_pa + (b->g2 * c->etm.held * dt_s), 0.0f, p->p_max_pa);

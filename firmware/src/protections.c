@@ -61,12 +61,12 @@
 #define ABS_TRACK_RISE 0.04f
 /* ... above this speed: below it the slip is ill-defined (0.5 m/s of fall is
  * 5 % of slip at 10 m/s) and a slip loop chattering at 5 m/s on a noisy
- * reading swings its brake by 1 MPa (envelope stop 3868, a fault-free stop
- * whose wheel was condemned at 5.3 m/s) */
+ * reading swings its brake by 1 MPa (a fault-free wheel would be condemned
+ * at 5.3 m/s) */
 #define ABS_TRACK_MIN_MPS 10.0f
 /* a check that cannot tell yet waits at most this long (periods), then
- * blames the ground speed as before (an aircraft that does not slow: 0.5 s
- * covers 0.5 m/s at the 1 m/s^2 of ice) */
+ * blames the ground speed as the other checks do (an aircraft that does not
+ * slow: 0.5 s covers 0.5 m/s at the 1 m/s^2 of ice) */
 #define ABS_FOLLOW_WAIT_PERIODS 500u
 
 /* Range and rate check of one new sample; returns true on a violation. The
@@ -205,13 +205,13 @@ static void snapshot(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool
  * ground speed fell by ABS_TRACK_DV_MPS since one of the last snapshots are
  * no wheel's (STILL); a rim that moved (fell with the aircraft, or rose as
  * its wheel spun up) is a live wheel's (MOVING: the disagreement is the
- * ground speed's, as before). It decides, wherever the other checks would
+ * ground speed's). It decides, wherever the other checks would
  * blame the ground speed for disagreeing with every wheel, between the ground
  * speed and every wheel speed; a check that cannot tell yet waits, at most
- * ABS_FOLLOW_WAIT_PERIODS. Before, every wheel disagreeing blamed the ground
- * speed, and the estimate then ran on the frozen readings: no slip, every
- * brake applied, both wheels locked for the stop (11.8-14.8 s on dry,
- * 139-142 s on ice). */
+ * ABS_FOLLOW_WAIT_PERIODS. Blaming the ground speed whenever every wheel
+ * disagrees would run the estimate on frozen readings: no slip, every brake
+ * applied, both wheels locked for the stop (11.8-14.8 s on dry, 139-142 s on
+ * ice). */
 /* wheel k's brake did not let go since snapshot j */
 static bool held_since(const abs_prot_t *s, uint16_t j, uint16_t k)
 {
@@ -273,13 +273,12 @@ static uint16_t wheels_follow(const abs_prot_t *s, uint16_t n, bool free_wheels)
  * fall by 1.5 % at 60 m/s within 0.13 s on dry under a rising brake. The
  * tighter band than wheels_follow's quarter is what tells them apart:
  * frozen readings with 0.2 rad/s of noise stand within 0.03-0.05 of the
- * fall (smoothed on 50 ms), while the fault-free envelope stops whose rims
- * stood within a quarter under rising brakes (friction rising as the speed
- * falls; 6439, 8390 of seed 7) stood at 0.24-0.25, and the two others
- * (3419, 8762) at 2 m/s, below ABS_TRACK_MIN_MPS. Before, every wheel's
- * reading frozen 2 s into the stop was found only once the readings were
- * above the aircraft: MANUAL 0.6-1.3 s after the freeze, the wheels locked
- * 0.9-1.5 s (P1). */
+ * fall (smoothed on 50 ms), while fault-free rims that stand within a
+ * quarter under rising brakes (friction rising as the speed falls) stand at
+ * 0.24-0.25, or do so at 2 m/s, below ABS_TRACK_MIN_MPS. Without this check
+ * every wheel's reading frozen 2 s into the stop is found only once the
+ * readings are above the aircraft: MANUAL 0.6-1.3 s after the freeze, the
+ * wheels locked 0.9-1.5 s (P1). */
 #define ABS_FROZEN_DV_MPS 0.9f
 #define ABS_FROZEN_STILL 0.125f
 static bool rims_frozen(const abs_prot_t *s, uint16_t n)
@@ -309,9 +308,9 @@ static bool rims_frozen(const abs_prot_t *s, uint16_t n)
  * a brake within 2 % (a lower reference, friction rising as the speed
  * falls), and the partner, on the same runway, moves alike. The slip loop
  * raising this brake alone on a reading that does not answer is the fault's
- * mark. Before, only a reading repeated bit for bit was stuck; with noise on
- * it the slip loop locked the wheel in 0.3-0.5 s on dry (docs/safety.md
- * section 2). */
+ * mark. Without this check only a reading repeated bit for bit is stuck; a
+ * reading frozen with noise on it lets the slip loop lock the wheel in
+ * 0.3-0.5 s on dry (docs/safety.md section 2). */
 static bool wheel_stands(const abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, uint16_t n,
                          const bool *wheel_ok)
 {
@@ -422,9 +421,10 @@ static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, flo
  * the friction falls (0.76 locked against 1.17 at the peak on dry); one
  * drifting down holds it shallower, where the friction is lower too. (From
  * a reference below the peak a deeper wheel first gains up to 2 %, never a
- * fifth.) Before, a reading drifting up 10 rad/s a second held the slip
- * loop on 0.12 of read slip while its wheel went from 0.12 to lock in 6 s,
- * found by the overspeed check 0.7-0.9 s after the lock on dry and wet.
+ * fifth.) Without this check a reading drifting up 10 rad/s a second holds
+ * the slip loop on 0.12 of read slip while its wheel goes from 0.12 to lock
+ * in 6 s, found by the overspeed check 0.7-0.9 s after the lock on dry and
+ * wet.
  * Only a parting that grew at a drift's pace while the slips stayed equal:
  * the ratio left ABS_PAIR_HELD ABS_PAIR_SLOW_PERIODS or more before it stood
  * at ABS_PAIR_PARTED or below, for ABS_PAIR_PERIODS, without going below
@@ -433,8 +433,8 @@ static bool firm_no_slip(const abs_prot_input_t *in, uint16_t k, uint16_t n, flo
  * than its partner dives into slip before its loop lets its brake go, and
  * the run restarts; a slip loop's transient (a restart, a limit cycle of
  * slowed EMACs, the slip a biased ground speed gives at low speed) parts the
- * brakes by a third within 70 ms (double faults, seed 7: 238, 266, 679,
- * 740), a drift up or down of 10 rad/s a second by a tenth in 0.14-1.8 s.
+ * brakes by a third within 70 ms, a drift up or down of 10 rad/s a second
+ * by a tenth in 0.14-1.8 s.
  * And this wheel's own brake fell (ABS_PAIR_FELL of its highest in the
  * run): a partner's brake rising alone is not this wheel's fault (a frozen
  * partner reading, which the slip loop raises). Brakes by their smoothed
@@ -501,8 +501,8 @@ static bool pair_parts(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k, ui
  * before the aircraft has slowed enough for wheel_stands). A wheel obeys
  * J dw/dt = R F - K_b P: its tyre's force, as the pressure that balances
  * it, is P + (J / K_b) dw/dt, whatever the slip loop does (tyre_track; a
- * brake swinging 0 to 5.4 MPa on wet over a tyre that passed 2.0-3.2 MPa of
- * it on the trace of sensor-fault stop 184 of seed 7). No tyre passes more
+ * brake swinging 0 to 5.4 MPa on wet over a tyre that passes 2.0-3.2 MPa of
+ * it). No tyre passes more
  * than the runway's peak, and the two wheels of a pair roll on one runway
  * with one load. The bound on wheel k's tyre is ABS_TYRE_RATIO times the
  * most of: its partner's force now, the most the partner's has passed (its
@@ -614,8 +614,7 @@ static void tyre_stood(abs_prot_t *s, uint16_t k)
     /* a most far above the one that last stood, risen with the wheel
      * spinning up (its tyre's own force, which a frozen reading never
      * shows: its force is its brake): the runway has turned grippier
-     * (ice to wet: 0.28 to 1.07 MPa within 6 ms on envelope stop 3454
-     * of seed 7, from a temporary trace build) */
+     * (ice to wet: 0.28 to 1.07 MPa within 6 ms) */
     if ((s->ty_pa[k] - s->ty_pf[k]) >= abs_maxf(ABS_TYRE_SPIN_PA, ABS_TYRE_SPIN * s->ty_pf[k])) {
         s->ty_spun[k] = 0u; /* its tyre passes more than its brake: the wheel spins up */
     } else if (s->ty_spun[k] < ABS_TYRE_RISEN) {
@@ -663,7 +662,7 @@ static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k,
          * each other for as long, in this application, both brakes set by
          * their slip loops (their demands below ABS_TYRE_LOOP of the
          * pilot's: a pair held by the pedal agrees on the pedal, not the
-         * runway, and a pedal step then parts it, envelope stop 6520) */
+         * runway, and a pedal step then parts it) */
         bool agree = in->braking && (s->ty_risen[k] >= ABS_TYRE_RISEN) && (s->ty_risen[q] >= ABS_TYRE_RISEN) &&
                      (s->sn_xf_pa[k] < (ABS_TYRE_LOOP * in->demand_pa)) &&
                      (s->sn_xf_pa[q] < (ABS_TYRE_LOOP * in->demand_pa)) &&
@@ -673,8 +672,8 @@ static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k,
         if (!in->braking || (s->ty_jumped[k] < ABS_TYRE_RISEN) || (s->ty_jumped[q] < ABS_TYRE_RISEN)) {
             /* a new application, or a new runway (a tyre's most jumped with
              * its wheel spinning up, within ABS_TYRE_RISEN: the loops may
-             * hold the two wheels at different slips for a while, ice
-             * turning dry on envelope stop 5435, one at 0.2 %, one at 1 %):
+             * hold the two wheels at different slips for a while, on ice
+             * turning dry one at 0.2 %, one at 1 %):
              * the pair agrees again */
             s->ty_agree[k] = 0u;
         } else if (agree && (s->ty_agree[k] < ABS_TYRE_RISEN)) {
@@ -696,8 +695,8 @@ static bool tyre_exceeded(abs_prot_t *s, const abs_prot_input_t *in, uint16_t k,
         excess = abs_minf(s->ty_pa[k] - s->rest_pa[k], in->x2d_prev_pa[k]) - lim;
         /* the partner at least as deep in slip as this wheel reads (a
          * partner held shallower, on the rising part of the curve, passes
-         * less than its runway: the automatic reference after ice turned
-         * wet held the pair at 1 % and 5 % on envelope stop 4680) */
+         * less than its runway: the automatic reference after ice turns
+         * wet can hold the pair at 1 % and 5 %) */
         float v = s->sn_vf_mps;
         bool deep = (s->sn_have > 0u) && (v > 0.0f) &&
                     ((v - s->sn_rf_mps[q]) >= ((ABS_TYRE_DEEP * (v - s->sn_rf_mps[k])) - (ABS_TYRE_DEEP_SLIP * v)));
@@ -896,8 +895,8 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
     } else {
         float a = obs_decel(in, sum, v);
         /* settling: the first sample's noise (0.1 m/s rms is ordinary, and
-         * 4 sigma passed the allowance at 0.2 m/s^2, envelope stop 1745 of
-         * seed 7) averaged out on ABS_OBS_SMOOTH_S before anything is judged */
+         * 4 sigma passes the allowance at 0.2 m/s^2) averaged out on
+         * ABS_OBS_SMOOTH_S before anything is judged */
         float tau = (s->obs_settle > 0u) ? ABS_OBS_SMOOTH_S : p->obs_tau_s;
         s->obs_coast = 0u;
         observe(s, p, in, n, v, a, obs_allow(p, a), tau, spin);
@@ -907,10 +906,10 @@ static void ground_observer(abs_prot_t *s, const abs_prot_params_t *p, const abs
 /* Every wheel reading too little slip for its brake (thin_slip) for
  * ABS_NOSLIP_PERIODS: the ground speed reads low (a drift down, an offset, a
  * gain) if the wheels follow the aircraft, every wheel speed if none does;
- * not known yet: judged again next period. Before, a ground speed drifting
- * down 2 m/s^2 with the automatic reference drove both references to the
- * search's floor and locked both wheels for 2.4 s with the caution off, and
- * thin_slip alone condemned one healthy wheel speed for it. Judged by
+ * not known yet: judged again next period. Without it, a ground speed
+ * drifting down 2 m/s^2 with the automatic reference drives both references
+ * to the search's floor and locks both wheels for 2.4 s with the caution
+ * off, and thin_slip alone condemns one healthy wheel speed for it. Judged by
  * wheels_follow once the ground speed has fallen twice ABS_TRACK_DV_MPS since
  * the readings began to disagree with the brakes. */
 static void thin_every(abs_prot_t *s, const abs_prot_params_t *p, uint16_t n, float dt_s, const bool *thin)
@@ -951,9 +950,9 @@ static void thin_every(abs_prot_t *s, const abs_prot_params_t *p, uint16_t n, fl
  * reading that does not spin up is condemned again at release_timeout_s).
  * ABS_PROT_READMITS times a landing; after, it stays condemned. A freeze of
  * the RDU's wheel data that ends (a fraction of a second, a restart of the
- * RDU) had cost anti-skid for the rest of the landing: the pilot's manual
- * technique on wet from 45 m/s, 2.8 x the oracle on sensor-fault stop 3812 of
- * seed 7 once the freeze was found within 0.17 s. */
+ * RDU) would otherwise cost anti-skid for the rest of the landing: the
+ * pilot's manual technique on wet from 45 m/s, 2.8 x the oracle, even with
+ * the freeze found within 0.17 s. */
 #define ABS_READMIT_MOVE_MPS 1.0f
 #define ABS_READMIT_PERIODS 500u
 #define ABS_READMIT_DV_MPS 0.3f
@@ -1054,9 +1053,9 @@ static uint16_t bg_rolling(const abs_prot_t *s, const abs_prot_input_t *in, cons
  * within ABS_BG_STILL of the fall, and raw within ABS_BG_RAW_MPS (a wheel in
  * a slip loop's limit cycle swings 4.5 m/s at 25 Hz, which the smoothing
  * hides, and its brake's torque passes the ground in phase with the swing:
- * the balance, rectified by the CUSUM, reached its threshold on fault-free
- * envelope stop 184 of seed 7; a reading frozen with 0.44 rad/s of noise on
- * it spans 0.8 m/s over 100 samples) */
+ * the balance, rectified by the CUSUM, can reach its threshold on a
+ * fault-free stop; a reading frozen with 0.44 rad/s of noise on it spans
+ * 0.8 m/s over 100 samples) */
 static uint16_t bg_stood(const abs_prot_t *s, uint16_t set, uint16_t n, float fall)
 {
     uint16_t k;
@@ -1086,10 +1085,9 @@ static bool bg_raw_still(const abs_prot_t *s, uint16_t set, uint16_t n)
  * the newest snapshot (within ABS_TRACK_DV_MPS of its lowest since), while no
  * rim rose by ABS_GROUND_RISE_RIMS of that (a wheel rolls with the aircraft:
  * had the aircraft sped up, the free wheels would have too), is the reading's
- * (a drift up, slower than the rate check sees). Before, a ground speed
- * drifting up at 1.2 m/s^2 after the observer had condemned a wheel for it
- * held both brakes released for 3 s under a 10 MPa pedal (sensor-fault stop
- * 1390 of seed 7, P5). */
+ * (a drift up, slower than the rate check sees). Without this check a ground
+ * speed drifting up at 1.2 m/s^2 after the observer has condemned a wheel
+ * for it holds both brakes released for 3 s under a 10 MPa pedal (P5). */
 #define ABS_GROUND_RISE_MPS 1.0f
 #define ABS_GROUND_RISE_RIMS 0.5f
 static void ground_rises(abs_prot_t *s, const abs_prot_input_t *in, uint16_t n, bool ground_ok)
@@ -1392,10 +1390,9 @@ static void prot_overspeed(abs_prot_t *s, const abs_prot_params_t *p, const abs_
         if (all_others(c->over, in, k) && all_read(c->stepped, n)) {
             /* every wheel's reading stepped above the aircraft together:
              * the RDU's wheel data (a bit flipped on every wheel), not
-             * the ground speed. Before, the ground speed was blamed, and
-             * the slip loops braked on readings 54 m/s above wheels that
-             * locked on ice for 4 s under a 10 MPa pedal (sensor-fault
-             * stop 5441 of seed 7) */
+             * the ground speed. Blaming the ground speed would let the slip
+             * loops brake on readings 54 m/s above wheels that lock on ice
+             * for 4 s under a 10 MPa pedal */
             condemn_every_wheel(s, p, n, dt);
             s->over_count[k] = 0u;
         } else if (all_others(c->over, in, k) || all_others(c->no_slip, in, k)) {
@@ -1441,8 +1438,8 @@ static void prot_cross_verdicts(abs_prot_t *s, const abs_prot_params_t *p, const
         if ((c->stuck[k] && !all_others(c->repeating, in, k)) || c->stands[k]) {
             /* one reading stuck while another is alive; every reading
              * repeating at once is the RDU's data, not one sensor: left to the
-             * other checks (condemning every wheel for the landing left no
-             * wheel to follow, and a stop went 90 x the oracle) */
+             * other checks (condemning every wheel for the landing leaves no
+             * wheel to follow: a stop of 90 x the oracle) */
             condemn_wheel(s, p, in, k, n);
         }
         prot_overspeed(s, p, in, c, k);
@@ -1505,10 +1502,10 @@ static void prot_ground_verdict(abs_prot_t *s, const abs_prot_params_t *p, const
     }
 }
 
-/* a ground speed stuck high (campaign stop 5375: frozen 0.5 m/s above
- * the aircraft, 2.8 % of slip on every wheel; the slip loop released both
- * brakes, and the free wheels went on reading that slip, for the 2.4 s of
- * the fault). A live reading with noise does not repeat bit for bit; a
+/* a ground speed stuck high (frozen 0.5 m/s above the aircraft: 2.8 % of
+ * slip on every wheel; the slip loop releases both brakes, and the free
+ * wheels go on reading that slip for as long as the fault lasts). A live
+ * reading with noise does not repeat bit for bit; a
  * noiseless, quantised one can, but then free wheels read no slip. The
  * repeat is tested first: the wheel loop runs only on repeats. */
 static void prot_ground_frozen(abs_prot_t *s, const abs_prot_params_t *p, const abs_prot_input_t *in,
@@ -1657,9 +1654,9 @@ static void prot_locked_wheel(abs_prot_t *s, const abs_prot_params_t *p, const a
     s->v_wheels_mps = abs_maxf(vmax, s->v_wheels_mps - (p->ref_decel_mps2 * c->dt));
     if (!o->ground_ok) {
         /* no higher than the task's estimate, which its free wheels bring
-         * down (after every wheel's reading flipped high for 1.7 s, the fall
-         * at ref_decel_mps2 read the wheels, rolling free at the aircraft's
-         * speed, as locked for 7 s: sensor-fault stop 1823 of seed 7) */
+         * down (after every wheel's reading flips high for 1.7 s, the fall
+         * at ref_decel_mps2 reads the wheels, rolling free at the aircraft's
+         * speed, as locked for 7 s) */
         if (in->v_est_mps > 0.0f) {
             s->v_wheels_mps = abs_minf(s->v_wheels_mps, abs_maxf(in->v_est_mps, vmax));
         }

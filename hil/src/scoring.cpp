@@ -14,7 +14,7 @@ constexpr double kOnsetWindow = 0.3;   // s, SPEC targets: "after the first 0.3 
 constexpr double kLockSlip = 0.9;
 constexpr double kLockSpeed = 5.0;     // m/s
 constexpr unsigned kModeAntiskid = 1;  // ABS_WHEEL_ANTISKID
-constexpr double kOverPeak = 0.03;     // issue 8: slip more than 0.03 above the surface's peak slip
+constexpr double kOverPeak = 0.03;     // slip more than 0.03 above the surface's peak slip
 }  // namespace
 
 void ReleaseTracker::sample(double t, double demand, double max_p) {
