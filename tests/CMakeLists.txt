@@ -6,7 +6,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # abs_add_gtest(<name> LABEL <label> SOURCES <files...> LIBS <targets...>)
-# Tests link only what they test (ARCHITECTURE.md lesson 6).
+# Tests link only what they test: a test of a module links that module, not the harness.
 function(abs_add_gtest name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})

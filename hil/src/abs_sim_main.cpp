@@ -10,6 +10,8 @@
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/judged_run.hpp"
 #include "abs_hil/properties.hpp"
+#include "abs_hil/scenario.hpp"
+#include "abs_plant/tyre.hpp"
 
 namespace {
 
@@ -18,6 +20,7 @@ int usage() {
                "usage: abs-sim SCENARIO.toml [--algorithm NAME] [--json FILE] [--trace FILE.csv]\n"
                "               [--trace-every N] [--substeps N] [--quiet]\n"
                "               [--properties FILE.json [--reference-run | --reference-distance M]]\n"
+               "       abs-sim --describe\n"
                "  NAME: pid qlf blf bsmc nsmc nsmcf nsmcr (default: the scenario's)\n"
                "  --properties: judge the run against P1-P10 (docs/scenarios.md), write the verdicts to\n"
                "    FILE.json and add them to the --json record under \"properties\"\n"
@@ -25,6 +28,21 @@ int usage() {
                "    that distance; --reference-distance M: that distance is M metres\n");
   return 2;
 }
+// --describe: what the tools would otherwise copy, as JSON on stdout: the
+// algorithms the firmware offers and Table 1 of the paper (the runway classes'
+// Burckhardt coefficients, abs_plant::kTable1).
+int describe() {
+  abs_hil::Json j;
+  j["algorithms"] = abs_hil::controller_algorithms();
+  abs_hil::Json t = abs_hil::Json::object();
+  for (const auto& row : abs_plant::kTable1)
+    t[row.key] = abs_hil::Json{{"name", row.name}, {"c1", row.c1}, {"c2", row.c2}, {"c3", row.c3}};
+  j["table1"] = t;
+  std::fputs(j.dump(2).c_str(), stdout);
+  std::fputs("\n", stdout);
+  return 0;
+}
+
 // The command line. parse_args returns -1 when the run may go on, else the exit status.
 struct Args {
   std::string scenario, json, trace, props;
@@ -60,6 +78,7 @@ int parse_args(int argc, char** argv, Args& g) {
         g.reference_m = m;
       }
       else if (a == "-h" || a == "--help") { usage(); return 0; }
+      else if (a == "--describe") return describe();
       else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "abs-sim: unknown option %s\n", a.c_str()); return usage(); }
       else if (g.scenario.empty()) g.scenario = a;
       else return usage();

@@ -25,15 +25,15 @@ except ModuleNotFoundError:  # Python < 3.11
     import tomli as tomllib  # type: ignore
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import abs_tools  # noqa: E402
 import campaign_stop  # noqa: E402
 from campaign_stop import run_stop, scenario_toml, shrink_stop  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-ALGORITHMS = ("pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr")
 REFERENCES = ("auto", "fixed", "paper")
 CLASSES = ("dry", "wet", "icy")
-# Table 1 (Burckhardt c1, c2, c3) and the paper's slip settings per declared runway
-SURFACES = {"dry": (1.2801, 23.99, 0.52), "wet": (0.857, 33.822, 0.347), "icy": (0.05, 306.39, 0.0)}
+# the paper's slip settings per declared runway (the algorithms and Table 1, the runway classes'
+# Burckhardt c1, c2, c3, come from abs-sim --describe: algorithms(), table1())
 DECLARED = {"dry": (0.12, 0.17), "wet": (0.10, 0.13), "icy": (0.05, 0.08)}
 FAMILIES = ("full", "partial", "step", "pumping", "release_reapply")
 FAULT_KINDS = ("sensor_dropout", "sensor_stuck", "sensor_noise", "sensor_bitflip", "frame_loss", "frame_delay",
@@ -58,6 +58,26 @@ class CampaignError(Exception):
     """A bad campaign file: exit 2 with 'FILE: KEY: what is allowed'."""
 
 
+_SIM: list[str] = []  # the abs-sim of this run (find_abs_sim), the one abs-sim --describe is asked
+
+
+def _described(what):
+    try:
+        return what(_SIM[0] if _SIM else find_abs_sim(None))
+    except RuntimeError as e:
+        raise CampaignError(str(e))
+
+
+def algorithms() -> tuple[str, ...]:
+    """The firmware's algorithms (abs-sim --describe)."""
+    return _described(abs_tools.algorithms)
+
+
+def table1() -> dict[str, tuple[float, float, float]]:
+    """Table 1 of the paper, runway class -> Burckhardt (c1, c2, c3) (abs-sim --describe)."""
+    return _described(abs_tools.table1)
+
+
 # ---------------------------------------------------------------- campaign file
 
 # key: (kind, default, lo, hi); kind "range" = [lo_value, hi_value] within [lo, hi];
@@ -65,7 +85,7 @@ class CampaignError(Exception):
 SCHEMA = {
     "campaign": {
         "name": ("str", None, None, None),
-        "algorithms": ("list", ["nsmcr"], ALGORITHMS, None),
+        "algorithms": ("list", ["nsmcr"], None, None),  # allowed: algorithms()
         "references": ("list", ["auto", "fixed"], REFERENCES, None),
         "stop_time_limit_s": ("num", 120.0, 0.001, 86400.0),
         "t_max": ("num", 300.0, 1.0, 86400.0),
@@ -161,11 +181,12 @@ def load_campaign(path: Path) -> dict:
                     raise CampaignError(f"{where}: {key}: range {v!r} not allowed: need {lo:g} <= min <= max <= {hi:g}")
                 v = [int(x) for x in v] if kind == "irange" else [float(x) for x in v]
             elif kind == "list":
+                allowed = lo if lo is not None else algorithms()
                 if not (isinstance(v, list) and v and all(isinstance(x, str) for x in v)):
-                    raise CampaignError(f"{where}: {key}: expected a non-empty list of: {' '.join(lo)}")
+                    raise CampaignError(f"{where}: {key}: expected a non-empty list of: {' '.join(allowed)}")
                 for x in v:
-                    if x not in lo:
-                        raise CampaignError(f"{where}: {key}: '{x}' not allowed, allowed: {' '.join(lo)}")
+                    if x not in allowed:
+                        raise CampaignError(f"{where}: {key}: '{x}' not allowed, allowed: {' '.join(allowed)}")
                 if len(set(v)) != len(v):
                     raise CampaignError(f"{where}: {key}: an entry appears twice")
             elif kind == "weights":
@@ -286,7 +307,7 @@ def _draw_fault(rng: random.Random, fl: dict, fault_kind: str) -> dict:
     elif fault_kind == "runway_patch":
         p0 = _r(rng.uniform(20.0, 400.0), 1)
         f["patch_from"], f["patch_to"] = p0, _r(p0 + rng.uniform(10.0, 200.0), 1)
-        f["c1"], f["c2"], f["c3"] = SURFACES["icy"]
+        f["c1"], f["c2"], f["c3"] = table1()["icy"]
     return f
 
 
@@ -306,8 +327,9 @@ def generate_stop(cfg: dict, seed: int, i: int) -> tuple[dict, dict]:
     n_seg = rng.randint(*rw["segments"])
     classes = [_pick(rng, rw["classes"]) for _ in range(n_seg)]
     segments, pos = [], 0.0
+    surfaces = table1()
     for k, cls in enumerate(classes):
-        c1, c2, c3 = SURFACES[cls]
+        c1, c2, c3 = surfaces[cls]
         scale = _r(_u(rng, rw["c1_scale"]), 4)
         segments.append({"from": _r(pos, 1), "model": "burckhardt", "name": cls, "c1": _r(c1 * scale, 6),
                          "c2": c2, "c3": c3})
@@ -401,7 +423,8 @@ def expected_cost(params: dict) -> float:
     of 1 / c1 over the runway's segments (correlation 0.83 with the stop time over the 10,000 stops of
     docs/campaign.md). The longest stops go first, so that no long icy stop is left to run alone
     at the end while the other workers idle (docs/performance.md)."""
-    inv = [1.0 / SURFACES[s][0] for s in params["surfaces"]]
+    surfaces = table1()
+    inv = [1.0 / surfaces[s][0] for s in params["surfaces"]]
     return params["v0"] * sum(inv) / len(inv)
 
 
@@ -499,16 +522,17 @@ def find_abs_sim(given: str | None) -> str:
         p = Path(given)
         if not (p.is_file() and os.access(p, os.X_OK)):
             raise CampaignError(f"{given}: --abs-sim: not an executable file")
-        return str(p.resolve())
-    for preset in ("release", "host"):
-        p = ROOT / "build" / preset / "hil" / "abs-sim"
-        if p.exists():
-            return str(p)
-    raise CampaignError("abs-sim not built: run cmake --preset release && cmake --build --preset release")
+        _SIM[:] = [str(p.resolve())]
+        return _SIM[0]
+    p = abs_tools.built_abs_sim()
+    if p is None:
+        raise CampaignError("abs-sim not built: run cmake --preset release && cmake --build --preset release")
+    return str(p)
 
 
 def run_campaign(args) -> int:
     cfg_path = Path(args.campaign)
+    abs_sim = find_abs_sim(args.abs_sim)  # first: the campaign file's algorithms are the ones it names
     cfg = load_campaign(cfg_path)
     if args.stops < 1:
         raise CampaignError(f"--stops: {args.stops} not allowed, need at least 1")
@@ -516,7 +540,6 @@ def run_campaign(args) -> int:
         raise CampaignError(f"--seed: {args.seed} not allowed, need an integer >= 0")
     if args.workers is not None and args.workers < 1:
         raise CampaignError(f"--workers: {args.workers} not allowed, need at least 1")
-    abs_sim = find_abs_sim(args.abs_sim)
     limit = args.time_limit if args.time_limit is not None else cfg["campaign"]["stop_time_limit_s"]
     if not (limit > 0):
         raise CampaignError(f"--time-limit: {limit} not allowed, need > 0 s")

@@ -19,15 +19,51 @@ except ModuleNotFoundError:  # Python < 3.11
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "hil" / "scenarios"
 RUNWAYS = ("dry", "wet", "icy")
-ALGORITHMS = ("pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr")
+_DESCRIBED: dict[str, dict] = {}
 
 
-def find_abs_sim() -> Path:
+def built_abs_sim() -> Path | None:
+    """abs-sim of the release build, else of the host build; None if neither is built."""
     for preset in ("release", "host"):
         p = ROOT / "build" / preset / "hil" / "abs-sim"
         if p.exists():
             return p
-    raise SystemExit("abs-sim not built: run cmake --preset release && cmake --build --preset release")
+    return None
+
+
+def find_abs_sim() -> Path:
+    p = built_abs_sim()
+    if p is None:
+        raise SystemExit("abs-sim not built: run cmake --preset release && cmake --build --preset release")
+    return p
+
+
+def describe(sim: Path | str | None = None) -> dict:
+    """What abs-sim --describe prints (cached per binary): "algorithms", the firmware's
+    algorithm names in order, and "table1", Table 1's Burckhardt coefficients per runway
+    class ({"dry": {"name", "c1", "c2", "c3"}, ...}). The tools read them here rather
+    than keep copies. Raises RuntimeError when abs-sim cannot say."""
+    path = str(sim if sim is not None else find_abs_sim())
+    if path not in _DESCRIBED:
+        p = subprocess.run([path, "--describe"], capture_output=True, text=True)
+        try:
+            info = json.loads(p.stdout) if p.returncode == 0 else None
+        except json.JSONDecodeError:
+            info = None
+        if not (isinstance(info, dict) and info.get("algorithms") and info.get("table1")):
+            raise RuntimeError(f"{path} --describe: no description (exit {p.returncode}): {p.stderr.strip()}")
+        _DESCRIBED[path] = info
+    return _DESCRIBED[path]
+
+
+def algorithms(sim: Path | str | None = None) -> tuple[str, ...]:
+    """The firmware's algorithms, as abs-sim names them."""
+    return tuple(describe(sim)["algorithms"])
+
+
+def table1(sim: Path | str | None = None) -> dict[str, tuple[float, float, float]]:
+    """Table 1 of the paper: runway class -> Burckhardt (c1, c2, c3), as abs-sim has it."""
+    return {k: (float(v["c1"]), float(v["c2"]), float(v["c3"])) for k, v in describe(sim)["table1"].items()}
 
 
 def _toml_value(v) -> str:

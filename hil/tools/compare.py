@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from abs_plots import moving_mean, trigger_percent  # noqa: E402
-from abs_tools import ALGORITHMS, RUNWAYS, SCENARIOS, cpu_count, load_trace, run_sim  # noqa: E402
+from abs_tools import RUNWAYS, SCENARIOS, algorithms, cpu_count, load_trace, run_sim  # noqa: E402
 
 COLUMNS = [
     ("distance_m", "distance (m)", "{:.1f}"),
@@ -39,6 +39,7 @@ COLUMNS = [
     ("locked_wheel_s", "locked (s)", "{:.3f}"),
 ]
 TRACE_EVERY = {"dry": 1, "wet": 1, "icy": 5}
+ALGORITHMS = algorithms()  # the firmware's, as abs-sim --describe names them
 COLOURS = dict(zip(ALGORITHMS, plt.get_cmap("tab10").colors))
 
 

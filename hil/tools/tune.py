@@ -16,7 +16,7 @@ import argparse
 import itertools
 from concurrent.futures import ThreadPoolExecutor
 
-from abs_tools import ALGORITHMS, RUNWAYS, SCENARIOS, cpu_count, run_sim
+from abs_tools import RUNWAYS, SCENARIOS, algorithms, cpu_count, run_sim
 
 # algorithm -> ((key, default), (key, default)); defaults are the firmware's
 GRIDS = {
@@ -43,7 +43,7 @@ def score(records: list[dict]) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", help="write the Markdown table here")
-    ap.add_argument("--algorithms", nargs="*", default=list(ALGORITHMS))
+    ap.add_argument("--algorithms", nargs="*", default=list(algorithms()))
     args = ap.parse_args()
 
     jobs = []

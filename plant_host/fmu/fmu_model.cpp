@@ -13,18 +13,6 @@ namespace {
 
 using abs_plant::kMaxWheels;
 
-// Table 1 of the paper read as Burckhardt coefficients (docs/tyre-models.md),
-// the same numbers as hil/scenarios/{dry,wet,icy}.toml (tests/fmu checks it).
-struct Table1Row {
-  const char* name;
-  double c1, c2, c3;
-};
-constexpr Table1Row kTable1[] = {
-    {"dry asphalt", 1.2801, 23.99, 0.52},
-    {"wet asphalt", 0.857, 33.822, 0.347},
-    {"ice", 0.05, 306.39, 0.0},
-};
-
 constexpr double kInt32Max = 2147483647.0;
 
 // What each [aircraft] key means (plant_host/params/reference_aircraft.toml), and
@@ -377,7 +365,7 @@ bool Model::scenario(abs_plant::PlantConfig& sc, std::string& error) const {
   const int runway = ival("runway");
   try {
     if (runway >= kRunwayDry && runway <= kRunwayIcy) {
-      const Table1Row& row = kTable1[runway - kRunwayDry];
+      const abs_plant::Table1Surface& row = abs_plant::kTable1[runway - kRunwayDry];
       seg.name = row.name;
       seg.tyre = abs_plant::TyreModel::make_burckhardt(row.c1, row.c2, row.c3);
     } else if (runway == kRunwayCustom) {

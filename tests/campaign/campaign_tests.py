@@ -143,6 +143,17 @@ def t_bad_files(tmp: Path) -> None:
     check(p.returncode == 2 and "missing.toml: no such file" in p.stderr, f"missing file: {p.stderr.strip()!r}")
     p = subprocess.run(tool() + ["replay", str(tmp / "missing.toml")], capture_output=True, text=True)
     check(p.returncode == 2 and "missing.toml" in p.stderr, f"replay of a missing file: exit {p.returncode}")
+    # the algorithms and Table 1 come from abs-sim --describe: an abs-sim that cannot say is a clear error
+    mute = tmp / "mute-sim"
+    mute.write_text("#!/bin/sh\nexit 0\n")
+    mute.chmod(0o755)
+    p = subprocess.run(tool() + ["run", small, "--stops", "2", "--seed", "1", "--out", str(tmp / "o4"),
+                                 "--abs-sim", str(mute)], capture_output=True, text=True)
+    check(p.returncode == 2 and "--describe: no description" in p.stderr and "Traceback" not in p.stderr,
+          f"an abs-sim without --describe: exit {p.returncode}, {p.stderr.strip()!r}")
+    d = json.loads(subprocess.run([str(ARGS.sim), "--describe"], capture_output=True, text=True, check=True).stdout)
+    check(d["algorithms"] == ["pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"], f"algorithms {d['algorithms']}")
+    check([d["table1"][k]["c1"] for k in ("dry", "wet", "icy")] == [1.2801, 0.857, 0.05], f"table1 {d['table1']}")
 
 
 def t_shrink(tmp: Path) -> None:

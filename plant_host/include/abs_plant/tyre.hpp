@@ -59,4 +59,18 @@ struct TyreModel {
 
 const char* to_string(TyreKind kind);
 
+/// Table 1 of the paper as Burckhardt coefficients (docs/tyre-models.md): the
+/// one copy of the project (the FMU's runway choice, abs-sim --describe, and
+/// through it the campaign generator and the comparison tools).
+struct Table1Surface {
+  const char* key;   // "dry", "wet", "icy": the runway classes of the scenarios
+  const char* name;  // "dry asphalt", "wet asphalt", "ice"
+  double c1, c2, c3;
+};
+inline constexpr Table1Surface kTable1[] = {
+    {"dry", "dry asphalt", 1.2801, 23.99, 0.52},
+    {"wet", "wet asphalt", 0.857, 33.822, 0.347},
+    {"icy", "ice", 0.05, 306.39, 0.0},
+};
+
 }  // namespace abs_plant
