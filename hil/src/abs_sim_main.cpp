@@ -25,7 +25,9 @@ int usage() {
                "  --properties: judge the run against P1-P10 (docs/scenarios.md), write the verdicts to\n"
                "    FILE.json and add them to the --json record under \"properties\"\n"
                "  --reference-run: run the scenario once more without its faults when P5/P8 need\n"
-               "    that distance; --reference-distance M: that distance is M metres\n");
+               "    that distance; --reference-distance M: that distance is M metres\n"
+               "  --describe: the algorithms and Table 1 (the runway classes' Burckhardt c1, c2, c3)\n"
+               "    as JSON on stdout, for the tools\n");
   return 2;
 }
 // --describe: what the tools would otherwise copy, as JSON on stdout: the
