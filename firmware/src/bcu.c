@@ -1,5 +1,5 @@
 /*
- * The BCU task's period (abs/bcu.h, bcu_internal.h): reset, abs_bcu_step
+ * The BCU core's period (abs/bcu.h, bcu_internal.h): reset, abs_bcu_step
  * (input supervision, aircraft state, protections, the escalation of the
  * reference, the channels and their event triggers, the status and fault
  * words), the command and status frames it transmits, and the one fault

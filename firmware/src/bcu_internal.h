@@ -1,5 +1,5 @@
 /*
- * Private to the BCU task (firmware/src/bcu*.c): the constants, the period's
+ * Private to the BCU core (firmware/src/bcu*.c): the constants, the period's
  * shared context, the table that maps an algorithm to its laws, and the calls
  * between the task's files. Not installed, not for the HAL or the harness:
  * their interface is abs/bcu.h.

@@ -1,7 +1,7 @@
 /*
- * The protections around the anti-skid law, as the BCU task applies them
- * (bcu_internal.h): this period's inputs handed to abs_prot_step
- * (protections.h decides), its verdicts kept for the channels, and without a
+ * The protections around the anti-skid law, as the BCU core applies them
+ * (bcu_internal.h; protections.c decides, this file applies): this period's
+ * inputs handed to abs_prot_step, its verdicts kept for the channels, and without a
  * usable ground speed (P5) the aircraft's speed estimated from the wheels,
  * re-anchored by releasing one wheel in turn; per channel, the pressure the
  * laws close on, with the check that the reading follows the screw.

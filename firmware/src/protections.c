@@ -1,7 +1,10 @@
 /*
  * Protections around the anti-skid law: touchdown / spin-up, locked wheel,
  * sensor plausibility and actuator supervision (protections.h; the state
- * machine and the figures are in docs/safety.md).
+ * machine and the figures are in docs/safety.md). This file decides: it reads
+ * numbers (abs_prot_input_t) and returns verdicts (abs_prot_output_t), and
+ * applies nothing; bcu_protect.c is the BCU core's side, which gathers the
+ * inputs and applies the verdicts to the channels.
  */
 #include "abs/protections.h"
 #include "abs/bcu_status.h"

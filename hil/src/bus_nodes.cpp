@@ -112,15 +112,13 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
     uint16_t bank = (f.id == ABS_ID_BCU_CMD_A) ? 0u : 1u;
     abs_bcu_cmd_t c;
     abs_msg_status_t st = abs_decode_bcu_cmd(&f, bank, &c, &ctr);
-    if (st != ABS_MSG_OK) { ++rejected_; return st; }
+    if (st != ABS_MSG_OK) return st;
     abs_msg_status_t cs = abs_e2e_rx_check(&rx_cmd_[bank], ctr);
-    if (cs == ABS_MSG_ERR_REPEAT) { ++counter_errors_; return cs; }
-    if (cs == ABS_MSG_ERR_COUNTER) ++counter_errors_;
+    if (cs == ABS_MSG_ERR_REPEAT) return cs;  // a repeat is not applied; a counter jump is (E2E)
     for (int k = 0; k < 2; ++k) {
       int w = 2 * bank + k;
       if (w < n_) held_[w] = c.motor_speed_radps[k];
     }
-    last_echo_ = c.echo;
     cmd_stamp_[bank] = c.stamp;
     cockpit_echo_ = c.stamp;
     seen_ = true;
@@ -130,10 +128,9 @@ abs_msg_status_t PlantNodes::receive(const abs_can_frame_t& f) {
   if (f.id == ABS_ID_BCU_STATUS) {
     abs_bcu_status_t s;
     abs_msg_status_t st = abs_decode_bcu_status(&f, &s, &ctr);
-    if (st != ABS_MSG_OK) { ++rejected_; return st; }
+    if (st != ABS_MSG_OK) return st;
     abs_msg_status_t cs = abs_e2e_rx_check(&rx_status_, ctr);
-    if (cs == ABS_MSG_ERR_REPEAT) { ++counter_errors_; return cs; }
-    if (cs == ABS_MSG_ERR_COUNTER) ++counter_errors_;
+    if (cs == ABS_MSG_ERR_REPEAT) return cs;  // a repeat is not applied; a counter jump is (E2E)
     status_ = s;
     status_seen_ = true;
     since_status_ = 0;

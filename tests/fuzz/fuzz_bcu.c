@@ -1,4 +1,4 @@
-/* libFuzzer target: the BCU task fed arbitrary frame sequences.
+/* libFuzzer target: the BCU core fed arbitrary frame sequences.
  * Input: byte 0 selects the algorithm and the wheel count, then records of
  * 11 bytes: op, ID selector, DLC, 8 data bytes. op bit 0: run abs_bcu_step
  * after this frame; bit 1: seal the frame with a correct CRC (to reach the

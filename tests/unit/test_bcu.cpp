@@ -1,4 +1,4 @@
-// The BCU task: frames in, frames out, modes, supervision and guards.
+// The BCU core: frames in, frames out, modes, supervision and guards.
 #include <gtest/gtest.h>
 #include <cmath>
 #include <vector>

@@ -1,6 +1,9 @@
 /*
  * Small float helpers shared by the control modules.
  * Everything here is pure: no state, float only, no double promotion.
+ * "abs_" is the project's prefix (anti-skid braking system), not "absolute":
+ * abs_maxf is the larger of two floats, abs_signf a sign; the absolute value
+ * is C's fabsf.
  */
 #ifndef ABS_MATH_H
 #define ABS_MATH_H
@@ -22,6 +25,7 @@ extern "C" {
  *                    after it, where an Inf saturates: its direction is known)
  *   abs_clampf       x clipped to [lo, hi]; NaN gives lo
  *   abs_sat          boundary-layer saturation of eq. (23): x clipped to [-1, 1], NaN gives 0
+ *   abs_minf, abs_maxf  the smaller, the larger of a and b (b when either is NaN)
  *   abs_signf        sign with sign(0) = 0 (conventional SMC, BSMC)
  *   abs_proj         projection of eq. (16): the rate to integrate for an estimate held
  *                    in [lo, hi] (0 when on or beyond a bound and pushing outward)

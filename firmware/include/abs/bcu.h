@@ -1,5 +1,5 @@
 /*
- * The BCU task: what runs every BCU period on the DSP, in the Linux BCU process
+ * The BCU core: what runs every BCU period on the DSP, in the Linux BCU process
  * and inside abs-sim. It owns up to four wheel channels (one EMAC each), receives
  * bus frames, runs the selected control law, decides per channel with the ETM
  * whether the command goes out, and produces the frames to transmit.

@@ -1,7 +1,7 @@
 /*
  * The BCU's status and fault words (BCU_STATUS.status_word, .fault_word) and
  * the wheel modes of BCU_STATUS.wheel_modes: what the BCU reports, shared by
- * the BCU task (bcu*.c), the protections (protections.c), the targets' glue
+ * the BCU core (bcu*.c), the protections (protections.c), the targets' glue
  * and the harness. docs/safety.md says when each bit is set.
  */
 #ifndef ABS_BCU_STATUS_H

@@ -5,7 +5,7 @@
  *   PI    pressure loop of the "BLF" composition (BLF slip loop + PI)
  *   SMC   conventional sliding mode with sign switching (the "BSMC" composition)
  * They share the slip and pressure input/output types of slip_law.h and
- * pressure_law.h with the BLF and the CSMC, so the BCU task picks them from
+ * pressure_law.h with the BLF and the CSMC, so the BCU core picks them from
  * one table (firmware/src/bcu_law.c).
  */
 #ifndef ABS_COMPARISON_LAWS_H

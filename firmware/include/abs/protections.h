@@ -51,7 +51,7 @@
  *                of that rate otherwise): a sustained saturation, a slow
  *                release.
  *
- * The module only decides; the BCU task applies its outputs (bcu_protect.c,
+ * The module only decides; the BCU core applies its outputs (bcu_protect.c,
  * bcu_channel.c). No globals, no statics:
  * everything lives in abs_prot_t, inside abs_bcu_t.
  */

@@ -3,7 +3,7 @@
  * corrections of SPEC section 3:
  *   k_b = lambda_p - lambda_d is a constant (the printed k_b = x_1p - x_1 is a typo);
  *   e_1 = lambda_ref - lambda, where lambda_ref starts at the measured slip and
- *   is brought to lambda_d smoothly by the BCU task (brake onset), so that
+ *   is brought to lambda_d smoothly by the BCU core (brake onset), so that
  *   |e_1(0)| < k_b holds at brake application.
  *
  *   z    = e_1 / (k_b^2 - e_1^2)                                    (barrier gradient)

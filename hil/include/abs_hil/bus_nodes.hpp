@@ -72,8 +72,6 @@ class PlantNodes {
   double held_command(int wheel) const;
   void set_fallback(const EmacFallback& f) { fallback_ = f; }
   const EmacFallback& fallback() const { return fallback_; }
-  // Periods since the last valid command frame (0 in the period of one).
-  uint32_t periods_since_command() const { return since_cmd_; }
   // No valid command for more than cmd_valid_periods: the held one is not applied.
   bool command_expired() const { return since_cmd_ > static_cast<uint32_t>(fallback_.cmd_valid_periods); }
   // No valid command for more than hold_periods (the BCU or its link lost).
@@ -84,11 +82,6 @@ class PlantNodes {
   bool follows_pedal(int wheel) const {
     return on_pedal_path(wheel) && !lock_release_[static_cast<std::size_t>(wheel)];
   }
-  bool on_pedal_path(int wheel) const {
-    return (in_fallback() && since_cmd_ > static_cast<uint32_t>(fallback_.hold_periods + fallback_.pedal_delay_periods)) ||
-           (!in_fallback() && seen_ && follow_[static_cast<std::size_t>(wheel)]);
-  }
-  uint16_t last_echo() const { return last_echo_; }
   bool command_seen() const { return seen_; }
   // last BCU_STATUS received (wheel modes, faults)
   const abs_bcu_status_t& status() const { return status_; }
@@ -96,10 +89,13 @@ class PlantNodes {
   // Periods since the last valid BCU_STATUS (the cockpit's "BCU silent").
   uint32_t status_age() const { return since_status_; }
 
-  uint32_t rejected() const { return rejected_; }
-  uint32_t counter_errors() const { return counter_errors_; }
-
  private:
+  // on the pedal's path this period: in fallback past the pedal delay, or told so by the BCU
+  bool on_pedal_path(int wheel) const {
+    return (in_fallback() && since_cmd_ > static_cast<uint32_t>(fallback_.hold_periods + fallback_.pedal_delay_periods)) ||
+           (!in_fallback() && seen_ && follow_[static_cast<std::size_t>(wheel)]);
+  }
+
   int n_;
   int demand_every_;
   uint32_t period_ = 0;
@@ -113,7 +109,6 @@ class PlantNodes {
   std::array<double, 4> entry_p_{};    // each EMAC's pressure when the commands stopped
   std::array<bool, 4> lock_release_{}; // the pedal path releases a wheel the RDU shows locked
   std::array<uint32_t, 2> rdu_age_{{1000u, 1000u}};  // periods since an RDU frame was heard, per bank
-  uint16_t last_echo_ = 0;
   bool seen_ = false;
   abs_e2e_rx_t rx_cmd_[2];
   std::array<uint16_t, 2> cmd_stamp_{};  // stamp of the last BCU_CMD applied, per bank (echoed in EMAC_FB)
@@ -121,8 +116,6 @@ class PlantNodes {
   abs_e2e_rx_t rx_status_;
   abs_bcu_status_t status_{};
   bool status_seen_ = false;
-  uint32_t rejected_ = 0;
-  uint32_t counter_errors_ = 0;
   EmacFallback fallback_{};
   uint32_t since_cmd_ = 0;
   uint32_t since_status_ = 0;
