@@ -52,8 +52,16 @@ if ! "$venv/bin/python" -c "import cantools, can, fmpy, abs_can" 2>/dev/null ||
   "$venv/bin/pip" install -q --disable-pip-version-check cantools python-can fmpy==0.3.21
   "$venv/bin/pip" install -q --disable-pip-version-check -e "$here/hil/python/abs_can"
 fi
-# the dispersion campaign's engine (hil/tools/abs_campaign.py, docs/campaign.md)
+# the dispersion campaign's engine (abs_tools.campaign, docs/campaign.md)
 if ! "$venv/bin/python" -c "import dask.distributed" 2>/dev/null; then
   echo "install-deps: adding dask[distributed] to the Python venv"
   "$venv/bin/pip" install -q --disable-pip-version-check "dask[distributed]"
+fi
+# the project's tools, one package (hil/python/abs_tools: abs-campaign, abs-compare, abs-plots,
+# abs-tune, abs-fault-sweep, abs-bench-sim, abs-bench-campaign), editable; its dependencies are
+# the ones above
+if [ "$("$venv/bin/python" -c "import abs_tools, os; print(os.path.realpath(abs_tools.__file__))" 2>/dev/null)" != \
+     "$(realpath "$here/hil/python/abs_tools/abs_tools/__init__.py")" ] || [ ! -x "$venv/bin/abs-campaign" ]; then
+  echo "install-deps: installing hil/python/abs_tools into $venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check --no-deps -e "$here/hil/python/abs_tools"
 fi

@@ -449,15 +449,15 @@ bool print_report(const HilOptions& o, bool probing, const abs_host_rt::ProbeRes
   return true;
 }
 
-// The plots of the run (hil/tools/abs_plots.py), with the signals unblocked for it.
+// The plots of the run (abs-plots: abs_tools.plots, hil/python/abs_tools), with the signals unblocked for it.
 void run_plots(const HilOptions& o, const sigset_t& oldmask) {
-  const std::string script = std::string(ABS_SOURCE_DIR) + "/hil/tools/abs_plots.py";
+  const std::string script = std::string(ABS_SOURCE_DIR) + "/hil/python/abs_tools/abs_tools/plots.py";
   if (!file_exists(script)) {
     std::fprintf(stderr, "%s: %s not found: no plots (record and trace are written)\n", kProg, script.c_str());
   } else {
     std::string why;
     sigprocmask(SIG_SETMASK, &oldmask, nullptr);
-    if (!run_cmd({ABS_PYTHON, script, "--trace", o.out + "/trace.csv", "--record", o.out + "/record.json", "--out", o.out}, &why))
+    if (!run_cmd({ABS_PYTHON, "-m", "abs_tools.plots", "--trace", o.out + "/trace.csv", "--record", o.out + "/record.json", "--out", o.out}, &why))
       std::fprintf(stderr, "%s: warning: plots failed: %s\n", kProg, why.c_str());
   }
 }

@@ -1,5 +1,5 @@
 # Dispersion campaign tests (label campaign; docs/campaign.md): abs-campaign
-# (hil/tools/abs_campaign.py, Dask) driving the abs-sim of this build.
+# (abs_tools.campaign in hil/python/abs_tools, Dask) driving the abs-sim of this build.
 # Not for the asan preset (each stop is a separate abs-sim process: slow under
 # the sanitizers and no C++ of its own to check): ctest --preset asan -LE campaign.
 foreach(case determinism bad_files shrink resume hang cluster double)
@@ -12,9 +12,9 @@ endforeach()
 # generator draws every new kind into scenarios abs-sim accepts (all 20 stops
 # run: "ok 20"); the violations are docs/campaign.md's to report, not gated.
 add_test(NAME campaign.sensor_faults_runs
-         COMMAND sh -c "rm -rf \"$1\" && exec \"$2\" \"$3\" run \"$4\" --stops 20 --seed 3 --out \"$1\" --abs-sim \"$5\" --no-plots --no-shrink --workers 1"
+         COMMAND sh -c "rm -rf \"$1\" && exec \"$2\" -m abs_tools.campaign run \"$3\" --stops 20 --seed 3 --out \"$1\" --abs-sim \"$4\" --no-plots --no-shrink --workers 1"
                  sh ${CMAKE_CURRENT_BINARY_DIR}/sensor_faults_20 ${ABS_PYTHON}
-                 ${PROJECT_SOURCE_DIR}/hil/tools/abs_campaign.py ${PROJECT_SOURCE_DIR}/hil/campaigns/sensor_faults.toml
+                 ${PROJECT_SOURCE_DIR}/hil/campaigns/sensor_faults.toml
                  $<TARGET_FILE:abs-sim>)
 set_tests_properties(campaign.sensor_faults_runs PROPERTIES LABELS campaign TIMEOUT 300 RUN_SERIAL ON
                      PASS_REGULAR_EXPRESSION "20 stops, [0-9]+ violating \\(ok 20\\)")
@@ -39,7 +39,7 @@ if(CMAKE_BUILD_TYPE MATCHES "Rel" OR "${CMAKE_C_FLAGS_${_abs_bt}}" MATCHES "-O[2
   # one of its faults: the ground speed frozen with noise on it holds P1-P10
   # on the six runways (fixed and automatic reference); any violation fails.
   add_test(NAME campaign.fault_sweep_ground_freeze
-           COMMAND ${ABS_PYTHON} ${PROJECT_SOURCE_DIR}/hil/tools/fault_sweep.py
+           COMMAND ${ABS_PYTHON} -m abs_tools.fault_sweep
                    --abs-sim $<TARGET_FILE:abs-sim> --only g_freeze_n)
   set_tests_properties(campaign.fault_sweep_ground_freeze PROPERTIES LABELS campaign TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "aicy +g_freeze_n +violated - "

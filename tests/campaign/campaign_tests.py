@@ -28,7 +28,7 @@ def check(cond: bool, what: str) -> None:
 
 
 def tool() -> list[str]:
-    return [sys.executable, str(ARGS.src / "hil" / "tools" / "abs_campaign.py")]
+    return [sys.executable, "-m", "abs_tools.campaign"]
 
 
 def campaign(out: Path, stops: int, seed: int, file: str = "tests/campaign/small.toml", extra=(), sim=None,
@@ -371,8 +371,7 @@ def t_double(tmp: Path) -> None:
               f"stop {r['stop']}: latent kind and classes recorded")
     pairs = json.loads((out / "summary.json").read_text())["by_fault_pair"]
     check(sum(g["stops"] for g in pairs.values()) == 20, f"each stop once in by_fault_pair: {pairs}")
-    sys.path.insert(0, str(ARGS.src / "hil" / "tools"))
-    import abs_campaign as ac
+    from abs_tools import campaign as ac
     cfg = ac.load_campaign(ARGS.src / "hil" / "campaigns" / "double_faults.toml")
     single = {**cfg, "faults": {**cfg["faults"], "double": 0.0}}
     for i in range(50):

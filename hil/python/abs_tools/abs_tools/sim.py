@@ -16,7 +16,7 @@ try:
 except ModuleNotFoundError:  # Python < 3.11
     import tomli as tomllib  # type: ignore
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[4]  # hil/python/abs_tools/abs_tools/sim.py
 SCENARIOS = ROOT / "hil" / "scenarios"
 RUNWAYS = ("dry", "wet", "icy")
 _DESCRIBED: dict[str, dict] = {}

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Single sensor faults of the issue-25 vocabulary on the Table 1 runways.
 
-    build/pyvenv/bin/python hil/tools/fault_sweep.py [--abs-sim PATH] [--only TEXT] [--out DIR]
+    build/pyvenv/bin/abs-fault-sweep [--abs-sim PATH] [--only TEXT] [--out DIR]
 
 Each fault of FAULTS is appended as a [[fault]] (from START s to the end of
 the run) to hil/scenarios/{dry,wet,icy}.toml and to auto/{dry,wet,icy}.toml
@@ -23,7 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from abs_tools import SCENARIOS, cpu_count, find_abs_sim
+from abs_tools.sim import SCENARIOS, cpu_count, find_abs_sim
 
 START_S = 2.0
 BASES = {"dry": "dry.toml", "wet": "wet.toml", "icy": "icy.toml",

@@ -1,6 +1,6 @@
 """Plots of one braking run from its trace CSV and JSON record.
 
-usage: build/pyvenv/bin/python hil/tools/abs_plots.py --trace T.csv --record R.json --out DIR
+usage: build/pyvenv/bin/abs-plots --trace T.csv --record R.json --out DIR
 Writes DIR/run_overview.png (speeds, slip, friction, pressure, command,
 disturbance estimates, trigger percentage).
 """
@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from abs_tools import load_trace  # noqa: E402
+from abs_tools.sim import load_trace  # noqa: E402
 
 R_G = 0.35  # only for the wheel linear speed axis; read from the record if present
 

@@ -1,7 +1,7 @@
 """The paper's Section 4 comparison: seven algorithms on the dry, wet and icy
 runways of Table 1, with a report folder of tables and figures.
 
-usage: build/pyvenv/bin/python hil/tools/compare.py [--out out/comparison]
+usage: build/pyvenv/bin/abs-compare [--out out/comparison]
 Writes OUT/table.md, OUT/table.json and OUT/fig06..fig13 PNG files, and
 OUT/table_auto.md / .json: NSMCR with lambda_d = "auto" against fixed lambda_d
 told the right and the wrong runway, on Table 1 and on switching runways, and
@@ -23,8 +23,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from abs_plots import moving_mean, trigger_percent  # noqa: E402
-from abs_tools import RUNWAYS, SCENARIOS, algorithms, cpu_count, load_trace, run_sim  # noqa: E402
+from abs_tools.plots import moving_mean, trigger_percent  # noqa: E402
+from abs_tools.sim import RUNWAYS, SCENARIOS, algorithms, cpu_count, load_trace, run_sim  # noqa: E402
 
 COLUMNS = [
     ("distance_m", "distance (m)", "{:.1f}"),

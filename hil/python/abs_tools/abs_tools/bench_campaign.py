@@ -1,7 +1,7 @@
 """Benchmark of abs-campaign (docs/performance.md, "Dispersion campaign"): stops per second
 on 1 and 2 local workers, and the campaign's overhead per stop over bare abs-sim runs.
 
-usage: build/pyvenv/bin/python hil/tools/bench_campaign.py [--stops 600] [--repeats 3] [--campaign FILE]
+usage: build/pyvenv/bin/abs-bench-campaign [--stops 600] [--repeats 3] [--campaign FILE]
 One round is: a campaign on 1 worker, one on 2 workers (a new output folder each, no shrinking
 or plots), the same scenario files run one after the other with the campaign task's abs-sim
 command line, and this host's own ceiling (two busy processes against one). The rounds are
@@ -24,8 +24,7 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from abs_campaign import ROOT, find_abs_sim  # noqa: E402
+from abs_tools.campaign import ROOT, find_abs_sim
 
 
 def child_cpu() -> float:
@@ -37,7 +36,7 @@ def child_cpu() -> float:
 
 def campaign(cfg: Path, stops: int, workers: int, out: Path) -> dict:
     t0, c0 = time.monotonic(), child_cpu()
-    subprocess.run([sys.executable, str(ROOT / "hil/tools/abs_campaign.py"), "run", str(cfg), "--stops", str(stops),
+    subprocess.run([sys.executable, "-m", "abs_tools.campaign", "run", str(cfg), "--stops", str(stops),
                     "--seed", "1", "--out", str(out), "--workers", str(workers), "--no-shrink", "--no-plots"],
                    check=False, capture_output=True)
     whole, cpu = time.monotonic() - t0, child_cpu() - c0

@@ -1,6 +1,6 @@
 """Real-time factor of the in-process closed loop (a benchmark, not a test).
 
-usage: build/pyvenv/bin/python hil/tools/bench_sim.py [--repeats 7]
+usage: build/pyvenv/bin/abs-bench-sim [--repeats 7]
 Runs abs-sim (release build) on the dry, wet and icy scenarios, each `repeats`
 times, and prints the median wall time and simulated seconds per wall second;
 then times the whole 7 x 3 comparison (compare.py) once.
@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from abs_tools import ROOT, RUNWAYS, SCENARIOS
+from abs_tools.sim import ROOT, RUNWAYS, SCENARIOS
 
 SIM = ROOT / "build" / "release" / "hil" / "abs-sim"
 

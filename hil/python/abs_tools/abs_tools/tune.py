@@ -8,7 +8,7 @@ every runway where the slip exceeded lambda_p after the first 0.3 s.
 The event-triggered variants keep NSMC's gains and tune their trigger; their
 score adds 0.01 x the mean trigger ratio, so that fewer frames break ties.
 
-usage: build/pyvenv/bin/python hil/tools/tune.py [--out FILE.md]
+usage: build/pyvenv/bin/abs-tune [--out FILE.md]
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import argparse
 import itertools
 from concurrent.futures import ThreadPoolExecutor
 
-from abs_tools import RUNWAYS, SCENARIOS, algorithms, cpu_count, run_sim
+from abs_tools.sim import RUNWAYS, SCENARIOS, algorithms, cpu_count, run_sim
 
 # algorithm -> ((key, default), (key, default)); defaults are the firmware's
 GRIDS = {

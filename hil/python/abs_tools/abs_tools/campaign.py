@@ -24,12 +24,11 @@ try:
 except ModuleNotFoundError:  # Python < 3.11
     import tomli as tomllib  # type: ignore
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import abs_tools  # noqa: E402
-import campaign_stop  # noqa: E402
-from campaign_stop import run_stop, scenario_toml, shrink_stop  # noqa: E402
+from abs_tools import campaign_stop
+from abs_tools import sim as abs_tools
+from abs_tools.campaign_stop import run_stop, scenario_toml, shrink_stop
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = abs_tools.ROOT
 REFERENCES = ("auto", "fixed", "paper")
 CLASSES = ("dry", "wet", "icy")
 # the paper's slip settings per declared runway (the algorithms and Table 1, the runway classes'
