@@ -8,7 +8,6 @@ library and an abs-sim binary. It is shipped to the workers by value
 from __future__ import annotations
 
 import json
-import math
 import os
 import resource
 import subprocess
@@ -16,23 +15,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from abs_tools.sim import toml_value
+
 # ---------------------------------------------------------------- TOML writing
-
-
-def _value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            raise ValueError(f"non-finite value {v!r} in a scenario")
-        return repr(v)  # shortest text that reads back as the same double
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
 def scenario_toml(sc: dict, header: str = "") -> str:
@@ -44,7 +29,7 @@ def scenario_toml(sc: dict, header: str = "") -> str:
         scalars = {k: v for k, v in d.items() if not isinstance(v, dict)}
         subs = {k: v for k, v in d.items() if isinstance(v, dict)}
         out.append(f"\n[{name}]")
-        out.extend(f"{k} = {_value(v)}" for k, v in scalars.items())
+        out.extend(f"{k} = {toml_value(v)}" for k, v in scalars.items())
         for k, v in subs.items():
             table(f"{name}.{k}", v)
 
@@ -54,7 +39,7 @@ def scenario_toml(sc: dict, header: str = "") -> str:
     for name in ("runway", "fault"):
         for entry in sc.get(name, []):
             out.append(f"\n[[{name}]]")
-            out.extend(f"{k} = {_value(v)}" for k, v in entry.items())
+            out.extend(f"{k} = {toml_value(v)}" for k, v in entry.items())
     return "\n".join(out).lstrip("\n") + "\n"
 
 

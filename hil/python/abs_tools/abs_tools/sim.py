@@ -6,6 +6,7 @@ temporary copy of the scenario, and reads the JSON result records back.
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import tempfile
@@ -66,12 +67,22 @@ def table1(sim: Path | str | None = None) -> dict[str, tuple[float, float, float
     return {k: (float(v["c1"]), float(v["c2"]), float(v["c3"])) for k, v in describe(sim)["table1"].items()}
 
 
-def _toml_value(v) -> str:
+def toml_value(v) -> str:
+    """One value as TOML text (the one writer of the tools: scenario_with here, the campaign's
+    scenario_toml): a float as the shortest text that reads back as the same double."""
     if isinstance(v, bool):
         return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(float(v)) if isinstance(v, float) else str(v)
-    return json.dumps(str(v))
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ValueError(f"non-finite value {v!r} in a scenario")
+        return repr(v)  # shortest text that reads back as the same double
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
 def scenario_with(base: Path, controller: dict | None = None, name: str | None = None) -> str:
@@ -85,22 +96,22 @@ def scenario_with(base: Path, controller: dict | None = None, name: str | None =
         s = line.strip()
         if s.startswith("["):
             if in_ctrl:
-                out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+                out += [f"{k} = {toml_value(v)}" for k, v in controller.items() if k not in done]
                 done.update(controller)
             in_ctrl = s == "[controller]"
         elif in_ctrl and "=" in s and not s.startswith("#"):
             key = s.split("=", 1)[0].strip()
             if key in controller:
-                line = f"{key} = {_toml_value(controller[key])}"
+                line = f"{key} = {toml_value(controller[key])}"
                 done.add(key)
         elif name and s.startswith("name") and "=" in s and not in_ctrl:
-            line = f"name = {_toml_value(name)}"
+            line = f"name = {toml_value(name)}"
         out.append(line)
     if in_ctrl:
-        out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+        out += [f"{k} = {toml_value(v)}" for k, v in controller.items() if k not in done]
     elif any(k not in done for k in controller):
         out.append("[controller]")
-        out += [f"{k} = {_toml_value(v)}" for k, v in controller.items() if k not in done]
+        out += [f"{k} = {toml_value(v)}" for k, v in controller.items() if k not in done]
     return "\n".join(out) + "\n"
 
 
