@@ -2,7 +2,10 @@
 docs/performance.md), one package installed into build/pyvenv by cmake/install-deps.sh:
 
     sim            the one abs-sim runner and TOML writer; abs-sim --describe (algorithms, Table 1)
-    campaign       abs-campaign: the dispersion campaign (generator, Dask engine, summary, replay, table)
+    campaign       abs-campaign: the dispersion campaign's engine (Dask), its run, replay and table commands
+    campaign_file  the campaign file: schema, loader, the draws' constants, the abs-sim it describes
+    campaign_generate  one stop's scenario and parameters from (file, seed, stop)
+    campaign_report    the summary, its plots, the markdown tables
     campaign_stop  one campaign stop: run, judge, shrink
     compare        abs-compare: the paper's Section 4 comparison
     plots          abs-plots: the plots of one run
