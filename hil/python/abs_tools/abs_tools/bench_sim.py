@@ -42,7 +42,7 @@ def main() -> None:
             print(f"{rw:8} {sim_s:8.2f} {med:14.4f} {sim_s / med:12.0f}")
         if not a.skip_comparison:
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, str(ROOT / "hil" / "tools" / "compare.py"), "--out", str(Path(tmp) / "cmp")],
+            subprocess.run([sys.executable, "-m", "abs_tools.compare", "--out", str(Path(tmp) / "cmp")],
                            check=True, capture_output=True)
             print(f"whole comparison (21 runs, traces, 8 figures): {time.perf_counter() - t0:.1f} s wall")
 

@@ -18,14 +18,15 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import json
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from abs_tools.sim import SCENARIOS, cpu_count, find_abs_sim
+from abs_tools.campaign_stop import run_stop
+from abs_tools.sim import SCENARIOS, cpu_count, find_abs_sim, toml_value
 
 START_S = 2.0
+TIME_LIMIT_S = 900.0  # per run: an icy stop takes seconds of wall time
 BASES = {"dry": "dry.toml", "wet": "wet.toml", "icy": "icy.toml",
          "adry": "auto/dry.toml", "awet": "auto/wet.toml", "aicy": "auto/icy.toml"}
 # name -> the [[fault]] keys (kind first); w_ one wheel speed, g_ the ground speed, p_ one pressure
@@ -60,26 +61,20 @@ FAULTS = {
 }
 
 
-def toml_value(v) -> str:
-    return f'"{v}"' if isinstance(v, str) else repr(v)
-
-
 def run_one(sim: Path, out: Path, base: str, fault: str) -> str:
     keys = dict(FAULTS[fault], start=START_S)
     text = (SCENARIOS / BASES[base]).read_text() + "\n[[fault]]\n" + \
         "".join(f"{k} = {toml_value(v)}\n" for k, v in keys.items())
     path = out / f"{base}_{fault}.toml"
-    path.write_text(text)
-    rec, props = path.with_suffix(".json"), path.with_suffix(".properties.json")
-    cp = subprocess.run([str(sim), str(path), "--json", str(rec), "--properties", str(props),
-                         "--reference-run", "--quiet"], capture_output=True, text=True)
-    if not rec.exists() or not props.exists():
-        return f"error: abs-sim exit {cp.returncode}: {cp.stderr.strip()[-200:]}"
-    r = json.loads(rec.read_text())
-    p = json.loads(props.read_text())
+    path.write_text(text)  # kept in --out, beside its record, for a rerun by hand
+    res = run_stop(str(sim), text, TIME_LIMIT_S)
+    if res["status"] != "ok":
+        return f"error: {res['message'][-200:]}"
+    r = res["record"]
+    path.with_suffix(".json").write_text(json.dumps(r, indent=2))
     ref = r.get("reference_distance_m")
     ratio = f"{r['distance_m'] / ref:6.3f}" if ref else "     -"
-    return (f"violated {','.join(p['violated']) or '-':12s} x fault-free {ratio}  "
+    return (f"violated {','.join(res['violated']) or '-':12s} x fault-free {ratio}  "
             f"locked {r['locked_wheel_s']:.3f} s  caution {r['caution_first_s']}  manual {r['manual_first_s']}")
 
 
