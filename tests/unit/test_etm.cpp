@@ -1,4 +1,5 @@
 // Event-triggered mechanism, eq. (24)-(26), plus heartbeat and minimum interval.
+// Verifies: ETM-1, ETM-2, ETM-3 (docs/requirements.md)
 #include <gtest/gtest.h>
 extern "C" {
 #include "abs/etm.h"

@@ -1,5 +1,6 @@
 // Unit tests of the BCU message codec and E2E primitives
 // (firmware/src/messages.c, firmware/src/e2e.c; layout in docs/messages.md).
+// Verifies: MSG-1, MSG-2, MSG-3 (docs/requirements.md)
 #include <gtest/gtest.h>
 
 #include <cmath>

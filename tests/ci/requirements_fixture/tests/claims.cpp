@@ -1,0 +1,1 @@
+// Fixture of tests/ci/check_requirements.py. Verifies: GOOD-1, NOPE-7
