@@ -150,3 +150,47 @@ TEST(SlipReference, RefusesBadParametersAndSurvivesGarbage) {
         EXPECT_TRUE(std::isfinite(o.lambda_ref) && std::isfinite(o.dlambda_ref) && std::isfinite(o.mu_hat));
     }
 }
+
+// Each bound of the parameter check refuses on its own (MC/DC of
+// abs_slipref_init's decision, docs/verification.md): from the valid defaults,
+// one field at a time is taken just past the one bound it breaks first.
+TEST(SlipReference, EveryParameterBoundRefusesOnItsOwn) {
+    Rig r;
+    const abs_slipref_params_t ok = r.bp.slipref;
+    abs_slipref_t s;
+    ASSERT_TRUE(abs_slipref_init(&s, &ok));
+    struct Case {
+        const char* what;
+        std::function<void(abs_slipref_params_t&)> breaks;
+    };
+    const Case cases[] = {
+        {"lambda_min > 0", [](abs_slipref_params_t& p) { p.lambda_min = 0.0f; }},
+        {"lambda_max > lambda_min", [](abs_slipref_params_t& p) { p.lambda_max = p.lambda_min; }},
+        {"lambda_max < 0.5", [](abs_slipref_params_t& p) { p.lambda_max = 0.5f; }},
+        {"lambda_init >= lambda_min", [](abs_slipref_params_t& p) { p.lambda_init = 0.5f * p.lambda_min; }},
+        {"lambda_init <= lambda_max", [](abs_slipref_params_t& p) { p.lambda_init = p.lambda_max + 0.001f; }},
+        {"k_b > 0", [](abs_slipref_params_t& p) { p.k_b = 0.0f; }},
+        {"k_b < 0.2", [](abs_slipref_params_t& p) { p.k_b = 0.2f; }},
+        {"search_gain >= 0", [](abs_slipref_params_t& p) { p.search_gain = -1.0f; }},
+        {"search_rate_max > 0", [](abs_slipref_params_t& p) { p.search_rate_max = 0.0f; }},
+        {"filter_wn > 0", [](abs_slipref_params_t& p) { p.filter_wn = 0.0f; }},
+        {"dither_amp >= 0", [](abs_slipref_params_t& p) { p.dither_amp = -0.001f; }},
+        {"dither_amp < k_b / 2", [](abs_slipref_params_t& p) { p.dither_amp = 0.5f * p.k_b; }},
+        {"dither_hz >= 0", [](abs_slipref_params_t& p) { p.dither_hz = -1.0f; }},
+        {"meas_tau_s >= 0", [](abs_slipref_params_t& p) { p.meas_tau_s = -1.0f; }},
+        {"highpass_tau_s > 0", [](abs_slipref_params_t& p) { p.highpass_tau_s = 0.0f; }},
+        {"demod_tau_s > 0", [](abs_slipref_params_t& p) { p.demod_tau_s = 0.0f; }},
+        {"min_excitation > 0", [](abs_slipref_params_t& p) { p.min_excitation = 0.0f; }},
+        {"mu_tau_s >= 0", [](abs_slipref_params_t& p) { p.mu_tau_s = -1.0f; }},
+        {"settle_s >= 0", [](abs_slipref_params_t& p) { p.settle_s = -1.0f; }},
+        {"wheel_inertia > 0", [](abs_slipref_params_t& p) { p.wheel_inertia = 0.0f; }},
+        {"wheel_radius_m > 0", [](abs_slipref_params_t& p) { p.wheel_radius_m = 0.0f; }},
+        {"kb > 0", [](abs_slipref_params_t& p) { p.kb = 0.0f; }},
+    };
+    for (const Case& c : cases) {
+        abs_slipref_params_t bad = ok;
+        c.breaks(bad);
+        EXPECT_FALSE(abs_slipref_init(&s, &bad)) << c.what;
+    }
+    EXPECT_TRUE(abs_slipref_init(&s, &ok));
+}
