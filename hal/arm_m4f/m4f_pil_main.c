@@ -59,12 +59,6 @@ typedef struct {
 static pil_state_t pil;
 static abs_bcu_params_t pil_params;
 
-/* "tIIIL<2L hex digits>" without the CR; false if malformed. */
-static bool parse_frame(const char *s, uint16_t len, abs_can_frame_t *f)
-{
-    return abs_slcan_parse(s, len, f);
-}
-
 static void put_frame(const abs_can_frame_t *f)
 {
     char line[ABS_SLCAN_LINE_MAX];
@@ -340,7 +334,7 @@ int main(void)
             pil.bad_lines++;
         } else if (line[0] == 't') {
             abs_can_frame_t f;
-            if (parse_frame(line, len, &f)) {
+            if (abs_slcan_parse(line, len, &f)) {
                 on_frame(&f);
             } else {
                 pil.bad_lines++;

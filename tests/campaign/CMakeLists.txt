@@ -35,7 +35,7 @@ if(CMAKE_BUILD_TYPE MATCHES "Rel" OR "${CMAKE_C_FLAGS_${_abs_bt}}" MATCHES "-O[2
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
   set_tests_properties(campaign.envelope_300 PROPERTIES LABELS "campaign;campaign_envelope" TIMEOUT 900
                        RUN_SERIAL ON)
-  # The fault sweep of docs/safety.md section 2 (hil/tools/fault_sweep.py) on
+  # The fault sweep of docs/safety.md section 2 (abs_tools.fault_sweep) on
   # one of its faults: the ground speed frozen with noise on it holds P1-P10
   # on the six runways (fixed and automatic reference); any violation fails.
   add_test(NAME campaign.fault_sweep_ground_freeze
