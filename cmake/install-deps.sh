@@ -17,7 +17,8 @@ packages=(cmake ninja-build gcc g++ pkg-config libgtest-dev libeigen3-dev libtom
           cppcheck gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
           qemu-system-x86 busybox-static
           clang libclang-rt-14-dev gcovr    # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
-          clang-19 llvm-19                  # MC/DC of the firmware (tests/mcdc.sh: -fcoverage-mcdc, llvm-cov)
+          clang-19 llvm-19 libclang-rt-19-dev  # MC/DC of the firmware (tests/mcdc.sh: -fcoverage-mcdc, llvm-cov;
+                                            # the profile runtime is only a recommendation of clang-19)
           libcli11-dev                      # the command lines of abs-bcu and abs-plant
           nlohmann-json3-dev                # the harness's JSON files (hil/include/abs_hil/json.hpp)
           ccache)                           # one compiler cache for the presets' trees (CMakeLists.txt)
