@@ -184,30 +184,30 @@ static uint16_t caution_step(abs_bcu_t *b, uint16_t fault)
     return (b->caution || !b->config_ok || (!armed && (cond != 0u))) ? ABS_STATUS_CAUTION : 0u;
 }
 
-/* The aircraft state of the period in x: the ground speed, its filtered
+/* The aircraft state of the period in ctx: the ground speed, its filtered
  * derivative, the nominal wheel load and the pedal's demand. */
-static void aircraft_state(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
+static void aircraft_state(abs_bcu_t *b, bcu_step_ctx_t *ctx, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
     const abs_bcu_inputs_t *in = &b->in;
 
-    x->v = in->ground_speed_mps;
+    ctx->v = in->ground_speed_mps;
     if (b->ax_primed) {
-        b->ax_mps2 = abs_lowpass(b->ax_mps2, (x->v - b->v_prev_mps) / dt_s, p->ax_tau_s, dt_s);
+        b->ax_mps2 = abs_lowpass(b->ax_mps2, (ctx->v - b->v_prev_mps) / dt_s, p->ax_tau_s, dt_s);
     } else {
         b->ax_mps2 = 0.0f;
-        b->ax_primed = x->rdu_ok[0];
+        b->ax_primed = ctx->rdu_ok[0];
     }
-    b->v_prev_mps = x->v;
-    x->ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
-    x->v_eff = abs_maxf(x->v, p->v_min_mps);
-    x->n_m = bcu_nominal_wheel_load(b, x->v, x->ax);
-    x->demand = abs_clampf(in->demand_pa, 0.0f, p->p_max_pa);
+    b->v_prev_mps = ctx->v;
+    ctx->ax = abs_clampf(b->ax_mps2, -30.0f, 30.0f);
+    ctx->v_eff = abs_maxf(ctx->v, p->v_min_mps);
+    ctx->n_m = bcu_nominal_wheel_load(b, ctx->v, ctx->ax);
+    ctx->demand = abs_clampf(in->demand_pa, 0.0f, p->p_max_pa);
 }
 
 /* The configuration's, the pedal's and the protections' fault and status
  * bits; the protections run on this period's inputs. Returns the status. */
-static uint16_t protections_words(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s, uint16_t *fault)
+static uint16_t protections_words(abs_bcu_t *b, bcu_step_ctx_t *ctx, float dt_s, uint16_t *fault)
 {
     const abs_bcu_params_t *p = &b->p;
     uint16_t status;
@@ -216,13 +216,13 @@ static uint16_t protections_words(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s, u
         *fault |= ABS_FAULT_CONFIG;
     }
     status = b->config_ok ? ABS_STATUS_CONFIG_OK : 0u;
-    if (x->demand >= p->min_demand_pa) {
+    if (ctx->demand >= p->min_demand_pa) {
         status |= ABS_STATUS_BRAKING;
     }
-    if (x->demand_late) {
+    if (ctx->demand_late) {
         status |= ABS_STATUS_DEMAND_LATE;
     }
-    bcu_protections(b, x, dt_s);
+    bcu_protections(b, ctx, dt_s);
     *fault |= b->prot_out.fault;
     status |= b->prot_out.status;
     return status;
@@ -231,9 +231,9 @@ static uint16_t protections_words(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s, u
 /* Runway surprise (P7): a fixed reference that locked a wheel, or whose
  * slip loop ran out of adaptation range, is beyond this runway's peak;
  * the automatic reference takes over for the rest of the landing (until
- * the aircraft is airborne again). Sets x->auto_ref (and x->ref_switched);
+ * the aircraft is airborne again). Sets ctx->auto_ref (and ctx->ref_switched);
  * returns the status bit. */
-static uint16_t reference_escalation(abs_bcu_t *b, bcu_step_ctx_t *x)
+static uint16_t reference_escalation(abs_bcu_t *b, bcu_step_ctx_t *ctx)
 {
     const abs_bcu_params_t *p = &b->p;
 
@@ -243,10 +243,10 @@ static uint16_t reference_escalation(abs_bcu_t *b, bcu_step_ctx_t *x)
     if (p->escalate_reference && !p->lambda_auto && !b->ref_escalated &&
         (b->escalate_request || ((b->prot_out.latch & ABS_FAULT_LOCKED_WHEEL) != 0u))) {
         b->ref_escalated = true; /* d1_hat pinned last period, or a wheel released now */
-        x->ref_switched = true;
+        ctx->ref_switched = true;
     }
     b->escalate_request = false;
-    x->auto_ref = p->lambda_auto || b->ref_escalated;
+    ctx->auto_ref = p->lambda_auto || b->ref_escalated;
     return b->ref_escalated ? ABS_STATUS_REF_ESCALATED : 0u;
 }
 
@@ -312,28 +312,28 @@ uint16_t abs_bcu_step(abs_bcu_t *b, float dt_arg_s, abs_can_frame_t *out, uint16
 {
     float dt_s = dt_arg_s;
     const abs_bcu_params_t *p = &b->p;
-    bcu_step_ctx_t x = {0};
+    bcu_step_ctx_t ctx = {0};
     uint16_t n = 0u;
     bool send_bank[2] = {false, false};
     uint16_t fault;
     uint16_t status = 0u;
 
     b->cnt.periods++;
-    x.law = bcu_law_of(p->algorithm);
+    ctx.law = bcu_law_of(p->algorithm);
     if (!(dt_s > 0.0f) || !abs_is_finite(dt_s)) {
         dt_s = 1.0e-3f;
     }
 
-    fault = bcu_rx_supervise(b, &x); /* input supervision */
+    fault = bcu_rx_supervise(b, &ctx); /* input supervision */
 
     /* aircraft state */
-    aircraft_state(b, &x, dt_s);
+    aircraft_state(b, &ctx, dt_s);
 
-    status = protections_words(b, &x, dt_s, &fault);
-    status |= reference_escalation(b, &x);
+    status = protections_words(b, &ctx, dt_s, &fault);
+    status |= reference_escalation(b, &ctx);
 
     b->nonfinite_now = false;
-    bcu_channels_step(b, &x, dt_s, send_bank, &fault, &status);
+    bcu_channels_step(b, &ctx, dt_s, send_bank, &fault, &status);
     if (b->nonfinite_now) {
         fault |= ABS_FAULT_NONFINITE; /* stands while a law keeps producing NaN/Inf */
     }

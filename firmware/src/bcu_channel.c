@@ -11,36 +11,36 @@
 #include "bcu_internal.h"
 
 static abs_wheel_mode_t next_mode(const abs_bcu_t *b, const abs_bcu_channel_t *c,
-                                  const bcu_step_ctx_t *x, uint16_t w)
+                                  const bcu_step_ctx_t *ctx, uint16_t w)
 {
     const abs_bcu_params_t *p = &b->p;
     abs_wheel_mode_t prev = c->sig.mode;
     uint16_t q = (uint16_t)(w ^ 1u);
-    if (x->demand_stale) {
+    if (ctx->demand_stale) {
         return ABS_WHEEL_MANUAL; /* the BCU does not know the pedal: the EMACs, who hear it, follow it */
     }
-    if (x->demand < p->min_demand_pa) {
+    if (ctx->demand < p->min_demand_pa) {
         return ABS_WHEEL_OFF;
     }
-    if (!x->rdu_ok[BANK_OF(w)] || b->rtt[BANK_OF(w)].late) {
+    if (!ctx->rdu_ok[BANK_OF(w)] || b->rtt[BANK_OF(w)].late) {
         return ABS_WHEEL_MANUAL; /* no wheel speeds, or a slip loop through a late link */
     }
-    if (!x->wheel_ok[w]) {
+    if (!ctx->wheel_ok[w]) {
         /* pair control while the partner's speed is good and in slip control */
-        return ((q < p->n_wheels) && x->wheel_ok[q] && (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID))
+        return ((q < p->n_wheels) && ctx->wheel_ok[q] && (b->ch[q].sig.mode == ABS_WHEEL_ANTISKID))
                    ? ABS_WHEEL_DEGRADED
                    : ABS_WHEEL_MANUAL;
     }
     if (prev == ABS_WHEEL_LOWSPEED) {
-        return (x->v > (p->handover_speed_mps + p->handover_hyst_mps)) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
+        return (ctx->v > (p->handover_speed_mps + p->handover_hyst_mps)) ? ABS_WHEEL_ANTISKID : ABS_WHEEL_LOWSPEED;
     }
-    return (x->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
+    return (ctx->v < p->handover_speed_mps) ? ABS_WHEEL_LOWSPEED : ABS_WHEEL_ANTISKID;
 }
 
-/* The reference of channel w's slip control: the automatic one's (x->auto_ref)
+/* The reference of channel w's slip control: the automatic one's (ctx->auto_ref)
  * or lambda_d, through the onset ramp; fills slip_in's lambda_ref, dlambda_ref
  * and k_b. Returns the friction the automatic reference measures (else 0). */
-static float channel_reference(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float lambda, float dt_s,
+static float channel_reference(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, float lambda, float dt_s,
                               abs_slip_input_t *slip_in)
 {
     const abs_bcu_params_t *p = &b->p;
@@ -52,14 +52,14 @@ static float channel_reference(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x
     float target = p->lambda_d;     /* where the reference goes */
     float dtarget = 0.0f;
     float mu_measured = 0.0f;
-    if (x->auto_ref) {
+    if (ctx->auto_ref) {
         /* runway-agnostic reference (slip_reference.h) */
         /* the friction it measures from the brake's pressure: the reading
          * while it is trusted, else the screw's estimate (a drifting or
          * frozen reading would have it measure a friction the runway does
          * not have) */
         float p_brake = bcu_pressure_trusted(b, w) ? b->in.pressure_pa[w] : c->p_est_pa;
-        abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, p_brake, x->n_m, dt_s);
+        abs_slipref_output_t ro = abs_slipref_step(&c->slipref, lambda, wheel, p_brake, ctx->n_m, dt_s);
         target = ro.lambda_ref;
         dtarget = ro.dlambda_ref;
         kb = ro.k_b;
@@ -85,7 +85,7 @@ static float channel_reference(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x
 
 /* The nominal model of channel w (SPEC section 3) at the slip lambda: fills
  * slip_in's lambda, g1 and f1 (slip_in->lambda_ref set already). */
-static void nominal_model(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float lambda, float mu_measured,
+static void nominal_model(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, float lambda, float mu_measured,
                           abs_slip_input_t *slip_in)
 {
     const abs_bcu_params_t *p = &b->p;
@@ -98,7 +98,7 @@ static void nominal_model(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     /* With the friction term at the reference, the plant's own friction slope
      * f_1(lambda) - f_1(lambda_ref) stays in the loop as damping instead of being
      * cancelled through the lagging actuator (docs/control-law.md). */
-    if (x->auto_ref) {
+    if (ctx->auto_ref) {
         mu_nom = mu_measured;  /* no runway is declared: the measured friction */
     } else {
         float at = p->f1_at_reference ? slip_in->lambda_ref : lambda;
@@ -109,9 +109,9 @@ static void nominal_model(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
         mu_nom = c->mu_nom;
     }
     slip_in->lambda = lambda;
-    slip_in->g1 = m->kb * r / (m->wheel_inertia * x->v_eff);
-    slip_in->f1 = (((1.0f - lambda) * x->ax) -
-                   ((r / m->wheel_inertia) * ((r * mu_nom * x->n_m) - (m->wheel_damping * wheel)))) / x->v_eff;
+    slip_in->g1 = m->kb * r / (m->wheel_inertia * ctx->v_eff);
+    slip_in->f1 = (((1.0f - lambda) * ctx->ax) -
+                   ((r / m->wheel_inertia) * ((r * mu_nom * ctx->n_m) - (m->wheel_damping * wheel)))) / ctx->v_eff;
 }
 
 /* The slip law of law on slip_in, with the pedal anti-windup of the adaptive
@@ -148,11 +148,11 @@ static abs_slip_output_t slip_law(abs_bcu_channel_t *c, const abs_bcu_params_t *
 
 /* The escalation request of channel c (P7), with a declared runway and
  * escalation configured. */
-static void escalation_watch(abs_bcu_t *b, abs_bcu_channel_t *c, const bcu_step_ctx_t *x, float dt_s)
+static void escalation_watch(abs_bcu_t *b, abs_bcu_channel_t *c, const bcu_step_ctx_t *ctx, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
 
-    if (p->escalate_reference && !x->auto_ref) {
+    if (p->escalate_reference && !ctx->auto_ref) {
         /* P7: the BLF's disturbance estimate pinned at its bound (the
          * projection holds it there exactly): the declared runway is not
          * the one under the wheel */
@@ -163,10 +163,10 @@ static void escalation_watch(abs_bcu_t *b, abs_bcu_channel_t *c, const bcu_step_
 }
 
 /* Slip control of channel w (ANTISKID, no gap): the reference (onset ramp or
- * the automatic one), the nominal model, the slip law of x->law, the pedal
+ * the automatic one), the nominal model, the slip law of ctx->law, the pedal
  * anti-windup and the escalation request (P7). Returns x_2d before clamping;
  * fills the channel's slip signals and press_in's coupling terms (g1, z). */
-static float slip_control(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float lambda, float upper,
+static float slip_control(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, float lambda, float upper,
                           float dt_s, abs_pressure_input_t *press_in)
 {
     abs_bcu_channel_t *c = &b->ch[w];
@@ -175,11 +175,11 @@ static float slip_control(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     abs_slip_output_t slip_out;
     float mu_measured;
 
-    mu_measured = channel_reference(b, w, x, lambda, dt_s, &slip_in);
+    mu_measured = channel_reference(b, w, ctx, lambda, dt_s, &slip_in);
     /* nominal model, SPEC section 3 */
-    nominal_model(b, w, x, lambda, mu_measured, &slip_in);
-    slip_out = slip_law(c, &b->p, x->law, &slip_in, lambda, upper, dt_s);
-    escalation_watch(b, c, x, dt_s);
+    nominal_model(b, w, ctx, lambda, mu_measured, &slip_in);
+    slip_out = slip_law(c, &b->p, ctx->law, &slip_in, lambda, upper, dt_s);
+    escalation_watch(b, c, ctx, dt_s);
     s->lambda_ref = slip_in.lambda_ref;
     s->e1 = slip_out.e1;
     s->z = slip_out.z;
@@ -223,14 +223,14 @@ static void law_estimates(abs_bcu_channel_t *c, const bcu_law_t *law)
  * once, for ABS_MANUAL_HOLD_PERIODS (DEGRADED): a short loss is ridden
  * through without a lock or a loss of braking; then the pedal. Returns the
  * mode channel c runs in, given next_mode's. */
-static abs_wheel_mode_t manual_hold(abs_bcu_channel_t *c, const bcu_step_ctx_t *x, abs_wheel_mode_t next)
+static abs_wheel_mode_t manual_hold(abs_bcu_channel_t *c, const bcu_step_ctx_t *ctx, abs_wheel_mode_t next)
 {
     const abs_bcu_channel_signals_t *s = &c->sig;
     abs_wheel_mode_t mode = next;
 
     bool was_holding = c->holding;
     c->holding = false;
-    if ((mode == ABS_WHEEL_MANUAL) && !x->demand_stale) {
+    if ((mode == ABS_WHEEL_MANUAL) && !ctx->demand_stale) {
         if ((s->mode == ABS_WHEEL_ANTISKID) || ((s->mode == ABS_WHEEL_DEGRADED) && !was_holding)) {
             c->hold_left = ABS_MANUAL_HOLD_PERIODS;
         }
@@ -260,7 +260,7 @@ static bool input_gap(const abs_bcu_t *b, uint16_t w, abs_wheel_mode_t mode)
 
 /* Channel c's laws at a change of mode: the onset of slip control (or its
  * re-arming) starts the reference at the measured slip; OFF resets the laws. */
-static void mode_change(abs_bcu_channel_t *c, const abs_bcu_params_t *p, const bcu_step_ctx_t *x,
+static void mode_change(abs_bcu_channel_t *c, const abs_bcu_params_t *p, const bcu_step_ctx_t *ctx,
                         abs_wheel_mode_t mode, float lambda, bool rearm)
 {
     const abs_bcu_channel_signals_t *s = &c->sig;
@@ -268,7 +268,7 @@ static void mode_change(abs_bcu_channel_t *c, const abs_bcu_params_t *p, const b
     if ((mode == ABS_WHEEL_ANTISKID) && ((s->mode != ABS_WHEEL_ANTISKID) || rearm)) {
         /* brake onset (or return from hand-over): start the reference at the
          * measured slip so that |e_1(0)| < k_b (SPEC section 3) */
-        c->lambda_start = abs_clampf(lambda, 0.0f, x->auto_ref ? p->slipref.lambda_init : p->lambda_d);
+        c->lambda_start = abs_clampf(lambda, 0.0f, ctx->auto_ref ? p->slipref.lambda_init : p->lambda_d);
         c->onset_elapsed_s = 0.0f;
         if ((s->mode == ABS_WHEEL_OFF) || (s->mode == ABS_WHEEL_MANUAL) || rearm) {
             bcu_laws_reset(c);
@@ -282,7 +282,7 @@ static void mode_change(abs_bcu_channel_t *c, const abs_bcu_params_t *p, const b
 /* The desired pressure x_2d of channel w in mode, before the releases and the
  * clamp: slip control, or the gap's, the hand-over's, DEGRADED's, MANUAL's or
  * OFF's; lambda_ref 0 outside slip control. */
-static float desired_pressure(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, abs_wheel_mode_t mode, bool gap,
+static float desired_pressure(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, abs_wheel_mode_t mode, bool gap,
                               float lambda, float upper, float dt_s, abs_pressure_input_t *press_in)
 {
     const abs_bcu_params_t *p = &b->p;
@@ -293,7 +293,7 @@ static float desired_pressure(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x,
     if ((mode == ABS_WHEEL_ANTISKID) && gap) {
         x2d = c->x2d_prev_pa; /* laws frozen through the gap, reference kept */
     } else if (mode == ABS_WHEEL_ANTISKID) {
-        x2d = slip_control(b, w, x, lambda, upper, dt_s, press_in);
+        x2d = slip_control(b, w, ctx, lambda, upper, dt_s, press_in);
     } else if (mode == ABS_WHEEL_LOWSPEED) {
         /* hand-over: pressure control toward the demand, rate limited */
         /* rate limited on the way up only: a lower demand is followed at once */
@@ -320,12 +320,12 @@ static float desired_pressure(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x,
 
 /* Channel w's x_2d released by the protections or a probe, a non-finite one
  * replaced by 0 (laws reset), clamped to [0, upper] and recorded. */
-static float released_desired(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float x2d_law, float upper)
+static float released_desired(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, float x2d_law, float upper)
 {
     abs_bcu_channel_t *c = &b->ch[w];
     float x2d = x2d_law;
 
-    if (b->prot_out.inhibit[w] || b->prot_out.release[w] || (x->probe == (int16_t)w)) {
+    if (b->prot_out.inhibit[w] || b->prot_out.release[w] || (ctx->probe == (int16_t)w)) {
         x2d = 0.0f; /* touchdown or locked-wheel protection, or a re-anchoring probe: released */
     }
     if (!abs_is_finite(x2d)) {
@@ -369,8 +369,8 @@ static abs_pressure_output_t release_command(const abs_bcu_t *b, uint16_t w, con
 
 /* The motor-speed command of channel w in mode on press_in (x_2d and the
  * pressure the laws close on set): a locked-wheel release, MANUAL's, the gap's
- * hold, OFF's release, or the pressure law of x->law held below the pedal. */
-static abs_pressure_output_t pressure_command(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x,
+ * hold, OFF's release, or the pressure law of ctx->law held below the pedal. */
+static abs_pressure_output_t pressure_command(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx,
                                               abs_wheel_mode_t mode, bool gap, bool fb_trusted, float upper,
                                               float dt_s, const abs_pressure_input_t *press_in)
 {
@@ -402,7 +402,7 @@ static abs_pressure_output_t pressure_command(abs_bcu_t *b, uint16_t w, const bc
     } else if (mode == ABS_WHEEL_OFF) {
         press_out = release_command(b, w, press_in, fb_trusted);
     } else {
-        press_out = pressure_law(c, x->law, press_in, dt_s);
+        press_out = pressure_law(c, ctx->law, press_in, dt_s);
         if ((press_out.u > 0.0f) && (press_in->pressure > (upper + ABS_PEDAL_MARGIN_PA))) {
             press_out.u = 0.0f; /* above the pedal: never apply (P3) */
         }
@@ -411,27 +411,27 @@ static abs_pressure_output_t pressure_command(abs_bcu_t *b, uint16_t w, const bc
 }
 
 /* Runs channel w; returns the computed command u(t) (finite). */
-static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, float dt_s)
+static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *ctx, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
     const abs_bcu_model_t *m = &p->model;
     abs_bcu_channel_t *c = &b->ch[w];
     abs_bcu_channel_signals_t *s = &c->sig;
-    abs_wheel_mode_t mode = next_mode(b, c, x, w);
+    abs_wheel_mode_t mode = next_mode(b, c, ctx, w);
     abs_pressure_input_t press_in;
     abs_pressure_output_t press_out;
     float wheel = b->in.wheel_speed_radps[w];
-    float lambda = abs_clampf((x->v - (m->wheel_radius_m * wheel)) / x->v_eff, -1.0f, 1.0f);
-    float upper = abs_minf(p->p_max_pa, x->demand);
+    float lambda = abs_clampf((ctx->v - (m->wheel_radius_m * wheel)) / ctx->v_eff, -1.0f, 1.0f);
+    float upper = abs_minf(p->p_max_pa, ctx->demand);
     float x2d;
 
-    mode = manual_hold(c, x, mode);
+    mode = manual_hold(c, ctx, mode);
 
     /* a locked-wheel release ended, or the reference escalated: onset again */
-    bool rearm = b->prot_out.rearm[w] || x->ref_switched;
+    bool rearm = b->prot_out.rearm[w] || ctx->ref_switched;
     bool gap = input_gap(b, w, mode);
 
-    mode_change(c, p, x, mode, lambda, rearm);
+    mode_change(c, p, ctx, mode, lambda, rearm);
 
     s->lambda = lambda;
     s->f1 = 0.0f;
@@ -441,14 +441,14 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     press_in.g1 = 0.0f;
     press_in.z = 0.0f;
 
-    x2d = desired_pressure(b, w, x, mode, gap, lambda, upper, dt_s, &press_in);
-    x2d = released_desired(b, w, x, x2d, upper);
+    x2d = desired_pressure(b, w, ctx, mode, gap, lambda, upper, dt_s, &press_in);
+    x2d = released_desired(b, w, ctx, x2d, upper);
 
     bool fb_trusted = bcu_pressure_estimate(b, w, dt_s);
     press_in.x2d = x2d;
     press_in.pressure = c->p_est_pa;
     c->follow_pedal = (mode == ABS_WHEEL_MANUAL) && !b->prot_out.release[w] && !b->prot_out.inhibit[w];
-    press_out = pressure_command(b, w, x, mode, gap, fb_trusted, upper, dt_s, &press_in);
+    press_out = pressure_command(b, w, ctx, mode, gap, fb_trusted, upper, dt_s, &press_in);
     if (!abs_is_finite(press_out.u)) {
         bcu_laws_reset(c);
         press_out.u = 0.0f;
@@ -456,12 +456,12 @@ static float channel_step(abs_bcu_t *b, uint16_t w, const bcu_step_ctx_t *x, flo
     }
     s->e2_pa = press_out.e2;
     s->u_radps = abs_clampf(press_out.u, -p->u_max_radps, p->u_max_radps);
-    law_estimates(c, x->law);
+    law_estimates(c, ctx->law);
     s->mode = mode;
     return s->u_radps;
 }
 
-void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool send_bank[2],
+void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *ctx, float dt_s, bool send_bank[2],
                        uint16_t *fault, uint16_t *status)
 {
     uint16_t k;
@@ -470,7 +470,7 @@ void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool s
 
     for (k = 0u; k < b->p.n_wheels; ++k) {
         abs_bcu_channel_t *c = &b->ch[k];
-        float u = channel_step(b, k, x, dt_s);
+        float u = channel_step(b, k, ctx, dt_s);
         abs_etm_decision_t d;
         const abs_bcu_rtt_t *r = &b->rtt[BANK_OF(k)];
         if (b->prot_out.release[k] || (r->waiting && (b->in.age_fb[k] == 1u) &&

@@ -217,17 +217,17 @@ void bcu_laws_reset(abs_bcu_channel_t *c);
 /* Inputs, their supervision, the frame counters and the round trips reset. */
 void bcu_rx_reset(abs_bcu_t *b);
 
-/* The period's input supervision: every input one period older, x->rdu_ok and
- * x->demand_stale, the round trips' lateness. Returns the fault bits. */
-uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x);
+/* The period's input supervision: every input one period older, ctx->rdu_ok and
+ * ctx->demand_stale, the round trips' lateness. Returns the fault bits. */
+uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx);
 
 /* ------------------------------------------------------------------------- */
 /* bcu_protect.c, bcu_channel.c                                               */
 
 /* Protections (protections.h) on this period's inputs; their verdicts go to
- * b->prot_out and into x (plausibility, the speed estimate), the channels
+ * b->prot_out and into ctx (plausibility, the speed estimate), the channels
  * apply the rest. */
-void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s);
+void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *ctx, float dt_s);
 
 /* The pressure channel w's laws close on this period (c->p_est_pa): the
  * reading, or, while feedback is lost, implausible or does not follow the
@@ -239,7 +239,7 @@ bool bcu_pressure_estimate(abs_bcu_t *b, uint16_t w, float dt_s);
  * event trigger (forced for a locked-wheel release and for a command not
  * echoed in time), send_bank[k] set when bank k's frame goes out; ORs the
  * channels' fault and status bits into *fault and *status. */
-void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, bool send_bank[2],
+void bcu_channels_step(abs_bcu_t *b, const bcu_step_ctx_t *ctx, float dt_s, bool send_bank[2],
                        uint16_t *fault, uint16_t *status);
 
 /* ------------------------------------------------------------------------- */

@@ -98,7 +98,7 @@ static bool some_wheel_free(abs_bcu_t *b, bool *every_spun)
 
 /* This period's inputs to the protections (abs_prot_step): the BCU's inputs,
  * its channels' state and its model's constants. */
-static void prot_inputs(const abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s, abs_prot_input_t *pi)
+static void prot_inputs(const abs_bcu_t *b, const bcu_step_ctx_t *ctx, float dt_s, abs_prot_input_t *pi)
 {
     const abs_bcu_params_t *p = &b->p;
     const abs_bcu_inputs_t *in = &b->in;
@@ -108,11 +108,11 @@ static void prot_inputs(const abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s,
     pi->wheel_radius_m = p->model.wheel_radius_m;
     pi->dt_s = dt_s;
     pi->wow = in->weight_on_wheels;
-    pi->braking = x->demand >= p->min_demand_pa;
-    pi->demand_pa = x->demand;
+    pi->braking = ctx->demand >= p->min_demand_pa;
+    pi->demand_pa = ctx->demand;
     for (k = 0u; k < 2u; ++k) {
         pi->rdu_fresh[k] = in->seen_rdu[k] && (in->age_rdu[k] == 1u);
-        pi->rdu_ok[k] = x->rdu_ok[k];
+        pi->rdu_ok[k] = ctx->rdu_ok[k];
         pi->ground_valid[k] = !in->ground_invalid[k];
     }
     pi->ground_speed_mps = in->ground_speed_mps;
@@ -140,7 +140,7 @@ static void prot_inputs(const abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s,
 
 /* With a usable ground speed: the free wheels and the probes start again, the
  * estimate is the ground speed, and the deceleration is learnt for a loss. */
-static void ground_anchor(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s)
+static void ground_anchor(abs_bcu_t *b, const bcu_step_ctx_t *ctx, float dt_s)
 {
     uint16_t k;
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
@@ -149,18 +149,18 @@ static void ground_anchor(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s)
     }
     b->probe_countdown = ABS_PROBE_EVERY_PERIODS;
     b->probe_left = 0u;
-    b->v_est_mps = x->v;
+    b->v_est_mps = ctx->v;
     /* the deceleration is measured on readings that change: a ground
      * speed that froze (and is condemned later) leaves the one measured
      * before it, not the 0 it drew the filtered derivative to */
-    if ((x->ax < 0.0f) && (x->ax > -15.0f) && !b->prot.ground_same) {
-        float a = brakes_decel(b, x->v);
-        b->decel_hold_mps2 = -x->ax;
+    if ((ctx->ax < 0.0f) && (ctx->ax > -15.0f) && !b->prot.ground_same) {
+        float a = brakes_decel(b, ctx->v);
+        b->decel_hold_mps2 = -ctx->ax;
         if (a >= 0.0f) {
             /* what the brakes do not explain (drag, thrust, the model's
              * mass and gain), learnt on ABS_DECEL_GAP_S for the loss */
             b->decel_gap_mps2 = abs_clampf(b->decel_gap_mps2 +
-                                           ((-x->ax - a - b->decel_gap_mps2) * (dt_s / ABS_DECEL_GAP_S)),
+                                           ((-ctx->ax - a - b->decel_gap_mps2) * (dt_s / ABS_DECEL_GAP_S)),
                                            -ABS_DECEL_GAP_MAX, ABS_DECEL_GAP_MAX);
         }
     }
@@ -168,13 +168,13 @@ static void ground_anchor(abs_bcu_t *b, const bcu_step_ctx_t *x, float dt_s)
 
 /* The rim speed of the fastest plausible wheel on a plausible RDU, or -1
  * without one. */
-static float fastest_wheel(const abs_bcu_t *b, const bcu_step_ctx_t *x)
+static float fastest_wheel(const abs_bcu_t *b, const bcu_step_ctx_t *ctx)
 {
     const abs_bcu_params_t *p = &b->p;
     float vmax = -1.0f;
     uint16_t k;
     for (k = 0u; k < p->n_wheels; ++k) {
-        if (x->rdu_ok[BANK_OF(k)] && b->prot_out.wheel_ok[k]) {
+        if (ctx->rdu_ok[BANK_OF(k)] && b->prot_out.wheel_ok[k]) {
             vmax = abs_maxf(vmax, p->model.wheel_radius_m * b->in.wheel_speed_radps[k]);
         }
     }
@@ -182,8 +182,8 @@ static float fastest_wheel(const abs_bcu_t *b, const bcu_step_ctx_t *x)
 }
 
 /* The probes' schedule: every ABS_PROBE_EVERY_PERIODS the next wheel released
- * for ABS_PROBE_PERIODS (x->probe). Returns whether a probe ended this period. */
-static bool probe_step(abs_bcu_t *b, bcu_step_ctx_t *x)
+ * for ABS_PROBE_PERIODS (ctx->probe). Returns whether a probe ended this period. */
+static bool probe_step(abs_bcu_t *b, bcu_step_ctx_t *ctx)
 {
     bool probe_end = false;
     if (b->probe_left > 0u) {
@@ -199,13 +199,13 @@ static bool probe_step(abs_bcu_t *b, bcu_step_ctx_t *x)
             b->probe_left = ABS_PROBE_PERIODS;
         }
     }
-    x->probe = (b->probe_left > 0u) ? (int16_t)b->probe_wheel : (int16_t)-1;
+    ctx->probe = (b->probe_left > 0u) ? (int16_t)b->probe_wheel : (int16_t)-1;
     return probe_end;
 }
 
 /* The estimate re-anchored on the fastest plausible wheel (vmax): on the free
  * wheels whenever they roll free, on the probed wheel when its probe ends. */
-static void free_anchor(abs_bcu_t *b, bcu_step_ctx_t *x, float vmax, bool probe_end)
+static void free_anchor(abs_bcu_t *b, bcu_step_ctx_t *ctx, float vmax, bool probe_end)
 {
     bool every_spun = false;
     bool one_free = some_wheel_free(b, &every_spun);
@@ -216,7 +216,7 @@ static void free_anchor(abs_bcu_t *b, bcu_step_ctx_t *x, float vmax, bool probe_
          * brakes, and the floor's slow fall kept them off). An
          * estimate that was well above them was the speed every slip
          * loop adapted on: they start again from the slip they read */
-        x->ref_switched = x->ref_switched || (vmax < ((1.0f - ABS_REARM_DROP) * b->v_est_mps));
+        ctx->ref_switched = ctx->ref_switched || (vmax < ((1.0f - ABS_REARM_DROP) * b->v_est_mps));
         b->v_est_mps = vmax;
     } else if (probe_end) {
         /* the released wheel has spun up to the aircraft's speed:
@@ -231,49 +231,49 @@ static void free_anchor(abs_bcu_t *b, bcu_step_ctx_t *x, float vmax, bool probe_
 /* Without a usable ground speed but with a plausible wheel (vmax, its rim
  * speed): the estimate's fall, its re-anchoring, and the period's speed,
  * deceleration and nominal load from it. */
-static void wheels_estimate(abs_bcu_t *b, bcu_step_ctx_t *x, float vmax, float dt_s)
+static void wheels_estimate(abs_bcu_t *b, bcu_step_ctx_t *ctx, float vmax, float dt_s)
 {
     float a = brakes_decel(b, b->v_est_mps);
-    bool probe_end = probe_step(b, x);
+    bool probe_end = probe_step(b, ctx);
     /* the deceleration the brakes imply, with what they did not
      * explain before the loss; without trusted pressures the one
      * measured before it */
     a = (a >= 0.0f) ? (a + b->decel_gap_mps2) : b->decel_hold_mps2;
     b->v_est_mps = abs_maxf(vmax, b->v_est_mps - (abs_maxf(a, ABS_DECEL_FLOOR_MPS2) * dt_s));
-    free_anchor(b, x, vmax, probe_end);
-    x->v = b->v_est_mps;
-    x->v_eff = abs_maxf(x->v, b->p.v_min_mps);
-    x->ax = -abs_maxf(a, ABS_DECEL_FLOOR_MPS2);
-    x->n_m = bcu_nominal_wheel_load(b, x->v, x->ax);
+    free_anchor(b, ctx, vmax, probe_end);
+    ctx->v = b->v_est_mps;
+    ctx->v_eff = abs_maxf(ctx->v, b->p.v_min_mps);
+    ctx->ax = -abs_maxf(a, ABS_DECEL_FLOOR_MPS2);
+    ctx->n_m = bcu_nominal_wheel_load(b, ctx->v, ctx->ax);
 }
 
-void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *x, float dt_s)
+void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *ctx, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
     abs_prot_input_t pi;
     uint16_t k;
 
-    prot_inputs(b, x, dt_s, &pi);
+    prot_inputs(b, ctx, dt_s, &pi);
     b->prot_out = abs_prot_step(&b->prot, &p->prot, &pi);
     b->fault_latched |= b->prot_out.latch;
-    x->probe = -1;
+    ctx->probe = -1;
     if (b->prot_out.ground_ok) {
-        ground_anchor(b, x, dt_s);
+        ground_anchor(b, ctx, dt_s);
     } else {
         /* No usable ground speed (P5): V from the fastest plausible wheel,
          * falling no faster than the deceleration measured before the loss,
          * so that slip control and the locked-wheel checks go on. Without a
          * plausible wheel either, every channel is DEGRADED. */
-        float vmax = fastest_wheel(b, x);
+        float vmax = fastest_wheel(b, ctx);
         if (vmax >= 0.0f) {
-            wheels_estimate(b, x, vmax, dt_s);
+            wheels_estimate(b, ctx, vmax, dt_s);
         } else {
-            x->rdu_ok[0] = false;
-            x->rdu_ok[1] = false;
+            ctx->rdu_ok[0] = false;
+            ctx->rdu_ok[1] = false;
         }
     }
     for (k = 0u; k < ABS_MAX_WHEELS; ++k) {
-        x->wheel_ok[k] = b->prot_out.wheel_ok[k];
+        ctx->wheel_ok[k] = b->prot_out.wheel_ok[k];
     }
 }
 

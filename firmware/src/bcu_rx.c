@@ -204,7 +204,7 @@ void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
     b->bus_errors_external = (uint16_t)((sum > 0xFFFFu) ? 0xFFFFu : sum);
 }
 
-uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
+uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx)
 {
     uint16_t late_limit;
     bool late_judged;
@@ -217,8 +217,8 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
     /* input supervision */
     for (k = 0u; k < 2u; ++k) {
         in->age_rdu[k] = bcu_age_inc(in->age_rdu[k]);
-        x->rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
-        if ((k < banks) && !x->rdu_ok[k]) {
+        ctx->rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
+        if ((k < banks) && !ctx->rdu_ok[k]) {
             fault |= ABS_FAULT_RDU_TIMEOUT;
         } else if ((k < banks) && in->seen_rdu[k] && (in->age_rdu[k] > p->gap_hold_periods)) {
             fault |= ABS_FAULT_INPUT_GAP;
@@ -253,14 +253,14 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *x)
         }
     }
     in->age_demand = bcu_age_inc(in->age_demand);
-    x->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
+    ctx->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
     /* late: frames still come, but what they say is older than a heartbeat
      * and a margin (beyond the 8-bit stamp's reach, the check is off) */
     late_judged = p->etm.heartbeat_periods < (ABS_STAMP_SPAN_PERIODS - ABS_DEMAND_LATE_MARGIN_PERIODS);
     late_limit = late_judged ? (uint16_t)(p->etm.heartbeat_periods + ABS_DEMAND_LATE_MARGIN_PERIODS) : 0u;
-    x->demand_late = late_judged && !x->demand_stale && (in->demand_age_stamp != 0xFFFFu) &&
+    ctx->demand_late = late_judged && !ctx->demand_stale && (in->demand_age_stamp != 0xFFFFu) &&
                      (in->demand_age_stamp > late_limit);
-    if (x->demand_stale || x->demand_late) {
+    if (ctx->demand_stale || ctx->demand_late) {
         fault |= ABS_FAULT_DEMAND_TIMEOUT; /* stale: last valid demand is held (0 if none yet); late: used */
     }
     return fault;
