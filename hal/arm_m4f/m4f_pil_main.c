@@ -23,8 +23,7 @@
 #include <stdbool.h>
 
 #include "abs/bcu.h"
-#include "c28x_hw.h"
-#include "c28x_shim.h"
+#include "c28x/pil_port.h"
 #include "hal_common/hil_frames.h"
 #include "hal_common/slcan_codec.h"
 #include "m4f_semihost.h"
@@ -38,7 +37,7 @@
 typedef struct {
     abs_can_frame_t rx[PIL_RX_MAX];
     uint16_t rx_n;
-    abs_can_frame_t answer[C28X_TX_CAP + 1u];
+    abs_can_frame_t answer[C28X_PIL_TX_CAP + 1u];
     uint16_t answer_n;
     int32_t last_seq;
     uint16_t ack_counter;
@@ -84,52 +83,22 @@ static void send_ack(uint16_t seq, uint16_t flags, uint16_t frames)
 static void deliver_pending(void)
 {
     uint16_t i;
-    uint16_t k;
     for (i = 0u; i < pil.rx_n; i++) {
-        const abs_can_frame_t *f = &pil.rx[i];
-        bool placed = false;
-        for (k = 0u; k < C28X_MBOX_COUNT; k++) {
-            if (c28x_mbox_map[k].receive && c28x_mbox_map[k].id == f->id) {
-                c28x_model_ecan_deliver(c28x_mbox_map[k].mbox, f->id, f->dlc, f->data);
-                placed = true;
-                break;
-            }
-        }
-        if (!placed) {
+        if (!c28x_pil_deliver(&pil.rx[i])) {
             pil.rx_dropped++;
         }
     }
     pil.rx_n = 0u;
 }
 
-/* The CAN core: every mailbox whose transmission the task requested, in the
- * order the task queued them, then TRS -> TA. */
+/* The CAN core: what the task sent this period, in its order, onto the line. */
 static uint16_t collect_tx(void)
 {
-    const uint32_t trs = c28x_model.ecana.CANTRS;
-    uint16_t n = 0u;
+    uint16_t n = c28x_pil_collect_tx(pil.answer);
     uint16_t i;
-    uint16_t k;
-    for (i = 0u; i < c28x_dev.task.tx_n && n < C28X_TX_CAP; i++) {
-        for (k = 0u; k < C28X_MBOX_COUNT; k++) {
-            const c28x_mbox_map_t *m = &c28x_mbox_map[k];
-            if (!m->receive && m->id == c28x_dev.tx[i].id && (trs & (1UL << m->mbox)) != 0u) {
-                const volatile c28x_ecan_mbox_t *b = &c28x_model.ecana_mbox.mbox[m->mbox];
-                abs_can_frame_t f;
-                uint16_t j;
-                f.id = (b->MSGID >> C28X_MSGID_STD_SHIFT) & C28X_MSGID_STD_MASK;
-                f.dlc = (uint16_t)(b->MSGCTRL & C28X_MSGCTRL_DLC_MASK);
-                for (j = 0u; j < 8u; j++) {
-                    uint32_t w = (j < 4u) ? b->MDL : b->MDH;
-                    f.data[j] = (uint_least8_t)((w >> (24u - 8u * (uint32_t)(j & 3u))) & 0xFFu);
-                }
-                put_frame(&f);
-                pil.answer[n++] = f;
-                break;
-            }
-        }
+    for (i = 0u; i < n; i++) {
+        put_frame(&pil.answer[i]);
     }
-    c28x_model_ecan_complete_tx();
     return n;
 }
 
@@ -158,7 +127,7 @@ static void period(uint16_t seq)
     /* the UART interrupt stays pending meanwhile: nothing but the task is counted */
     __asm volatile("cpsid i" ::: "memory");
     t0 = m4f_systick_now();
-    c28x_timer0_isr();
+    c28x_pil_period();
     t1 = m4f_systick_now();
     __asm volatile("cpsie i" ::: "memory");
     record_ticks(m4f_systick_elapsed(t0, t1));
@@ -167,7 +136,7 @@ static void period(uint16_t seq)
     pil.answer_n = n;
     send_ack(seq, 0u, n);
     pil.last_seq = (int32_t)seq;
-    c28x_background_once();
+    c28x_pil_background();
 }
 
 static void refuse_params(const char *why)
@@ -211,8 +180,7 @@ static void on_param_frame(const abs_can_frame_t *f)
             if (abs_pil_fletcher16(dst, pil.param_size) != pil.param_sum) {
                 refuse_params("checksum mismatch");
             }
-            c28x_model_reset();
-            (void)c28x_bcu_unit_init(&pil_params);
+            (void)c28x_pil_power_up(&pil_params);
             pil.params_from_plant = true;
             pil.param_size = 0u;
             send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
@@ -294,11 +262,11 @@ static void report(void)
     m4f_puts("\nPIL rx_dropped ");
     m4f_put_int((int32_t)pil.rx_dropped);
     m4f_puts("\nPIL tx_refused ");
-    m4f_put_int((int32_t)c28x_dev.task.tx_refused);
+    m4f_put_int((int32_t)c28x_pil_tx_refused());
     m4f_puts("\nPIL params_from_plant ");
     m4f_put_int(pil.params_from_plant ? 1 : 0);
     m4f_puts("\nPIL bcu_ok ");
-    m4f_put_int(c28x_dev.bcu_ok ? 1 : 0);
+    m4f_put_int(c28x_pil_bcu_ok() ? 1 : 0);
     m4f_puts("\nPIL END\n");
 }
 
@@ -313,8 +281,7 @@ int main(void)
     pil.calib_ticks = calibrate();
     pil.last_seq = -1;
     abs_bcu_default_params(&pil_params, ABS_ALG_NSMCR);
-    c28x_model_reset();
-    (void)c28x_bcu_unit_init(&pil_params);
+    (void)c28x_pil_power_up(&pil_params);
     send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
 
     for (;;) {
@@ -343,7 +310,7 @@ int main(void)
             send_ack(0xFFFFu, ABS_HIL_ACK_READY, 0u);
         } else if (line[0] == 'C') {          /* channel close: report and end */
             report();
-            m4f_exit(pil.bad_lines == 0u && c28x_dev.bcu_ok);
+            m4f_exit(pil.bad_lines == 0u && c28x_pil_bcu_ok());
         } else if (line[0] == 'S') {
             m4f_uart_putc('\r');              /* bit rate: accepted, the link has none */
         } else {

@@ -45,14 +45,17 @@ elseif(ABS_TARGET_ARM_M4F)
   # images run the F28335's period task c28x_bcu_period (stack bound and PIL,
   # docs/dsp.md). The model's access functions stand in for the device's
   # plain loads and stores.
-  add_library(abs_c28x_shim_m4f STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
-  target_include_directories(abs_c28x_shim_m4f PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  # Another target sees only the port (include/c28x/pil_port.h), never the shim's headers.
+  add_library(abs_c28x_shim_m4f STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c regmodel/c28x_pil_port.c)
+  target_include_directories(abs_c28x_shim_m4f PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(abs_c28x_shim_m4f PUBLIC abs_bcu_task_headers abs_firmware)
   target_compile_options(abs_c28x_shim_m4f PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 elseif(NOT CMAKE_CROSSCOMPILING)
   # Host: the same shim sources against the register model (tests/dsp).
-  add_library(abs_c28x_shim_host STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c)
-  target_include_directories(abs_c28x_shim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  # The tests see the shim's own headers, and the port as the PIL image uses it.
+  add_library(abs_c28x_shim_host STATIC ${ABS_C28X_SHIM_SOURCES} regmodel/c28x_regmodel.c regmodel/c28x_pil_port.c)
+  target_include_directories(abs_c28x_shim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(abs_c28x_shim_host PUBLIC abs_bcu_task_headers abs_firmware)
   target_compile_options(abs_c28x_shim_host PRIVATE ${ABS_FIRMWARE_C_FLAGS})
 endif()

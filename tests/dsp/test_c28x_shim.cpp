@@ -6,6 +6,7 @@
 #include <cstring>
 
 extern "C" {
+#include "c28x/pil_port.h"
 #include "c28x_shim.h"
 #include "regmodel/c28x_regmodel.h"
 }
@@ -38,12 +39,10 @@ protected:
         ASSERT_TRUE(c28x_bcu_unit_init(&p));
     }
 
+    // the bus side of the eCAN model, as the M4F PIL image drives it (c28x/pil_port.h)
     static void deliver(const abs_can_frame_t &f)
     {
-        const c28x_mbox_map_t *m = map_for(f.id);
-        ASSERT_NE(m, nullptr);
-        ASSERT_TRUE(m->receive);
-        c28x_model_ecan_deliver(m->mbox, f.id, f.dlc, f.data);
+        ASSERT_TRUE(c28x_pil_deliver(&f)) << "no receive mailbox for 0x" << std::hex << f.id;
     }
 };
 
@@ -280,6 +279,25 @@ TEST_F(C28xShim, PeriodHandsEveryPendingFrameToTheBcu)
     ASSERT_GE(c28x_dev.task.tx_n, 1u);
     EXPECT_NE(c28x_model.ecana.CANTRS & kBit(map_for(ABS_ID_BCU_STATUS)->mbox), 0u);
     EXPECT_EQ(c28x_dev.task.tx_refused, 0u);
+
+    // The PIL port's CAN core: every requested frame, in the task's order, then TRS -> TA.
+    abs_can_frame_t out[C28X_PIL_TX_CAP];
+    const uint16_t n = c28x_pil_collect_tx(out);
+    ASSERT_EQ(n, c28x_dev.task.tx_n);
+    for (uint16_t i = 0; i < n; i++) {
+        EXPECT_EQ(out[i].id, c28x_dev.tx[i].id);
+        EXPECT_EQ(out[i].dlc, c28x_dev.tx[i].dlc);
+        EXPECT_EQ(std::memcmp(out[i].data, c28x_dev.tx[i].data, out[i].dlc), 0);
+    }
+    EXPECT_EQ(c28x_model.ecana.CANTRS, 0u);
+    EXPECT_NE(c28x_model.ecana.CANTA & kBit(map_for(ABS_ID_BCU_STATUS)->mbox), 0u);
+    EXPECT_EQ(c28x_pil_tx_refused(), 0u);
+    EXPECT_TRUE(c28x_pil_bcu_ok());
+    // a frame no receive mailbox takes (a transmit identifier) is refused
+    abs_can_frame_t own{};
+    own.id = ABS_ID_BCU_STATUS;
+    own.dlc = 8u;
+    EXPECT_FALSE(c28x_pil_deliver(&own));
 }
 
 TEST_F(C28xShim, BusOffAndErrorPassiveAreCountedAndReportedToTheBcu)

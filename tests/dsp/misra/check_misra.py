@@ -59,7 +59,7 @@ def fail_input(msg):
 
 
 def views(src, files):
-    inc = ['-I', 'firmware/include', '-I', 'hal/include', '-I', 'hal/app/include', '-I', 'hal/c28x']
+    inc = ['-I', 'firmware/include', '-I', 'hal/include', '-I', 'hal/app/include', '-I', 'hal/c28x', '-I', 'hal/c28x/include']
     c28x_platform = ['--platform=' + os.path.join(src, 'cmake', 'c28x-platform.xml'),
                      '--library=' + os.path.join(HERE, 'c28x-stdint.cfg')]
     if files:
