@@ -1,19 +1,33 @@
 # Host tools: abs-sim (in-process closed loop), scoring, the comparison, HIL harness.
 
-# Scenario files (docs/scenarios.md) and what a BCU process takes from them: the
-# firmware's parameter set and the bcu_restart schedule. On the plant's
-# configuration alone (abs_plant_config), never the plant: abs-bcu links this,
-# and tests/hil/check_bcu_no_plant.sh keeps it so.
+# BCU parameter files (docs/bcu-params.md): what a BCU is flashed with, and the
+# bcu_restart schedule of its test hooks. Neither the scenario nor the plant:
+# the BCU processes link this and nothing of the rig (the configure-time check
+# in hil/bcu/CMakeLists.txt, tests/hil/check_bcu_no_plant.sh).
 find_package(tomlplusplus 3 REQUIRED)
+add_library(abs_bcu_config STATIC
+  src/bcu_config.cpp
+  src/controller_keys.cpp
+  src/bcu_restarts.cpp
+  src/toml_reader.cpp
+)
+target_include_directories(abs_bcu_config PUBLIC include)
+target_compile_options(abs_bcu_config PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(abs_bcu_config PUBLIC abs_firmware PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(abs_bcu_config PRIVATE
+  ABS_BCU_REFERENCE_PARAMS="${CMAKE_CURRENT_SOURCE_DIR}/bcu/params/reference.toml")
+
+# Scenario files (docs/scenarios.md): the plant's configuration (abs_plant_config,
+# never the plant) and the rig's view of the BCU (its parameter file, the
+# overrides, what the aircraft tells it).
 add_library(abs_scenario STATIC
   src/scenario.cpp
   src/bcu_params.cpp
-  src/controller_keys.cpp
-  src/bcu_restarts.cpp
 )
 target_include_directories(abs_scenario PUBLIC include)
 target_compile_options(abs_scenario PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(abs_scenario PUBLIC abs_plant_config abs_firmware PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(abs_scenario PUBLIC abs_bcu_config abs_plant_config abs_firmware
+                      PRIVATE tomlplusplus::tomlplusplus)
 
 # The one JSON writer of the harness's files (abs_hil/json.hpp; Debian
 # nlohmann-json3-dev, header-only): the record, the properties, timing.json, floor.json.

@@ -346,13 +346,24 @@ int parse_hil_args(int argc, char** argv, HilOptions& o) {
   return -1;
 }
 
-// What both processes take: the scenario, the bus and the algorithm.
+// What both processes take: the bus and the algorithm.
 std::vector<std::string> common_args(const HilOptions& o) {
-  std::vector<std::string> common = {o.scenario, "--transport", o.transport, "--mode", o.mode};
+  std::vector<std::string> common = {"--transport", o.transport, "--mode", o.mode};
   if (o.transport == "socketcan") { common.push_back("--iface"); common.push_back(o.iface); }
   else { common.push_back("--lcm-url"); common.push_back(o.lcm_url); }
   if (!o.algorithm.empty()) { common.push_back("--algorithm"); common.push_back(o.algorithm); }
   return common;
+}
+
+// The BCU is given its parameter file, never the scenario (docs/bcu-params.md):
+// abs-plant writes the scenario's to path. False after saying why.
+bool write_bcu_params(const HilOptions& o, const std::string& path) {
+  std::vector<std::string> write = {ABS_PLANT_PATH, o.scenario, "--write-bcu-params", path};
+  if (!o.algorithm.empty()) { write.push_back("--algorithm"); write.push_back(o.algorithm); }
+  std::string why;
+  if (run_cmd(write, &why)) return true;
+  std::fprintf(stderr, "%s: the scenario gives no BCU parameter set: %s\n", kProg, why.c_str());
+  return false;
 }
 
 // The pipe the children's stderr comes through to the harness (Console); false after
@@ -368,12 +379,13 @@ bool error_pipe(int errp[2]) {
 
 // The two processes' command lines: what both take (common), then each one's own.
 void child_args(const HilOptions& o, const std::vector<std::string>& common, const std::string& own_file,
-                std::vector<std::string>& bcu_args, std::vector<std::string>& plant_args) {
-  bcu_args = {ABS_BCU_PATH};
+                const std::string& bcu_params, std::vector<std::string>& bcu_args,
+                std::vector<std::string>& plant_args) {
+  bcu_args = {ABS_BCU_PATH, bcu_params};
   bcu_args.insert(bcu_args.end(), common.begin(), common.end());
   if (o.mode == "realtime") { bcu_args.push_back("--self-timing"); bcu_args.push_back(own_file); }
   bcu_args.insert(bcu_args.end(), o.bcu_extra.begin(), o.bcu_extra.end());
-  plant_args = {ABS_PLANT_PATH};
+  plant_args = {ABS_PLANT_PATH, o.scenario};
   plant_args.insert(plant_args.end(), common.begin(), common.end());
   for (const char* opt : {"--json", "record.json", "--trace", "trace.csv", "--summary", "summary.txt", "--timing", "timing.json"}) {
     std::string s = opt;
@@ -504,6 +516,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> common = common_args(o);
   const std::string own_file = o.out + "/bcu_own.json";
   std::remove(own_file.c_str());
+  const std::string bcu_params = o.out + "/bcu_params.toml";
+  if (!write_bcu_params(o, bcu_params)) return 2;
 
   sigset_t set, oldmask;
   sigemptyset(&set);
@@ -524,7 +538,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::string> bcu_args, plant_args;
-  child_args(o, common, own_file, bcu_args, plant_args);
+  child_args(o, common, own_file, bcu_params, bcu_args, plant_args);
   std::remove((o.out + "/record.json").c_str());
   std::remove((o.out + "/summary.txt").c_str());
 

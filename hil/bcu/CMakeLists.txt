@@ -1,17 +1,19 @@
-# The BCU processes link the firmware, the Linux shim and the scenario reader
-# (abs_scenario: the parameter set and the bcu_restart schedule), never the
-# plant: a BCU must not see the truth (tests/hil/check_bcu_no_plant.sh).
+# The BCU processes link the firmware, the Linux shim and the BCU parameter
+# file's reader (abs_bcu_config: the parameter set and the restart hooks), never
+# the scenario loader or the plant: a BCU is told what is flashed, not the
+# world (tests/hil/check_bcu_no_plant.sh, and the check below).
 # abs-bcu: firmware + Linux shim (docs/hil.md).
 add_executable(abs-bcu abs_bcu_main.cpp)
-target_link_libraries(abs-bcu PRIVATE abs_scenario abs_hal_linux abs_lcm_types abs_rt_timing CLI11::CLI11)
+target_link_libraries(abs-bcu PRIVATE abs_bcu_config abs_hal_linux abs_lcm_types abs_rt_timing CLI11::CLI11)
 target_compile_options(abs-bcu PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
 # abs-replay-bcu: the firmware stepped by recorded frames on stdin (abs-replay, docs/hil.md).
 add_executable(abs-replay-bcu abs_replay_bcu.cpp)
-target_link_libraries(abs-replay-bcu PRIVATE abs_scenario abs_hal_linux)
+target_link_libraries(abs-replay-bcu PRIVATE abs_bcu_config abs_hal_linux)
 target_compile_options(abs-replay-bcu PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
-# At configure time too: no path from a BCU process's link libraries to abs_plant.
+# At configure time too: no path from a BCU process's link libraries to the
+# plant, its configuration types or the scenario loader.
 function(abs_check_no_plant target)
   set(todo ${ARGN})
   set(seen "")
@@ -21,8 +23,9 @@ function(abs_check_no_plant target)
       continue()
     endif()
     list(APPEND seen ${lib})
-    if(lib STREQUAL "abs_plant")
-      message(FATAL_ERROR "${target} links abs_plant (through ${seen}): a BCU process must not link the plant")
+    if(lib MATCHES "^(abs_plant|abs_plant_config|abs_scenario)$")
+      message(FATAL_ERROR "${target} links ${lib} (through ${seen}): a BCU process must not link the plant, "
+                          "its configuration or the scenario loader")
     endif()
     get_target_property(deps ${lib} INTERFACE_LINK_LIBRARIES)
     if(deps)

@@ -15,8 +15,11 @@
 // After every step it sends HIL_ACK carrying the tick's 16-bit sequence number,
 // so the plant knows the period was answered even when the ETM sent nothing,
 // and publishes its internal signals as abs_lcm.bcu_telemetry_t on ABS_BCU.
-// A scenario's bcu_restart fault: abs-bcu keeps its own abs_hil::BcuRestartSchedule
-// (the schedule abs-plant's FaultInjector keeps, of the same scenario) and asks it, right after the step
+// It is configured from a BCU parameter file alone (docs/bcu-params.md; abs-hil
+// has abs-plant --write-bcu-params write a scenario's). Its [test_hooks]
+// restart_at_s are a scenario's bcu_restart faults: abs-bcu keeps its own
+// abs_hil::BcuRestartSchedule of them (the schedule abs-plant's FaultInjector
+// keeps, of the same faults) and asks it, right after the step
 // of period s, whether period s + 1 (t = (s + 1) T) restarts the BCU; if so it
 // re-initialises the firmware before any of that period's frames are fed to
 // it, which is where run_in_process restarts it. All other faults are the
@@ -42,7 +45,7 @@
 #include <lcm/lcm.h>
 
 #include "abs_hil/bcu_own_timing.hpp"
-#include "abs_hil/bcu_params.hpp"
+#include "abs_hil/bcu_config.hpp"
 #include "abs_hil/bcu_restarts.hpp"
 #include "process_common.hpp"
 
@@ -67,7 +70,7 @@ int64_t thread_cpu_ns() {
 
 int usage() {
   std::fprintf(stderr,
-               "usage: abs-bcu SCENARIO.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
+               "usage: abs-bcu BCU_PARAMS.toml [--algorithm NAME] [--transport lcm|socketcan] [--iface vcan0]\n"
                "               [--lcm-url URL] [--channel ABS_CAN] [--mode lockstep|realtime]\n"
                "               [--telemetry-url URL | --no-telemetry] [--telemetry-channel ABS_BCU]\n"
                "               [--rt-priority N] [--tick-timeout-ms N] [--cpu N] [--no-harness]\n"
@@ -112,7 +115,7 @@ struct Bcu {
   abs_bcu_params_t params{};
   uint32_t restarts = 0;
   int64_t prepared = -1;  // the last period prepare() was called for
-  double dt_s = 0.001;    // the scenario's period, double (dt is the firmware's float)
+  double dt_s = 0.001;    // the parameter file's period, double (dt is the firmware's float)
   bool harness = true;    // false (--no-harness): no HIL_ACK, ticks ignored
   // the BCU's own figures (--self-timing) and the test hooks
   abs_hil::BcuOwnSamples* own = nullptr;
@@ -362,7 +365,7 @@ void run_free(Bcu& b) {
 // The command line (CLI11); parse_command_line returns -1 when the run may go on.
 struct Options {
   abs_proc::BusOptions bus;
-  std::string scenario, algorithm, telemetry_url, telemetry_channel = "ABS_BCU";
+  std::string params, algorithm, telemetry_url, telemetry_channel = "ABS_BCU";
   bool telemetry_off = false, no_harness = false;
   int rt_priority = 80;
   long tick_timeout_ms = 20;
@@ -375,7 +378,7 @@ int parse_options(int argc, char** argv, Options& o) {
   CLI::App app{"abs-bcu"};
   abs_proc::keep_last_value(app);
   abs_proc::add_bus_options(app, o.bus);
-  app.add_option("scenario", o.scenario);
+  app.add_option("params", o.params);
   app.add_option("--algorithm", o.algorithm);
   app.add_option("--telemetry-url", o.telemetry_url);
   app.add_option("--telemetry-channel", o.telemetry_channel);
@@ -388,27 +391,23 @@ int parse_options(int argc, char** argv, Options& o) {
   app.add_option("--test-burn-us", o.burn_us);
   app.add_option("--test-drop-every", o.drop_every);
   if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
-  if (o.scenario.empty()) return usage();
+  if (o.params.empty()) return usage();
   if (!abs_proc::check_bus_options(kProg, o.bus)) return 2;
   return -1;
 }
 
-// The BCU's parameters and period from the scenario, and its restart faults.
-// Returns false (after saying why) when the scenario cannot run on a BCU process.
+// The BCU's parameters, period and restart hooks from its parameter file.
+// Returns false (after saying why) when the file cannot configure a BCU.
 bool configure(Bcu& b, const Options& o, abs_bcu_params_t& params) {
   try {
-    abs_hil::Scenario sc = abs_hil::load_scenario(o.scenario);
-    const std::string alg = o.algorithm.empty() ? sc.controller.algorithm : o.algorithm;
-    params = abs_hil::bcu_params_from_scenario(sc, alg);
-    static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
-    if (faults.any_hang())
-      throw std::runtime_error(o.scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
-                               "abs-campaign): a BCU process does not stop its own task");
+    const abs_hil::BcuProcessSetup setup = abs_hil::bcu_process_setup(o.params, o.algorithm, {});
+    params = setup.params;
+    static abs_hil::BcuRestartSchedule faults(setup.restarts, setup.config.period_s);
     if (faults.any()) b.faults = &faults;
     b.params = params;
-    b.dt_s = sc.simulation.bcu_period_s;
-    b.dt = static_cast<float>(sc.simulation.bcu_period_s);
-    b.period_us = static_cast<uint32_t>(std::lround(sc.simulation.bcu_period_s * 1e6));
+    b.dt_s = setup.config.period_s;
+    b.dt = static_cast<float>(setup.config.period_s);
+    b.period_us = static_cast<uint32_t>(std::lround(setup.config.period_s * 1e6));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return false;

@@ -14,19 +14,20 @@
 // tick that does not decode (CRC, DLC), so the driver can align the log.
 //
 // The loop is abs-bcu's run_loop without a clock: frames before a tick are fed
-// to the firmware, the tick steps it; the scenario's bcu_restart faults are
-// applied as abs-bcu applies them (abs_hil::BcuRestartSchedule).
-// --set KEY=VALUE overrides one [controller] tuning number (docs/scenarios.md)
-// before the parameters are derived, e.g. to replay with a changed gain.
+// to the firmware, the tick steps it; the restart times of the BCU parameter
+// file's [test_hooks] are applied as abs-bcu applies them
+// (abs_hil::BcuRestartSchedule). --set KEY=VALUE overrides one tuning key of
+// its [gains] (docs/bcu-params.md), e.g. to replay with a changed gain.
 #include <cctype>
 #include <cinttypes>
 #include <cstdio>
 #include <stdexcept>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <string>
 
-#include "abs_hil/bcu_params.hpp"
+#include "abs_hil/bcu_config.hpp"
 #include "abs_hil/bcu_restarts.hpp"
 
 extern "C" {
@@ -41,7 +42,7 @@ const char* kProg = "abs-replay-bcu";
 
 int usage() {
   std::fprintf(stderr,
-               "usage: abs-replay-bcu SCENARIO.toml [--algorithm NAME] [--set KEY=VALUE]...\n"
+               "usage: abs-replay-bcu BCU_PARAMS.toml [--algorithm NAME] [--set KEY=VALUE]...\n"
                "  frames on stdin (\"ID DLC HEX\" per line), the firmware's frames per period on stdout\n");
   return 2;
 }
@@ -122,8 +123,8 @@ bool parse_frame(const char* line, abs_can_frame_t* f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario, algorithm;
-  std::vector<std::pair<std::string, double>> sets;
+  std::string params, algorithm;
+  std::map<std::string, double> sets;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if ((a == "--algorithm" || a == "--set") && i + 1 >= argc) {
@@ -141,34 +142,29 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: --set wants KEY=NUMBER, got '%s'\n", kProg, kv.c_str());
         return 2;
       }
-      sets.emplace_back(kv.substr(0, eq), v);
+      sets[kv.substr(0, eq)] = v;
     } else if (a == "-h" || a == "--help") {
       usage();
       return 0;
     } else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "%s: unknown option %s\n", kProg, a.c_str());
       return usage();
-    } else if (scenario.empty()) {
-      scenario = a;
+    } else if (params.empty()) {
+      params = a;
     } else {
       return usage();
     }
   }
-  if (scenario.empty()) return usage();
+  if (params.empty()) return usage();
 
   static Replay r;
   try {
-    abs_hil::Scenario sc = abs_hil::load_scenario(scenario);
-    for (const auto& [k, v] : sets) sc.controller.numbers[k] = v;  // checked by bcu_params_from_scenario
-    const std::string alg = algorithm.empty() ? sc.controller.algorithm : algorithm;
-    r.params = abs_hil::bcu_params_from_scenario(sc, alg);
-    static abs_hil::BcuRestartSchedule faults(sc.faults, sc.simulation.bcu_period_s);
-    if (faults.any_hang())
-      throw std::runtime_error(scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
-                               "abs-campaign): a BCU process does not stop its own task");
+    const abs_hil::BcuProcessSetup setup = abs_hil::bcu_process_setup(params, algorithm, sets);
+    r.params = setup.params;
+    static abs_hil::BcuRestartSchedule faults(setup.restarts, setup.config.period_s);
     if (faults.any()) r.faults = &faults;
-    r.dt_s = sc.simulation.bcu_period_s;
-    r.dt = static_cast<float>(sc.simulation.bcu_period_s);
+    r.dt_s = setup.config.period_s;
+    r.dt = static_cast<float>(setup.config.period_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     return 2;

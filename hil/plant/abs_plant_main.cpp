@@ -21,6 +21,9 @@ int usage() {
                "                 [--spin-us N] [--answer-spin-us N] [--cpu N] [--free-running]\n"
                "  --free-running (real time): no HIL_TICK/HIL_ACK, for a BCU that knows nothing of the harness\n"
                "  (a DSP on can0, abs-bcu --no-harness); timing judged from BCU_CMD's Echo and BCU_STATUS\n"
+               "       abs-plant SCENARIO.toml --write-bcu-params FILE [--algorithm NAME]\n"
+               "  --write-bcu-params: write the BCU parameter file of the scenario's BCU (docs/bcu-params.md),\n"
+               "  the one abs-bcu is started with, and exit\n"
                "  --pil-params: first send the scenario's BCU parameter set (PIL_PARAM frames, docs/dsp.md) to a\n"
                "  target BCU that has no scenario loader (the Cortex-M4F processor in the loop)\n"
                "  real time: sleeps to each deadline and blocks for the answer; --spin-us N spins the last N us\n"
@@ -60,8 +63,10 @@ int main(int argc, char** argv) {
   app.add_flag("--progress", o.progress);
   app.add_flag("--free-running", o.free_running);
   app.add_flag("--pil-params", o.pil_params);
+  app.add_option("--write-bcu-params", o.write_bcu_params);
   if (const int rc = abs_proc::parse_command_line(app, argc, argv, kProg, usage); rc >= 0) return rc;
   if (o.scenario.empty()) return usage();
+  if (!o.write_bcu_params.empty()) return abs_plant_proc::write_bcu_params(o);
   if (!abs_proc::check_bus_options(kProg, o.bus)) return 2;
   if (o.trace_every < 1 || o.substeps < 0 || o.timeout_ms < 1) {
     std::fprintf(stderr, "%s: bad numeric option\n", kProg);

@@ -35,11 +35,13 @@
 #include <deque>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <lcm/lcm.h>
 
+#include "abs_hil/bcu_params.hpp"
 #include "abs_hil/closed_loop.hpp"
 #include "abs_hil/rt_timing.hpp"
 #include "abs_hil/trace.hpp"
@@ -619,6 +621,26 @@ bool write_timing(const Options& o, const BusLink& link, const abs_hil::RunRecor
 }
 
 }  // namespace
+
+int write_bcu_params(const Options& o) {
+  try {
+    abs_hil::Scenario sc = abs_hil::load_scenario(o.scenario);
+    for (const abs_hil::FaultConfig& f : sc.faults)
+      if (f.kind == "bcu_hang")
+        throw std::runtime_error(o.scenario + ": a bcu_hang fault runs with the in-process BCU only (abs-sim, "
+                                 "abs-campaign): a BCU process does not stop its own task");
+    const std::string alg = o.algorithm.empty() ? sc.controller.algorithm : o.algorithm;
+    const abs_hil::BcuConfig c = abs_hil::bcu_config_from_scenario(sc, alg);
+    (void)abs_hil::bcu_firmware_params(c, "controller");  // refused here, not by the BCU
+    const std::string header = "The BCU parameter set of " + o.scenario + " (abs-plant --write-bcu-params; " +
+                               "docs/bcu-params.md), from " + sc.controller.parameters;
+    if (!write_file(o.write_bcu_params, abs_hil::bcu_config_text(c, header))) return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", kProg, e.what());
+    return 2;
+  }
+  return 0;
+}
 
 int run(const Options& o) {
   const abs_proc::BusOptions& bus = o.bus;

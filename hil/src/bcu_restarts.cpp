@@ -2,17 +2,20 @@
 
 namespace abs_hil {
 
-BcuRestartSchedule::BcuRestartSchedule(const std::vector<FaultConfig>& faults, double dt_s) : dt_(dt_s) {
-  for (const FaultConfig& f : faults)
-    if (f.kind == "bcu_restart") restarts_.push_back(f);
-    else if (f.kind == "bcu_hang") hangs_.push_back(f);
+bool fault_window_active(double start_s, double duration_s, double t_s, double dt_s) {
+  const double t = t_s + 0.5 * dt_s;
+  return t >= start_s && (duration_s <= 0.0 || t < start_s + duration_s);
+}
+
+BcuRestartSchedule::BcuRestartSchedule(const std::vector<BcuTaskFault>& faults, double dt_s) : dt_(dt_s) {
+  for (const BcuTaskFault& f : faults) (f.hang ? hangs_ : restarts_).push_back(f);
   fired_.assign(restarts_.size(), false);
   reset_.assign(hangs_.size(), false);
 }
 
 void BcuRestartSchedule::begin_period(double t_s) {
   for (std::size_t i = 0; i < restarts_.size(); ++i) {
-    if (!fired_[i] && fault_active(restarts_[i], t_s, dt_)) {
+    if (!fired_[i] && fault_window_active(restarts_[i].start_s, restarts_[i].duration_s, t_s, dt_)) {
       fired_[i] = true;
       due_ = true;
     }
@@ -20,7 +23,7 @@ void BcuRestartSchedule::begin_period(double t_s) {
   bool hang = false;
   std::size_t which = 0;
   for (std::size_t i = 0; i < hangs_.size(); ++i) {
-    if (!reset_[i] && fault_active(hangs_[i], t_s, dt_)) {
+    if (!reset_[i] && fault_window_active(hangs_[i].start_s, hangs_[i].duration_s, t_s, dt_)) {
       hang = true;
       which = i;
     }

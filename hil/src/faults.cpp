@@ -38,7 +38,7 @@ FaultInjector::FaultInjector(const std::vector<FaultConfig>& faults, double dt_s
       frozen_(faults.size()),
       dt_(dt_s),
       rng_(seed * 0x9E3779B97F4A7C15ull + 0x5EEDull),
-      restarts_(faults, dt_s) {}
+      restarts_(bcu_task_faults(faults), dt_s) {}
 
 double FaultInjector::uniform01() {
   // splitmix64

@@ -131,11 +131,10 @@ RunFacts facts_from_scenario(const abs_hil::Scenario& sc) {
   f.caution_reaction_s = sc.pilot.caution_reaction_s;
   f.pressure_slew_pa_s = sc.aircraft.cb * sc.aircraft.l0 * sc.aircraft.w_max / (2.0 * 3.14159265358979323846);
   if (!sc.controller.lambda_auto && !sc.runway.empty()) {
-    const std::string& d = sc.controller.declared_runway;
-    const RunwayClass declared = d == "dry"   ? RunwayClass::dry
-                                 : d == "wet" ? RunwayClass::wet
-                                 : d == "icy" ? RunwayClass::icy
-                                              : classify_peak_mu(sc.runway.front().tyre.peak().mu_peak);
+    // the runway the BCU is set up for: the crew's declaration, else its parameter file's
+    const std::string& d =
+        sc.controller.declared_runway.empty() ? sc.controller.file.declared_runway : sc.controller.declared_runway;
+    const RunwayClass declared = d == "wet" ? RunwayClass::wet : d == "icy" ? RunwayClass::icy : RunwayClass::dry;
     f.runway_surprise = static_cast<int>(f.runway) > static_cast<int>(declared);  // dry < wet < icy
   }
   return f;

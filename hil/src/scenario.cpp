@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "abs_hil/controller_keys.hpp"
+#include "toml_reader.hpp"
 
 namespace abs_hil {
 
@@ -30,41 +31,6 @@ using abs_plant::SensorChannelConfig;
 using abs_plant::TyreModel;
 
 
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\r', ' ');
-  return s;
-}
-
-std::string compose(const std::string& file, const std::string& key, const std::string& message) {
-  std::string out = file + ": ";
-  if (!key.empty()) out += key + ": ";
-  return one_line(out + message);
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
-// An interval with open or closed ends.
-struct Range {
-  double lo;
-  double hi;
-  bool lo_open;
-  bool hi_open;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  std::string str() const {
-    return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
-  }
-};
-
-constexpr Range open_closed(double lo, double hi) { return Range{lo, hi, true, false}; }
-constexpr Range closed(double lo, double hi) { return Range{lo, hi, false, false}; }
 
 // ---- the key tables (extend here) -------------------------------------------
 
@@ -118,125 +84,6 @@ const std::vector<std::string> kFaultSignals = {"wheel_speed", "ground_speed", "
 const std::vector<std::string> kFaultFrames = {"rdu", "emac_fb", "demand", "cmd", "status", "all"};
 
 // ---- reading helpers ----------------------------------------------------------
-
-const char* type_name(toml::node_type t) {
-  switch (t) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a floating-point number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
-  }
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : " ") + s;
-  return out;
-}
-
-std::string dotted(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-
-struct Reader {
-  std::string file;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw ScenarioError(file, key, message);
-  }
-
-  void check_keys(const toml::table& t, const std::string& prefix, const std::vector<std::string>& allowed,
-                  const char* what) const {
-    for (const auto& [k, node] : t) {
-      const std::string key(k.str());
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(dotted(prefix, key), std::string("unknown ") + what + " (allowed: " + join(allowed) + ")");
-      (void)node;
-    }
-  }
-
-  // Optional sub-table; wrong type refused.
-  const toml::table* table(const toml::table& t, const std::string& key, const std::string& prefix) const {
-    const toml::node* n = t.get(key);
-    if (!n) return nullptr;
-    if (!n->is_table())
-      fail(dotted(prefix, key), std::string("expected a table, got ") + type_name(n->type()));
-    return n->as_table();
-  }
-
-  double number(const toml::table& t, const std::string& key, const std::string& prefix, Range range,
-                double def) const {
-    const toml::node* n = t.get(key);
-    if (!n) return def;
-    double v;
-    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else if (auto f = n->as_floating_point()) v = f->get();
-    else fail(dotted(prefix, key), std::string("expected a number in ") + range.str() + ", got " + type_name(n->type()));
-    if (!std::isfinite(v) || !range.contains(v))
-      fail(dotted(prefix, key), "value " + num(v) + " out of range, allowed " + range.str());
-    return v;
-  }
-
-  double finite_number(const toml::table& t, const std::string& key, const std::string& prefix) const {
-    const toml::node* n = t.get(key);
-    double v = 0.0;
-    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else if (auto f = n->as_floating_point()) v = f->get();
-    else fail(dotted(prefix, key), std::string("expected a finite number, got ") + type_name(n->type()));
-    if (!std::isfinite(v)) fail(dotted(prefix, key), "expected a finite number, got " + num(v));
-    return v;
-  }
-
-  long long integer(const toml::table& t, const std::string& key, const std::string& prefix, long long lo,
-                    long long hi, long long def) const {
-    const toml::node* n = t.get(key);
-    if (!n) return def;
-    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    auto i = n->as_integer();
-    if (!i) fail(dotted(prefix, key), "expected an integer in " + range + ", got " + type_name(n->type()));
-    const long long v = i->get();
-    if (v < lo || v > hi) fail(dotted(prefix, key), "value " + std::to_string(v) + " out of range, allowed " + range);
-    return v;
-  }
-
-  std::string string(const toml::table& t, const std::string& key, const std::string& prefix,
-                     const std::string& def) const {
-    const toml::node* n = t.get(key);
-    if (!n) return def;
-    auto s = n->as_string();
-    if (!s) fail(dotted(prefix, key), std::string("expected a string, got ") + type_name(n->type()));
-    return s->get();
-  }
-
-  std::string choice(const toml::table& t, const std::string& key, const std::string& prefix,
-                     const std::vector<std::string>& allowed, const std::string& def) const {
-    const std::string v = string(t, key, prefix, def);
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-      fail(dotted(prefix, key), "\"" + v + "\" is not one of: " + join(allowed));
-    return v;
-  }
-};
-
-toml::table parse_toml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path, "", "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  try {
-    return toml::parse(ss.str(), path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw ScenarioError(path, "",
-                        "invalid TOML at line " + std::to_string(b.line) + ", column " + std::to_string(b.column) +
-                            ": " + std::string(e.description()));
-  }
-}
 
 std::vector<std::string> aircraft_key_names() {
   std::vector<std::string> keys;
@@ -430,9 +277,6 @@ const std::vector<std::string>& fault_kinds() {
   return names;
 }
 
-ScenarioError::ScenarioError(std::string file, std::string key, const std::string& message)
-    : std::runtime_error(compose(file, key, message)), file_(std::move(file)), key_(std::move(key)) {}
-
 const std::vector<std::string>& controller_number_keys() {
   static const std::vector<std::string> names = controller_key_names();
   return names;
@@ -444,8 +288,14 @@ const std::vector<std::string>& controller_algorithms() {
 }
 
 bool fault_active(const FaultConfig& f, double t_s, double dt_s) {
-  const double t = t_s + 0.5 * dt_s;
-  return t >= f.start_s && (f.duration_s <= 0.0 || t < f.start_s + f.duration_s);
+  return fault_window_active(f.start_s, f.duration_s, t_s, dt_s);
+}
+
+std::vector<BcuTaskFault> bcu_task_faults(const std::vector<FaultConfig>& faults) {
+  std::vector<BcuTaskFault> v;
+  for (const FaultConfig& f : faults)
+    if (f.kind == "bcu_restart" || f.kind == "bcu_hang") v.push_back({f.kind == "bcu_hang", f.start_s, f.duration_s});
+  return v;
 }
 
 Scenario reference_scenario() {
@@ -502,41 +352,73 @@ void read_runways(const Reader& r, const toml::table& root, Scenario& sc) {
   }
 }
 
-// [controller]: the algorithm, its slip reference and numbers, the BCU's model mismatch
-void read_controller(const Reader& r, const toml::table& root, Scenario& sc) {
-  if (const toml::table* t = r.table(root, "controller", "")) {
-    std::vector<std::string> allowed = {"algorithm", "lambda_d", "lambda_p", "declared_runway", "mass_error",
-                                        "brake_gain_error", "wheel_radius_error"};
+// [controller] parameters: the BCU parameter file, relative to the scenario
+// (default: the reference), and the defaults it gives the overrides
+void read_bcu_file(const Reader& r, const toml::table* t, const std::string& path, Scenario& sc) {
+  ControllerConfig& cc = sc.controller;
+  cc.parameters = reference_bcu_params_path();
+  if (t && t->get("parameters")) {
+    const std::filesystem::path rel = r.string(*t, "parameters", "controller", "");
+    cc.parameters = (rel.is_absolute() ? rel : std::filesystem::path(path).parent_path() / rel).string();
+  }
+  if (!std::ifstream(cc.parameters))
+    r.fail("controller.parameters", "cannot open BCU parameter file " + cc.parameters);
+  cc.file = load_bcu_config(cc.parameters);
+  cc.algorithm = cc.file.algorithm;
+  cc.lambda_auto = cc.file.lambda_auto;
+  cc.lambda_d = cc.file.lambda_d;
+  cc.lambda_p = cc.file.lambda_p;
+}
+
+// [controller] lambda_d, lambda_p: a number each, or lambda_d = "auto"
+void read_slip_reference(const Reader& r, const toml::table& t, ControllerConfig& cc) {
+  const Range unit_open{0.0, 1.0, true, true};
+  const toml::node* ld = t.get("lambda_d");
+  if (ld && ld->is_string()) {
+    if (ld->as_string()->get() != "auto")
+      r.fail("controller.lambda_d", "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
+    cc.lambda_auto = true;
+  } else if (ld) {
+    cc.lambda_auto = false;
+  }
+  if (cc.lambda_auto) {
+    if (t.get("lambda_p"))
+      r.fail("controller.lambda_p", "must not be given with lambda_d = \"auto\" (the BCU derives it)");
+    return;
+  }
+  cc.lambda_d = r.number(t, "lambda_d", "controller", unit_open, cc.lambda_d);
+  cc.lambda_p = r.number(t, "lambda_p", "controller", unit_open, cc.lambda_p);
+}
+
+// [controller]: the BCU's parameter file and the scenario's overrides of it
+void read_controller(const Reader& r, const toml::table& root, const std::string& path, Scenario& sc) {
+  const toml::table* t = r.table(root, "controller", "");
+  read_bcu_file(r, t, path, sc);
+  ControllerConfig& cc = sc.controller;
+  if (t) {
+    std::vector<std::string> allowed = {"parameters", "algorithm", "n_wheels", "lambda_d", "lambda_p",
+                                        "declared_runway", "mass_error", "brake_gain_error", "wheel_radius_error"};
     allowed.insert(allowed.end(), controller_number_keys().begin(), controller_number_keys().end());
     r.check_keys(*t, "controller", allowed, "controller key");
-    sc.controller.algorithm = r.choice(*t, "algorithm", "controller", controller_algorithms(), sc.controller.algorithm);
+    cc.algorithm = r.choice(*t, "algorithm", "controller", controller_algorithms(), cc.algorithm);
+    cc.n_wheels = static_cast<int>(r.integer(*t, "n_wheels", "controller", 1, kMaxWheels, 0));
     if (t->get("declared_runway"))
-      sc.controller.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
-    const Range unit_open{0.0, 1.0, true, true};
-    const toml::node* ld = t->get("lambda_d");
-    if (ld && ld->is_string()) {
-      if (ld->as_string()->get() != "auto")
-        r.fail("controller.lambda_d", "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
-      sc.controller.lambda_auto = true;
-      if (t->get("lambda_p"))
-        r.fail("controller.lambda_p", "must not be given with lambda_d = \"auto\" (the BCU derives it)");
-    } else {
-      sc.controller.lambda_d = r.number(*t, "lambda_d", "controller", unit_open, sc.controller.lambda_d);
-      sc.controller.lambda_p = r.number(*t, "lambda_p", "controller", unit_open, sc.controller.lambda_p);
-    }
+      cc.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
+    read_slip_reference(r, *t, cc);
     for (const auto& key : controller_number_keys())
-      if (t->get(key)) sc.controller.numbers[key] = r.finite_number(*t, key, "controller");
+      if (t->get(key)) cc.numbers[key] = r.finite_number(*t, key, "controller");
     const Range mismatch{-0.2, 0.2, false, false};
-    sc.controller.mass_error = r.number(*t, "mass_error", "controller", mismatch, 0.0);
-    sc.controller.brake_gain_error = r.number(*t, "brake_gain_error", "controller", mismatch, 0.0);
+    cc.mass_error = r.number(*t, "mass_error", "controller", mismatch, 0.0);
+    if (t->get("brake_gain_error"))
+      cc.brake_gain_error = r.number(*t, "brake_gain_error", "controller", mismatch, 0.0);
     // a tyre's rolling radius is known to a few percent: beyond 5 % the slip
     // the BCU computes is off by more than its reference (docs/scenarios.md)
-    sc.controller.wheel_radius_error =
-        r.number(*t, "wheel_radius_error", "controller", Range{-0.05, 0.05, false, false}, 0.0);
+    if (t->get("wheel_radius_error"))
+      cc.wheel_radius_error = r.number(*t, "wheel_radius_error", "controller", Range{-0.05, 0.05, false, false}, 0.0);
   }
-  if (!sc.controller.lambda_auto && !(sc.controller.lambda_p > sc.controller.lambda_d))
-    r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(sc.controller.lambda_d) +
-                                      "), got " + num(sc.controller.lambda_p));
+  if (!cc.lambda_auto && !(cc.lambda_p > cc.lambda_d))
+    r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(cc.lambda_d) +
+                                      "), got " + num(cc.lambda_p));
 }
 
 // [sensors]
@@ -609,7 +491,7 @@ Scenario load_scenario(const std::string& path) {
   sc.source_path = path;
   read_scenario_and_aircraft(r, root, path, sc);
   read_runways(r, root, sc);
-  read_controller(r, root, sc);
+  read_controller(r, root, path, sc);
   read_sensors(r, root, sc);
   read_simulation(r, root, sc);
   read_pilot(r, root, sc);

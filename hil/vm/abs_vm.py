@@ -370,17 +370,20 @@ def source_dir(build):
 
 
 def scenario_files(scenario, build):
-    """The scenario file, the aircraft file it names, and the reference aircraft
-    file the build's plant reads by default (plant_host/params)."""
-    files = [scenario] + sorted((source_dir(build) / "plant_host" / "params").glob("*.toml"))
+    """The scenario file, the aircraft and BCU parameter files it names, and the
+    reference aircraft and BCU parameter files the build's plant reads by default
+    (plant_host/params, hil/bcu/params)."""
+    src = source_dir(build)
+    files = [scenario] + sorted((src / "plant_host" / "params").glob("*.toml")) + \
+        sorted((src / "hil" / "bcu" / "params").glob("*.toml"))
     try:
         import tomllib
         with open(scenario, "rb") as f:
             t = tomllib.load(f)
-        rel = t.get("scenario", {}).get("aircraft_file")
-        if rel:
-            p = pathlib.Path(rel)
-            files.append((p if p.is_absolute() else scenario.parent / p).resolve())
+        for rel in (t.get("scenario", {}).get("aircraft_file"), t.get("controller", {}).get("parameters")):
+            if rel:
+                p = pathlib.Path(rel)
+                files.append((p if p.is_absolute() else scenario.parent / p).resolve())
     except ImportError:
         pass
     return files

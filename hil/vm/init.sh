@@ -161,10 +161,14 @@ for mode in $MODES; do
   fi
   t0=$(up)
   say "start mode=$mode uptime=$t0"
-  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress;
+  # the command lines of abs-hil (hil/abs_hil/abs_hil_main.cpp), minus --progress:
+  # the BCU is given the parameter file the rig writes for the scenario's BCU;
   # the plant waits 2 s (not 0.5 s) in lockstep before it re-sends a period
   # shellcheck disable=SC2086
-  abs-bcu "$SCENARIO" --transport socketcan --mode "$run_mode" --iface "$IFACE" $ALGARGS $bcu_extra \
+  abs-plant "$SCENARIO" --write-bcu-params "$d/bcu_params.toml" $ALGARGS 2>"$d/params.err" ||
+    fail "abs-plant --write-bcu-params: $(tail -3 "$d/params.err" | tr '\n' ' ')"
+  # shellcheck disable=SC2086
+  abs-bcu "$d/bcu_params.toml" --transport socketcan --mode "$run_mode" --iface "$IFACE" $ALGARGS $bcu_extra \
     2>"$d/bcu.err" &
   bcu=$!
   # shellcheck disable=SC2086
@@ -208,7 +212,7 @@ if [ "$PYCAN" = 1 ] && [ "$PLAYER_PERIODS" -gt 0 ] && [ -s /out/lockstep/pycan-p
   dump=$!
   wait_file /tmp/ready || fail "the bus logger did not start"
   # shellcheck disable=SC2086
-  abs-bcu "$SCENARIO" --transport socketcan --mode lockstep --iface "$IFACE" $ALGARGS 2>"$p/bcu.err" &
+  abs-bcu /out/lockstep/bcu_params.toml --transport socketcan --mode lockstep --iface "$IFACE" $ALGARGS 2>"$p/bcu.err" &
   bcu=$!
   sleep 0.5
   say "player start uptime=$(up)"

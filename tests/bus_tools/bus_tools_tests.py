@@ -287,7 +287,7 @@ def case_player_into_bcu(env):
             if time.time() > end or client.poll() is not None:
                 fail("the python-can client did not start")
             time.sleep(0.05)
-        bcu = subprocess.Popen([env.build / "hil" / "bcu" / "abs-bcu", env.scenario, "--transport", "lcm",
+        bcu = subprocess.Popen([env.build / "hil" / "bcu" / "abs-bcu", r.out / "bcu_params.toml", "--transport", "lcm",
                                 "--mode", "lockstep", "--no-telemetry"], stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, text=True)
         while len(udp_queues()) < 2:
@@ -334,11 +334,20 @@ class Result:
 
 def replay(env, log, *extra):
     """abs-replay in this process (its main(), as the console script calls it): one import of python-can
-    and cantools for all the replays of a case."""
+    and cantools for all the replays of a case. The BCU's parameters: those the rig gives the scenario's."""
+    return replay_argv([str(log), "--scenario", str(env.scenario), "--stepper", str(env.stepper)] +
+                       [str(x) for x in extra])
+
+
+def replay_params(env, log, params):
+    """abs-replay with the BCU parameter file given (--params)."""
+    return replay_argv([str(log), "--params", str(params), "--stepper", str(env.stepper)])
+
+
+def replay_argv(argv):
     import contextlib
     import io
     from abs_can import replay as rp
-    argv = [str(log), "--scenario", str(env.scenario), "--stepper", str(env.stepper)] + [str(x) for x in extra]
     print("$ abs-replay " + " ".join(argv), flush=True)
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -437,6 +446,12 @@ def case_replay_changed_gain(env):
         fail("replay diverges at period %d, abs-sim's held command first changes at period %d" % (k, k_sim))
     if "largest difference per signal" not in p.stdout or not re.search(r"BCU_CMD_A\s+MotorSpeed0", p.stdout):
         fail("the report lacks the largest difference per signal")
+    # without the change, from the parameter file the run was made with (abs-hil's
+    # OUT/bcu_params.toml, what abs-bcu was started with), it matches
+    p = replay_params(env, r.blf, r.out / "bcu_params.toml")
+    if p.returncode != 0:
+        fail("%s with --params %s: abs-replay exit %d, expected 0" % (r.blf.name, r.out / "bcu_params.toml",
+                                                                     p.returncode))
     # the unchanged replay of the same log still matches (the divergence is the gain's)
     p = replay(env, r.blf)
     if p.returncode != 0:
@@ -476,17 +491,17 @@ def case_replay_bad_input(env):
         if "Traceback" in p.stderr:
             fail("%s (%s): a traceback instead of a message" % (path.name, what))
         print("%s (%s): exit 2: %s" % (path.name, what, p.stderr.strip()))
-    # a bad scenario key through --set: exit 2 naming the key
+    # a gain out of its range through --set: exit 2 naming it
     from abs_can.replay import tick_frame
     tiny = env.tmp / "tiny.log"
     tiny.write_text("(1.000000) vcan0 100#0000000000000000\n(1.000100) vcan0 7F0#%s\n" % tick_frame(0, 0).hex())
     p = replay(env, tiny, "--set", "c1=-5")
-    if p.returncode != 2 or "controller.c1" not in p.stderr:
-        fail("--set c1=-5: exit %d, expected 2 naming controller.c1: %r" % (p.returncode, p.stderr))
+    if p.returncode != 2 or "--set c1" not in p.stderr:
+        fail("--set c1=-5: exit %d, expected 2 naming --set c1: %r" % (p.returncode, p.stderr))
     p = replay(env, tiny)
     if p.returncode not in (0, 1):
         fail("tiny.log without the bad --set: exit %d, expected a comparison (0 or 1)" % p.returncode)
-    print("--set c1=-5: exit 2 naming controller.c1; the same log without it replays (exit %d)" % p.returncode)
+    print("--set c1=-5: exit 2 naming --set c1; the same log without it replays (exit %d)" % p.returncode)
 
 
 def case_recorder_plant_side(env):

@@ -8,6 +8,13 @@ foreach(case determinism bad_files shrink resume hang cluster double)
                    --sim $<TARGET_FILE:abs-sim> --src ${PROJECT_SOURCE_DIR})
   set_tests_properties(campaign.${case} PROPERTIES LABELS campaign TIMEOUT 300)
 endforeach()
+# The tools' abs-sim runner (abs_tools.sim.run_sim) keeps a scenario's own BCU
+# parameter file when it runs the scenario from a temporary directory.
+add_test(NAME tools.run_sim_bcu_parameters
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools_tests.py run_sim_bcu_parameters
+                 --sim $<TARGET_FILE:abs-sim>)
+set_tests_properties(tools.run_sim_bcu_parameters PROPERTIES LABELS campaign TIMEOUT 120)
+
 # The issue-25 sensor-fault campaign (hil/campaigns/sensor_faults.toml): its
 # generator draws every new kind into scenarios abs-sim accepts (all 20 stops
 # run: "ok 20"); the violations are docs/campaign.md's to report, not gated.

@@ -241,7 +241,7 @@ TEST(FaultScenarios, AHangLongerThanTheWatchdogEndsInARestart) {
     return std::vector<abs_hil::FaultConfig>{f};
   };
   for (const double d : {0.003, 0.0}) {
-    abs_hil::BcuRestartSchedule s(hang(d), dt);
+    abs_hil::BcuRestartSchedule s(abs_hil::bcu_task_faults(hang(d)), dt);
     int hung = 0, restarts = 0, restart_at = -1, last_hung = -1;
     for (int k = 0; k < 100; ++k) {
       s.begin_period(k * dt);

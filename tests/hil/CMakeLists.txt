@@ -47,15 +47,31 @@ if(TARGET abs-bcu AND TARGET abs-plant)
   set_tests_properties(bcu_links_no_plant PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
-# A bcu_hang is run in-process only: the BCU processes refuse it, naming the file (label unit).
+# A bcu_hang is run in-process only: the rig refuses to give a BCU process a
+# scenario with one, naming the file (label unit); a BCU process refuses a
+# scenario for a parameter file, naming the key it does not know.
+if(TARGET abs-plant)
+  add_test(NAME abs-plant_refuses_bcu_hang_for_a_bcu_process
+           COMMAND sh -c "$<TARGET_FILE:abs-plant> '${PROJECT_SOURCE_DIR}/hil/scenarios/faults/bcu_hang.toml' --write-bcu-params '${CMAKE_CURRENT_BINARY_DIR}/hang_bcu.toml'; echo \"rc=$?\""
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(abs-plant_refuses_bcu_hang_for_a_bcu_process PROPERTIES LABELS unit TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "bcu_hang.toml: a bcu_hang fault runs with the in-process BCU only.*rc=2")
+endif()
 if(TARGET abs-bcu AND TARGET abs-replay-bcu)
   foreach(prog abs-bcu abs-replay-bcu)
-    add_test(NAME ${prog}_refuses_bcu_hang
-             COMMAND sh -c "$<TARGET_FILE:${prog}> '${PROJECT_SOURCE_DIR}/hil/scenarios/faults/bcu_hang.toml' < /dev/null; echo \"rc=$?\""
+    add_test(NAME ${prog}_refuses_a_scenario
+             COMMAND sh -c "$<TARGET_FILE:${prog}> '${PROJECT_SOURCE_DIR}/hil/scenarios/dry.toml' < /dev/null; echo \"rc=$?\""
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(${prog}_refuses_bcu_hang PROPERTIES LABELS unit TIMEOUT 30
-      PASS_REGULAR_EXPRESSION "bcu_hang.toml: a bcu_hang fault runs with the in-process BCU only.*rc=2")
+    set_tests_properties(${prog}_refuses_a_scenario PROPERTIES LABELS unit TIMEOUT 30
+      PASS_REGULAR_EXPRESSION "dry.toml: [a-z]+: unknown key \\(allowed: algorithm n_wheels.*rc=2")
   endforeach()
+endif()
+
+# BCU parameter files: the reference against the built-in set and the aircraft,
+# every scenario's resolved file read back bit for bit, the refusals (label unit).
+if(TARGET abs_scenario)
+  abs_add_gtest(test_bcu_config LABEL unit SOURCES test_bcu_config.cpp LIBS abs_scenario)
+  target_compile_definitions(test_bcu_config PRIVATE ABS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The one table of [controller] keys against the firmware, the loader and the docs (label unit, < 1 s).

@@ -101,6 +101,7 @@ class Env:
         self.plant = self.build / "hil" / "plant" / "abs-plant"
         self.sim = self.build / "hil" / "abs-sim"
         self.dry = self.src / "hil" / "scenarios" / "dry.toml"
+        self.bcu_params = self.src / "hil" / "bcu" / "params" / "reference.toml"  # what abs-bcu is given
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="abs-hil-test-"))
 
 
@@ -753,9 +754,9 @@ def case_interrupt(env):
 
 def case_missing_route(env):
     # a private namespace with lo up but no multicast route
-    for prog in (env.bcu, env.plant):
+    for prog, given in ((env.bcu, env.bcu_params), (env.plant, env.dry)):
         p = run(unshare_prefix() + ["sh", "-c", loopback_shell(multicast_route=False) +
-                                    ' && exec "$0" "$1" --transport lcm --mode lockstep', str(prog), str(env.dry)], 20)
+                                    ' && exec "$0" "$1" --transport lcm --mode lockstep', str(prog), str(given)], 20)
         if p.returncode == 0:
             fail("%s ran without a multicast route" % prog.name)
         if "no multicast route" not in p.stderr or "ip route add 224.0.0.0/4 dev lo" not in p.stderr:
@@ -774,7 +775,7 @@ def case_socketcan_unavailable(env):
         # not a pass: ctest reports exit 77 as skipped (SKIP_RETURN_CODE), allowed under this condition
         skip_when("kernel-has-af-can", "this kernel has AF_CAN, so its error path cannot be shown here; the "
                   "SocketCAN run is tested in the VM (tests/vm)")
-    p = run([env.bcu, env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep"], 20)
+    p = run([env.bcu, env.bcu_params, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep"], 20)
     if p.returncode == 0 or "no AF_CAN support" not in p.stderr or "--transport lcm" not in p.stderr:
         fail("abs-bcu: no clear AF_CAN error")
     p = run([env.hil, "run", env.dry, "--transport", "socketcan", "--iface", "vcan0", "--mode", "lockstep",

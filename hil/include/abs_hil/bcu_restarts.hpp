@@ -1,6 +1,7 @@
-// The scenario's bcu_restart and bcu_hang faults as a schedule: the part of
-// the fault injector a BCU process needs (abs-bcu, abs-replay-bcu
-// re-initialise their firmware themselves), with nothing of the plant.
+// The bcu_restart and bcu_hang faults as a schedule: the part of the fault
+// injector a BCU process needs (abs-bcu, abs-replay-bcu re-initialise their
+// firmware themselves at the restart times of their parameter file's
+// [test_hooks]), with nothing of the plant or the scenario.
 // FaultInjector uses the same schedule, so the rule of when a restart fires
 // exists once.
 //
@@ -16,13 +17,24 @@
 #include <cstddef>
 #include <vector>
 
-#include "abs_hil/scenario.hpp"
-
 namespace abs_hil {
+
+// A fault of the BCU's task: a restart, or a hang of duration_s (0: to the end).
+struct BcuTaskFault {
+  bool hang;
+  double start_s;     // s after brake application
+  double duration_s;
+};
+
+// Whether a fault of [start_s, start_s + duration_s) (duration 0: to the end)
+// is active in the period that starts at t_s (s after brake application; half
+// a period of tolerance, so that start = k dt starts in period k). The one rule
+// of every [[fault]] entry's window.
+bool fault_window_active(double start_s, double duration_s, double t_s, double dt_s);
 
 class BcuRestartSchedule {
  public:
-  BcuRestartSchedule(const std::vector<FaultConfig>& faults, double dt_s);
+  BcuRestartSchedule(const std::vector<BcuTaskFault>& faults, double dt_s);
 
   // The period that starts at t_s (s since brake application) begins: a
   // bcu_restart fault that becomes active now fires (each fires once).
@@ -42,9 +54,9 @@ class BcuRestartSchedule {
   static constexpr double kWatchdogTimeoutS = 256.0 * 512.0 / 30.0e6;
 
  private:
-  std::vector<FaultConfig> restarts_;  // the bcu_restart entries only
+  std::vector<BcuTaskFault> restarts_;
   std::vector<bool> fired_;
-  std::vector<FaultConfig> hangs_;     // the bcu_hang entries
+  std::vector<BcuTaskFault> hangs_;
   std::vector<bool> reset_;            // ... ended by the watchdog
   bool hung_ = false;
   double hung_s_ = 0.0;                // how long the watchdog has not been serviced

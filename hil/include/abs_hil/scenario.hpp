@@ -8,26 +8,37 @@
 
 #include <cstdint>
 #include <map>
-#include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "abs_plant/plant_config.hpp"
+#include "abs_hil/bcu_config.hpp"
+#include "abs_hil/bcu_restarts.hpp"
+#include "abs_hil/config_error.hpp"
 
 namespace abs_hil {
 
+// The BCU's configuration: its parameter file (docs/bcu-params.md) and what the
+// scenario's [controller] overrides of it. abs_hil::bcu_config_from_scenario
+// resolves the two, with what the aircraft tells the BCU, into the set a BCU
+// process is given.
 struct ControllerConfig {
-  std::string algorithm = "nsmcr";  // pid qlf blf bsmc nsmc nsmcf nsmcr
-  bool lambda_auto = false;         // lambda_d = "auto": the BCU finds the peak (lambda_d, lambda_p unused)
-  std::string declared_runway;      // "" (the true first segment) | dry | wet | icy: the BCU's nominal tyre
+  std::string parameters;            // the BCU parameter file: [controller] parameters, else the reference's
+  BcuConfig file;                    // ... as read
+  std::string algorithm = "nsmcr";   // the file's, else [controller] algorithm
+  bool lambda_auto = false;          // the file's, else [controller] lambda_d = "auto"
   double lambda_d = 0.12;
   double lambda_p = 0.17;
-  std::map<std::string, double> numbers;  // optional tuning, validated by the firmware
-  // What the BCU is told against the aircraft (a parameter mismatch): its
-  // mass, brake gain and wheel radius are the plant's times (1 + error).
+  std::string declared_runway;       // the runway the crew declares: dry | wet | icy ("" = none: the BCU keeps its file's)
+  int n_wheels = 0;                  // [controller] n_wheels: the BCU's wheel count (0 = the file's)
+  std::map<std::string, double> numbers;  // [controller] tuning keys, over the file's [gains]
+  // What the BCU is told against the aircraft (a parameter mismatch): its mass
+  // is the aircraft's times (1 + mass_error); a brake gain or wheel radius
+  // error given makes the BCU's the aircraft's times (1 + error), over the file's.
   double mass_error = 0.0;
-  double brake_gain_error = 0.0;
-  double wheel_radius_error = 0.0;
+  std::optional<double> brake_gain_error;
+  std::optional<double> wheel_radius_error;
 };
 
 /// One [[fault]] entry (docs/scenarios.md); applied by abs_hil::FaultInjector.
@@ -62,9 +73,11 @@ struct FaultConfig {
 /// Fault kinds accepted in [[fault]] (one table in scenario.cpp).
 const std::vector<std::string>& fault_kinds();
 
-/// Whether fault f is active in the period that starts at t_s (s after brake
-/// application; half a period of tolerance, so that start = k dt starts in period k).
+/// Whether fault f is active in the period that starts at t_s (abs_hil::fault_window_active).
 bool fault_active(const FaultConfig& f, double t_s, double dt_s);
+
+/// The bcu_restart and bcu_hang entries of faults, for abs_hil::BcuRestartSchedule.
+std::vector<BcuTaskFault> bcu_task_faults(const std::vector<FaultConfig>& faults);
 
 /// A scenario: the plant's configuration (the base) and the harness's own tables.
 struct Scenario : abs_plant::PlantConfig {
@@ -72,17 +85,8 @@ struct Scenario : abs_plant::PlantConfig {
   std::vector<FaultConfig> faults;  // [[fault]] entries, empty = fault-free
 };
 
-/// One-line error naming the file, the dotted key and what is allowed.
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(std::string file, std::string key, const std::string& message);
-  const std::string& file() const { return file_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  std::string key_;
-};
+/// A refused scenario file: one line naming the file, the dotted key and what is allowed.
+using ScenarioError = ConfigError;
 
 /// Reads the reference aircraft file, then the scenario and its overrides.
 Scenario load_scenario(const std::string& path);

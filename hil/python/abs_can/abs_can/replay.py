@@ -1,6 +1,6 @@
 """abs-replay: a recorded bus log replayed into a fresh host build of the firmware.
 
-    abs-replay LOG [--scenario S.toml] [--algorithm NAME] [--set KEY=VALUE]...
+    abs-replay LOG [--params BCU.toml | --scenario S.toml] [--algorithm NAME] [--set KEY=VALUE]...
                [--stepper PATH] [--dbc PATH] [--max-report N]
 
 LOG is a candump log (.log), BLF (.blf) or ASC (.asc), read through python-can's
@@ -13,13 +13,15 @@ lockstep plant's re-send) is not stepped again, and what the BCU re-sent after
 it is not compared. A log without any HIL_TICK (a real BCU's bus) is cut into
 periods at each RDU_SENSOR_A, the last sensor frame of a plant period.
 
-The firmware's parameters come from the scenario the log was recorded with
-(--scenario, default hil/scenarios/dry.toml of this checkout); --set KEY=VALUE
-overrides one [controller] tuning number (docs/scenarios.md).
+The firmware's parameters come from a BCU parameter file (docs/bcu-params.md):
+--params, the one the run was made with (abs-hil leaves it in OUT/bcu_params.toml),
+or the one the rig gives the BCU of --scenario (abs-plant --write-bcu-params;
+default hil/scenarios/dry.toml of this checkout); --set KEY=VALUE overrides one
+tuning key of its [gains].
 
 Exit status: 0 every period's frames identical, 1 a divergence (the first one
 and the largest difference per signal are reported), 2 bad input (unreadable or
-corrupt log, unknown format, no BCU input in it, bad scenario or option).
+corrupt log, unknown format, no BCU input in it, bad parameter file, scenario or option).
 """
 
 import argparse
@@ -27,6 +29,7 @@ import os
 import pathlib
 import subprocess
 import sys
+import tempfile
 
 import can
 
@@ -99,8 +102,22 @@ def find_stepper(explicit):
                    "(cmake --build --preset release --target abs-replay-bcu) or pass --stepper")
 
 
-def run_stepper(stepper, scenario, algorithm, sets, frames):
-    cmd = [str(stepper), str(scenario)]
+def bcu_params_of(stepper, scenario, algorithm, tmpdir):
+    """The BCU parameter file the rig gives the scenario's BCU, written by the
+    abs-plant of the stepper's build tree (or $ABS_PLANT)."""
+    plant = pathlib.Path(os.environ.get("ABS_PLANT") or stepper.parent.parent / "plant" / "abs-plant")
+    if not plant.is_file():
+        raise BadInput("%s not found: --scenario needs the build's abs-plant (or pass --params)" % plant)
+    out = pathlib.Path(tmpdir) / "bcu_params.toml"
+    cmd = [str(plant), str(scenario), "--write-bcu-params", str(out)] + (["--algorithm", algorithm] if algorithm else [])
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise BadInput((p.stderr.strip() or "abs-plant --write-bcu-params failed") + " (exit %d)" % p.returncode)
+    return out
+
+
+def run_stepper(stepper, params, algorithm, sets, frames):
+    cmd = [str(stepper), str(params)]
     if algorithm:
         cmd += ["--algorithm", algorithm]
     for s in sets:
@@ -215,11 +232,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="abs-replay", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("log", help="candump .log, .blf or .asc")
-    ap.add_argument("--scenario", default=str(SRC / "hil" / "scenarios" / "dry.toml"),
-                    help="the scenario the log was recorded with (firmware parameters, bcu_restart faults)")
-    ap.add_argument("--algorithm", help="control law, instead of the scenario's")
+    src = ap.add_mutually_exclusive_group()
+    src.add_argument("--params", help="the BCU parameter file the log was recorded with (OUT/bcu_params.toml)")
+    src.add_argument("--scenario", help="the scenario the log was recorded with: its BCU's parameter file "
+                     "(default hil/scenarios/dry.toml)")
+    ap.add_argument("--algorithm", help="control law, instead of the parameter file's")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="override one [controller] tuning number in the replaying firmware")
+                    help="override one tuning key of the parameter file's [gains] in the replaying firmware")
     ap.add_argument("--stepper", help="abs-replay-bcu to use (default: build/release, then build/host)")
     ap.add_argument("--dbc", default=str(SRC / "docs" / "abs.dbc"))
     ap.add_argument("--max-report", type=int, default=40, help="signals listed in a divergence report")
@@ -227,8 +246,11 @@ def main(argv=None):
     try:
         import cantools
         frames = read_log(a.log)
-        if not pathlib.Path(a.scenario).is_file():
-            raise BadInput("%s: no such scenario file" % a.scenario)
+        if a.params is None and a.scenario is None:
+            a.scenario = str(SRC / "hil" / "scenarios" / "dry.toml")
+        given = a.params or a.scenario
+        if not pathlib.Path(given).is_file():
+            raise BadInput("%s: no such %s file" % (given, "parameter" if a.params else "scenario"))
         try:
             db = cantools.database.load_file(a.dbc, strict=True)
         except Exception as e:  # noqa: BLE001
@@ -239,7 +261,9 @@ def main(argv=None):
             raise BadInput("%s: no frames the BCU receives (RDU_SENSOR, EMAC_FB, PILOT_DEMAND, HIL_TICK) in %d frames"
                            % (a.log, len(frames)))
         stepper = find_stepper(a.stepper)
-        lines, stderr = run_stepper(stepper, a.scenario, a.algorithm, a.set, feed)
+        with tempfile.TemporaryDirectory(prefix="abs-replay-") as tmp:
+            params = a.params or bcu_params_of(stepper, a.scenario, a.algorithm, tmp)
+            lines, stderr = run_stepper(stepper, params, a.algorithm, a.set, feed)
         steps = parse_steps(lines)
     except BadInput as e:
         print("abs-replay: error: %s" % e, file=sys.stderr)

@@ -121,6 +121,10 @@ def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | Non
     """Runs abs-sim and returns its JSON record; raises RuntimeError with abs-sim's message on failure.
     properties: judge the run (abs-sim --properties --reference-run); the record then has "properties"."""
     sim = find_abs_sim()
+    # the scenario runs from a temporary directory: its BCU parameter file by its full path
+    rel = tomllib.loads(scenario.read_text()).get("controller", {}).get("parameters")
+    if isinstance(rel, str) and not Path(rel).is_absolute() and "parameters" not in (controller or {}):
+        controller = {**(controller or {}), "parameters": str((scenario.parent / rel).resolve())}
     with tempfile.TemporaryDirectory() as tmp:
         sc = Path(tmp) / "scenario.toml"
         text = scenario_with(scenario, controller, name)
