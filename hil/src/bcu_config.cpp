@@ -52,22 +52,6 @@ void read_model(const Reader& r, const toml::table& root, BcuConfig& c) {
   }
 }
 
-void read_slip_reference(const Reader& r, const toml::table& root, BcuConfig& c) {
-  const Range unit_open{0.0, 1.0, true, true};
-  const toml::node* ld = root.get("lambda_d");
-  if (ld && ld->is_string()) {
-    if (ld->as_string()->get() != "auto")
-      r.fail("lambda_d", "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
-    if (root.get("lambda_p")) r.fail("lambda_p", "must not be given with lambda_d = \"auto\" (the BCU derives it)");
-    c.lambda_auto = true;
-    return;
-  }
-  c.lambda_d = r.number(root, "lambda_d", "", unit_open, c.lambda_d);
-  c.lambda_p = r.number(root, "lambda_p", "", unit_open, c.lambda_p);
-  if (!(c.lambda_p > c.lambda_d))
-    r.fail("lambda_p", "must be greater than lambda_d (" + num(c.lambda_d) + "), got " + num(c.lambda_p));
-}
-
 void read_gains_and_hooks(const Reader& r, const toml::table& root, BcuConfig& c) {
   if (const toml::table* t = r.table(root, "gains", "")) {
     std::vector<std::string> names;
@@ -99,6 +83,27 @@ abs_tyre_params_t declared_tyre(const std::string& d) {
 }
 
 }  // namespace
+
+void read_slip_reference(const Reader& r, const toml::table& t, const std::string& prefix, bool& lambda_auto,
+                         double& lambda_d, double& lambda_p) {
+  const Range unit_open{0.0, 1.0, true, true};
+  const toml::node* ld = t.get("lambda_d");
+  if (ld && ld->is_string()) {
+    if (ld->as_string()->get() != "auto")
+      r.fail(dotted(prefix, "lambda_d"),
+             "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
+    lambda_auto = true;
+  } else if (ld) {
+    lambda_auto = false;
+  }
+  if (lambda_auto) {
+    if (t.get("lambda_p"))
+      r.fail(dotted(prefix, "lambda_p"), "must not be given with lambda_d = \"auto\" (the BCU derives it)");
+    return;
+  }
+  lambda_d = r.number(t, "lambda_d", prefix, unit_open, lambda_d);
+  lambda_p = r.number(t, "lambda_p", prefix, unit_open, lambda_p);
+}
 
 const std::vector<BcuModelKey>& bcu_model_keys() {
   using P = abs_bcu_params_t;
@@ -157,7 +162,9 @@ BcuConfig load_bcu_config(const std::string& path) {
   c.n_wheels = static_cast<int>(r.integer(root, "n_wheels", "", 1, ABS_MAX_WHEELS, c.n_wheels));
   c.period_s = r.number(root, "period_s", "", open_closed(0.0, 0.1), c.period_s);
   c.declared_runway = r.choice(root, "declared_runway", "", kRunways, c.declared_runway);
-  read_slip_reference(r, root, c);
+  read_slip_reference(r, root, "", c.lambda_auto, c.lambda_d, c.lambda_p);
+  if (!c.lambda_auto && !(c.lambda_p > c.lambda_d))
+    r.fail("lambda_p", "must be greater than lambda_d (" + num(c.lambda_d) + "), got " + num(c.lambda_p));
   read_model(r, root, c);
   read_gains_and_hooks(r, root, c);
   return c;

@@ -370,26 +370,6 @@ void read_bcu_file(const Reader& r, const toml::table* t, const std::string& pat
   cc.lambda_p = cc.file.lambda_p;
 }
 
-// [controller] lambda_d, lambda_p: a number each, or lambda_d = "auto"
-void read_slip_reference(const Reader& r, const toml::table& t, ControllerConfig& cc) {
-  const Range unit_open{0.0, 1.0, true, true};
-  const toml::node* ld = t.get("lambda_d");
-  if (ld && ld->is_string()) {
-    if (ld->as_string()->get() != "auto")
-      r.fail("controller.lambda_d", "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
-    cc.lambda_auto = true;
-  } else if (ld) {
-    cc.lambda_auto = false;
-  }
-  if (cc.lambda_auto) {
-    if (t.get("lambda_p"))
-      r.fail("controller.lambda_p", "must not be given with lambda_d = \"auto\" (the BCU derives it)");
-    return;
-  }
-  cc.lambda_d = r.number(t, "lambda_d", "controller", unit_open, cc.lambda_d);
-  cc.lambda_p = r.number(t, "lambda_p", "controller", unit_open, cc.lambda_p);
-}
-
 // [controller]: the BCU's parameter file and the scenario's overrides of it
 void read_controller(const Reader& r, const toml::table& root, const std::string& path, Scenario& sc) {
   const toml::table* t = r.table(root, "controller", "");
@@ -404,7 +384,7 @@ void read_controller(const Reader& r, const toml::table& root, const std::string
     cc.n_wheels = static_cast<int>(r.integer(*t, "n_wheels", "controller", 1, kMaxWheels, 0));
     if (t->get("declared_runway"))
       cc.declared_runway = r.choice(*t, "declared_runway", "controller", {"dry", "wet", "icy"}, "");
-    read_slip_reference(r, *t, cc);
+    read_slip_reference(r, *t, "controller", cc.lambda_auto, cc.lambda_d, cc.lambda_p);
     for (const auto& key : controller_number_keys())
       if (t->get(key)) cc.numbers[key] = r.finite_number(*t, key, "controller");
     const Range mismatch{-0.2, 0.2, false, false};

@@ -51,6 +51,12 @@ struct Reader {
                      const std::vector<std::string>& allowed, const std::string& def) const;
 };
 
+// lambda_d and lambda_p of table t (a BCU parameter file's top level, a
+// scenario's [controller]) over the values given: a number each, or lambda_d =
+// "auto" (then no lambda_p). Defined in bcu_config.cpp.
+void read_slip_reference(const Reader& r, const toml::table& t, const std::string& prefix, bool& lambda_auto,
+                         double& lambda_d, double& lambda_p);
+
 // The file parsed; a missing file or invalid TOML is a ConfigError naming the line and column.
 toml::table parse_toml_file(const std::string& path);
 

@@ -21,3 +21,15 @@ add_test(NAME ci.requirements_detects
 set_tests_properties(ci.requirements ci.requirements_detects PROPERTIES LABELS unit TIMEOUT 60)
 set_tests_properties(ci.requirements_detects PROPERTIES
   PASS_REGULAR_EXPRESSION "BAD-1: no test Suite.Missing in the build.*BAD-2 names no test.*claims\\.cpp:1: claims NOPE-7.*3 requirements, 2 distinct tests, 2 claims; FAIL")
+
+# The HAL by role (docs/hal.md): no target includes another target's header
+# (only the interfaces one publishes for another), no target's source is
+# compiled into another; the second test shows that the check can fail.
+add_test(NAME ci.hal_roles
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_hal_roles.py --src ${PROJECT_SOURCE_DIR})
+add_test(NAME ci.hal_roles_detects
+         COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_hal_roles.py
+                 --src ${CMAKE_CURRENT_SOURCE_DIR}/hal_roles_fixture)
+set_tests_properties(ci.hal_roles ci.hal_roles_detects PROPERTIES LABELS unit TIMEOUT 60)
+set_tests_properties(ci.hal_roles_detects PROPERTIES
+  PASS_REGULAR_EXPRESSION "pil.c:2: arm_m4f includes c28x_shim.h.*loop.c:1: loop includes hal_linux/frames.h.*CMakeLists.txt:2: compiles hal/linux/src/frames.c.*3 violations; FAIL")

@@ -1,0 +1,1 @@
+/* published for the PIL image */

@@ -1,0 +1,1 @@
+/* the Linux processes only */
