@@ -18,7 +18,8 @@ import time
 from pathlib import Path
 
 from abs_tools import campaign_stop
-from abs_tools.campaign_stop import run_stop, scenario_toml, shrink_stop
+from abs_tools.campaign_stop import scenario_toml, shrink_stop
+from abs_tools.sim import run_abs_sim
 
 # the campaign by job: the file (campaign_file), the generator (campaign_generate), this engine and
 # the report (campaign_report); load_campaign, generate_stop and ROOT are also reached through here
@@ -40,7 +41,7 @@ def expected_cost(params: dict) -> float:
 
 
 def _task(abs_sim: str, toml_text: str, limit: float, i: int) -> dict:
-    r = run_stop(abs_sim, toml_text, limit, i)
+    r = run_abs_sim(abs_sim, toml_text, limit, i)
     r["stop"] = i
     return r
 
@@ -110,7 +111,8 @@ def _read_records(path: Path) -> dict[int, dict]:
 def _make_client(args):
     from dask.distributed import Client, LocalCluster
     import cloudpickle
-    cloudpickle.register_pickle_by_value(campaign_stop)  # workers need the build, not this folder
+    # the stop's code as this checkout has it (a worker imports the rest of abs_tools: docs/campaign.md)
+    cloudpickle.register_pickle_by_value(campaign_stop)
     if args.scheduler:
         return Client(args.scheduler, timeout=30), None
     n = args.workers or max(1, len(os.sched_getaffinity(0)))
@@ -272,7 +274,7 @@ def replay(args) -> int:
     if not path.is_file():
         raise CampaignError(f"{path}: no such file")
     abs_sim = find_abs_sim(args.abs_sim)
-    r = run_stop(abs_sim, path.read_text(), args.time_limit or 3600.0)
+    r = run_abs_sim(abs_sim, path.read_text(), args.time_limit or 3600.0)
     if r["status"] != "ok":
         print(f"{path}: {r['status']}: {r['message']}")
         return 2 if r["status"] == "error" else 1

@@ -1,21 +1,12 @@
 """One stop of a dispersion campaign (docs/campaign.md): its scenario as TOML
-text, its run through abs-sim --properties, and its shrinking.
+text, its shrinking (the run: abs_tools.sim.run_abs_sim with --properties).
 
-This module is what the Dask workers execute; it needs only the standard
-library and an abs-sim binary. It is shipped to the workers by value
-(cloudpickle), so a worker needs the project's build, not this file on its path.
+The Dask workers run it (shipped by value, cloudpickle, so that a worker runs
+this checkout's shrinking) on abs_tools.sim, which a worker imports.
 """
 from __future__ import annotations
 
-import json
-import os
-import resource
-import subprocess
-import tempfile
-import time
-from pathlib import Path
-
-from abs_tools.sim import toml_value
+from abs_tools.sim import run_abs_sim, toml_value
 
 # ---------------------------------------------------------------- TOML writing
 
@@ -41,52 +32,6 @@ def scenario_toml(sc: dict, header: str = "") -> str:
             out.append(f"\n[[{name}]]")
             out.extend(f"{k} = {toml_value(v)}" for k, v in entry.items())
     return "\n".join(out).lstrip("\n") + "\n"
-
-
-# ---------------------------------------------------------------- one run
-
-
-def run_stop(abs_sim: str, toml_text: str, time_limit_s: float, stop: int | None = None) -> dict:
-    """Runs abs-sim on the scenario text with --properties --reference-run.
-    Returns {"status": ok | timeout | crash | error, "exit": rc, "record": ..., "properties": ...,
-    "violated": [...], "message": ...}; never raises for a misbehaving abs-sim."""
-    with tempfile.TemporaryDirectory(prefix="abs-stop-") as tmp:
-        sc = Path(tmp) / "stop.toml"
-        sc.write_text(toml_text)
-        rec, props = Path(tmp) / "record.json", Path(tmp) / "properties.json"
-        cmd = [abs_sim, str(sc), "--quiet", "--json", str(rec), "--properties", str(props), "--reference-run"]
-        t0 = time.monotonic()
-        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        try:
-            p = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit_s,
-                               env={**os.environ, "ABS_CAMPAIGN_STOP": str(stop if stop is not None else -1)})
-        except subprocess.TimeoutExpired:
-            return {"status": "timeout", "exit": None, "record": None, "properties": None,
-                    "violated": ["time_limit"],
-                    "message": f"abs-sim still running after the {time_limit_s:g} s limit per stop; killed"}
-        except OSError as e:
-            return {"status": "crash", "exit": None, "record": None, "properties": None,
-                    "violated": ["crash"], "message": f"abs-sim could not start: {e}"}
-        wall = time.monotonic() - t0
-        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # one task at a time per worker: this run's
-        cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
-        err = (p.stderr or "").strip().splitlines()
-        msg = err[-1] if err else ""
-        if p.returncode == 2:
-            return {"status": "error", "exit": 2, "record": None, "properties": None, "violated": ["refused"],
-                    "message": f"abs-sim refused the scenario: {msg}"}
-        if p.returncode not in (0, 1) or not rec.exists() or not props.exists():
-            sig = f" (signal {-p.returncode})" if p.returncode < 0 else ""
-            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
-                    "violated": ["crash"], "message": f"abs-sim exited {p.returncode}{sig}: {msg}"}
-        try:
-            record = json.loads(rec.read_text())
-            verdicts = json.loads(props.read_text())
-        except (ValueError, OSError) as e:
-            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
-                    "violated": ["crash"], "message": f"abs-sim wrote an unreadable record: {e}"}
-        return {"status": "ok", "exit": p.returncode, "record": record, "properties": verdicts["properties"],
-                "violated": list(verdicts["violated"]), "message": "", "wall_s": wall, "cpu_s": cpu}
 
 
 # ---------------------------------------------------------------- shrinking
@@ -140,7 +85,7 @@ def shrink_stop(abs_sim: str, sc: dict, violated: list[str], time_limit_s: float
             if runs >= max_runs:
                 break
             runs += 1
-            r = run_stop(abs_sim, scenario_toml(cand, header), time_limit_s)
+            r = run_abs_sim(abs_sim, scenario_toml(cand, header), time_limit_s)
             still = [p for p in r["violated"] if p in want]
             if r["status"] == "ok" and still:
                 cur, cur_violated, progress = cand, still, True

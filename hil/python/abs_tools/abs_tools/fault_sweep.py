@@ -22,7 +22,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from abs_tools.campaign_stop import run_stop
+from abs_tools.sim import run_abs_sim
 from abs_tools.sim import SCENARIOS, cpu_count, find_abs_sim, toml_value
 
 START_S = 2.0
@@ -67,7 +67,7 @@ def run_one(sim: Path, out: Path, base: str, fault: str) -> str:
         "".join(f"{k} = {toml_value(v)}\n" for k, v in keys.items())
     path = out / f"{base}_{fault}.toml"
     path.write_text(text)  # kept in --out, beside its record, for a rerun by hand
-    res = run_stop(str(sim), text, TIME_LIMIT_S)
+    res = run_abs_sim(str(sim), text, TIME_LIMIT_S)
     if res["status"] != "ok":
         return f"error: {res['message'][-200:]}"
     r = res["record"]

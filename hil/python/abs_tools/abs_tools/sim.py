@@ -1,15 +1,19 @@
 """Shared helpers of the project's Python tools (run with build/pyvenv/bin/python).
 
-Runs abs-sim on scenario files, with [controller] overrides written into a
-temporary copy of the scenario, and reads the JSON result records back.
+The one abs-sim runner (run_abs_sim: the campaign's stops, the fault sweep, and
+through run_sim the comparison and the tuning, with [controller] overrides written
+into a temporary copy of a scenario file), its TOML value writer, and what abs-sim
+--describe says.
 """
 from __future__ import annotations
 
 import json
 import math
 import os
+import resource
 import subprocess
 import tempfile
+import time
 from pathlib import Path
 
 try:
@@ -115,35 +119,77 @@ def scenario_with(base: Path, controller: dict | None = None, name: str | None =
     return "\n".join(out) + "\n"
 
 
-def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | None = None,
-            trace: Path | None = None, trace_every: int = 1, name: str | None = None,
-            extra: list[str] | None = None, properties: bool = False) -> dict:
-    """Runs abs-sim and returns its JSON record; raises RuntimeError with abs-sim's message on failure.
-    properties: judge the run (abs-sim --properties --reference-run); the record then has "properties"."""
-    sim = find_abs_sim()
-    # the scenario runs from a temporary directory: its BCU parameter file by its full path
-    rel = tomllib.loads(scenario.read_text()).get("controller", {}).get("parameters")
-    if isinstance(rel, str) and not Path(rel).is_absolute() and "parameters" not in (controller or {}):
-        controller = {**(controller or {}), "parameters": str((scenario.parent / rel).resolve())}
-    with tempfile.TemporaryDirectory() as tmp:
-        sc = Path(tmp) / "scenario.toml"
-        text = scenario_with(scenario, controller, name)
-        # keep relative aircraft_file references working
-        text = text.replace('aircraft_file = "', f'aircraft_file = "{scenario.parent}/')
-        sc.write_text(text)
-        js = Path(tmp) / "record.json"
-        cmd = [str(sim), str(sc), "--quiet", "--json", str(js)]
+def run_abs_sim(abs_sim: str, toml_text: str, time_limit_s: float | None = None, stop: int | None = None,
+                algorithm: str | None = None, trace: Path | None = None, trace_every: int = 1,
+                properties: bool = True, extra: list[str] | None = None) -> dict:
+    """The tools' one abs-sim runner: abs-sim on the scenario text, from a temporary directory,
+    with --properties --reference-run unless properties is False.
+    Returns {"status": ok | timeout | crash | error, "exit": rc, "record": ..., "properties": ...,
+    "violated": [...], "message": ...} (and "wall_s", "cpu_s" when ok); never raises for a
+    misbehaving abs-sim. stop: the campaign's stop number, in $ABS_CAMPAIGN_STOP for test hooks."""
+    with tempfile.TemporaryDirectory(prefix="abs-stop-") as tmp:
+        sc = Path(tmp) / "stop.toml"
+        sc.write_text(toml_text)
+        rec, props = Path(tmp) / "record.json", Path(tmp) / "properties.json"
+        cmd = [abs_sim, str(sc), "--quiet", "--json", str(rec)]
+        if properties:
+            cmd += ["--properties", str(props), "--reference-run"]
         if algorithm:
             cmd += ["--algorithm", algorithm]
         if trace:
             cmd += ["--trace", str(trace), "--trace-every", str(trace_every)]
-        if properties:
-            cmd += ["--properties", str(Path(tmp) / "properties.json"), "--reference-run"]
         cmd += extra or []
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        if p.returncode not in (0, 1) or not js.exists():
-            raise RuntimeError(f"abs-sim failed ({p.returncode}): {p.stderr.strip()}")
-        return json.loads(js.read_text())
+        t0 = time.monotonic()
+        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit_s,
+                               env={**os.environ, "ABS_CAMPAIGN_STOP": str(stop if stop is not None else -1)})
+        except subprocess.TimeoutExpired:
+            return {"status": "timeout", "exit": None, "record": None, "properties": None,
+                    "violated": ["time_limit"],
+                    "message": f"abs-sim still running after the {time_limit_s:g} s limit per stop; killed"}
+        except OSError as e:
+            return {"status": "crash", "exit": None, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim could not start: {e}"}
+        wall = time.monotonic() - t0
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # one task at a time per worker: this run's
+        cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
+        err = (p.stderr or "").strip().splitlines()
+        msg = err[-1] if err else ""
+        if p.returncode == 2:
+            return {"status": "error", "exit": 2, "record": None, "properties": None, "violated": ["refused"],
+                    "message": f"abs-sim refused the scenario: {msg}"}
+        if p.returncode not in (0, 1) or not rec.exists() or (properties and not props.exists()):
+            sig = f" (signal {-p.returncode})" if p.returncode < 0 else ""
+            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim exited {p.returncode}{sig}: {msg}"}
+        try:
+            record = json.loads(rec.read_text())
+            verdicts = json.loads(props.read_text()) if properties else {"properties": None, "violated": []}
+        except (ValueError, OSError) as e:
+            return {"status": "crash", "exit": p.returncode, "record": None, "properties": None,
+                    "violated": ["crash"], "message": f"abs-sim wrote an unreadable record: {e}"}
+        return {"status": "ok", "exit": p.returncode, "record": record, "properties": verdicts["properties"],
+                "violated": list(verdicts["violated"]), "message": "", "wall_s": wall, "cpu_s": cpu}
+
+
+def run_sim(scenario: Path, algorithm: str | None = None, controller: dict | None = None,
+            trace: Path | None = None, trace_every: int = 1, name: str | None = None,
+            extra: list[str] | None = None, properties: bool = False) -> dict:
+    """abs-sim on a scenario file with [controller] overrides (run_abs_sim); its JSON record.
+    Raises RuntimeError with abs-sim's message on failure. properties: judge the run
+    (--properties --reference-run); the record then has "properties"."""
+    # the scenario runs from a temporary directory: the files it names by their full paths
+    rel = tomllib.loads(scenario.read_text()).get("controller", {}).get("parameters")
+    if isinstance(rel, str) and not Path(rel).is_absolute() and "parameters" not in (controller or {}):
+        controller = {**(controller or {}), "parameters": str((scenario.parent / rel).resolve())}
+    text = scenario_with(scenario, controller, name)
+    text = text.replace('aircraft_file = "', f'aircraft_file = "{scenario.parent}/')
+    r = run_abs_sim(str(find_abs_sim()), text, algorithm=algorithm, trace=trace, trace_every=trace_every,
+                    properties=properties, extra=extra)
+    if r["status"] != "ok":
+        raise RuntimeError(r["message"])
+    return r["record"]
 
 
 def load_trace(path: Path) -> dict:
