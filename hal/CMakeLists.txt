@@ -36,7 +36,8 @@ if(ABS_TARGET_ARM_M4F)
 endif()
 
 # The loop HAL (hal/loop, docs/hal.md "The loop HAL"): the HAL as an in-memory
-# bus, with the BCU task, for the harness's in-process run (abs-sim, the tests).
+# bus, with the BCU task, for the harness's in-process run (abs-sim, the tests),
+# abs-replay-bcu and the BCU benchmark.
 if(ABS_BUILD_HOST)
   add_library(abs_loop_hal STATIC loop/loop_hal.c ${ABS_BCU_TASK_SOURCE})
   target_include_directories(abs_loop_hal PUBLIC loop)

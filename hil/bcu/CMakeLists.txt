@@ -7,9 +7,10 @@ add_executable(abs-bcu abs_bcu_main.cpp)
 target_link_libraries(abs-bcu PRIVATE abs_bcu_config abs_hal_linux abs_lcm_types abs_rt_timing CLI11::CLI11)
 target_compile_options(abs-bcu PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
-# abs-replay-bcu: the firmware stepped by recorded frames on stdin (abs-replay, docs/hil.md).
+# abs-replay-bcu: the BCU task on the loop HAL, stepped by recorded frames on stdin
+# (abs-replay, docs/hil.md).
 add_executable(abs-replay-bcu abs_replay_bcu.cpp)
-target_link_libraries(abs-replay-bcu PRIVATE abs_bcu_config abs_hal_linux)
+target_link_libraries(abs-replay-bcu PRIVATE abs_bcu_config abs_loop_hal abs_hal_common)
 target_compile_options(abs-replay-bcu PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
 # At configure time too: no path from a BCU process's link libraries to the

@@ -1,5 +1,6 @@
-// abs-replay-bcu: the firmware stepped by recorded frames (the engine of
-// hil/python/abs_can/abs_can/replay.py, `abs-replay`; docs/hil.md).
+// abs-replay-bcu: the BCU task of every target stepped by recorded frames, on
+// the loop HAL (the engine of hil/python/abs_can/abs_can/replay.py,
+// `abs-replay`; docs/hil.md).
 //
 // stdin: one received frame per line, in bus order: "ID DLC HEX" (ID in hex,
 // HEX the DLC data bytes, e.g. "100 8 a1103a0b3a0bd01f"). Only the frames the
@@ -13,8 +14,8 @@
 // cache), "OLD SEQ" for a tick older than one already stepped, "BAD" for a
 // tick that does not decode (CRC, DLC), so the driver can align the log.
 //
-// The loop is abs-bcu's run_loop without a clock: frames before a tick are fed
-// to the firmware, the tick steps it; the restart times of the BCU parameter
+// The loop is abs-bcu's run_loop without a clock: frames before a tick are
+// queued for the task, the tick runs its period (drain, step, send); the restart times of the BCU parameter
 // file's [test_hooks] are applied as abs-bcu applies them
 // (abs_hil::BcuRestartSchedule). --set KEY=VALUE overrides one tuning key of
 // its [gains] (docs/bcu-params.md), e.g. to replay with a changed gain.
@@ -32,6 +33,8 @@
 
 extern "C" {
 #include "abs/bcu.h"
+#include "app/bcu_task.h"
+#include "loop_hal.h"
 #include "hal_common/hil_frames.h"
 #include "hal_common/slcan_codec.h"
 }
@@ -47,8 +50,12 @@ int usage() {
   return 2;
 }
 
+// The BCU task of every target (hal/app/bcu_task.c) on the loop HAL (hal/loop):
+// the recorded frames are what hal_can_receive hands it, each tick one period.
 struct Replay {
   abs_bcu_t bcu;
+  abs_bcu_task_t task;
+  abs_can_frame_t tx[8];
   abs_bcu_params_t params{};
   float dt = 0.001f;
   double dt_s = 0.001;
@@ -56,7 +63,11 @@ struct Replay {
   int64_t prepared = -1;
   uint32_t restarts = 0;
   uint32_t steps = 0;
-  uint32_t rejected = 0;
+
+  void start() {
+    abs_loop_hal_reset();
+    abs_bcu_task_init(&task, &bcu, tx, 8u, ABS_LOOP_HAL_QUEUE);
+  }
 
   void prepare(int64_t s) {
     if (!faults || s <= prepared) return;
@@ -78,14 +89,17 @@ struct Replay {
       *seq = t.seq;
       return true;
     }
-    if (abs_bcu_rx_frame(&bcu, &f) != ABS_MSG_OK) ++rejected;
+    if (!abs_loop_hal_put(&f)) {  // more than a queue before a tick: into the firmware now
+      (void)abs_bcu_task_drain(&task);
+      (void)abs_loop_hal_put(&f);
+    }
     return false;
   }
 
   void step(uint16_t seq) {
-    abs_bcu_report_bus_errors(&bcu, 0u);  // a recorded bus has no error events for the firmware
+    abs_bcu_task_period(&task, dt);  // drain, step, send; a recorded bus has no error events
     abs_can_frame_t out[8];
-    const uint16_t n = abs_bcu_step(&bcu, dt, out, 8);
+    const uint16_t n = abs_loop_hal_take(out, 8u);
     ++steps;
     std::printf("STEP %u\n", static_cast<unsigned>(seq));
     for (uint16_t i = 0; i < n; ++i) {
@@ -172,6 +186,7 @@ int main(int argc, char** argv) {
   if (!abs_bcu_init(&r.bcu, &r.params)) {
     std::fprintf(stderr, "%s: the firmware refused the parameters (ABS_FAULT_CONFIG)\n", kProg);
   }
+  r.start();
 
   // abs-bcu's run_loop, driven by the recorded frames instead of the bus
   r.prepare(0);
@@ -215,6 +230,6 @@ int main(int argc, char** argv) {
   }
   std::fflush(stdout);
   std::fprintf(stderr, "%s: %" PRIu32 " steps, %" PRIu32 " frames accepted, %" PRIu32 " refused, %" PRIu32
-               " restarts (bcu_restart faults)\n", kProg, r.steps, r.bcu.cnt.frames_ok, r.rejected, r.restarts);
+               " restarts (bcu_restart faults)\n", kProg, r.steps, r.bcu.cnt.frames_ok, r.task.rx_refused, r.restarts);
   return 0;
 }

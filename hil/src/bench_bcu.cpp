@@ -1,6 +1,7 @@
 // Benchmark of one BCU period (not a test): two wheels, NSMCR, dry runway.
 // Records the frames a real closed-loop stop puts on the bus, then replays
-// them into a fresh BCU and times abs_bcu_rx_frame + abs_bcu_step per period.
+// them into a fresh BCU and times its period: the BCU task of every target
+// (hal/app/bcu_task.c: drain, step, send, fault output) on the loop HAL.
 //   abs-bench-bcu [SCENARIO] [--repeats N]
 // Under callgrind, count instructions per period with
 //   valgrind --tool=callgrind --toggle-collect=abs_bench_replay abs-bench-bcu
@@ -14,6 +15,11 @@
 
 #include "abs_hil/closed_loop.hpp"
 
+extern "C" {
+#include "app/bcu_task.h"
+#include "loop_hal.h"
+}
+
 namespace {
 
 struct Period {
@@ -21,12 +27,13 @@ struct Period {
 };
 
 // noinline so that callgrind can toggle collection on exactly this function
-__attribute__((noinline)) uint64_t abs_bench_replay(abs_bcu_t* bcu, const std::vector<Period>& periods) {
+__attribute__((noinline)) uint64_t abs_bench_replay(abs_bcu_task_t* task, const std::vector<Period>& periods) {
   uint64_t sent = 0;
   abs_can_frame_t out[4];
   for (const Period& p : periods) {
-    for (const abs_can_frame_t& f : p.rx) abs_bcu_rx_frame(bcu, &f);
-    sent += abs_bcu_step(bcu, 1e-3f, out, 4);
+    for (const abs_can_frame_t& f : p.rx) (void)abs_loop_hal_put(&f);
+    abs_bcu_task_period(task, 1e-3f);
+    sent += abs_loop_hal_take(out, 4);
   }
   return sent;
 }
@@ -50,7 +57,11 @@ int main(int argc, char** argv) {
   const abs_bcu_params_t bp = abs_hil::bcu_params_from_scenario(sc, "nsmcr");
   // 1. record the bus traffic of a real stop
   abs_bcu_t bcu;
+  abs_bcu_task_t task;
+  abs_can_frame_t tx[4];
   abs_bcu_init(&bcu, &bp);
+  abs_loop_hal_reset();
+  abs_bcu_task_init(&task, &bcu, tx, 4u, ABS_LOOP_HAL_QUEUE);
   abs_plant::Plant plant(sc);
   abs_hil::PlantNodes nodes(sc.aircraft.n_wheels);
   nodes.set_fallback(abs_hil::emac_fallback_of(sc));
@@ -59,9 +70,10 @@ int main(int argc, char** argv) {
   while (plant.state().V > sc.aircraft.stop_speed && plant.state().t < sc.t_max) {
     Period p;
     p.rx = nodes.sensor_frames(plant.measure(), true);
-    for (const auto& f : p.rx) abs_bcu_rx_frame(&bcu, &f);
+    for (const auto& f : p.rx) (void)abs_loop_hal_put(&f);
+    abs_bcu_task_period(&task, float(dt));
     abs_can_frame_t out[4];
-    uint16_t n = abs_bcu_step(&bcu, float(dt), out, 4);
+    uint16_t n = abs_loop_hal_take(out, 4);
     for (uint16_t k = 0; k < n; ++k) nodes.receive(out[k]);
     for (int w = 0; w < sc.aircraft.n_wheels; ++w) plant.set_motor_command(w, nodes.held_command(w));
     plant.step(dt);
@@ -72,14 +84,15 @@ int main(int argc, char** argv) {
   uint64_t sent = 0;
   for (int r = 0; r < repeats; ++r) {
     abs_bcu_init(&bcu, &bp);
+    abs_loop_hal_reset();
     auto t0 = std::chrono::steady_clock::now();
-    sent = abs_bench_replay(&bcu, periods);
+    sent = abs_bench_replay(&task, periods);
     auto t1 = std::chrono::steady_clock::now();
     ns_per_period.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / double(periods.size()));
   }
   std::sort(ns_per_period.begin(), ns_per_period.end());
   std::printf("periods %zu  frames sent %llu  repeats %d\n", periods.size(), (unsigned long long)sent, repeats);
-  std::printf("ns per BCU period (rx + step, 2 wheels, nsmcr): median %.1f  min %.1f  max %.1f\n",
+  std::printf("ns per BCU period (the BCU task: drain, step, send; 2 wheels, nsmcr): median %.1f  min %.1f  max %.1f\n",
               ns_per_period[ns_per_period.size() / 2], ns_per_period.front(), ns_per_period.back());
   return 0;
 }
