@@ -19,6 +19,7 @@ packages=(cmake ninja-build gcc g++ pkg-config libgtest-dev libeigen3-dev libtom
           clang libclang-rt-14-dev gcovr    # fuzzing (tests/fuzz), coverage (tests/coverage.sh)
           clang-19 llvm-19 libclang-rt-19-dev  # MC/DC of the firmware (tests/mcdc.sh: -fcoverage-mcdc, llvm-cov;
                                             # the profile runtime is only a recommendation of clang-19)
+          frama-c-base                      # Eva over the BCU step (tests/frama/check_eva.py)
           libcli11-dev                      # the command lines of abs-bcu and abs-plant
           nlohmann-json3-dev                # the harness's JSON files (hil/include/abs_hil/json.hpp)
           ccache)                           # one compiler cache for the presets' trees (CMakeLists.txt)

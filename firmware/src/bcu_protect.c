@@ -250,7 +250,7 @@ static void wheels_estimate(abs_bcu_t *b, bcu_step_ctx_t *ctx, float vmax, float
 void bcu_protections(abs_bcu_t *b, bcu_step_ctx_t *ctx, float dt_s)
 {
     const abs_bcu_params_t *p = &b->p;
-    abs_prot_input_t pi;
+    abs_prot_input_t pi = {0}; /* the channels beyond n_wheels too (never read, always defined) */
     uint16_t k;
 
     prot_inputs(b, ctx, dt_s, &pi);

@@ -1,0 +1,44 @@
+/*
+ * Frama-C Eva driver (tests/frama/run_eva.sh, docs/verification.md): the BCU
+ * step as every target runs it. The reference parameter set, which
+ * abs_bcu_init accepts; then, for EVA_FRAMES frames, abs_bcu_rx_frame on an
+ * arbitrary frame (any 11-bit identifier, any DLC 0..8, any data bytes); then
+ * the period step. Not compiled into any build: Eva reads it with the firmware.
+ */
+#include "__fc_builtin.h"
+#include "abs/bcu.h"
+
+#ifndef EVA_FRAMES
+#define EVA_FRAMES 3
+#endif
+
+static abs_bcu_t eva_bcu;
+
+static void arbitrary_frame(abs_can_frame_t *f)
+{
+    uint16_t k;
+    f->id = Frama_C_unsigned_int_interval(0u, 0x7FFu);
+    f->dlc = (uint16_t)Frama_C_unsigned_int_interval(0u, 8u);
+    for (k = 0u; k < 8u; k++) {
+        f->data[k] = (uint_least8_t)Frama_C_unsigned_int_interval(0u, 255u);
+    }
+}
+
+int main(void)
+{
+    abs_bcu_params_t p;
+    abs_can_frame_t out[8];
+    uint16_t k;
+
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    if (!abs_bcu_init(&eva_bcu, &p)) {
+        return 1;
+    }
+    for (k = 0u; k < EVA_FRAMES; k++) {
+        abs_can_frame_t f;
+        arbitrary_frame(&f);
+        (void)abs_bcu_rx_frame(&eva_bcu, &f);
+    }
+    (void)abs_bcu_step(&eva_bcu, 0.001f, out, 8u);
+    return 0;
+}
