@@ -86,7 +86,9 @@ def main():
     a.out.mkdir(parents=True, exist_ok=True)
     files = sorted(str(p.relative_to(src)) for p in (src / "firmware" / "src").glob("*.c"))
     cmd = [a.frama_c, "-cpp-extra-args=-Ifirmware/include -Ifirmware/src", "-machdep", "x86_64", *files,
-           "tests/frama/eva_bcu_main.c", "-eva", "-eva-precision", "1", "-eva-no-show-progress"]
+           "tests/frama/eva_bcu_main.c", "-eva", "-eva-precision", "1", "-eva-no-show-progress",
+           # a decoder's states kept apart by what it returns: its fields are set on ABS_MSG_OK
+           "-eva-split-return", "auto"]
     try:  # frama-c takes relative paths from $PWD, not from the working directory
         p = subprocess.run(cmd, cwd=src, env={**os.environ, "PWD": str(src)}, capture_output=True, text=True,
                            timeout=1200)
