@@ -16,7 +16,7 @@ static float guarded_error(float e1, float kb, float guard)
 float abs_blf_gradient(float e1, float kb, float guard)
 {
     float e;
-    if (!(kb > 0.0f)) {
+    if (!(kb >= ABS_BLF_KB_MIN)) {
         return 0.0f;
     }
     e = guarded_error(e1, kb, guard);
@@ -26,7 +26,7 @@ float abs_blf_gradient(float e1, float kb, float guard)
 float abs_blf_value(float e1, float kb, float guard)
 {
     float e;
-    if (!(kb > 0.0f)) {
+    if (!(kb >= ABS_BLF_KB_MIN)) {
         return 0.0f;
     }
     e = guarded_error(e1, kb, guard);

@@ -7,8 +7,9 @@ function than it holds, or on a total above the floor `eva_alarms` of
 tests/coverage_floor.txt. A known alarm that is gone is reported, so the list
 and the floor can be lowered.
 
-usage: check_eva.py --src DIR --out DIR [--frama-c frama-c] [--known FILE]
-  --known: another list of known alarms (the detection test gives an empty one)
+usage: check_eva.py --src DIR --out DIR [--frama-c frama-c] [--known FILE] [--precision N]
+  --known: another list of known alarms; --precision: Eva's (default 3). The
+  detection test gives an empty list, at precision 1 (faster).
 """
 import argparse
 import collections
@@ -81,12 +82,13 @@ def main():
     ap.add_argument("--out", required=True, type=pathlib.Path)
     ap.add_argument("--frama-c", default="frama-c")
     ap.add_argument("--known", type=pathlib.Path)
+    ap.add_argument("--precision", type=int, default=3)
     a = ap.parse_args()
     src = a.src.resolve()
     a.out.mkdir(parents=True, exist_ok=True)
     files = sorted(str(p.relative_to(src)) for p in (src / "firmware" / "src").glob("*.c"))
     cmd = [a.frama_c, "-cpp-extra-args=-Ifirmware/include -Ifirmware/src", "-machdep", "x86_64", *files,
-           "tests/frama/eva_bcu_main.c", "-eva", "-eva-precision", "1", "-eva-no-show-progress",
+           "tests/frama/eva_bcu_main.c", "-eva", "-eva-precision", str(a.precision), "-eva-no-show-progress",
            # a decoder's states kept apart by what it returns: its fields are set on ABS_MSG_OK
            "-eva-split-return", "auto"]
     try:  # frama-c takes relative paths from $PWD, not from the working directory

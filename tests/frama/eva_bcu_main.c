@@ -1,6 +1,7 @@
 /*
- * Frama-C Eva driver (tests/frama/run_eva.sh, docs/verification.md): the BCU
- * step as every target runs it. The reference parameter set, which
+ * Frama-C Eva driver (tests/frama/check_eva.py, docs/verification.md): the
+ * BCU step as every target runs it. The reference parameter set of any of the
+ * seven algorithms, with the fixed or the automatic slip reference, which
  * abs_bcu_init accepts; then, for EVA_FRAMES frames, abs_bcu_rx_frame on an
  * arbitrary frame (any 11-bit identifier, any DLC 0..8, any data bytes); then
  * the period step. Not compiled into any build: Eva reads it with the firmware.
@@ -30,7 +31,8 @@ int main(void)
     abs_can_frame_t out[8];
     uint16_t k;
 
-    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    abs_bcu_default_params(&p, (abs_algorithm_t)Frama_C_unsigned_int_interval(0u, (unsigned)ABS_ALG_COUNT - 1u));
+    p.lambda_auto = Frama_C_unsigned_int_interval(0u, 1u) != 0u;
     if (!abs_bcu_init(&eva_bcu, &p)) {
         return 1;
     }

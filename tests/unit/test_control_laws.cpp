@@ -187,6 +187,11 @@ TEST(Guards, BarrierGradientFiniteAtAndBeyondTheBarrier) {
         EXPECT_TRUE(std::isfinite(abs_blf_value(e, kb, guard)));
     }
     EXPECT_FLOAT_EQ(abs_blf_gradient(0.01f, 0.0f, guard), 0.0f);  // degenerate barrier
+    // a barrier so narrow that kb * kb underflows to 0: no barrier, not inf or NaN
+    EXPECT_FLOAT_EQ(abs_blf_gradient(1.0e-30f, 1.0e-30f, guard), 0.0f);
+    EXPECT_FLOAT_EQ(abs_blf_value(1.0e-30f, 1.0e-30f, guard), 0.0f);
+    EXPECT_TRUE(std::isfinite(abs_blf_gradient(1.0e-6f, ABS_BLF_KB_MIN, guard)));
+    EXPECT_TRUE(std::isfinite(abs_blf_value(1.0e-6f, ABS_BLF_KB_MIN, guard)));
 }
 
 TEST(Guards, SlipLawFiniteWithZeroInputGain) {

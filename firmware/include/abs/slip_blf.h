@@ -39,6 +39,10 @@ typedef struct {
 
 bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p);
 void abs_slip_blf_reset(abs_slip_blf_t *s);
+/* A barrier narrower than this (slip) is none: kb * kb would underflow and
+ * the gradient overflow; both functions give 0 for it, as for kb <= 0. The
+ * barriers the BCU uses are 0.03-0.05 (Frama-C Eva, docs/verification.md). */
+#define ABS_BLF_KB_MIN 1.0e-6f
 /* z of the BLF for error e1 and barrier kb, guarded (see above). */
 float abs_blf_gradient(float e1, float kb, float guard);
 /* The Lyapunov function V_BLF of eq. (13) (guarded likewise). */
