@@ -263,3 +263,98 @@ TEST(TyreNominal, PacejkaAndNonFiniteCoefficients) {
     EXPECT_FALSE(abs_tyre_init(&t, &p));
     EXPECT_FLOAT_EQ(abs_tyre_mu(&t, 0.1f), 0.0f);
 }
+
+// The comparison laws' anti-windup, decision by decision (MC/DC,
+// docs/verification.md): the PID's integral stops only while the output
+// is clamped at an end and the increment would push it further, and the QLF
+// pressure loop's adaptation stops only while the command is clamped and the
+// rate would wind it further; every other combination integrates.
+TEST(AntiWindup, PidIntegratesUnlessClampedAndPushingFurther) {
+    abs_pid_params_t pp{};
+    pp.kp = 1.0e6f;
+    pp.ki = 1.0e6f;
+    pp.kd = 0.0f;
+    pp.d_tau = 0.0f;
+    pp.out_min = 0.0f;
+    pp.out_max = 1.0e7f;
+    struct Case {
+        const char* what;
+        float integral, e, out_max;
+        bool integrates;
+    };
+    const Case cases[] = {
+        {"clamped high, pushing up", 0.0f, 20.0f, 1.0e7f, false},
+        {"clamped high, coming down", 1.0e7f, -0.001f, 5.0e6f, true},
+        {"in range, pushing up", 0.0f, 1.0f, 1.0e7f, true},
+        {"clamped low, pushing down", 0.0f, -1.0f, 1.0e7f, false},
+        {"clamped low, coming up", -1.0e7f, 0.001f, 1.0e7f, true},
+        {"in range, coming down", 5.0e6f, -0.001f, 1.0e7f, true},
+    };
+    for (const Case& c : cases) {
+        abs_pid_t s;
+        ASSERT_TRUE(abs_pid_init(&s, &pp));
+        s.integral = c.integral;
+        (void)abs_pid_step(&s, c.e, c.out_max, 0.001f);
+        EXPECT_EQ(s.integral != c.integral, c.integrates) << c.what << ": integral " << s.integral;
+    }
+    // the derivative: from the second step on, and not over a period of 0
+    abs_pid_t s;
+    pp.kd = 1.0e3f;
+    ASSERT_TRUE(abs_pid_init(&s, &pp));
+    (void)abs_pid_step(&s, 0.0f, 1.0e7f, 0.001f);
+    (void)abs_pid_step(&s, 0.1f, 1.0e7f, 0.001f);
+    EXPECT_GT(s.d_filt, 0.0f);
+    (void)abs_pid_step(&s, 0.2f, 1.0e7f, 0.0f);
+    EXPECT_EQ(s.d_filt, 0.0f);
+}
+
+TEST(AntiWindup, QlfPressureAdaptsUnlessClampedAndWindingFurther) {
+    abs_bcu_params_t d;
+    abs_bcu_default_params(&d, ABS_ALG_QLF);
+    abs_pressure_bs_params_t bp = d.bs;
+    bp.g2 = 159.15f;
+    bp.u_max = 10.0f;  // a small limit: every case below but the last is clamped
+    bp.d2_min = -1.0e9f;
+    bp.d2_max = 1.0e9f;
+    struct Case {
+        const char* what;
+        float e2, g1z;
+        bool adapts;
+    };
+    const Case cases[] = {
+        {"clamped up, winding up", 1.0e6f, 0.0f, false},
+        {"clamped up, unwinding", -1.0f, 1.0e9f, true},
+        {"clamped down, winding down", -1.0e6f, 0.0f, false},
+        {"clamped down, unwinding", 1.0f, -1.0e9f, true},
+        {"not clamped", 1.0f, 0.0f, true},
+    };
+    for (const Case& c : cases) {
+        abs_pressure_bs_t s;
+        ASSERT_TRUE(abs_pressure_bs_init(&s, &bp));
+        abs_pressure_input_t in{};
+        in.x2d = 5.0e6f + c.e2;
+        in.pressure = 5.0e6f;
+        in.g1 = 1.0f;
+        in.z = c.g1z;
+        s.x2d_prev = in.x2d;  // no derivative of x_2d in the first step
+        s.primed = true;
+        const abs_pressure_output_t out = abs_pressure_bs_step(&s, &in, 0.001f);
+        EXPECT_EQ(s.d2_hat != 0.0f, c.adapts) << c.what << ": d2_hat " << s.d2_hat << ", u " << out.u;
+    }
+}
+
+TEST(Guards, TyreInitRefusesEachNonFiniteCoefficientOnItsOwn) {
+    const abs_tyre_params_t dry = abs_tyre_dry_asphalt();
+    abs_tyre_t t;
+    ASSERT_TRUE(abs_tyre_init(&t, &dry));
+    float abs_tyre_params_t::*fields[] = {&abs_tyre_params_t::c1, &abs_tyre_params_t::c2, &abs_tyre_params_t::c3,
+                                          &abs_tyre_params_t::B,  &abs_tyre_params_t::C,  &abs_tyre_params_t::D,
+                                          &abs_tyre_params_t::E};
+    for (auto f : fields) {
+        abs_tyre_params_t p = dry;
+        p.*f = std::numeric_limits<float>::quiet_NaN();
+        EXPECT_FALSE(abs_tyre_init(&t, &p));
+        p.*f = std::numeric_limits<float>::infinity();
+        EXPECT_FALSE(abs_tyre_init(&t, &p));
+    }
+}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 extern "C" {
 #include "abs/bcu.h"
@@ -84,3 +85,90 @@ TEST(ParamChecks, DefaultsOfEveryAlgorithmAndWheelCountAreAccepted) {
 }
 
 }  // namespace
+
+// Each law's own check (firmware/src/laws_params.c), field by field: a valid
+// set is taken, and each bound broken alone is refused. The fields the BCU
+// copies in from its model (g2, u_max) and the ETM's mode cannot be broken
+// through abs_bcu_params_t, so the laws' inits are called directly (MC/DC:
+// every condition's own effect, docs/verification.md).
+namespace laws {
+
+template <typename P, typename S, typename Init>
+void each_alone_refused(const char* law, const P& valid, Init init,
+                        const std::vector<std::pair<std::string, std::function<void(P&)>>>& breaks) {
+    S s;
+    P p = valid;
+    ASSERT_TRUE(init(&s, &p)) << law << ": the valid set";
+    for (const auto& [name, brk] : breaks) {
+        p = valid;
+        brk(p);
+        EXPECT_FALSE(init(&s, &p)) << law << ": " << name << " alone";
+    }
+}
+
+#define BREAK(P, field, v) std::pair<std::string, std::function<void(P&)>>{#field "=" #v, [](P& q) { q.field = v; }}
+
+TEST(ParamChecks, EveryLawRefusesEachBoundOnItsOwn) {
+    abs_bcu_params_t d;
+    abs_bcu_default_params(&d, ABS_ALG_NSMCR);
+    const float g2 = 159.15f, u_max = 1000.0f;
+
+    abs_pid_params_t pid = d.pid;
+    pid.out_min = 0.0f;
+    pid.out_max = 10.0e6f;
+    each_alone_refused<abs_pid_params_t, abs_pid_t>("pid", pid, abs_pid_init,
+        {BREAK(abs_pid_params_t, kp, -1.0f), BREAK(abs_pid_params_t, ki, -1.0f), BREAK(abs_pid_params_t, kd, -1.0f),
+         BREAK(abs_pid_params_t, d_tau, -1.0f), BREAK(abs_pid_params_t, out_max, 0.0f)});
+    each_alone_refused<abs_slip_qlf_params_t, abs_slip_qlf_t>("qlf", d.qlf, abs_slip_qlf_init,
+        {BREAK(abs_slip_qlf_params_t, c1, 0.0f), BREAK(abs_slip_qlf_params_t, r1, -1.0f),
+         BREAK(abs_slip_qlf_params_t, d1_min, 1.0f), BREAK(abs_slip_qlf_params_t, d1_max, -1.0f)});
+    abs_pressure_bs_params_t bs = d.bs;
+    bs.g2 = g2;
+    bs.u_max = u_max;
+    each_alone_refused<abs_pressure_bs_params_t, abs_pressure_bs_t>("bs", bs, abs_pressure_bs_init,
+        {BREAK(abs_pressure_bs_params_t, c2, 0.0f), BREAK(abs_pressure_bs_params_t, r2, -1.0f),
+         BREAK(abs_pressure_bs_params_t, d2_min, 1.0f), BREAK(abs_pressure_bs_params_t, d2_max, -1.0f),
+         BREAK(abs_pressure_bs_params_t, g2, 0.0f), BREAK(abs_pressure_bs_params_t, u_max, 0.0f),
+         BREAK(abs_pressure_bs_params_t, dx2d_tau, -1.0f)});
+    abs_pressure_pi_params_t pi = d.pi;
+    pi.g2 = g2;
+    pi.u_max = u_max;
+    each_alone_refused<abs_pressure_pi_params_t, abs_pressure_pi_t>("pi", pi, abs_pressure_pi_init,
+        {BREAK(abs_pressure_pi_params_t, kp, 0.0f), BREAK(abs_pressure_pi_params_t, ki, -1.0f),
+         BREAK(abs_pressure_pi_params_t, g2, 0.0f), BREAK(abs_pressure_pi_params_t, u_max, 0.0f)});
+    abs_pressure_smc_params_t smc = d.smc;
+    smc.g2 = g2;
+    smc.u_max = u_max;
+    each_alone_refused<abs_pressure_smc_params_t, abs_pressure_smc_t>("smc", smc, abs_pressure_smc_init,
+        {BREAK(abs_pressure_smc_params_t, c, 0.0f), BREAK(abs_pressure_smc_params_t, k, -1.0f),
+         BREAK(abs_pressure_smc_params_t, g2, 0.0f), BREAK(abs_pressure_smc_params_t, u_max, 0.0f),
+         BREAK(abs_pressure_smc_params_t, dx2d_tau, -1.0f)});
+    abs_csmc_params_t csmc = d.csmc;
+    csmc.g2 = g2;
+    csmc.u_max = u_max;
+    each_alone_refused<abs_csmc_params_t, abs_csmc_t>("csmc", csmc, abs_csmc_init,
+        {BREAK(abs_csmc_params_t, c, -1.0f), BREAK(abs_csmc_params_t, eps1, 0.0f),
+         BREAK(abs_csmc_params_t, eps2, -1.0f), BREAK(abs_csmc_params_t, phi, 0.0f),
+         BREAK(abs_csmc_params_t, r2, -1.0f), BREAK(abs_csmc_params_t, d2_min, 1.0f),
+         BREAK(abs_csmc_params_t, d2_max, -1.0f), BREAK(abs_csmc_params_t, g2, 0.0f),
+         BREAK(abs_csmc_params_t, u_max, 0.0f), BREAK(abs_csmc_params_t, dx2d_tau, -1.0f)});
+    each_alone_refused<abs_slip_blf_params_t, abs_slip_blf_t>("blf", d.blf, abs_slip_blf_init,
+        {BREAK(abs_slip_blf_params_t, c1, 0.0f), BREAK(abs_slip_blf_params_t, r1, -1.0f),
+         BREAK(abs_slip_blf_params_t, d1_min, 1.0f), BREAK(abs_slip_blf_params_t, d1_max, -1.0f),
+         BREAK(abs_slip_blf_params_t, barrier_guard, 0.0f), BREAK(abs_slip_blf_params_t, barrier_guard, 1.0f)});
+    // the ETM: every mode it has is accepted, any other refused, each bound alone
+    for (abs_etm_mode_t m : {ABS_ETM_NONE, ABS_ETM_FIXED, ABS_ETM_RELATIVE}) {
+        abs_etm_params_t e = d.etm;
+        e.mode = m;
+        abs_etm_t s;
+        EXPECT_TRUE(abs_etm_init(&s, &e)) << "etm mode " << int(m);
+    }
+    each_alone_refused<abs_etm_params_t, abs_etm_t>("etm", d.etm, abs_etm_init,
+        {BREAK(abs_etm_params_t, heartbeat_periods, 0u), BREAK(abs_etm_params_t, min_interval_periods, 0u),
+         BREAK(abs_etm_params_t, zeta, -1.0f), BREAK(abs_etm_params_t, theta, -1.0f),
+         BREAK(abs_etm_params_t, gamma, -1.0f), BREAK(abs_etm_params_t, mode, (abs_etm_mode_t)7)});
+}
+
+#undef BREAK
+
+}  // namespace laws
