@@ -53,6 +53,11 @@ std::vector<Case> cases() {
         SET(prot.overspeed_confirm_periods, 0), NANF(prot.release_timeout_s), NANF(prot.track_error_pa),
         NANF(prot.track_timeout_s), NANF(prot.track_lag_s), SET(prot.track_lag_s, -1.0f), SET(prot.frozen_confirm_periods, 0), NANF(prot.sensor_release_s), NANF(prot.frozen_dv_mps),
         SET(prot.sensor_release_s, -0.1f), SET(prot.sensor_release_s, 2.5f),
+        NANF(model.cx), NANF(model.sx_m2), SET(counter_max_jump, 0), SET(counter_max_jump, 15),
+        SET(gap_hold_periods, 0), SET(sensor_timeout_periods, 1), SET(fb_timeout_periods, 1),
+        NANF(prot.ref_decel_mps2), SET(prot.obs_tau_s, 0.01f), SET(prot.obs_tau_s, 6.0f),
+        SET(prot.obs_decel_rel, -0.1f), SET(prot.obs_decel_rel, 1.5f), SET(prot.obs_decel_abs_mps2, -1.0f),
+        SET(prot.track_lag_s, 0.2f),
     };
 }
 
@@ -70,6 +75,18 @@ TEST(ParamChecks, EveryInvalidFieldIsRefused) {
             EXPECT_TRUE(b.fault_word & ABS_FAULT_CONFIG) << c.name;
         }
     }
+}
+
+// The automatic reference does not use the fixed one: lambda_d and lambda_p
+// are not checked with it (and are with the fixed reference).
+TEST(ParamChecks, TheFixedReferenceIsCheckedOnlyWhenItIsUsed) {
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_d = NAN;
+    abs_bcu_t b;
+    EXPECT_FALSE(abs_bcu_init(&b, &p));
+    p.lambda_auto = true;
+    EXPECT_TRUE(abs_bcu_init(&b, &p));
 }
 
 TEST(ParamChecks, DefaultsOfEveryAlgorithmAndWheelCountAreAccepted) {
