@@ -84,27 +84,6 @@ abs_tyre_params_t declared_tyre(const std::string& d) {
 
 }  // namespace
 
-void read_slip_reference(const Reader& r, const toml::table& t, const std::string& prefix, bool& lambda_auto,
-                         double& lambda_d, double& lambda_p) {
-  const Range unit_open{0.0, 1.0, true, true};
-  const toml::node* ld = t.get("lambda_d");
-  if (ld && ld->is_string()) {
-    if (ld->as_string()->get() != "auto")
-      r.fail(dotted(prefix, "lambda_d"),
-             "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
-    lambda_auto = true;
-  } else if (ld) {
-    lambda_auto = false;
-  }
-  if (lambda_auto) {
-    if (t.get("lambda_p"))
-      r.fail(dotted(prefix, "lambda_p"), "must not be given with lambda_d = \"auto\" (the BCU derives it)");
-    return;
-  }
-  lambda_d = r.number(t, "lambda_d", prefix, unit_open, lambda_d);
-  lambda_p = r.number(t, "lambda_p", prefix, unit_open, lambda_p);
-}
-
 const std::vector<BcuModelKey>& bcu_model_keys() {
   using P = abs_bcu_params_t;
   using M = abs_bcu_model_t;
@@ -163,8 +142,6 @@ BcuConfig load_bcu_config(const std::string& path) {
   c.period_s = r.number(root, "period_s", "", open_closed(0.0, 0.1), c.period_s);
   c.declared_runway = r.choice(root, "declared_runway", "", kRunways, c.declared_runway);
   read_slip_reference(r, root, "", c.lambda_auto, c.lambda_d, c.lambda_p);
-  if (!c.lambda_auto && !(c.lambda_p > c.lambda_d))
-    r.fail("lambda_p", "must be greater than lambda_d (" + num(c.lambda_d) + "), got " + num(c.lambda_p));
   read_model(r, root, c);
   read_gains_and_hooks(r, root, c);
   return c;

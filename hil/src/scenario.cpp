@@ -396,9 +396,6 @@ void read_controller(const Reader& r, const toml::table& root, const std::string
     if (t->get("wheel_radius_error"))
       cc.wheel_radius_error = r.number(*t, "wheel_radius_error", "controller", Range{-0.05, 0.05, false, false}, 0.0);
   }
-  if (!cc.lambda_auto && !(cc.lambda_p > cc.lambda_d))
-    r.fail("controller.lambda_p", "must be greater than controller.lambda_d (" + num(cc.lambda_d) +
-                                      "), got " + num(cc.lambda_p));
 }
 
 // [sensors]

@@ -137,6 +137,30 @@ std::string Reader::choice(const toml::table& t, const std::string& key, const s
   return v;
 }
 
+void read_slip_reference(const Reader& r, const toml::table& t, const std::string& prefix, bool& lambda_auto,
+                         double& lambda_d, double& lambda_p) {
+  const Range unit_open{0.0, 1.0, true, true};
+  const toml::node* ld = t.get("lambda_d");
+  if (ld && ld->is_string()) {
+    if (ld->as_string()->get() != "auto")
+      r.fail(dotted(prefix, "lambda_d"),
+             "expected a number in (0, 1) or \"auto\", got \"" + ld->as_string()->get() + "\"");
+    lambda_auto = true;
+  } else if (ld) {
+    lambda_auto = false;
+  }
+  if (lambda_auto) {
+    if (t.get("lambda_p"))
+      r.fail(dotted(prefix, "lambda_p"), "must not be given with lambda_d = \"auto\" (the BCU derives it)");
+    return;
+  }
+  lambda_d = r.number(t, "lambda_d", prefix, unit_open, lambda_d);
+  lambda_p = r.number(t, "lambda_p", prefix, unit_open, lambda_p);
+  if (!(lambda_p > lambda_d))
+    r.fail(dotted(prefix, "lambda_p"), "must be greater than " + dotted(prefix, "lambda_d") + " (" + num(lambda_d) +
+                                           "), got " + num(lambda_p));
+}
+
 toml::table parse_toml_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "cannot open file");

@@ -52,8 +52,8 @@ struct Reader {
 };
 
 // lambda_d and lambda_p of table t (a BCU parameter file's top level, a
-// scenario's [controller]) over the values given: a number each, or lambda_d =
-// "auto" (then no lambda_p). Defined in bcu_config.cpp.
+// scenario's [controller]) over the values given: a number each, lambda_p
+// above lambda_d, or lambda_d = "auto" (then no lambda_p).
 void read_slip_reference(const Reader& r, const toml::table& t, const std::string& prefix, bool& lambda_auto,
                          double& lambda_d, double& lambda_p);
 

@@ -13,6 +13,7 @@ usage: check_eva.py --src DIR --out DIR [--frama-c frama-c] [--known FILE] [--pr
 """
 import argparse
 import collections
+import functools
 import os
 import pathlib
 import re
@@ -23,11 +24,14 @@ ALARM = re.compile(r"^\[eva:alarm\] (\S+?):(\d+): Warning:\s*$")
 DEF = re.compile(r"^(?:static\s+)?[A-Za-z_][\w\s\*]*?\b([A-Za-z_]\w*)\s*\([^;]*$")
 
 
-def function_at(path, line, cache={}):
+@functools.lru_cache(maxsize=None)
+def source_lines(path):
+    return path.read_text(errors="replace").splitlines()
+
+
+def function_at(path, line):
     """The name of the C function whose body holds line (the last definition above it)."""
-    if path not in cache:
-        cache[path] = path.read_text(errors="replace").splitlines()
-    text = cache[path]
+    text = source_lines(path)
     for i in range(min(line, len(text)) - 1, -1, -1):
         m = DEF.match(text[i])
         if m and not text[i].startswith((" ", "\t", "/", "*", "#")):
