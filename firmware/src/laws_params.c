@@ -70,5 +70,5 @@ bool abs_slip_blf_init(abs_slip_blf_t *s, const abs_slip_blf_params_t *p)
     s->p = *p;
     abs_slip_blf_reset(s);
     return (p->c1 > 0.0f) && (p->r1 >= 0.0f) && (p->d1_min <= 0.0f) && (p->d1_max >= 0.0f) &&
-           (p->barrier_guard > 0.0f) && (p->barrier_guard < 1.0f);
+           (p->barrier_guard >= ABS_BLF_GUARD_MIN) && (p->barrier_guard < 1.0f);
 }

@@ -16,11 +16,17 @@ static float guarded_error(float e1, float kb, float guard)
 float abs_blf_gradient(float e1, float kb, float guard)
 {
     float e;
+    float den;
     if (!(kb >= ABS_BLF_KB_MIN)) {
         return 0.0f;
     }
     e = guarded_error(e1, kb, guard);
-    return e / ((kb * kb) - (e * e));
+    /* With |e| <= (1 - guard) k_b the denominator is at least
+     * k_b^2 guard (2 - guard), above k_b^2 guard by k_b^2 guard (1 - guard):
+     * the floor never acts on a valid guard, and states the bound the
+     * clamp gives (docs/verification.md, "Run-time errors"). */
+    den = abs_maxf((kb * kb) - (e * e), (kb * kb) * guard);
+    return e / den;
 }
 
 float abs_blf_value(float e1, float kb, float guard)

@@ -8,8 +8,13 @@ tests/coverage_floor.txt. A known alarm that is gone is reported, so the list
 and the floor can be lowered.
 
 usage: check_eva.py --src DIR --out DIR [--frama-c frama-c] [--known FILE] [--precision N]
-  --known: another list of known alarms; --precision: Eva's (default 3). The
-  detection test gives an empty list, at precision 1 (faster).
+                    [--driver FILE] [--every-period]
+  --known: another list of known alarms; --precision: Eva's (default 3);
+  --driver: another driver (relative to --src); --every-period: the BCU
+  driver's frames and step repeated for any number of periods (not gated:
+  docs/verification.md). The detection test gives an empty list and
+  tests/frama/eva_detects_main.c, which breaks the slip law's input contract,
+  at precision 1 (faster).
 """
 import argparse
 import collections
@@ -87,12 +92,16 @@ def main():
     ap.add_argument("--frama-c", default="frama-c")
     ap.add_argument("--known", type=pathlib.Path)
     ap.add_argument("--precision", type=int, default=3)
+    ap.add_argument("--driver", default="tests/frama/eva_bcu_main.c")
+    ap.add_argument("--every-period", action="store_true",
+                    help="the driver's frames and step for any number of periods (EVA_EVERY_PERIOD)")
     a = ap.parse_args()
     src = a.src.resolve()
     a.out.mkdir(parents=True, exist_ok=True)
     files = sorted(str(p.relative_to(src)) for p in (src / "firmware" / "src").glob("*.c"))
-    cmd = [a.frama_c, "-cpp-extra-args=-Ifirmware/include -Ifirmware/src", "-machdep", "x86_64", *files,
-           "tests/frama/eva_bcu_main.c", "-eva", "-eva-precision", str(a.precision), "-eva-no-show-progress",
+    cpp = "-Ifirmware/include -Ifirmware/src" + (" -DEVA_EVERY_PERIOD" if a.every_period else "")
+    cmd = [a.frama_c, "-cpp-extra-args=" + cpp, "-machdep", "x86_64", *files,
+           a.driver, "-eva", "-eva-precision", str(a.precision), "-eva-no-show-progress",
            # a decoder's states kept apart by what it returns: its fields are set on ABS_MSG_OK
            "-eva-split-return", "auto"]
     try:  # frama-c takes relative paths from $PWD, not from the working directory

@@ -194,6 +194,25 @@ TEST(Guards, BarrierGradientFiniteAtAndBeyondTheBarrier) {
     EXPECT_TRUE(std::isfinite(abs_blf_value(1.0e-6f, ABS_BLF_KB_MIN, guard)));
 }
 
+// The gradient's denominator floor k_b^2 guard (what Frama-C Eva needs to see
+// it finite) never acts on a guard abs_slip_blf_init accepts: at the clamp and
+// inside it the gradient is the plain e / (k_b^2 - e^2), bit for bit, and it
+// is finite at the smallest barrier with the smallest guard.
+TEST(Guards, BarrierGradientFloorNeverActsOnAnAcceptedGuard) {
+    for (float guard : {ABS_BLF_GUARD_MIN, 0.001f, 0.02f, 0.5f, 0.999f}) {
+        for (float kb : {ABS_BLF_KB_MIN, 1.0e-3f, 0.03f, 0.05f, 0.19f}) {
+            const float lim = (1.0f - guard) * kb;
+            for (float e : {lim, -lim, 0.5f * lim, 1.0e-3f * kb, 0.0f, 2.0f * kb}) {
+                const float ec = std::fmin(std::fmax(e, -lim), lim);
+                const float plain = ec / ((kb * kb) - (ec * ec));
+                const float z = abs_blf_gradient(e, kb, guard);
+                EXPECT_TRUE(std::isfinite(z)) << "guard " << guard << " kb " << kb << " e " << e;
+                EXPECT_EQ(z, plain) << "guard " << guard << " kb " << kb << " e " << e;
+            }
+        }
+    }
+}
+
 TEST(Guards, SlipLawFiniteWithZeroInputGain) {
     abs_bcu_params_t bp;
     abs_bcu_default_params(&bp, ABS_ALG_NSMCR);

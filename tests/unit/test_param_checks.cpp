@@ -172,7 +172,9 @@ TEST(ParamChecks, EveryLawRefusesEachBoundOnItsOwn) {
     each_alone_refused<abs_slip_blf_params_t, abs_slip_blf_t>("blf", d.blf, abs_slip_blf_init,
         {BREAK(abs_slip_blf_params_t, c1, 0.0f), BREAK(abs_slip_blf_params_t, r1, -1.0f),
          BREAK(abs_slip_blf_params_t, d1_min, 1.0f), BREAK(abs_slip_blf_params_t, d1_max, -1.0f),
-         BREAK(abs_slip_blf_params_t, barrier_guard, 0.0f), BREAK(abs_slip_blf_params_t, barrier_guard, 1.0f)});
+         BREAK(abs_slip_blf_params_t, barrier_guard, 0.0f),
+         BREAK(abs_slip_blf_params_t, barrier_guard, 0.5f * ABS_BLF_GUARD_MIN),
+         BREAK(abs_slip_blf_params_t, barrier_guard, 1.0f)});
     // the ETM: every mode it has is accepted, any other refused, each bound alone
     for (abs_etm_mode_t m : {ABS_ETM_NONE, ABS_ETM_FIXED, ABS_ETM_RELATIVE}) {
         abs_etm_params_t e = d.etm;

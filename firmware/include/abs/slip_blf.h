@@ -43,6 +43,10 @@ void abs_slip_blf_reset(abs_slip_blf_t *s);
  * the gradient overflow; both functions give 0 for it, as for kb <= 0. The
  * barriers the BCU uses are 0.03-0.05 (Frama-C Eva, docs/verification.md). */
 #define ABS_BLF_KB_MIN 1.0e-6f
+/* The smallest barrier_guard abs_slip_blf_init accepts: with it the
+ * gradient's denominator floor k_b^2 guard (abs_blf_gradient) is a normal
+ * float for every barrier above ABS_BLF_KB_MIN. The BCU's is 0.02. */
+#define ABS_BLF_GUARD_MIN 1.0e-4f
 /* z of the BLF for error e1 and barrier kb, guarded (see above). */
 float abs_blf_gradient(float e1, float kb, float guard);
 /* The Lyapunov function V_BLF of eq. (13) (guarded likewise). */
