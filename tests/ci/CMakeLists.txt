@@ -20,7 +20,7 @@ add_test(NAME ci.requirements_detects
                  --tests-list ${CMAKE_CURRENT_SOURCE_DIR}/requirements_fixture/tests.txt)
 set_tests_properties(ci.requirements ci.requirements_detects PROPERTIES LABELS unit TIMEOUT 60)
 set_tests_properties(ci.requirements_detects PROPERTIES
-  PASS_REGULAR_EXPRESSION "BAD-1: no test Suite.Missing in the build.*BAD-2 names no test.*claims\\.cpp:1: claims NOPE-7.*3 requirements, 2 distinct tests, 2 claims; FAIL")
+  PASS_REGULAR_EXPRESSION "BAD-3 names no regulation.*BAD-1: no test Suite.Missing in the build.*BAD-2 names no test.*claims\\.cpp:1: claims NOPE-7.*4 requirements, 2 distinct tests, 2 claims; FAIL")
 
 # The HAL by role (docs/hal.md): no target includes another target's header
 # (only the interfaces one publishes for another), no target's source is
