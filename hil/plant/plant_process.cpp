@@ -651,11 +651,11 @@ int run(const Options& o) {
   if (!configure(o, sc, alg, status_every, bcu_params)) return 2;
   const double dt = sc.simulation.bcu_period_s;
   const bool lockstep = bus.lockstep();
-  // before real time: the oracle is a whole simulated stop, and run between
-  // "BCU ready" and the first period at SCHED_FIFO it held the CPU a
-  // free-running BCU shares with the plant (a 25-45 ms BCU_STATUS silence
-  // under the sanitizers, docs/hil.md)
-  const double oracle_m = abs_plant::oracle_distance(sc);
+  // before real time: the oracle and the actuator bound are whole simulated
+  // stops, and run between "BCU ready" and the first period at SCHED_FIFO the
+  // oracle alone held the CPU a free-running BCU shares with the plant (a
+  // 25-45 ms BCU_STATUS silence under the sanitizers, docs/hil.md)
+  const abs_hil::StopReferences refs = abs_hil::stop_references(sc);
   static BusLink link(o, sc);  // static: large, and reached by the LCM callbacks
   g_link = &link;
 
@@ -688,7 +688,7 @@ int run(const Options& o) {
   }
 
   // --- the loop ---
-  const abs_hil::LoopResult res = abs_hil::run_closed_loop(sc, alg, link, o.progress, oracle_m);
+  const abs_hil::LoopResult res = abs_hil::run_closed_loop(sc, alg, link, o.progress, refs);
   const double wall_s = link.started ? static_cast<double>(abs_monotonic_ns() - link.wall_start) / 1e9 : 0.0;
   if (!res.completed) {
     std::fprintf(stderr, "%s: run failed: %s\n", kProg, res.failure.c_str());

@@ -52,7 +52,7 @@ void ReactingPilot::see(double t, bool status_seen, uint16_t status_word, uint32
 }
 
 LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& link, bool progress,
-                           double oracle_m) {
+                           StopReferences refs) {
   const double dt = sc.simulation.bcu_period_s;
   const int n = sc.aircraft.n_wheels;
   abs_plant::Plant plant(sc);
@@ -61,7 +61,7 @@ LoopResult run_closed_loop(const Scenario& sc, const std::string& alg, BcuLink& 
   FaultInjector faults(sc.faults, dt, sc.sensors.seed);  // [[fault]] entries (docs/scenarios.md)
   const double nan = std::nan("");
   Scorer scorer(sc, alg, sc.controller.lambda_auto ? nan : sc.controller.lambda_d,
-                sc.controller.lambda_auto ? nan : sc.controller.lambda_p, oracle_m);
+                sc.controller.lambda_auto ? nan : sc.controller.lambda_p, refs);
 
   ReactingPilot pilot(sc.pilot.caution_reaction_s, technique_demand_pa(sc), sc.pilot.caution_release_s);
   LoopResult res;

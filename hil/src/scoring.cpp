@@ -55,14 +55,20 @@ double ReleaseTracker::longest_s() const {
   return m;
 }
 
+StopReferences stop_references(const abs_hil::Scenario& sc) {
+  return StopReferences{abs_plant::oracle_distance(sc), abs_plant::actuator_bound_distance(sc)};
+}
+
 Scorer::Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p,
-               double oracle_m)
+               StopReferences refs)
     : sc_(sc), dt_(sc.simulation.bcu_period_s), n_(sc.aircraft.n_wheels) {
   r_.scenario = sc.name;
   r_.algorithm = algorithm;
   r_.lambda_d = lambda_d;
   r_.lambda_p = lambda_p;
-  r_.oracle_distance_m = std::isnan(oracle_m) ? abs_plant::oracle_distance(sc) : oracle_m;
+  r_.oracle_distance_m = std::isnan(refs.oracle_m) ? abs_plant::oracle_distance(sc) : refs.oracle_m;
+  r_.actuator_bound_distance_m =
+      std::isnan(refs.actuator_bound_m) ? abs_plant::actuator_bound_distance(sc) : refs.actuator_bound_m;
   for (const auto& seg : sc.runway) {
     const abs_plant::TyrePeak pk = seg.tyre.peak();
     mu_peak_.push_back(pk.mu_peak);
@@ -131,6 +137,7 @@ RunRecord Scorer::finish(const abs_plant::PlantState& st, bool stopped) {
   r_.distance_m = st.s;
   r_.stop_time_s = st.t;
   r_.oracle_ratio = r_.oracle_distance_m > 0 ? r_.distance_m / r_.oracle_distance_m : 0.0;
+  r_.actuator_bound_ratio = r_.actuator_bound_distance_m > 0 ? r_.distance_m / r_.actuator_bound_distance_m : 0.0;
   r_.slip_rms_error = sq_time_ > 0 ? std::sqrt(sq_ / sq_time_) : 0.0;  // NaN (null) in auto mode
   if (r_.lambda_mode == "auto") r_.max_overshoot = std::nan("");
   r_.slip_efficiency = mu_peak_int_ > 0 ? mu_int_ / mu_peak_int_ : 0.0;
@@ -150,6 +157,8 @@ Json record_json(const RunRecord& r) {
   o["stop_time_s"] = json_number(r.stop_time_s);
   o["oracle_distance_m"] = json_number(r.oracle_distance_m);
   o["oracle_ratio"] = json_number(r.oracle_ratio);
+  o["actuator_bound_distance_m"] = json_number(r.actuator_bound_distance_m);
+  o["actuator_bound_ratio"] = json_number(r.actuator_bound_ratio);
   o["lambda_mode"] = r.lambda_mode;
   o["lambda_d"] = json_number(r.lambda_d);
   o["lambda_p"] = json_number(r.lambda_p);
@@ -189,11 +198,13 @@ std::string to_json(const RunRecord& r) { return json_text(record_json(r)); }
 std::string summary(const RunRecord& r) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "%-12s %-6s %s  distance %.1f m (oracle %.1f m, ratio %.4f)  time %.2f s\n"
+                "%-12s %-6s %s  distance %.1f m (oracle %.1f m, ratio %.4f; actuator bound %.1f m, ratio %.4f)"
+                "  time %.2f s\n"
                 "  max slip %.4f (after 0.3 s %.4f, lambda_p %.3f: %s)  slip RMS err %.4f  efficiency %.3f\n"
                 "  trigger ratio %.3f  chattering %.1f rad/s^2  bus load %.1f %%  locked %.3f s  [%s/%s]\n",
                 r.scenario.c_str(), r.algorithm.c_str(), r.stopped ? "stopped" : "NOT STOPPED",
-                r.distance_m, r.oracle_distance_m, r.oracle_ratio, r.stop_time_s, r.max_slip,
+                r.distance_m, r.oracle_distance_m, r.oracle_ratio, r.actuator_bound_distance_m,
+                r.actuator_bound_ratio, r.stop_time_s, r.max_slip,
                 r.max_slip_after_onset, r.lambda_p,
                 r.lambda_mode == "auto" ? "auto" : (r.max_slip_after_onset < r.lambda_p ? "kept" : "EXCEEDED"),
                 r.slip_rms_error, r.slip_efficiency, r.trigger_ratio, r.chattering, 100.0 * r.bus_load,

@@ -93,6 +93,19 @@ TEST(Comparison, EveryAlgorithmStopsOnDryAndWet) {
     }
 }
 
+// The actuator bound is a lower bound: no algorithm stops shorter, on any
+// Table 1 runway, and the bound is never shorter than the oracle
+// (docs/performance.md "The actuator bound").
+TEST(Comparison, NoAlgorithmStopsShorterThanTheActuatorBound) {
+  for (const char* rw : {"dry", "wet", "icy"})
+    for (const char* alg : {"pid", "qlf", "blf", "bsmc", "nsmc", "nsmcf", "nsmcr"}) {
+      const auto& r = cached(rw, alg);
+      EXPECT_GE(r.actuator_bound_distance_m, r.oracle_distance_m) << rw << " " << alg;
+      EXPECT_GE(r.actuator_bound_ratio, 1.0) << rw << " " << alg;
+      EXPECT_NEAR(r.actuator_bound_ratio * r.actuator_bound_distance_m, r.distance_m, 1e-9) << rw << " " << alg;
+    }
+}
+
 TEST(Record, CarriesEveryFieldOfTheContract) {
   std::string j = abs_hil::to_json(cached("dry", "nsmcr"));
   for (const char* k : {"scenario", "algorithm", "stopped", "distance_m", "stop_time_s", "oracle_distance_m",

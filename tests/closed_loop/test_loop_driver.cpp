@@ -62,23 +62,29 @@ TEST(LoopDriver, AForwardingLinkReproducesRunInProcess) {
   EXPECT_EQ(link.restarts[0], 1000u);
 }
 
-TEST(LoopDriver, AnOracleGivenBeforehandIsTheRecordsAndNothingElseChanges) {
-  // abs-plant computes the oracle before it goes real time and hands it in
+TEST(LoopDriver, ReferencesGivenBeforehandAreTheRecordsAndNothingElseChanges) {
+  // abs-plant computes the oracle and the actuator bound before it goes real time and hands them in
   const abs_hil::Scenario sc = abs_hil::load_scenario(kDir + "/dry.toml");
   abs_hil::RunOptions opt;
   RecordingLink own(sc, opt);
   const abs_hil::LoopResult a = abs_hil::run_closed_loop(sc, sc.controller.algorithm, own, false);
   ASSERT_TRUE(a.completed);
   EXPECT_GT(a.record.oracle_distance_m, 400.0);
+  EXPECT_GE(a.record.actuator_bound_distance_m, a.record.oracle_distance_m);
   RecordingLink given(sc, opt);
-  const abs_hil::LoopResult b =
-      abs_hil::run_closed_loop(sc, sc.controller.algorithm, given, false, 2.0 * a.record.oracle_distance_m);
+  const abs_hil::LoopResult b = abs_hil::run_closed_loop(
+      sc, sc.controller.algorithm, given, false,
+      abs_hil::StopReferences{2.0 * a.record.oracle_distance_m, 3.0 * a.record.actuator_bound_distance_m});
   ASSERT_TRUE(b.completed);
   EXPECT_EQ(b.record.oracle_distance_m, 2.0 * a.record.oracle_distance_m);
   EXPECT_NEAR(b.record.oracle_ratio, 0.5 * a.record.oracle_ratio, 1e-12);
+  EXPECT_EQ(b.record.actuator_bound_distance_m, 3.0 * a.record.actuator_bound_distance_m);
+  EXPECT_NEAR(b.record.actuator_bound_ratio, a.record.actuator_bound_ratio / 3.0, 1e-12);
   abs_hil::RunRecord same = b.record;
   same.oracle_distance_m = a.record.oracle_distance_m;
   same.oracle_ratio = a.record.oracle_ratio;
+  same.actuator_bound_distance_m = a.record.actuator_bound_distance_m;
+  same.actuator_bound_ratio = a.record.actuator_bound_ratio;
   EXPECT_EQ(abs_hil::to_json(same), abs_hil::to_json(a.record));
 }
 

@@ -106,6 +106,7 @@ TEST(RecordJson, ContractKeysInOrderNaNAsNull) {
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   const std::vector<std::string> want = {
       "scenario", "algorithm", "stopped", "distance_m", "stop_time_s", "oracle_distance_m", "oracle_ratio",
+      "actuator_bound_distance_m", "actuator_bound_ratio",
       "lambda_mode", "lambda_d", "lambda_p", "max_slip", "max_slip_after_onset", "max_overshoot",
       "slip_rms_error", "slip_efficiency", "trigger_ratio", "chattering", "bus_load", "locked_wheel_s",
       "max_time_over_peak_s", "antiskid_time_s", "release_time_s", "reference_escalated_s", "caution_first_s",

@@ -110,3 +110,70 @@ TEST(plant_oracle, UnstoppedWithinTmax) {
   EXPECT_FALSE(r.stopped);
   EXPECT_NEAR(r.time_s, 20.0, 0.002);
 }
+
+// The actuator bound (docs/performance.md "The actuator bound").
+
+TEST(plant_actuator_bound, ReachablePressureIsTheMotorsRampCappedByThePedalAndPMax) {
+  const AircraftParams p;  // the reference aircraft: 1.59e8 Pa/s at w_max, tau_m 5 ms
+  const double k = p.cb * p.l0 / (2.0 * M_PI) * p.w_max;
+  EXPECT_DOUBLE_EQ(reachable_pressure(p, 0.01, -1.0, 0.0), 0.0);   // pedal not pressed
+  EXPECT_DOUBLE_EQ(reachable_pressure(p, 0.01, 0.02, 10e6), 0.0);  // before it was
+  const double u = 0.03;
+  EXPECT_NEAR(reachable_pressure(p, 0.01 + u, 0.01, 10e6), k * (u - p.tau_m * (1.0 - std::exp(-u / p.tau_m))), 1e-3);
+  EXPECT_NEAR(reachable_pressure(p, 0.01 + u, 0.01, 10e6), 4.0e6, 0.1e6);  // about 25 ms to 4 MPa after the lag
+  EXPECT_DOUBLE_EQ(reachable_pressure(p, 0.5, 0.0, 20e6), p.p_max);
+  EXPECT_DOUBLE_EQ(reachable_pressure(p, 0.5, 0.0, 3e6), 3e6);
+}
+
+// A case solved by hand: no lift, drag, thrust, rolling friction, load transfer
+// or wheel damping, a motor without lag, a light wheel and a slow screw. The
+// brake force rises as n K_b k t / R (k = c_b L_0 w_max / 2 pi) until it meets
+// the peak n mu_pk N_m at t1 and stays there; before t1 the deceleration is
+// linear in t, after it constant.
+TEST(plant_actuator_bound, MatchesTheHandSolutionOfALinearRamp) {
+  PlantConfig sc = reference_plant_config();
+  AircraftParams& p = sc.aircraft;
+  p.cy = p.cx = p.ti = p.kt = p.mu_r = p.hc = p.wheel_damping = 0.0;
+  p.tau_m = 1e-6;
+  p.wheel_inertia = 0.01;
+  p.w_max = 100.0;
+  const double k = p.cb * p.l0 / (2.0 * M_PI) * p.w_max;
+  const double n = p.n_wheels, Nm = p.mass * p.g * p.b / (n * (p.a + p.b));
+  const double Fpk = n * sc.runway[0].tyre.peak().mu_peak * Nm;
+  ASSERT_LT(Fpk / n * p.wheel_radius / p.kb, p.p_max);  // the peak is within the brake's reach
+  const double t1 = Fpk * p.wheel_radius / (n * p.kb * k);  // about 0.55 s
+  const double a = Fpk / p.mass;
+  const double v1 = sc.v0 - 0.5 * a * t1, s1 = sc.v0 * t1 - a * t1 * t1 / 6.0;
+  const double hand = s1 + (v1 * v1 - p.stop_speed * p.stop_speed) / (2.0 * a);
+  const OracleResult b = actuator_bound_run(sc);
+  ASSERT_TRUE(b.stopped);
+  EXPECT_NEAR(b.distance_m / hand, 1.0, 2e-4) << b.distance_m << " vs " << hand;
+  // the oracle, at the peak from t = 0, is shorter by v0 t1 / 2 - a t1^2 / 24
+  EXPECT_NEAR(hand - oracle_distance(sc), 0.5 * sc.v0 * t1 - a * t1 * t1 / 24.0, 0.05);
+}
+
+TEST(plant_actuator_bound, NeverShorterThanTheOracleAndTheOracleForAFastActuator) {
+  for (const char* name : {"dry", "wet", "icy", "auto/ice_to_dry", "surprise/dry_to_ice", "pacejka"}) {
+    Scenario sc = shipped(std::string(name) == "pacejka" ? "dry" : name);
+    if (std::string(name) == "pacejka") sc.runway[0].tyre = TyreModel::make_pacejka(10.0, 1.9, 1.0, 0.97);
+    const double oracle = oracle_distance(sc), bound = actuator_bound_distance(sc);
+    EXPECT_GE(bound, oracle) << name;
+    EXPECT_LT(bound / oracle, 1.01) << name;
+    Scenario fast = sc;
+    fast.aircraft.w_max *= 1000.0;
+    fast.aircraft.tau_m = 1e-5;
+    const double fast_bound = actuator_bound_distance(fast);
+    EXPECT_GE(fast_bound, oracle_distance(fast) * (1.0 - 1e-6)) << name;  // to the integrations' own error
+    EXPECT_LE(fast_bound, bound) << name;
+    EXPECT_LT(fast_bound / oracle_distance(fast) - 1.0, 5e-4) << name;  // what is left: the wheel's spin-down
+  }
+}
+
+TEST(plant_actuator_bound, ALightPedalBoundsThePressure) {
+  Scenario sc = shipped("dry");
+  const double full = actuator_bound_distance(sc);
+  sc.pilot.demand_pa = 2.0e6;  // under the 4 MPa the dry peak needs
+  const OracleResult light = actuator_bound_run(sc);
+  ASSERT_TRUE(light.stopped);
+  EXPECT_GT(light.distance_m, 1.5 * full);
+}

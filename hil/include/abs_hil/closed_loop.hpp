@@ -117,13 +117,14 @@ struct LoopResult {
 // to_bcu] -> link.exchange -> [faults: to_plant] -> PlantNodes::receive ->
 // EMAC-held commands -> Scorer::sample -> link.period_done -> Plant::step.
 // The record's distance and time are interpolated to the stop-speed crossing.
-// oracle_m: the scenario's oracle stopping distance (abs_plant::oracle_distance)
-// when the caller has it already; NaN computes it here, before the first
-// period. A real-time plant computes it before it takes its CPU, because the
-// oracle is a whole simulated stop (6-7 ms for dry.toml; 22 ms under the sanitizers)
-// that would hold the CPU a free-running BCU shares with it.
+// refs: the scenario's oracle and actuator-bound distances (stop_references)
+// when the caller has them already; NaN computes them here, before the first
+// period. A real-time plant computes them before it takes its CPU, because each
+// is a whole simulated stop (the oracle 6-7 ms for dry.toml, 22 ms under the
+// sanitizers; the bound a few times that) that would hold the CPU a
+// free-running BCU shares with it.
 LoopResult run_closed_loop(const Scenario& sc, const std::string& algorithm, BcuLink& link,
-                           bool progress, double oracle_m = std::nan(""));
+                           bool progress, StopReferences refs = {});
 
 // What RunOptions::on_period sees after each period's BCU step.
 struct PeriodView {

@@ -16,6 +16,17 @@
 
 namespace abs_hil {
 
+// What a stop is measured against: the oracle (every main wheel at the peak
+// from brake application) and the actuator bound. NaN: not computed yet.
+struct StopReferences {
+  double oracle_m = std::nan("");
+  double actuator_bound_m = std::nan("");
+};
+
+// Both, for scenario sc (a whole simulated stop each: a real-time plant
+// computes them before it takes its CPU).
+StopReferences stop_references(const abs_hil::Scenario& sc);
+
 struct RunRecord {
   std::string scenario;
   std::string algorithm;
@@ -24,6 +35,10 @@ struct RunRecord {
   double stop_time_s = 0.0;
   double oracle_distance_m = 0.0;
   double oracle_ratio = 0.0;
+  // the shortest stop any controller could make with this actuator
+  // (abs_plant::actuator_bound_run, docs/performance.md), and distance / it
+  double actuator_bound_distance_m = 0.0;
+  double actuator_bound_ratio = 0.0;
   std::string lambda_mode = "fixed";  // "auto": the BCU finds the peak (lambda_d, lambda_p are null)
   double lambda_d = 0.0;
   double lambda_p = 0.0;
@@ -97,10 +112,10 @@ class ReleaseTracker {
 class Scorer {
  public:
   // lambda_d, lambda_p: NaN when the BCU runs lambda_d = "auto" (slip error
-  // statistics are then not defined and reported as null); oracle_m: the
-  // scenario's oracle distance if known, NaN to compute it here
+  // statistics are then not defined and reported as null); refs: the
+  // scenario's oracle and actuator-bound distances, each NaN to compute it here
   Scorer(const abs_hil::Scenario& sc, const std::string& algorithm, double lambda_d, double lambda_p,
-         double oracle_m = std::nan(""));
+         StopReferences refs = {});
 
   // One BCU period: plant state at its start, the EMAC-held commands after the
   // period's frames, the wheel modes last reported by BCU_STATUS (2 bits per

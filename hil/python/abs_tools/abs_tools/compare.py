@@ -29,6 +29,7 @@ from abs_tools.sim import RUNWAYS, SCENARIOS, algorithms, cpu_count, load_trace,
 COLUMNS = [
     ("distance_m", "distance (m)", "{:.1f}"),
     ("oracle_ratio", "x oracle", "{:.4f}"),
+    ("actuator_bound_ratio", "x actuator bound", "{:.4f}"),
     ("stop_time_s", "stop (s)", "{:.2f}"),
     ("max_slip_after_onset", "max slip >0.3 s", "{:.4f}"),
     ("lambda_p", "lambda_p", "{:.2f}"),
@@ -89,6 +90,7 @@ DECLARED = {"dry": {"lambda_d": 0.12, "lambda_p": 0.17, "declared_runway": "dry"
             "icy": {"lambda_d": 0.05, "lambda_p": 0.08, "declared_runway": "icy"}}
 SWITCHING = {"dry_to_wet": "dry", "wet_to_ice": "wet", "ice_to_dry": "icy", "mixed": "dry"}
 AUTO_COLUMNS = [("distance_m", "distance (m)", "{:.1f}"), ("oracle_ratio", "x oracle", "{:.4f}"),
+                ("actuator_bound_ratio", "x actuator bound", "{:.4f}"),
                 ("max_slip_after_onset", "max slip >0.3 s", "{:.3f}"),
                 ("max_time_over_peak_s", "longest >peak+0.03 (s)", "{:.3f}"),
                 ("locked_wheel_s", "locked (s)", "{:.3f}"), ("slip_efficiency", "slip eff.", "{:.3f}"),
