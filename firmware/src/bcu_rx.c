@@ -220,7 +220,7 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx)
         ctx->rdu_ok[k] = in->seen_rdu[k] && (in->age_rdu[k] <= p->sensor_timeout_periods);
         if ((k < banks) && !ctx->rdu_ok[k]) {
             fault |= ABS_FAULT_RDU_TIMEOUT;
-        } else if ((k < banks) && in->seen_rdu[k] && (in->age_rdu[k] > p->gap_hold_periods)) {
+        } else if ((k < banks) && (in->age_rdu[k] > p->gap_hold_periods)) { /* rdu_ok here: seen */
             fault |= ABS_FAULT_INPUT_GAP;
         } else {
             /* fresh, or a bank this unit does not have */

@@ -1781,3 +1781,485 @@ TEST(Protections, DeadReadingsAreNoFreeWheels) {
     for (int k = 0; k < 200; ++k) t.step(40.0f - 0.001f * static_cast<float>(k), 0.0f, 0.0f, 0.0f, 0.0f);
     EXPECT_EQ(t.s.ground_bad, 0u);
 }
+
+// ---- MC/DC of protections.c: the decisions' conditions one at a time
+
+// The ground speed from bank B alone (bank A's frame flags it invalid): used
+// while B's frame carries it valid, and each of B's fresh samples is range
+// checked; B's frame flagging it invalid too leaves no ground speed.
+TEST(Protections, TheGroundSpeedOfBankBAloneIsUsedAndCheckedWhileItsFrameCarriesIt) {
+    Prot t;
+    const float w = Prot::w(50.0f, 0.1f);
+    t.in.rdu_ok[1] = true;
+    t.in.rdu_fresh[1] = true;
+    t.in.ground_valid[0] = false;
+    t.in.ground_valid[1] = true;
+    abs_prot_output_t o = t.step(50.0f, w, w);
+    EXPECT_TRUE(o.ground_ok) << "bank B carries it";
+    o = t.step(150.0f, w, w);  // above ground_speed_max_mps: B's fresh sample is checked
+    EXPECT_FALSE(o.ground_ok);
+    EXPECT_EQ(t.s.implausible_samples, 1u);
+    for (int k = 0; k < 25; ++k) o = t.step(50.0f, w, w);
+    EXPECT_TRUE(o.ground_ok);
+    t.in.ground_valid[1] = false;  // B's frame flags it too
+    o = t.step(50.0f, w, w);
+    EXPECT_FALSE(o.ground_ok);
+    EXPECT_TRUE(o.fault & ABS_FAULT_GROUND_SENSOR);
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+}
+
+// A ground speed frozen above the aircraft a second time in a landing is no
+// freeze but an offset: blamed for the landing (CROSS), not only until the
+// reading changes (FROZEN, the first time).
+TEST(Protections, AGroundSpeedFrozenAboveTheAircraftASecondTimeIsBlamedForTheLanding) {
+    Prot t;
+    abs_prot_output_t o{};
+    float v = 18.0f;
+    for (int k = 0; k < 50; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+    ASSERT_TRUE(o.ground_ok);
+    for (int round = 0; round < 2; ++round) {
+        const float frozen = v + 0.5f;
+        int condemned = -1;
+        for (int k = 0; k < 200 && condemned < 0; ++k) {
+            o = t.step(frozen, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+            if (!o.ground_ok) condemned = k;
+        }
+        EXPECT_NEAR(condemned, 30, 1) << round;
+        // the reading changes again, the wheels slowing with the aircraft
+        for (int k = 0; k < 100; ++k, v -= 0.004f) {
+            o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+        }
+        if (round == 0) {
+            EXPECT_TRUE(o.ground_ok) << "the first freeze: believed again once it changes";
+            EXPECT_EQ(t.s.ground_bad, 0u);
+        } else {
+            EXPECT_FALSE(o.ground_ok) << "the second: an offset, for the landing";
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+        }
+    }
+}
+
+// Every wheel faster than a ground speed that does not fall, the rims
+// standing too: the wheels neither stand while the aircraft slows nor move
+// with it, and the check waits; after ABS_FOLLOW_WAIT_PERIODS (500) it
+// blames the ground speed as the other checks do, not before.
+TEST(Protections, ACheckThatCannotTellWaitsHalfASecondThenBlamesTheGroundSpeed) {
+    Prot t;
+    abs_prot_output_t o{};
+    int blamed = -1;
+    for (int k = 0; k < 1000 && blamed < 0; ++k) {
+        o = t.step(30.0f, Prot::w(40.0f, 0.0f), Prot::w(40.0f, 0.0f));
+        if (!o.ground_ok) blamed = k;
+    }
+    // overspeed_confirm_periods (10), then the 500 periods' wait
+    EXPECT_NEAR(blamed, 10 + 500, 3);
+    EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+    EXPECT_TRUE(o.wheel_ok[0] && o.wheel_ok[1]);
+}
+
+// Every wheel released and none spinning up for release_timeout_s while the
+// ground speed falls (8 m/s^2) and the readings stand: no wheel follows the
+// aircraft, so every wheel speed is condemned (each released for
+// sensor_release_s) and the ground speed kept. Under a ground speed that does
+// not fall the ground speed is blamed (EveryWheelReleasedAndNotSpinningUp...).
+TEST(Protections, EveryWheelReleasedWhoseReadingStandsWhileTheAircraftSlowsIsCondemned) {
+    Prot t;
+    abs_prot_output_t o{};
+    float v = 50.0f;
+    int condemned = -1;
+    for (int k = 0; k < 1200 && condemned < 0; ++k, v -= 8e-3f) {
+        o = t.step(v, 10.0f, 10.0f);  // rims at 3.5 m/s: locked, both released at once
+        if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) condemned = k;
+    }
+    EXPECT_NEAR(condemned, 1000 + 3, 3) << "at release_timeout_s";
+    EXPECT_TRUE(o.ground_ok);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+    EXPECT_TRUE(o.release[0] && o.release[1]) << "each released for sensor_release_s";
+    EXPECT_FALSE(o.wheel_ok[0] || o.wheel_ok[1]);
+}
+
+// firm_no_slip needs a partner to compare with: a wheel reading no slip
+// under a brake that rises to 10 MPa (the frozen case of
+// AWheelReadingTooLittleSlipForItsBrakeIsCondemned) is condemned after 20
+// periods beside a braked partner that reads a slip; not on a single-wheel
+// aircraft (thin_every's, once the aircraft has slowed 1 m/s), nor beside a
+// partner whose reading the RDU flags invalid, nor beside one whose brake is
+// released (its slip is no measure of what a brake holds).
+TEST(Protections, AWheelReadingTooLittleSlipIsJudgedOnlyAgainstAPlausibleBrakedPartner) {
+    enum class Case { partnered, single, partner_invalid, partner_released };
+    for (const Case c : {Case::partnered, Case::single, Case::partner_invalid, Case::partner_released}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        if (c == Case::single) t.in.n_wheels = 1;
+        if (c == Case::partner_invalid) t.in.wheel_valid[1] = false;
+        const float p1 = c == Case::partner_released ? 0.0f : 3e6f;
+        const float v0 = 80.0f;
+        float v = v0;
+        float p0 = 0.0f;
+        int condemned = -1;
+        uint32_t seed = 5u;
+        auto noise = [&seed]() {
+            seed = seed * 1664525u + 1013904223u;
+            return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+        };
+        for (int k = 0; k < 150 && condemned < 0; ++k, v -= 2e-3f) {
+            p0 = std::min(p0 + 1e8f * 1e-3f, 10e6f);
+            t.step(v, Prot::w(v0, 0.0f) + noise(), Prot::w(v, 0.05f), p0, p1);
+            if (t.s.wheel_bad[0]) condemned = k;
+        }
+        if (c == Case::partnered) {
+            EXPECT_GE(condemned, 20);
+            EXPECT_LE(condemned, 30);
+        } else {
+            EXPECT_LT(condemned, 0) << static_cast<int>(c);
+        }
+        EXPECT_FALSE(t.s.wheel_bad[1]) << static_cast<int>(c);
+    }
+}
+
+// A pressure reading that is no number while its brake is at rest is no
+// rest: the rest starts again on the next reading (a reading offset 1.6 MPa
+// from power-up, as in the offset case of
+// AWheelReadingTooLittleSlipForItsBrakeIsCondemned, keeps its 1.6 MPa rest,
+// and its wheel, at 0.1 % of slip under 0.4 MPa of true brake, is not
+// condemned). Taken as a rest of 0, the brake would count from 0: 2 MPa at
+// 0.1 % of slip, condemned. The tyre's filters skip that sample too.
+TEST(Protections, APressureReadingThatIsNoNumberAtRestStartsTheRestAgain) {
+    for (const bool nan_at_rest : {false, true}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        float v = 80.0f;
+        int condemned = -1;
+        for (int k = 0; k < 160 && condemned < 0; ++k, v -= 2e-3f) {
+            const int applied = k - 10;  // 10 periods at rest first
+            const float x0 = applied <= 0 ? 0.0f : std::min(1e8f * 1e-3f * static_cast<float>(applied), 2.0e6f);
+            const float p0 = (nan_at_rest && k == 3) ? std::nanf("") : std::max(1.6e6f, x0);
+            t.step_x(v, Prot::w(v, 0.001f), Prot::w(v, 0.05f), p0, 3e6f, x0, 3e6f);
+            if (k == 3) {
+                EXPECT_EQ(t.s.rest_on[0], !nan_at_rest);
+                EXPECT_TRUE(std::isfinite(t.s.ty_pf[0])) << "the tyre's filters skip it";
+            }
+            if (t.s.wheel_bad[0]) condemned = k;
+        }
+        EXPECT_EQ(t.s.rest_pa[0], 1.6e6f) << nan_at_rest;
+        EXPECT_LT(condemned, 0) << nan_at_rest;
+    }
+}
+
+// The observer's alarm on a single-wheel aircraft: a ground speed that runs
+// ahead of what the one brake implies (frozen) has no second brake to put the
+// alarm on, and its live wheel follows the aircraft: the ground speed is
+// blamed, the wheel kept.
+TEST(Protections, AnObserverAlarmOnASingleWheelAircraftBlamesTheGroundSpeed) {
+    Prot t;
+    t.in.n_wheels = 1;
+    t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+    const float a = t.in.decel_per_pa * 5e6f;
+    float v = 60.0f;
+    int blamed_at = -1;
+    abs_prot_output_t o{};
+    for (int k = 0; k < 1000 && blamed_at < 0; ++k) {
+        v -= a * 1e-3f;
+        o = t.step(k >= 200 ? 59.4f : v, Prot::w(v, 0.1f), 0.0f);
+        if (!o.ground_ok) blamed_at = k;
+    }
+    EXPECT_GE(blamed_at, 200);
+    EXPECT_LE(blamed_at, 200 + 400);
+    EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_CROSS);
+    EXPECT_TRUE(o.wheel_ok[0]);
+    EXPECT_FALSE(t.s.wheel_bad[0]);
+}
+
+// An aircraft without wheels (n_wheels 0): no brake model and no free wheel,
+// so neither the observer nor the free-wheel check judges the ground speed: a
+// reading that falls faster than anything would brake it and then repeats bit
+// for bit is kept (with a wheel, the observer blames the fall:
+// AGroundSpeedThatSlowsFasterThanBrakesAndDragAllowIsBlamed).
+TEST(Protections, WithoutWheelsNoCheckJudgesTheGroundSpeed) {
+    Prot t;
+    t.in.n_wheels = 0;
+    t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+    float v = 60.0f;
+    for (int k = 0; k < 2000; ++k) {
+        if (k < 1000) v -= 5e-3f;  // 5 m/s^2, then frozen
+        const abs_prot_output_t o = t.step(v, 0.0f, 0.0f);
+        ASSERT_TRUE(o.ground_ok) << k;
+        ASSERT_EQ(o.fault, 0u) << k;
+    }
+    EXPECT_FALSE(t.s.obs_on);
+    EXPECT_EQ(t.s.ground_repeat, 0u);
+    EXPECT_EQ(t.s.bg_cusum_mps, 0.0f);
+}
+
+// The free-wheel check reads the wheels only from a bank whose frames come:
+// with bank A (the wheels') timed out and the ground speed on bank B, a
+// ground speed stuck above the aircraft is not blamed by readings that are
+// no longer new (with bank A: 30 repeats,
+// AGroundSpeedStuckAboveTheAircraftIsCondemnedOnceTheFreeWheelsReadItsSlip).
+TEST(Protections, TheFreeWheelCheckDoesNotReadWheelsWhoseBankIsLost) {
+    for (const bool bank_a : {true, false}) {
+        Prot t;
+        t.in.rdu_ok[1] = true;
+        t.in.rdu_fresh[1] = true;
+        abs_prot_output_t o{};
+        float v = 18.0f;
+        for (int k = 0; k < 50; ++k, v -= 0.004f) o = t.step(v, Prot::w(v, 0.001f), Prot::w(v, 0.0015f), 0.0f, 0.0f);
+        ASSERT_TRUE(o.ground_ok);
+        const float frozen = v + 0.5f;
+        int blamed = -1;
+        for (int k = 0; k < 200 && blamed < 0; ++k) {
+            t.in.rdu_ok[0] = bank_a;
+            t.in.rdu_fresh[0] = bank_a;
+            t.in.ground_speed_mps = frozen;
+            t.in.wheel_speed_radps[0] = Prot::w(v, 0.001f);
+            t.in.wheel_speed_radps[1] = Prot::w(v, 0.0015f);
+            o = abs_prot_step(&t.s, &t.p, &t.in);
+            if (!o.ground_ok) blamed = k;
+        }
+        if (bank_a) {
+            EXPECT_NEAR(blamed, 30, 1);
+        } else {
+            EXPECT_LT(blamed, 0);
+        }
+    }
+}
+
+// A condemned wheel speed is believed again once it reads like a live wheel
+// (readmit_wheel): moved 1 m/s from where it stood, then for 500 fresh,
+// plausible periods, as long as the ground speed takes to fall 0.3 m/s, it
+// followed the aircraft (moved a quarter of that fall) or read a lock. A
+// reading that stepped to a new value and stands there is no live one. The
+// 500 periods restart when the reading is flagged invalid, or a period
+// brings no fresh ground speed (and the snapshots restart after it).
+TEST(Protections, ACondemnedWheelSpeedIsReadmittedOnlyOnceItReadsLikeALiveWheel) {
+    enum class Case { follows, follows_flagged, follows_gap, stepped_and_stands, locked };
+    int follows_at = -1;
+    for (const Case c : {Case::follows, Case::follows_flagged, Case::follows_gap, Case::stepped_and_stands,
+                         Case::locked}) {
+        Prot t;
+        const float dv = 4e-3f;
+        float v = 40.0f;
+        for (int k = 0; k < 50; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+        const float stuck = Prot::w(v, 0.1f);
+        for (int k = 0; k < 200 && !t.s.wheel_bad[1]; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), stuck);
+        ASSERT_TRUE(t.s.wheel_bad[1]);
+        int readmitted = -1;
+        float w1 = stuck;
+        for (int k = 0; k < 2500 && readmitted < 0; ++k, v -= dv) {
+            if (c == Case::stepped_and_stands) {
+                w1 = stuck - 3.5f;  // 1.2 m/s down in one sample, then it stands
+            } else if (c == Case::locked) {
+                w1 = std::max(2.0f, w1 - 25.0f);  // down to a lock within the rate check
+            } else {
+                w1 = Prot::w(v, 0.1f);
+            }
+            t.in.wheel_valid[1] = !(c == Case::follows_flagged && k >= 600 && k < 700);
+            if (c == Case::follows_gap && k == 600) {
+                t.in.rdu_fresh[0] = false;  // a frame lost: no fresh wheel or ground speed
+                t.in.ground_speed_mps = v;
+                abs_prot_step(&t.s, &t.p, &t.in);
+            } else {
+                t.step(v, Prot::w(v, 0.1f), w1);
+            }
+            if (!t.s.wheel_bad[1]) readmitted = k;
+        }
+        switch (c) {
+            case Case::follows:
+                follows_at = readmitted;
+                EXPECT_GE(readmitted, 500);
+                EXPECT_LE(readmitted, 900);
+                break;
+            case Case::follows_flagged:
+                EXPECT_NEAR(readmitted, 700 + 500, 5) << "500 periods again after the flag";
+                break;
+            case Case::follows_gap:
+                EXPECT_NEAR(readmitted, 600 + 500, 5) << "500 periods again after the gap";
+                break;
+            case Case::stepped_and_stands:
+                EXPECT_LT(readmitted, 0);
+                EXPECT_TRUE(t.s.ra_moved[1]) << "it did move 1 m/s";
+                break;
+            case Case::locked:
+                EXPECT_GE(readmitted, 500);
+                EXPECT_LE(readmitted, 600);
+                break;
+        }
+    }
+    // the flag and the gap came within the follower's 500 periods
+    EXPECT_GT(follows_at, 700);
+    EXPECT_LT(follows_at - 500, 600);
+}
+
+// A ground-speed reading refused by the rate check near the end of the stop
+// is bridged by the observer; coming back below the observer's speeds
+// (lock_min_speed_mps) where the bridge is, it ends the bridge: the reading
+// is not judged against a prediction that runs on under the brakes (which
+// would part from a reading at rest and blame it as a step).
+TEST(Protections, AReadingBackFromARefusalBelowTheObserversSpeedsEndsTheBridge) {
+    Prot t;
+    t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+    t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+    const float a = t.in.decel_per_pa * 10e6f;  // 5.95 m/s^2
+    float v = 10.0f;
+    bool spiked = false;
+    bool ended = false;
+    for (int k = 0; k < 2000; ++k) {
+        v = std::max(3.9f, v - a * 1e-3f);  // then at rest at 3.9 m/s, the brakes held
+        float read = v;
+        if (!spiked && v < 4.08f) {
+            read += 20.0f;  // one sample refused: bridged for recover_periods
+            spiked = true;
+        }
+        const abs_prot_output_t o = t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+        if (spiked && o.ground_ok && !ended) {
+            ended = true;
+            EXPECT_LE(v, t.p.lock_min_speed_mps) << "back below the observer's speeds";
+            EXPECT_FALSE(t.s.obs_on) << "the bridge ended";
+        }
+    }
+    EXPECT_TRUE(ended);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+}
+
+// The observer's bridge over a refused ground speed runs on the brakes' model,
+// which needs the wheel data of at least one bank: with bank B's frames
+// still coming (bank A, the wheels', lost meanwhile), the reading that comes
+// back 20 m/s below the bridge is blamed as a step; with every bank lost, the
+// bridge ends and nothing judges the reading it comes back at against it.
+TEST(Protections, TheObserversBridgeNeedsTheFramesOfOneBank) {
+    for (const bool bank_b : {true, false}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.rdu_ok[1] = bank_b;
+        t.in.rdu_fresh[1] = bank_b;
+        const float a = t.in.decel_per_pa * 10e6f;
+        float v = 40.0f;
+        bool off_in_loss = false;
+        for (int k = 0; k < 700; ++k) {
+            v -= a * 1e-3f;
+            const float read = k >= 300 ? v - 20.48f : v;
+            if (k >= 320 && k < 330) {
+                t.in.rdu_ok[0] = t.in.rdu_fresh[0] = false;  // bank A's frames lost
+                t.in.ground_speed_mps = read;
+                abs_prot_step(&t.s, &t.p, &t.in);
+                off_in_loss = off_in_loss || !t.s.obs_on;
+            } else {
+                t.step(read, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            }
+        }
+        if (bank_b) {
+            EXPECT_FALSE(off_in_loss) << "bridged on";
+            EXPECT_TRUE(t.s.ground_bad & ABS_PROT_GROUND_STEP);
+        } else {
+            EXPECT_TRUE(off_in_loss) << "no bank: the bridge ends";
+            EXPECT_EQ(t.s.ground_bad & ABS_PROT_GROUND_STEP, 0u);
+        }
+    }
+}
+
+// A condemned wheel's release without a known spin-up time: with
+// J / (R_g m) (spin_per_radps) no number, the release is sensor_release_s
+// (0.3 s), not the 2 s cap the spin-up time's bound would give; known, under
+// a 0.2 MPa partner it is the 1.03 s of
+// ACondemnedWheelIsReleasedAsLongAsItsSpinUpTakes. (The BCU passes
+// J / (R_g m) > 0 always: bcu_params.c requires wheel_inertia > 0.)
+TEST(Protections, ACondemnedWheelsReleaseWithoutAKnownSpinUpTimeIsSensorReleaseS) {
+    for (const float spin : {3.0f / (0.35f * 12000.0f), std::nanf("")}) {
+        Prot t;
+        t.in.decel_per_pa = 2.5e-3f / (0.35f * 12000.0f);
+        t.in.spin_per_radps = spin;
+        float v = 40.0f;
+        const float dv = 4e-3f;
+        for (int k = 0; k < 50; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f), 0.2e6f, 5e6f);
+        const float stuck = Prot::w(v, 0.1f);
+        for (int k = 0; k < 300 && !t.s.wheel_bad[1]; ++k, v -= dv) t.step(v, Prot::w(v, 0.1f), stuck, 0.2e6f, 5e6f);
+        ASSERT_TRUE(t.s.wheel_bad[1]) << spin;
+        const float expect_s =
+            spin > 0.0f ? 1.5f * 3.0f * t.in.ground_speed_mps / (0.35f * 2.5e-3f * 0.2e6f) : 0.3f;
+        EXPECT_NEAR(static_cast<float>(t.s.fault_release[1]), expect_s * 1000.0f, 2.0f) << spin;
+    }
+}
+
+// Free wheels (every brake released) whose readings stand at a slip while
+// the ground speed falls 0.5 m/s and more: no wheel follows the aircraft, and
+// a free wheel's brake cannot let go further, so every wheel speed is
+// condemned (not the ground speed), though the brakes were released when the
+// snapshots were taken.
+TEST(Protections, FreeWheelsWhoseReadingsStandWhileTheGroundSpeedFallsAreCondemned) {
+    Prot t;
+    float v = 40.0f;
+    uint32_t seed = 9u;
+    auto noise = [&seed]() {
+        seed = seed * 1664525u + 1013904223u;
+        return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.1f;
+    };
+    const float w = Prot::w(40.0f, 0.05f);
+    abs_prot_output_t o{};
+    int condemned = -1;
+    for (int k = 0; k < 300 && condemned < 0; ++k, v -= 4e-3f) {
+        o = t.step(v, w + noise(), w + noise(), 0.0f, 0.0f);
+        if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) condemned = k;
+    }
+    EXPECT_GE(condemned, 100);  // a fall of 0.5 m/s from a snapshot, and the smoothing
+    EXPECT_LE(condemned, 250);
+    EXPECT_EQ(t.s.ground_bad, 0u);
+    EXPECT_TRUE(o.ground_ok);
+}
+
+// A brake let go since a snapshot: a rim that stood since is no evidence of a
+// dead reading (a live wheel whose brake lets go spins up) until the
+// snapshots have passed the let-go. Every wheel's reading frozen at no slip
+// (the case of EveryWheelReadingThatStandsWhileTheAircraftSlowsIsCondemned at
+// 8 m/s^2), one brake let go by 2 MPa and back on the way: condemned later.
+// One wheel's reading standing under its rising brake (the case of
+// OneWheelReadingThatStandsUnderARisingBrakeIsCondemned): likewise.
+TEST(Protections, AStandingReadingUnderABrakeThatLetGoIsJudgedOnlyFromASnapshotAfter) {
+    int at[2][2] = {{-1, -1}, {-1, -1}};  // [every wheel / one wheel][let go]
+    for (const bool let_go : {false, true}) {
+        {
+            Prot t;
+            float v = 60.0f;
+            const float frozen = Prot::w(v, 0.0f);
+            uint32_t seed = 7u;
+            auto noise = [&seed]() {
+                seed = seed * 1664525u + 1013904223u;
+                return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+            };
+            for (int k = 0; k < 1000 && at[0][let_go] < 0; ++k, v -= 8e-3f) {
+                const int d = k - 80;  // 0.4 MPa a period down to 6 MPa, and back
+                const float p0 = let_go && d >= 0 && d < 10 ? 8e6f - 0.4e6f * static_cast<float>(std::min(d, 10 - d)) : 8e6f;
+                t.step(v, frozen + noise(), frozen + noise(), p0, 8e6f);
+                if (t.s.wheel_bad[0] && t.s.wheel_bad[1]) at[0][let_go] = k;
+            }
+        }
+        {
+            Prot t;
+            float v = 60.0f;
+            uint32_t seed = 11u;
+            auto noise = [&seed]() {
+                seed = seed * 1664525u + 1013904223u;
+                return (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f) * 0.2f;
+            };
+            for (int k = 0; k < 200; ++k, v -= 8e-3f) t.step(v, Prot::w(v, 0.1f), Prot::w(v, 0.1f));
+            const float frozen = Prot::w(v, 0.1f);
+            float p0 = 5e6f;
+            for (int k = 0; k < 1000 && at[1][let_go] < 0; ++k, v -= 8e-3f) {
+                p0 += 3e6f * 1e-3f;
+                const int d = k - 60;
+                const float dip = let_go && d >= 0 && d < 10 ? 0.4e6f * static_cast<float>(std::min(d, 10 - d)) : 0.0f;
+                t.step(v, frozen + noise(), Prot::w(v, 0.1f), p0 - dip, 5e6f);
+                if (t.s.wheel_bad[0]) at[1][let_go] = k;
+                EXPECT_FALSE(t.s.wheel_bad[1]);
+            }
+        }
+    }
+    for (int c = 0; c < 2; ++c) {
+        EXPECT_GE(at[c][0], 0) << c;
+        EXPECT_GT(at[c][1], at[c][0]) << c << ": judged from a snapshot after the let-go";
+    }
+}

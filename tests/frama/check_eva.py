@@ -110,6 +110,9 @@ def main():
     except FileNotFoundError:
         print("check_eva: FAIL: %s not found (cmake/install-deps.sh installs frama-c-base)" % a.frama_c)
         return 1
+    except subprocess.TimeoutExpired:
+        print("check_eva: FAIL: frama-c did not finish within 1200 s (a lower --precision is faster)")
+        return 1
     log = a.out / "eva.log"
     log.write_text(p.stdout + p.stderr)
     lines = (p.stdout + p.stderr).splitlines()

@@ -21,13 +21,27 @@ struct Bench {
     }
     void feed_rdu(float v, float w0, float w1) {
         abs_rdu_sensor_t m{{w0, w1}, v, true};
+        feed_rdu_frame(0, m);
+    }
+    // an RDU frame of either bank (B: wheels 2 and 3), with its flags
+    uint16_t ctr_rdu_b = 0;
+    void feed_rdu_frame(uint16_t bank, const abs_rdu_sensor_t &m) {
         abs_can_frame_t f;
-        ASSERT_EQ(abs_encode_rdu_sensor(&m, 0, ctr_rdu++, &f), ABS_MSG_OK);
+        ASSERT_EQ(abs_encode_rdu_sensor(&m, bank, bank == 0 ? ctr_rdu++ : ctr_rdu_b++, &f), ABS_MSG_OK);
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
     }
+    // a parameter set of its own (the defaults of alg, changed by edit)
+    template <typename Edit>
+    void reinit(abs_algorithm_t alg, Edit edit) {
+        abs_bcu_params_t p;
+        abs_bcu_default_params(&p, alg);
+        edit(p);
+        ASSERT_TRUE(abs_bcu_init(&bcu, &p));
+    }
+    bool fb_saturated = false;  // the EMACs report their motors held short
     void feed_fb(uint16_t i, float p) {
         // the EMAC applied this period's command (it echoes its stamp: the BCU's round trip)
-        abs_emac_fb_t m{p, false, false, static_cast<uint16_t>(bcu.cnt.periods & 0xFFu)};
+        abs_emac_fb_t m{p, false, fb_saturated, static_cast<uint16_t>(bcu.cnt.periods & 0xFFu)};
         abs_can_frame_t f;
         ASSERT_EQ(abs_encode_emac_fb(&m, i, ctr_fb[i]++, &f), ABS_MSG_OK);
         EXPECT_EQ(abs_bcu_rx_frame(&bcu, &f), ABS_MSG_OK);
@@ -490,4 +504,433 @@ TEST(BcuTask, FourWheelsUseBothCommandBanks) {
     EXPECT_TRUE(a && bb);
     // a too-small output buffer never overflows
     EXPECT_LE(abs_bcu_step(&b, 1e-3f, buf, 1), 1u);
+}
+
+// ---------------------------------------------------------------------------
+// Frame intake (bcu_rx.c), decision by decision (MC/DC, docs/verification.md)
+
+TEST(Rx, AnRduBankBFrameIsAcceptedByAFourWheelUnit) {
+    Bench b;
+    b.reinit(ABS_ALG_NSMCR, [](abs_bcu_params_t &p) { p.n_wheels = 4; });
+    abs_rdu_sensor_t m{{100.0f, 90.0f}, 50.0f, true};
+    b.feed_rdu_frame(1, m);
+    EXPECT_FLOAT_EQ(b.bcu.in.wheel_speed_radps[2], 100.0f);
+    EXPECT_FLOAT_EQ(b.bcu.in.wheel_speed_radps[3], 90.0f);
+    EXPECT_FLOAT_EQ(b.bcu.in.wheel_speed_radps[0], 0.0f);  // bank A's wheels untouched
+    EXPECT_TRUE(b.bcu.in.seen_rdu[1]);
+    EXPECT_FALSE(b.bcu.in.seen_rdu[0]);
+    EXPECT_EQ(b.bcu.cnt.frames_ok, 1u);
+}
+
+TEST(Rx, AnIdBelowTheFeedbackRangeIsRejected) {
+    Bench b;
+    // between the BCU's own command ids and the RDU's, and just below EMAC_FB_0
+    for (uint32_t id : {0x000u, ABS_ID_BCU_CMD_A, 0x102u, ABS_ID_EMAC_FB_BASE - 1u}) {
+        abs_can_frame_t f{id, 8, {0}};
+        EXPECT_EQ(abs_bcu_rx_frame(&b.bcu, &f), ABS_MSG_ERR_ID) << id;
+    }
+    EXPECT_EQ(b.bcu.cnt.rejected_id, 4u);
+    EXPECT_EQ(b.bcu.cnt.frames_ok, 0u);
+    EXPECT_FALSE(b.bcu.in.seen_fb[0]);
+}
+
+// With a feedback time-out beyond the age's reach (0xFFFF periods), a wheel
+// whose EMAC was never heard is neither timed out nor a short gap, and with
+// no condition standing the unit, not armed (that EMAC unseen, no braking),
+// shows no caution; the same wheel heard once and then silent is a gap.
+TEST(Rx, AWheelNeverHeardIsNoGapWhenItsTimeOutIsBeyondReach) {
+    Bench b;
+    b.reinit(ABS_ALG_NSMCR, [](abs_bcu_params_t &p) { p.fb_timeout_periods = 0xFFFFu; });
+    for (int k = 0; k < 30; ++k) {
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f));
+        b.feed_fb(0, 0.0f);  // EMAC 1 is never heard
+        b.feed_demand(0.0f);
+        b.step();
+        EXPECT_EQ(b.bcu.fault_word & (ABS_FAULT_FB_TIMEOUT | ABS_FAULT_INPUT_GAP), 0u) << k;
+    }
+    EXPECT_FALSE(b.bcu.in.seen_fb[1]);
+    EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_CAUTION_MASK, 0u);
+    EXPECT_EQ(b.bcu.status_word & ABS_STATUS_CAUTION, 0u);
+    EXPECT_FALSE(abs_bcu_fault_output(&b.bcu));
+    // heard once, then silent past gap_hold_periods: a gap
+    b.feed_fb(1, 0.0f);
+    bool gap = false;
+    for (int k = 0; k < 5; ++k) {
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f));
+        b.feed_fb(0, 0.0f);
+        b.feed_demand(0.0f);
+        b.step();
+        gap = gap || (b.bcu.fault_word & ABS_FAULT_INPUT_GAP) != 0u;
+    }
+    EXPECT_TRUE(gap);
+}
+
+// ---------------------------------------------------------------------------
+// The channels (bcu_channel.c)
+
+// Pair control needs a partner: on a one-wheel unit a wheel whose speed is
+// lost goes the way to MANUAL (the last pressure held first), where on a
+// two-wheel unit with its partner in slip control it brakes DEGRADED as the
+// partner does, without the hold.
+TEST(Channels, AWheelWithoutAPartnerIsNotPairControlled) {
+    for (uint16_t n : {1, 2}) {
+        Bench b;
+        b.reinit(ABS_ALG_NSMCR, [n](abs_bcu_params_t &p) { p.n_wheels = n; });
+        for (int k = 0; k < 100; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+        ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID) << n;
+        abs_rdu_sensor_t m{{Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f)}, 60.0f, true, {true, false}, false};
+        for (int k = 0; k < 5; ++k) {
+            b.feed_rdu_frame(0, m);  // wheel 0's speed flagged invalid
+            b.feed_fb(0, 5e6f);
+            b.feed_fb(1, 5e6f);
+            b.feed_demand(10e6f);
+            b.step();
+        }
+        EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_WHEEL_SENSOR) << n;
+        EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_DEGRADED) << n;
+        EXPECT_EQ(b.bcu.ch[0].holding, n == 1) << n;  // on the way to MANUAL, or pair control
+        for (int k = 0; k < 400; ++k) {
+            b.feed_rdu_frame(0, m);
+            b.feed_fb(0, 5e6f);
+            b.feed_fb(1, 5e6f);
+            b.feed_demand(10e6f);
+            b.step();
+        }
+        EXPECT_EQ(b.bcu.ch[0].sig.mode, n == 1 ? ABS_WHEEL_MANUAL : ABS_WHEEL_DEGRADED) << n;
+        EXPECT_EQ(b.bcu.ch[0].follow_pedal, n == 1) << n;
+    }
+}
+
+// Without an onset ramp (onset_time_s 0) slip control starts on its
+// reference; with one, from the measured slip.
+TEST(Channels, WithoutAnOnsetRampTheReferenceStartsAtItsTarget) {
+    for (float onset : {0.0f, 0.25f}) {
+        Bench b;
+        b.reinit(ABS_ALG_NSMCR, [onset](abs_bcu_params_t &p) { p.onset_time_s = onset; });
+        b.period(60.0f, 0.02f, 0.02f, 2e6f, 2e6f);
+        ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+        if (onset > 0.0f) {
+            EXPECT_NEAR(b.bcu.ch[0].sig.lambda_ref, 0.02f, 1e-4f);
+        } else {
+            EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.lambda_ref, b.bcu.p.lambda_d);
+        }
+    }
+}
+
+// The QLF slip loop's pedal anti-windup, as the BLF's: while a partial pedal
+// (below p_max) clamps x_2d its disturbance estimate stands; at p_max, or
+// unclamped, it adapts.
+TEST(Channels, TheQlfSlipLoopDoesNotAdaptWhileAPartialPedalClampsIt) {
+    for (float demand : {2.0e6f, 10.0e6f}) {
+        Bench b(ABS_ALG_QLF);
+        ASSERT_FLOAT_EQ(b.bcu.p.p_max_pa, 10.0e6f);
+        // a free-rolling wheel: the law asks for more than the pedal gives
+        // (x_2d at the pedal from about 200 periods on; d1_hat at its bound after 380 at p_max)
+        for (int k = 0; k < 250; ++k) b.period(60.0f, 0.0f, 0.0f, 1e6f, 1e6f, demand);
+        const float before = b.bcu.ch[0].qlf.d1_hat;
+        ASSERT_GT(before, b.bcu.p.qlf.d1_min);
+        for (int k = 0; k < 50; ++k) {
+            b.period(60.0f, 0.0f, 0.0f, 1e6f, 1e6f, demand);
+            EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.x2d_pa, demand) << demand;
+        }
+        if (demand < b.bcu.p.p_max_pa) {
+            EXPECT_EQ(b.bcu.ch[0].qlf.d1_hat, before);
+        } else {
+            EXPECT_NE(b.bcu.ch[0].qlf.d1_hat, before);
+        }
+    }
+}
+
+// OFF's release: an EMAC never heard has no pressure the estimate could run
+// ahead of (it starts at 0): no full-speed retract; one heard and then lost
+// is driven back at full speed.
+TEST(Channels, ABrakeNeverHeardIsNotRetractedAtFullSpeed) {
+    Bench b;
+    for (int k = 0; k < 5; ++k) {
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f));
+        b.feed_demand(0.0f);
+        b.step();
+        ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_OFF);
+        EXPECT_EQ(b.bcu.ch[0].sig.u_radps, 0.0f) << k;
+    }
+    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.0f, 0.0f, 3e6f, 3e6f, 0.0f);
+    for (int k = 0; k < 30; ++k) {  // the EMAC falls silent
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f));
+        b.feed_demand(0.0f);
+        b.step();
+    }
+    ASSERT_TRUE(b.bcu.fault_word & ABS_FAULT_FB_TIMEOUT);
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.u_radps, -b.bcu.p.u_max_radps);
+}
+
+// Before touchdown (weight off the wheels, not spun up) with the pedal not
+// known (no demand frames) a channel is MANUAL but inhibited: not handed to
+// the pedal (BCU_STATUS FollowPedal clear), its screw driven back at full
+// speed; once the wheels have spun up on the ground the EMACs follow the pedal.
+TEST(Channels, AnInhibitedWheelInManualIsRetractedNotHandedToThePedal) {
+    Bench b;
+    abs_rdu_sensor_t air{{0.0f, 0.0f}, 70.0f, false};
+    abs_bcu_status_t st{};
+    for (int k = 0; k < 30; ++k) {
+        b.feed_rdu_frame(0, air);
+        b.feed_fb(0, 0.0f);
+        b.feed_fb(1, 0.0f);
+        b.step();
+        if (const abs_can_frame_t *f = b.find(ABS_ID_BCU_STATUS)) {
+            uint16_t c;
+            ASSERT_EQ(abs_decode_bcu_status(f, &st, &c), ABS_MSG_OK);
+        }
+    }
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_MANUAL);
+    EXPECT_TRUE(b.bcu.prot_out.inhibit[0]);
+    EXPECT_FALSE(b.bcu.ch[0].follow_pedal);
+    EXPECT_EQ(st.follow_pedal, 0u);
+    EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.u_radps, -b.bcu.p.u_max_radps);
+    for (int k = 0; k < 30; ++k) {  // touchdown: the wheels spin up
+        b.feed_rdu(70.0f, Bench::wheel(70.0f, 0.0f), Bench::wheel(70.0f, 0.0f));
+        b.feed_fb(0, 0.0f);
+        b.feed_fb(1, 0.0f);
+        b.step();
+        if (const abs_can_frame_t *f = b.find(ABS_ID_BCU_STATUS)) {
+            uint16_t c;
+            ASSERT_EQ(abs_decode_bcu_status(f, &st, &c), ABS_MSG_OK);
+        }
+    }
+    EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_MANUAL);
+    EXPECT_FALSE(b.bcu.prot_out.inhibit[0]);
+    EXPECT_TRUE(b.bcu.ch[0].follow_pedal);
+    EXPECT_EQ(st.follow_pedal, 3u);
+    EXPECT_EQ(b.bcu.ch[0].sig.u_radps, 0.0f);  // the EMAC follows the pedal, not u
+}
+
+// ---------------------------------------------------------------------------
+// The period (bcu.c)
+
+// A period of no, negative or non-finite length runs as 1 ms: every output
+// as a twin's stepped with 1 ms.
+TEST(Step, APeriodOfNoOrNonFiniteLengthRunsAsOneMillisecond) {
+    for (float dt : {0.0f, -1.0e-3f, std::nanf(""), INFINITY}) {
+        Bench b, twin;
+        for (int k = 0; k < 50; ++k) {
+            for (Bench *x : {&b, &twin}) {
+                x->feed_rdu(60.0f, Bench::wheel(60.0f, 0.05f), Bench::wheel(60.0f, 0.05f));
+                x->feed_fb(0, 2e6f);
+                x->feed_fb(1, 2e6f);
+                x->feed_demand(10e6f);
+            }
+            abs_can_frame_t buf[4];
+            (void)abs_bcu_step(&b.bcu, dt, buf, 4);
+            twin.step();
+            ASSERT_EQ(b.bcu.ch[0].sig.u_radps, twin.bcu.ch[0].sig.u_radps) << dt << " " << k;
+            ASSERT_EQ(b.bcu.ch[0].sig.x2d_pa, twin.bcu.ch[0].sig.x2d_pa) << dt << " " << k;
+            ASSERT_EQ(b.bcu.ch[0].onset_elapsed_s, twin.bcu.ch[0].onset_elapsed_s) << dt << " " << k;
+            ASSERT_EQ(b.bcu.status_word, twin.bcu.status_word) << dt << " " << k;
+        }
+        EXPECT_TRUE(std::isfinite(b.bcu.ch[0].sig.u_radps));
+    }
+}
+
+// Until every input has been seen once (or the pilot brakes) the caution
+// shows its conditions without latching them: a four-wheel unit that has not
+// heard its second RDU (bank B) yet is not armed; one that has, and then
+// loses it, latches the time-out.
+TEST(Caution, AFourWheelUnitIsArmedOnlyOnceBothRdusHaveBeenHeard) {
+    for (bool b_first : {false, true}) {
+        Bench b;
+        b.reinit(ABS_ALG_NSMCR, [](abs_bcu_params_t &p) { p.n_wheels = 4; });
+        const abs_rdu_sensor_t m{{Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f)}, 60.0f, true};
+        auto period = [&](bool with_b) {
+            b.feed_rdu_frame(0, m);
+            if (with_b) b.feed_rdu_frame(1, m);
+            for (uint16_t i = 0; i < 4; ++i) b.feed_fb(i, 0.0f);
+            b.feed_demand(0.0f);  // not braking
+            b.step();
+        };
+        if (b_first) {
+            for (int k = 0; k < 30; ++k) period(true);
+            EXPECT_EQ(b.bcu.status_word & ABS_STATUS_CAUTION, 0u);
+        }
+        for (int k = 0; k < 60; ++k) period(false);  // bank B silent (or never heard)
+        EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT) << b_first;
+        EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_CAUTION) << b_first;
+        EXPECT_EQ(b.bcu.caution, b_first) << b_first;
+        for (int k = 0; k < 30; ++k) period(true);  // bank B heard
+        EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_RDU_TIMEOUT, 0u) << b_first;
+        EXPECT_EQ((b.bcu.status_word & ABS_STATUS_CAUTION) != 0u, b_first) << b_first;
+    }
+}
+
+// ---------------------------------------------------------------------------
+// A new landing: half a second airborne (airborne_rearm_s, weight off the
+// wheels and none rolling) on live RDU frames clears the landing's verdicts.
+
+namespace {
+
+// Bench b airborne for n periods: weight off the wheels, which have stopped,
+// the brakes released (pedal 0, the EMACs at 0); bank A's frames unless
+// only_b, bank B's when n_wheels is 4.
+void airborne(Bench &b, int n, bool only_b = false) {
+    const abs_rdu_sensor_t air{{0.0f, 0.0f}, 60.0f, false};
+    for (int k = 0; k < n; ++k) {
+        if (!only_b) b.feed_rdu_frame(0, air);
+        if (b.bcu.p.n_wheels > 2u) b.feed_rdu_frame(1, air);
+        for (uint16_t i = 0; i < b.bcu.p.n_wheels; ++i) b.feed_fb(i, 0.0f);
+        b.feed_demand(0.0f);
+        b.step();
+    }
+}
+
+}  // namespace
+
+TEST(Landing, HalfASecondAirborneClearsTheEscalationTheCautionAndACondemnedReading) {
+    Bench b;
+    // the lock and the lift-off step the inputs: no rate plausibility here
+    b.bcu.p.prot.ground_accel_max_mps2 = 1e9f;
+    b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+    b.bcu.p.prot.wheel_accel_max_radps2 = 1e9f;
+    for (int k = 0; k < 100; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.95f, 0.1f, 5e6f, 5e6f);  // wheel 0 locks
+    EXPECT_TRUE(b.bcu.ref_escalated);  // P7: the automatic reference for the rest of the landing
+    for (int k = 0; k < 60; ++k) {  // the pilot demand lost: the caution, latched
+        b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f));
+        b.feed_fb(0, 5e6f);
+        b.feed_fb(1, 5e6f);
+        b.step();
+    }
+    for (int k = 0; k < 10; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_REF_ESCALATED);
+    EXPECT_TRUE(b.bcu.caution_word & ABS_FAULT_DEMAND_TIMEOUT);
+    EXPECT_TRUE(b.bcu.ch[0].scr_bad);  // the bench's fixed reading does not follow the screw
+    airborne(b, 490);  // not yet
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_REF_ESCALATED);
+    EXPECT_TRUE(b.bcu.status_word & ABS_STATUS_CAUTION);
+    EXPECT_TRUE(b.bcu.ch[0].scr_bad);
+    airborne(b, 20);
+    EXPECT_FALSE(b.bcu.ref_escalated);
+    EXPECT_EQ(b.bcu.status_word & (ABS_STATUS_REF_ESCALATED | ABS_STATUS_CAUTION), 0u);
+    EXPECT_EQ(b.bcu.caution_word, 0u);
+    EXPECT_FALSE(b.bcu.ch[0].scr_bad);
+    EXPECT_FALSE(b.bcu.ch[1].scr_bad);
+    EXPECT_FALSE(abs_bcu_fault_output(&b.bcu));
+}
+
+// Airborne is judged on bank A's live frames only: a four-wheel unit whose
+// bank A was never heard, or has fallen silent, keeps its caution however
+// long bank B reports the weight off the wheels; with both banks it clears.
+TEST(Landing, WithoutBankAsLiveFramesAnAirborneReportKeepsTheCaution) {
+    enum { kNeverHeard, kSilent, kLive };
+    for (int a : {kNeverHeard, kSilent, kLive}) {
+        Bench b;
+        b.reinit(ABS_ALG_NSMCR, [](abs_bcu_params_t &p) { p.n_wheels = 4; });
+        b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+        b.bcu.p.prot.wheel_accel_max_radps2 = 1e9f;
+        const abs_rdu_sensor_t roll{{Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f)}, 60.0f, true};
+        for (int k = 0; k < 60; ++k) {  // braking, bank A's RDU heard unless never
+            if (a != kNeverHeard) b.feed_rdu_frame(0, roll);
+            b.feed_rdu_frame(1, roll);
+            for (uint16_t i = 0; i < 4; ++i) b.feed_fb(i, 2e6f);
+            b.feed_demand(10e6f);
+            b.step();
+        }
+        for (int k = 0; k < 60; ++k) {  // the pilot demand lost: the caution, latched
+            if (a != kNeverHeard) b.feed_rdu_frame(0, roll);
+            b.feed_rdu_frame(1, roll);
+            for (uint16_t i = 0; i < 4; ++i) b.feed_fb(i, 2e6f);
+            b.step();
+        }
+        ASSERT_TRUE(b.bcu.caution) << a;
+        EXPECT_TRUE(b.bcu.caution_word & ABS_FAULT_DEMAND_TIMEOUT) << a;
+        airborne(b, 600, a != kLive);
+        EXPECT_GE(b.bcu.prot.airborne_time_s, b.bcu.p.prot.airborne_rearm_s) << a;
+        EXPECT_EQ(b.bcu.caution, a != kLive) << a;
+        EXPECT_EQ((b.bcu.status_word & ABS_STATUS_CAUTION) != 0u, a != kLive) << a;
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The protections as the core applies them (bcu_protect.c)
+
+// Without a ground speed the free wheels re-anchor the speed estimate; a
+// brake whose feedback has timed out is not known released, and its wheel is
+// not counted free (the count starts again), though its last reading was 0.
+TEST(Protect, ABrakeWhoseFeedbackTimedOutIsNotCountedFree) {
+    Bench b;
+    const abs_rdu_sensor_t m{{Bench::wheel(60.0f, 0.0f), Bench::wheel(60.0f, 0.0f)}, 60.0f, true, {false, false}, true};
+    auto period = [&](bool with_fb) {
+        b.feed_rdu_frame(0, m);  // the ground speed flagged invalid
+        if (with_fb) {
+            b.feed_fb(0, 0.0f);
+            b.feed_fb(1, 0.0f);
+        }
+        b.feed_demand(0.0f);  // brakes released
+        b.step();
+    };
+    for (int k = 0; k < 30; ++k) period(true);
+    ASSERT_FALSE(b.bcu.prot_out.ground_ok);
+    EXPECT_GE(b.bcu.free_count[0], 25u);
+    for (int k = 0; k < 30; ++k) period(false);
+    ASSERT_TRUE(b.bcu.fault_word & ABS_FAULT_FB_TIMEOUT);
+    EXPECT_EQ(b.bcu.free_count[0], 0u);
+    EXPECT_EQ(b.bcu.free_count[1], 0u);
+    EXPECT_NEAR(b.bcu.v_est_mps, 60.0f, 1e-3f);  // on the wheels still
+}
+
+// The actuator check counts an EMAC's report of its motor held short in the
+// period its frame comes: a frame missed leaves the flag it carried, which is
+// not counted again (the count decays).
+TEST(Protect, ASaturatedReportIsCountedOnlyInThePeriodOfItsFrame) {
+    Bench b;
+    for (int k = 0; k < 20; ++k) b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    b.fb_saturated = true;
+    b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    const float counted = b.bcu.prot.limited_s[0];
+    EXPECT_GT(counted, 0.0f);
+    b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);
+    EXPECT_GT(b.bcu.prot.limited_s[0], counted);
+    const float fresh = b.bcu.prot.limited_s[0];
+    b.feed_rdu(60.0f, Bench::wheel(60.0f, 0.1f), Bench::wheel(60.0f, 0.1f));
+    b.feed_demand(10e6f);
+    b.step();  // no EMAC frame: the saturated flag is a period old
+    EXPECT_TRUE(b.bcu.in.emac_saturated[0]);
+    EXPECT_LT(b.bcu.prot.limited_s[0], fresh);
+}
+
+// The response check's distrust ends when the reading meets the estimate
+// again, from either side: a reading far above the estimate is not believed
+// either.
+TEST(Protect, AReadingFarAboveTheEstimateStaysDistrusted) {
+    Bench b;
+    b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+    // a free-rolling wheel, the law applies; the reading stands at 1 MPa (with noise)
+    int k = 0;
+    for (; k < 300 && !b.bcu.ch[0].resp_bad; ++k) {
+        const float noisy = 1e6f + float(k % 2) * 1e3f;  // live (not stuck), not rising
+        b.period(60.0f, 0.0f, 0.0f, noisy, noisy);
+    }
+    ASSERT_TRUE(b.bcu.ch[0].resp_bad);
+    const float above = b.bcu.ch[0].p_est_pa + 2.0e6f;
+    b.period(60.0f, 0.0f, 0.0f, above, above);
+    EXPECT_TRUE(b.bcu.ch[0].resp_bad);
+    EXPECT_TRUE(b.bcu.fault_word & ABS_FAULT_PRESSURE_SENSOR);
+    const float at = b.bcu.ch[0].p_est_pa;
+    b.period(60.0f, 0.0f, 0.0f, at, at);
+    EXPECT_FALSE(b.bcu.ch[0].resp_bad);
+}
+
+// The screw model held at its lower end stop (brakes released) is held on a
+// reading at the stop too (within twice the allowance); a reading far above
+// it is judged, and condemned, not taken.
+TEST(Protect, AReadingFarAboveTheLowerEndStopIsStillJudged) {
+    for (float jump : {0.2e6f, 1.0e6f}) {
+        Bench b;
+        b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+        for (int k = 0; k < 50; ++k) b.period(60.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);  // released, at the stop
+        ASSERT_TRUE(b.bcu.ch[0].scr_on);
+        ASSERT_FALSE(b.bcu.ch[0].scr_bad);
+        for (int k = 0; k < 50; ++k) b.period(60.0f, 0.0f, 0.0f, jump + float(k % 2) * 1e3f, 0.0f, 0.0f);
+        EXPECT_EQ(b.bcu.ch[0].scr_bad, jump > 0.3e6f) << jump;
+        EXPECT_EQ((b.bcu.fault_word & ABS_FAULT_PRESSURE_SENSOR) != 0u, jump > 0.3e6f) << jump;
+        EXPECT_FALSE(b.bcu.ch[1].scr_bad);
+    }
 }

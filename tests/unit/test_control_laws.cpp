@@ -377,3 +377,38 @@ TEST(Guards, TyreInitRefusesEachNonFiniteCoefficientOnItsOwn) {
         EXPECT_FALSE(abs_tyre_init(&t, &p));
     }
 }
+
+// The derivative of x_2d the pressure laws feed forward (abs_dx2d_update):
+// a plain difference with tau 0 from the second sample on, and none over a
+// period of 0 (it would divide by it): 0, the sample kept for the next one.
+TEST(PressureLaw, TheDerivativeOfTheDesiredPressureNeedsAPeriodLongerThanZero) {
+    float prev = 0.0f, dx = 0.0f;
+    bool primed = false;
+    EXPECT_EQ(abs_dx2d_update(&prev, &dx, &primed, 1.0e6f, 0.0f, 1e-3f), 0.0f);  // the first sample
+    EXPECT_TRUE(primed);
+    EXPECT_FLOAT_EQ(abs_dx2d_update(&prev, &dx, &primed, 2.0e6f, 0.0f, 1e-3f), 1.0e9f);
+    EXPECT_EQ(abs_dx2d_update(&prev, &dx, &primed, 3.0e6f, 0.0f, 0.0f), 0.0f);  // no period: no derivative
+    EXPECT_EQ(prev, 3.0e6f);
+    EXPECT_FLOAT_EQ(abs_dx2d_update(&prev, &dx, &primed, 3.5e6f, 0.0f, 1e-3f), 0.5e9f);
+}
+
+// The QLF pressure loop (abs_pressure_bs_step) as the CSMC above: a NaN is not
+// saturated into a full-speed command of either sign, it reaches the BCU's
+// guard (which resets the laws); a NaN command winds neither way, so the
+// adaptation's stop for a clamp does not apply to it.
+TEST(Guards, QlfPressureLawPassesANanOnToItsGuard) {
+    abs_bcu_params_t bp;
+    abs_bcu_default_params(&bp, ABS_ALG_QLF);
+    abs_bcu_t b;
+    ASSERT_TRUE(abs_bcu_init(&b, &bp));
+    abs_pressure_input_t in{};
+    in.x2d = 5e6f;
+    in.pressure = std::nanf("");
+    abs_pressure_output_t o = abs_pressure_bs_step(&b.ch[0].bs, &in, 1e-3f);
+    EXPECT_TRUE(std::isnan(o.u));
+    EXPECT_TRUE(o.saturated);  // u is not a clamp of v: the guard's, not the limit's
+    in.pressure = 1e30f;  // finite but huge: saturates down, its direction is known
+    abs_pressure_bs_reset(&b.ch[0].bs);
+    o = abs_pressure_bs_step(&b.ch[0].bs, &in, 1e-3f);
+    EXPECT_FLOAT_EQ(o.u, -b.p.bs.u_max);
+}

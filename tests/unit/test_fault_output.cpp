@@ -97,11 +97,11 @@ struct Bench {
     // The aircraft slows at the deceleration its brakes give (the BCU's ground
     // observer flags a ground speed that does not, protections.h).
     float v_mps = 60.0f;
-    void period(bool with_rdu = true) {
+    void period(bool with_rdu = true, bool with_fb = true) {
         const abs_bcu_model_t& m = bcu.p.model;
         v_mps -= m.kb * (p_pa[0] + p_pa[1]) / (m.wheel_radius_m * m.mass_kg) * 1e-3f;
         if (with_rdu) rdu(v_mps, 0.1f);
-        fb();
+        if (with_fb) fb();
         demand(10e6f);
         step();
     }
@@ -262,4 +262,28 @@ TEST(FaultOutput, RefusedParameterSetStaysAssertedWhileBraking)
     for (int k = 0; k < 100; ++k) b.period();
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);  // the built-in set brakes
     EXPECT_TRUE(abs_bcu_fault_output(&b.bcu));
+}
+
+// The automatic reference measures the friction from the brake's pressure:
+// the reading while it is trusted, the screw's estimate once the feedback
+// has timed out (FB_TIMEOUT, a caution condition): the last reading stands
+// still, the brake the EMAC drives does not.
+TEST(LostFeedback, TheAutomaticReferenceMeasuresOnThePressureEstimate)
+{
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.lambda_auto = true;
+    Bench b(&p);
+    ASSERT_TRUE(b.ok);
+    for (int k = 0; k < 300; ++k) b.period();
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_CAUTION_MASK, 0u);  // the reading trusted
+    for (int k = 0; k < 100; ++k) b.period(true, false);
+    ASSERT_TRUE(b.bcu.fault_word & ABS_FAULT_FB_TIMEOUT);
+    ASSERT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+    const float stale = b.bcu.in.pressure_pa[0];
+    EXPECT_GT(stale - b.bcu.ch[0].p_est_pa, 20e3f);  // the estimate has moved on
+    // the reference's filtered pressure followed the estimate, not the stale reading
+    EXPECT_LT(b.bcu.ch[0].slipref.p_f, stale - 10e3f);
+    EXPECT_LT(std::fabs(b.bcu.ch[0].slipref.p_f - b.bcu.ch[0].p_est_pa), 15e3f);
 }

@@ -58,6 +58,8 @@ std::vector<Case> cases() {
         NANF(prot.ref_decel_mps2), SET(prot.obs_tau_s, 0.01f), SET(prot.obs_tau_s, 6.0f),
         SET(prot.obs_decel_rel, -0.1f), SET(prot.obs_decel_rel, 1.5f), SET(prot.obs_decel_abs_mps2, -1.0f),
         SET(prot.track_lag_s, 0.2f),
+        // the automatic reference's own bounds (abs_slipref_init, checked in configure)
+        NANF(slipref.k_b), SET(slipref.lambda_max, 0.6f),
     };
 }
 
@@ -99,6 +101,20 @@ TEST(ParamChecks, DefaultsOfEveryAlgorithmAndWheelCountAreAccepted) {
             EXPECT_TRUE(abs_bcu_init(&b, &p));
         }
     }
+}
+
+// The screw's gain g2 = c_b L_0 / (2 pi) of two accepted factors can still
+// overflow to infinity, which every law's init takes (g2 > 0): the BCU
+// refuses it, and runs the built-in set on a finite gain.
+TEST(ParamChecks, AScrewGainThatOverflowsIsRefused) {
+    abs_bcu_params_t p;
+    abs_bcu_default_params(&p, ABS_ALG_NSMCR);
+    p.model.cb = 1.0e30f;
+    p.model.l0 = 1.0e30f;
+    abs_bcu_t b;
+    EXPECT_FALSE(abs_bcu_init(&b, &p));
+    EXPECT_TRUE(std::isfinite(b.g2));
+    EXPECT_GT(b.g2, 0.0f);
 }
 
 }  // namespace
