@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 extern "C" {
 #include "abs/bcu.h"
@@ -2261,5 +2262,160 @@ TEST(Protections, AStandingReadingUnderABrakeThatLetGoIsJudgedOnlyFromASnapshotA
     for (int c = 0; c < 2; ++c) {
         EXPECT_GE(at[c][0], 0) << c;
         EXPECT_GT(at[c][1], at[c][0]) << c << ": judged from a snapshot after the let-go";
+    }
+}
+
+// A wheel condemned (here: reading too little slip for its brake, against a
+// braked partner) while the ground speed held through a gap (not fresh, so
+// not range-checked) is +inf: the spin-up time V J / (R K_b P_q) is no number,
+// and the release is sensor_release_s (0.3 s). A held reading that is huge
+// but finite gives the 2 s cap of the spin-up time on the same inputs. (With
+// V = +inf every wheel reads a slip of 1, so the brake that reads too little
+// slip for itself needs a deceleration per Pa well above the aircraft's.)
+TEST(Protections, ACondemnedWheelsReleaseUnderAnInfiniteHeldGroundSpeedIsSensorReleaseS) {
+    for (const float v : {std::numeric_limits<float>::infinity(), 1e30f}) {
+        Prot t;
+        t.in.decel_per_pa = 1e-4f;  // 5 MPa: 500 m/s^2, past the 183 m/s^2 a slip of 1 holds
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.ground_valid[0] = false;  // the ground speed on bank B, whose frames are late
+        t.in.ground_valid[1] = true;
+        t.in.rdu_ok[1] = true;
+        t.in.rdu_fresh[1] = false;
+        abs_prot_output_t o{};
+        for (int k = 0; k < 100 && !t.s.wheel_bad[0]; ++k) o = t.step(v, 100.0f, 100.0f, 5e6f, 0.2e6f);
+        ASSERT_TRUE(o.ground_ok) << v;
+        ASSERT_TRUE(t.s.wheel_bad[0]) << v;
+        EXPECT_FALSE(t.s.wheel_bad[1]) << v;
+        EXPECT_TRUE(o.release[0]) << v;
+        // condemned this period, and one period of its release already counted
+        const float expect_s = std::isinf(v) ? 0.3f : 2.0f;
+        EXPECT_NEAR(static_cast<float>(t.s.fault_release[0]), expect_s * 1000.0f - 1.0f, 0.5f) << v;
+    }
+}
+
+namespace {
+
+// The brakes' balance (brakes_reach_ground) on two braked wheels from 40 m/s:
+// the ground speed (on bank B) falls at 1 m/s^2 while the brakes imply more;
+// wheel 1 reads a live wheel at 10 % slip, wheel 0's reading stands at 36 m/s
+// (frozen over a wheel that locks), with `swing` m/s of alternating noise on
+// it. The observer's allowance is widened so that the balance alone judges.
+struct Balance {
+    Prot t;
+    float v = 40.0f;
+    int k = 0;
+    bool bank_a = true;  // bank A (the wheels) reporting
+    float swing = 0.02f;
+    Balance() {
+        t.p.obs_decel_abs_mps2 = 100.0f;
+        t.in.decel_per_pa = 1e-6f;
+        t.in.spin_per_radps = 3.0f / (0.35f * 12000.0f);
+        t.in.ground_valid[0] = false;
+        t.in.ground_valid[1] = true;
+    }
+    abs_prot_output_t period(float p0, float p1) {
+        abs_prot_input_t &in = t.in;
+        in.rdu_ok[0] = in.rdu_fresh[0] = bank_a;
+        in.rdu_ok[1] = in.rdu_fresh[1] = true;
+        in.ground_speed_mps = v;
+        in.wheel_speed_radps[0] = (36.0f + ((k % 2 == 0) ? 0.5f : -0.5f) * swing) / 0.35f;
+        in.wheel_speed_radps[1] = Prot::w(v, 0.1f);
+        in.fb_fresh[0] = in.fb_fresh[1] = true;
+        in.pressure_pa[0] = in.x2d_prev_pa[0] = p0;
+        in.pressure_pa[1] = in.x2d_prev_pa[1] = p1;
+        ++k;
+        v -= 1e-3f;
+        return abs_prot_step(&t.s, &t.p, &in);
+    }
+    float fall() const { return t.s.bg_v0_mps - t.s.sn_vf_mps; }
+};
+
+}  // namespace
+
+// The balance reads only the wheels whose bank reports: with bank A timed
+// out (its frames lost) while the ground speed still comes fresh on bank B,
+// the balance runs but counts neither wheel of bank A, and the frozen
+// reading it condemns with bank A reporting is not condemned.
+TEST(Protections, TheBrakesBalanceCountsNoWheelWhoseBankTimedOut) {
+    for (const bool bank_a : {true, false}) {
+        Balance b;
+        b.bank_a = bank_a;
+        float cusum = 0.0f;
+        float fall_at = -1.0f;
+        for (int k = 0; k < 800; ++k) {
+            b.period(2e6f, 2e6f);
+            cusum = std::max(cusum, b.t.s.bg_cusum_mps);
+            if (b.t.s.wheel_bad[0] && fall_at < 0.0f) {
+                fall_at = b.fall();
+                EXPECT_EQ(b.t.s.bg_cusum_mps, 0.0f);  // the balance's verdict condemned it
+            }
+        }
+        EXPECT_EQ(b.t.s.wheel_bad[0], bank_a) << bank_a;
+        if (bank_a) EXPECT_GE(fall_at, 0.2f);
+        EXPECT_FALSE(b.t.s.wheel_bad[1]) << bank_a;
+        // it ran, on a fresh ground speed: with bank A its sum reached the threshold
+        EXPECT_EQ(b.t.s.bg_settle, 0u) << bank_a;
+        EXPECT_TRUE(b.t.s.bg_on) << bank_a;
+        EXPECT_EQ(cusum >= 0.05f, bank_a) << bank_a;
+    }
+}
+
+// A rim whose smoothed value stood while its raw reading swung by more than
+// 1.2 m/s (a wheel in a slip loop's limit cycle, which the smoothing hides)
+// is not condemned by the balance's verdict; the same rim swinging 1.0 m/s
+// is.
+TEST(Protections, TheBrakesBalanceDoesNotCondemnARimWhoseRawReadingSwung) {
+    for (const float swing : {1.0f, 1.4f}) {
+        Balance b;
+        b.swing = swing;
+        bool judged = false;  // the verdict reached: the sum at its threshold, the fall past 0.2 m/s
+        for (int k = 0; k < 800; ++k) {
+            const bool was_bad = b.t.s.wheel_bad[0];
+            b.period(2e6f, 2e6f);
+            judged = judged || ((b.t.s.bg_cusum_mps >= 0.05f) && (b.fall() >= 0.2f));
+            if (b.t.s.wheel_bad[0] && !was_bad) {
+                judged = true;
+                EXPECT_EQ(b.t.s.bg_cusum_mps, 0.0f);  // by the balance's verdict
+                EXPECT_GE(b.fall(), 0.2f);
+            }
+        }
+        EXPECT_TRUE(judged) << swing;
+        EXPECT_EQ(b.t.s.wheel_bad[0], swing < 1.2f) << swing;
+        EXPECT_FALSE(b.t.s.wheel_bad[1]) << swing;
+    }
+}
+
+// The balance's fast verdict (its sum at three times the threshold, every
+// brake driven up, the ground speed fallen 0.05 m/s but not yet 0.2) needs
+// every wheel in the sum: with both wheels rolling under trusted brakes it
+// condemns both readings before the fall reaches 0.2 m/s; with wheel 1's
+// pressure not trusted (out of the sum) the condemnation of wheel 0 waits for
+// the 0.2 m/s fall, though the sum reached three times the threshold within
+// the fast verdict's band of fall.
+TEST(Protections, TheBrakesBalancesFastVerdictNeedsEveryWheelInTheSum) {
+    for (const bool trusted : {true, false}) {
+        Balance b;
+        b.t.in.pressure_trusted[1] = trusted;
+        float fall_at = -1.0f;
+        bool fast_band = false;  // the sum at 3 x the threshold, the fall within 0.05-0.2 m/s, nothing condemned
+        for (int k = 0; k < 800 && fall_at < 0.0f; ++k) {
+            const float p = 4e6f + 10e6f * 1e-3f * static_cast<float>(k);  // the slip loops drive both up
+            b.period(p, p);
+            if (b.t.s.wheel_bad[0]) {
+                fall_at = b.fall();
+                EXPECT_EQ(b.t.s.bg_cusum_mps, 0.0f);  // by the balance's verdict
+            } else if (b.t.s.bg_cusum_mps >= 0.15f && b.fall() >= 0.05f && b.fall() < 0.2f) {
+                fast_band = true;
+            }
+        }
+        ASSERT_GE(fall_at, 0.0f) << trusted;
+        EXPECT_NE(fast_band, trusted) << trusted;
+        if (trusted) {
+            EXPECT_LT(fall_at, 0.2f);
+            EXPECT_TRUE(b.t.s.wheel_bad[1]);
+        } else {
+            EXPECT_GE(fall_at, 0.2f);
+            EXPECT_FALSE(b.t.s.wheel_bad[1]);
+        }
     }
 }

@@ -669,33 +669,28 @@ TEST(Channels, ABrakeNeverHeardIsNotRetractedAtFullSpeed) {
 // speed; once the wheels have spun up on the ground the EMACs follow the pedal.
 TEST(Channels, AnInhibitedWheelInManualIsRetractedNotHandedToThePedal) {
     Bench b;
-    abs_rdu_sensor_t air{{0.0f, 0.0f}, 70.0f, false};
     abs_bcu_status_t st{};
-    for (int k = 0; k < 30; ++k) {
-        b.feed_rdu_frame(0, air);
-        b.feed_fb(0, 0.0f);
-        b.feed_fb(1, 0.0f);
-        b.step();
-        if (const abs_can_frame_t *f = b.find(ABS_ID_BCU_STATUS)) {
-            uint16_t c;
-            ASSERT_EQ(abs_decode_bcu_status(f, &st, &c), ABS_MSG_OK);
+    // 30 periods of an RDU frame and both feedbacks, the last status frame decoded into st
+    auto periods = [&](const abs_rdu_sensor_t &rdu) {
+        for (int k = 0; k < 30; ++k) {
+            b.feed_rdu_frame(0, rdu);
+            b.feed_fb(0, 0.0f);
+            b.feed_fb(1, 0.0f);
+            b.step();
+            if (const abs_can_frame_t *f = b.find(ABS_ID_BCU_STATUS)) {
+                uint16_t c;
+                ASSERT_EQ(abs_decode_bcu_status(f, &st, &c), ABS_MSG_OK);
+            }
         }
-    }
+    };
+    periods(abs_rdu_sensor_t{{0.0f, 0.0f}, 70.0f, false});
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_MANUAL);
     EXPECT_TRUE(b.bcu.prot_out.inhibit[0]);
     EXPECT_FALSE(b.bcu.ch[0].follow_pedal);
     EXPECT_EQ(st.follow_pedal, 0u);
     EXPECT_FLOAT_EQ(b.bcu.ch[0].sig.u_radps, -b.bcu.p.u_max_radps);
-    for (int k = 0; k < 30; ++k) {  // touchdown: the wheels spin up
-        b.feed_rdu(70.0f, Bench::wheel(70.0f, 0.0f), Bench::wheel(70.0f, 0.0f));
-        b.feed_fb(0, 0.0f);
-        b.feed_fb(1, 0.0f);
-        b.step();
-        if (const abs_can_frame_t *f = b.find(ABS_ID_BCU_STATUS)) {
-            uint16_t c;
-            ASSERT_EQ(abs_decode_bcu_status(f, &st, &c), ABS_MSG_OK);
-        }
-    }
+    // touchdown: the wheels spin up
+    periods(abs_rdu_sensor_t{{Bench::wheel(70.0f, 0.0f), Bench::wheel(70.0f, 0.0f)}, 70.0f, true});
     EXPECT_EQ(b.bcu.ch[0].sig.mode, ABS_WHEEL_MANUAL);
     EXPECT_FALSE(b.bcu.prot_out.inhibit[0]);
     EXPECT_TRUE(b.bcu.ch[0].follow_pedal);
@@ -932,5 +927,50 @@ TEST(Protect, AReadingFarAboveTheLowerEndStopIsStillJudged) {
         EXPECT_EQ(b.bcu.ch[0].scr_bad, jump > 0.3e6f) << jump;
         EXPECT_EQ((b.bcu.fault_word & ABS_FAULT_PRESSURE_SENSOR) != 0u, jump > 0.3e6f) << jump;
         EXPECT_FALSE(b.bcu.ch[1].scr_bad);
+    }
+}
+
+// The screw model held at its upper end stop (the loop drives the screw up
+// to p_max) is held on a reading at the stop too (within twice the
+// allowance): a screw that stalls 0.2 MPa short of it settles there. One
+// that stalls 0.4 MPa short is judged once the model meets the stop, and
+// condemned, not taken.
+TEST(Protect, AReadingFarBelowTheUpperEndStopIsStillJudged) {
+    for (float gap : {0.2e6f, 0.4e6f}) {
+        Bench b;
+        b.bcu.p.prot.pressure_rate_max_pa_s = 1e12f;
+        const float pm = b.bcu.p.p_max_pa;
+        // the brake: its motor follows the command with the EMAC's lag, its
+        // screw stalls `gap` below p_max
+        float pp = 0.0f, w = 0.0f, cmd = 0.0f;
+        const float lag = 1e-3f / b.bcu.p.prot.track_lag_s;
+        int stop_at = -1, bad_at = -1;
+        uint16_t settle_at_stop = 0u;
+        for (int k = 0; k < 200; ++k) {  // the model meets the stop after 0.15 s
+            w += (cmd - w) * lag;
+            pp = std::min(std::max(pp + b.bcu.g2 * w * 1e-3f, 0.0f), pm - gap);
+            if (pp >= pm - gap) w = 0.0f;
+            const float r = pp + float(k % 2) * 1e3f;  // live (not stuck)
+            b.period(60.0f, 0.0f, 0.0f, r, r, pm);     // a free wheel, the pedal at p_max
+            cmd = b.bcu.ch[0].etm.held;
+            // the model's motor stopped while commanded up: the model met the stop
+            if (stop_at < 0 && k > 20 && b.bcu.ch[0].scr_on && b.bcu.ch[0].scr_w_radps == 0.0f && cmd > 0.0f) {
+                stop_at = k;
+                settle_at_stop = b.bcu.ch[0].scr_settle;
+            }
+            if (bad_at < 0 && b.bcu.ch[0].scr_bad) bad_at = k;
+        }
+        ASSERT_GE(stop_at, 0) << gap;
+        if (gap < 0.3e6f) {
+            EXPECT_EQ(settle_at_stop, 19u);  // held on the reading again (this period's counted)
+            EXPECT_LT(bad_at, 0);
+            EXPECT_EQ(b.bcu.fault_word & ABS_FAULT_PRESSURE_SENSOR, 0u);
+        } else {
+            EXPECT_EQ(settle_at_stop, 0u);  // judged
+            EXPECT_GE(bad_at, stop_at);
+            EXPECT_LE(bad_at, stop_at + 20);
+            EXPECT_TRUE(b.bcu.ch[0].scr_bad);
+            EXPECT_NE(b.bcu.fault_word & ABS_FAULT_PRESSURE_SENSOR, 0u);
+        }
     }
 }
