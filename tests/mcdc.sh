@@ -28,6 +28,8 @@ programs=(tests/faults/test_fault_matrix tests/faults/test_hazards
           tests/unit/test_bcu tests/unit/test_fault_output tests/unit/test_param_checks
           tests/unit/test_slip_reference tests/faults/test_protections)
 build=${MCDC_BUILD_DIR:-build/mcdc}
+py="$root/build/pyvenv/bin/python"  # the project's Python (cmake/install-deps.sh), as ctest_gated.sh
+[ -x "$py" ] || py=/usr/bin/python3
 cmake --preset mcdc -B "$build" >/dev/null
 cmake --build "$build" --target $(for p in "${programs[@]}"; do basename "$p"; done)
 rm -rf "$build/profiles"
@@ -48,7 +50,7 @@ llvm-cov-19 report --show-mcdc-summary -instr-profile="$build/firmware.profdata"
 cat "$build/mcdc-firmware.txt"
 llvm-cov-19 show --show-mcdc -instr-profile="$build/firmware.profdata" "${objects[@]:1}" \
   --sources "$root/firmware/src" > "$build/mcdc-show.txt"
-"${ABS_PYTHON:-python3}" tests/mcdc_unshown.py "$build/mcdc-show.txt" "$root/firmware/src" > "$build/mcdc-unshown.txt"
+"$py" tests/mcdc_unshown.py "$build/mcdc-show.txt" "$root/firmware/src" > "$build/mcdc-unshown.txt"
 echo "mcdc: the conditions not shown, with their source: $build/mcdc-unshown.txt"
 # TOTAL row: ... MC/DC Conditions, Missed Conditions, Cover (the last three columns)
 read -r conditions missed cover < <(awk '$1 == "TOTAL" { print $(NF-2), $(NF-1), $NF }' "$build/mcdc-firmware.txt")
