@@ -30,6 +30,14 @@ struct Peaks {
   }
 };
 
+// The aircraft's dV/dt (eq. 1) with its main wheels' friction coefficients
+// summing to mu_sum, and the loads it solved (L); it does not roll backwards.
+double aircraft_dv(const AircraftParams& p, double V, double mu_sum, LoadSolution& L) {
+  L = solve_loads(p, V, mu_sum);
+  const double dV = -(L.drag + mu_sum * L.N_m + p.mu_r * L.N_n - L.thrust) / p.mass;
+  return (V <= 0.0 && dV < 0.0) ? 0.0 : dV;
+}
+
 // Runs period by period from V = v0, s = 0 until V falls below the stop speed
 // (the crossing interpolated inside the last period) or t_max: step(t)
 // advances the run by one period from t and gives its [V, s].
@@ -71,11 +79,8 @@ OracleResult oracle_run(const PlantConfig& sc) {
   // y = [V, s]; every main wheel at the peak of the segment under the aircraft.
   auto deriv = [&](const Eigen::Vector2d& y) {
     const double V = y[0];
-    const double mu_sum = p.n_wheels * peaks.mu_peak[peaks.segment(y[1])];
-    const LoadSolution L = solve_loads(p, V, mu_sum);
-    double dV = -(L.drag + mu_sum * L.N_m + p.mu_r * L.N_n - L.thrust) / p.mass;
-    if (V <= 0.0 && dV < 0.0) dV = 0.0;
-    return Eigen::Vector2d(dV, V);
+    LoadSolution L;
+    return Eigen::Vector2d(aircraft_dv(p, V, p.n_wheels * peaks.mu_peak[peaks.segment(y[1])], L), V);
   };
 
   const int n = std::max(1, sc.simulation.substeps);
@@ -114,27 +119,22 @@ struct BoundWheel {
   const PlantConfig& sc;
   const AircraftParams& p;
   const Peaks peaks;
-  const std::vector<double>& mu_peak = peaks.mu_peak;
-  const std::vector<double>& lambda_peak = peaks.lambda_peak;
   bool holding = false;  // at the segment's peak slip
 
   explicit BoundWheel(const PlantConfig& config) : sc(config), p(config.aircraft), peaks(config) {}
-  std::size_t segment(double s) const { return peaks.segment(s); }
   double slip(const Eigen::Vector3d& y) const {
     return y[0] > 0.0 ? std::clamp(1.0 - y[2] * p.wheel_radius / y[0], 0.0, 1.0) : 0.0;
   }
   // d/dt of y under brake torque kb P (apply) or at the peak (holding)
   Eigen::Vector3d deriv(const Eigen::Vector3d& y, double pressure) const {
-    const std::size_t i = segment(y[1]);
+    const std::size_t i = peaks.segment(y[1]);
     const double V = y[0];
-    const double mu = holding ? mu_peak[i] : sc.runway[i].tyre.mu(slip(y));
-    const double n = p.n_wheels;
-    const LoadSolution L = solve_loads(p, V, n * mu);
-    double dV = -(L.drag + n * mu * L.N_m + p.mu_r * L.N_n - L.thrust) / p.mass;
-    if (V <= 0.0 && dV < 0.0) dV = 0.0;
+    const double mu = holding ? peaks.mu_peak[i] : sc.runway[i].tyre.mu(slip(y));
+    LoadSolution L;
+    const double dV = aircraft_dv(p, V, p.n_wheels * mu, L);
     double dw;
     if (holding) {
-      dw = (1.0 - lambda_peak[i]) * dV / p.wheel_radius;
+      dw = (1.0 - peaks.lambda_peak[i]) * dV / p.wheel_radius;
     } else {
       const double torque = mu * L.N_m * p.wheel_radius - p.wheel_damping * y[2] - p.kb * pressure;
       dw = (y[2] <= 0.0 && torque < 0.0) ? 0.0 : torque / p.wheel_inertia;
@@ -143,25 +143,24 @@ struct BoundWheel {
   }
   // the brake torque that holds the wheel at the peak slip in state y
   double hold_torque(const Eigen::Vector3d& y) const {
-    const std::size_t i = segment(y[1]);
-    const double n = p.n_wheels;
-    const LoadSolution L = solve_loads(p, y[0], n * mu_peak[i]);
-    const double dV = -(L.drag + n * mu_peak[i] * L.N_m + p.mu_r * L.N_n - L.thrust) / p.mass;
-    const double dw = (1.0 - lambda_peak[i]) * dV / p.wheel_radius;
-    return mu_peak[i] * L.N_m * p.wheel_radius - p.wheel_damping * y[2] - p.wheel_inertia * dw;
+    const std::size_t i = peaks.segment(y[1]);
+    LoadSolution L;
+    const double dV = aircraft_dv(p, y[0], p.n_wheels * peaks.mu_peak[i], L);
+    const double dw = (1.0 - peaks.lambda_peak[i]) * dV / p.wheel_radius;
+    return peaks.mu_peak[i] * L.N_m * p.wheel_radius - p.wheel_damping * y[2] - p.wheel_inertia * dw;
   }
   // after a sub-step: take up the hold where the slip reached the peak, leave
   // it where the segment's peak slip is higher or (judge_torque: once a period)
   // where the torque no longer holds the wheel there. Holding up to a period
   // too long only lowers the bound.
   void settle(Eigen::Vector3d& y, double pressure, bool judge_torque) {
-    const std::size_t i = segment(y[1]);
+    const std::size_t i = peaks.segment(y[1]);
     const double lam = slip(y);
-    if (!holding && lam >= lambda_peak[i]) holding = true;
-    if (holding && (lam < lambda_peak[i] - 1e-9 || (judge_torque && p.kb * pressure < hold_torque(y)))) {
-      holding = lam > lambda_peak[i];
+    if (!holding && lam >= peaks.lambda_peak[i]) holding = true;
+    if (holding && (lam < peaks.lambda_peak[i] - 1e-9 || (judge_torque && p.kb * pressure < hold_torque(y)))) {
+      holding = lam > peaks.lambda_peak[i];
     }
-    if (holding) y[2] = (1.0 - lambda_peak[i]) * y[0] / p.wheel_radius;
+    if (holding) y[2] = (1.0 - peaks.lambda_peak[i]) * y[0] / p.wheel_radius;
   }
 };
 
@@ -184,13 +183,14 @@ OracleResult actuator_bound_run(const PlantConfig& sc) {
   return run_to_stop(sc, [&](double t) {
     // sub-steps under the wheel's stiffness R^2 N mu' / (J V), as the plant's
     // rule, while the wheel is integrated; at the peak the run is the oracle's
-    // smooth point mass (time constants of seconds), and one RK4 step a period
-    // is within 1e-9 m of four, but in a period that crosses into another
-    // runway segment
+    // smooth point mass (time constants of seconds): one RK4 step a period,
+    // which gives the bound of four to the record's ten digits (dry, wet, icy
+    // and three switching runways, measured 2026-12-25), but in a period that
+    // crosses into another runway segment
     const double N = p.mass * p.g / p.n_wheels;
     const double stiff = p.wheel_radius * p.wheel_radius * N * slope / (p.wheel_inertia * std::max(y[0], 0.5));
     const int least = std::max(1, sc.simulation.substeps);
-    const bool crossing = wheel.segment(y[1]) != wheel.segment(y[1] + y[0] * dt);  // friction steps there
+    const bool crossing = wheel.peaks.segment(y[1]) != wheel.peaks.segment(y[1] + y[0] * dt);  // friction steps there
     const int n = (wheel.holding && !crossing) ? 1 : std::clamp(static_cast<int>(std::ceil(dt * stiff)), least, 2000);
     const double h = dt / n;
     double p0 = pressure_at(t);
