@@ -163,10 +163,29 @@ TEST(plant_actuator_bound, NeverShorterThanTheOracleAndTheOracleForAFastActuator
     fast.aircraft.w_max *= 1000.0;
     fast.aircraft.tau_m = 1e-5;
     const double fast_bound = actuator_bound_distance(fast);
-    EXPECT_GE(fast_bound, oracle_distance(fast) * (1.0 - 1e-6)) << name;  // to the integrations' own error
+    EXPECT_GE(fast_bound, oracle_distance(fast)) << name;
     EXPECT_LE(fast_bound, bound) << name;
     EXPECT_LT(fast_bound / oracle_distance(fast) - 1.0, 5e-4) << name;  // what is left: the wheel's spin-down
   }
+}
+
+// The ramp starts with the pedal, not at brake application: with the pedal
+// pressed 1 s late, the bound is the unbraked roll of that second plus the
+// bound of a stop begun at the speed it ends at; the oracle ignores the pedal.
+TEST(plant_actuator_bound, APedalPressedLateStartsTheRampThen) {
+  Scenario sc = shipped("dry");
+  sc.pilot.apply_time_s = 1.0;
+  const OracleResult late = actuator_bound_run(sc);
+  ASSERT_TRUE(late.stopped);
+  Scenario roll = sc;
+  roll.t_max = 1.0;
+  const OracleResult first = actuator_bound_run(roll);  // unstopped at t_max: its distance and mean deceleration
+  ASSERT_FALSE(first.stopped);
+  EXPECT_LT(first.mean_decel_mps2, 1.5);  // drag and rolling friction only, no brake before the pedal
+  Scenario after = shipped("dry");
+  after.v0 = sc.v0 - first.mean_decel_mps2 * first.time_s;
+  EXPECT_NEAR(late.distance_m, first.distance_m + actuator_bound_distance(after), 0.01);  // 1.5 mm measured
+  EXPECT_DOUBLE_EQ(oracle_distance(sc), oracle_distance(shipped("dry")));
 }
 
 TEST(plant_actuator_bound, ALightPedalBoundsThePressure) {
