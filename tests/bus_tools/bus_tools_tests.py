@@ -216,6 +216,10 @@ def decode_all(env, frames, what):
     print("%s: all %d frames decode with docs/abs.dbc and every CRC checks" % (what, len(frames)))
 
 
+# the frames the BCU sends (BCU_CMD_A/B, BCU_STATUS, HIL_ACK); every other one is the plant's
+BCU_SENT = frozenset({0x0A0, 0x0A1, 0x200, 0x7F1})
+
+
 def is_subsequence(small, big):
     it = iter(big)
     return all(any(x == y for y in it) for x in small)
@@ -246,10 +250,16 @@ def case_lockstep_logs(env):
             fail("%s: %d HIL_ACK for %d periods" % (path.name, c.get(0x7F1, 0), periods))
         if set(c) != {0x0A0, 0x100, 0x110, 0x111, 0x180, 0x200, 0x7F0, 0x7F1}:
             fail("%s: unexpected set of IDs %s" % (path.name, sorted("%03X" % k for k in c)))
-        # the harness's LCM log (lcm-logger): the same frames in the same order; lcm-logger (liblcm, a
-        # subscription queue) can lose frames of a lockstep run on a loaded host, never add or reorder
-        if not is_subsequence(ref, frames):
-            fail("%s: the harness's LCM log is not a subsequence of it" % path.name)
+        # the harness's LCM log (lcm-logger): the same frames in the same order, sender by sender;
+        # lcm-logger (liblcm, a subscription queue) can lose frames of a lockstep run on a loaded host,
+        # never add any or reorder one sender's. Two senders' frames have no order common to every
+        # receiver of the multicast group: one run in twelve here, this log had a BCU's HIL_ACK before
+        # the tick it answers, where the harness's log had the tick first.
+        for who, bcu in (("the BCU", True), ("the plant", False)):
+            mine = [f for f in ref if (f[0] in BCU_SENT) == bcu]
+            theirs = [f for f in frames if (f[0] in BCU_SENT) == bcu]
+            if not is_subsequence(mine, theirs):
+                fail("%s: the harness's LCM log of %s's frames is not a subsequence of it" % (path.name, who))
         rc = counts(ref)
         print("%s: %d frames, %s; the harness's LCM log has %d of them%s" % (
             path.name, len(frames), ", ".join("%03X:%d" % (k, v) for k, v in sorted(c.items())), len(ref),
