@@ -266,10 +266,15 @@ def case_lockstep_logs(env):
             "" if rc == c else " (lcm-logger lost %d: %s)" % (len(frames) - len(ref), ", ".join(
                 "%03X:-%d" % (k, c[k] - rc.get(k, 0)) for k in sorted(c) if c[k] != rc.get(k, 0)))))
         logs[path.name] = frames
+    # two python-can clients on one bus: the same frames, each sender's in the same order (two
+    # senders' frames interleave as each receiver got them, above)
     names = list(logs)
     for n in names[1:]:
-        if logs[n] != logs[names[0]]:
-            fail("%s and %s differ (two python-can clients on one bus)" % (names[0], n))
+        for bcu in (True, False):
+            if [f for f in logs[n] if (f[0] in BCU_SENT) == bcu] != \
+                    [f for f in logs[names[0]] if (f[0] in BCU_SENT) == bcu]:
+                fail("%s and %s differ in %s frames (two python-can clients on one bus)" % (
+                    names[0], n, "the BCU's" if bcu else "the plant's"))
     print("BLF, ASC (one client) and candump (python -m can.logger) hold the same %d frames" % len(logs[names[0]]))
 
 
