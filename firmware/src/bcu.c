@@ -115,7 +115,7 @@ static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint
     if (n >= cap) {
         return n;
     }
-    st.status_word = b->status_word;
+    st.status_word = b->overrun_unsent ? (uint16_t)(b->status_word | ABS_STATUS_OVERRUN) : b->status_word;
     st.fault_word = (uint16_t)(b->fault_word | b->fault_latched | b->caution_word);
     st.wheel_modes = 0u;
     st.follow_pedal = 0u;
@@ -134,6 +134,7 @@ static uint16_t emit_status(abs_bcu_t *b, abs_can_frame_t *out, uint16_t n, uint
     if (abs_encode_bcu_status(&st, b->status_counter, &out[n]) == ABS_MSG_OK) {
         b->status_counter = (uint16_t)((b->status_counter + 1u) & 0xFu);
         b->fault_latched = 0u;
+        b->overrun_unsent = false;
         return (uint16_t)(n + 1u);
     }
     return n;

@@ -50,6 +50,8 @@ void bcu_rx_reset(abs_bcu_t *b)
         b->rtt[k].echo_prev = 0xFFFFu; /* no stamp echoed yet (stamps are 0..255) */
     }
     b->bus_errors_external = 0u;
+    b->cnt.overruns = 0u;
+    b->overrun_unsent = false;
 }
 
 static abs_msg_status_t account(abs_bcu_t *b, abs_msg_status_t st)
@@ -202,6 +204,15 @@ void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count)
 {
     uint32_t sum = (uint32_t)b->bus_errors_external + (uint32_t)count;
     b->bus_errors_external = (uint16_t)((sum > 0xFFFFu) ? 0xFFFFu : sum);
+}
+
+void abs_bcu_report_overruns(abs_bcu_t *b, uint16_t count)
+{
+    uint32_t sum = b->cnt.overruns + (uint32_t)count;
+    b->cnt.overruns = (sum < b->cnt.overruns) ? 0xFFFFFFFFu : sum;
+    if (count > 0u) {
+        b->overrun_unsent = true;
+    }
 }
 
 uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx)

@@ -55,8 +55,13 @@ HAL_RAMFUNC abs_bcu_task_drain_t abs_bcu_task_drain(abs_bcu_task_t *t)
 HAL_RAMFUNC void abs_bcu_task_step(abs_bcu_task_t *t, float dt_s)
 {
     uint16_t events;
+    uint16_t overruns;
     uint16_t k;
 
+    overruns = hal_time_take_overruns();
+    if (overruns != 0u) {
+        abs_bcu_report_overruns(t->bcu, overruns);
+    }
     hal_can_poll_status();
     events = hal_can_take_error_events();
     if (events != 0u) {

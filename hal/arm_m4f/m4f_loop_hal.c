@@ -56,6 +56,11 @@ uint32_t hal_time_now_us(void)
     return m4f_loop.periods * m4f_loop.period_us;
 }
 
+uint16_t hal_time_take_overruns(void)
+{
+    return 0u; /* periods are counted, not timed: nothing can run past one */
+}
+
 /* ----------------------------------------------------------------- CAN */
 hal_can_status_t hal_can_init(uint32_t bitrate_bps)
 {

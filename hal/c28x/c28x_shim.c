@@ -68,6 +68,15 @@ uint32_t hal_time_periods(void)
     return c28x_dev.periods;
 }
 
+/* Counted at the end of c28x_bcu_period: TIF set again means the next
+ * period's tick came while the task ran. */
+HAL_RAMFUNC uint16_t hal_time_take_overruns(void)
+{
+    uint16_t n = c28x_dev.overruns;
+    c28x_dev.overruns = 0u;
+    return n;
+}
+
 uint32_t hal_time_now_us(void)
 {
     const c28x_device_t *d = &c28x_dev;
@@ -148,6 +157,12 @@ HAL_RAMFUNC void c28x_bcu_period(void)
     d->periods = d->periods + 1u;
 
     abs_bcu_task_period(&d->task, dt_s);
+
+    /* an overrun: the next tick is pending already (its interrupt runs as soon
+     * as this one returns, late; any tick beyond it was lost) */
+    if (((C28X_RD16(C28X_TIMER0->TCR) & C28X_TCR_TIF) != 0u) && (d->overruns < 0xFFFFu)) {
+        d->overruns = (uint16_t)(d->overruns + 1u);
+    }
 }
 
 HAL_RAMFUNC C28X_INTERRUPT void c28x_timer0_isr(void)

@@ -72,6 +72,7 @@ typedef struct {
     uint32_t period_us;
     uint32_t timer_prd;
     volatile uint32_t periods;       /* written by the ISR */
+    uint16_t overruns;               /* tasks that ended with the next tick pending, not yet taken */
     /* CAN */
     c28x_can_timing_t can_timing;
     hal_can_stats_t can_stats;

@@ -8,6 +8,7 @@ typedef struct {
     abs_can_frame_t from_bcu[ABS_LOOP_HAL_QUEUE];
     uint16_t from_bcu_n;
     uint32_t dropped;
+    uint16_t overruns;
     bool fault[HAL_FAULT_COUNT];
 } abs_loop_hal_t;
 
@@ -21,6 +22,7 @@ void abs_loop_hal_reset(void)
     loop_hal.to_bcu_n = 0u;
     loop_hal.from_bcu_n = 0u;
     loop_hal.dropped = 0u;
+    loop_hal.overruns = 0u;
     for (k = 0u; k < (uint16_t)HAL_FAULT_COUNT; k++) {
         loop_hal.fault[k] = true;
     }
@@ -52,6 +54,21 @@ uint16_t abs_loop_hal_take(abs_can_frame_t *out, uint16_t cap)
 uint32_t abs_loop_hal_dropped(void)
 {
     return loop_hal.dropped;
+}
+
+void abs_loop_hal_overrun(void)
+{
+    if (loop_hal.overruns < 0xFFFFu) {
+        loop_hal.overruns++;
+    }
+}
+
+/* ---------------------------------------------------------------- time */
+uint16_t hal_time_take_overruns(void)
+{
+    uint16_t n = loop_hal.overruns;
+    loop_hal.overruns = 0u;
+    return n;
 }
 
 /* ----------------------------------------------------------------- CAN */

@@ -35,6 +35,11 @@ uint16_t abs_loop_hal_take(abs_can_frame_t *out, uint16_t cap);
 /* Frames dropped on a full queue, either way. */
 uint32_t abs_loop_hal_dropped(void);
 
+/* The harness declares that the BCU's period task ran past its period (a
+ * bcu_hang that ended before the watchdog did): hal_time_take_overruns hands
+ * it to the task's next step. */
+void abs_loop_hal_overrun(void);
+
 #ifdef __cplusplus
 }
 #endif

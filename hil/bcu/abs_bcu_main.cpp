@@ -114,6 +114,7 @@ struct Bcu {
   abs_hil::BcuRestartSchedule* faults = nullptr;
   abs_bcu_params_t params{};
   uint32_t restarts = 0;
+  uint32_t overruns = 0;  // steps whose own CPU time exceeded the period
   int64_t prepared = -1;  // the last period prepare() was called for
   double dt_s = 0.001;    // the parameter file's period, double (dt is the firmware's float)
   bool harness = true;    // false (--no-harness): no HIL_ACK, ticks ignored
@@ -196,8 +197,16 @@ struct Bcu {
     const bool drop = judged && drop_every > 0 && (++judged_steps % drop_every) == 0;
     const uint32_t refused0 = task.tx_refused, errors0 = send_errors;
     if (drop) hal_linux_can_attach(nullptr);  // test hook: this period's frames never reach the transport
+    // an overrun (hal_time_take_overruns): the step's own CPU time over the period,
+    // shown by ABS_STATUS_OVERRUN in a later status frame; the host's preemption
+    // and late wake-ups are deadline misses instead, not the BCU's
+    const int64_t step_cpu0 = thread_cpu_ns();
     if (burn_ns > 0) burn();
     abs_bcu_task_step(&task, dt);
+    if (thread_cpu_ns() - step_cpu0 > static_cast<int64_t>(period_us) * 1000) {
+      hal_linux_time_overrun();
+      ++overruns;
+    }
     for (uint16_t i = 0; i < task.tx_n; ++i) cache[i] = task.tx[i];
     cache_n = task.tx_n;
     send_ack(seq, flags, task.tx_n);
@@ -207,7 +216,7 @@ struct Bcu {
     last_seq = harness ? seq : -1;  // no harness: telemetry carries no plant period
     hal_linux_time_tick();
     publish_telemetry();
-    if (!own) return;  // without --self-timing the period reads no clock of its own
+    if (!own) return;  // without --self-timing the period reads no other clock of its own
     const int64_t cpu = thread_cpu_ns();
     if (judged) own->add(cpu - cpu_mark_ns, answered_ns - work_start_ns, answered);
     cpu_mark_ns = cpu;
@@ -449,9 +458,11 @@ int report_stop(const Bcu& b, const Options& o, abs_hil::BcuOwnSamples& own) {
   std::fprintf(stderr,
                "%s: stopped after %" PRIu32 " steps: %" PRIu32 " frames accepted, %" PRIu32 " refused, "
                "%" PRIu32 " command frames, %" PRIu32 " deadline misses, %" PRIu32 " watchdog misses, "
-               "%" PRIu32 " tick gaps, %" PRIu32 " send errors, %" PRIu32 " restarts (bcu_restart faults)\n",
+               "%" PRIu32 " tick gaps, %" PRIu32 " send errors, %" PRIu32 " restarts (bcu_restart faults), "
+               "%" PRIu32 " overruns\n",
                kProg, hal_time_periods(), b.bcu.cnt.frames_ok, b.task.rx_refused, b.bcu.cnt.cmd_frames_sent,
-               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors + b.task.tx_refused, b.restarts);
+               b.deadline_misses, hal_linux_watchdog_misses(), b.ticks_gap, b.send_errors + b.task.tx_refused, b.restarts,
+               b.overruns);
   if (b.own) {
     abs_hil::BcuOwnTiming t = own.summary();
     t.burn_us = static_cast<double>(o.burn_us);

@@ -25,7 +25,16 @@ InProcessLink::InProcessLink(const Scenario& sc, const abs_bcu_params_t& params,
   if (opt_.trace) write_trace_header(*opt_.trace, n_);
 }
 
-void InProcessLink::restart_bcu() { abs_bcu_init(&bcu_, &params_); }
+void InProcessLink::restart_bcu() {
+  hung_ = false;                         // a watchdog reset ends a hang: a restart, not an overrun
+  (void)hal_time_take_overruns();        // the chip's reset clears what its timer had seen
+  abs_bcu_init(&bcu_, &params_);
+}
+
+void InProcessLink::hang_bcu(bool hung) {
+  if (hung_ && !hung) abs_loop_hal_overrun();
+  hung_ = hung;
+}
 
 bool InProcessLink::exchange(uint64_t, const abs_plant::PlantState&, const std::vector<abs_can_frame_t>& to_bcu,
                              std::vector<abs_can_frame_t>& from_bcu) {

@@ -334,6 +334,43 @@ TEST_F(C28xShim, BusOffAndErrorPassiveAreCountedAndReportedToTheBcu)
     EXPECT_EQ(c28x_dev.bcu.bus_errors_external, 3u);
 }
 
+// An overrun: Timer 0's next tick came while the task ran (TCR.TIF set again
+// at its end). Counted then, handed to the BCU by the next period's task, and
+// shown by ABS_STATUS_OVERRUN in the next status frame; a period that ends in
+// time counts nothing.
+TEST_F(C28xShim, ATaskThatRunsPastItsPeriodIsCountedAndReported)
+{
+    unit_up();
+    for (int k = 0; k < 12; ++k) {
+        c28x_bcu_period();
+    }
+    EXPECT_EQ(c28x_dev.overruns, 0u);
+    EXPECT_EQ(c28x_dev.bcu.cnt.overruns, 0u);
+    c28x_model.timer0_tick_during_task = true;
+    c28x_bcu_period();
+    EXPECT_FALSE(c28x_model.timer0_tick_during_task);
+    EXPECT_NE(c28x_model.timer0.TCR & C28X_TCR_TIF, 0u) << "the next tick is pending";
+    EXPECT_EQ(c28x_dev.overruns, 1u);
+    EXPECT_EQ(c28x_dev.bcu.cnt.overruns, 0u) << "reported by the next period's task";
+    bool shown = false;
+    for (int k = 0; k < 10 && !shown; ++k) {
+        c28x_bcu_period();   // its acknowledge clears the flag: no second overrun
+        EXPECT_EQ(c28x_dev.overruns, 0u) << k;
+        EXPECT_EQ(c28x_dev.bcu.cnt.overruns, 1u) << k;
+        for (uint16_t i = 0; i < c28x_dev.task.tx_n; ++i) {
+            abs_bcu_status_t st;
+            uint16_t ctr;
+            if (c28x_dev.tx[i].id == ABS_ID_BCU_STATUS &&
+                abs_decode_bcu_status(&c28x_dev.tx[i], &st, &ctr) == ABS_MSG_OK) {
+                EXPECT_NE(st.status_word & ABS_STATUS_OVERRUN, 0u);
+                shown = true;
+            }
+        }
+    }
+    EXPECT_TRUE(shown) << "no status frame within 10 periods";
+    EXPECT_EQ(hal_time_take_overruns(), 0u);
+}
+
 // ------------------------------------------------------------------ watchdog
 TEST_F(C28xShim, WatchdogKeysSplitBetweenBackgroundAndPeriod)
 {

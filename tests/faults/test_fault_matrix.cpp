@@ -28,6 +28,7 @@ struct Expect {
   const char* file;
   uint16_t fault_bits;  // any of these in a BCU_STATUS fault word; 0 = nothing to flag
   int max_periods;      // from the fault's start to the first status frame showing it
+  uint16_t status_bits = 0;  // or any of these in its status word
 };
 
 // Latencies: status frames go out every 10 periods, so every figure includes up
@@ -85,9 +86,10 @@ const Expect kMatrix[] = {
     // the task hung: the watchdog resets the chip after 4.37 ms, the BCU
     // restarts in the 5th period and reports it at once
     {"bcu_hang", ABS_FAULT_RESTART, 6},
-    // a 3 ms overrun, shorter than the watchdog: resumed as it was, nothing
-    // to flag (the BCU has no clock to see the lost periods by, docs/safety.md)
-    {"bcu_overrun", 0, 0},
+    // a 3 ms overrun, shorter than the watchdog: resumed as it was, and shown
+    // by the status word's OVERRUN in the first status frame after it ends
+    // (3 periods hung, then up to 10 to the frame)
+    {"bcu_overrun", 0, 13, ABS_STATUS_OVERRUN},
     {"runway_patch", 0, 0},
 };
 
@@ -128,8 +130,8 @@ TEST_P(FaultMatrix, FlaggedNoNanNoLockStops) {
       if (f.id == ABS_ID_BCU_STATUS) {
         abs_bcu_status_t s;
         if (abs_decode_bcu_status(&f, &s, &ctr) != ABS_MSG_OK) o.frames_ok = false;
-        if (e.fault_bits && o.flagged_at < 0 && static_cast<long long>(v.k) >= start_period &&
-            (s.fault_word & e.fault_bits))
+        if ((e.fault_bits || e.status_bits) && o.flagged_at < 0 && static_cast<long long>(v.k) >= start_period &&
+            ((s.fault_word & e.fault_bits) || (s.status_word & e.status_bits)))
           o.flagged_at = static_cast<long long>(v.k) - start_period;
       } else {
         abs_bcu_cmd_t c;
@@ -146,7 +148,7 @@ TEST_P(FaultMatrix, FlaggedNoNanNoLockStops) {
   EXPECT_TRUE(r.stopped) << e.file;
   EXPECT_TRUE(std::isfinite(r.distance_m)) << e.file;
   EXPECT_LE(o.max_lock_s, 0.100 + 1e-9) << e.file;
-  if (e.fault_bits) {
+  if (e.fault_bits || e.status_bits) {
     EXPECT_GE(o.flagged_at, 0) << e.file << ": never flagged";
     EXPECT_LE(o.flagged_at, e.max_periods) << e.file;
   }

@@ -4,7 +4,7 @@ if(TARGET abs-hil)
   foreach(case lockstep_matches_sim realtime_dry realtime_busy_core realtime_free_running killed_bcu killed_plant interrupt missing_route socketcan_unavailable
                lockstep_fault_sensor_noise lockstep_fault_frame_loss_random lockstep_fault_bcu_restart
                lockstep_pilot_release_fb_lost lockstep_surprise_dry_told_wet lockstep_hazard_gap_10ms_wet
-               lockstep_pilot_step_wet timing_rule bcu_slow bcu_drops_answers)
+               lockstep_pilot_step_wet lockstep_bcu_overruns timing_rule bcu_slow bcu_drops_answers)
     add_test(NAME hil.${case}
              COMMAND ${ABS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_tests.py ${case}
                      --build ${CMAKE_BINARY_DIR} --src ${PROJECT_SOURCE_DIR})

@@ -262,6 +262,57 @@ def case_lockstep_matches_sim(env):
     check_fault_output(env, [e for e in events if e[0] == "ABS_BCU"], {False})
 
 
+def status_words(events):
+    """The StatusWord (b2-b3, little-endian) of every BCU_STATUS frame (0x200) of an LCM log."""
+    words = []
+    for ch, payload in events:
+        if ch != "ABS_CAN":
+            continue
+        _fp, _ut, fid, dlc = struct.unpack(">qqib", payload[:21])
+        if fid == 0x200 and dlc >= 4:
+            words.append(payload[21 + 2] | (payload[21 + 3] << 8))
+    return words
+
+
+def case_lockstep_bcu_overruns(env):
+    """abs-bcu over LCM in lockstep, its step burning 1.2 ms of CPU per 1 ms period (--test-burn-us
+    1200): every step overruns. It counts each one, every BCU_STATUS frame after the first shows
+    ABS_STATUS_OVERRUN, and nothing else changes: the record is abs-sim's. Without the hook no
+    frame shows it."""
+    over = bcu_header_bits(env)[0]["ABS_STATUS_OVERRUN"]
+    sc = short_dry(env)
+    sim_json = env.tmp / "sim.json"
+    if run([env.sim, sc, "--json", sim_json, "--quiet"], 60).returncode != 0:
+        fail("abs-sim failed")
+    for burn in (0, 1200):
+        out, log = env.tmp / ("burn%d" % burn), env.tmp / ("burn%d.lcmlog" % burn)
+        p = run([env.hil, "run", sc, "--transport", "lcm", "--mode", "lockstep", "--out", out, "--no-plots",
+                 "--quiet", "--lcm-log", log] + (["--bcu-opt", "--test-burn-us", "--bcu-opt", str(burn)] if burn else []),
+                120)
+        if p.returncode != 0:
+            fail("burn %d us: abs-hil lockstep run failed (exit %d)" % (burn, p.returncode))
+        diffs = compare_records(json.loads(sim_json.read_text()), json.loads((out / "record.json").read_text()))
+        if diffs:
+            fail("burn %d us: the record differs from abs-sim's:\n  %s" % (burn, "\n  ".join(diffs)))
+        m = re.search(r"abs-bcu: stopped after (\d+) steps.* (\d+) overruns", p.stdout + p.stderr)
+        if not m:
+            fail("burn %d us: no abs-bcu stop line with its overruns" % burn)
+        steps, overruns = int(m.group(1)), int(m.group(2))
+        words = status_words(read_lcm_log(log))
+        shown = sum(1 for w in words if w & over)
+        if burn == 0:
+            if overruns != 0 or shown != 0:
+                fail("no burn: %d overruns counted, %d of %d status frames show OVERRUN" % (overruns, shown, len(words)))
+        else:
+            if overruns != steps:
+                fail("burn %d us: %d overruns counted in %d steps, expected every step" % (burn, overruns, steps))
+            if len(words) < 100 or shown != len(words) - 1 or words[0] & over:
+                fail("burn %d us: %d of %d status frames show OVERRUN, expected all but the first"
+                     % (burn, shown, len(words)))
+        print("burn %4d us: %d steps, %d overruns, %d of %d status frames show OVERRUN; record is abs-sim's"
+              % (burn, steps, overruns, shown, len(words)))
+
+
 def bcu_header_bits(env):
     """The ABS_FAULT_*/ABS_STATUS_* values and the bit names of ABS_FAULT_CAUTION_MASK, read
     from firmware/include/abs/bcu_status.h (so that this check follows the header, not a copy)."""

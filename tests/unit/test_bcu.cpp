@@ -344,6 +344,52 @@ TEST(BcuTask, ADemandLateByItsEchoedStampIsFlaggedAndStillUsed) {
     }
 }
 
+// An overrun the HAL counted (hal_time_take_overruns) is shown once, in the
+// next status frame, by ABS_STATUS_OVERRUN and counted; nothing else changes
+// (no fault bit, no caution, the laws as they were).
+TEST(BcuTask, AnOverrunIsShownInTheNextStatusFrameOnly) {
+    Bench b, ref;
+    auto status_of = [](const Bench &x, bool *seen) {
+        const abs_can_frame_t *f = x.find(ABS_ID_BCU_STATUS);
+        *seen = f != nullptr;
+        abs_bcu_status_t st{};
+        uint16_t ctr = 0;
+        if (f) EXPECT_EQ(abs_decode_bcu_status(f, &st, &ctr), ABS_MSG_OK);
+        return st;
+    };
+    int shown = 0, frames = 0;
+    for (int k = 0; k < 60; ++k) {
+        for (Bench *x : {&b, &ref}) x->period(50.0f, 0.05f, 0.05f, 2e6f, 2e6f, 3e6f);
+        if (k == 5 || k == 31) abs_bcu_report_overruns(&b.bcu, k == 5 ? 2u : 1u);
+        if (k == 40) abs_bcu_report_overruns(&b.bcu, 0u);  // nothing to report
+        bool seen = false, seen_ref = false;
+        const abs_bcu_status_t st = status_of(b, &seen), sr = status_of(ref, &seen_ref);
+        ASSERT_EQ(seen, seen_ref) << k;
+        if (!seen) continue;
+        ++frames;
+        const bool over = (st.status_word & ABS_STATUS_OVERRUN) != 0u;
+        // reported after period 5 and 31: the frames of periods 10 and 40
+        EXPECT_EQ(over, k == 10 || k == 40) << k;
+        shown += over ? 1 : 0;
+        EXPECT_EQ(st.status_word & ~ABS_STATUS_OVERRUN, sr.status_word) << k;
+        EXPECT_EQ(st.fault_word, sr.fault_word) << k;
+        EXPECT_EQ(sr.status_word & ABS_STATUS_OVERRUN, 0u) << k;
+    }
+    EXPECT_EQ(frames, 6);
+    EXPECT_EQ(shown, 2);
+    EXPECT_EQ(b.bcu.cnt.overruns, 3u);
+    EXPECT_EQ(b.bcu.status_word & ABS_STATUS_OVERRUN, 0u);  // the period's own word never has it
+    EXPECT_EQ(abs_bcu_fault_output(&b.bcu), abs_bcu_fault_output(&ref.bcu));
+    EXPECT_EQ(b.bcu.ch[0].sig.u_sent_radps, ref.bcu.ch[0].sig.u_sent_radps);
+    // the count saturates; a restart clears it
+    b.bcu.cnt.overruns = 0xFFFFFFF0u;
+    abs_bcu_report_overruns(&b.bcu, 0xFFFFu);
+    EXPECT_EQ(b.bcu.cnt.overruns, 0xFFFFFFFFu);
+    abs_bcu_reset(&b.bcu);
+    EXPECT_EQ(b.bcu.cnt.overruns, 0u);
+    EXPECT_FALSE(b.bcu.overrun_unsent);
+}
+
 TEST(BcuTask, OldFrameBeyondTheCounterWindowIsRejected) {
     Bench b;
     b.period(60.0f, 0.1f, 0.1f, 5e6f, 5e6f);

@@ -217,6 +217,7 @@ typedef struct {
     uint32_t counter_jump;     /* lost frames (data accepted, fault latched) */
     uint32_t cmd_frames_sent;  /* BCU_CMD frames, both banks */
     uint32_t periods;
+    uint32_t overruns;         /* period tasks that ran past their period (the HAL's count) */
 } abs_bcu_counters_t;
 
 /* Round trip of one bank's commands (docs/safety.md): every BCU_CMD carries
@@ -267,6 +268,7 @@ typedef struct {
     bool  nonfinite_now;       /* a law's output was NaN/Inf this period (ABS_FAULT_NONFINITE stands) */
     uint16_t status_counter;
     uint16_t bus_errors_external; /* from the CAN driver (bus-off etc.), added to the status frame */
+    bool  overrun_unsent;      /* an overrun reported since the last status frame (ABS_STATUS_OVERRUN) */
     abs_prot_t prot;           /* protections state */
     abs_prot_output_t prot_out; /* this period's protection verdicts */
 } abs_bcu_t;
@@ -286,6 +288,11 @@ abs_msg_status_t abs_bcu_rx_frame(abs_bcu_t *b, const abs_can_frame_t *f);
 
 /* Bus-level error events counted by the CAN driver (bus-off, error passive). */
 void abs_bcu_report_bus_errors(abs_bcu_t *b, uint16_t count);
+
+/* Period tasks that ran past their period, as the HAL counted them
+ * (hal_time_take_overruns): counted in cnt.overruns (saturating) and shown by
+ * ABS_STATUS_OVERRUN in the next status frame. 0 reports nothing. */
+void abs_bcu_report_overruns(abs_bcu_t *b, uint16_t count);
 
 /* One BCU period of dt_arg_s seconds (not positive or not finite: 1 ms).
  * Writes the frames to transmit this period (command frames when an ETM

@@ -114,6 +114,10 @@ void c28x_model_wr16(volatile uint16_t *reg, uint16_t v)
         m->timer0.TCR = (uint16_t)(tcr | tif);
     } else if (is16(reg, &m->pie.PIEACK)) {
         m->pie.PIEACK = (uint16_t)(m->pie.PIEACK & (uint16_t)~v);
+        if (m->timer0_tick_during_task) {
+            m->timer0_tick_during_task = false;
+            m->timer0.TCR = (uint16_t)(m->timer0.TCR | C28X_TCR_TIF);
+        }
     } else if (is16(reg, &m->pie.PIECTRL)) {
         m->pie.PIECTRL = (uint16_t)(v & C28X_PIECTRL_ENPIE);
     } else {

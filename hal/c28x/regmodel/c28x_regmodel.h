@@ -52,6 +52,10 @@ typedef struct {
     bool     wd_armed;                   /* 0x55 seen, waiting for 0xAA */
     uint16_t wdkey_log[C28X_MODEL_WDKEY_LOG];
     uint16_t wdkey_writes;               /* entries used in wdkey_log (saturates) */
+    /* test helper: Timer 0's next tick comes right after the next PIEACK write
+     * (the ISR's acknowledge), so TCR.TIF is set again while the task runs:
+     * a task that takes longer than its period. Cleared when it fires. */
+    bool     timer0_tick_during_task;
 } c28x_model_t;
 
 extern c28x_model_t c28x_model;

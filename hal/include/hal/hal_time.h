@@ -35,6 +35,18 @@ uint32_t hal_time_periods(void);
  * (about 71.6 minutes). Compare two values by unsigned subtraction. */
 uint32_t hal_time_now_us(void);
 
+/* Period tasks that ran past their period since the last call (saturating at
+ * 0xFFFF); the call clears the count. The BCU task hands it to the firmware
+ * at the start of each step (abs_bcu_report_overruns: ABS_STATUS_OVERRUN in
+ * the next status frame). What "ran past" means is the target's:
+ *   hal/c28x/     Timer 0's flag was set again when the task ended: the next
+ *                 tick came while it ran (however many ticks were lost, one)
+ *   hal/linux/    abs-bcu judged a step's own thread CPU time over the period
+ *                 (a late wake-up of the host is a deadline miss, not this)
+ *   hal/loop/     what the harness declares (a bcu_hang the watchdog did not end)
+ *   hal/arm_m4f/  none: the self-test image counts its periods, it has no timer */
+uint16_t hal_time_take_overruns(void);
+
 #ifdef __cplusplus
 }
 #endif

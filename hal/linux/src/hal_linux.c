@@ -70,6 +70,7 @@ bool hal_linux_pin_cpu(int cpu, char *warn, size_t warn_len)
 static uint32_t g_period_us;
 static int64_t g_origin_ns;
 static uint32_t g_periods;
+static uint16_t g_overruns;
 
 bool hal_time_start(uint32_t period_us)
 {
@@ -79,6 +80,7 @@ bool hal_time_start(uint32_t period_us)
     g_period_us = period_us;
     g_origin_ns = abs_monotonic_ns();
     g_periods = 0u;
+    g_overruns = 0u;
     return true;
 }
 
@@ -119,6 +121,20 @@ int64_t hal_linux_sleep_until_ns(int64_t d, int64_t spin_ns, const volatile int 
 void hal_linux_time_tick(void)
 {
     g_periods++;
+}
+
+void hal_linux_time_overrun(void)
+{
+    if (g_overruns < 0xFFFFu) {
+        g_overruns++;
+    }
+}
+
+uint16_t hal_time_take_overruns(void)
+{
+    uint16_t n = g_overruns;
+    g_overruns = 0u;
+    return n;
 }
 
 /* --- CAN ---------------------------------------------------------------- */

@@ -157,7 +157,9 @@ class InProcessLink : public BcuLink {
  public:
   InProcessLink(const Scenario& sc, const abs_bcu_params_t& params, const RunOptions& opt);
   void restart_bcu() override;
-  void hang_bcu(bool hung) override { hung_ = hung; }
+  // The end of a hang the watchdog did not end is an overrun of the task that
+  // hung: the loop HAL reports it to the task's next step (abs_loop_hal_overrun).
+  void hang_bcu(bool hung) override;
   bool exchange(uint64_t k, const abs_plant::PlantState& st, const std::vector<abs_can_frame_t>& to_bcu,
                 std::vector<abs_can_frame_t>& from_bcu) override;
   void period_done(const PeriodDone& d) override;

@@ -7,7 +7,8 @@
  *                        frame up to rx_max; a frame with the identifier
  *                        end_id (the harness's HIL_TICK) is not the BCU's:
  *                        it ends the drain and is handed back to the target
- *   abs_bcu_task_step    hal_can_poll_status, hal_can_take_error_events ->
+ *   abs_bcu_task_step    hal_time_take_overruns -> abs_bcu_report_overruns,
+ *                        hal_can_poll_status, hal_can_take_error_events ->
  *                        abs_bcu_report_bus_errors, abs_bcu_step, hal_can_send
  *                        of each frame produced, HAL_FAULT_BCU from
  *                        abs_bcu_fault_output, hal_watchdog_service_period

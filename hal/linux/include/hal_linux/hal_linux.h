@@ -42,6 +42,10 @@ int64_t hal_linux_sleep_until_ns(int64_t d_ns, int64_t spin_ns, const volatile i
 bool hal_linux_pin_cpu(int cpu, char *warn, size_t warn_len);
 /* Marks one BCU period done (hal_time_periods counts these). */
 void hal_linux_time_tick(void);
+/* Marks one BCU step that ran past its period (hal_time_take_overruns hands
+ * the count to the BCU task): abs-bcu calls it for a step whose own thread CPU
+ * time exceeded the period. */
+void hal_linux_time_overrun(void);
 
 /* Software watchdog: misses counted since hal_watchdog_start. */
 uint32_t hal_linux_watchdog_misses(void);
