@@ -47,6 +47,7 @@ void bcu_rx_reset(abs_bcu_t *b)
         b->rtt[k].wait_since = 0u;
         b->rtt[k].waiting = false;
         b->rtt[k].late = false;
+        b->rtt[k].fb_live = 0u;
         b->rtt[k].echo_prev = 0xFFFFu; /* no stamp echoed yet (stamps are 0..255) */
     }
     b->bus_errors_external = 0u;
@@ -151,7 +152,10 @@ static abs_msg_status_t rx_emac_fb(abs_bcu_t *b, const abs_can_frame_t *f, uint3
         if (r->waiting && (m.cmd_stamp != r->echo_prev)) {
             uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
             if (rtt <= STAMP_AGE(b, r->wait_since)) {
-                r->late = rtt > ABS_LATENCY_MAX_PERIODS;
+                /* judged over a stream that came every period since the
+                 * command: an echo that waited out a gap of the frames is
+                 * the gap check's (ABS_FAULT_INPUT_GAP), not the EMAC's */
+                r->late = (rtt > ABS_LATENCY_MAX_PERIODS) && (r->fb_live >= rtt);
                 r->waiting = false;
             }
         }
@@ -215,6 +219,32 @@ void abs_bcu_report_overruns(abs_bcu_t *b, uint16_t count)
     }
 }
 
+/* The banks' round trips, once per period: ABS_FAULT_LATENCY or 0. */
+static uint16_t rtt_supervise(abs_bcu_t *b, uint16_t banks)
+{
+    uint16_t k;
+    uint16_t fault = 0u;
+
+    for (k = 0u; k < banks; ++k) {
+        abs_bcu_rtt_t *r = &b->rtt[k];
+        r->fb_live = (b->in.age_fb[2u * k] == 1u) ? bcu_age_inc(r->fb_live) : 0u;
+        if (r->waiting) {
+            /* pressure frames come in for longer than the bound, none answers:
+             * late too. With no frames at all it is the feedback time-out's;
+             * the frames of a gap that also lost the commands come back
+             * echoing the command before it, and the re-sent one (after
+             * ABS_RESEND_PERIODS of frames) answers within the bound */
+            uint16_t age = STAMP_AGE(b, r->wait_since);
+            r->late = r->late || ((age > ABS_LATENCY_MAX_PERIODS) && (r->fb_live > ABS_LATENCY_MAX_PERIODS));
+            r->waiting = age < ABS_STAMP_SPAN_PERIODS;
+        }
+        if (r->late) {
+            fault |= ABS_FAULT_LATENCY;
+        }
+    }
+    return fault;
+}
+
 uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx)
 {
     uint16_t late_limit;
@@ -250,19 +280,7 @@ uint16_t bcu_rx_supervise(abs_bcu_t *b, bcu_step_ctx_t *ctx)
             fault |= ABS_FAULT_EMAC;
         }
     }
-    for (k = 0u; k < banks; ++k) {
-        abs_bcu_rtt_t *r = &b->rtt[k];
-        if (r->waiting) {
-            /* pressure frames come in, none answers: late too (with no frames
-             * at all it is the feedback time-out's, not this) */
-            uint16_t age = STAMP_AGE(b, r->wait_since);
-            r->late = r->late || ((age > ABS_LATENCY_MAX_PERIODS) && (in->age_fb[2u * k] == 1u));
-            r->waiting = age < ABS_STAMP_SPAN_PERIODS;
-        }
-        if (r->late) {
-            fault |= ABS_FAULT_LATENCY;
-        }
-    }
+    fault |= rtt_supervise(b, banks);
     in->age_demand = bcu_age_inc(in->age_demand);
     ctx->demand_stale = !in->seen_demand || (in->age_demand > p->demand_timeout_periods);
     /* late: frames still come, but what they say is older than a heartbeat

@@ -1375,6 +1375,47 @@ TEST(BcuProtections, EchoThatNeverAnswersIsLateAndTheCommandIsResent) {
     EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_DEGRADED);
 }
 
+// A gap of every frame (10 periods both ways, the P8 gap) just after a
+// command went out: the EMACs' frames come back echoing that command, 11
+// periods on. That round trip waited out the gap, which INPUT_GAP reports: it
+// is not judged late, and the command re-sent after the gap answers in time.
+// An EMAC that answers nothing after the gap is late once its frames have
+// come for longer than the bound (8 periods).
+TEST(BcuProtections, AnEchoThatWaitedOutAGapIsNotLate) {
+    for (const bool answers : {true, false}) {
+        Bcu u;
+        for (int k = 0; k < 50; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+        int sent = -1;
+        for (int k = 0; k < 200 && sent < 0; ++k) {
+            u.period(50.0f, 0.1f, 0.1f, 3e6f);
+            if (u.b.rtt[0].waiting) sent = static_cast<int>((u.b.cnt.periods - 1u) & 0xFFu);
+        }
+        ASSERT_GE(sent, 0);
+        bool gap_seen = false;
+        for (int k = 0; k < 10; ++k) {  // nothing comes in, what goes out is lost
+            abs_can_frame_t out[4];
+            (void)abs_bcu_step(&u.b, 1e-3f, out, 4);
+            gap_seen = gap_seen || (u.b.fault_word & ABS_FAULT_INPUT_GAP) != 0u;
+            EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY) << k;
+        }
+        EXPECT_TRUE(gap_seen);
+        u.stuck_stamp = sent;  // the EMACs applied nothing of the gap
+        int late_at = -1;
+        for (int k = 0; k < 30; ++k) {
+            if (answers && k == 2) u.stuck_stamp = -1;  // the re-sent command heard
+            u.period(50.0f, 0.1f, 0.1f, 3e6f);
+            if (late_at < 0 && (u.b.fault_word & ABS_FAULT_LATENCY)) late_at = k;
+        }
+        if (answers) {
+            EXPECT_EQ(late_at, -1) << "a gap's round trip judged late";
+            EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+        } else {
+            EXPECT_GE(late_at, 8);
+            EXPECT_LE(late_at, 10);
+        }
+    }
+}
+
 TEST(BcuProtections, RestartIsReportedOnceInTheFirstStatusFrame) {
     Bcu u;
     abs_can_frame_t out[4];
