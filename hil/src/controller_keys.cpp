@@ -44,6 +44,7 @@ std::vector<ControllerKey> make_keys() {
     {"r2", 0, 1e6, false, {ABS_PARAM(csmc.r2)}, {ABS_PARAM(bs.r2)}, "d2 adaptation rate"},
     {"d2_min", -1e9, 0, false, {ABS_PARAM(csmc.d2_min), ABS_PARAM(bs.d2_min)}, {}, "d2 projection bound"},
     {"d2_max", 0, 1e9, false, {ABS_PARAM(csmc.d2_max), ABS_PARAM(bs.d2_max)}, {}, "d2 projection bound"},
+    {"csmc_dx2d_tau", 0, 0.1, false, {ABS_PARAM(csmc.dx2d_tau)}, {}, "CSMC dx_2d/dt filter, s"},
     {"kp", 0, 1e10, false, {ABS_PARAM(pid.kp)}, {}, "PID comparison law"},
     {"ki", 0, 1e12, false, {ABS_PARAM(pid.ki)}, {}, "PID comparison law"},
     {"kd", 0, 1e9, false, {ABS_PARAM(pid.kd)}, {}, "PID comparison law"},

@@ -173,7 +173,7 @@ TEST(plant_scenario, EveryControllerNumberKeyIsAccepted) {
   for (const auto& k : controller_number_keys()) text += k + " = -1.5\n";
   const Scenario sc = load_scenario(write_temp("numbers.toml", text));
   EXPECT_EQ(sc.controller.numbers.size(), controller_number_keys().size());
-  EXPECT_EQ(controller_number_keys().size(), 26u);
+  EXPECT_EQ(controller_number_keys().size(), 27u);
 }
 
 TEST(plant_scenario, AircraftFileRelativeToScenario) {
