@@ -200,8 +200,19 @@ std::vector<abs_can_frame_t> FaultInjector::bus(const std::vector<abs_can_frame_
       }
     }
     if (keep) {
-      out.push_back(f);
-      if (dup) out.push_back(f);
+      // a delay is a queue, not a reorder: while frames of this ID delayed
+      // before are still held, this one waits behind the last of them (at
+      // the end of a frame_delay the held frames come out first, in order)
+      std::uint64_t behind = 0;
+      for (const Held& h : q)
+        if (!h.after && h.frame.id == f.id) behind = std::max(behind, h.release_period);
+      for (int copies = dup ? 2 : 1; copies > 0; --copies) {
+        if (behind > period_) {
+          q.push_back(Held{behind, false, f});
+        } else {
+          out.push_back(f);
+        }
+      }
     }
   }
   out.insert(out.end(), late.begin(), late.end());

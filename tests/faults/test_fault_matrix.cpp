@@ -354,6 +354,50 @@ TEST(FaultScenarios, ABurstyLossIsAGilbertElliottChannel) {
   EXPECT_NEAR(static_cast<double>(lost) / bursts, 1.0 / 0.2, 0.5) << "mean burst length, periods";
 }
 
+// frame_delay is a queue: every frame comes out delay_periods late while it
+// stands, and at its end the frames still held come out first, in order; a
+// later frame of the same ID waits behind them, so no stream is reordered
+// (before, the first frames after the delay overtook the held ones, and the
+// cockpit took a BCU_STATUS older than one it had: a caution seen going off,
+// envelope stop 4692 of seed 7). Other IDs are not held back.
+TEST(FaultScenarios, ADelayEndsWithoutReorderingAStream) {
+  abs_hil::FaultConfig c;
+  c.kind = "frame_delay";
+  c.frame = "status";
+  c.delay_periods = 5;
+  c.start_s = 0.010;
+  c.duration_s = 0.004;  // periods 10..13 delayed
+  abs_hil::FaultInjector inj({c}, 1e-3, 3);
+  std::vector<int> order;  // the alive counters of the status frames, as delivered
+  std::vector<int> at;     // and the period each came out in
+  int cmd_late = 0;
+  for (int k = 0; k < 30; ++k) {
+    inj.begin_period(1e-3 * k);
+    abs_bcu_status_t st{};
+    abs_can_frame_t fs, fc;
+    ASSERT_EQ(abs_encode_bcu_status(&st, static_cast<uint16_t>(k & 0xF), &fs), ABS_MSG_OK);
+    abs_bcu_cmd_t cmd{};
+    ASSERT_EQ(abs_encode_bcu_cmd(&cmd, 0, static_cast<uint16_t>(k & 0xF), &fc), ABS_MSG_OK);
+    bool cmd_now = false;
+    for (const abs_can_frame_t& f : inj.to_plant({fs, fc})) {
+      if (f.id == ABS_ID_BCU_STATUS) {
+        order.push_back(f.data[1] & 0xF);
+        at.push_back(k);
+      } else {
+        cmd_now = true;
+      }
+    }
+    cmd_late += cmd_now ? 0 : 1;
+  }
+  ASSERT_EQ(order.size(), 30u);
+  for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], static_cast<int>(i & 0xF)) << i;
+  EXPECT_EQ(at[10], 15) << "held for its 5 periods";
+  EXPECT_EQ(at[13], 18);
+  EXPECT_EQ(at[14], 18) << "the first frame after the delay waits behind the last held one";
+  EXPECT_EQ(at[19], 19) << "and then the stream is on time again";
+  EXPECT_EQ(cmd_late, 0) << "another ID is not held back";
+}
+
 TEST(FaultScenarios, TheNewSensorKindsChangeTheReadingAsDocumented) {
   auto run = [](abs_hil::FaultConfig f, double t, double v) {
     f.start_s = 1.0;
