@@ -152,9 +152,9 @@ static abs_msg_status_t rx_emac_fb(abs_bcu_t *b, const abs_can_frame_t *f, uint3
         if (r->waiting && (m.cmd_stamp != r->echo_prev)) {
             uint16_t rtt = STAMP_AGE(b, m.cmd_stamp);
             if (rtt <= STAMP_AGE(b, r->wait_since)) {
-                /* judged over a stream that came every period since the
-                 * command: an echo that waited out a gap of the frames is
-                 * the gap check's (ABS_FAULT_INPUT_GAP), not the EMAC's */
+                /* judged over a stream without a gap since the command: an
+                 * echo that waited out a gap of the frames is the gap
+                 * check's (ABS_FAULT_INPUT_GAP), not the EMAC's */
                 r->late = (rtt > ABS_LATENCY_MAX_PERIODS) && (r->fb_live >= rtt);
                 r->waiting = false;
             }
@@ -227,7 +227,8 @@ static uint16_t rtt_supervise(abs_bcu_t *b, uint16_t banks)
 
     for (k = 0u; k < banks; ++k) {
         abs_bcu_rtt_t *r = &b->rtt[k];
-        r->fb_live = (b->in.age_fb[2u * k] == 1u) ? bcu_age_inc(r->fb_live) : 0u;
+        /* a lost frame or two is no gap (gap_hold_periods, as INPUT_GAP) */
+        r->fb_live = (b->in.age_fb[2u * k] <= b->p.gap_hold_periods) ? bcu_age_inc(r->fb_live) : 0u;
         if (r->waiting) {
             /* pressure frames come in for longer than the bound, none answers:
              * late too. With no frames at all it is the feedback time-out's;

@@ -1011,6 +1011,7 @@ struct Bcu {
     uint16_t echo_lag = 0;
     int stuck_stamp = -1;
     uint32_t cmd_frames = 0;
+    uint32_t fb_drop_every = 0;  // > 0: the EMACs' frames of every such period are lost
     Bcu() {
         abs_bcu_params_t p;
         abs_bcu_default_params(&p, ABS_ALG_NSMCR);
@@ -1026,7 +1027,8 @@ struct Bcu {
     void period(float v, float slip0, float slip1, float p0, bool wow = true, bool rdu_on = true) {
         abs_can_frame_t f = rdu(v, Prot::w(v, slip0), Prot::w(v, slip1), wow);
         if (rdu_on) abs_bcu_rx_frame(&b, &f);
-        for (uint16_t i = 0; i < 2; ++i) {
+        const bool fb_lost = fb_drop_every > 0u && (b.cnt.periods % fb_drop_every) == 0u;
+        for (uint16_t i = 0; i < 2 && !fb_lost; ++i) {
             const uint16_t stamp = stuck_stamp >= 0 ? static_cast<uint16_t>(stuck_stamp)
                                                     : static_cast<uint16_t>((b.cnt.periods - echo_lag) & 0xFFu);
             // an EMAC reports its motor held at a stroke limit (EmacSaturated)
@@ -1348,6 +1350,25 @@ TEST(BcuProtections, LateEchoDegradesTheBankAndAPromptOneRestoresIt) {
     for (int k = 0; k < 40; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
     EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY);
     EXPECT_EQ(u.b.ch[0].sig.mode, ABS_WHEEL_ANTISKID);
+}
+
+// A lost feedback frame now and then is no gap (gap_hold_periods): a late
+// round trip is still judged through it, and a prompt one is still prompt.
+TEST(BcuProtections, ALateEchoIsSeenThroughALostFrameOrTwo) {
+    for (const uint32_t every : {2u, 3u}) {
+        Bcu u;
+        u.fb_drop_every = every;
+        for (int k = 0; k < 50; ++k) u.period(50.0f, 0.1f, 0.1f, 3e6f);
+        EXPECT_FALSE(u.b.fault_word & ABS_FAULT_LATENCY) << every;
+        u.echo_lag = 12;
+        bool late = false;
+        for (int k = 0; k < 60; ++k) {
+            u.period(50.0f, 0.1f, 0.1f, 3e6f);
+            late = late || (u.b.fault_word & ABS_FAULT_LATENCY) != 0u;
+        }
+        EXPECT_TRUE(late) << every;
+        EXPECT_FALSE(u.b.fault_word & ABS_FAULT_INPUT_GAP) << every;
+    }
 }
 
 TEST(BcuProtections, EchoThatNeverAnswersIsLateAndTheCommandIsResent) {

@@ -229,7 +229,8 @@ typedef struct {
     uint16_t echo_prev;        /* the stamp the bank's EMAC_FB last echoed (0xFFFF: none yet) */
     bool     late;             /* the last round trip took longer than ABS_LATENCY_MAX_PERIODS,
                                 * or pressure frames come in without answering in that time */
-    uint16_t fb_live;          /* consecutive periods the bank's pressure frames have come in */
+    uint16_t fb_live;          /* periods the bank's pressure frames have come without a gap
+                                * (none missing for more than gap_hold_periods) */
 } abs_bcu_rtt_t;
 
 typedef struct {
