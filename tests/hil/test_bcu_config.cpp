@@ -28,6 +28,16 @@ fs::path temp_dir() {
   return d;
 }
 
+// The files of this run go with it (one directory per process).
+class TempDirCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("abs_bcu_config_" + std::to_string(::getpid())), ec);
+  }
+};
+const ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
+
 std::string write_temp(const std::string& name, const std::string& text) {
   const fs::path p = temp_dir() / name;
   std::ofstream(p) << text;

@@ -3,6 +3,7 @@
 taken out (the golden frame's EMAC_FB_1, a harness message HIL_TICK) and with a missing
 harness header, it exits 1 naming what is missing; on the real files it exits 0."""
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -28,13 +29,17 @@ def expect(args, rc, text, what):
         print("ok   %s: exit %d, '%s'" % (what, rc, text))
 
 
-expect([], 0, "check_dbc: OK", "the real DBC and headers")
-for name in ("EMAC_FB_1", "HIL_TICK"):
-    db = cantools.database.load_file(str(repo / "docs" / "abs.dbc"), strict=True)
-    db.messages.remove(db.get_message_by_name(name))
-    path = tmp / ("without_%s.dbc" % name)
-    cantools.database.dump_file(db, str(path))
-    expect(["--dbc", str(path)], 1, "golden frame: 'EMAC_FB_1' missing" if name == "EMAC_FB_1" else
-           "HIL_TICK: a harness message missing from the DBC", "a DBC without %s" % name)
-expect(["--harness-header", str(tmp / "no_such_header.h")], 1, "no such harness header", "a missing harness header")
+try:
+    expect([], 0, "check_dbc: OK", "the real DBC and headers")
+    for name in ("EMAC_FB_1", "HIL_TICK"):
+        db = cantools.database.load_file(str(repo / "docs" / "abs.dbc"), strict=True)
+        db.messages.remove(db.get_message_by_name(name))
+        path = tmp / ("without_%s.dbc" % name)
+        cantools.database.dump_file(db, str(path))
+        expect(["--dbc", str(path)], 1, "golden frame: 'EMAC_FB_1' missing" if name == "EMAC_FB_1" else
+               "HIL_TICK: a harness message missing from the DBC", "a DBC without %s" % name)
+    expect(["--harness-header", str(tmp / "no_such_header.h")], 1, "no such harness header",
+           "a missing harness header")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)  # the copies are this run's only
 sys.exit(1 if failed else 0)
