@@ -29,8 +29,9 @@ extern "C" {
                                         * they echo is older than a heartbeat and 20 periods
                                         * (DEMAND_TIMEOUT in the fault word; anti-skid goes on) */
 #define ABS_STATUS_OVERRUN     0x0800u /* the BCU's period task ran past its period since the last
-                                        * status frame: the HAL saw the next period's tick before the
-                                        * task ended (hal_time_take_overruns, abs_bcu_report_overruns);
+                                        * status frame, as the HAL counted it (hal_time_take_overruns:
+                                        * on the F28335 the next tick came before the task ended;
+                                        * abs_bcu_report_overruns);
                                         * a maintenance report, no caution (docs/safety.md section 5) */
 
 /* Fault word bits (BCU_STATUS.fault_word); bits marked "latched" stay set until
