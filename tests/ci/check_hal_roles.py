@@ -68,9 +68,13 @@ def check_includes(src, hal):
 
 def check_build_files(src, hal):
     bad = []
-    for cm in sorted(src.rglob("CMakeLists.txt")):
+    # build/ and .git are never walked: a build tree changes under the walk
+    # (the vm tests unpack a kernel into build/vm-cache while ctest runs this)
+    tops = [d for d in src.iterdir() if d.is_dir() and d.name not in ("build", ".git")]
+    files = [src / "CMakeLists.txt"] + [cm for d in tops for cm in d.rglob("CMakeLists.txt")]
+    for cm in sorted(f for f in files if f.is_file()):
         rel = cm.relative_to(src)
-        if rel.parts[0] in ("build",) or ".git" in rel.parts:
+        if ".git" in rel.parts:
             continue
         own = rel.parts[1] if len(rel.parts) > 2 and rel.parts[0] == "hal" else None
         for n, line in enumerate(cm.read_text(errors="replace").splitlines(), 1):
